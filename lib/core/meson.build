@@ -1,0 +1,2 @@
+elsa_sources += files('context.c')
+elsa_headers += {'core' : files('context.h')}

@@ -1,0 +1,37 @@
+# libelsa: one folder per module, each adds its sources and headers here.
+elsa_sources = []
+elsa_headers = {}   # install subfolder -> files
+elsa_inc = include_directories('.')
+elsa_deps = [m_dep, lapacke_dep, lapack_dep, blas_dep, cholmod_dep, hdf5_dep, openmesh_dep]
+if lbfgs_dep.found()
+  elsa_deps += lbfgs_dep
+endif
+
+subdir('core')
+subdir('mesh')
+subdir('io')
+
+elsa_build_args = ['-DELSA_BUILDING', '-fvisibility=hidden']
+if lbfgs_dep.found()
+  elsa_build_args += '-DELSA_HAVE_LBFGS=1'
+endif
+
+elsa_lib = both_libraries('elsa', elsa_sources,
+  include_directories : elsa_inc,
+  c_args : elsa_build_args,
+  cpp_args : elsa_build_args + ['-fvisibility-inlines-hidden'],
+  dependencies : elsa_deps,
+  version : meson.project_version(),
+  install : true)
+
+install_headers('elsa.h', subdir : 'elsa')
+foreach sub, hdrs : elsa_headers
+  install_headers(hdrs, subdir : 'elsa' / sub)
+endforeach
+
+# Programs and tests link the static library: one binary, no rpath, and the
+# tests may reach hidden helpers.
+elsa_dep = declare_dependency(link_with : elsa_lib.get_static_lib(),
+  include_directories : elsa_inc,
+  dependencies : elsa_deps,
+  compile_args : lbfgs_dep.found() ? ['-DELSA_HAVE_LBFGS=1'] : [])

@@ -1,0 +1,62 @@
+/* Shared helpers for the elsa tests: known meshes, the shared data folder,
+ * temporary folders.  Include after <setjmp.h> etc. via this header. */
+#ifndef ELSA_TESTUTIL_H
+#define ELSA_TESTUTIL_H
+
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <cmocka.h>
+
+#include "elsa.h"
+
+/* |a - b| <= eps, reporting both values on failure (cmocka 1.1.5 has no
+ * assert_double_equal). */
+void tu_assert_close(double a, double b, double eps, const char *ea, const char *eb,
+                     const char *file, int line);
+#ifndef assert_double_equal
+#define assert_double_equal(a, b, eps) \
+    tu_assert_close((a), (b), (eps), #a, #b, __FILE__, __LINE__)
+#endif
+
+/* The shared real-mesh folder ($ELSA_DATA) joined with sub, in a static
+ * buffer per call site's copy; NULL when the folder or sub is absent. */
+const char *tu_data_path(const char *sub, char *buf, size_t size);
+
+/* Skips the current cmocka test with a message when the shared data path
+ * sub does not exist; otherwise fills buf with its path. */
+#define TU_REQUIRE_DATA(sub, buf)                                                  \
+    do {                                                                           \
+        if (!tu_data_path((sub), (buf), sizeof(buf))) {                             \
+            print_message("skipped: shared data '%s' is absent (set ELSA_DATA)\n", \
+                          (sub));                                                  \
+            skip();                                                                \
+        }                                                                          \
+    } while (0)
+
+/* A fresh empty temporary folder (mkdtemp under $TMPDIR or /tmp); path in
+ * buf.  Removed with tu_rmdir_all. */
+void tu_tmpdir(char *buf, size_t size);
+void tu_rmdir_all(const char *path);
+
+/* Writes text to path (asserts on failure). */
+void tu_write_file(const char *path, const char *text);
+
+/* Known meshes, consistently oriented outward, as elsa_mesh (assert on OOM). */
+elsa_mesh *tu_tetrahedron(void);
+elsa_mesh *tu_octahedron(void);
+elsa_mesh *tu_icosahedron(void);                 /* unit circumradius */
+elsa_mesh *tu_icosphere(int subdivisions);       /* on the unit sphere */
+elsa_mesh *tu_torus(int nu, int nv, double R, double r); /* genus 1 */
+elsa_mesh *tu_grid(int nx, int ny);              /* open disk in z = bump */
+elsa_mesh *tu_two_tetrahedra(void);              /* two components */
+
+/* Deterministic pseudo-random numbers in [0, 1) (splitmix64 on *state). */
+double tu_uniform(uint64_t *state);
+
+/* Moves every vertex by up to amp in each coordinate (deterministic). */
+void tu_jitter(elsa_mesh *m, double amp, uint64_t seed);
+
+#endif

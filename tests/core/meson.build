@@ -1,0 +1,1 @@
+elsa_tests += [['core_context', files('test_context.c'), ['unit']]]

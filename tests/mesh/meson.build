@@ -1,0 +1,1 @@
+elsa_tests += [['mesh_topology', files('test_topology.c'), ['unit']], ['mesh_geometry', files('test_geometry.c'), ['unit']]]
