@@ -10,6 +10,8 @@ endif
 subdir('core')
 subdir('mesh')
 subdir('io')
+subdir('embed')
+subdir('store')
 
 elsa_build_args = ['-DELSA_BUILDING', '-fvisibility=hidden']
 if lbfgs_dep.found()

@@ -18,6 +18,10 @@ testutil_dep = declare_dependency(link_with : testutil,
 subdir('core')
 subdir('mesh')
 subdir('io')
+subdir('embed')
+subdir('store')
+subdir('synth')
+subdir('apps')
 
 foreach t : elsa_tests
   exe = executable('test_' + t[0], t[1], dependencies : testutil_dep)

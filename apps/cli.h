@@ -1,0 +1,56 @@
+/* Shared plumbing of the `elsa` commands: errors and exit codes, progress on
+ * a terminal, JSON output, number lists.  Every command is
+ * `int elsa_cmd_<name>(int argc, char **argv)` returning an exit code
+ * (DESIGN.md section 6: 0 ok, 1 usage, 2 bad input, 3 numerical, 4 I/O). */
+#ifndef ELSA_APPS_CLI_H
+#define ELSA_APPS_CLI_H
+
+#include <stdio.h>
+
+#include "elsa.h"
+
+enum { CLI_OK = 0, CLI_USAGE = 1, CLI_INPUT = 2, CLI_NUMERIC = 3, CLI_IO = 4 };
+
+/* Prints "elsa <cmd>: <context message>" on stderr, returns the exit code
+ * for the context's status. */
+int cli_fail(const char *cmd, const elsa_context *ctx);
+
+/* Prints "elsa <cmd>: <formatted>" on stderr and returns code. */
+int cli_error(const char *cmd, int code, const char *fmt, ...) ELSA_PRINTF(3, 4);
+
+/* Prints a usage error plus "try 'elsa <cmd> --help'" and returns CLI_USAGE. */
+int cli_usage_error(const char *cmd, const char *fmt, ...) ELSA_PRINTF(2, 3);
+
+/* Progress on stderr, only when stderr is a terminal and not quiet. */
+typedef struct cli_progress {
+    int enabled;
+    const char *label;
+    long total, done;
+    double started, last;
+} cli_progress;
+
+void cli_progress_start(cli_progress *p, const char *label, long total, int quiet);
+void cli_progress_step(cli_progress *p, long done);
+void cli_progress_end(cli_progress *p);
+
+/* Wall-clock seconds (monotonic). */
+double cli_now(void);
+
+/* Writes s as a JSON string literal (with quotes) to f. */
+void cli_json_string(FILE *f, const char *s);
+
+/* Parses a comma-separated list of doubles into a new array (*out, free());
+ * returns the count, or -1 with a message on stderr on bad syntax. */
+int cli_parse_doubles(const char *cmd, const char *text, double **out);
+
+/* Parses "a:b:n" into n evenly spaced values from a to b (n >= 1); -1 on
+ * bad syntax. */
+int cli_parse_range(const char *cmd, const char *text, double **out);
+
+/* 1 when path ends with ext (case-insensitive, ext with the dot). */
+int cli_has_extension(const char *path, const char *ext);
+
+/* The commands. */
+int elsa_cmd_info(int argc, char **argv);
+
+#endif

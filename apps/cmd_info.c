@@ -1,0 +1,188 @@
+/* elsa info: what a mesh file (or several) holds, and whether they share one
+ * connectivity. */
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+
+static const char *info_help =
+    "usage: elsa info [options] FILE...\n\n"
+    "Describes mesh files (OBJ, OFF, PLY, STL): vertices V, edges E, faces F,\n"
+    "boundary loops, connected components, genus, Euler characteristic and the\n"
+    "edge-length range; then whether all files share one connectivity (the same\n"
+    "V and the same faces in the same order) and, if not, the first difference.\n\n"
+    "options:\n"
+    "  -t, --triangulate  split polygons into fans (v0 v1 v2), (v0 v2 v3), ...\n"
+    "      --json         machine-readable output on stdout\n"
+    "  -q, --quiet        no progress on stderr\n"
+    "  -h, --help         this text\n\n"
+    "exit status: 0 ok (also when the files differ in connectivity: that is\n"
+    "reported, not an error), 1 usage, 2 a file is not a valid manifold triangle\n"
+    "mesh, 4 a file cannot be read.\n";
+
+typedef struct mesh_summary {
+    const char *path;
+    elsa_mesh *mesh;
+    elsa_topology *topo;
+    double lmin, lmax, lmean;
+    int32_t triangulated;
+} mesh_summary;
+
+static int summarise(elsa_context *ctx, const char *path, const elsa_read_options *ro,
+                     mesh_summary *s)
+{
+    memset(s, 0, sizeof *s);
+    s->path = path;
+    elsa_read_info ri = {0};
+    int rc = elsa_mesh_read(ctx, path, ro, &s->mesh, &ri);
+    if (rc)
+        return rc;
+    s->triangulated = ri.triangulated;
+    rc = elsa_topology_alloc(ctx, s->mesh->V, s->mesh->F, s->mesh->faces, &s->topo);
+    if (rc)
+        return elsa_error_prefix(ctx, "%s: ", path);
+    double *L = elsa_malloc(ctx, (size_t)s->topo->E, sizeof *L);
+    if (!L)
+        return ELSA_ENOMEM;
+    elsa_mesh_edge_lengths(s->topo, s->mesh->X, L);
+    s->lmin = INFINITY;
+    s->lmax = 0;
+    double sum = 0;
+    for (int32_t e = 0; e < s->topo->E; e++) {
+        s->lmin = fmin(s->lmin, L[e]);
+        s->lmax = fmax(s->lmax, L[e]);
+        sum += L[e];
+    }
+    s->lmean = sum / s->topo->E;
+    elsa_free(L);
+    return ELSA_OK;
+}
+
+static void print_text(const mesh_summary *s)
+{
+    const elsa_topology *t = s->topo;
+    printf("%s: V %d  E %d  F %d  components %d  boundary loops %d  genus %d  euler %d\n",
+           s->path, t->V, t->E, t->F, t->n_components, t->n_boundary_loops, t->genus, t->euler);
+    printf("  edge length min %.6g  mean %.6g  max %.6g", s->lmin, s->lmean, s->lmax);
+    if (s->triangulated)
+        printf("  (%d polygons triangulated)", s->triangulated);
+    printf("\n");
+}
+
+static void print_json(const mesh_summary *s, int comma)
+{
+    const elsa_topology *t = s->topo;
+    printf("    {\"file\": ");
+    cli_json_string(stdout, s->path);
+    printf(", \"V\": %d, \"E\": %d, \"F\": %d, \"components\": %d, \"boundary_loops\": %d, "
+           "\"boundary_edges\": %d, \"genus\": %d, \"euler\": %d, \"edge_length\": {\"min\": "
+           "%.17g, \"mean\": %.17g, \"max\": %.17g}, \"triangulated_polygons\": %d}%s\n",
+           t->V, t->E, t->F, t->n_components, t->n_boundary_loops, t->n_boundary_edges, t->genus,
+           t->euler, s->lmin, s->lmean, s->lmax, s->triangulated, comma ? "," : "");
+}
+
+/* Describes how b's connectivity differs from a's, or returns 0 when equal. */
+static int describe_difference(const mesh_summary *a, const mesh_summary *b, char *msg,
+                               size_t size)
+{
+    int32_t f = -1;
+    int d = elsa_mesh_same_connectivity(a->mesh, b->mesh, &f);
+    if (d == 1)
+        snprintf(msg, size, "%s has V %d F %d, %s has V %d F %d", b->path, b->mesh->V,
+                 b->mesh->F, a->path, a->mesh->V, a->mesh->F);
+    else if (d == 2) {
+        const int32_t *p = a->mesh->faces + 3 * f, *q = b->mesh->faces + 3 * f;
+        snprintf(msg, size, "%s differs from %s first at face %d: (%d %d %d) instead of (%d %d %d)",
+                 b->path, a->path, f, q[0], q[1], q[2], p[0], p[1], p[2]);
+    }
+    return d;
+}
+
+int elsa_cmd_info(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        {"triangulate", no_argument, NULL, 't'}, {"json", no_argument, NULL, 'j'},
+        {"quiet", no_argument, NULL, 'q'},       {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    int json = 0, quiet = 0, c;
+    elsa_read_options ro = elsa_read_options_default();
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "tqh", longopts, NULL)) != -1) {
+        switch (c) {
+        case 't': ro.triangulate = 1; break;
+        case 'j': json = 1; break;
+        case 'q': quiet = 1; break;
+        case 'h': fputs(info_help, stdout); return CLI_OK;
+        default: return cli_usage_error("info", "unknown option");
+        }
+    }
+    int n = argc - optind;
+    if (n < 1)
+        return cli_usage_error("info", "no files given");
+    mesh_summary *s = calloc((size_t)n, sizeof *s);
+    elsa_context *ctx = elsa_context_alloc();
+    if (!s || !ctx) {
+        free(s);
+        elsa_context_free(&ctx);
+        return cli_error("info", CLI_IO, "out of memory");
+    }
+    cli_progress prog;
+    cli_progress_start(&prog, "reading", n, quiet || n < 4);
+    int code = CLI_OK, ok = 0;
+    for (int i = 0; i < n; i++) {
+        elsa_context_clear(ctx);
+        if (summarise(ctx, argv[optind + i], &ro, &s[i])) {
+            int e = cli_fail("info", ctx);
+            if (e > code)
+                code = e;
+            elsa_mesh_free(&s[i].mesh);
+            elsa_topology_free(&s[i].topo);
+        } else
+            ok++;
+        cli_progress_step(&prog, i + 1);
+    }
+    cli_progress_end(&prog);
+    /* Shared connectivity among the files that read. */
+    const mesh_summary *first = NULL;
+    char diff[512] = "";
+    int same = 1;
+    for (int i = 0; i < n && same; i++) {
+        if (!s[i].topo)
+            continue;
+        if (!first)
+            first = &s[i];
+        else if (describe_difference(first, &s[i], diff, sizeof diff))
+            same = 0;
+    }
+    if (json) {
+        printf("{\n  \"files\": [\n");
+        int k = 0;
+        for (int i = 0; i < n; i++)
+            if (s[i].topo)
+                print_json(&s[i], ++k < ok);
+        printf("  ],\n  \"read\": %d, \"failed\": %d, \"shared_connectivity\": %s", ok, n - ok,
+               ok >= 1 && same ? "true" : "false");
+        if (!same) {
+            printf(",\n  \"difference\": ");
+            cli_json_string(stdout, diff);
+        }
+        printf("\n}\n");
+    } else {
+        for (int i = 0; i < n; i++)
+            if (s[i].topo)
+                print_text(&s[i]);
+        if (ok > 1 && same)
+            printf("connectivity: all %d files share one connectivity\n", ok);
+        else if (!same)
+            printf("connectivity: differs: %s\n", diff);
+    }
+    for (int i = 0; i < n; i++) {
+        elsa_mesh_free(&s[i].mesh);
+        elsa_topology_free(&s[i].topo);
+    }
+    free(s);
+    elsa_context_free(&ctx);
+    return code;
+}

@@ -1,0 +1,56 @@
+/* elsa: the command-line dispatcher, in the manner of git:
+ * `elsa <command> [options] [files]`. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+
+typedef struct command {
+    const char *name;
+    int (*run)(int argc, char **argv);
+    const char *summary;
+} command;
+
+static const command commands[] = {
+    {"info", elsa_cmd_info, "describe mesh files (or a shape-space store)"},
+};
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: elsa [--version] [--help] <command> [options] [files]\n\n"
+               "Edge-Length Shape Analysis: statistics of triangle meshes that share one\n"
+               "connectivity, in the space of their edge lengths.\n\ncommands:\n");
+    for (size_t i = 0; i < sizeof commands / sizeof *commands; i++)
+        fprintf(f, "  %-12s %s\n", commands[i].name, commands[i].summary);
+    fprintf(f, "\n'elsa <command> --help' describes a command.\n"
+               "exit status: 0 ok, 1 usage error, 2 bad input, 3 numerical failure, "
+               "4 I/O failure\n");
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return CLI_USAGE;
+    }
+    if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+        if (argc > 2 && strcmp(argv[1], "help") == 0) {
+            char help[] = "--help";
+            char *args[] = {argv[2], help, NULL};
+            for (size_t i = 0; i < sizeof commands / sizeof *commands; i++)
+                if (!strcmp(commands[i].name, argv[2]))
+                    return commands[i].run(2, args);
+        }
+        usage(stdout);
+        return CLI_OK;
+    }
+    if (!strcmp(argv[1], "--version") || !strcmp(argv[1], "-V")) {
+        printf("elsa %s\n", elsa_version());
+        return CLI_OK;
+    }
+    for (size_t i = 0; i < sizeof commands / sizeof *commands; i++)
+        if (!strcmp(commands[i].name, argv[1]))
+            return commands[i].run(argc - 1, argv + 1);
+    fprintf(stderr, "elsa: '%s' is not an elsa command; see 'elsa --help'\n", argv[1]);
+    return CLI_USAGE;
+}
