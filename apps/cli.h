@@ -52,5 +52,13 @@ int cli_has_extension(const char *path, const char *ext);
 
 /* The commands. */
 int elsa_cmd_info(int argc, char **argv);
+int elsa_cmd_import(int argc, char **argv);
+int elsa_cmd_export(int argc, char **argv);
+
+/* elsa info on stores (cmd_info_store.c): 1 when path looks like an HDF5
+ * store (signature or .h5/.hdf5); describes n stores, returns the exit code. */
+int cli_is_store(const char *path);
+int cli_info_store(int n, char **paths, int json);
+int elsa_cmd_synth(int argc, char **argv);
 
 #endif

@@ -12,7 +12,9 @@ static const char *info_help =
     "Describes mesh files (OBJ, OFF, PLY, STL): vertices V, edges E, faces F,\n"
     "boundary loops, connected components, genus, Euler characteristic and the\n"
     "edge-length range; then whether all files share one connectivity (the same\n"
-    "V and the same faces in the same order) and, if not, the first difference.\n\n"
+    "V and the same faces in the same order) and, if not, the first difference.\n"
+    "On shape-space stores (elsa import; HDF5 signature or .h5): N, V, E, F,\n"
+    "labels with the count of each value, results, provenance.\n\n"
     "options:\n"
     "  -t, --triangulate  split polygons into fans (v0 v1 v2), (v0 v2 v3), ...\n"
     "      --json         machine-readable output on stdout\n"
@@ -121,6 +123,8 @@ int elsa_cmd_info(int argc, char **argv)
     int n = argc - optind;
     if (n < 1)
         return cli_usage_error("info", "no files given");
+    if (cli_is_store(argv[optind]))
+        return cli_info_store(n, argv + optind, json);
     mesh_summary *s = calloc((size_t)n, sizeof *s);
     elsa_context *ctx = elsa_context_alloc();
     if (!s || !ctx) {

@@ -13,6 +13,9 @@ typedef struct command {
 
 static const command commands[] = {
     {"info", elsa_cmd_info, "describe mesh files (or a shape-space store)"},
+    {"import", elsa_cmd_import, "import meshes of one connectivity into a shape-space store"},
+    {"export", elsa_cmd_export, "write a stored mesh, its lengths or a result back out"},
+    {"synth", elsa_cmd_synth, "generate synthetic mesh sets with known truth"},
 };
 
 static void usage(FILE *f)

@@ -6,9 +6,17 @@
 #define ELSA_H
 
 #include "core/context.h"
+#include "linalg/spd.h"
 #include "mesh/mesh.h"
 #include "mesh/topology.h"
 #include "mesh/geometry.h"
+#include "mesh/rigid.h"
 #include "io/mesh_file.h"
+#include "store/store.h"
+#include "embed/closure.h"
+#include "embed/dihedral.h"
+#include "embed/reconstruct.h"
+#include "embed/polish.h"
+#include "embed/embedder.h"
 
 #endif

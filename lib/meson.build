@@ -8,6 +8,7 @@ if lbfgs_dep.found()
 endif
 
 subdir('core')
+subdir('linalg')
 subdir('mesh')
 subdir('io')
 subdir('embed')

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #define ELSA_MESSAGE_SIZE 1024
 
@@ -163,4 +164,11 @@ int elsa_exit_code(int status)
 const char *elsa_version(void)
 {
     return ELSA_VERSION;
+}
+
+double elsa_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }

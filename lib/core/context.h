@@ -98,6 +98,9 @@ ELSA_API const char *elsa_status_name(int status);
  * 0 ok, 1 usage, 2 bad input, 3 numerical failure, 4 I/O or memory. */
 ELSA_API int elsa_exit_code(int status);
 
+/* Monotonic wall-clock time in seconds (for the timings in reports). */
+ELSA_API double elsa_now(void);
+
 /* The library version string, e.g. "0.1.0". */
 ELSA_API const char *elsa_version(void);
 

@@ -1,0 +1,220 @@
+/* elsa export: a stored mesh, a row of lengths or bending angles, or a
+ * result dataset, back out of a shape-space store. */
+#include <errno.h>
+#include <getopt.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+
+static const char *export_help =
+    "usage: elsa export STORE --row NAME|INDEX -o MESH\n"
+    "       elsa export STORE --lengths|--bending --row NAME|INDEX [-o FILE]\n"
+    "       elsa export STORE --result NAME/DATASET [--row INDEX] [-o FILE]\n\n"
+    "Writes one stored shape back out: as a mesh (template faces, stored\n"
+    "positions; OBJ, OFF, PLY or STL by the extension of MESH), or its edge\n"
+    "lengths or bending angles as text, one number per line in the edge order of\n"
+    "/topology/edges (%.17g: exact; bending angles of boundary edges are nan).\n"
+    "--result writes a result dataset /results/NAME/DATASET: a vector one value\n"
+    "per line, a matrix one row per line with values separated by commas, or\n"
+    "with --row only that row, one value per line.\n\n"
+    "A row is found by name first; a whole number that is not a name is a row\n"
+    "index (0-based).\n\n"
+    "options:\n"
+    "  -r, --row NAME|INDEX   the shape (or result row)\n"
+    "      --lengths          write the row's edge lengths\n"
+    "      --bending          write the row's bending angles\n"
+    "      --result NAME/DATASET  write a result dataset\n"
+    "  -o, --output FILE      output file ('-' or none: stdout, text only)\n"
+    "  -b, --binary           binary PLY/STL for mesh output\n"
+    "  -q, --quiet            no message on success\n"
+    "  -h, --help             this text\n\n"
+    "exit status: 0 ok, 1 usage, 2 bad input (not a store, no such row or\n"
+    "result), 4 I/O failure.\n";
+
+/* The row named or numbered by text, or -1 with a message. */
+static int64_t resolve_row(elsa_context *ctx, const elsa_store *s, const char *text)
+{
+    int64_t row;
+    if (elsa_store_row_index(ctx, s, text, &row) == ELSA_OK)
+        return row;
+    if (elsa_context_status(ctx) != ELSA_EINPUT)
+        return -1;
+    char *end;
+    errno = 0;
+    long long v = strtoll(text, &end, 10);
+    if (*text && !*end && !errno && v >= 0 && v < elsa_store_N(s)) {
+        elsa_context_clear(ctx);
+        return (int64_t)v;
+    }
+    elsa_error(ctx, ELSA_EINPUT, "%s: no row named '%s'%s (N = %lld)", elsa_store_path(s), text,
+               *text && !*end ? " and no such index" : "", (long long)elsa_store_N(s));
+    return -1;
+}
+
+static FILE *open_text(const char *out)
+{
+    if (!out || !strcmp(out, "-"))
+        return stdout;
+    return fopen(out, "w");
+}
+
+static int close_text(FILE *f, const char *out)
+{
+    if (f == stdout)
+        return fflush(f) == 0 ? CLI_OK : cli_error("export", CLI_IO, "cannot write stdout");
+    int bad = ferror(f);
+    if (fclose(f) != 0 || bad)
+        return cli_error("export", CLI_IO, "%s: cannot write: %s", out, strerror(errno));
+    return CLI_OK;
+}
+
+int elsa_cmd_export(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        {"row", required_argument, NULL, 'r'},    {"lengths", no_argument, NULL, 'L'},
+        {"bending", no_argument, NULL, 'B'},      {"result", required_argument, NULL, 'R'},
+        {"output", required_argument, NULL, 'o'}, {"binary", no_argument, NULL, 'b'},
+        {"quiet", no_argument, NULL, 'q'},        {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    const char *row_text = NULL, *result = NULL, *out = NULL;
+    int lengths = 0, bending = 0, binary = 0, quiet = 0, c;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "r:o:bqh", longopts, NULL)) != -1) {
+        switch (c) {
+        case 'r': row_text = optarg; break;
+        case 'L': lengths = 1; break;
+        case 'B': bending = 1; break;
+        case 'R': result = optarg; break;
+        case 'o': out = optarg; break;
+        case 'b': binary = 1; break;
+        case 'q': quiet = 1; break;
+        case 'h': fputs(export_help, stdout); return CLI_OK;
+        default: return cli_usage_error("export", "unknown option");
+        }
+    }
+    if (argc - optind != 1)
+        return cli_usage_error("export", "give exactly one store");
+    if (lengths + bending + (result != NULL) > 1)
+        return cli_usage_error("export", "choose one of --lengths, --bending, --result");
+    if (!result && !row_text)
+        return cli_usage_error("export", "no --row given");
+    int mesh_out = !lengths && !bending && !result;
+    if (mesh_out && (!out || !strcmp(out, "-")))
+        return cli_usage_error("export", "a mesh needs an output file (-o MESH.obj)");
+    if (mesh_out && !elsa_mesh_file_supported(out))
+        return cli_usage_error("export", "'%s': unknown mesh extension (.obj .off .ply .stl)",
+                               out);
+    char rname[ELSA_STORE_STRING_MAX], dname[ELSA_STORE_STRING_MAX];
+    if (result) {
+        const char *slash = strchr(result, '/');
+        if (!slash || slash == result || !slash[1] || strchr(slash + 1, '/') ||
+            (size_t)(slash - result) >= sizeof rname || strlen(slash + 1) >= sizeof dname)
+            return cli_usage_error("export", "--result wants NAME/DATASET, not '%s'", result);
+        snprintf(rname, sizeof rname, "%.*s", (int)(slash - result), result);
+        snprintf(dname, sizeof dname, "%s", slash + 1);
+    }
+    const char *path = argv[optind];
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_store *s = NULL;
+    elsa_mesh *m = NULL;
+    double *buf = NULL;
+    int code = CLI_OK;
+    if (!ctx)
+        return cli_error("export", CLI_IO, "out of memory");
+    if (elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s)) {
+        code = cli_fail("export", ctx);
+        goto done;
+    }
+    if (result) {
+        int rank = 0;
+        int64_t dims[ELSA_STORE_MAX_RANK];
+        if (elsa_store_result_dims(ctx, s, rname, dname, &rank, dims)) {
+            code = cli_fail("export", ctx);
+            goto done;
+        }
+        int64_t width = 1;
+        for (int i = 1; i < rank; i++)
+            width *= dims[i];
+        int64_t r0 = 0, nrows = dims[0];
+        if (row_text) {
+            char *end;
+            long long v = strtoll(row_text, &end, 10);
+            if (!*row_text || *end || v < 0 || v >= dims[0]) {
+                code = cli_error("export", CLI_INPUT, "%s: /results/%s/%s has rows 0..%lld, "
+                                                      "not '%s'",
+                                 path, rname, dname, (long long)dims[0] - 1, row_text);
+                goto done;
+            }
+            r0 = v;
+            nrows = 1;
+        }
+        buf = malloc(sizeof(double) * (size_t)width);
+        FILE *f = buf ? open_text(out) : NULL;
+        if (!buf || !f) {
+            code = cli_error("export", CLI_IO, "%s: cannot write: %s", out ? out : "stdout",
+                             strerror(errno));
+            goto done;
+        }
+        int one_per_line = rank == 1 || row_text;
+        for (int64_t r = r0; r < r0 + nrows && !code; r++) {
+            if (elsa_store_result_read_rows(ctx, s, rname, dname, r, 1, buf)) {
+                code = cli_fail("export", ctx);
+                break;
+            }
+            for (int64_t j = 0; j < width; j++)
+                fprintf(f, one_per_line ? "%.17g\n" : j + 1 < width ? "%.17g," : "%.17g\n",
+                        buf[j]);
+        }
+        int cc = close_text(f, out);
+        if (!code)
+            code = cc;
+        goto done;
+    }
+    int64_t row = resolve_row(ctx, s, row_text);
+    if (row < 0) {
+        code = cli_fail("export", ctx);
+        goto done;
+    }
+    if (mesh_out) {
+        elsa_write_options wo = elsa_write_options_default();
+        wo.binary = binary;
+        if (elsa_store_row_mesh(ctx, s, row, &m) || elsa_mesh_write(ctx, out, m, &wo)) {
+            code = cli_fail("export", ctx);
+            goto done;
+        }
+    } else {
+        elsa_store_matrix which = lengths ? ELSA_STORE_LENGTHS : ELSA_STORE_BENDING;
+        int64_t w = elsa_store_row_width(s, which);
+        buf = malloc(sizeof(double) * (size_t)w);
+        if (!buf) {
+            code = cli_error("export", CLI_IO, "out of memory");
+            goto done;
+        }
+        if (elsa_store_row(ctx, s, which, row, buf)) {
+            code = cli_fail("export", ctx);
+            goto done;
+        }
+        FILE *f = open_text(out);
+        if (!f) {
+            code = cli_error("export", CLI_IO, "%s: cannot write: %s", out, strerror(errno));
+            goto done;
+        }
+        for (int64_t e = 0; e < w; e++)
+            fprintf(f, "%.17g\n", buf[e]);
+        code = close_text(f, out);
+        if (code)
+            goto done;
+    }
+    if (!quiet && out && strcmp(out, "-") != 0) {
+        char name[ELSA_STORE_STRING_MAX] = "";
+        elsa_store_row_name(ctx, s, row, name, sizeof name);
+        fprintf(stderr, "elsa export: row %lld (%s) -> %s\n", (long long)row, name, out);
+    }
+done:
+    free(buf);
+    elsa_mesh_free(&m);
+    elsa_store_close(&s);
+    elsa_context_free(&ctx);
+    return code;
+}

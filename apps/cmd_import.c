@@ -1,0 +1,508 @@
+/* elsa import: mesh files of one connectivity into a shape-space store. */
+#include <dirent.h>
+#include <errno.h>
+#include <getopt.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "cli.h"
+
+static const char *import_help =
+    "usage: elsa import -o STORE [options] FILE|FOLDER...\n\n"
+    "Reads mesh files (OBJ, OFF, PLY, STL) that share one connectivity and writes\n"
+    "them into one HDF5 shape-space store: the template topology (faces and the\n"
+    "edge order), and per mesh its edge lengths, bending angles and positions.\n"
+    "The first mesh is the template; every other mesh must have the same vertex\n"
+    "count and the same faces, or it is refused with the file and the first face\n"
+    "that differs.  A FOLDER contributes its mesh files, sorted by name.  Row\n"
+    "names are the file names without extension and must be unique.\n\n"
+    "The store is written under a temporary name and renamed when complete;\n"
+    "--append works on a copy that replaces the store in one rename, so the\n"
+    "store keeps either its old or all of its new rows, even if elsa is killed.\n\n"
+    "options:\n"
+    "  -o, --output STORE    the store to create (or to extend with --append)\n"
+    "  -a, --append          add the meshes (and labels) to an existing STORE\n"
+    "  -f, --force           replace an existing STORE instead of refusing\n"
+    "  -l, --list FILE       also read mesh paths from FILE, one per line ('#'\n"
+    "                        comments; relative paths are relative to FILE's folder)\n"
+    "  -t, --triangulate     split polygons into fans (v0 v1 v2), (v0 v2 v3), ...\n"
+    "                        (the same split in every mesh)\n"
+    "  -r, --reorder         accept meshes listing the template's triangles in\n"
+    "                        another order, rotation or winding (stored with the\n"
+    "                        template's faces)\n"
+    "  -L, --labels CSV      labels: header 'name,<key>,...', one line per mesh;\n"
+    "                        name is the file name with or without extension (with\n"
+    "                        --append also a name already in the store); every\n"
+    "                        line must name a mesh, meshes without a line get \"\"\n"
+    "      --deflate N       compression level 0-9 of the shape matrices (default 1)\n"
+    "      --json            machine-readable summary on stdout\n"
+    "  -q, --quiet           no progress or summary\n"
+    "  -h, --help            this text\n\n"
+    "exit status: 0 ok, 1 usage (also: STORE exists without --append/--force),\n"
+    "2 bad input (a mesh, its connectivity, the labels CSV, an existing store),\n"
+    "4 I/O failure.  On any error the store is left as it was.\n";
+
+typedef struct input {
+    char *path;
+    char *name;   /* file name without folder and extension */
+    char *base;   /* file name with extension */
+} input;
+
+typedef struct input_list {
+    input *v;
+    size_t n, cap;
+} input_list;
+
+static int add_input(input_list *l, const char *path)
+{
+    if (l->n == l->cap) {
+        size_t cap = l->cap ? 2 * l->cap : 64;
+        input *v = realloc(l->v, cap * sizeof *v);
+        if (!v)
+            return -1;
+        l->v = v;
+        l->cap = cap;
+    }
+    input *in = &l->v[l->n];
+    in->path = strdup(path);
+    if (!in->path)
+        return -1;
+    const char *slash = strrchr(path, '/');
+    const char *base = slash ? slash + 1 : path;
+    in->base = strdup(base);
+    in->name = strdup(base);
+    if (!in->base || !in->name) {
+        free(in->path);
+        free(in->base);
+        free(in->name);
+        return -1;
+    }
+    char *dot = strrchr(in->name, '.');
+    if (dot && dot != in->name)
+        *dot = '\0';
+    l->n++;
+    return 0;
+}
+
+static void free_inputs(input_list *l)
+{
+    for (size_t i = 0; i < l->n; i++) {
+        free(l->v[i].path);
+        free(l->v[i].name);
+        free(l->v[i].base);
+    }
+    free(l->v);
+}
+
+static int cmp_str(const void *a, const void *b)
+{
+    return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/* Adds the mesh files of a folder, sorted by name. */
+static int add_folder(input_list *l, const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (!d)
+        return cli_error("import", CLI_IO, "%s: cannot open folder: %s", dir, strerror(errno));
+    char **names = NULL;
+    size_t n = 0, cap = 0;
+    struct dirent *e;
+    int code = CLI_OK;
+    while ((e = readdir(d))) {
+        if (e->d_name[0] == '.' || !elsa_mesh_file_supported(e->d_name))
+            continue;
+        if (n == cap) {
+            cap = cap ? 2 * cap : 64;
+            char **v = realloc(names, cap * sizeof *v);
+            if (!v) {
+                code = cli_error("import", CLI_IO, "out of memory");
+                break;
+            }
+            names = v;
+        }
+        if (!(names[n] = strdup(e->d_name))) {
+            code = cli_error("import", CLI_IO, "out of memory");
+            break;
+        }
+        n++;
+    }
+    closedir(d);
+    if (!code && n == 0)
+        code = cli_error("import", CLI_INPUT, "%s: no mesh files (.obj .off .ply .stl) in folder",
+                         dir);
+    qsort(names, n, sizeof *names, cmp_str);
+    size_t dl = strlen(dir);
+    for (size_t i = 0; i < n && !code; i++) {
+        char *p = malloc(dl + strlen(names[i]) + 2);
+        if (!p) {
+            code = cli_error("import", CLI_IO, "out of memory");
+            break;
+        }
+        sprintf(p, "%s%s%s", dir, dl && dir[dl - 1] == '/' ? "" : "/", names[i]);
+        if (add_input(l, p))
+            code = cli_error("import", CLI_IO, "out of memory");
+        free(p);
+    }
+    for (size_t i = 0; i < n; i++)
+        free(names[i]);
+    free(names);
+    return code;
+}
+
+static int add_path(input_list *l, const char *path)
+{
+    struct stat st;
+    if (stat(path, &st) != 0)
+        return cli_error("import", CLI_IO, "%s: %s", path, strerror(errno));
+    if (S_ISDIR(st.st_mode))
+        return add_folder(l, path);
+    return add_input(l, path) ? cli_error("import", CLI_IO, "out of memory") : CLI_OK;
+}
+
+/* Adds the paths listed in file (one per line). */
+static int add_list(input_list *l, const char *list)
+{
+    FILE *f = fopen(list, "r");
+    if (!f)
+        return cli_error("import", CLI_IO, "%s: cannot open list: %s", list, strerror(errno));
+    const char *slash = strrchr(list, '/');
+    size_t dl = slash ? (size_t)(slash - list) + 1 : 0;
+    char line[4096];
+    int code = CLI_OK;
+    long lineno = 0;
+    while (!code && fgets(line, sizeof line, f)) {
+        lineno++;
+        size_t n = strlen(line);
+        if (n == sizeof line - 1 && line[n - 1] != '\n') {
+            code = cli_error("import", CLI_INPUT, "%s: line %ld: longer than %zu bytes", list,
+                             lineno, sizeof line - 2);
+            break;
+        }
+        while (n && (line[n - 1] == '\n' || line[n - 1] == '\r' || line[n - 1] == ' ' ||
+                     line[n - 1] == '\t'))
+            line[--n] = '\0';
+        char *p = line;
+        while (*p == ' ' || *p == '\t')
+            p++;
+        if (!*p || *p == '#')
+            continue;
+        char full[8192];
+        if (*p == '/' || dl == 0)
+            snprintf(full, sizeof full, "%s", p);
+        else
+            snprintf(full, sizeof full, "%.*s%s", (int)dl, list, p);
+        code = add_path(l, full);
+    }
+    fclose(f);
+    return code;
+}
+
+/* Which input a labels-CSV name refers to (with or without extension). */
+static long find_input(const input_list *l, const char *name)
+{
+    for (size_t i = 0; i < l->n; i++)
+        if (!strcmp(l->v[i].name, name) || !strcmp(l->v[i].base, name))
+            return (long)i;
+    return -1;
+}
+
+typedef struct import_opts {
+    const char *output, *labels;
+    int append, force, reorder, json, quiet;
+    elsa_read_options ro;
+    elsa_store_options so;
+} import_opts;
+
+/* The command line as one string, cut at about 16 KiB. */
+static char *join_args(int argc, char **argv)
+{
+    size_t cap = 16384, used = 0;
+    char *s = malloc(cap + 8);
+    if (!s)
+        return NULL;
+    strcpy(s, "elsa ");
+    used = 5;
+    for (int i = 0; i < argc; i++) {
+        size_t n = strlen(argv[i]);
+        if (used + n + 2 > cap) {
+            strcpy(s + used, " ...");
+            break;
+        }
+        if (i)
+            s[used++] = ' ';
+        memcpy(s + used, argv[i], n + 1);
+        used += n;
+    }
+    return s;
+}
+
+static int run_import(const import_opts *o, input_list *in, int argc, char **argv)
+{
+    elsa_context *ctx = elsa_context_alloc();
+    if (!ctx)
+        return cli_error("import", CLI_IO, "out of memory");
+    elsa_store *s = NULL;
+    elsa_store_label_table *lt = NULL;
+    elsa_mesh *m = NULL;
+    elsa_store_reader *reader = NULL;
+    char **paths = NULL;
+    int64_t *csv_row = NULL;
+    int code = CLI_OK;
+    double t0 = cli_now();
+    elsa_store_match total = {0, 0, 0};
+    int32_t triangulated = 0;
+
+    /* unique names among the inputs */
+    for (size_t i = 0; i < in->n && !code; i++)
+        for (size_t j = 0; j < i; j++)
+            if (!strcmp(in->v[i].name, in->v[j].name)) {
+                code = cli_error("import", CLI_INPUT,
+                                 "%s and %s give the same row name '%s'; rename one",
+                                 in->v[j].path, in->v[i].path, in->v[i].name);
+                break;
+            }
+    if (code)
+        goto done;
+    if (o->labels && elsa_store_label_table_read(ctx, o->labels, &lt)) {
+        code = cli_fail("import", ctx);
+        goto done;
+    }
+    /* open or start the store */
+    if (o->append) {
+        if (elsa_store_open(ctx, o->output, ELSA_STORE_UPDATE, &o->so, &s)) {
+            code = cli_fail("import", ctx);
+            goto done;
+        }
+        for (size_t i = 0; i < in->n; i++) {
+            int64_t row;
+            if (elsa_store_row_index(ctx, s, in->v[i].name, &row) == ELSA_OK) {
+                code = cli_error("import", CLI_INPUT,
+                                 "%s: row name '%s' is already in %s (row %lld)", in->v[i].path,
+                                 in->v[i].name, o->output, (long long)row);
+                goto done;
+            }
+            elsa_context_clear(ctx);
+        }
+    }
+    /* every labels line must name a mesh (of this import or, appending, the store) */
+    if (lt) {
+        csv_row = calloc((size_t)lt->n_rows + 1, sizeof *csv_row);
+        if (!csv_row) {
+            code = cli_error("import", CLI_IO, "out of memory");
+            goto done;
+        }
+        for (int64_t r = 0; r < lt->n_rows; r++) {
+            long k = find_input(in, lt->names[r]);
+            int64_t row = -1;
+            if (k >= 0)
+                row = (s ? elsa_store_N(s) : 0) + k;
+            else if (s && elsa_store_row_index(ctx, s, lt->names[r], &row) != ELSA_OK)
+                row = -1;
+            elsa_context_clear(ctx);
+            if (row < 0) {
+                code = cli_error("import", CLI_INPUT,
+                                 "%s: line %lld: '%s' names no mesh of this import%s", o->labels,
+                                 (long long)lt->lines[r], lt->names[r],
+                                 s ? " nor a row of the store" : "");
+                goto done;
+            }
+            csv_row[r] = row;
+        }
+    }
+    paths = malloc((in->n + 1) * sizeof *paths);
+    if (!paths) {
+        code = cli_error("import", CLI_IO, "out of memory");
+        goto done;
+    }
+    for (size_t i = 0; i < in->n; i++)
+        paths[i] = in->v[i].path;
+    if (elsa_store_reader_alloc(ctx, (const char *const *)paths, (int64_t)in->n, &o->ro, 2,
+                                &reader)) {
+        code = cli_fail("import", ctx);
+        goto done;
+    }
+    cli_progress prog;
+    cli_progress_start(&prog, "importing", (long)in->n, o->quiet || in->n < 4);
+    for (size_t i = 0; i < in->n; i++) {
+        elsa_read_info ri = {0, 0};
+        if (elsa_store_reader_next(ctx, reader, &m, &ri) || !m) {
+            cli_progress_end(&prog);
+            code = cli_fail("import", ctx);
+            goto done;
+        }
+        triangulated += ri.triangulated;
+        if (!s) { /* the first mesh is the template */
+            elsa_topology *t = NULL;
+            if (elsa_topology_alloc(ctx, m->V, m->F, m->faces, &t)) {
+                elsa_error_prefix(ctx, "%s: not usable as the template: ", in->v[i].path);
+                cli_progress_end(&prog);
+                code = cli_fail("import", ctx);
+                goto done;
+            }
+            int rc = elsa_store_create(ctx, o->output, t, &o->so, &s);
+            elsa_topology_free(&t);
+            if (rc) {
+                cli_progress_end(&prog);
+                code = cli_fail("import", ctx);
+                goto done;
+            }
+        }
+        elsa_store_match mt = {0, 0, 0};
+        if (elsa_store_append_mesh(ctx, s, in->v[i].name, m, in->v[i].path, o->reorder, &mt)) {
+            if (elsa_context_status(ctx) == ELSA_EINPUT)
+                elsa_error_prefix(ctx, "%s: ", in->v[i].path);
+            cli_progress_end(&prog);
+            code = cli_fail("import", ctx);
+            goto done;
+        }
+        if (mt.moved || mt.rotated || mt.reversed) {
+            if (!o->quiet && !o->json)
+                fprintf(stderr,
+                        "elsa import: %s: faces matched to the template: %d at another index, "
+                        "%d rotated, %d with the opposite winding\n",
+                        in->v[i].path, mt.moved, mt.rotated, mt.reversed);
+            total.moved += mt.moved;
+            total.rotated += mt.rotated;
+            total.reversed += mt.reversed;
+        }
+        elsa_mesh_free(&m);
+        cli_progress_step(&prog, (long)i + 1);
+    }
+    cli_progress_end(&prog);
+    if (!s) { /* unreachable: main checks that there are inputs */
+        code = cli_usage_error("import", "no mesh files given");
+        goto done;
+    }
+    if (lt)
+        for (int64_t r = 0; r < lt->n_rows; r++)
+            for (int32_t k = 0; k < lt->n_keys; k++)
+                if (elsa_store_label_set(ctx, s, lt->keys[k], csv_row[r],
+                                         lt->values[r * lt->n_keys + k])) {
+                    elsa_error_prefix(ctx, "%s: line %lld: ", o->labels,
+                                      (long long)lt->lines[r]);
+                    code = cli_fail("import", ctx);
+                    goto done;
+                }
+    elsa_store_reader_free(&reader);
+    char *cmdline = join_args(argc, argv);
+    char options[512];
+    snprintf(options, sizeof options, "triangulate=%d reorder=%d append=%d deflate=%d%s%s",
+             o->ro.triangulate, o->reorder, o->append, o->so.deflate, o->labels ? " labels=" : "",
+             o->labels ? o->labels : "");
+    char count[64];
+    snprintf(count, sizeof count, "%zu", in->n);
+    int rc = elsa_store_provenance_set(ctx, s, "command", cmdline ? cmdline : "elsa import");
+    if (!rc)
+        rc = elsa_store_provenance_set(ctx, s, "options", options);
+    if (!rc)
+        rc = elsa_store_provenance_set(ctx, s, "inputs", count);
+    free(cmdline);
+    int64_t N = elsa_store_N(s), added = (int64_t)in->n;
+    int32_t V = elsa_store_V(s), E = elsa_store_E(s), F = elsa_store_F(s);
+    if (!rc)
+        rc = elsa_store_commit(ctx, &s);
+    if (rc) {
+        code = cli_fail("import", ctx);
+        goto done;
+    }
+    double secs = cli_now() - t0;
+    if (o->json) {
+        printf("{\"store\": ");
+        cli_json_string(stdout, o->output);
+        printf(", \"added\": %lld, \"N\": %lld, \"V\": %d, \"E\": %d, \"F\": %d, \"appended\": %s, "
+               "\"triangulated_polygons\": %d, \"faces_moved\": %d, \"faces_rotated\": %d, "
+               "\"faces_reversed\": %d, \"labels\": %lld, \"seconds\": %.3f}\n",
+               (long long)added, (long long)N, V, E, F, o->append ? "true" : "false",
+               triangulated, total.moved, total.rotated, total.reversed,
+               lt ? (long long)lt->n_rows : 0LL, secs);
+    } else if (!o->quiet) {
+        printf("%s: %s %lld shape%s (N %lld, V %d, E %d, F %d)", o->output,
+               o->append ? "appended" : "imported", (long long)added, added == 1 ? "" : "s",
+               (long long)N, V, E, F);
+        if (lt)
+            printf(", labels for %lld", (long long)lt->n_rows);
+        printf(" in %.2f s\n", secs);
+    }
+done:
+    elsa_store_reader_free(&reader);
+    free(paths);
+    elsa_mesh_free(&m);
+    elsa_store_close(&s); /* discards an uncommitted store */
+    elsa_store_label_table_free(&lt);
+    free(csv_row);
+    elsa_context_free(&ctx);
+    return code;
+}
+
+int elsa_cmd_import(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        {"output", required_argument, NULL, 'o'}, {"append", no_argument, NULL, 'a'},
+        {"force", no_argument, NULL, 'f'},        {"list", required_argument, NULL, 'l'},
+        {"triangulate", no_argument, NULL, 't'},  {"reorder", no_argument, NULL, 'r'},
+        {"labels", required_argument, NULL, 'L'}, {"deflate", required_argument, NULL, 'z'},
+        {"json", no_argument, NULL, 'j'},         {"quiet", no_argument, NULL, 'q'},
+        {"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0}};
+    import_opts o;
+    memset(&o, 0, sizeof o);
+    o.ro = elsa_read_options_default();
+    o.so = elsa_store_options_default();
+    const char *lists[64];
+    int nlists = 0, c;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "o:afl:trL:qh", longopts, NULL)) != -1) {
+        switch (c) {
+        case 'o': o.output = optarg; break;
+        case 'a': o.append = 1; break;
+        case 'f': o.force = 1; break;
+        case 'l':
+            if (nlists == 64)
+                return cli_usage_error("import", "more than 64 --list files");
+            lists[nlists++] = optarg;
+            break;
+        case 't': o.ro.triangulate = 1; break;
+        case 'r': o.reorder = 1; break;
+        case 'L': o.labels = optarg; break;
+        case 'z': {
+            char *end;
+            long v = strtol(optarg, &end, 10);
+            if (*end || v < 0 || v > 9)
+                return cli_usage_error("import", "--deflate wants a level 0-9, not '%s'", optarg);
+            o.so.deflate = (int)v;
+            break;
+        }
+        case 'j': o.json = 1; break;
+        case 'q': o.quiet = 1; break;
+        case 'h': fputs(import_help, stdout); return CLI_OK;
+        default: return cli_usage_error("import", "unknown option");
+        }
+    }
+    if (!o.output)
+        return cli_usage_error("import", "no output store given (-o STORE)");
+    if (o.append && o.force)
+        return cli_usage_error("import", "--append and --force exclude each other");
+    struct stat st;
+    int exists = stat(o.output, &st) == 0;
+    if (o.append && !exists)
+        return cli_error("import", CLI_IO, "%s: cannot append: %s (drop --append to create it)",
+                         o.output, strerror(errno));
+    if (!o.append && exists && !o.force)
+        return cli_usage_error("import", "%s exists; use --append to add to it or --force to "
+                                         "replace it",
+                               o.output);
+    o.so.overwrite = o.force;
+    input_list in = {NULL, 0, 0};
+    int code = CLI_OK;
+    for (int i = 0; i < nlists && !code; i++)
+        code = add_list(&in, lists[i]);
+    for (int i = optind; i < argc && !code; i++)
+        code = add_path(&in, argv[i]);
+    if (!code && in.n == 0 && !(o.append && o.labels))
+        code = cli_usage_error("import", "no mesh files given");
+    if (!code)
+        code = run_import(&o, &in, argc, argv);
+    free_inputs(&in);
+    return code;
+}

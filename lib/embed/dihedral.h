@@ -1,0 +1,112 @@
+/* elsa embed: the dihedral solve -- bending angles that close every vertex
+ * figure for given corner angles (from the target lengths).
+ *
+ * Unknowns: the bending angles of interior edges.  Residuals: 3 per interior
+ * vertex (embed/closure.h).  Two methods:
+ *  - Gauss-Newton / Levenberg-Marquardt on the sparse normal equations
+ *    J^T J + mu I, factorized by CHOLMOD (symbolic analysis once per
+ *    topology, numeric factorization per iteration), steps accepted by the
+ *    gain ratio with Nielsen's damping update.  mu stays tiny near a solution,
+ *    so for open or flexible meshes (where the lengths leave a family of
+ *    solutions) every step is the minimum-norm Gauss-Newton step and the
+ *    result is the solution reached nearest the initial guess.
+ *  - The paper's baseline: L-BFGS (liblbfgs) on the closure energy with its
+ *    analytic gradient, for comparison in benchmarks.
+ *
+ * Sizes: theta F x 3 corner angles (elsa_mesh_corner_angles of the target
+ * lengths), beta E (boundary entries are ignored and returned as NaN).
+ */
+#ifndef ELSA_EMBED_DIHEDRAL_H
+#define ELSA_EMBED_DIHEDRAL_H
+
+#include "mesh/topology.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+enum elsa_dihedral_method {
+    ELSA_DIHEDRAL_GAUSS_NEWTON = 0,
+    ELSA_DIHEDRAL_LBFGS = 1
+};
+
+/* Why an iteration stopped. */
+enum elsa_stop_reason {
+    ELSA_STOP_ENERGY = 0,     /* energy <= energy_tol: converged */
+    ELSA_STOP_STEP = 1,       /* step below step_tol: a stationary point */
+    ELSA_STOP_STALL = 2,      /* relative energy decrease below stall_tol */
+    ELSA_STOP_ITERATIONS = 3, /* max_iterations reached: not converged */
+    ELSA_STOP_TIME = 4,       /* max_seconds reached: not converged */
+    ELSA_STOP_FAILED = 5      /* no acceptable step (damping exhausted) */
+};
+
+typedef struct elsa_dihedral_options {
+    int method;          /* ELSA_DIHEDRAL_GAUSS_NEWTON (default) or _LBFGS */
+    int max_iterations;  /* default 100 (Gauss-Newton); L-BFGS uses 50 x this */
+    double energy_tol;   /* stop when the closure energy <= this (1e-24) */
+    double step_tol;     /* stop when max |step| <= this, radians (1e-13) */
+    double stall_tol;    /* stop when the energy falls by less than this
+                            fraction of itself in an accepted step (1e-12) */
+    double max_seconds;  /* wall-clock limit, 0 = none (default 0) */
+    int lbfgs_memory;    /* L-BFGS history length (10, as SciPy's default) */
+    double initial_damping; /* mu at the start, relative to the largest
+                            diagonal entry of J^T J (1e-3): damped first steps
+                            keep near-flexible meshes in the basin of their
+                            guess; mu falls 10x per excellent step */
+} elsa_dihedral_options;
+
+ELSA_API elsa_dihedral_options elsa_dihedral_options_default(void);
+
+typedef struct elsa_dihedral_report {
+    double energy_initial;  /* closure energy at the initial guess */
+    double energy;          /* closure energy at the result */
+    int iterations;         /* accepted steps (L-BFGS: iterations) */
+    int evaluations;        /* energy evaluations */
+    int factorizations;     /* numeric Cholesky factorizations */
+    int stop;               /* enum elsa_stop_reason */
+    int converged;          /* stop is ENERGY, or STEP/STALL at energy <= 1e-12 */
+    double seconds;         /* wall time of the solve */
+    double time_to_1e6;     /* seconds until energy <= 1e-6 (-1: never) */
+    double time_to_1e12;    /* seconds until energy <= 1e-12 (-1: never) */
+    double mu;              /* final damping (Gauss-Newton) */
+} elsa_dihedral_report;
+
+typedef struct elsa_dihedral_solver elsa_dihedral_solver;
+
+/* Analyses topology t (kept by reference: t must outlive the solver): the
+ * variable map, the pattern of J^T J, and CHOLMOD's symbolic factorization.
+ * opts may be NULL (defaults).  Errors: ELSA_EINPUT when t has no interior
+ * edge, ELSA_ENOMEM, ELSA_ENUMERIC (CHOLMOD). */
+ELSA_API int elsa_dihedral_solver_alloc(elsa_context *ctx, const elsa_topology *t,
+                                        const elsa_dihedral_options *opts,
+                                        elsa_dihedral_solver **out);
+
+/* Frees *s, sets *s = NULL; NULL-safe. */
+ELSA_API void elsa_dihedral_solver_free(elsa_dihedral_solver **s);
+
+/* Replaces the solver's options (e.g. to switch method between runs). */
+ELSA_API void elsa_dihedral_solver_set_options(elsa_dihedral_solver *s,
+                                               const elsa_dihedral_options *opts);
+
+/* Solves for the bending angles: beta holds the initial guess on entry
+ * (NaN entries on interior edges are read as 0) and the result on return
+ * (boundary edges NaN).  report may be NULL.  Returns ELSA_OK whenever a
+ * result was produced -- check report->converged -- and ELSA_ENUMERIC only
+ * when the solve broke down (then beta holds the best iterate). */
+ELSA_API int elsa_dihedral_solve(elsa_context *ctx, elsa_dihedral_solver *s, const double *theta,
+                                 double *beta, elsa_dihedral_report *report);
+
+/* Number of unknowns (interior edges) and of closure residuals. */
+ELSA_API int32_t elsa_dihedral_solver_unknowns(const elsa_dihedral_solver *s);
+ELSA_API int32_t elsa_dihedral_solver_residuals(const elsa_dihedral_solver *s);
+
+/* Nonzeros of the Cholesky factor of J^T J (0 before analysis). */
+ELSA_API int64_t elsa_dihedral_solver_factor_nnz(const elsa_dihedral_solver *s);
+
+/* Short name of a stop reason ("energy", "step", ...). */
+ELSA_API const char *elsa_stop_reason_name(int stop);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,217 @@
+/* elsa embed: the reusable embedder and the one-shot call. */
+#include "embed/embedder.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "embed/closure.h"
+#include "mesh/geometry.h"
+#include "mesh/rigid.h"
+
+struct elsa_embedder {
+    const elsa_topology *t;
+    elsa_embed_options opts;
+    elsa_dihedral_solver *dihedral;
+    elsa_reconstructor *recon;
+    elsa_polisher *polisher;
+    double seconds_analysis;
+    double *theta, *beta, *X;   /* F x 3, E, V x 3 work */
+};
+
+elsa_embed_options elsa_embed_options_default(void)
+{
+    elsa_embed_options o;
+    memset(&o, 0, sizeof o);
+    o.dihedral = elsa_dihedral_options_default();
+    o.polish = elsa_polish_options_default();
+    o.polish_mode = ELSA_POLISH_AUTO;
+    o.polish_threshold = 1e-9;
+    o.align = 1;
+    o.check_lengths = 1;
+    return o;
+}
+
+void elsa_embedder_free(elsa_embedder **emb)
+{
+    if (!emb || !*emb)
+        return;
+    elsa_embedder *e = *emb;
+    elsa_dihedral_solver_free(&e->dihedral);
+    elsa_reconstructor_free(&e->recon);
+    elsa_polisher_free(&e->polisher);
+    elsa_free(e->theta);
+    elsa_free(e->beta);
+    elsa_free(e->X);
+    elsa_free(e);
+    *emb = NULL;
+}
+
+void elsa_embedder_set_options(elsa_embedder *emb, const elsa_embed_options *opts)
+{
+    emb->opts = opts ? *opts : elsa_embed_options_default();
+    elsa_dihedral_solver_set_options(emb->dihedral, &emb->opts.dihedral);
+}
+
+int elsa_embedder_alloc(elsa_context *ctx, const elsa_topology *t, const elsa_embed_options *opts,
+                        elsa_embedder **out)
+{
+    double t0 = elsa_now();
+    elsa_embedder *e = elsa_malloc(ctx, 1, sizeof *e);
+    if (!e)
+        return ELSA_ENOMEM;
+    e->t = t;
+    e->opts = opts ? *opts : elsa_embed_options_default();
+    int rc = elsa_dihedral_solver_alloc(ctx, t, &e->opts.dihedral, &e->dihedral);
+    if (!rc)
+        rc = elsa_reconstructor_alloc(ctx, t, &e->recon);
+    if (!rc)
+        rc = elsa_polisher_alloc(ctx, t, &e->polisher);
+    if (!rc) {
+        e->theta = elsa_malloc(ctx, (size_t)t->F * 3, sizeof(double));
+        e->beta = elsa_malloc(ctx, (size_t)t->E, sizeof(double));
+        e->X = elsa_malloc(ctx, (size_t)t->V * 3, sizeof(double));
+        if (!e->theta || !e->beta || !e->X)
+            rc = ELSA_ENOMEM;
+    }
+    if (rc) {
+        elsa_embedder_free(&e);
+        return rc;
+    }
+    e->seconds_analysis = elsa_now() - t0;
+    *out = e;
+    return ELSA_OK;
+}
+
+void elsa_embed_length_errors(const elsa_topology *t, const double *X, const double *L,
+                              double *rms_rel, double *max_rel, double *rms_rel_edge,
+                              int32_t *max_rel_edge)
+{
+    double s2 = 0, sL = 0, rel2 = 0, mx = 0;
+    int32_t arg = -1;
+    for (int32_t e = 0; e < t->E; e++) {
+        const double *a = X + 3 * t->edges[2 * e], *b = X + 3 * t->edges[2 * e + 1];
+        double d0 = b[0] - a[0], d1 = b[1] - a[1], d2 = b[2] - a[2];
+        double l = sqrt(d0 * d0 + d1 * d1 + d2 * d2), err = l - L[e], rel = fabs(err) / L[e];
+        s2 += err * err;
+        sL += L[e];
+        rel2 += rel * rel;
+        if (rel > mx || arg < 0) {
+            mx = rel;
+            arg = e;
+        }
+    }
+    if (rms_rel)
+        *rms_rel = sqrt(s2) / sL;
+    if (max_rel)
+        *max_rel = mx;
+    if (rms_rel_edge)
+        *rms_rel_edge = sqrt(rel2 / t->E);
+    if (max_rel_edge)
+        *max_rel_edge = arg;
+}
+
+int32_t elsa_embed_flipped_faces(const elsa_topology *t, const double *X, const double *Xref)
+{
+    int32_t flipped = 0;
+    for (int32_t f = 0; f < t->F; f++) {
+        const int32_t *v = t->faces + 3 * f;
+        double n[2][3];
+        for (int m = 0; m < 2; m++) {
+            const double *P = m ? Xref : X;
+            double u[3], w[3];
+            for (int k = 0; k < 3; k++) {
+                u[k] = P[3 * v[1] + k] - P[3 * v[0] + k];
+                w[k] = P[3 * v[2] + k] - P[3 * v[0] + k];
+            }
+            n[m][0] = u[1] * w[2] - u[2] * w[1];
+            n[m][1] = u[2] * w[0] - u[0] * w[2];
+            n[m][2] = u[0] * w[1] - u[1] * w[0];
+        }
+        flipped += n[0][0] * n[1][0] + n[0][1] * n[1][1] + n[0][2] * n[1][2] < 0;
+    }
+    return flipped;
+}
+
+int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L, double *beta,
+                        const double *Xref, double *X, elsa_embed_result *res)
+{
+    const elsa_topology *t = emb->t;
+    elsa_embed_result r;
+    memset(&r, 0, sizeof r);
+    r.flipped = -1;
+    r.align_rms = -1;
+    r.seconds_analysis = emb->seconds_analysis;
+    double t0 = elsa_now();
+    int rc = emb->opts.check_lengths ? elsa_mesh_lengths_check(ctx, t, L, NULL) : ELSA_OK;
+    for (int32_t e = 0; !rc && e < t->E; e++) /* never embed non-positive lengths */
+        if (!(L[e] > 0) || !isfinite(L[e]))
+            rc = elsa_error(ctx, ELSA_EINPUT, "edge %d: length %g is not positive and finite", e,
+                            L[e]);
+    if (rc)
+        return rc;
+    /* initial guess */
+    if (beta)
+        memcpy(emb->beta, beta, sizeof(double) * (size_t)t->E);
+    else if (Xref)
+        elsa_mesh_bending_angles(t, Xref, emb->beta);
+    else
+        memset(emb->beta, 0, sizeof(double) * (size_t)t->E);
+    elsa_mesh_corner_angles(t, L, emb->theta);
+    rc = elsa_dihedral_solve(ctx, emb->dihedral, emb->theta, emb->beta, &r.dihedral);
+    double t1 = elsa_now();
+    r.seconds_dihedral = t1 - t0;
+    r.closure_energy = r.dihedral.energy;
+    r.converged = r.dihedral.converged;
+    if (!rc)
+        rc = elsa_reconstruct(ctx, emb->recon, L, emb->beta, X, &r.reconstruct);
+    r.seconds_frames = r.reconstruct.seconds_frames;
+    r.seconds_positions = r.reconstruct.seconds_positions;
+    if (!rc && Xref && emb->opts.align)
+        rc = elsa_rigid_align(ctx, t->V, X, Xref, &r.align_rms);
+    if (rc)
+        return rc;
+    elsa_embed_length_errors(t, X, L, &r.rms_rel_unpolished, &r.max_rel_unpolished, NULL, NULL);
+    int polish = emb->opts.polish_mode == ELSA_POLISH_ON ||
+                 (emb->opts.polish_mode == ELSA_POLISH_AUTO &&
+                  r.max_rel_unpolished > emb->opts.polish_threshold);
+    double t2 = elsa_now();
+    if (polish) {
+        rc = elsa_polish(ctx, emb->polisher, L, X, &emb->opts.polish, &r.polish);
+        if (rc)
+            return rc;
+        r.polished = 1;
+        if (Xref && emb->opts.align)
+            elsa_rigid_align(ctx, t->V, X, Xref, &r.align_rms);
+    }
+    r.seconds_polish = polish ? elsa_now() - t2 : 0;
+    elsa_embed_length_errors(t, X, L, &r.rms_rel, &r.max_rel, &r.rms_rel_edge, &r.max_rel_edge);
+    if (Xref)
+        r.flipped = elsa_embed_flipped_faces(t, X, Xref);
+    for (int32_t i = 0; i < 3 * t->V; i++)
+        if (!isfinite(X[i]))
+            return elsa_error(ctx, ELSA_ENUMERIC, "embedding produced a non-finite position "
+                              "(vertex %d)", i / 3);
+    /* The output's own angles: after a polish they differ from the solve's. */
+    elsa_mesh_bending_angles(t, X, emb->beta);
+    r.closure_energy_final = elsa_closure_energy(t, emb->theta, emb->beta, NULL);
+    if (beta)
+        memcpy(beta, emb->beta, sizeof(double) * (size_t)t->E);
+    r.seconds_total = elsa_now() - t0;
+    if (res)
+        *res = r;
+    return ELSA_OK;
+}
+
+int elsa_embed(elsa_context *ctx, const elsa_topology *t, const double *L, double *beta,
+               const double *Xref, const elsa_embed_options *opts, double *X,
+               elsa_embed_result *res)
+{
+    elsa_embedder *emb = NULL;
+    int rc = elsa_embedder_alloc(ctx, t, opts, &emb);
+    if (!rc)
+        rc = elsa_embedder_embed(ctx, emb, L, beta, Xref, X, res);
+    if (!rc && res)
+        res->seconds_analysis = emb->seconds_analysis;
+    elsa_embedder_free(&emb);
+    return rc;
+}

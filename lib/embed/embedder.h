@@ -1,0 +1,116 @@
+/* elsa embed: the embedder -- any edge-length vector back to a mesh.
+ *
+ *   1. dihedral solve: bending angles closing every vertex figure for the
+ *      corner angles of the target lengths (embed/dihedral.h);
+ *   2. reconstruction: frames, then positions (embed/reconstruct.h);
+ *   3. rigid alignment to the reference mesh (the initial guess), if given;
+ *   4. polish (by default when the lengths are not met to 1e-9): a few
+ *      Levenberg-Marquardt steps on the positions (embed/polish.h).
+ *
+ * An elsa_embedder analyses a topology once (CHOLMOD symbolic analyses, the
+ * position Laplacian's factorization) and embeds any number of length
+ * vectors.  Not thread-safe: use one embedder per thread.
+ *
+ * Quality (DESIGN.md section 4), for final lengths l against targets L:
+ *   rms_rel      = sqrt(sum_e (l_e - L_e)^2) / sum_e L_e
+ *   max_rel      = max_e |l_e - L_e| / L_e
+ *   rms_rel_edge = sqrt(mean_e ((l_e - L_e) / L_e)^2)
+ *   closure energy of the dihedral solve; flipped faces against the reference.
+ */
+#ifndef ELSA_EMBED_EMBEDDER_H
+#define ELSA_EMBED_EMBEDDER_H
+
+#include "embed/dihedral.h"
+#include "embed/polish.h"
+#include "embed/reconstruct.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+enum elsa_polish_mode {
+    ELSA_POLISH_AUTO = 0, /* polish when max_rel > polish_threshold (default) */
+    ELSA_POLISH_ON = 1,
+    ELSA_POLISH_OFF = 2
+};
+
+typedef struct elsa_embed_options {
+    elsa_dihedral_options dihedral; /* see embed/dihedral.h */
+    elsa_polish_options polish;     /* see embed/polish.h */
+    int polish_mode;                /* enum elsa_polish_mode, default AUTO */
+    double polish_threshold;        /* AUTO polishes when max_rel exceeds this (1e-9) */
+    int align;                      /* align rigidly to the reference (default 1) */
+    int check_lengths;              /* refuse lengths violating triangle
+                                       inequalities (default 1) */
+} elsa_embed_options;
+
+ELSA_API elsa_embed_options elsa_embed_options_default(void);
+
+typedef struct elsa_embed_result {
+    elsa_dihedral_report dihedral;
+    elsa_reconstruct_report reconstruct;
+    elsa_polish_report polish;
+    double closure_energy;       /* closure energy after the dihedral solve */
+    double closure_energy_final; /* closure energy of the output mesh's bending
+                                    angles with the target corner angles */
+    double rms_rel, max_rel, rms_rel_edge; /* final quality */
+    int32_t max_rel_edge;        /* edge attaining max_rel */
+    double rms_rel_unpolished, max_rel_unpolished; /* before the polish */
+    int32_t flipped;             /* faces whose normal opposes the reference's; -1 without one */
+    double align_rms;            /* RMS distance to the reference after alignment (-1: none) */
+    int polished;                /* the polish ran */
+    int converged;               /* the dihedral solve converged (see dihedral.h) */
+    double seconds_analysis;     /* one-time analysis at elsa_embedder_alloc */
+    double seconds_dihedral, seconds_frames, seconds_positions, seconds_polish, seconds_total;
+} elsa_embed_result;
+
+typedef struct elsa_embedder elsa_embedder;
+
+/* Analyses topology t (kept by reference: it must outlive the embedder).
+ * opts may be NULL.  Errors: ELSA_EINPUT (no interior edges), ELSA_ENOMEM,
+ * ELSA_ENUMERIC. */
+ELSA_API int elsa_embedder_alloc(elsa_context *ctx, const elsa_topology *t,
+                                 const elsa_embed_options *opts, elsa_embedder **out);
+
+/* Frees *emb, sets *emb = NULL; NULL-safe. */
+ELSA_API void elsa_embedder_free(elsa_embedder **emb);
+
+/* Replaces the options used by later embeddings. */
+ELSA_API void elsa_embedder_set_options(elsa_embedder *emb, const elsa_embed_options *opts);
+
+/* Embeds target lengths L (E).
+ *   beta  (E, in/out, may be NULL): the initial bending angles (NaN entries
+ *         and boundary edges ignored); on return the bending angles of the
+ *         output mesh (NaN on boundary edges).  NULL
+ *         means: the reference's angles if Xref is given, else all zero.
+ *   Xref  (V x 3, may be NULL): the reference (initial-guess) mesh -- the
+ *         result is aligned to it and flips are counted against it.
+ *   X     (V x 3, out): the embedded positions.
+ *   res   (may be NULL): diagnostics.
+ * Returns ELSA_OK when a mesh was produced (check res->converged and the
+ * errors), ELSA_EINPUT for lengths that are not positive and finite or that
+ * violate a triangle inequality (message names the edge or face; see
+ * check_lengths), ELSA_ENUMERIC when a solve broke down. */
+ELSA_API int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L,
+                                 double *beta, const double *Xref, double *X,
+                                 elsa_embed_result *res);
+
+/* One-shot: analyse t, embed once, free. */
+ELSA_API int elsa_embed(elsa_context *ctx, const elsa_topology *t, const double *L,
+                        double *beta, const double *Xref, const elsa_embed_options *opts,
+                        double *X, elsa_embed_result *res);
+
+/* Length errors of positions X against targets L (section 4 measures);
+ * any output pointer may be NULL. */
+ELSA_API void elsa_embed_length_errors(const elsa_topology *t, const double *X, const double *L,
+                                       double *rms_rel, double *max_rel, double *rms_rel_edge,
+                                       int32_t *max_rel_edge);
+
+/* Faces of X whose normal points against the same face of Xref. */
+ELSA_API int32_t elsa_embed_flipped_faces(const elsa_topology *t, const double *X,
+                                          const double *Xref);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

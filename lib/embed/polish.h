@@ -1,0 +1,55 @@
+/* elsa embed: position-space polish -- Levenberg-Marquardt on the vertex
+ * positions minimising the relative edge-length error
+ *
+ *   f(x) = sum_e ((|x_b - x_a| - L_e) / L_e)^2 + lambda sum_v |x_v - x0_v|^2 / Lbar^2
+ *
+ * started from x0 (the reconstruction, or any mesh).  The rigid motions
+ * (and the flexes of open meshes) are left to the Levenberg damping, so
+ * every step is the near-minimum-norm step and the mesh moves no further
+ * than its lengths demand; the optional proximal term (lambda) pulls it
+ * back towards x0 as well, at the price of a bias.  This is also "the floor" of DESIGN.md
+ * section 4: the best fit of positions to target lengths from a given start.
+ * Sparse normal equations (3V x 3V, pattern of the vertex adjacency) by
+ * CHOLMOD, analysed once per topology.
+ */
+#ifndef ELSA_EMBED_POLISH_H
+#define ELSA_EMBED_POLISH_H
+
+#include "mesh/topology.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct elsa_polish_options {
+    int max_iterations;  /* accepted steps at most (default 30) */
+    double stall_tol;    /* stop when f falls by less than this fraction (1e-10) */
+    double lambda;       /* proximal weight (default 0) */
+} elsa_polish_options;
+
+ELSA_API elsa_polish_options elsa_polish_options_default(void);
+
+typedef struct elsa_polish_report {
+    double objective_initial, objective; /* f at start and end */
+    int iterations, factorizations;
+    double seconds;
+} elsa_polish_report;
+
+typedef struct elsa_polisher elsa_polisher;
+
+/* Analyses topology t (kept by reference, must outlive p). */
+ELSA_API int elsa_polisher_alloc(elsa_context *ctx, const elsa_topology *t, elsa_polisher **out);
+
+/* Frees *p, sets *p = NULL; NULL-safe. */
+ELSA_API void elsa_polisher_free(elsa_polisher **p);
+
+/* Polishes X (V x 3, in/out) towards lengths L (E, positive).  opts and
+ * report may be NULL.  Returns ELSA_OK (X improved or unchanged) or an
+ * error from CHOLMOD / memory. */
+ELSA_API int elsa_polish(elsa_context *ctx, elsa_polisher *p, const double *L, double *X,
+                         const elsa_polish_options *opts, elsa_polish_report *report);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,2 @@
+elsa_sources += files('spd.c')
+elsa_headers += {'linalg' : files('spd.h')}

@@ -1,0 +1,214 @@
+/* elsa linalg: CHOLMOD wrapper for SPD systems with a fixed pattern. */
+#include "linalg/spd.h"
+
+#include <cholmod.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct elsa_spd {
+    cholmod_common cm;
+    cholmod_sparse *A;
+    cholmod_factor *L;
+    cholmod_dense *B, *X, *Y, *E; /* solve workspaces (cholmod_solve2) */
+    int32_t n;
+    int factored;
+};
+
+static int cholmod_failure(elsa_context *ctx, const elsa_spd *s, const char *what)
+{
+    int st = s->cm.status;
+    if (st == CHOLMOD_OUT_OF_MEMORY)
+        return elsa_error(ctx, ELSA_ENOMEM, "CHOLMOD ran out of memory in %s", what);
+    return elsa_error(ctx, ELSA_ENUMERIC, "CHOLMOD failed in %s (status %d)", what, st);
+}
+
+int elsa_spd_alloc(elsa_context *ctx, int32_t n, const int32_t *colptr, const int32_t *rowind,
+                   elsa_spd **out)
+{
+    if (n <= 0 || colptr[0] != 0)
+        return elsa_error(ctx, ELSA_EUSAGE, "spd: invalid pattern size %d", n);
+    for (int32_t j = 0; j < n; j++) {
+        int32_t p0 = colptr[j], p1 = colptr[j + 1];
+        if (p1 <= p0 || rowind[p1 - 1] != j)
+            return elsa_error(ctx, ELSA_EUSAGE, "spd: column %d lacks its diagonal", j);
+        for (int32_t p = p0 + 1; p < p1; p++)
+            if (rowind[p] <= rowind[p - 1] || rowind[p] > j)
+                return elsa_error(ctx, ELSA_EUSAGE, "spd: column %d is not sorted upper", j);
+    }
+    elsa_spd *s = elsa_malloc(ctx, 1, sizeof *s);
+    if (!s)
+        return ELSA_ENOMEM;
+    cholmod_start(&s->cm);
+    s->cm.print = 0;           /* errors come back as elsa messages */
+    s->cm.error_handler = NULL;
+    s->n = n;
+    size_t nnz = (size_t)colptr[n];
+    s->A = cholmod_allocate_sparse((size_t)n, (size_t)n, nnz, 1, 1, 1, CHOLMOD_REAL, &s->cm);
+    if (!s->A) {
+        int rc = cholmod_failure(ctx, s, "allocation");
+        elsa_spd_free(&s);
+        return rc;
+    }
+    int *cp = s->A->p, *ri = s->A->i;
+    for (int32_t j = 0; j <= n; j++)
+        cp[j] = colptr[j];
+    for (size_t p = 0; p < nnz; p++)
+        ri[p] = rowind[p];
+    /* Symbolic analysis on the pattern; values are filled later. */
+    memset(s->A->x, 0, nnz * sizeof(double));
+    for (int32_t j = 0; j < n; j++)
+        ((double *)s->A->x)[colptr[j + 1] - 1] = 1.0;
+    s->L = cholmod_analyze(s->A, &s->cm);
+    if (!s->L) {
+        int rc = cholmod_failure(ctx, s, "analysis");
+        elsa_spd_free(&s);
+        return rc;
+    }
+    *out = s;
+    return ELSA_OK;
+}
+
+void elsa_spd_free(elsa_spd **s)
+{
+    if (!s || !*s)
+        return;
+    elsa_spd *p = *s;
+    cholmod_free_dense(&p->B, &p->cm);
+    cholmod_free_dense(&p->X, &p->cm);
+    cholmod_free_dense(&p->Y, &p->cm);
+    cholmod_free_dense(&p->E, &p->cm);
+    cholmod_free_factor(&p->L, &p->cm);
+    cholmod_free_sparse(&p->A, &p->cm);
+    cholmod_finish(&p->cm);
+    elsa_free(p);
+    *s = NULL;
+}
+
+double *elsa_spd_values(elsa_spd *s)
+{
+    return s->A->x;
+}
+
+int32_t elsa_spd_size(const elsa_spd *s)
+{
+    return s->n;
+}
+
+int64_t elsa_spd_nnz(const elsa_spd *s)
+{
+    return ((const int *)s->A->p)[s->n];
+}
+
+int64_t elsa_spd_slot(const elsa_spd *s, int32_t row, int32_t col)
+{
+    if (row > col) {
+        int32_t t = row;
+        row = col;
+        col = t;
+    }
+    if (row < 0 || col >= s->n)
+        return -1;
+    const int *cp = s->A->p, *ri = s->A->i;
+    int lo = cp[col], hi = cp[col + 1] - 1;
+    while (lo <= hi) {
+        int mid = lo + (hi - lo) / 2;
+        if (ri[mid] == row)
+            return mid;
+        if (ri[mid] < row)
+            lo = mid + 1;
+        else
+            hi = mid - 1;
+    }
+    return -1;
+}
+
+int elsa_spd_factor(elsa_context *ctx, elsa_spd *s, double shift)
+{
+    double beta[2] = {shift, 0};
+    s->factored = 0;
+    int ok = cholmod_factorize_p(s->A, beta, NULL, 0, s->L, &s->cm);
+    if (!ok || s->cm.status == CHOLMOD_OUT_OF_MEMORY)
+        return cholmod_failure(ctx, s, "factorization");
+    if (s->cm.status == CHOLMOD_NOT_POSDEF || s->L->minor < s->L->n)
+        return elsa_error(ctx, ELSA_ENUMERIC,
+                          "matrix not positive definite (pivot %zu of %zu, shift %g)",
+                          (size_t)s->L->minor, (size_t)s->L->n, shift);
+    s->factored = 1;
+    return ELSA_OK;
+}
+
+int elsa_spd_solve(elsa_context *ctx, elsa_spd *s, int nrhs, const double *B, double *X)
+{
+    if (!s->factored)
+        return elsa_error(ctx, ELSA_EUSAGE, "spd: solve before a successful factorization");
+    if (!s->B || (int)s->B->ncol != nrhs) {
+        cholmod_free_dense(&s->B, &s->cm);
+        s->B = cholmod_allocate_dense((size_t)s->n, (size_t)nrhs, (size_t)s->n, CHOLMOD_REAL, &s->cm);
+        if (!s->B)
+            return cholmod_failure(ctx, s, "solve allocation");
+    }
+    memcpy(s->B->x, B, sizeof(double) * (size_t)s->n * (size_t)nrhs);
+    if (!cholmod_solve2(CHOLMOD_A, s->L, s->B, NULL, &s->X, NULL, &s->Y, &s->E, &s->cm))
+        return cholmod_failure(ctx, s, "solve");
+    memcpy(X, s->X->x, sizeof(double) * (size_t)s->n * (size_t)nrhs);
+    return ELSA_OK;
+}
+
+int64_t elsa_spd_factor_nnz(const elsa_spd *s)
+{
+    return (int64_t)s->cm.lnz;
+}
+
+static int pair_cmp(const void *pa, const void *pb)
+{
+    const int32_t *a = pa, *b = pb;
+    if (a[1] != b[1])
+        return a[1] < b[1] ? -1 : 1;
+    return (a[0] > b[0]) - (a[0] < b[0]);
+}
+
+int elsa_spd_pattern(elsa_context *ctx, int32_t n, int64_t n_pairs, const int32_t *pairs,
+                     int32_t **colptr, int32_t **rowind)
+{
+    int64_t m = n_pairs + n;
+    int32_t *rc = elsa_malloc(ctx, (size_t)m * 2, sizeof *rc);
+    int32_t *cp = elsa_malloc(ctx, (size_t)n + 1, sizeof *cp);
+    if (!rc || !cp) {
+        elsa_free(rc);
+        elsa_free(cp);
+        return ELSA_ENOMEM;
+    }
+    for (int64_t k = 0; k < n_pairs; k++) {
+        int32_t a = pairs[2 * k], b = pairs[2 * k + 1];
+        rc[2 * k] = a < b ? a : b;      /* row <= col */
+        rc[2 * k + 1] = a < b ? b : a;
+    }
+    for (int32_t j = 0; j < n; j++) {
+        rc[2 * (n_pairs + j)] = j;
+        rc[2 * (n_pairs + j) + 1] = j;
+    }
+    qsort(rc, (size_t)m, 2 * sizeof(int32_t), pair_cmp);
+    int64_t u = 0;
+    for (int64_t k = 0; k < m; k++)
+        if (u == 0 || rc[2 * k] != rc[2 * (u - 1)] || rc[2 * k + 1] != rc[2 * (u - 1) + 1]) {
+            rc[2 * u] = rc[2 * k];
+            rc[2 * u + 1] = rc[2 * k + 1];
+            u++;
+        }
+    int32_t *ri = elsa_malloc(ctx, (size_t)u, sizeof *ri);
+    if (!ri) {
+        elsa_free(rc);
+        elsa_free(cp);
+        return ELSA_ENOMEM;
+    }
+    for (int64_t k = 0; k < u; k++) {
+        ri[k] = rc[2 * k];
+        cp[rc[2 * k + 1] + 1]++;
+    }
+    for (int32_t j = 0; j < n; j++)
+        cp[j + 1] += cp[j];
+    elsa_free(rc);
+    *colptr = cp;
+    *rowind = ri;
+    return ELSA_OK;
+}

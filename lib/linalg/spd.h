@@ -1,0 +1,65 @@
+/* elsa linalg: sparse symmetric positive-definite systems through CHOLMOD.
+ *
+ * A matrix with a fixed sparsity pattern is analysed once (fill-reducing
+ * ordering, symbolic factorization) and then refactorized and solved as
+ * often as its values change: the pattern of the dihedral Gauss-Newton
+ * system, the frame and position Laplacians, the polish system.
+ *
+ * The pattern is the upper triangle (row <= col) in compressed-column form,
+ * row indices sorted within each column, diagonal present in every column.
+ * Values are written in pattern order into elsa_spd_values().
+ * CHOLMOD's inputs are not const; this wrapper is the one place that casts.
+ */
+#ifndef ELSA_LINALG_SPD_H
+#define ELSA_LINALG_SPD_H
+
+#include "core/context.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct elsa_spd elsa_spd;
+
+/* Analyses the n x n upper pattern (colptr n + 1, rowind colptr[n]); both are
+ * copied.  Errors: ELSA_EUSAGE for an invalid pattern (unsorted, missing
+ * diagonal), ELSA_ENOMEM, ELSA_ENUMERIC if CHOLMOD fails. */
+ELSA_API int elsa_spd_alloc(elsa_context *ctx, int32_t n, const int32_t *colptr,
+                            const int32_t *rowind, elsa_spd **out);
+
+/* Frees *s and sets *s = NULL; NULL-safe. */
+ELSA_API void elsa_spd_free(elsa_spd **s);
+
+/* The nnz values in pattern order (owned by s, writable). */
+ELSA_API double *elsa_spd_values(elsa_spd *s);
+
+/* Size n and number of stored entries. */
+ELSA_API int32_t elsa_spd_size(const elsa_spd *s);
+ELSA_API int64_t elsa_spd_nnz(const elsa_spd *s);
+
+/* Index in the values of entry (row, col) (either order), or -1 when it is
+ * not in the pattern.  O(log column length). */
+ELSA_API int64_t elsa_spd_slot(const elsa_spd *s, int32_t row, int32_t col);
+
+/* Numeric factorization of A + shift * I.  Returns ELSA_ENUMERIC when the
+ * matrix is not positive definite (the caller may raise the shift). */
+ELSA_API int elsa_spd_factor(elsa_context *ctx, elsa_spd *s, double shift);
+
+/* Solves (A + shift I) X = B for nrhs right-hand sides, B and X n x nrhs
+ * column-major (X may equal B).  Requires a successful elsa_spd_factor. */
+ELSA_API int elsa_spd_solve(elsa_context *ctx, elsa_spd *s, int nrhs, const double *B, double *X);
+
+/* Nonzeros in the Cholesky factor (after analysis), for reports. */
+ELSA_API int64_t elsa_spd_factor_nnz(const elsa_spd *s);
+
+/* Builds an upper pattern from n_pairs (row, col) pairs (any order, either
+ * triangle, duplicates allowed; the diagonal is always added): *colptr
+ * (n + 1) and *rowind, both from elsa_malloc, to be passed to
+ * elsa_spd_alloc and then freed with elsa_free. */
+ELSA_API int elsa_spd_pattern(elsa_context *ctx, int32_t n, int64_t n_pairs, const int32_t *pairs,
+                              int32_t **colptr, int32_t **rowind);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,124 @@
+/* elsa store internals shared by store.c, import.c, labels.c, results.c.
+ * Not installed. */
+#ifndef ELSA_STORE_INTERNAL_H
+#define ELSA_STORE_INTERNAL_H
+
+#include <hdf5.h>
+
+#include "store/store.h"
+
+/* Row names of a store: an open-addressing hash from name to row, filled
+ * lazily (first lookup or append). */
+typedef struct store_names {
+    int loaded;
+    int64_t n, cap;     /* entries, slots (power of two) */
+    char **key;         /* cap slots, NULL when empty */
+    int64_t *row;       /* cap slots */
+} store_names;
+
+/* Template triangles sorted by their vertex set, for reorder matching. */
+typedef struct store_face_index {
+    int32_t *key;       /* F x 4: sorted (a, b, c) and the face id */
+    uint8_t *used;      /* F scratch flags */
+} store_face_index;
+
+/* State that const readers may fill lazily (the handle points to it). */
+typedef struct store_cache {
+    store_names names;
+    store_face_index faces;
+} store_cache;
+
+struct elsa_store {
+    char *path;          /* as given */
+    char *tmp_path;      /* the file being written (create/update), else NULL */
+    int writable, creating;
+    int broken;          /* a write failed midway: commit refused */
+    int version;
+    int lock_fd;         /* update: OFD-locked descriptor of the original */
+    elsa_store_options opts;
+    hid_t file;
+    hid_t d_names, d_inputs, d_lengths, d_bending, d_positions;
+    elsa_topology *topo;
+    int32_t V;
+    int64_t N, N0;       /* rows now, rows when opened */
+    double *work;        /* 2E doubles: lengths and bending of one row */
+    char prov_path[64];  /* "/provenance" or "/provenance/update_NNN" */
+    int prov_made;
+    store_cache *cache;
+};
+
+/* HDF5's automatic error printing is off between begin and end. */
+typedef struct store_quiet {
+    H5E_auto2_t func;
+    void *data;
+} store_quiet;
+
+static inline store_quiet store_quiet_begin(void)
+{
+    store_quiet q;
+    H5Eget_auto2(H5E_DEFAULT, &q.func, &q.data);
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    return q;
+}
+
+static inline void store_quiet_end(store_quiet q)
+{
+    H5Eset_auto2(H5E_DEFAULT, q.func, q.data);
+}
+
+/* Raises status with "<file>: <object>: <formatted> (HDF5: <innermost
+ * HDF5 message>)", the HDF5 part only when its error stack holds one, and
+ * clears the stack.  object may be NULL. */
+int store_h5_error(elsa_context *ctx, const elsa_store *s, int status, const char *object,
+                   const char *fmt, ...) ELSA_PRINTF(5, 6);
+
+/* A fixed-length NUL-terminated UTF-8 string type of size bytes (close it). */
+hid_t store_string_type(size_t size);
+
+/* Dataset creation properties: chunk dims (rank), shuffle + deflate (level
+ * < 0: s->opts.deflate) + Fletcher-32, fill value fill (NULL: none). */
+hid_t store_dcpl(const elsa_store *s, int rank, const hsize_t *chunk, int level, hid_t type,
+                 const void *fill);
+
+/* Dataset access properties with a chunk cache holding a few chunks of
+ * chunk_bytes. */
+hid_t store_dapl(size_t chunk_bytes);
+
+/* Writes a scalar string / int64 / double attribute (replacing). */
+int store_attr_string(elsa_context *ctx, const elsa_store *s, hid_t obj, const char *objname,
+                      const char *key, const char *value);
+int store_attr_int64(elsa_context *ctx, const elsa_store *s, hid_t obj, const char *objname,
+                     const char *key, int64_t value);
+int store_attr_double(elsa_context *ctx, const elsa_store *s, hid_t obj, const char *objname,
+                      const char *key, double value);
+
+/* Validates a single path component (name of a result, dataset, label key):
+ * non-empty, no '/', not "." or "..", shorter than ELSA_STORE_STRING_MAX. */
+int store_check_component(elsa_context *ctx, const char *what, const char *name);
+
+/* Writes value into element row of the 1-D fixed-string dataset d (width
+ * bytes per element). */
+int store_write_string(elsa_context *ctx, const elsa_store *s, hid_t d, const char *dname,
+                       size_t width, int64_t row, const char *value);
+/* Reads element row of the 1-D fixed-string dataset d into buf. */
+int store_read_string(elsa_context *ctx, const elsa_store *s, hid_t d, const char *dname,
+                      size_t width, int64_t row, char *buf, size_t size);
+
+/* Ensures the name index is loaded; adds a name. */
+int store_names_load(elsa_context *ctx, const elsa_store *s);
+int64_t store_names_find(const store_names *nm, const char *name);
+int store_names_add(elsa_context *ctx, store_names *nm, const char *name, int64_t row);
+void store_names_clear(store_names *nm);
+
+/* Reads a string attribute of obj (fixed or variable length) into buf;
+ * returns 1 when present and a string, 0 when absent, -1 when unreadable,
+ * -2 when not a string. */
+int store_read_string_attr(hid_t obj, const char *key, char *buf, size_t size);
+
+/* Extends every label dataset to s->N rows (commit). */
+int store_labels_extend(elsa_context *ctx, elsa_store *s);
+
+/* Creates the session's provenance group if needed and returns it (close). */
+hid_t store_provenance_group(elsa_context *ctx, elsa_store *s);
+
+#endif

@@ -1,0 +1,838 @@
+/* The shape-space store: round trips, labels, results, refusals of bad
+ * files, connectivity checks, appends. */
+#include "testutil.h"
+
+#include <fcntl.h>
+#include <hdf5.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#define NSHAPES 5
+
+/* A small set: a closed sphere-like mesh or an open grid, jittered per row
+ * with "high-entropy" amplitudes. */
+static elsa_mesh *shape(int open, int i)
+{
+    elsa_mesh *m = open ? tu_grid(5, 4) : tu_icosphere(1);
+    tu_jitter(m, 0.0371 + 0.013 * i, 1000u + (uint64_t)i);
+    return m;
+}
+
+static elsa_topology *topo_of(const elsa_mesh *m)
+{
+    elsa_topology *t = NULL;
+    assert_int_equal(elsa_topology_alloc(NULL, m->V, m->F, m->faces, &t), ELSA_OK);
+    return t;
+}
+
+static void expect_ok(elsa_context *ctx, int rc)
+{
+    if (rc)
+        print_message("unexpected error: %s\n", elsa_context_message(ctx));
+    assert_int_equal(rc, ELSA_OK);
+}
+
+/* Expects status and a message containing each non-NULL fragment. */
+static void expect_error(elsa_context *ctx, int rc, int status, const char *a, const char *b)
+{
+    const char *msg = elsa_context_message(ctx);
+    print_message("  expected error: %s\n", msg);
+    assert_int_equal(rc, status);
+    if (a)
+        assert_non_null(strstr(msg, a));
+    if (b)
+        assert_non_null(strstr(msg, b));
+}
+
+/* Writes a committed store of NSHAPES rows to path. */
+static void make_store(const char *path, int open)
+{
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_mesh *m0 = shape(open, 0);
+    elsa_topology *t = topo_of(m0);
+    elsa_store *s = NULL;
+    expect_ok(ctx, elsa_store_create(ctx, path, t, NULL, &s));
+    for (int i = 0; i < NSHAPES; i++) {
+        elsa_mesh *m = shape(open, i);
+        char name[32];
+        snprintf(name, sizeof name, "shape%02d", i);
+        expect_ok(ctx, elsa_store_append(ctx, s, name, m->X, "made/by/test.obj"));
+        elsa_mesh_free(&m);
+    }
+    expect_ok(ctx, elsa_store_label_set(ctx, s, "parity", 0, "even"));
+    expect_ok(ctx, elsa_store_label_set(ctx, s, "parity", 1, "odd"));
+    expect_ok(ctx, elsa_store_label_set(ctx, s, "parity", 2, "even"));
+    expect_ok(ctx, elsa_store_label_set(ctx, s, "parity", 4, "even"));
+    expect_ok(ctx, elsa_store_provenance_set(ctx, s, "command", "test"));
+    double v[3] = {2.385, -1.25, 7.5};
+    int64_t d = 3;
+    expect_ok(ctx, elsa_store_result_write(ctx, s, "mean", "lengths", 1, &d, v));
+    expect_ok(ctx, elsa_store_commit(ctx, &s));
+    assert_null(s);
+    elsa_topology_free(&t);
+    elsa_mesh_free(&m0);
+    elsa_context_free(&ctx);
+}
+
+static int same_double(double a, double b)
+{
+    return (isnan(a) && isnan(b)) || memcmp(&a, &b, sizeof a) == 0;
+}
+
+/* Every row of the store at path equals the generated shapes. */
+static void check_rows(elsa_context *ctx, const elsa_store *s, int open, int64_t n)
+{
+    const elsa_topology *t = elsa_store_topology(s);
+    assert_int_equal(elsa_store_N(s), n);
+    double *L = malloc(sizeof(double) * (size_t)t->E), *B = malloc(sizeof(double) * (size_t)t->E);
+    double *L2 = malloc(sizeof(double) * (size_t)t->E), *B2 = malloc(sizeof(double) * (size_t)t->E);
+    double *X = malloc(sizeof(double) * 3 * (size_t)t->V);
+    for (int64_t i = 0; i < n; i++) {
+        elsa_mesh *m = shape(open, (int)i);
+        elsa_mesh_edge_lengths(t, m->X, L);
+        elsa_mesh_bending_angles(t, m->X, B);
+        expect_ok(ctx, elsa_store_row(ctx, s, ELSA_STORE_LENGTHS, i, L2));
+        expect_ok(ctx, elsa_store_row(ctx, s, ELSA_STORE_BENDING, i, B2));
+        expect_ok(ctx, elsa_store_row(ctx, s, ELSA_STORE_POSITIONS, i, X));
+        assert_memory_equal(L, L2, sizeof(double) * (size_t)t->E);
+        assert_memory_equal(X, m->X, sizeof(double) * 3 * (size_t)t->V);
+        for (int32_t e = 0; e < t->E; e++) {
+            assert_true(same_double(B[e], B2[e]));
+            assert_int_equal(isnan(B2[e]) != 0, !elsa_topology_edge_interior(t, e));
+        }
+        char name[ELSA_STORE_STRING_MAX], want[32];
+        snprintf(want, sizeof want, "shape%02d", (int)i);
+        expect_ok(ctx, elsa_store_row_name(ctx, s, i, name, sizeof name));
+        assert_string_equal(name, want);
+        int64_t row = -1;
+        expect_ok(ctx, elsa_store_row_index(ctx, s, want, &row));
+        assert_int_equal(row, i);
+        elsa_mesh_free(&m);
+    }
+    free(L);
+    free(B);
+    free(L2);
+    free(B2);
+    free(X);
+}
+
+static void test_round_trip(void **state)
+{
+    (void)state;
+    char dir[512], path[600];
+    tu_tmpdir(dir, sizeof dir);
+    for (int open = 0; open < 2; open++) {
+        snprintf(path, sizeof path, "%s/space%d.h5", dir, open);
+        make_store(path, open);
+        assert_int_equal(elsa_store_probe(path), 1);
+        elsa_context *ctx = elsa_context_alloc();
+        elsa_store *s = NULL;
+        expect_ok(ctx, elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s));
+        elsa_mesh *m0 = shape(open, 0);
+        elsa_topology *t = topo_of(m0);
+        assert_int_equal(elsa_store_V(s), t->V);
+        assert_int_equal(elsa_store_E(s), t->E);
+        assert_int_equal(elsa_store_F(s), t->F);
+        assert_memory_equal(elsa_store_topology(s)->edges, t->edges, 8 * (size_t)t->E);
+        assert_int_equal(elsa_store_format_version(s), 1);
+        check_rows(ctx, s, open, NSHAPES);
+        /* a block of rows equals the single rows */
+        double *blk = malloc(sizeof(double) * 3 * (size_t)t->E), *one = malloc(sizeof(double) * (size_t)t->E);
+        expect_ok(ctx, elsa_store_rows(ctx, s, ELSA_STORE_LENGTHS, 1, 3, blk));
+        for (int i = 0; i < 3; i++) {
+            expect_ok(ctx, elsa_store_row(ctx, s, ELSA_STORE_LENGTHS, 1 + i, one));
+            assert_memory_equal(blk + (size_t)i * (size_t)t->E, one, sizeof(double) * (size_t)t->E);
+        }
+        /* a column: edge 7 over all rows; a position column */
+        double col[NSHAPES], pcol[NSHAPES];
+        int32_t e = 7 % t->E;
+        expect_ok(ctx, elsa_store_column(ctx, s, ELSA_STORE_LENGTHS, e, col));
+        expect_ok(ctx, elsa_store_column(ctx, s, ELSA_STORE_POSITIONS, 3 * 2 + 1, pcol));
+        for (int i = 0; i < NSHAPES; i++) {
+            elsa_mesh *m = shape(open, i);
+            expect_ok(ctx, elsa_store_row(ctx, s, ELSA_STORE_LENGTHS, i, one));
+            assert_true(same_double(col[i], one[e]));
+            assert_true(same_double(pcol[i], m->X[3 * 2 + 1]));
+            elsa_mesh_free(&m);
+        }
+        /* the mesh of a row */
+        elsa_mesh *back = NULL;
+        expect_ok(ctx, elsa_store_row_mesh(ctx, s, 3, &back));
+        elsa_mesh *m3 = shape(open, 3);
+        assert_int_equal(elsa_mesh_same_connectivity(back, m3, NULL), 0);
+        assert_memory_equal(back->X, m3->X, sizeof(double) * 3 * (size_t)m3->V);
+        char src[ELSA_STORE_SOURCE_MAX];
+        expect_ok(ctx, elsa_store_row_source(ctx, s, 3, src, sizeof src));
+        assert_string_equal(src, "made/by/test.obj");
+        /* bad requests */
+        expect_error(ctx, elsa_store_row(ctx, s, ELSA_STORE_LENGTHS, NSHAPES, one), ELSA_EUSAGE,
+                     "out of range", NULL);
+        expect_error(ctx, elsa_store_column(ctx, s, ELSA_STORE_LENGTHS, t->E, col), ELSA_EUSAGE,
+                     "out of range", NULL);
+        int64_t row;
+        expect_error(ctx, elsa_store_row_index(ctx, s, "nobody", &row), ELSA_EINPUT,
+                     "no row named 'nobody'", NULL);
+        expect_error(ctx, elsa_store_append(ctx, s, "x", m3->X, NULL), ELSA_EUSAGE, "read-only",
+                     NULL);
+        expect_error(ctx, elsa_store_commit(ctx, &s), ELSA_EUSAGE, "read-only", NULL);
+        assert_null(s);
+        elsa_mesh_free(&back);
+        elsa_mesh_free(&m3);
+        free(blk);
+        free(one);
+        elsa_topology_free(&t);
+        elsa_mesh_free(&m0);
+        elsa_context_free(&ctx);
+    }
+    tu_rmdir_all(dir);
+}
+
+static void test_labels(void **state)
+{
+    (void)state;
+    char dir[512], path[600];
+    tu_tmpdir(dir, sizeof dir);
+    snprintf(path, sizeof path, "%s/space.h5", dir);
+    make_store(path, 0);
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_store *s = NULL;
+    expect_ok(ctx, elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s));
+    int64_t nk = 0;
+    expect_ok(ctx, elsa_store_child_count(ctx, s, "/shapes/labels", &nk));
+    assert_int_equal(nk, 1);
+    char key[ELSA_STORE_STRING_MAX], val[ELSA_STORE_STRING_MAX];
+    expect_ok(ctx, elsa_store_child_name(ctx, s, "/shapes/labels", 0, key, sizeof key));
+    assert_string_equal(key, "parity");
+    expect_ok(ctx, elsa_store_label_get(ctx, s, "parity", 1, val, sizeof val));
+    assert_string_equal(val, "odd");
+    expect_ok(ctx, elsa_store_label_get(ctx, s, "parity", 3, val, sizeof val));
+    assert_string_equal(val, "");
+    elsa_store_label_values *v = NULL;
+    expect_ok(ctx, elsa_store_label_values_alloc(ctx, s, "parity", &v));
+    assert_int_equal(v->n, 3);
+    assert_string_equal(v->value[0], "");
+    assert_int_equal(v->count[0], 1);
+    assert_string_equal(v->value[1], "even");
+    assert_int_equal(v->count[1], 3);
+    assert_string_equal(v->value[2], "odd");
+    assert_int_equal(v->count[2], 1);
+    elsa_store_label_values_free(&v);
+    assert_null(v);
+    expect_error(ctx, elsa_store_label_get(ctx, s, "colour", 0, val, sizeof val), ELSA_EINPUT,
+                 "no label 'colour'", NULL);
+    elsa_store_close(&s);
+    /* an update adds a key: old rows get "" */
+    expect_ok(ctx, elsa_store_open(ctx, path, ELSA_STORE_UPDATE, NULL, &s));
+    expect_ok(ctx, elsa_store_label_set(ctx, s, "colour", 2, "teal"));
+    expect_error(ctx, elsa_store_label_set(ctx, s, "a/b", 2, "x"), ELSA_EUSAGE, "'/'", NULL);
+    expect_ok(ctx, elsa_store_commit(ctx, &s));
+    expect_ok(ctx, elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s));
+    expect_ok(ctx, elsa_store_label_values_alloc(ctx, s, "colour", &v));
+    assert_int_equal(v->n, 2);
+    assert_string_equal(v->value[1], "teal");
+    assert_int_equal(v->count[0], NSHAPES - 1);
+    elsa_store_label_values_free(&v);
+    elsa_store_close(&s);
+    elsa_context_free(&ctx);
+    tu_rmdir_all(dir);
+}
+
+static void test_label_csv(void **state)
+{
+    (void)state;
+    char dir[512], path[600];
+    tu_tmpdir(dir, sizeof dir);
+    snprintf(path, sizeof path, "%s/labels.csv", dir);
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_store_label_table *t = NULL;
+    tu_write_file(path, "\xef\xbb\xbfname,expression,subject\r\nneutral,neutral,s01\r\n\r\n"
+                        "\"smile,wide\",\"hap\"\"py\",s02\n");
+    expect_ok(ctx, elsa_store_label_table_read(ctx, path, &t));
+    assert_int_equal(t->n_keys, 2);
+    assert_string_equal(t->keys[1], "subject");
+    assert_int_equal(t->n_rows, 2);
+    assert_string_equal(t->names[1], "smile,wide");
+    assert_string_equal(t->values[2], "hap\"py");
+    assert_int_equal(t->lines[1], 4);
+    elsa_store_label_table_free(&t);
+    assert_null(t);
+    static const struct {
+        const char *text, *a, *b;
+    } bad[] = {
+        {"", "empty", NULL},
+        {"file,expression\na,b\n", "line 1", "'name'"},
+        {"name\na\n", "no label columns", NULL},
+        {"name,x,x\na,b,c\n", "line 1", "twice"},
+        {"name,x\na,1\nb,2,3\n", "line 3", "3 fields"},
+        {"name,x\na,1\nb\n", "line 3", "1 fields"},
+        {"name,x\na,1\nb,2\na,3\n", "line 4", "repeats line 2"},
+        {"name,x\n,1\n", "line 2", "empty name"},
+        {"name,x\na,\"1\n", "line 2", "unterminated"},
+        {"name,a/b\nx,1\n", "line 1", "column 2"},
+    };
+    for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
+        tu_write_file(path, bad[i].text);
+        expect_error(ctx, elsa_store_label_table_read(ctx, path, &t), ELSA_EINPUT, bad[i].a,
+                     bad[i].b);
+        assert_null(t);
+        assert_non_null(strstr(elsa_context_message(ctx), "labels.csv"));
+    }
+    elsa_context_free(&ctx);
+    tu_rmdir_all(dir);
+}
+
+static void test_results(void **state)
+{
+    (void)state;
+    char dir[512], path[600];
+    tu_tmpdir(dir, sizeof dir);
+    snprintf(path, sizeof path, "%s/space.h5", dir);
+    make_store(path, 1);
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_store *s = NULL;
+    expect_ok(ctx, elsa_store_open(ctx, path, ELSA_STORE_UPDATE, NULL, &s));
+    enum { R = 7, C = 13 };
+    double M[R * C], back[R * C], row[C];
+    for (int i = 0; i < R * C; i++)
+        M[i] = sin(2.385 * i) * 1e3 + i;
+    int64_t dims[2] = {R, C};
+    expect_ok(ctx, elsa_store_result_write(ctx, s, "pca", "modes", 2, dims, M));
+    expect_ok(ctx, elsa_store_attr_set(ctx, s, "/results/pca", "method", "svd of centred rows"));
+    expect_ok(ctx, elsa_store_attr_set_double(ctx, s, "/results/pca", "explained", 0.8125));
+    expect_ok(ctx, elsa_store_attr_set(ctx, s, "/results/pca/modes", "layout", "k x E"));
+    /* streamed rows */
+    int64_t d3[3] = {4, 2, 3};
+    expect_ok(ctx, elsa_store_result_create(ctx, s, "big", "cube", 3, d3));
+    for (int r = 0; r < 4; r++) {
+        double v[6];
+        for (int j = 0; j < 6; j++)
+            v[j] = 10.0 * r + j + 0.5;
+        expect_ok(ctx, elsa_store_result_write_rows(ctx, s, "big", "cube", r, 1, v));
+    }
+    /* replacing a dataset */
+    int64_t d1 = 2;
+    double two[2] = {1.5, 2.5};
+    expect_ok(ctx, elsa_store_result_write(ctx, s, "mean", "lengths", 1, &d1, two));
+    expect_error(ctx, elsa_store_attr_set(ctx, s, "/shapes/lengths", "x", "y"), ELSA_EUSAGE,
+                 "only under", NULL);
+    expect_error(ctx, elsa_store_result_write(ctx, s, "a/b", "x", 1, &d1, two), ELSA_EUSAGE,
+                 "'/'", NULL);
+    expect_ok(ctx, elsa_store_commit(ctx, &s));
+
+    expect_ok(ctx, elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s));
+    int rank = 0;
+    int64_t got[ELSA_STORE_MAX_RANK];
+    expect_ok(ctx, elsa_store_result_dims(ctx, s, "pca", "modes", &rank, got));
+    assert_int_equal(rank, 2);
+    assert_int_equal(got[0], R);
+    assert_int_equal(got[1], C);
+    expect_ok(ctx, elsa_store_result_read(ctx, s, "pca", "modes", back, R * C));
+    assert_memory_equal(back, M, sizeof M);
+    expect_ok(ctx, elsa_store_result_read_rows(ctx, s, "pca", "modes", 5, 1, row));
+    assert_memory_equal(row, M + 5 * C, sizeof row);
+    expect_error(ctx, elsa_store_result_read(ctx, s, "pca", "modes", back, R * C - 1),
+                 ELSA_EUSAGE, "buffer", NULL);
+    char text[256];
+    double x = 0;
+    expect_ok(ctx, elsa_store_attr_get(ctx, s, "/results/pca", "method", text, sizeof text));
+    assert_string_equal(text, "svd of centred rows");
+    expect_ok(ctx, elsa_store_attr_get_double(ctx, s, "/results/pca", "explained", &x));
+    assert_true(x == 0.8125);
+    expect_ok(ctx, elsa_store_attr_get(ctx, s, "/results/pca/modes", "layout", text, sizeof text));
+    assert_string_equal(text, "k x E");
+    double cube[24];
+    expect_ok(ctx, elsa_store_result_read(ctx, s, "big", "cube", cube, 24));
+    assert_true(cube[23] == 35.5 && cube[6] == 10.5);
+    double m2[2];
+    expect_ok(ctx, elsa_store_result_read(ctx, s, "mean", "lengths", m2, 2));
+    assert_true(m2[0] == 1.5 && m2[1] == 2.5);
+    int64_t n = 0;
+    expect_ok(ctx, elsa_store_child_count(ctx, s, "/results", &n));
+    assert_int_equal(n, 3);
+    expect_ok(ctx, elsa_store_child_name(ctx, s, "/results", 0, text, sizeof text));
+    assert_string_equal(text, "big");
+    expect_ok(ctx, elsa_store_attr_count(ctx, s, "/results/pca", &n));
+    assert_int_equal(n, 2);
+    assert_int_equal(elsa_store_path_kind(s, "/results/pca"), 1);
+    assert_int_equal(elsa_store_path_kind(s, "/results/pca/modes"), 2);
+    assert_int_equal(elsa_store_path_kind(s, "/results/nope/x"), 0);
+    expect_error(ctx, elsa_store_result_dims(ctx, s, "nope", "x", &rank, got), ELSA_EINPUT,
+                 "no result", NULL);
+    /* provenance: creation plus one update group */
+    expect_ok(ctx, elsa_store_attr_get(ctx, s, "/provenance", "command", text, sizeof text));
+    assert_string_equal(text, "test");
+    expect_ok(ctx, elsa_store_attr_get(ctx, s, "/provenance/update_001", "operation", text,
+                                       sizeof text));
+    assert_string_equal(text, "update");
+    expect_ok(ctx, elsa_store_attr_get(ctx, s, "/provenance/update_001", "rows_after", text,
+                                       sizeof text));
+    assert_string_equal(text, "5");
+    check_rows(ctx, s, 1, NSHAPES);
+    elsa_store_close(&s);
+    elsa_context_free(&ctx);
+    tu_rmdir_all(dir);
+}
+
+static void copy_file(const char *from, const char *to, long limit)
+{
+    FILE *a = fopen(from, "rb"), *b = fopen(to, "wb");
+    assert_non_null(a);
+    assert_non_null(b);
+    char buf[65536];
+    size_t n;
+    long total = 0;
+    while ((n = fread(buf, 1, sizeof buf, a)) > 0) {
+        if (limit >= 0 && total + (long)n > limit)
+            n = (size_t)(limit - total);
+        assert_int_equal(fwrite(buf, 1, n, b), n);
+        total += (long)n;
+        if (limit >= 0 && total >= limit)
+            break;
+    }
+    fclose(a);
+    assert_int_equal(fclose(b), 0);
+}
+
+static long file_size(const char *path)
+{
+    struct stat st;
+    assert_int_equal(stat(path, &st), 0);
+    return (long)st.st_size;
+}
+
+/* Opens path and reads everything; returns the status (0 when all read),
+ * and with ok_data set whether every value equals the reference store's. */
+static int read_everything(elsa_context *ctx, const char *path, const char *ref, int *ok_data)
+{
+    elsa_store *s = NULL, *r = NULL;
+    *ok_data = 0;
+    int rc = elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s);
+    if (rc)
+        return rc;
+    elsa_context *c2 = elsa_context_alloc();
+    expect_ok(c2, elsa_store_open(c2, ref, ELSA_STORE_READ, NULL, &r));
+    int same = elsa_store_N(s) == elsa_store_N(r) && elsa_store_V(s) == elsa_store_V(r) &&
+               elsa_store_E(s) == elsa_store_E(r);
+    int64_t w = 3 * (int64_t)elsa_store_V(r) + 2 * (int64_t)elsa_store_E(r);
+    double *a = malloc(sizeof(double) * (size_t)w), *b = malloc(sizeof(double) * (size_t)w);
+    for (int64_t i = 0; same && !rc && i < elsa_store_N(r); i++) {
+        for (int k = 0; k < 3 && !rc; k++) {
+            rc = elsa_store_row(ctx, s, (elsa_store_matrix)k, i, a);
+            expect_ok(c2, elsa_store_row(c2, r, (elsa_store_matrix)k, i, b));
+            int64_t n = elsa_store_row_width(r, (elsa_store_matrix)k);
+            for (int64_t j = 0; !rc && j < n; j++)
+                same &= same_double(a[j], b[j]);
+        }
+        char n1[ELSA_STORE_STRING_MAX], n2[ELSA_STORE_STRING_MAX];
+        if (!rc)
+            rc = elsa_store_row_name(ctx, s, i, n1, sizeof n1);
+        if (!rc) {
+            expect_ok(c2, elsa_store_row_name(c2, r, i, n2, sizeof n2));
+            same &= !strcmp(n1, n2);
+        }
+        if (!rc)
+            rc = elsa_store_label_get(ctx, s, "parity", i, n1, sizeof n1);
+        if (!rc) {
+            expect_ok(c2, elsa_store_label_get(c2, r, "parity", i, n2, sizeof n2));
+            same &= !strcmp(n1, n2);
+        }
+        if (!rc)
+            rc = elsa_store_row_source(ctx, s, i, n1, sizeof n1);
+    }
+    double m[3];
+    if (!rc)
+        rc = elsa_store_result_read(ctx, s, "mean", "lengths", m, 3);
+    if (!rc)
+        same &= m[0] == 2.385 && m[2] == 7.5;
+    free(a);
+    free(b);
+    elsa_store_close(&s);
+    elsa_store_close(&r);
+    elsa_context_free(&c2);
+    *ok_data = same;
+    return rc;
+}
+
+static void test_refusals(void **state)
+{
+    (void)state;
+    char dir[512], path[600], other[600];
+    tu_tmpdir(dir, sizeof dir);
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_store *s = NULL;
+    /* missing, a folder, not HDF5 */
+    snprintf(path, sizeof path, "%s/missing.h5", dir);
+    expect_error(ctx, elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s), ELSA_EIO,
+                 "missing.h5", "No such file");
+    expect_error(ctx, elsa_store_open(ctx, dir, ELSA_STORE_READ, NULL, &s), ELSA_EINPUT,
+                 "folder", NULL);
+    snprintf(path, sizeof path, "%s/text.h5", dir);
+    tu_write_file(path, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    expect_error(ctx, elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s), ELSA_EINPUT,
+                 "text.h5", "not an HDF5 file");
+    assert_int_equal(elsa_store_probe(path), 0);
+    /* HDF5 but not a store */
+    snprintf(path, sizeof path, "%s/plain.h5", dir);
+    hid_t f = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    assert_true(f >= 0);
+    hsize_t n = 4;
+    hid_t sp = H5Screate_simple(1, &n, NULL);
+    hid_t d = H5Dcreate2(f, "data", H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    H5Dclose(d);
+    H5Sclose(sp);
+    H5Fclose(f);
+    expect_error(ctx, elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s), ELSA_EINPUT,
+                 "plain.h5", "not an elsa shape-space store");
+    /* a store from a newer elsa */
+    snprintf(path, sizeof path, "%s/space.h5", dir);
+    make_store(path, 0);
+    snprintf(other, sizeof other, "%s/v2.h5", dir);
+    copy_file(path, other, -1);
+    f = H5Fopen(other, H5F_ACC_RDWR, H5P_DEFAULT);
+    assert_true(f >= 0);
+    hid_t a = H5Aopen_by_name(f, "/", "format_version", H5P_DEFAULT, H5P_DEFAULT);
+    long long two = 2;
+    assert_true(H5Awrite(a, H5T_NATIVE_LLONG, &two) >= 0);
+    H5Aclose(a);
+    H5Fclose(f);
+    expect_error(ctx, elsa_store_open(ctx, other, ELSA_STORE_READ, NULL, &s), ELSA_EINPUT,
+                 "format version 2 is newer", "upgrade");
+    expect_error(ctx, elsa_store_open(ctx, other, ELSA_STORE_UPDATE, NULL, &s), ELSA_EINPUT,
+                 "format version 2 is newer", NULL);
+    /* truncated copies, from the signature to one byte short */
+    long size = file_size(path);
+    snprintf(other, sizeof other, "%s/cut.h5", dir);
+    long cuts[] = {0, 7, 100, 512, 2048, size / 3, size / 2, size - 4096, size - 1};
+    for (size_t i = 0; i < sizeof cuts / sizeof *cuts; i++) {
+        if (cuts[i] < 0 || cuts[i] >= size)
+            continue;
+        copy_file(path, other, cuts[i]);
+        int rc = elsa_store_open(ctx, other, ELSA_STORE_READ, NULL, &s);
+        print_message("  cut at %ld of %ld: %s\n", cuts[i], size, elsa_context_message(ctx));
+        assert_int_equal(rc, ELSA_EINPUT);
+        assert_null(s);
+        assert_non_null(strstr(elsa_context_message(ctx), "cut.h5"));
+        assert_true(strstr(elsa_context_message(ctx), "truncated") ||
+                    strstr(elsa_context_message(ctx), "not an HDF5 file"));
+    }
+    /* corrupted byte ranges: every read either fails with a message or gives
+     * exactly the original data; never a crash, never silent damage */
+    snprintf(other, sizeof other, "%s/bad.h5", dir);
+    uint64_t seed = 99;
+    int refused = 0, harmless = 0;
+    for (int trial = 0; trial < 60; trial++) {
+        copy_file(path, other, -1);
+        long at = trial < 30 ? (long)(tu_uniform(&seed) * (double)size)
+                             : (long)(size * (trial - 30) / 30.0);
+        int len = 1 + (int)(tu_uniform(&seed) * 16);
+        int fd = open(other, O_WRONLY);
+        assert_true(fd >= 0);
+        unsigned char junk[16];
+        for (int k = 0; k < 16; k++)
+            junk[k] = (unsigned char)(tu_uniform(&seed) * 256);
+        assert_true(pwrite(fd, junk, (size_t)len, at) >= 0);
+        close(fd);
+        int same = 0;
+        elsa_context_clear(ctx);
+        int rc = read_everything(ctx, other, path, &same);
+        if (rc) {
+            refused++;
+            print_message("  corrupt at %ld (+%d): %s\n", at, len, elsa_context_message(ctx));
+            assert_true(rc == ELSA_EINPUT || rc == ELSA_EIO);
+            assert_non_null(strstr(elsa_context_message(ctx), "bad.h5"));
+        } else {
+            if (!same)
+                print_message("  silent damage at %ld (+%d)\n", at, len);
+            assert_true(same);
+            harmless++;
+        }
+    }
+    print_message("  corruption: %d refused, %d harmless of 60\n", refused, harmless);
+    assert_true(refused > 0);
+    /* corrupting the middle of the data chunks is always caught */
+    copy_file(path, other, -1);
+    {
+        int fd = open(other, O_WRONLY);
+        unsigned char junk[8] = {1, 2, 3, 4, 5, 6, 7, 8};
+        for (long at = size / 2; at < size / 2 + 4096; at += 512)
+            assert_true(pwrite(fd, junk, 8, at) == 8);
+        close(fd);
+        int same = 0;
+        int rc = read_everything(ctx, other, path, &same);
+        assert_int_not_equal(rc, ELSA_OK);
+    }
+    elsa_context_free(&ctx);
+    tu_rmdir_all(dir);
+}
+
+static void test_connectivity(void **state)
+{
+    (void)state;
+    char dir[512], path[600];
+    tu_tmpdir(dir, sizeof dir);
+    snprintf(path, sizeof path, "%s/space.h5", dir);
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_mesh *m0 = shape(0, 0);
+    elsa_topology *t = topo_of(m0);
+    elsa_store *s = NULL;
+    expect_ok(ctx, elsa_store_create(ctx, path, t, NULL, &s));
+    expect_ok(ctx, elsa_store_append_mesh(ctx, s, "a", m0, "a.obj", 0, NULL));
+    expect_error(ctx, elsa_store_append_mesh(ctx, s, "a", m0, "a.obj", 0, NULL), ELSA_EINPUT,
+                 "already used by row 0", NULL);
+    /* face 3 rotated */
+    elsa_mesh *m = shape(0, 1);
+    int32_t *f3 = m->faces + 9, x = f3[0];
+    f3[0] = f3[1];
+    f3[1] = f3[2];
+    f3[2] = x;
+    expect_error(ctx, elsa_store_append_mesh(ctx, s, "b", m, "b.obj", 0, NULL), ELSA_EINPUT,
+                 "face 3 is", "another corner");
+    /* faces 4 and 5 swapped, face 6 reversed */
+    int32_t tmp[3];
+    memcpy(tmp, m->faces + 12, sizeof tmp);
+    memcpy(m->faces + 12, m->faces + 15, sizeof tmp);
+    memcpy(m->faces + 15, tmp, sizeof tmp);
+    x = m->faces[18];
+    m->faces[18] = m->faces[19];
+    m->faces[19] = x;
+    f3[0] = m0->faces[9];
+    f3[1] = m0->faces[10];
+    f3[2] = m0->faces[11];
+    expect_error(ctx, elsa_store_append_mesh(ctx, s, "b", m, "b.obj", 0, NULL), ELSA_EINPUT,
+                 "face 4 is", "another index");
+    elsa_store_match mt;
+    f3[0] = m0->faces[10]; /* rotate 3 again */
+    f3[1] = m0->faces[11];
+    f3[2] = m0->faces[9];
+    expect_ok(ctx, elsa_store_append_mesh(ctx, s, "b", m, "b.obj", 1, &mt));
+    assert_int_equal(mt.moved, 2);
+    assert_int_equal(mt.rotated, 1);
+    assert_int_equal(mt.reversed, 1);
+    /* the reordered row is stored with the template's faces: same lengths */
+    double *L = malloc(sizeof(double) * (size_t)t->E), *L2 = malloc(sizeof(double) * (size_t)t->E);
+    elsa_mesh_edge_lengths(t, m->X, L);
+    /* another connectivity: a face with a vertex of another face */
+    elsa_mesh *c = shape(0, 2);
+    c->faces[0] = (c->faces[0] + 7) % c->V;
+    if (c->faces[0] == c->faces[1] || c->faces[0] == c->faces[2])
+        c->faces[0] = (c->faces[0] + 1) % c->V;
+    expect_error(ctx, elsa_store_append_mesh(ctx, s, "c", c, "c.obj", 0, NULL), ELSA_EINPUT,
+                 "face 0 is", NULL);
+    expect_error(ctx, elsa_store_append_mesh(ctx, s, "c", c, "c.obj", 1, NULL), ELSA_EINPUT,
+                 "face 0", "not a triangle of the template");
+    elsa_mesh *g = tu_grid(3, 3);
+    expect_error(ctx, elsa_store_append_mesh(ctx, s, "g", g, "g.obj", 1, NULL), ELSA_EINPUT,
+                 "another connectivity", "has V");
+    /* non-finite positions */
+    elsa_mesh *nanm = shape(0, 3);
+    nanm->X[4] = NAN;
+    expect_error(ctx, elsa_store_append(ctx, s, "n", nanm->X, NULL), ELSA_EINPUT, "vertex 1",
+                 NULL);
+    expect_ok(ctx, elsa_store_commit(ctx, &s));
+    expect_ok(ctx, elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s));
+    assert_int_equal(elsa_store_N(s), 2);
+    expect_ok(ctx, elsa_store_row(ctx, s, ELSA_STORE_LENGTHS, 1, L2));
+    assert_memory_equal(L, L2, sizeof(double) * (size_t)t->E);
+    elsa_store_close(&s);
+    /* a non-manifold template is refused by the topology */
+    free(L);
+    free(L2);
+    elsa_mesh_free(&nanm);
+    elsa_mesh_free(&g);
+    elsa_mesh_free(&c);
+    elsa_mesh_free(&m);
+    elsa_topology_free(&t);
+    elsa_mesh_free(&m0);
+    elsa_context_free(&ctx);
+    tu_rmdir_all(dir);
+}
+
+static int count_temporaries(const char *dir)
+{
+    char cmd[700];
+    snprintf(cmd, sizeof cmd, "ls -a '%s' | grep -c elsa-tmp", dir);
+    FILE *p = popen(cmd, "r");
+    int n = -1;
+    assert_non_null(p);
+    assert_int_equal(fscanf(p, "%d", &n), 1);
+    pclose(p);
+    return n;
+}
+
+static void test_append(void **state)
+{
+    (void)state;
+    char dir[512], path[600];
+    tu_tmpdir(dir, sizeof dir);
+    snprintf(path, sizeof path, "%s/space.h5", dir);
+    make_store(path, 0);
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_store *s = NULL, *r = NULL;
+    /* an update, abandoned: nothing changes, no temporary file stays */
+    expect_ok(ctx, elsa_store_open(ctx, path, ELSA_STORE_UPDATE, NULL, &s));
+    elsa_mesh *m = shape(0, 5);
+    expect_ok(ctx, elsa_store_append(ctx, s, "shape05", m->X, NULL));
+    assert_int_equal(count_temporaries(dir), 1);
+    /* a second updater is refused while the first runs; readers are not */
+    elsa_store *s2 = NULL;
+    expect_error(ctx, elsa_store_open(ctx, path, ELSA_STORE_UPDATE, NULL, &s2), ELSA_EIO,
+                 "another elsa process", NULL);
+    expect_ok(ctx, elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &r));
+    assert_int_equal(elsa_store_N(r), NSHAPES);
+    elsa_store_close(&s);
+    assert_null(s);
+    assert_int_equal(count_temporaries(dir), 0);
+    /* the reader keeps the old rows across a commit */
+    expect_ok(ctx, elsa_store_open(ctx, path, ELSA_STORE_UPDATE, NULL, &s));
+    assert_int_equal(elsa_store_N(s), NSHAPES);
+    for (int i = NSHAPES; i < NSHAPES + 3; i++) {
+        elsa_mesh *mi = shape(0, i);
+        char name[32];
+        snprintf(name, sizeof name, "shape%02d", i);
+        expect_ok(ctx, elsa_store_append(ctx, s, name, mi->X, NULL));
+        elsa_mesh_free(&mi);
+    }
+    expect_error(ctx, elsa_store_append(ctx, s, "shape01", m->X, NULL), ELSA_EINPUT,
+                 "already used by row 1", NULL);
+    expect_ok(ctx, elsa_store_label_set(ctx, s, "parity", NSHAPES + 1, "odd"));
+    expect_ok(ctx, elsa_store_commit(ctx, &s));
+    assert_int_equal(count_temporaries(dir), 0);
+    check_rows(ctx, r, 0, NSHAPES);
+    elsa_store_close(&r);
+    expect_ok(ctx, elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &r));
+    check_rows(ctx, r, 0, NSHAPES + 3);
+    elsa_store_label_values *v = NULL;
+    expect_ok(ctx, elsa_store_label_values_alloc(ctx, r, "parity", &v));
+    assert_int_equal(v->n, 3);
+    assert_int_equal(v->count[0], 3); /* "" : row 3 and the new rows 5, 7 */
+    assert_int_equal(v->count[2], 2); /* odd */
+    elsa_store_label_values_free(&v);
+    elsa_store_close(&r);
+    /* creating over an existing file needs overwrite */
+    elsa_topology *t = topo_of(m);
+    expect_error(ctx, elsa_store_create(ctx, path, t, NULL, &s), ELSA_EUSAGE, "exists", NULL);
+    elsa_store_options o = elsa_store_options_default();
+    o.deflate = 12;
+    expect_error(ctx, elsa_store_open(ctx, path, ELSA_STORE_UPDATE, &o, &s), ELSA_EUSAGE,
+                 "deflate", NULL);
+    assert_int_equal(count_temporaries(dir), 0);
+    elsa_topology_free(&t);
+    elsa_mesh_free(&m);
+    elsa_context_free(&ctx);
+    tu_rmdir_all(dir);
+}
+
+/* Failing the n-th allocation anywhere in create/append/commit/open must
+ * give ELSA_ENOMEM (or succeed), never crash or leak (ASan). */
+static void test_fault_injection(void **state)
+{
+    (void)state;
+    char dir[512], path[600];
+    tu_tmpdir(dir, sizeof dir);
+    snprintf(path, sizeof path, "%s/space.h5", dir);
+    elsa_mesh *m = shape(1, 0);
+    elsa_topology *t = topo_of(m);
+    int failures = 0;
+    for (long n = 1; n < 400; n++) {
+        elsa_context *ctx = elsa_context_alloc();
+        elsa_store *s = NULL;
+        unlink(path);
+        elsa_context_fail_allocation(ctx, n, 0);
+        int rc = elsa_store_create(ctx, path, t, NULL, &s);
+        if (!rc)
+            rc = elsa_store_append(ctx, s, "a", m->X, NULL);
+        if (!rc)
+            rc = elsa_store_label_set(ctx, s, "k", 0, "v");
+        if (!rc)
+            rc = elsa_store_commit(ctx, &s);
+        elsa_store_close(&s);
+        elsa_store *r = NULL;
+        if (!rc)
+            rc = elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &r);
+        int64_t row;
+        if (!rc)
+            rc = elsa_store_row_index(ctx, r, "a", &row);
+        elsa_store_close(&r);
+        long made = elsa_context_fail_allocation(ctx, 0, 0);
+        elsa_context_free(&ctx);
+        if (rc) {
+            assert_int_equal(rc, ELSA_ENOMEM);
+            failures++;
+        } else if (made < n)
+            break; /* the whole sequence ran without reaching allocation n */
+    }
+    print_message("  %d injected allocation failures handled\n", failures);
+    assert_true(failures > 5);
+    assert_int_equal(count_temporaries(dir), 0);
+    elsa_topology_free(&t);
+    elsa_mesh_free(&m);
+    tu_rmdir_all(dir);
+}
+
+/* Real sets: import through elsa_mesh_read + elsa_store_append_mesh. */
+static void import_set(const char *sub, int triangulate, int64_t N, int32_t V, int32_t E)
+{
+    char data[1024], dir[512], path[600];
+    TU_REQUIRE_DATA(sub, data);
+    tu_tmpdir(dir, sizeof dir);
+    snprintf(path, sizeof path, "%s/real.h5", dir);
+    char cmd[1200];
+    snprintf(cmd, sizeof cmd, "ls '%s' | grep -Ei '\\.(obj|off|ply)$' | sort", data);
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    char line[512];
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_read_options ro = elsa_read_options_default();
+    ro.triangulate = triangulate;
+    elsa_store *s = NULL;
+    int64_t n = 0;
+    while (fgets(line, sizeof line, p)) {
+        line[strcspn(line, "\n")] = '\0';
+        char file[1600];
+        snprintf(file, sizeof file, "%s/%s", data, line);
+        elsa_mesh *m = NULL;
+        expect_ok(ctx, elsa_mesh_read(ctx, file, &ro, &m, NULL));
+        if (!s) {
+            elsa_topology *t = topo_of(m);
+            expect_ok(ctx, elsa_store_create(ctx, path, t, NULL, &s));
+            elsa_topology_free(&t);
+        }
+        *strrchr(line, '.') = '\0';
+        expect_ok(ctx, elsa_store_append_mesh(ctx, s, line, m, file, 0, NULL));
+        elsa_mesh_free(&m);
+        n++;
+    }
+    pclose(p);
+    expect_ok(ctx, elsa_store_commit(ctx, &s));
+    expect_ok(ctx, elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s));
+    print_message("  %s: N %lld V %d E %d F %d\n", sub, (long long)elsa_store_N(s),
+                  elsa_store_V(s), elsa_store_E(s), elsa_store_F(s));
+    assert_int_equal(elsa_store_N(s), N);
+    assert_int_equal(elsa_store_V(s), V);
+    assert_int_equal(elsa_store_E(s), E);
+    assert_int_equal(n, N);
+    elsa_store_close(&s);
+    elsa_context_free(&ctx);
+    tu_rmdir_all(dir);
+}
+
+static void test_real_ict(void **state) { (void)state; import_set("ict-face", 1, 45, 11248, 33538); }
+static void test_real_horse(void **state) { (void)state; import_set("horse-poses", 0, 11, 8431, 25274); }
+static void test_real_hand(void **state) { (void)state; import_set("hand-gestures", 0, 31, 1515, 4539); }
+static void test_real_cactus(void **state) { (void)state; import_set("cactus", 0, 19, 5261, 15777); }
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_round_trip),    cmocka_unit_test(test_labels),
+        cmocka_unit_test(test_label_csv),     cmocka_unit_test(test_results),
+        cmocka_unit_test(test_refusals),      cmocka_unit_test(test_connectivity),
+        cmocka_unit_test(test_append),        cmocka_unit_test(test_fault_injection),
+        cmocka_unit_test(test_real_ict),      cmocka_unit_test(test_real_horse),
+        cmocka_unit_test(test_real_hand),     cmocka_unit_test(test_real_cactus),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
