@@ -2,6 +2,7 @@
 #include "cli.h"
 
 #include <ctype.h>
+#include <errno.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -140,4 +141,80 @@ int cli_has_extension(const char *path, const char *ext)
 {
     size_t n = strlen(path), m = strlen(ext);
     return n >= m && strcasecmp(path + n - m, ext) == 0;
+}
+
+int cli_read_vector(elsa_context *ctx, const char *path, double **out, int64_t *n)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return elsa_error(ctx, ELSA_EIO, "%s: cannot open: %s", path, strerror(errno));
+    size_t cap = 1024, cnt = 0;
+    double *v = malloc(cap * sizeof *v);
+    char line[512];
+    long lineno = 0;
+    int rc = v ? ELSA_OK : elsa_error(ctx, ELSA_ENOMEM, "out of memory");
+    while (!rc && fgets(line, sizeof line, f)) {
+        lineno++;
+        char *p = line;
+        while (*p == ' ' || *p == '\t')
+            p++;
+        if (*p == '#' || *p == '\n' || *p == '\r' || *p == '\0')
+            continue;
+        char *end;
+        double x = strtod(p, &end);
+        while (*end == ' ' || *end == '\t' || *end == '\r' || *end == '\n')
+            end++;
+        if (end == p || *end) {
+            line[strcspn(line, "\r\n")] = '\0';
+            rc = elsa_error(ctx, ELSA_EINPUT, "%s: line %ld: '%s' is not a number", path, lineno,
+                            line);
+            break;
+        }
+        if (cnt == cap) {
+            double *w = realloc(v, 2 * cap * sizeof *v);
+            if (!w) {
+                rc = elsa_error(ctx, ELSA_ENOMEM, "out of memory");
+                break;
+            }
+            v = w;
+            cap *= 2;
+        }
+        v[cnt++] = x;
+    }
+    if (!rc && ferror(f))
+        rc = elsa_error(ctx, ELSA_EIO, "%s: read error", path);
+    fclose(f);
+    if (rc) {
+        free(v);
+        return rc;
+    }
+    *out = v;
+    *n = (int64_t)cnt;
+    return ELSA_OK;
+}
+
+int cli_write_vector(elsa_context *ctx, const char *path, const double *v, int64_t n)
+{
+    char tmp[4096];
+    if (snprintf(tmp, sizeof tmp, "%s.tmp-XXXXXX", path) >= (int)sizeof tmp)
+        return elsa_error(ctx, ELSA_EIO, "%s: path too long", path);
+    int fd = mkstemp(tmp);
+    if (fd < 0)
+        return elsa_error(ctx, ELSA_EIO, "%s: cannot create: %s", path, strerror(errno));
+    FILE *f = fdopen(fd, "w");
+    if (!f) {
+        close(fd);
+        unlink(tmp);
+        return elsa_error(ctx, ELSA_EIO, "%s: cannot write: %s", path, strerror(errno));
+    }
+    for (int64_t i = 0; i < n; i++)
+        fprintf(f, "%.17g\n", v[i]);
+    int bad = ferror(f);
+    bad |= fclose(f) != 0;
+    if (bad || rename(tmp, path) != 0) {
+        int err = errno;
+        unlink(tmp);
+        return elsa_error(ctx, ELSA_EIO, "%s: cannot write: %s", path, strerror(err));
+    }
+    return ELSA_OK;
 }

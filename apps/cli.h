@@ -50,6 +50,16 @@ int cli_parse_range(const char *cmd, const char *text, double **out);
 /* 1 when path ends with ext (case-insensitive, ext with the dot). */
 int cli_has_extension(const char *path, const char *ext);
 
+/* Reads a text file of numbers, one per line ('#' comments and blank lines
+ * skipped; "nan" allowed) into a new array (*out, free()), *n the count.
+ * Errors (in ctx): ELSA_EIO when unreadable, ELSA_EINPUT naming the line of
+ * something that is not a number. */
+int cli_read_vector(elsa_context *ctx, const char *path, double **out, int64_t *n);
+
+/* Writes n numbers, one per line (%.17g), to path via a temporary file and
+ * rename.  Errors: ELSA_EIO. */
+int cli_write_vector(elsa_context *ctx, const char *path, const double *v, int64_t n);
+
 /* The commands. */
 int elsa_cmd_info(int argc, char **argv);
 int elsa_cmd_import(int argc, char **argv);
@@ -60,5 +70,6 @@ int elsa_cmd_export(int argc, char **argv);
 int cli_is_store(const char *path);
 int cli_info_store(int n, char **paths, int json);
 int elsa_cmd_synth(int argc, char **argv);
+int elsa_cmd_embed(int argc, char **argv);
 
 #endif

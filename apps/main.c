@@ -16,6 +16,7 @@ static const command commands[] = {
     {"import", elsa_cmd_import, "import meshes of one connectivity into a shape-space store"},
     {"export", elsa_cmd_export, "write a stored mesh, its lengths or a result back out"},
     {"synth", elsa_cmd_synth, "generate synthetic mesh sets with known truth"},
+    {"embed", elsa_cmd_embed, "realise edge lengths as a mesh (the embedder)"},
 };
 
 static void usage(FILE *f)

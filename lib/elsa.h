@@ -18,5 +18,9 @@
 #include "embed/reconstruct.h"
 #include "embed/polish.h"
 #include "embed/embedder.h"
+#include "interp/combine.h"
+#include "interp/path.h"
+#include "interp/clamp.h"
+#include "interp/sequence.h"
 
 #endif

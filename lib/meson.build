@@ -12,6 +12,7 @@ subdir('linalg')
 subdir('mesh')
 subdir('io')
 subdir('embed')
+subdir('interp')
 subdir('store')
 
 elsa_build_args = ['-DELSA_BUILDING', '-fvisibility=hidden']

@@ -29,6 +29,8 @@ struct elsa_dihedral_solver {
     elsa_spd *spd;
 };
 
+#define STALL_WINDOW_MAX 64
+
 static const char *stop_names[] = {"energy", "step", "stall", "iterations", "time", "failed"};
 
 const char *elsa_stop_reason_name(int stop)
@@ -43,7 +45,8 @@ elsa_dihedral_options elsa_dihedral_options_default(void)
     o.max_iterations = 100;
     o.energy_tol = 1e-24;
     o.step_tol = 1e-13;
-    o.stall_tol = 1e-12;
+    o.stall_tol = 0.05;
+    o.stall_window = 5;
     o.max_seconds = 0;
     o.lbfgs_memory = 10;
     o.initial_damping = 1e-3;
@@ -289,6 +292,8 @@ static int solve_gauss_newton(elsa_context *ctx, elsa_dihedral_solver *s, const 
     /* Start well damped: on near-flexible meshes undamped Gauss-Newton steps
      * run far along the soft directions and end in another basin. */
     double mu = fmax(mu_min, o->initial_damping * dmax), nu = 2;
+    double hist[STALL_WINDOW_MAX];
+    hist[0] = E;
     rep->stop = ELSA_STOP_ITERATIONS;
     while (rep->iterations < o->max_iterations) {
         if (E <= o->energy_tol) {
@@ -346,7 +351,14 @@ static int solve_gauss_newton(elsa_context *ctx, elsa_dihedral_solver *s, const 
                 rep->stop = ELSA_STOP_STEP;
                 break;
             }
-            if (decrease <= o->stall_tol * (E + decrease)) {
+            /* Stall: the energy fell by less than stall_tol over the last
+             * stall_window accepted steps (a least-squares compromise
+             * reached, or a crawl that no longer pays). */
+            hist[rep->iterations % STALL_WINDOW_MAX] = E;
+            int w = o->stall_window;
+            if (decrease <= 1e-15 * (E + decrease) ||
+                (w > 0 && rep->iterations >= w &&
+                 E > (1 - o->stall_tol) * hist[(rep->iterations - w) % STALL_WINDOW_MAX])) {
                 rep->stop = ELSA_STOP_STALL;
                 break;
             }
@@ -434,7 +446,7 @@ static int solve_lbfgs(elsa_context *ctx, elsa_dihedral_solver *s, const double 
     param.m = s->opts.lbfgs_memory > 0 ? s->opts.lbfgs_memory : 10;
     param.max_iterations = 50 * s->opts.max_iterations;
     param.epsilon = 1e-14;
-    param.delta = s->opts.stall_tol;
+    param.delta = 1e-12;
     param.past = 10;
     param.max_linesearch = 40;
     lbfgs_state st = {s, theta, rep, t0, INFINITY};
@@ -479,9 +491,8 @@ int elsa_dihedral_solve(elsa_context *ctx, elsa_dihedral_solver *s, const double
         rc = solve_gauss_newton(ctx, s, theta, &rep, t0);
     }
     rep.seconds = elsa_now() - t0;
-    rep.converged = rep.stop == ELSA_STOP_ENERGY ||
-                    ((rep.stop == ELSA_STOP_STEP || rep.stop == ELSA_STOP_STALL) &&
-                     rep.energy <= 1e-12);
+    rep.converged = rep.stop == ELSA_STOP_ENERGY || rep.stop == ELSA_STOP_STEP ||
+                    rep.stop == ELSA_STOP_STALL;
     for (int32_t e = 0; e < t->E; e++) /* wrap into (-pi, pi] */
         beta[e] = s->var[e] < 0 ? NAN : remainder(s->x[e], 2 * M_PI);
     for (int32_t e = 0; e < t->E; e++)

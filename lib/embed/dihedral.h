@@ -46,7 +46,8 @@ typedef struct elsa_dihedral_options {
     double energy_tol;   /* stop when the closure energy <= this (1e-24) */
     double step_tol;     /* stop when max |step| <= this, radians (1e-13) */
     double stall_tol;    /* stop when the energy falls by less than this
-                            fraction of itself in an accepted step (1e-12) */
+                            fraction over stall_window accepted steps (0.05) */
+    int stall_window;    /* steps of that window (5; at most 64; 0 = off) */
     double max_seconds;  /* wall-clock limit, 0 = none (default 0) */
     int lbfgs_memory;    /* L-BFGS history length (10, as SciPy's default) */
     double initial_damping; /* mu at the start, relative to the largest
@@ -64,7 +65,10 @@ typedef struct elsa_dihedral_report {
     int evaluations;        /* energy evaluations */
     int factorizations;     /* numeric Cholesky factorizations */
     int stop;               /* enum elsa_stop_reason */
-    int converged;          /* stop is ENERGY, or STEP/STALL at energy <= 1e-12 */
+    int converged;          /* a stationary point or the energy tolerance was
+                               reached (stop ENERGY, STEP or STALL); with
+                               energy > 1e-12 the result is a least-squares
+                               compromise: the targets are not realisable */
     double seconds;         /* wall time of the solve */
     double time_to_1e6;     /* seconds until energy <= 1e-6 (-1: never) */
     double time_to_1e12;    /* seconds until energy <= 1e-12 (-1: never) */

@@ -15,7 +15,7 @@ struct elsa_embedder {
     elsa_reconstructor *recon;
     elsa_polisher *polisher;
     double seconds_analysis;
-    double *theta, *beta, *X;   /* F x 3, E, V x 3 work */
+    double *theta, *beta, *guess, *X; /* F x 3, E, E, V x 3 work */
 };
 
 elsa_embed_options elsa_embed_options_default(void)
@@ -41,6 +41,7 @@ void elsa_embedder_free(elsa_embedder **emb)
     elsa_polisher_free(&e->polisher);
     elsa_free(e->theta);
     elsa_free(e->beta);
+    elsa_free(e->guess);
     elsa_free(e->X);
     elsa_free(e);
     *emb = NULL;
@@ -69,8 +70,9 @@ int elsa_embedder_alloc(elsa_context *ctx, const elsa_topology *t, const elsa_em
     if (!rc) {
         e->theta = elsa_malloc(ctx, (size_t)t->F * 3, sizeof(double));
         e->beta = elsa_malloc(ctx, (size_t)t->E, sizeof(double));
+        e->guess = elsa_malloc(ctx, (size_t)t->E, sizeof(double));
         e->X = elsa_malloc(ctx, (size_t)t->V * 3, sizeof(double));
-        if (!e->theta || !e->beta || !e->X)
+        if (!e->theta || !e->beta || !e->guess || !e->X)
             rc = ELSA_ENOMEM;
     }
     if (rc) {
@@ -132,6 +134,21 @@ int32_t elsa_embed_flipped_faces(const elsa_topology *t, const double *X, const 
     return flipped;
 }
 
+int32_t elsa_embed_folded_faces(const elsa_topology *t, const double *guess, const double *beta)
+{
+    int32_t n = 0;
+    for (int32_t f = 0; f < t->F; f++)
+        for (int k = 0; k < 3; k++) {
+            int32_t e = t->face_edges[3 * f + k];
+            if (isfinite(guess[e]) && isfinite(beta[e]) &&
+                fabs(remainder(beta[e] - guess[e], 2 * M_PI)) > M_PI / 2) {
+                n++;
+                break;
+            }
+        }
+    return n;
+}
+
 int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L, double *beta,
                         const double *Xref, double *X, elsa_embed_result *res)
 {
@@ -156,6 +173,7 @@ int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L, 
         elsa_mesh_bending_angles(t, Xref, emb->beta);
     else
         memset(emb->beta, 0, sizeof(double) * (size_t)t->E);
+    memcpy(emb->guess, emb->beta, sizeof(double) * (size_t)t->E);
     elsa_mesh_corner_angles(t, L, emb->theta);
     rc = elsa_dihedral_solve(ctx, emb->dihedral, emb->theta, emb->beta, &r.dihedral);
     double t1 = elsa_now();
@@ -185,8 +203,6 @@ int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L, 
     }
     r.seconds_polish = polish ? elsa_now() - t2 : 0;
     elsa_embed_length_errors(t, X, L, &r.rms_rel, &r.max_rel, &r.rms_rel_edge, &r.max_rel_edge);
-    if (Xref)
-        r.flipped = elsa_embed_flipped_faces(t, X, Xref);
     for (int32_t i = 0; i < 3 * t->V; i++)
         if (!isfinite(X[i]))
             return elsa_error(ctx, ELSA_ENUMERIC, "embedding produced a non-finite position "
@@ -194,6 +210,7 @@ int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L, 
     /* The output's own angles: after a polish they differ from the solve's. */
     elsa_mesh_bending_angles(t, X, emb->beta);
     r.closure_energy_final = elsa_closure_energy(t, emb->theta, emb->beta, NULL);
+    r.flipped = elsa_embed_folded_faces(t, emb->guess, emb->beta);
     if (beta)
         memcpy(beta, emb->beta, sizeof(double) * (size_t)t->E);
     r.seconds_total = elsa_now() - t0;

@@ -15,7 +15,8 @@
  *   rms_rel      = sqrt(sum_e (l_e - L_e)^2) / sum_e L_e
  *   max_rel      = max_e |l_e - L_e| / L_e
  *   rms_rel_edge = sqrt(mean_e ((l_e - L_e) / L_e)^2)
- *   closure energy of the dihedral solve; flipped faces against the reference.
+ *   closure energy of the dihedral solve; flipped (folded) faces against the
+ *   initial guess.
  */
 #ifndef ELSA_EMBED_EMBEDDER_H
 #define ELSA_EMBED_EMBEDDER_H
@@ -56,7 +57,8 @@ typedef struct elsa_embed_result {
     double rms_rel, max_rel, rms_rel_edge; /* final quality */
     int32_t max_rel_edge;        /* edge attaining max_rel */
     double rms_rel_unpolished, max_rel_unpolished; /* before the polish */
-    int32_t flipped;             /* faces whose normal opposes the reference's; -1 without one */
+    int32_t flipped;             /* faces folded over against the initial guess: an
+                                    edge's bending angle moved by more than pi/2 */
     double align_rms;            /* RMS distance to the reference after alignment (-1: none) */
     int polished;                /* the polish ran */
     int converged;               /* the dihedral solve converged (see dihedral.h) */
@@ -84,7 +86,7 @@ ELSA_API void elsa_embedder_set_options(elsa_embedder *emb, const elsa_embed_opt
  *         output mesh (NaN on boundary edges).  NULL
  *         means: the reference's angles if Xref is given, else all zero.
  *   Xref  (V x 3, may be NULL): the reference (initial-guess) mesh -- the
- *         result is aligned to it and flips are counted against it.
+ *         result is aligned to it.
  *   X     (V x 3, out): the embedded positions.
  *   res   (may be NULL): diagnostics.
  * Returns ELSA_OK when a mesh was produced (check res->converged and the
@@ -105,6 +107,11 @@ ELSA_API int elsa_embed(elsa_context *ctx, const elsa_topology *t, const double 
 ELSA_API void elsa_embed_length_errors(const elsa_topology *t, const double *X, const double *L,
                                        double *rms_rel, double *max_rel, double *rms_rel_edge,
                                        int32_t *max_rel_edge);
+
+/* Faces with an edge whose bending angle in beta differs from guess by more
+ * than pi/2 (on the circle): triangles folded over relative to the guess. */
+ELSA_API int32_t elsa_embed_folded_faces(const elsa_topology *t, const double *guess,
+                                         const double *beta);
 
 /* Faces of X whose normal points against the same face of Xref. */
 ELSA_API int32_t elsa_embed_flipped_faces(const elsa_topology *t, const double *X,

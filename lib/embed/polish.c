@@ -16,7 +16,7 @@ struct elsa_polisher {
 
 elsa_polish_options elsa_polish_options_default(void)
 {
-    elsa_polish_options o = {30, 1e-10, 0.0};
+    elsa_polish_options o = {30, 0.02, 3, 0.0};
     return o;
 }
 
@@ -168,7 +168,9 @@ int elsa_polish(elsa_context *ctx, elsa_polisher *p, const double *L, double *X,
     memcpy(p->x0, X, sizeof(double) * (size_t)n);
     double f = linearise(p, L, X, prox);
     rep.objective_initial = f;
-    double mu = 1e-6, nu = 2; /* relative to the O(1/L^2) diagonal scale */
+    double hist[16];
+    hist[0] = f;
+    double mu = 1e-3, nu = 2; /* relative to the O(1/L^2) diagonal scale */
     double dscale = 1.0 / (Lbar * Lbar);
     int rc = ELSA_OK;
     while (rep.iterations < o.max_iterations) {
@@ -197,7 +199,10 @@ int elsa_polish(elsa_context *ctx, elsa_polisher *p, const double *L, double *X,
             mu = fmax(mu / 3, 1e-12);
             nu = 2;
             f = linearise(p, L, X, prox);
-            if (decrease <= o.stall_tol * f || f < 1e-28)
+            hist[rep.iterations % 16] = f;
+            int w = o.stall_window > 15 ? 15 : o.stall_window;
+            if (decrease <= 1e-15 * f || f < 1e-28 ||
+                (w > 0 && rep.iterations >= w && f > (1 - o.stall_tol) * hist[(rep.iterations - w) % 16]))
                 break;
         } else {
             mu *= nu;

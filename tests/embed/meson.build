@@ -1,1 +1,2 @@
-elsa_tests += [['embed_closure', files('test_closure.c'), ['unit', 'embed']]]
+elsa_tests += [['embed_closure', files('test_closure.c'), ['unit', 'embed']],
+               ['embed_embedder', files('test_embed.c'), ['unit', 'embed'], 300]]

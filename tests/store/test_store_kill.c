@@ -181,7 +181,10 @@ static void test_kill(void **state)
     int old_seen = 0, new_seen = 0;
     for (int trial = 0; trial < TRIALS; trial++) {
         copy(base, path);
-        double delay = tu_uniform(&seed) * full * 1.15;
+        /* odd trials aim at the end of the run: the last rows, the commit
+         * (flush, fsync, rename) */
+        double u = tu_uniform(&seed);
+        double delay = trial % 2 ? full * (0.75 + 0.35 * u) : full * 1.1 * u;
         pid_t pid = start(args);
         struct timespec ts = {(time_t)delay, (long)((delay - (double)(time_t)delay) * 1e9)};
         nanosleep(&ts, NULL);
@@ -199,6 +202,34 @@ static void test_kill(void **state)
                   "left by killed processes\n",
                   old_seen, new_seen, count_temporaries(dir));
     assert_true(old_seen > 0); /* the kills did land mid-append */
+    /* a new store killed while being created: absent or complete */
+    char fresh[720];
+    snprintf(fresh, sizeof fresh, "%s/fresh.h5", dir);
+    args[5] = fresh;
+    args[2] = "--force";
+    for (int trial = 0; trial < 4; trial++) {
+        unlink(fresh);
+        double delay = full * (0.3 + 0.3 * trial);
+        pid_t pid = start(args);
+        struct timespec ts = {(time_t)delay, (long)((delay - (double)(time_t)delay) * 1e9)};
+        nanosleep(&ts, NULL);
+        kill(pid, SIGKILL);
+        finish(pid);
+        struct stat sb;
+        int exists = stat(fresh, &sb) == 0;
+        print_message("  create killed after %.3f s: store %s\n", delay,
+                      exists ? "complete" : "absent");
+        if (exists) { /* rows 10.. of the append list, checked by name and data */
+            elsa_context *ctx = elsa_context_alloc();
+            elsa_store *s = NULL;
+            assert_int_equal(elsa_store_open(ctx, fresh, ELSA_STORE_READ, NULL, &s), ELSA_OK);
+            assert_int_equal(elsa_store_N(s), NEW_ROWS);
+            elsa_store_close(&s);
+            elsa_context_free(&ctx);
+        }
+    }
+    args[5] = path;
+    args[2] = "--append";
     /* the next update removes the temporaries of the killed processes */
     copy(base, path);
     st = finish(start(args));

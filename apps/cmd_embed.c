@@ -1,0 +1,328 @@
+/* elsa embed: any edge-length vector back to a mesh. */
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli.h"
+
+static const char *embed_help =
+    "usage: elsa embed [options] MESH [MESH...] -o OUT\n\n"
+    "Realises target edge lengths as a mesh: a Gauss-Newton solve for the bending\n"
+    "angles that close every vertex figure, two sparse linear solves for frames\n"
+    "and positions, a rigid alignment to the first mesh, and (when the lengths\n"
+    "are not met exactly) a polish of the positions.  Prints the quality: closure\n"
+    "energy, edge-length errors, flipped faces, iterations and the time of each\n"
+    "stage.\n\n"
+    "targets:\n"
+    "  -l, --lengths FILE   one length per line, in edge order (edge k = (a, b),\n"
+    "                       a < b, sorted); the first MESH gives the connectivity,\n"
+    "                       the reference and (unless --angles) the initial angles\n"
+    "  -w, --weights W,...  without --lengths: the weighted combination of the\n"
+    "                       MESHes' lengths and bending angles (default: equal\n"
+    "                       weights; they must sum to 1)\n"
+    "      --squared        combine squared lengths instead\n"
+    "initial guess:\n"
+    "  -a, --angles FILE    initial bending angles, one per line in edge order\n"
+    "                       (nan on boundary edges)\n"
+    "solver:\n"
+    "      --solver NAME    gauss-newton (default) or lbfgs (the paper's method)\n"
+    "      --max-iterations N  Gauss-Newton iterations (default 100; L-BFGS 50x)\n"
+    "      --energy-tol X   stop at closure energy X (default 1e-24)\n"
+    "      --polish MODE    auto (default: when max_rel > 1e-9), on, off\n"
+    "output:\n"
+    "  -o, --output FILE    the mesh (.obj, .off, .ply, .stl)\n"
+    "      --angles-out FILE  the output mesh's bending angles, one per line\n"
+    "      --json           the report as JSON on stdout\n"
+    "      --strict         do not write the mesh when the solve did not converge\n"
+    "  -t, --triangulate    split polygons of the input meshes into fans\n"
+    "  -q, --quiet          no report on stdout (errors still go to stderr)\n"
+    "  -h, --help           this text\n\n"
+    "exit status: 0 ok, 1 usage, 2 bad input (wrong length count, non-positive or\n"
+    "NaN lengths, violated triangle inequality, meshes of different\n"
+    "connectivity), 3 the solve did not converge (the mesh is still written with\n"
+    "its errors reported, unless --strict), 4 I/O failure.\n";
+
+typedef struct embed_args {
+    const char *lengths, *angles, *output, *angles_out, *solver;
+    double *weights;
+    int n_weights, squared, json, strict, quiet, max_iterations, polish;
+    double energy_tol;
+    elsa_read_options ro;
+} embed_args;
+
+static int parse(int argc, char **argv, embed_args *a)
+{
+    static const struct option longopts[] = {
+        {"lengths", required_argument, NULL, 'l'}, {"weights", required_argument, NULL, 'w'},
+        {"squared", no_argument, NULL, 'S'},       {"angles", required_argument, NULL, 'a'},
+        {"solver", required_argument, NULL, 's'},  {"max-iterations", required_argument, NULL, 'm'},
+        {"energy-tol", required_argument, NULL, 'e'}, {"polish", required_argument, NULL, 'p'},
+        {"output", required_argument, NULL, 'o'},  {"angles-out", required_argument, NULL, 'A'},
+        {"json", no_argument, NULL, 'j'},          {"strict", no_argument, NULL, 'x'},
+        {"triangulate", no_argument, NULL, 't'},   {"quiet", no_argument, NULL, 'q'},
+        {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
+    int c;
+    char *end;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "l:w:a:o:tqh", longopts, NULL)) != -1) {
+        switch (c) {
+        case 'l': a->lengths = optarg; break;
+        case 'w':
+            free(a->weights);
+            a->n_weights = cli_parse_doubles("embed", optarg, &a->weights);
+            if (a->n_weights < 0)
+                return CLI_USAGE;
+            break;
+        case 'S': a->squared = 1; break;
+        case 'a': a->angles = optarg; break;
+        case 's':
+            if (strcmp(optarg, "gauss-newton") && strcmp(optarg, "lbfgs"))
+                return cli_usage_error("embed", "--solver must be gauss-newton or lbfgs, not '%s'",
+                                       optarg);
+            a->solver = optarg;
+            break;
+        case 'm':
+            a->max_iterations = (int)strtol(optarg, &end, 10);
+            if (*end || a->max_iterations < 1)
+                return cli_usage_error("embed", "--max-iterations needs a positive integer");
+            break;
+        case 'e':
+            a->energy_tol = strtod(optarg, &end);
+            if (*end || !(a->energy_tol >= 0))
+                return cli_usage_error("embed", "--energy-tol needs a number >= 0");
+            break;
+        case 'p':
+            if (!strcmp(optarg, "auto"))
+                a->polish = ELSA_POLISH_AUTO;
+            else if (!strcmp(optarg, "on"))
+                a->polish = ELSA_POLISH_ON;
+            else if (!strcmp(optarg, "off"))
+                a->polish = ELSA_POLISH_OFF;
+            else
+                return cli_usage_error("embed", "--polish must be auto, on or off");
+            break;
+        case 'o': a->output = optarg; break;
+        case 'A': a->angles_out = optarg; break;
+        case 'j': a->json = 1; break;
+        case 'x': a->strict = 1; break;
+        case 't': a->ro.triangulate = 1; break;
+        case 'q': a->quiet = 1; break;
+        case 'h': fputs(embed_help, stdout); return -1;
+        default: return cli_usage_error("embed", "unknown option");
+        }
+    }
+    int nm = argc - optind;
+    if (nm < 1)
+        return cli_usage_error("embed", "no mesh given");
+    if (!a->output)
+        return cli_usage_error("embed", "no output given (-o FILE)");
+    if (!elsa_mesh_file_supported(a->output))
+        return cli_usage_error("embed", "'%s': unknown mesh format (use .obj, .off, .ply or .stl)",
+                               a->output);
+    if (!a->lengths && nm < 2)
+        return cli_usage_error("embed", "give target lengths (--lengths FILE) or two or more "
+                               "meshes to combine");
+    if (a->lengths && a->weights)
+        return cli_usage_error("embed", "--weights combines meshes; it does not go with --lengths");
+    if (a->weights && a->n_weights != nm)
+        return cli_usage_error("embed", "%d weights for %d meshes", a->n_weights, nm);
+    return CLI_OK;
+}
+
+static void print_report(const embed_args *a, const elsa_topology *t, const elsa_embed_result *r)
+{
+    const elsa_dihedral_report *d = &r->dihedral;
+    if (a->json) {
+        printf("{\"output\": ");
+        cli_json_string(stdout, a->output);
+        printf(", \"V\": %d, \"E\": %d, \"F\": %d, \"solver\": \"%s\", \"iterations\": %d, "
+               "\"factorizations\": %d, \"evaluations\": %d, \"stop\": \"%s\", \"converged\": %s, "
+               "\"closure_energy_initial\": %.6g, \"closure_energy\": %.6g, "
+               "\"closure_energy_final\": %.6g, \"rms_rel\": %.6g, \"max_rel\": %.6g, "
+               "\"max_rel_edge\": %d, \"rms_rel_edge\": %.6g, \"flipped\": %d, \"polished\": %s, "
+               "\"polish_iterations\": %d, \"seconds\": {\"analysis\": %.6f, \"dihedral\": %.6f, "
+               "\"frames\": %.6f, \"positions\": %.6f, \"polish\": %.6f, \"total\": %.6f}, "
+               "\"time_to_1e-6\": %.6f, \"time_to_1e-12\": %.6f}\n",
+               t->V, t->E, t->F, a->solver, d->iterations, d->factorizations, d->evaluations,
+               elsa_stop_reason_name(d->stop), r->converged ? "true" : "false", d->energy_initial,
+               r->closure_energy, r->closure_energy_final, r->rms_rel, r->max_rel, r->max_rel_edge,
+               r->rms_rel_edge, r->flipped, r->polished ? "true" : "false", r->polish.iterations,
+               r->seconds_analysis, r->seconds_dihedral, r->seconds_frames, r->seconds_positions,
+               r->seconds_polish, r->seconds_total + r->seconds_analysis, d->time_to_1e6,
+               d->time_to_1e12);
+        return;
+    }
+    printf("%s: V %d  E %d  F %d\n", a->output, t->V, t->E, t->F);
+    printf("  dihedral (%s): %d iterations, %d factorizations, closure energy %.3g -> %.3g "
+           "(stop: %s%s)\n", a->solver, d->iterations, d->factorizations, d->energy_initial,
+           r->closure_energy, elsa_stop_reason_name(d->stop),
+           !r->converged ? ", NOT converged"
+           : r->closure_energy > 1e-12 ? ", a least-squares compromise: the lengths are not "
+                                         "exactly realisable" : ", converged");
+    printf("  lengths: rms_rel %.3g  max_rel %.3g (edge %d)  per-edge rms %.3g  folded faces %d\n",
+           r->rms_rel, r->max_rel, r->max_rel_edge, r->rms_rel_edge, r->flipped);
+    if (r->polished)
+        printf("  polish: %d steps, max_rel %.3g -> %.3g\n", r->polish.iterations,
+               r->max_rel_unpolished, r->max_rel);
+    printf("  closure energy of the output mesh %.3g\n", r->closure_energy_final);
+    printf("  time: analysis %.3fs  dihedral %.3fs  frames %.3fs  positions %.3fs  polish %.3fs  "
+           "total %.3fs\n", r->seconds_analysis, r->seconds_dihedral, r->seconds_frames,
+           r->seconds_positions, r->seconds_polish, r->seconds_total + r->seconds_analysis);
+}
+
+/* Reads the meshes and forms the target lengths, initial angles and the
+ * reference positions (the first mesh). */
+static int targets(elsa_context *ctx, const embed_args *a, char **files, int nm,
+                   elsa_mesh **ref, elsa_topology **t, double **L, double **beta)
+{
+    elsa_mesh **m = calloc((size_t)nm, sizeof *m);
+    double **Lk = calloc((size_t)nm, sizeof *Lk), **bk = calloc((size_t)nm, sizeof *bk);
+    double *w = NULL;
+    int rc = (m && Lk && bk) ? ELSA_OK : elsa_error(ctx, ELSA_ENOMEM, "out of memory");
+    int use = a->lengths ? 1 : nm;
+    for (int k = 0; k < use && !rc; k++) {
+        rc = elsa_mesh_read(ctx, files[k], &a->ro, &m[k], NULL);
+        if (!rc && k == 0) {
+            rc = elsa_topology_alloc(ctx, m[0]->V, m[0]->F, m[0]->faces, t);
+            if (rc)
+                elsa_error_prefix(ctx, "%s: ", files[0]);
+        }
+        int32_t f = 0;
+        int d = (!rc && k > 0) ? elsa_mesh_same_connectivity(m[0], m[k], &f) : 0;
+        if (d == 1)
+            rc = elsa_error(ctx, ELSA_EINPUT, "%s: V %d F %d, but %s has V %d F %d", files[k],
+                            m[k]->V, m[k]->F, files[0], m[0]->V, m[0]->F);
+        else if (d == 2)
+            rc = elsa_error(ctx, ELSA_EINPUT, "%s: face %d differs from %s's (connectivity "
+                            "differs)", files[k], f, files[0]);
+        if (!rc) {
+            Lk[k] = malloc(sizeof(double) * (size_t)(*t)->E);
+            bk[k] = malloc(sizeof(double) * (size_t)(*t)->E);
+            if (!Lk[k] || !bk[k])
+                rc = elsa_error(ctx, ELSA_ENOMEM, "out of memory");
+        }
+        if (!rc) {
+            elsa_mesh_edge_lengths(*t, m[k]->X, Lk[k]);
+            elsa_mesh_bending_angles(*t, m[k]->X, bk[k]);
+        }
+    }
+    if (!rc) {
+        *L = malloc(sizeof(double) * (size_t)(*t)->E);
+        *beta = malloc(sizeof(double) * (size_t)(*t)->E);
+        if (!*L || !*beta)
+            rc = elsa_error(ctx, ELSA_ENOMEM, "out of memory");
+    }
+    if (!rc && a->lengths) {
+        memcpy(*beta, bk[0], sizeof(double) * (size_t)(*t)->E);
+        double *v = NULL;
+        int64_t n = 0;
+        rc = cli_read_vector(ctx, a->lengths, &v, &n);
+        if (!rc && n != (*t)->E)
+            rc = elsa_error(ctx, ELSA_EINPUT, "%s: %lld lengths, but %s has %d edges", a->lengths,
+                            (long long)n, files[0], (*t)->E);
+        if (!rc)
+            memcpy(*L, v, sizeof(double) * (size_t)(*t)->E);
+        free(v);
+    } else if (!rc) {
+        w = malloc(sizeof(double) * (size_t)nm);
+        if (!w)
+            rc = elsa_error(ctx, ELSA_ENOMEM, "out of memory");
+        for (int k = 0; !rc && k < nm; k++)
+            w[k] = a->weights ? a->weights[k] : 1.0 / nm;
+        if (!rc) {
+            rc = elsa_interp_combine(ctx, (*t)->E, nm, (const double *const *)Lk,
+                                     (const double *const *)bk, w, a->squared, *L, *beta, NULL);
+            if (rc == ELSA_EUSAGE)
+                rc = elsa_error(ctx, ELSA_EUSAGE, "--weights: %s", elsa_context_message(ctx));
+        }
+    }
+    if (!rc && a->angles) {
+        double *v = NULL;
+        int64_t n = 0;
+        rc = cli_read_vector(ctx, a->angles, &v, &n);
+        if (!rc && n != (*t)->E)
+            rc = elsa_error(ctx, ELSA_EINPUT, "%s: %lld angles, but %s has %d edges", a->angles,
+                            (long long)n, files[0], (*t)->E);
+        if (!rc)
+            memcpy(*beta, v, sizeof(double) * (size_t)(*t)->E);
+        free(v);
+    }
+    if (!rc) {
+        *ref = m[0];
+        m[0] = NULL;
+    }
+    for (int k = 0; k < nm; k++) {
+        if (m)
+            elsa_mesh_free(&m[k]);
+        if (Lk)
+            free(Lk[k]);
+        if (bk)
+            free(bk[k]);
+    }
+    free(m);
+    free(Lk);
+    free(bk);
+    free(w);
+    return rc;
+}
+
+int elsa_cmd_embed(int argc, char **argv)
+{
+    embed_args a;
+    memset(&a, 0, sizeof a);
+    a.solver = "gauss-newton";
+    a.energy_tol = -1;
+    a.polish = ELSA_POLISH_AUTO;
+    a.ro = elsa_read_options_default();
+    int code = parse(argc, argv, &a);
+    if (code) {
+        free(a.weights);
+        return code < 0 ? CLI_OK : code;
+    }
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_mesh *ref = NULL, *out = NULL;
+    elsa_topology *t = NULL;
+    double *L = NULL, *beta = NULL;
+    int rc = targets(ctx, &a, argv + optind, argc - optind, &ref, &t, &L, &beta);
+    elsa_embed_options o = elsa_embed_options_default();
+    o.dihedral.method = strcmp(a.solver, "lbfgs") ? ELSA_DIHEDRAL_GAUSS_NEWTON : ELSA_DIHEDRAL_LBFGS;
+    if (a.max_iterations)
+        o.dihedral.max_iterations = a.max_iterations;
+    if (a.energy_tol >= 0)
+        o.dihedral.energy_tol = a.energy_tol;
+    o.polish_mode = a.polish;
+    elsa_embed_result r;
+    if (!rc)
+        rc = elsa_mesh_copy(ctx, ref, &out);
+    if (!rc) {
+        rc = elsa_embed(ctx, t, L, beta, ref->X, &o, out->X, &r);
+        if (rc == ELSA_EINPUT)
+            elsa_error_prefix(ctx, "%s: ", a.lengths ? a.lengths : "the combined lengths");
+    }
+    if (rc) {
+        code = cli_fail("embed", ctx);
+    } else {
+        code = r.converged ? CLI_OK : CLI_NUMERIC;
+        if (r.converged || !a.strict) {
+            if (elsa_mesh_write(ctx, a.output, out, NULL) ||
+                (a.angles_out && cli_write_vector(ctx, a.angles_out, beta, t->E)))
+                code = cli_fail("embed", ctx);
+        }
+        if (!a.quiet && code != CLI_IO)
+            print_report(&a, t, &r);
+        fflush(stdout);
+        if (!r.converged)
+            fprintf(stderr, "elsa embed: the dihedral solve did not converge (stop: %s, closure "
+                    "energy %.3g)%s\n", elsa_stop_reason_name(r.dihedral.stop), r.closure_energy,
+                    a.strict ? "; nothing written (--strict)" : "; the mesh was written anyway");
+    }
+    elsa_mesh_free(&ref);
+    elsa_mesh_free(&out);
+    elsa_topology_free(&t);
+    free(L);
+    free(beta);
+    free(a.weights);
+    elsa_context_free(&ctx);
+    return code;
+}

@@ -1,0 +1,55 @@
+/* elsa interp: weighted combinations of lengths and bending angles. */
+#include "interp/combine.h"
+
+#include <math.h>
+
+double elsa_interp_unwrap(double a, double ref)
+{
+    return ref + remainder(a - ref, 2 * M_PI);
+}
+
+int elsa_interp_combine(elsa_context *ctx, int32_t E, int K, const double *const *L,
+                        const double *const *beta, const double *w, int squared, double *Lout,
+                        double *beta_out, elsa_combine_info *info)
+{
+    if (K < 1)
+        return elsa_error(ctx, ELSA_EUSAGE, "combine: no inputs");
+    double sum = 0;
+    for (int k = 0; k < K; k++) {
+        if (!isfinite(w[k]))
+            return elsa_error(ctx, ELSA_EUSAGE, "combine: weight %d is not finite", k);
+        sum += w[k];
+    }
+    if (fabs(sum - 1) > 1e-9)
+        return elsa_error(ctx, ELSA_EUSAGE, "combine: weights sum to %.12g, not 1", sum);
+    elsa_combine_info in = {0, 0, -1};
+    for (int32_t e = 0; e < E; e++) {
+        double s = 0;
+        for (int k = 0; k < K; k++)
+            s += w[k] * (squared ? L[k][e] * L[k][e] : L[k][e]);
+        Lout[e] = squared ? (s > 0 ? sqrt(s) : NAN) : s;
+        if (!(s > 0)) {
+            if (in.first_nonpositive < 0)
+                in.first_nonpositive = e;
+            in.nonpositive++;
+        }
+        if (!beta || !beta_out)
+            continue;
+        double ref = beta[0][e];
+        if (isnan(ref)) {
+            beta_out[e] = NAN;
+            continue;
+        }
+        double b = 0;
+        for (int k = 0; k < K; k++) {
+            double a = elsa_interp_unwrap(beta[k][e], ref);
+            in.unwrapped += fabs(a - beta[k][e]) > 1e-12;
+            b += w[k] * a;
+        }
+        b = remainder(b, 2 * M_PI);
+        beta_out[e] = b <= -M_PI ? b + 2 * M_PI : b;
+    }
+    if (info)
+        *info = in;
+    return ELSA_OK;
+}

@@ -1,0 +1,44 @@
+/* elsa interp: weighted combinations of shape points (edge lengths) and of
+ * their bending angles, the initial guess for embedding them.
+ *
+ * Lengths combine linearly: L = sum_k w_k L_k (or, with squared = 1,
+ * L = sqrt(sum_k w_k L_k^2), the paper's section-6 remedy for quad-diagonal
+ * meshes).  Bending angles live on a circle: each input's angle is first
+ * unwrapped to the representative nearest the first input's (so 3.1 and
+ * -3.1 average to pi, not 0), then combined with the same weights and
+ * wrapped back into (-pi, pi].  Boundary edges (NaN) stay NaN.
+ * Weights must sum to 1 (to 1e-9); negative weights extrapolate.
+ */
+#ifndef ELSA_INTERP_COMBINE_H
+#define ELSA_INTERP_COMBINE_H
+
+#include "core/context.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct elsa_combine_info {
+    int32_t unwrapped;   /* angle entries moved by 2 pi before averaging */
+    int32_t nonpositive; /* combined lengths (or squares) <= 0 */
+    int32_t first_nonpositive; /* the first such edge, -1 if none */
+} elsa_combine_info;
+
+/* Combines K >= 1 vectors of E entries: L[k] and beta[k] point to the k-th
+ * input (beta may be NULL: then beta_out is not written), w has K weights.
+ * Lout (E) receives the lengths; a combined length that is not positive is
+ * written as its signed value (sqrt of a non-positive square: NaN) and
+ * counted in info -- the caller decides to refuse or clamp.
+ * Errors: ELSA_EUSAGE when K < 1, or the weights do not sum to 1, or a
+ * weight is not finite. */
+ELSA_API int elsa_interp_combine(elsa_context *ctx, int32_t E, int K, const double *const *L,
+                                 const double *const *beta, const double *w, int squared,
+                                 double *Lout, double *beta_out, elsa_combine_info *info);
+
+/* The representative of angle a (radians) nearest to ref: a + 2 pi m. */
+ELSA_API double elsa_interp_unwrap(double a, double ref);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,432 @@
+/* elsa interp: sequences of in-between meshes (see sequence.h). */
+#include "interp/sequence.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "embed/closure.h"
+#include "interp/combine.h"
+#include "mesh/geometry.h"
+#include "mesh/rigid.h"
+
+struct elsa_interp {
+    const elsa_topology *t;
+    elsa_interp_options o;
+    int32_t K;
+    double *L_in, *beta_in, *X_in;  /* K x E, K x E, K x 3V (aligned to input 0) */
+    const double **Lp, **bp;        /* K pointers into L_in, beta_in */
+    elsa_embedder *emb;
+    elsa_reconstructor *recon;      /* key-frame mode only */
+    double seconds_analysis;
+    int closed;
+    /* the sequence */
+    elsa_interp_path *path;
+    int32_t next;                   /* next frame to produce */
+    int has_prev;                   /* X_prev holds frame next-1 */
+    double *X_prev;                 /* 3V: the previous frame's output */
+    int has_key;                    /* an embedded frame exists (beta_a, bc_a) */
+    int32_t key_a;                  /* the last embedded frame already output */
+    double *beta_a, *bc_a;          /* its output angles, its combined angles */
+    int32_t key_b;                  /* an embedded frame not yet output (-1: none) */
+    double *X_b, *beta_b, *bc_b;
+    elsa_interp_frame rep_b;
+    /* work */
+    double *L, *bc, *beta, *theta, *scratch;
+};
+
+elsa_interp_options elsa_interp_options_default(void)
+{
+    elsa_interp_options o;
+    memset(&o, 0, sizeof o);
+    o.mode = ELSA_INTERP_EMBED;
+    o.squared = 0;
+    o.keyframe_every = 1;
+    o.warm = ELSA_WARM_PREDICT;
+    o.clamp = 0;
+    o.clamp_margin = 1e-3;
+    o.align = 1;
+    o.embed = elsa_embed_options_default();
+    return o;
+}
+
+void elsa_interp_free(elsa_interp **sp)
+{
+    if (!sp || !*sp)
+        return;
+    elsa_interp *s = *sp;
+    elsa_embedder_free(&s->emb);
+    elsa_reconstructor_free(&s->recon);
+    elsa_interp_path_free(&s->path);
+    double *arrays[] = {s->L_in, s->beta_in, s->X_in, s->X_prev, s->beta_a, s->bc_a, s->X_b,
+                        s->beta_b, s->bc_b, s->L, s->bc, s->beta, s->theta, s->scratch};
+    for (size_t i = 0; i < sizeof arrays / sizeof *arrays; i++)
+        elsa_free(arrays[i]);
+    elsa_free(s->Lp);
+    elsa_free(s->bp);
+    elsa_free(s);
+    *sp = NULL;
+}
+
+int elsa_interp_alloc(elsa_context *ctx, const elsa_topology *t, int32_t K,
+                      const double *const *X, const elsa_interp_options *opts, elsa_interp **out)
+{
+    elsa_interp_options o = opts ? *opts : elsa_interp_options_default();
+    if (K < 1)
+        return elsa_error(ctx, ELSA_EUSAGE, "interp: no input meshes");
+    if (o.mode != ELSA_INTERP_EMBED && o.mode != ELSA_INTERP_VERTEX)
+        return elsa_error(ctx, ELSA_EUSAGE, "interp: unknown mode %d", o.mode);
+    if (o.keyframe_every < 1)
+        return elsa_error(ctx, ELSA_EUSAGE, "interp: key frames every %d frames (need >= 1)",
+                          o.keyframe_every);
+    if (o.warm < ELSA_WARM_PREDICT || o.warm > ELSA_WARM_NONE)
+        return elsa_error(ctx, ELSA_EUSAGE, "interp: unknown warm-start mode %d", o.warm);
+    if (o.clamp && !(o.clamp_margin > 0 && o.clamp_margin < 0.5))
+        return elsa_error(ctx, ELSA_EUSAGE, "interp: clamp margin %g not in (0, 0.5)",
+                          o.clamp_margin);
+    double t0 = elsa_now();
+    const size_t E = (size_t)t->E, V3 = 3 * (size_t)t->V, Kz = (size_t)K;
+    elsa_interp *s = elsa_malloc(ctx, 1, sizeof *s);
+    if (!s)
+        return ELSA_ENOMEM;
+    s->t = t;
+    s->o = o;
+    s->o.embed.align = o.align;
+    s->K = K;
+    s->key_b = -1;
+    s->closed = t->n_boundary_edges == 0;
+    s->L_in = elsa_malloc(ctx, Kz * E, sizeof(double));
+    s->beta_in = elsa_malloc(ctx, Kz * E, sizeof(double));
+    s->X_in = elsa_malloc(ctx, Kz * V3, sizeof(double));
+    s->Lp = elsa_malloc(ctx, Kz, sizeof *s->Lp);
+    s->bp = elsa_malloc(ctx, Kz, sizeof *s->bp);
+    s->X_prev = elsa_malloc(ctx, V3, sizeof(double));
+    s->X_b = elsa_malloc(ctx, V3, sizeof(double));
+    s->beta_a = elsa_malloc(ctx, E, sizeof(double));
+    s->bc_a = elsa_malloc(ctx, E, sizeof(double));
+    s->beta_b = elsa_malloc(ctx, E, sizeof(double));
+    s->bc_b = elsa_malloc(ctx, E, sizeof(double));
+    s->L = elsa_malloc(ctx, E, sizeof(double));
+    s->bc = elsa_malloc(ctx, E, sizeof(double));
+    s->beta = elsa_malloc(ctx, E, sizeof(double));
+    s->scratch = elsa_malloc(ctx, E, sizeof(double));
+    s->theta = elsa_malloc(ctx, 3 * (size_t)t->F, sizeof(double));
+    int rc = ELSA_OK;
+    if (!s->L_in || !s->beta_in || !s->X_in || !s->Lp || !s->bp || !s->X_prev || !s->X_b ||
+        !s->beta_a || !s->bc_a || !s->beta_b || !s->bc_b || !s->L || !s->bc || !s->beta ||
+        !s->scratch || !s->theta)
+        rc = ELSA_ENOMEM;
+    for (int32_t k = 0; !rc && k < K; k++) {
+        double *Lk = s->L_in + k * E, *Xk = s->X_in + k * V3;
+        memcpy(Xk, X[k], sizeof(double) * V3);
+        elsa_mesh_edge_lengths(t, Xk, Lk);
+        for (int32_t e = 0; e < t->E && !rc; e++)
+            if (!(Lk[e] > 0) || !isfinite(Lk[e]))
+                rc = elsa_error(ctx, ELSA_EINPUT, "input %d: edge %d (%d, %d) has length %g", k,
+                                e, t->edges[2 * e], t->edges[2 * e + 1], Lk[e]);
+        elsa_mesh_bending_angles(t, Xk, s->beta_in + k * E);
+        s->Lp[k] = Lk;
+        s->bp[k] = s->beta_in + k * E;
+        if (!rc && k > 0)
+            rc = elsa_rigid_align(ctx, t->V, Xk, s->X_in, NULL);
+    }
+    if (!rc && o.mode == ELSA_INTERP_EMBED)
+        rc = elsa_embedder_alloc(ctx, t, &s->o.embed, &s->emb);
+    if (!rc && o.mode == ELSA_INTERP_EMBED && o.keyframe_every > 1)
+        rc = elsa_reconstructor_alloc(ctx, t, &s->recon);
+    if (rc) {
+        elsa_interp_free(&s);
+        return rc;
+    }
+    s->seconds_analysis = elsa_now() - t0;
+    *out = s;
+    return ELSA_OK;
+}
+
+double elsa_interp_seconds_analysis(const elsa_interp *s)
+{
+    return s->seconds_analysis;
+}
+
+const double *elsa_interp_input_lengths(const elsa_interp *s, int32_t k)
+{
+    return s->L_in + (size_t)k * (size_t)s->t->E;
+}
+
+const double *elsa_interp_input_bending(const elsa_interp *s, int32_t k)
+{
+    return s->beta_in + (size_t)k * (size_t)s->t->E;
+}
+
+const double *elsa_interp_input_aligned(const elsa_interp *s, int32_t k)
+{
+    return s->X_in + (size_t)k * 3 * (size_t)s->t->V;
+}
+
+int elsa_interp_targets(elsa_context *ctx, elsa_interp *s, const double *w, double *L,
+                        double *beta, elsa_interp_frame *rep)
+{
+    const elsa_topology *t = s->t;
+    elsa_combine_info info;
+    int rc = elsa_interp_combine(ctx, t->E, s->K, s->Lp, beta ? s->bp : NULL, w, s->o.squared, L,
+                                 beta, &info);
+    if (rc)
+        return rc;
+    int32_t n_bad = 0;
+    char warning[320] = "";
+    /* the check names the first bad edge or face; keep its message */
+    if (elsa_mesh_lengths_check(ctx, t, L, &n_bad)) {
+        snprintf(warning, sizeof warning, "%s", elsa_context_message(ctx));
+        if (!s->o.clamp) {
+            if (rep) {
+                rep->bad_faces = n_bad;
+                rep->clamped_faces = 0;
+                snprintf(rep->warning, sizeof rep->warning, "%s", warning);
+            }
+            return elsa_error(ctx, ELSA_EINPUT, "%s (%d bad; --clamp clamps them)", warning,
+                              n_bad);
+        }
+        elsa_context_clear(ctx);
+    }
+    elsa_clamp_report cr = {0, -1, 0, 0, 0, 0};
+    if (n_bad) {
+        rc = elsa_interp_clamp(ctx, t, L, s->o.clamp_margin, &cr);
+        if (rc)
+            return rc;
+    }
+    if (rep) {
+        rep->bad_faces = n_bad ? (cr.bad_faces + cr.nonpositive) : 0;
+        rep->clamped_faces = cr.clamped_faces;
+        snprintf(rep->warning, sizeof rep->warning, "%s", warning);
+    }
+    return ELSA_OK;
+}
+
+int elsa_interp_start(elsa_context *ctx, elsa_interp *s, const elsa_interp_path *p)
+{
+    if (p->K != s->K)
+        return elsa_error(ctx, ELSA_EUSAGE, "interp: the path has %d weights per frame for %d "
+                          "input meshes", p->K, s->K);
+    int rc = elsa_interp_path_check(ctx, p, 1e-9);
+    if (rc)
+        return rc;
+    elsa_interp_path_free(&s->path);
+    rc = elsa_interp_path_alloc(ctx, p->n, p->K, &s->path);
+    if (rc)
+        return rc;
+    memcpy(s->path->w, p->w, sizeof(double) * (size_t)p->n * (size_t)p->K);
+    s->next = 0;
+    s->has_prev = 0;
+    s->has_key = 0;
+    s->key_a = -1;
+    s->key_b = -1;
+    return ELSA_OK;
+}
+
+static const double *frame_weights(const elsa_interp *s, int32_t i)
+{
+    return s->path->w + (size_t)i * (size_t)s->K;
+}
+
+static int is_key(const elsa_interp *s, int32_t i)
+{
+    return i % s->o.keyframe_every == 0 || i == s->path->n - 1;
+}
+
+/* Volume for closed meshes, NaN otherwise. */
+static double frame_volume(const elsa_interp *s, const double *X)
+{
+    return s->closed ? elsa_mesh_volume(s->t, X) : NAN;
+}
+
+static void frame_quality(const elsa_interp *s, const double *X, const double *L,
+                          elsa_interp_frame *r)
+{
+    elsa_embed_length_errors(s->t, X, L, &r->rms_rel, &r->max_rel, &r->rms_rel_edge,
+                             &r->max_rel_edge);
+    r->volume = frame_volume(s, X);
+}
+
+/* Embeds frame j into X (aligned to Xref), its output angles into beta_out
+ * and its combined input angles into bc_out; warm start from the last
+ * embedded frame (beta_a, bc_a) when there is one. */
+static int embed_frame(elsa_context *ctx, elsa_interp *s, int32_t j, const double *Xref,
+                       double *X, double *beta_out, double *bc_out, elsa_interp_frame *r)
+{
+    const elsa_topology *t = s->t;
+    double t0 = elsa_now();
+    int rc = elsa_interp_targets(ctx, s, frame_weights(s, j), s->L, s->bc, r);
+    if (rc)
+        return elsa_error_prefix(ctx, "frame %d: ", j);
+    /* beta_out and bc_out may be beta_a and bc_a themselves: elementwise */
+    for (int32_t e = 0; e < t->E; e++) {
+        if (!s->has_key || s->o.warm == ELSA_WARM_NONE || isnan(s->bc[e]))
+            beta_out[e] = s->bc[e];
+        else if (s->o.warm == ELSA_WARM_PREVIOUS)
+            beta_out[e] = s->beta_a[e];
+        else
+            beta_out[e] = s->beta_a[e] + remainder(s->bc[e] - s->bc_a[e], 2 * M_PI);
+        bc_out[e] = s->bc[e];
+    }
+    elsa_embed_result res;
+    rc = elsa_embedder_embed(ctx, s->emb, s->L, beta_out, Xref, X, &res);
+    if (rc)
+        return elsa_error_prefix(ctx, "frame %d: ", j);
+    r->index = j;
+    r->kind = ELSA_FRAME_KEY;
+    r->closure_energy = res.closure_energy;
+    r->rms_rel = res.rms_rel;
+    r->max_rel = res.max_rel;
+    r->rms_rel_edge = res.rms_rel_edge;
+    r->max_rel_edge = res.max_rel_edge;
+    r->flipped = res.flipped;
+    r->align_rms = res.align_rms;
+    r->volume = frame_volume(s, X);
+    r->converged = res.converged;
+    r->stop = res.dihedral.stop;
+    r->iterations = res.dihedral.iterations;
+    r->polished = res.polished;
+    r->seconds = elsa_now() - t0;
+    return ELSA_OK;
+}
+
+/* The bending angles of fill frame i between key frames a and b. */
+static int fill_frame(elsa_context *ctx, elsa_interp *s, int32_t i, double *X,
+                      elsa_interp_frame *r)
+{
+    const elsa_topology *t = s->t;
+    double t0 = elsa_now();
+    int rc = elsa_interp_targets(ctx, s, frame_weights(s, i), s->L, NULL, r);
+    if (rc)
+        return elsa_error_prefix(ctx, "frame %d: ", i);
+    double sb = (double)(i - s->key_a) / (double)(s->key_b - s->key_a);
+    double w[2] = {1 - sb, sb};
+    const double *Lk[2] = {s->L, s->L}, *bk[2] = {s->beta_a, s->beta_b};
+    rc = elsa_interp_combine(ctx, t->E, 2, Lk, bk, w, 0, s->scratch, s->beta, NULL);
+    if (!rc)
+        rc = elsa_reconstruct(ctx, s->recon, s->L, s->beta, X, NULL);
+    if (!rc && s->o.align)
+        rc = elsa_rigid_align(ctx, t->V, X, s->X_prev, &r->align_rms);
+    if (rc)
+        return elsa_error_prefix(ctx, "frame %d: ", i);
+    for (int32_t k = 0; k < 3 * t->V; k++)
+        if (!isfinite(X[k]))
+            return elsa_error(ctx, ELSA_ENUMERIC, "frame %d: reconstruction produced a "
+                              "non-finite position (vertex %d)", i, k / 3);
+    r->index = i;
+    r->kind = ELSA_FRAME_FILL;
+    elsa_mesh_corner_angles(t, s->L, s->theta);
+    r->closure_energy = elsa_closure_energy(t, s->theta, s->beta, NULL);
+    frame_quality(s, X, s->L, r);
+    r->flipped = elsa_embed_flipped_faces(t, X, s->X_prev);
+    if (!s->o.align)
+        r->align_rms = -1;
+    r->converged = 1;
+    r->stop = -1;
+    r->seconds = elsa_now() - t0;
+    return ELSA_OK;
+}
+
+static int vertex_frame(elsa_context *ctx, elsa_interp *s, int32_t i, double *X,
+                        elsa_interp_frame *r)
+{
+    const elsa_topology *t = s->t;
+    double t0 = elsa_now();
+    const double *w = frame_weights(s, i);
+    int rc = elsa_interp_targets(ctx, s, w, s->L, NULL, r);
+    if (rc)
+        return elsa_error_prefix(ctx, "frame %d: ", i);
+    const size_t V3 = 3 * (size_t)t->V;
+    for (size_t c = 0; c < V3; c++) {
+        double x = 0;
+        for (int32_t k = 0; k < s->K; k++)
+            x += w[k] * s->X_in[(size_t)k * V3 + c];
+        X[c] = x;
+    }
+    r->index = i;
+    r->kind = ELSA_FRAME_VERTEX;
+    elsa_mesh_corner_angles(t, s->L, s->theta);
+    elsa_mesh_bending_angles(t, X, s->beta);
+    r->closure_energy = elsa_closure_energy(t, s->theta, s->beta, NULL);
+    frame_quality(s, X, s->L, r);
+    r->flipped = elsa_embed_flipped_faces(t, X, s->has_prev ? s->X_prev : s->X_in);
+    r->align_rms = -1;
+    r->converged = 1;
+    r->stop = -1;
+    r->seconds = elsa_now() - t0;
+    return ELSA_OK;
+}
+
+int elsa_interp_next(elsa_context *ctx, elsa_interp *s, double *X, double *L,
+                     elsa_interp_frame *rep)
+{
+    if (!s->path)
+        return elsa_error(ctx, ELSA_EUSAGE, "interp: no sequence started");
+    if (s->next >= s->path->n)
+        return elsa_error(ctx, ELSA_EUSAGE, "interp: all %d frames produced", s->path->n);
+    const elsa_topology *t = s->t;
+    const size_t E = (size_t)t->E, V3 = 3 * (size_t)t->V;
+    int32_t i = s->next++;
+    elsa_interp_frame r;
+    memset(&r, 0, sizeof r);
+    r.index = i;
+    r.flipped = -1;
+    r.align_rms = -1;
+    r.volume = NAN;
+    r.stop = -1;
+    const double *Xref = s->has_prev ? s->X_prev : s->X_in;
+    int rc = ELSA_OK;
+    if (s->o.mode == ELSA_INTERP_VERTEX) {
+        rc = vertex_frame(ctx, s, i, X, &r);
+    } else if (s->o.keyframe_every == 1) {
+        rc = embed_frame(ctx, s, i, Xref, X, s->beta_a, s->bc_a, &r);
+        if (!rc)
+            s->has_key = 1;
+    } else if (is_key(s, i) && s->key_b != i) {
+        /* a key frame reached without fills before it (frame 0) */
+        rc = embed_frame(ctx, s, i, Xref, X, s->beta_a, s->bc_a, &r);
+        if (!rc) {
+            s->has_key = 1;
+            s->key_a = i;
+        }
+    } else if (is_key(s, i)) {
+        /* the pending key frame, embedded earlier: realign it to the previous frame */
+        double t0 = elsa_now();
+        memcpy(X, s->X_b, sizeof(double) * V3);
+        r = s->rep_b;
+        if (s->o.align && s->has_prev)
+            rc = elsa_rigid_align(ctx, t->V, X, s->X_prev, &r.align_rms);
+        if (s->has_prev)
+            r.flipped = elsa_embed_flipped_faces(t, X, s->X_prev);
+        r.seconds += elsa_now() - t0;
+        memcpy(s->beta_a, s->beta_b, sizeof(double) * E);
+        memcpy(s->bc_a, s->bc_b, sizeof(double) * E);
+        s->key_a = i;
+        s->key_b = -1;
+    } else {
+        int32_t b = (i / s->o.keyframe_every + 1) * s->o.keyframe_every;
+        if (b > s->path->n - 1)
+            b = s->path->n - 1;
+        if (s->key_b != b) {
+            /* embed the next key frame now, warm-started from key frame a */
+            memset(&s->rep_b, 0, sizeof s->rep_b);
+            rc = embed_frame(ctx, s, b, s->X_prev, s->X_b, s->beta_b, s->bc_b, &s->rep_b);
+            if (!rc)
+                s->key_b = b;
+        }
+        if (!rc)
+            rc = fill_frame(ctx, s, i, X, &r);
+    }
+    if (rc) {
+        if (rep)
+            *rep = r;
+        return rc;
+    }
+    memcpy(s->X_prev, X, sizeof(double) * V3);
+    s->has_prev = 1;
+    if (L) /* the targets of this frame (recomputed: cheap, E K operations) */
+        rc = elsa_interp_targets(ctx, s, frame_weights(s, i), L, NULL, NULL);
+    if (rep)
+        *rep = r;
+    return rc;
+}

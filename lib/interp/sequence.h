@@ -1,0 +1,153 @@
+/* elsa interp: sequences of in-between meshes -- K >= 2 input meshes of one
+ * connectivity, a path of weights (interp/path.h), one mesh per frame.
+ *
+ * Frame i's targets are the combination of the inputs' edge lengths with the
+ * path's weights w_i (interp/combine.h; squared lengths with opts.squared),
+ * and its initial guess the combination of their bending angles (circularly
+ * unwrapped).  Targets that leave the triangle inequalities (extrapolation)
+ * are refused (ELSA_EINPUT naming the frame and the face) or clamped
+ * (interp/clamp.h) as opts.clamp says.
+ *
+ * Modes:
+ *  - embed (default): every frame's targets are embedded with ONE
+ *    elsa_embedder (analysis and factorisations reused across frames).  The
+ *    dihedral solve of frame i starts from frame i-1's output bending angles
+ *    (warm start; opts.warm) and the result is rigidly aligned to frame i-1's
+ *    mesh, so the sequence neither drifts nor spins.  Frame 0 is aligned to
+ *    the first input.
+ *  - key frames (opts.keyframe_every = k > 1): only frames 0, k, 2k, ... and
+ *    the last are embedded (warm-started from the previous key frame);
+ *    the frames between two key frames a < b get the bending angles
+ *    interpolated (on the circle) between the two key frames' output angles,
+ *    with s = (i - a) / (b - a), and their own target lengths, and are made
+ *    by the linear reconstruction alone (embed/reconstruct.h, no closure
+ *    solve, no polish) and aligned to the previous frame.  For a linear path
+ *    without squared lengths the frame's targets are exactly the
+ *    interpolation of the key frames' targets.
+ *  - vertex (opts.mode = ELSA_INTERP_VERTEX, for comparison): inputs 1..K-1
+ *    rigidly aligned to input 0 once, then X_i = sum_k w_ik X_k exactly; no
+ *    per-frame alignment.
+ *
+ * Quality of every frame is measured against that frame's targets (DESIGN.md
+ * section 4, the paper's Fig. 12), in every mode.
+ *
+ * Usage: elsa_interp_alloc, then elsa_interp_start(path), then
+ * elsa_interp_next once per frame (frames come out in order, 0..n-1).
+ */
+#ifndef ELSA_INTERP_SEQUENCE_H
+#define ELSA_INTERP_SEQUENCE_H
+
+#include "embed/embedder.h"
+#include "interp/clamp.h"
+#include "interp/path.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+enum elsa_interp_mode {
+    ELSA_INTERP_EMBED = 0,  /* edge-length interpolation (default) */
+    ELSA_INTERP_VERTEX = 1  /* linear interpolation of aligned positions */
+};
+
+enum elsa_interp_warm {
+    ELSA_WARM_PREDICT = 0,  /* previous frame's output angles plus the change of
+                               the combined input angles between the two frames
+                               (default: tracks the inputs' own flex on open
+                               meshes, where lengths leave a family of shapes) */
+    ELSA_WARM_PREVIOUS = 1, /* previous frame's output angles as they are */
+    ELSA_WARM_NONE = 2      /* every frame from the combined input angles (cold) */
+};
+
+typedef struct elsa_interp_options {
+    int mode;               /* enum elsa_interp_mode, default EMBED */
+    int squared;            /* combine squared lengths (default 0) */
+    int32_t keyframe_every; /* embed every k-th frame (default 1: all) */
+    int warm;               /* enum elsa_interp_warm, default PREDICT */
+    int clamp;              /* 0: refuse bad targets (default); 1: clamp them */
+    double clamp_margin;    /* interp/clamp.h margin, default 1e-3 */
+    int align;              /* align each frame to the previous (default 1) */
+    elsa_embed_options embed; /* the embedder's options (embed/embedder.h) */
+} elsa_interp_options;
+
+ELSA_API elsa_interp_options elsa_interp_options_default(void);
+
+enum elsa_frame_kind {
+    ELSA_FRAME_KEY = 0,    /* embedded (closure solve + reconstruction + polish) */
+    ELSA_FRAME_FILL = 1,   /* reconstruction from interpolated key-frame angles */
+    ELSA_FRAME_VERTEX = 2  /* vertex interpolation */
+};
+
+typedef struct elsa_interp_frame {
+    int32_t index;          /* frame number 0..n-1 */
+    int kind;               /* enum elsa_frame_kind */
+    double closure_energy;  /* key: the dihedral solve's (the paper's Table 1);
+                               fill: of the interpolated angles; vertex: of the
+                               mesh's own angles -- all with the target corners */
+    double rms_rel, max_rel, rms_rel_edge; /* against this frame's targets */
+    int32_t max_rel_edge;
+    int32_t flipped;        /* faces flipped against the previous frame (frame 0:
+                               against input 0) */
+    double volume;          /* signed volume (closed meshes), NaN when open */
+    double align_rms;       /* RMS distance to the previous frame after alignment */
+    int32_t bad_faces;      /* target faces outside the triangle inequalities */
+    int32_t clamped_faces;  /* of them, faces clamped (opts.clamp) */
+    int converged;          /* key: the dihedral solve converged; else 1 */
+    int stop;               /* key: enum elsa_stop_reason; else -1 */
+    int iterations;         /* key: dihedral steps; else 0 */
+    int polished;           /* key: the polish ran */
+    double seconds;         /* wall time spent on this frame */
+    char warning[320];      /* "" or the first triangle-inequality violation */
+} elsa_interp_frame;
+
+typedef struct elsa_interp elsa_interp;
+
+/* Sets up interpolation of K >= 1 meshes with positions X[k] (V x 3 each,
+ * all of topology t; t and X are copied or read here only, except t, which
+ * is kept by reference and must outlive the object).  Computes the inputs'
+ * lengths and bending angles, aligns the inputs for vertex mode, and (embed
+ * mode) analyses the topology once for the embedder (and, with key frames,
+ * the reconstructor).  opts may be NULL.  Errors: ELSA_EUSAGE (bad
+ * options), ELSA_EINPUT (an input with a zero-length edge, named), the
+ * embedder's errors, ELSA_ENOMEM. */
+ELSA_API int elsa_interp_alloc(elsa_context *ctx, const elsa_topology *t, int32_t K,
+                               const double *const *X, const elsa_interp_options *opts,
+                               elsa_interp **out);
+
+/* Frees *s, sets *s = NULL; NULL-safe. */
+ELSA_API void elsa_interp_free(elsa_interp **s);
+
+/* The targets of one weight vector w (K weights summing to 1): lengths L
+ * (E) and the combined bending angles beta (E, NaN on the boundary; may be
+ * NULL), refused or clamped per the options; rep (may be NULL) receives
+ * bad_faces, clamped_faces and warning.  Errors: ELSA_EUSAGE (weights),
+ * ELSA_EINPUT ("face f (a b c): side ... violates the triangle inequality"
+ * when refused). */
+ELSA_API int elsa_interp_targets(elsa_context *ctx, elsa_interp *s, const double *w, double *L,
+                                 double *beta, elsa_interp_frame *rep);
+
+/* Starts a sequence along path p (p->K must equal K; p is copied).  Errors:
+ * ELSA_EUSAGE. */
+ELSA_API int elsa_interp_start(elsa_context *ctx, elsa_interp *s, const elsa_interp_path *p);
+
+/* Produces the next frame: its positions X (V x 3), rep (may be NULL) and,
+ * when L is non-NULL, its target lengths (E).  Returns ELSA_OK, ELSA_EUSAGE
+ * after the last frame or before start, ELSA_EINPUT for refused targets
+ * (the message names the frame and face; the sequence may be continued
+ * with the next frame), ELSA_ENUMERIC when a solve broke down. */
+ELSA_API int elsa_interp_next(elsa_context *ctx, elsa_interp *s, double *X, double *L,
+                              elsa_interp_frame *rep);
+
+/* Seconds spent in the one-time analysis at elsa_interp_alloc. */
+ELSA_API double elsa_interp_seconds_analysis(const elsa_interp *s);
+
+/* The inputs' lengths (E) and bending angles (E) of input k, and its
+ * positions aligned to input 0 (V x 3; input 0 itself as given). */
+ELSA_API const double *elsa_interp_input_lengths(const elsa_interp *s, int32_t k);
+ELSA_API const double *elsa_interp_input_bending(const elsa_interp *s, int32_t k);
+ELSA_API const double *elsa_interp_input_aligned(const elsa_interp *s, int32_t k);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,333 @@
+/* The embedder: re-embedding reproduces meshes, open meshes give the flex
+ * nearest the guess, the reusable object, the baseline, every refusal. */
+#include "testutil.h"
+
+#include <math.h>
+#include <string.h>
+
+typedef struct fixture {
+    elsa_mesh *m;
+    elsa_topology *t;
+    double *L, *beta, *X;
+} fixture;
+
+static fixture fixture_of(elsa_mesh *m)
+{
+    fixture f = {m, NULL, NULL, NULL, NULL};
+    assert_int_equal(elsa_topology_alloc(NULL, m->V, m->F, m->faces, &f.t), ELSA_OK);
+    f.L = malloc(sizeof(double) * f.t->E);
+    f.beta = malloc(sizeof(double) * f.t->E);
+    f.X = malloc(sizeof(double) * 3 * f.t->V);
+    elsa_mesh_edge_lengths(f.t, m->X, f.L);
+    elsa_mesh_bending_angles(f.t, m->X, f.beta);
+    return f;
+}
+
+static void fixture_free(fixture *f)
+{
+    elsa_topology_free(&f->t);
+    elsa_mesh_free(&f->m);
+    free(f->L);
+    free(f->beta);
+    free(f->X);
+}
+
+static elsa_mesh *ellipsoid(int sub, double jitter)
+{
+    elsa_mesh *m = tu_icosphere(sub);
+    for (int32_t i = 0; i < m->V; i++) {
+        m->X[3 * i] *= 2.385;
+        m->X[3 * i + 2] *= 0.71;
+    }
+    if (jitter > 0)
+        tu_jitter(m, jitter, 17);
+    return m;
+}
+
+/* Guess = true angles + uniform noise of amplitude amp on interior edges. */
+static double *perturbed(const fixture *f, double amp, uint64_t seed)
+{
+    double *b = malloc(sizeof(double) * f->t->E);
+    for (int32_t e = 0; e < f->t->E; e++)
+        b[e] = f->beta[e] + amp * (2 * tu_uniform(&seed) - 1);
+    return b;
+}
+
+static double max_angle_diff(const fixture *f, const double *b)
+{
+    double d = 0;
+    for (int32_t e = 0; e < f->t->E; e++)
+        if (!isnan(f->beta[e]))
+            d = fmax(d, fabs(remainder(b[e] - f->beta[e], 2 * M_PI)));
+    return d;
+}
+
+static double diameter(const elsa_mesh *m)
+{
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (int32_t i = 0; i < m->V; i++)
+        for (int k = 0; k < 3; k++) {
+            lo[k] = fmin(lo[k], m->X[3 * i + k]);
+            hi[k] = fmax(hi[k], m->X[3 * i + k]);
+        }
+    return sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+                (hi[2] - lo[2]) * (hi[2] - lo[2]));
+}
+
+/* Embeds f's own lengths from guess b; checks the mesh comes back. */
+static void expect_reembedding(fixture *f, double *b, double angle_tol, const char *what)
+{
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_embed_result r;
+    int rc = elsa_embed(ctx, f->t, f->L, b, f->m->X, NULL, f->X, &r);
+    if (rc)
+        print_message("%s: %s\n", what, elsa_context_message(ctx));
+    assert_int_equal(rc, ELSA_OK);
+    double size = diameter(f->m);
+    double dbeta = max_angle_diff(f, b);
+    if (!(r.closure_energy < 1e-20 && r.max_rel < 1e-9 && r.align_rms < 1e-9 * size &&
+          dbeta < angle_tol))
+        print_message("%s: energy %.3g (stop %s after %d) max_rel %.3g align %.3g (size %.3g) "
+                      "max angle error %.3g\n", what, r.closure_energy,
+                      elsa_stop_reason_name(r.dihedral.stop), r.dihedral.iterations, r.max_rel,
+                      r.align_rms, size, dbeta);
+    assert_true(r.converged);
+    assert_true(r.closure_energy < 1e-20);
+    assert_true(r.closure_energy_final < 1e-18);
+    assert_true(r.max_rel < 1e-9);
+    assert_true(r.align_rms < 1e-9 * size); /* the original, up to a rigid motion */
+    assert_int_equal(r.flipped, 0);
+    assert_true(dbeta < angle_tol);
+    /* not the mirror image: same sign of volume, same angles */
+    assert_true(elsa_mesh_volume(f->t, f->X) * elsa_mesh_volume(f->t, f->m->X) > 0);
+    elsa_context_free(&ctx);
+}
+
+static void test_closed_from_own_angles(void **s)
+{
+    (void)s;
+    fixture f = fixture_of(ellipsoid(3, 0.01));
+    double *b = perturbed(&f, 0.0, 1);
+    expect_reembedding(&f, b, 1e-8, "closed, exact guess");
+    free(b);
+    fixture_free(&f);
+}
+
+static void test_closed_from_perturbed_angles(void **s)
+{
+    (void)s;
+    fixture f = fixture_of(ellipsoid(3, 0.002));
+    double *b = perturbed(&f, 0.05, 2);
+    expect_reembedding(&f, b, 1e-8, "closed, 0.05 rad guess");
+    free(b);
+    fixture_free(&f);
+}
+
+static void test_lbfgs_baseline_converges(void **s)
+{
+    (void)s;
+    fixture f = fixture_of(ellipsoid(2, 0.01));
+    double *b = perturbed(&f, 0.01, 3);
+    elsa_embed_options o = elsa_embed_options_default();
+    o.dihedral.method = ELSA_DIHEDRAL_LBFGS;
+    elsa_embed_result r;
+    assert_int_equal(elsa_embed(NULL, f.t, f.L, b, f.m->X, &o, f.X, &r), ELSA_OK);
+    assert_true(r.dihedral.energy < 1e-12);
+    assert_true(r.dihedral.energy < r.dihedral.energy_initial);
+    assert_int_equal(r.dihedral.factorizations, 0);
+    assert_true(r.dihedral.time_to_1e6 >= 0);
+    free(b);
+    fixture_free(&f);
+}
+
+/* An open surface is flexible: from its own angles it comes back exactly;
+ * from perturbed ones closure and lengths are met and the result is a flex
+ * at least as near the guess as the original is. */
+static void test_open_mesh(void **s)
+{
+    (void)s;
+    fixture f = fixture_of(tu_grid(12, 10));
+    double *b = perturbed(&f, 0.0, 4);
+    expect_reembedding(&f, b, 1e-8, "open, exact guess");
+    free(b);
+    b = perturbed(&f, 0.05, 5);
+    double *guess = malloc(sizeof(double) * f.t->E);
+    memcpy(guess, b, sizeof(double) * f.t->E);
+    elsa_embed_result r;
+    assert_int_equal(elsa_embed(NULL, f.t, f.L, b, f.m->X, NULL, f.X, &r), ELSA_OK);
+    assert_true(r.closure_energy < 1e-20);
+    assert_true(r.max_rel < 1e-9);
+    double to_guess = 0, true_to_guess = 0;
+    for (int32_t e = 0; e < f.t->E; e++)
+        if (!isnan(guess[e])) {
+            to_guess += (b[e] - guess[e]) * (b[e] - guess[e]);
+            true_to_guess += (f.beta[e] - guess[e]) * (f.beta[e] - guess[e]);
+        }
+    assert_true(sqrt(to_guess) <= sqrt(true_to_guess));
+    free(guess);
+    free(b);
+    fixture_free(&f);
+}
+
+/* One embedder, many targets: identical to one-shot calls; reports the
+ * analysis once. */
+static void test_reusable_embedder(void **s)
+{
+    (void)s;
+    fixture f = fixture_of(ellipsoid(2, 0.02));
+    elsa_mesh *g = ellipsoid(2, 0.0);
+    double *L2 = malloc(sizeof(double) * f.t->E), *X2 = malloc(sizeof(double) * 3 * f.t->V);
+    elsa_mesh_edge_lengths(f.t, g->X, L2);
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_embedder *emb = NULL;
+    assert_int_equal(elsa_embedder_alloc(ctx, f.t, NULL, &emb), ELSA_OK);
+    const double *targets[3] = {f.L, L2, f.L};
+    for (int k = 0; k < 3; k++) {
+        double *b1 = perturbed(&f, 0.01, 6), *b2 = perturbed(&f, 0.01, 6);
+        elsa_embed_result r1, r2;
+        assert_int_equal(elsa_embedder_embed(ctx, emb, targets[k], b1, f.m->X, f.X, &r1), ELSA_OK);
+        assert_int_equal(elsa_embed(ctx, f.t, targets[k], b2, f.m->X, NULL, X2, &r2), ELSA_OK);
+        assert_memory_equal(f.X, X2, sizeof(double) * 3 * f.t->V);
+        assert_memory_equal(b1, b2, sizeof(double) * f.t->E);
+        assert_true(r1.max_rel < 1e-9);
+        assert_int_equal(r1.dihedral.iterations, r2.dihedral.iterations);
+        free(b1);
+        free(b2);
+    }
+    elsa_embedder_free(&emb);
+    assert_null(emb);
+    elsa_embedder_free(&emb);
+    elsa_context_free(&ctx);
+    free(L2);
+    free(X2);
+    elsa_mesh_free(&g);
+    fixture_free(&f);
+}
+
+/* The midpoint of two different shapes is not exactly realisable: the
+ * embedder still produces a mesh, polishes it and reports the errors. */
+static void test_unrealisable_midpoint(void **s)
+{
+    (void)s;
+    fixture f = fixture_of(ellipsoid(2, 0.0));
+    elsa_mesh *g = ellipsoid(2, 0.08);
+    double *Lg = malloc(sizeof(double) * f.t->E), *bg = malloc(sizeof(double) * f.t->E);
+    elsa_mesh_edge_lengths(f.t, g->X, Lg);
+    elsa_mesh_bending_angles(f.t, g->X, bg);
+    double *Lm = malloc(sizeof(double) * f.t->E), *bm = malloc(sizeof(double) * f.t->E);
+    const double *L[2] = {f.L, Lg}, *B[2] = {f.beta, bg};
+    double w[2] = {0.5, 0.5};
+    assert_int_equal(elsa_interp_combine(NULL, f.t->E, 2, L, B, w, 0, Lm, bm, NULL), ELSA_OK);
+    elsa_embed_result r;
+    assert_int_equal(elsa_embed(NULL, f.t, Lm, bm, f.m->X, NULL, f.X, &r), ELSA_OK);
+    double rms, mx;
+    elsa_embed_length_errors(f.t, f.X, Lm, &rms, &mx, NULL, NULL);
+    assert_double_equal(rms, r.rms_rel, 1e-15);
+    assert_double_equal(mx, r.max_rel, 1e-15);
+    assert_true(r.max_rel < 0.05);
+    assert_true(r.rms_rel < 0.005);
+    if (r.polished) /* the polish never makes the fit worse */
+        assert_true(r.polish.objective <= r.polish.objective_initial);
+    free(Lg);
+    free(bg);
+    free(Lm);
+    free(bm);
+    elsa_mesh_free(&g);
+    fixture_free(&f);
+}
+
+static void test_refusals(void **s)
+{
+    (void)s;
+    fixture f = fixture_of(tu_icosahedron());
+    elsa_context *ctx = elsa_context_alloc();
+    double *L = malloc(sizeof(double) * f.t->E);
+    memcpy(L, f.L, sizeof(double) * f.t->E);
+    L[3] = -1.0;
+    assert_int_equal(elsa_embed(ctx, f.t, L, NULL, NULL, NULL, f.X, NULL), ELSA_EINPUT);
+    assert_non_null(strstr(elsa_context_message(ctx), "edge 3"));
+    L[3] = NAN;
+    assert_int_equal(elsa_embed(ctx, f.t, L, NULL, NULL, NULL, f.X, NULL), ELSA_EINPUT);
+    assert_non_null(strstr(elsa_context_message(ctx), "edge 3"));
+    L[3] = 10.0; /* breaks the triangle inequality of its two faces */
+    assert_int_equal(elsa_embed(ctx, f.t, L, NULL, NULL, NULL, f.X, NULL), ELSA_EINPUT);
+    assert_non_null(strstr(elsa_context_message(ctx), "triangle inequality"));
+    assert_non_null(strstr(elsa_context_message(ctx), "face "));
+    free(L);
+    /* a single triangle has no bending angle to solve for */
+    const int32_t tri[3] = {0, 1, 2};
+    elsa_topology *t = NULL;
+    assert_int_equal(elsa_topology_alloc(NULL, 3, 1, tri, &t), ELSA_OK);
+    elsa_embedder *emb = NULL;
+    assert_int_equal(elsa_embedder_alloc(ctx, t, NULL, &emb), ELSA_EINPUT);
+    assert_null(emb);
+    assert_non_null(strstr(elsa_context_message(ctx), "no interior"));
+    elsa_topology_free(&t);
+    elsa_context_free(&ctx);
+    fixture_free(&f);
+}
+
+/* Every allocation failure in the embedder's analysis returns ENOMEM and
+ * leaks nothing (the sanitizer build checks). */
+static void test_allocation_failures(void **s)
+{
+    (void)s;
+    fixture f = fixture_of(ellipsoid(1, 0.0));
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_embedder *emb = NULL;
+    elsa_context_fail_allocation(ctx, 0, 0);
+    assert_int_equal(elsa_embedder_alloc(ctx, f.t, NULL, &emb), ELSA_OK);
+    elsa_embedder_free(&emb);
+    long n = elsa_context_fail_allocation(ctx, 0, 0);
+    for (long i = 1; i <= n; i++) {
+        elsa_context_fail_allocation(ctx, i, 0);
+        int rc = elsa_embedder_alloc(ctx, f.t, NULL, &emb);
+        assert_int_equal(rc, ELSA_ENOMEM);
+        assert_null(emb);
+    }
+    elsa_context_fail_allocation(ctx, 0, 0);
+    elsa_context_free(&ctx);
+    fixture_free(&f);
+}
+
+/* Real meshes (skipped without the shared data): their own lengths from
+ * their own angles, and from a 1e-3 rad perturbation, give them back. */
+static void test_real_meshes(void **s)
+{
+    (void)s;
+    static const char *files[] = {"hand-gestures/0.off", "spot/spot.obj", "cactus/cactus0.ply"};
+    char path[4096];
+    TU_REQUIRE_DATA("hand-gestures/0.off", path);
+    for (size_t i = 0; i < sizeof files / sizeof *files; i++) {
+        if (!tu_data_path(files[i], path, sizeof path))
+            continue;
+        elsa_mesh *m = NULL;
+        assert_int_equal(elsa_mesh_read(NULL, path, NULL, &m, NULL), ELSA_OK);
+        fixture f = fixture_of(m);
+        double *b = perturbed(&f, 0.0, 8);
+        expect_reembedding(&f, b, 1e-8, files[i]);
+        free(b);
+        /* near-flexible real meshes: an energy of 1e-25 still leaves the
+         * angles ~1e-7 uncertain (smallest singular value of J ~1e-6) */
+        b = perturbed(&f, 1e-3, 9);
+        expect_reembedding(&f, b, 1e-5, files[i]);
+        free(b);
+        fixture_free(&f);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_closed_from_own_angles),
+        cmocka_unit_test(test_closed_from_perturbed_angles),
+        cmocka_unit_test(test_lbfgs_baseline_converges),
+        cmocka_unit_test(test_open_mesh),
+        cmocka_unit_test(test_reusable_embedder),
+        cmocka_unit_test(test_unrealisable_midpoint),
+        cmocka_unit_test(test_refusals),
+        cmocka_unit_test(test_allocation_failures),
+        cmocka_unit_test(test_real_meshes),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

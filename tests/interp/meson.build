@@ -1,0 +1,1 @@
+elsa_tests += [['interp_combine', files('test_combine.c'), ['unit', 'interp']]]
