@@ -11,3 +11,22 @@ bench_import_exe = executable('bench_import', files('bench_import.c'),
   dependencies : elsa_dep)
 benchmark('store_import_600', bench_import_exe, timeout : 1800,
   env : {'ELSA_DATA' : data_dir})
+
+# bench_interp: 100-frame sequences, full / key frames / vertex / the floor
+# (issue 6: max_rel < 5 %, rms_rel < 0.5 %, 100 frames of 10k vertices < 60 s)
+bench_interp_exe = executable('bench_interp', files('bench_interp.c'),
+  dependencies : elsa_synth_dep)
+benchmark('interp_sequences', bench_interp_exe, timeout : 1800,
+  env : {'ELSA_DATA' : data_dir})
+
+# bench_embed: the embedder at the paper's sizes, Gauss-Newton against the
+# L-BFGS baseline in the same run (issue 4)
+bench_embed_exe = executable('bench_embed', files('bench_embed.c'),
+  dependencies : [elsa_dep, elsa_synth_dep])
+benchmark('embed_paper_sizes', bench_embed_exe, timeout : 3600)
+
+# fig11_conformal: spot and a closed-off synthetic face morphing into spheres
+# (issue 10): frames as OBJ, CSV/Markdown per-frame quality, contact sheet.
+#   build/analysis/fig11_conformal OUTDIR [STEPS]
+fig11_conformal_exe = executable('fig11_conformal', files('fig11_conformal.c'),
+  dependencies : elsa_synth_dep)

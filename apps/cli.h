@@ -70,6 +70,11 @@ int elsa_cmd_export(int argc, char **argv);
 int cli_is_store(const char *path);
 int cli_info_store(int n, char **paths, int json);
 int elsa_cmd_synth(int argc, char **argv);
+int elsa_cmd_render(int argc, char **argv);
+int elsa_cmd_plot(int argc, char **argv);
 int elsa_cmd_embed(int argc, char **argv);
+int elsa_cmd_interp(int argc, char **argv);
+int elsa_cmd_conformal(int argc, char **argv);
+int elsa_cmd_close_holes(int argc, char **argv);
 
 #endif

@@ -16,7 +16,12 @@ static const command commands[] = {
     {"import", elsa_cmd_import, "import meshes of one connectivity into a shape-space store"},
     {"export", elsa_cmd_export, "write a stored mesh, its lengths or a result back out"},
     {"synth", elsa_cmd_synth, "generate synthetic mesh sets with known truth"},
+    {"render", elsa_cmd_render, "draw meshes into a PNG: shaded views, colour maps, contact sheets"},
+    {"plot", elsa_cmd_plot, "plot a CSV table with gnuplot: scatter, lines, bars, heat map"},
     {"embed", elsa_cmd_embed, "realise edge lengths as a mesh (the embedder)"},
+    {"interp", elsa_cmd_interp, "in-betweens and sequences from a few meshes (edge-length interpolation)"},
+    {"conformal", elsa_cmd_conformal, "conformal map of a genus-0 mesh to the sphere, as a morph"},
+    {"close-holes", elsa_cmd_close_holes, "close the boundary loops of a mesh with fans"},
 };
 
 static void usage(FILE *f)

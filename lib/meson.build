@@ -12,8 +12,11 @@ subdir('linalg')
 subdir('mesh')
 subdir('io')
 subdir('embed')
+subdir('conformal')
 subdir('interp')
 subdir('store')
+subdir('procrustes')
+subdir('render')
 
 elsa_build_args = ['-DELSA_BUILDING', '-fvisibility=hidden']
 if lbfgs_dep.found()

@@ -19,10 +19,13 @@ subdir('core')
 subdir('mesh')
 subdir('io')
 subdir('embed')
+subdir('conformal')
 subdir('interp')
 subdir('store')
+subdir('procrustes')
 subdir('synth')
 subdir('apps')
+subdir('render')
 
 foreach t : elsa_tests
   exe = executable('test_' + t[0], t[1], dependencies : testutil_dep)

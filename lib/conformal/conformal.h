@@ -42,6 +42,11 @@ ELSA_API double elsa_lobachevsky(double x);
 typedef struct elsa_conformal_options {
     double defect_tol;   /* stop when max |angle defect| <= this (1e-10 rad) */
     int max_iterations;  /* Newton iterations at most (100) */
+    int final_step;      /* after the tolerance is met, one more Newton step,
+                            kept when it lowers the largest defect (default 1:
+                            quadratic convergence takes the defect from ~1e-10
+                            to rounding level almost for free, which the layout
+                            and the cross-ratios need) */
     int32_t pole;        /* sphere: the vertex sent to the pole; -1 (default):
                             the vertex of highest degree, lowest id among ties */
     int centre;          /* sphere: Moebius-centre the result (default 1) */
@@ -109,6 +114,8 @@ typedef struct elsa_conformal_sphere {
     double *X;       /* V x 3 on the unit sphere, faces as the input's */
     double *plane;   /* V x 2: the flattened layout (the pole's row is NaN) */
     int32_t pole;    /* the vertex removed and sent to the pole */
+    int32_t poles_tried; /* automatic pole: poles tried until one gave a
+                            flip-free flattening (1 when the first did) */
     elsa_conformal_report flatten;  /* the flattening solve */
     double conformal_residual; /* max over vertices of the spread (max - min) of
                                   the per-corner estimates
@@ -133,6 +140,10 @@ typedef struct elsa_conformal_sphere {
  * (Douady-Earle) barycentre of the vertices is moved to the origin by
  * hyperbolic translations, so the vertex centroid is 0 and the result is
  * unique up to a rotation (then fixed by aligning to Xref when given).
+ * With opts->pole = -1 the pole is the vertex of highest degree; when its
+ * flattening has a degenerate face (the pole lies inside that face's
+ * circumcircle on the sphere, so the projection from it flips the face), a
+ * vertex of that face is tried next, up to 8 poles.
  * Xref (V x 3, may be NULL): the input positions, only for that rotation.
  * opts may be NULL.  *out is set on success (free with
  * elsa_conformal_sphere_free).  Errors: ELSA_EINPUT when t is not one closed
@@ -168,11 +179,19 @@ typedef struct elsa_conformal_frame {
 typedef struct elsa_conformal_morph elsa_conformal_morph;
 
 /* A morph from the mesh (t, X0) along the factors u: frame k has lengths
- * exp(k (u_i + u_j)/2) a_ij (a the lengths of X0).  One embedder is analysed
- * here (opts may be NULL: defaults) and reused for every frame; t, X0 and u
- * are kept by reference.  Errors as elsa_embedder_alloc. */
+ * exp(k (u_i + u_j)/2) a_ij (a the lengths of X0).  X1 (V x 3, may be NULL)
+ * is the end shape (the spherical mesh): when given, each frame's warm start
+ * is the blend (1 - k) beta_0 + k beta_1 of the start's and the end's bending
+ * angles (on the circle: beta_1 - beta_0 taken in (-pi, pi]), so frame 0 and
+ * frame 1 start at their exact answers; without it, the previous frame's
+ * angles.  (Those alone let a fine mesh drift: on spot the last frame then
+ * matches the sphere's lengths to 1e-12 but is a crumpled isometric sphere,
+ * |r - 1| up to 0.25.)
+ * One embedder is analysed here (opts may be NULL: defaults) and reused for
+ * every frame; t, X0 and u are kept by reference.  Errors as
+ * elsa_embedder_alloc. */
 ELSA_API int elsa_conformal_morph_alloc(elsa_context *ctx, const elsa_topology *t,
-                                        const double *X0, const double *u,
+                                        const double *X0, const double *u, const double *X1,
                                         const elsa_embed_options *opts,
                                         elsa_conformal_morph **out);
 
@@ -182,7 +201,7 @@ ELSA_API void elsa_conformal_morph_free(elsa_conformal_morph **m);
 /* Embeds the frame at parameter k into X (V x 3).  Frames are meant to be
  * taken in order: each is warm-started from the previous frame's bending
  * angles and aligned to (and flips counted against) the previous frame (the
- * first one against X0).  Every frame's lengths are checked against the
+ * first one against X0; see X1 above).  Every frame's lengths are checked against the
  * triangle inequalities first: with ELSA_CONFORMAL_REFUSE a violation is
  * ELSA_EINPUT naming the face and by how much; with ELSA_CONFORMAL_CLAMP the
  * longest side of each offending face is shortened to (1 - 1e-6) times the

@@ -53,7 +53,8 @@ elsa_conformal_options elsa_conformal_options_default(void)
                                 .pole = -1,
                                 .centre = 1,
                                 .centre_tol = 1e-13,
-                                .align = 1};
+                                .align = 1,
+                                .final_step = 1};
     return o;
 }
 
@@ -328,9 +329,15 @@ int elsa_conformal_factors(elsa_context *ctx, const elsa_topology *t, const doub
     double dmax = defects(t, L, Theta, w.idx, u, w.sums, w.g);
     r.energy_initial = Ecur;
     r.defect_initial = dmax;
+    int final_step = 0; /* the one extra step after convergence */
     for (;;) {
-        if (dmax <= o.defect_tol || r.iterations >= o.max_iterations)
+        if (r.iterations >= o.max_iterations)
             break;
+        if (dmax <= o.defect_tol) {
+            if (!o.final_step || final_step || dmax == 0)
+                break;
+            final_step = 1;
+        }
         double mdiag = assemble(t, &w, u);
         /* The cotan Laplacian with fixed vertices is positive definite unless
          * degenerate faces cut the free vertices off; then shift. */
@@ -379,6 +386,13 @@ int elsa_conformal_factors(elsa_context *ctx, const elsa_topology *t, const doub
         }
         if (!accepted)
             break; /* no descent left: rounding floor */
+        if (final_step) {
+            /* the extra step is kept only when it lowers the largest defect */
+            if (!dnew)
+                dnew = defects(t, L, Theta, w.idx, w.ut, w.sums, w.gt);
+            if (dnew >= dmax)
+                break;
+        }
         memcpy(u, w.ut, sizeof(double) * (size_t)t->V);
         Ecur = Enew;
         scale = snew;

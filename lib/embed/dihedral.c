@@ -270,6 +270,9 @@ static double model_curvature(const elsa_dihedral_solver *s, const double *d)
 
 static void note_thresholds(elsa_dihedral_report *rep, double E, double elapsed)
 {
+    for (int k = 0; k < ELSA_DECADES; k++)
+        if (rep->time_to[k] < 0 && E <= pow(10.0, -k))
+            rep->time_to[k] = elapsed;
     if (E <= 1e-6 && rep->time_to_1e6 < 0)
         rep->time_to_1e6 = elapsed;
     if (E <= 1e-12 && rep->time_to_1e12 < 0)
@@ -477,6 +480,8 @@ int elsa_dihedral_solve(elsa_context *ctx, elsa_dihedral_solver *s, const double
     const elsa_topology *t = s->t;
     elsa_dihedral_report rep = {0};
     rep.time_to_1e6 = rep.time_to_1e12 = -1;
+    for (int k = 0; k < ELSA_DECADES; k++)
+        rep.time_to[k] = -1;
     double t0 = elsa_now();
     for (int32_t e = 0; e < t->E; e++)
         s->x[e] = (s->var[e] >= 0 && isfinite(beta[e])) ? beta[e] : 0.0;

@@ -58,6 +58,8 @@ typedef struct elsa_dihedral_options {
 
 ELSA_API elsa_dihedral_options elsa_dihedral_options_default(void);
 
+#define ELSA_DECADES 31
+
 typedef struct elsa_dihedral_report {
     double energy_initial;  /* closure energy at the initial guess */
     double energy;          /* closure energy at the result */
@@ -72,6 +74,8 @@ typedef struct elsa_dihedral_report {
     double seconds;         /* wall time of the solve */
     double time_to_1e6;     /* seconds until energy <= 1e-6 (-1: never) */
     double time_to_1e12;    /* seconds until energy <= 1e-12 (-1: never) */
+    double time_to[ELSA_DECADES]; /* time_to[k]: seconds until energy <= 10^-k,
+                                     k = 0 .. ELSA_DECADES - 1 (-1: never) */
     double mu;              /* final damping (Gauss-Newton) */
 } elsa_dihedral_report;
 

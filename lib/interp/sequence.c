@@ -47,6 +47,9 @@ elsa_interp_options elsa_interp_options_default(void)
     o.clamp_margin = 1e-3;
     o.align = 1;
     o.embed = elsa_embed_options_default();
+    /* warm starts are close: little initial damping (measured on the arm, 20
+     * frames: 1e-3 -> 0.67 s/frame, 1e-6 -> 0.36 s/frame, same results) */
+    o.embed.dihedral.initial_damping = 1e-6;
     return o;
 }
 
@@ -183,8 +186,8 @@ int elsa_interp_targets(elsa_context *ctx, elsa_interp *s, const double *w, doub
                 rep->clamped_faces = 0;
                 snprintf(rep->warning, sizeof rep->warning, "%s", warning);
             }
-            return elsa_error(ctx, ELSA_EINPUT, "%s (%d bad; --clamp clamps them)", warning,
-                              n_bad);
+            return elsa_error(ctx, ELSA_EINPUT, "%s (%d bad; refused: clamping was not asked "
+                              "for)", warning, n_bad);
         }
         elsa_context_clear(ctx);
     }
@@ -258,9 +261,20 @@ static int embed_frame(elsa_context *ctx, elsa_interp *s, int32_t j, const doubl
     int rc = elsa_interp_targets(ctx, s, frame_weights(s, j), s->L, s->bc, r);
     if (rc)
         return elsa_error_prefix(ctx, "frame %d: ", j);
+    /* A frame that is one of the inputs starts from that input's own angles
+     * (an exact solution), so sequences end exactly at their inputs. */
+    const double *w = frame_weights(s, j);
+    int32_t unit = -1;
+    for (int32_t k = 0; k < s->K; k++)
+        if (w[k] == 1) {
+            unit = k;
+        } else if (w[k] != 0) {
+            unit = -1;
+            break;
+        }
     /* beta_out and bc_out may be beta_a and bc_a themselves: elementwise */
     for (int32_t e = 0; e < t->E; e++) {
-        if (!s->has_key || s->o.warm == ELSA_WARM_NONE || isnan(s->bc[e]))
+        if (unit >= 0 || !s->has_key || s->o.warm == ELSA_WARM_NONE || isnan(s->bc[e]))
             beta_out[e] = s->bc[e];
         else if (s->o.warm == ELSA_WARM_PREVIOUS)
             beta_out[e] = s->beta_a[e];
@@ -279,7 +293,7 @@ static int embed_frame(elsa_context *ctx, elsa_interp *s, int32_t j, const doubl
     r->max_rel = res.max_rel;
     r->rms_rel_edge = res.rms_rel_edge;
     r->max_rel_edge = res.max_rel_edge;
-    r->flipped = res.flipped;
+    r->flipped = elsa_embed_flipped_faces(t, X, Xref);
     r->align_rms = res.align_rms;
     r->volume = frame_volume(s, X);
     r->converged = res.converged;

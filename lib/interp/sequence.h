@@ -14,7 +14,9 @@
  *    dihedral solve of frame i starts from frame i-1's output bending angles
  *    (warm start; opts.warm) and the result is rigidly aligned to frame i-1's
  *    mesh, so the sequence neither drifts nor spins.  Frame 0 is aligned to
- *    the first input.
+ *    the first input.  A frame whose weights pick one input exactly (a unit
+ *    vector) starts from that input's own angles instead: the input is an
+ *    exact solution, so a sequence begins and ends at its inputs.
  *  - key frames (opts.keyframe_every = k > 1): only frames 0, k, 2k, ... and
  *    the last are embedded (warm-started from the previous key frame);
  *    the frames between two key frames a < b get the bending angles
@@ -67,7 +69,10 @@ typedef struct elsa_interp_options {
     int clamp;              /* 0: refuse bad targets (default); 1: clamp them */
     double clamp_margin;    /* interp/clamp.h margin, default 1e-3 */
     int align;              /* align each frame to the previous (default 1) */
-    elsa_embed_options embed; /* the embedder's options (embed/embedder.h) */
+    elsa_embed_options embed; /* the embedder's options (embed/embedder.h);
+                                 the default differs from the embedder's in
+                                 dihedral.initial_damping = 1e-6 (warm starts
+                                 are close: fewer damped steps) */
 } elsa_interp_options;
 
 ELSA_API elsa_interp_options elsa_interp_options_default(void);

@@ -79,7 +79,9 @@ typedef struct elsa_render_options {
     int32_t n_captions;              /* <= cols * rows */
     elsa_render_colormap colormap;   /* default ELSA_RENDER_VIRIDIS */
     double range_lo, range_hi;       /* colour map range; NaN (default): the
-                                      * min and max over all finite scalars */
+                                      * min and max over all finite scalars,
+                                      * made symmetric about 0 for coolwarm
+                                      * when the values change sign */
     int colorbar;                    /* 1: draw the colour bar and its range */
     const char *colorbar_label;      /* NULL or a title above the bar */
     float background[3];             /* default white */

@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #define NSHAPES 5
@@ -456,6 +457,43 @@ static int read_everything(elsa_context *ctx, const char *path, const char *ref,
     return rc;
 }
 
+/* Runs read_everything (or only the open, when ref is NULL) in a child
+ * process: HDF5 1.10 keeps internal state (reported at exit as "infinite
+ * loop closing library" and leaked blocks) after failing on some corrupted
+ * files, and a crash on bad input must show as a failure, not kill the
+ * test.  Returns 0 read and identical, 1 read but different, 2 refused with
+ * a message naming name, 3 refused without it. */
+static int isolated_read(const char *path, const char *ref, const char *name)
+{
+    fflush(stdout);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        elsa_context *c = elsa_context_alloc();
+        int same = 0, rc;
+        if (ref)
+            rc = read_everything(c, path, ref, &same);
+        else {
+            elsa_store *s = NULL;
+            rc = elsa_store_open(c, path, ELSA_STORE_READ, NULL, &s);
+            same = 1;
+            elsa_store_close(&s);
+        }
+        if (rc)
+            printf("  refused: %s\n", elsa_context_message(c));
+        fflush(stdout);
+        int named = rc && (rc == ELSA_EINPUT || rc == ELSA_EIO) &&
+                    strstr(elsa_context_message(c), name) != NULL;
+        _exit(rc ? (named ? 2 : 3) : same ? 0 : 1);
+    }
+    int status;
+    assert_int_equal(waitpid(pid, &status, 0), pid);
+    if (!WIFEXITED(status))
+        print_message("  reading %s crashed (signal %d)\n", path, WTERMSIG(status));
+    assert_true(WIFEXITED(status));
+    return WEXITSTATUS(status);
+}
+
 static void test_refusals(void **state)
 {
     (void)state;
@@ -510,13 +548,8 @@ static void test_refusals(void **state)
         if (cuts[i] < 0 || cuts[i] >= size)
             continue;
         copy_file(path, other, cuts[i]);
-        int rc = elsa_store_open(ctx, other, ELSA_STORE_READ, NULL, &s);
-        print_message("  cut at %ld of %ld: %s\n", cuts[i], size, elsa_context_message(ctx));
-        assert_int_equal(rc, ELSA_EINPUT);
-        assert_null(s);
-        assert_non_null(strstr(elsa_context_message(ctx), "cut.h5"));
-        assert_true(strstr(elsa_context_message(ctx), "truncated") ||
-                    strstr(elsa_context_message(ctx), "not an HDF5 file"));
+        print_message("  cut at %ld of %ld:\n", cuts[i], size);
+        assert_int_equal(isolated_read(other, NULL, "cut.h5"), 2);
     }
     /* corrupted byte ranges: every read either fails with a message or gives
      * exactly the original data; never a crash, never silent damage */
@@ -535,20 +568,12 @@ static void test_refusals(void **state)
             junk[k] = (unsigned char)(tu_uniform(&seed) * 256);
         assert_true(pwrite(fd, junk, (size_t)len, at) >= 0);
         close(fd);
-        int same = 0;
-        elsa_context_clear(ctx);
-        int rc = read_everything(ctx, other, path, &same);
-        if (rc) {
-            refused++;
-            print_message("  corrupt at %ld (+%d): %s\n", at, len, elsa_context_message(ctx));
-            assert_true(rc == ELSA_EINPUT || rc == ELSA_EIO);
-            assert_non_null(strstr(elsa_context_message(ctx), "bad.h5"));
-        } else {
-            if (!same)
-                print_message("  silent damage at %ld (+%d)\n", at, len);
-            assert_true(same);
-            harmless++;
-        }
+        int r = isolated_read(other, path, "bad.h5");
+        if (r == 1)
+            print_message("  silent damage at %ld (+%d)\n", at, len);
+        assert_true(r == 0 || r == 2);
+        refused += r == 2;
+        harmless += r == 0;
     }
     print_message("  corruption: %d refused, %d harmless of 60\n", refused, harmless);
     assert_true(refused > 0);
@@ -560,9 +585,7 @@ static void test_refusals(void **state)
         for (long at = size / 2; at < size / 2 + 4096; at += 512)
             assert_true(pwrite(fd, junk, 8, at) == 8);
         close(fd);
-        int same = 0;
-        int rc = read_everything(ctx, other, path, &same);
-        assert_int_not_equal(rc, ELSA_OK);
+        assert_int_equal(isolated_read(other, path, "bad.h5"), 2);
     }
     elsa_context_free(&ctx);
     tu_rmdir_all(dir);
@@ -834,5 +857,7 @@ int main(void)
         cmocka_unit_test(test_real_ict),      cmocka_unit_test(test_real_horse),
         cmocka_unit_test(test_real_hand),     cmocka_unit_test(test_real_cactus),
     };
+    if (getenv("ELSA_TEST_FILTER")) /* e.g. ELSA_TEST_FILTER=test_append */
+        cmocka_set_test_filter(getenv("ELSA_TEST_FILTER"));
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,0 +1,121 @@
+/* elsa plot: figures of CSV tables, drawn by gnuplot. */
+#include <getopt.h>
+#include <string.h>
+
+#include "cli.h"
+
+static const char *plot_help =
+    "usage: elsa plot KIND DATA.csv -o FIG.png [options]\n\n"
+    "Plots a CSV table (header row of column names, comma-separated) with\n"
+    "gnuplot (Debian: gnuplot-nox).  The gnuplot script is kept beside the\n"
+    "figure (FIG.gp): 'cd <folder> && gnuplot FIG.gp' redraws it, and it may be\n"
+    "edited.  Columns are named as in the header, or numbered from 1.\n\n"
+    "kinds:\n"
+    "  scatter   points (x, y), e.g. PCA scores; --color-by a label column gives one\n"
+    "            colour and key entry per value (a numeric column with many values:\n"
+    "            a colour scale)\n"
+    "  lines     curves y1, y2, ... against x, e.g. errors along a sequence\n"
+    "  bars      one bar per row (clustered for several y), e.g. explained\n"
+    "            variance per mode; --x names the bar labels\n"
+    "  heatmap   a numeric matrix as an image, e.g. a distance matrix; a header\n"
+    "            row and a first column of names are recognised and label the axes\n\n"
+    "options:\n"
+    "  -o, --output FILE    the PNG to write\n"
+    "      --x COL          the x column (scatter, lines) or bar labels (bars)\n"
+    "      --y COLS         comma-separated y columns (scatter: one)\n"
+    "      --color-by COL   scatter: colour the points by this column\n"
+    "      --title TEXT     a title over the plot\n"
+    "      --xlabel TEXT    the x axis label (default: the x column's name)\n"
+    "      --ylabel TEXT    the y axis label (default: the y column's name)\n"
+    "      --size WxH       pixels (default 800x600)\n"
+    "      --logy           logarithmic y axis (scatter, lines)\n"
+    "      --no-points      lines: no point markers\n"
+    "      --script FILE    where to write the gnuplot script (default FIG.gp)\n"
+    "  -q, --quiet          print nothing on success\n"
+    "  -h, --help           this text\n\n"
+    "exit status: 0 ok, 1 usage (unknown kind or column, bad option), 2 bad input\n"
+    "(no data rows, heat map not numeric), 4 I/O failure (cannot read or write,\n"
+    "gnuplot missing or failing).\n";
+
+enum { OPT_X = 256, OPT_Y, OPT_COLOR_BY, OPT_TITLE, OPT_XLABEL, OPT_YLABEL, OPT_SIZE,
+       OPT_LOGY, OPT_NOPOINTS, OPT_SCRIPT };
+
+int elsa_cmd_plot(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        {"output", required_argument, NULL, 'o'},  {"x", required_argument, NULL, OPT_X},
+        {"y", required_argument, NULL, OPT_Y},     {"color-by", required_argument, NULL, OPT_COLOR_BY},
+        {"colour-by", required_argument, NULL, OPT_COLOR_BY},
+        {"title", required_argument, NULL, OPT_TITLE},
+        {"xlabel", required_argument, NULL, OPT_XLABEL},
+        {"ylabel", required_argument, NULL, OPT_YLABEL},
+        {"size", required_argument, NULL, OPT_SIZE}, {"logy", no_argument, NULL, OPT_LOGY},
+        {"no-points", no_argument, NULL, OPT_NOPOINTS},
+        {"script", required_argument, NULL, OPT_SCRIPT},
+        {"quiet", no_argument, NULL, 'q'},         {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    elsa_plot_options o = elsa_plot_options_default();
+    const char *output = NULL;
+    int quiet = 0, c;
+    optind = 1;
+    opterr = 0; /* one message, ours */
+    while ((c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
+        switch (c) {
+        case 'o': output = optarg; break;
+        case OPT_X: o.x = optarg; break;
+        case OPT_Y: o.y = optarg; break;
+        case OPT_COLOR_BY: o.color_by = optarg; break;
+        case OPT_TITLE: o.title = optarg; break;
+        case OPT_XLABEL: o.xlabel = optarg; break;
+        case OPT_YLABEL: o.ylabel = optarg; break;
+        case OPT_SIZE: {
+            int w, h, used = 0;
+            if (sscanf(optarg, "%dx%d%n", &w, &h, &used) != 2 || optarg[used] || w < 16 ||
+                h < 16 || w > 16384 || h > 16384)
+                return cli_usage_error("plot", "--size '%s': not WxH (16..16384 each)", optarg);
+            o.width = w;
+            o.height = h;
+            break;
+        }
+        case OPT_LOGY: o.logy = 1; break;
+        case OPT_NOPOINTS: o.points = 0; break;
+        case OPT_SCRIPT: o.script = optarg; break;
+        case 'q': quiet = 1; break;
+        case 'h': fputs(plot_help, stdout); return CLI_OK;
+        default: return cli_usage_error("plot", "unknown option or missing argument: '%s'",
+                                        argv[optind - 1]);
+        }
+    }
+    if (argc - optind < 1)
+        return cli_usage_error("plot", "no plot kind given (scatter, lines, bars, heatmap)");
+    const char *kind = argv[optind];
+    int (*fn)(elsa_context *, const char *, const char *, const elsa_plot_options *) = NULL;
+    if (!strcmp(kind, "scatter"))
+        fn = elsa_plot_scatter;
+    else if (!strcmp(kind, "lines"))
+        fn = elsa_plot_lines;
+    else if (!strcmp(kind, "bars"))
+        fn = elsa_plot_bars;
+    else if (!strcmp(kind, "heatmap"))
+        fn = elsa_plot_heatmap;
+    else
+        return cli_usage_error("plot", "'%s' is not a plot kind (scatter, lines, bars, heatmap)",
+                               kind);
+    if (argc - optind != 2)
+        return cli_usage_error("plot", argc - optind < 2 ? "no CSV file given"
+                                                         : "more than one CSV file given");
+    if (!output)
+        return cli_usage_error("plot", "no output file (-o FIG.png)");
+    if (!cli_has_extension(output, ".png"))
+        return cli_usage_error("plot", "output '%s' is not a .png file", output);
+    elsa_context *ctx = elsa_context_alloc();
+    if (!ctx)
+        return cli_error("plot", CLI_IO, "out of memory");
+    int code = CLI_OK;
+    if (fn(ctx, argv[optind + 1], output, &o))
+        code = cli_fail("plot", ctx);
+    else if (!quiet)
+        printf("wrote %s (%s script beside it)\n", output, o.script ? o.script : "gnuplot");
+    elsa_context_free(&ctx);
+    return code;
+}

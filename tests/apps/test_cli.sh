@@ -1,0 +1,153 @@
+#!/bin/sh
+# The `elsa` dispatcher, `elsa info` and `elsa embed` on the command line:
+# outputs, help, and every error path with its exit status (DESIGN.md 6).
+# Usage: test_cli.sh PATH/TO/elsa
+set -u
+ELSA=$1
+T=$(mktemp -d "${TMPDIR:-/tmp}/elsa-cli-XXXXXX")
+trap 'rm -rf "$T"' EXIT
+fails=0
+ok() { echo "ok: $1"; }
+bad() { echo "FAIL: $1"; fails=$((fails + 1)); }
+# expect CODE DESCRIPTION command...
+expect() {
+    want=$1; what=$2; shift 2
+    "$@" >"$T/out" 2>"$T/err"
+    got=$?
+    if [ "$got" -eq "$want" ]; then ok "$what (exit $got)"; else
+        bad "$what: exit $got, wanted $want"; cat "$T/out" "$T/err"; fi
+}
+# has FILE PATTERN DESCRIPTION
+has() { grep -q -- "$2" "$1" && ok "$3" || { bad "$3: no '$2' in $(cat "$1")"; }; }
+
+# --- dispatcher ---------------------------------------------------------
+expect 0 "elsa --help" "$ELSA" --help
+has "$T/out" "usage: elsa" "help names the usage"
+has "$T/out" "embed" "help lists embed"
+expect 0 "elsa --version" "$ELSA" --version
+has "$T/out" "^elsa [0-9]" "version line"
+expect 1 "no command" "$ELSA"
+expect 1 "unknown command" "$ELSA" frobnicate
+has "$T/err" "'frobnicate' is not an elsa command" "unknown command named"
+expect 0 "elsa help info" "$ELSA" help info
+has "$T/out" "usage: elsa info" "help for a command"
+
+# --- inputs ---------------------------------------------------------------
+"$ELSA" synth icosahedron --format obj -q -o "$T/ico" || bad "synth icosahedron"
+"$ELSA" synth bend --vertices 700 --steps 3 --angle 40 --format obj -q -o "$T/bend" || bad "synth bend"
+"$ELSA" synth bend --vertices 700 --open --format off -q -o "$T/open" || bad "synth open bend"
+cat >"$T/tet.off" <<'OFF'
+OFF
+4 4 0
+1 1 1
+1 -1 -1
+-1 1 -1
+-1 -1 1
+3 0 1 2
+3 0 3 1
+3 0 2 3
+3 1 3 2
+OFF
+cat >"$T/tet2.off" <<'OFF'
+OFF
+4 4 0
+1 1 1
+1 -1 -1
+-1 1 -1
+-1 -1 1
+3 0 3 1
+3 0 1 2
+3 0 2 3
+3 1 3 2
+OFF
+# three faces on one edge: refused, the edge named
+cat >"$T/fin.off" <<'OFF'
+OFF
+5 3 0
+0 0 0
+1 0 0
+0 1 0
+0 -1 0
+0 0 1
+3 0 1 2
+3 1 0 3
+3 0 1 4
+OFF
+
+# --- info -----------------------------------------------------------------
+expect 0 "info tetrahedron" "$ELSA" info "$T/tet.off"
+has "$T/out" "V 4  E 6  F 4  components 1  boundary loops 0  genus 0  euler 2" "tetrahedron counts"
+expect 0 "info --json" "$ELSA" info --json "$T/tet.off" "$T/ico/regular.obj"
+has "$T/out" '"shared_connectivity": false' "json says the connectivity differs"
+has "$T/out" '"E": 30' "json icosahedron edges"
+expect 0 "info two icosahedra" "$ELSA" info "$T/ico/regular.obj" "$T/ico/pushed.obj"
+has "$T/out" "all 2 files share one connectivity" "shared connectivity"
+expect 0 "info reordered faces" "$ELSA" info "$T/tet.off" "$T/tet2.off"
+has "$T/out" "differs from .*tet.off first at face 0" "first differing face named"
+expect 0 "info open mesh" "$ELSA" info "$T/open/bend001.off"
+has "$T/out" "boundary loops 1" "open mesh boundary loop"
+expect 2 "info non-manifold" "$ELSA" info "$T/fin.off"
+has "$T/err" "edge (0, 1)" "non-manifold edge named"
+expect 4 "info missing file" "$ELSA" info "$T/nope.obj"
+has "$T/err" "nope.obj" "missing file named"
+expect 1 "info without files" "$ELSA" info
+expect 1 "info bad option" "$ELSA" info --frob "$T/tet.off"
+
+# --- embed ----------------------------------------------------------------
+B="$T/bend/bend000.obj"; C="$T/bend/bend002.obj"
+expect 0 "embed midpoint" "$ELSA" embed "$B" "$C" -o "$T/mid.obj"
+has "$T/out" "closure energy" "embed reports closure energy"
+has "$T/out" "max_rel" "embed reports max_rel"
+[ -f "$T/mid.obj" ] && ok "midpoint written" || bad "no midpoint mesh"
+expect 0 "info on the output" "$ELSA" info "$T/mid.obj" "$B"
+has "$T/out" "share one connectivity" "output keeps the connectivity"
+expect 0 "embed --json with weights" "$ELSA" embed "$B" "$C" --weights 0.25,0.75 --json -o "$T/w.ply"
+has "$T/out" '"converged": true' "json converged"
+has "$T/out" '"max_rel"' "json max_rel"
+# lengths from a file: a mesh's own lengths give the mesh back
+"$ELSA" embed "$C" "$C" --weights 0.5,0.5 --angles-out "$T/angles.txt" -q -o "$T/c2.obj" || bad "angles-out"
+[ "$(wc -l <"$T/angles.txt")" -gt 100 ] && ok "angles written" || bad "angles file"
+# a uniform lengths file with one entry per edge (the angles file has E lines)
+"$ELSA" embed "$C" "$C" -q --angles-out "$T/a2.txt" -o "$T/c3.obj"
+E=$(wc -l <"$T/a2.txt")
+i=0; : >"$T/len.txt"; while [ $i -lt "$E" ]; do echo 0.1 >>"$T/len.txt"; i=$((i + 1)); done
+expect 0 "embed --lengths (uniform 0.1, a compromise)" "$ELSA" embed --lengths "$T/len.txt" "$C" -q -o "$T/u.obj"
+head -n 5 "$T/len.txt" >"$T/short.txt"
+expect 2 "wrong length count" "$ELSA" embed --lengths "$T/short.txt" "$C" -o "$T/bad.obj"
+has "$T/err" "5 lengths, but" "length count named"
+sed '3s/.*/-1/' "$T/len.txt" >"$T/neg.txt"
+expect 2 "non-positive length" "$ELSA" embed --lengths "$T/neg.txt" "$C" -o "$T/bad.obj"
+has "$T/err" "edge 2" "bad edge named"
+sed '3s/.*/nan/' "$T/len.txt" >"$T/nan.txt"
+expect 2 "NaN length" "$ELSA" embed --lengths "$T/nan.txt" "$C" -o "$T/bad.obj"
+sed '3s/.*/5/' "$T/len.txt" >"$T/tri.txt"
+expect 2 "triangle inequality" "$ELSA" embed --lengths "$T/tri.txt" "$C" -o "$T/bad.obj"
+has "$T/err" "triangle inequality" "violated inequality reported"
+has "$T/err" "face " "violating face named"
+sed '3s/.*/abc/' "$T/len.txt" >"$T/txt.txt"
+expect 2 "not a number" "$ELSA" embed --lengths "$T/txt.txt" "$C" -o "$T/bad.obj"
+has "$T/err" "line 3" "bad line named"
+[ -f "$T/bad.obj" ] && bad "output written on bad input" || ok "nothing written on bad input"
+expect 2 "connectivity mismatch" "$ELSA" embed "$B" "$T/ico/regular.obj" -o "$T/bad.obj"
+has "$T/err" "regular.obj" "mismatching file named"
+expect 4 "missing lengths file" "$ELSA" embed --lengths "$T/none.txt" "$C" -o "$T/bad.obj"
+expect 1 "weights do not sum to 1" "$ELSA" embed "$B" "$C" --weights 0.5,0.6 -o "$T/bad.obj"
+has "$T/err" "sum to" "weight sum reported"
+expect 1 "weights count" "$ELSA" embed "$B" "$C" --weights 1 -o "$T/bad.obj"
+expect 1 "no output" "$ELSA" embed "$B" "$C"
+expect 1 "unknown output format" "$ELSA" embed "$B" "$C" -o "$T/x.xyz"
+expect 1 "bad solver" "$ELSA" embed "$B" "$C" --solver magic -o "$T/bad.obj"
+expect 1 "one mesh, no lengths" "$ELSA" embed "$B" -o "$T/bad.obj"
+# a solve stopped after one iteration has not converged: exit 3; written
+# unless --strict
+expect 3 "not converged" "$ELSA" embed "$B" "$C" --max-iterations 1 --polish off -o "$T/nc.obj"
+has "$T/err" "did not converge" "non-convergence said"
+[ -f "$T/nc.obj" ] && ok "non-converged mesh still written" || bad "non-converged mesh missing"
+expect 3 "not converged, strict" "$ELSA" embed "$B" "$C" --max-iterations 1 --strict -o "$T/st.obj"
+[ -f "$T/st.obj" ] && bad "--strict wrote the mesh" || ok "--strict wrote nothing"
+expect 0 "embed with lbfgs" "$ELSA" embed "$B" "$C" --solver lbfgs -q -o "$T/lb.obj"
+expect 4 "unwritable output" "$ELSA" embed "$B" "$C" -q -o "$T/no/such/dir/out.obj"
+ls "$T" | grep -q 'tmp' && bad "temporary file left behind" || ok "no temporary files left"
+
+echo "$fails failed"
+[ "$fails" -eq 0 ]
