@@ -37,6 +37,15 @@ typedef struct subject {
     double seconds_sphere;
 } subject;
 
+/* buf = dir/name, checked for truncation (then an error). */
+static int join(elsa_context *ctx, char *buf, size_t size, const char *dir, const char *name)
+{
+    int n = snprintf(buf, size, "%s/%s", dir, name);
+    if (n < 0 || (size_t)n >= size)
+        return elsa_error(ctx, ELSA_EUSAGE, "path too long: %s/%s", dir, name);
+    return ELSA_OK;
+}
+
 static int fail(elsa_context *ctx, const char *what)
 {
     fprintf(stderr, "fig11_conformal: %s: %s\n", what, elsa_context_message(ctx));
@@ -75,12 +84,17 @@ static int run_subject(elsa_context *ctx, subject *s, int steps, const char *dir
     if ((rc = elsa_mesh_copy(ctx, s->mesh, &sm)))
         goto done;
     memcpy(sm->X, sp->X, sizeof(double) * 3 * (size_t)t->V);
-    snprintf(path, sizeof path, "%s/%s_sphere.obj", dir, s->name);
-    rc = elsa_mesh_write(ctx, path, sm, NULL);
+    char file[64];
+    snprintf(file, sizeof file, "%.31s_sphere.obj", s->name);
+    rc = join(ctx, path, sizeof path, dir, file);
+    if (!rc)
+        rc = elsa_mesh_write(ctx, path, sm, NULL);
     elsa_mesh_free(&sm);
     if (rc)
         goto done;
-    snprintf(path, sizeof path, "%s/%s_u.txt", dir, s->name);
+    snprintf(file, sizeof file, "%.31s_u.txt", s->name);
+    if ((rc = join(ctx, path, sizeof path, dir, file)))
+        goto done;
     FILE *fu = fopen(path, "w");
     if (!fu) {
         rc = elsa_error(ctx, ELSA_EIO, "%s: %s", path, strerror(errno));
@@ -102,8 +116,9 @@ static int run_subject(elsa_context *ctx, subject *s, int steps, const char *dir
             goto done;
         memcpy(s->frames[i]->X, X, sizeof(double) * 3 * (size_t)t->V);
         s->nframes = i + 1;
-        snprintf(path, sizeof path, "%s/%s_frame_%d.obj", dir, s->name, i);
-        if ((rc = elsa_mesh_write(ctx, path, s->frames[i], NULL)))
+        snprintf(file, sizeof file, "%.31s_frame_%d.obj", s->name, i);
+        if ((rc = join(ctx, path, sizeof path, dir, file)) ||
+            (rc = elsa_mesh_write(ctx, path, s->frames[i], NULL)))
             goto done;
         const elsa_embed_result *e = &s->fr[i].embed;
         printf("  frame %d k=%.3f: closure %.3g rms_rel %.3g max_rel %.3g flips %d "
@@ -187,9 +202,11 @@ int main(int argc, char **argv)
         }
     /* tables */
     char path[4200];
-    snprintf(path, sizeof path, "%s/fig11_frames.csv", dir);
+    if (join(ctx, path, sizeof path, dir, "fig11_frames.csv"))
+        return fail(ctx, "output");
     FILE *csv = fopen(path, "w");
-    snprintf(path, sizeof path, "%s/fig11_summary.md", dir);
+    if (join(ctx, path, sizeof path, dir, "fig11_summary.md"))
+        return fail(ctx, "output");
     FILE *md = fopen(path, "w");
     if (!csv || !md) {
         fprintf(stderr, "fig11_conformal: cannot write the tables in %s\n", dir);
@@ -241,12 +258,12 @@ int main(int argc, char **argv)
                 items[ni].mesh = subj[i].frames[f];
                 items[ni].panel = rows * steps + f;
                 elsa_render_palette(i, items[ni].color);
-                snprintf(capbuf[rows * steps + f], sizeof capbuf[0], "%s k=%.2f", subj[i].name,
-                         subj[i].fr[f].k);
+                snprintf(capbuf[rows * steps + f], sizeof capbuf[0], "%.20s k=%.2f",
+                         subj[i].name, subj[i].fr[f].k);
                 ni++;
             }
             for (int f = subj[i].nframes; f < steps; f++)
-                snprintf(capbuf[rows * steps + f], sizeof capbuf[0], "%s", "");
+                capbuf[rows * steps + f][0] = '\0';
             rows++;
         }
         for (int c = 0; c < rows * steps; c++)
@@ -259,8 +276,8 @@ int main(int argc, char **argv)
         ro.captions = caps;
         ro.n_captions = rows * steps;
         elsa_render_image *img = NULL;
-        snprintf(path, sizeof path, "%s/fig11_contact_sheet.png", dir);
-        if (rows && (elsa_render_sheet(ctx, items, ni, &ro, &img) ||
+        if (rows && (join(ctx, path, sizeof path, dir, "fig11_contact_sheet.png") ||
+                     elsa_render_sheet(ctx, items, ni, &ro, &img) ||
                      elsa_render_png_write(ctx, path, img))) {
             code = fail(ctx, "contact sheet");
         } else if (rows) {

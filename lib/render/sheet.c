@@ -670,7 +670,7 @@ static void gl_draw(const item_arrays *a, int32_t F, const elsa_render_options *
         glDepthMask(GL_FALSE);
         glLineWidth((GLfloat)o->supersample);
         double edge_px = a->mean_edge * px_per_unit;
-        double alpha = fmin(0.8, fmax(0.15, 0.1 + edge_px / 30));
+        double alpha = fmin(0.75, fmax(0.06, 0.06 * edge_px - 0.08));
         glColor4f(o->wire_color[0], o->wire_color[1], o->wire_color[2], (GLfloat)alpha);
         glVertexPointer(3, GL_FLOAT, 0, a->vpos);
         glDrawElements(GL_LINES, 6 * F, GL_UNSIGNED_INT, a->lines);

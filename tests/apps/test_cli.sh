@@ -36,7 +36,7 @@ has "$T/out" "usage: elsa info" "help for a command"
 "$ELSA" synth icosahedron --format obj -q -o "$T/ico" || bad "synth icosahedron"
 "$ELSA" synth bend --vertices 700 --steps 3 --angle 40 --format obj -q -o "$T/bend" || bad "synth bend"
 "$ELSA" synth bend --vertices 700 --open --format off -q -o "$T/open" || bad "synth open bend"
-cat >"$T/tet.off" <<'OFF'
+cat >"$T/tet.off" <<'EOM'
 OFF
 4 4 0
 1 1 1
@@ -47,8 +47,8 @@ OFF
 3 0 3 1
 3 0 2 3
 3 1 3 2
-OFF
-cat >"$T/tet2.off" <<'OFF'
+EOM
+cat >"$T/tet2.off" <<'EOM'
 OFF
 4 4 0
 1 1 1
@@ -59,9 +59,9 @@ OFF
 3 0 1 2
 3 0 2 3
 3 1 3 2
-OFF
+EOM
 # three faces on one edge: refused, the edge named
-cat >"$T/fin.off" <<'OFF'
+cat >"$T/fin.off" <<'EOM'
 OFF
 5 3 0
 0 0 0
@@ -72,7 +72,7 @@ OFF
 3 0 1 2
 3 1 0 3
 3 0 1 4
-OFF
+EOM
 
 # --- info -----------------------------------------------------------------
 expect 0 "info tetrahedron" "$ELSA" info "$T/tet.off"
@@ -107,11 +107,11 @@ has "$T/out" '"max_rel"' "json max_rel"
 # lengths from a file: a mesh's own lengths give the mesh back
 "$ELSA" embed "$C" "$C" --weights 0.5,0.5 --angles-out "$T/angles.txt" -q -o "$T/c2.obj" || bad "angles-out"
 [ "$(wc -l <"$T/angles.txt")" -gt 100 ] && ok "angles written" || bad "angles file"
-# a uniform lengths file with one entry per edge (the angles file has E lines)
-"$ELSA" embed "$C" "$C" -q --angles-out "$T/a2.txt" -o "$T/c3.obj"
-E=$(wc -l <"$T/a2.txt")
-i=0; : >"$T/len.txt"; while [ $i -lt "$E" ]; do echo 0.1 >>"$T/len.txt"; i=$((i + 1)); done
-expect 0 "embed --lengths (uniform 0.1, a compromise)" "$ELSA" embed --lengths "$T/len.txt" "$C" -q -o "$T/u.obj"
+# a mesh's own lengths (exported from a store) give the mesh back
+"$ELSA" import -q -o "$T/c.h5" "$C" || bad "import"
+"$ELSA" export "$T/c.h5" --lengths --row 0 -o "$T/len.txt" || bad "export lengths"
+expect 0 "embed --lengths (own lengths)" "$ELSA" embed --lengths "$T/len.txt" "$C" -o "$T/own.obj"
+has "$T/out" "converged" "own lengths converge"
 head -n 5 "$T/len.txt" >"$T/short.txt"
 expect 2 "wrong length count" "$ELSA" embed --lengths "$T/short.txt" "$C" -o "$T/bad.obj"
 has "$T/err" "5 lengths, but" "length count named"

@@ -260,7 +260,7 @@ static void test_clamp(void **st)
     assert_int_equal(r.nonpositive, 1);
     print_message("clamp: %d bad faces, %d clamped faces, %d edges, %d passes\n", r.bad_faces,
                   r.clamped_faces, r.clamped_edges, r.passes);
-    assert_true(r.clamped_faces >= 2); /* both faces of the stretched edge */
+    assert_true(r.clamped_faces >= 1); /* one shortening mends both faces of the edge */
     assert_true(r.bad_faces >= 2);
     assert_true(r.first_bad_face >= 0);
     /* lengths only shrink (besides the raised one), and good faces far from

@@ -286,7 +286,7 @@ static double *copies(const double *mu, int64_t n, int32_t k, double noise, doub
     for (int64_t i = 0; i < n; i++) {
         double R[9], t[3] = {10 * tu_uniform(&st), -3, 5 * tu_uniform(&st)};
         rotation(3, 6.28 * tu_uniform(&st), 3 * tu_uniform(&st), 6.28 * tu_uniform(&st), R);
-        double amp = mode_amp * (2 * tu_uniform(&st) - 1);
+        double amp = mode_amp * (i % 2 ? 1.0 : -1.0) * (0.5 + 0.5 * (double)(i / 2 % 3) / 2);
         for (int32_t p = 0; p < k; p++)
             for (int a = 0; a < 3; a++)
                 Y[p * 3 + a] = mu[p * 3 + a] + noise * (2 * tu_uniform(&st) - 1) +
@@ -329,31 +329,42 @@ static void test_gpa_recovers_mean(void **state)
     /* exact copies: the mean is mu's shape, rho = 0 */
     double *X = copies(mu, n, k, 0.0, 0.0, 1);
     elsa_procrustes_set *s = NULL;
-    elsa_procrustes_gpa *g = gpa_of(X, n, k, NULL, &s);
+    elsa_procrustes_gpa_options tight = elsa_procrustes_gpa_options_default();
+    tight.tol1 = tight.tol2 = 1e-13;
+    elsa_procrustes_gpa *g = gpa_of(X, n, k, &tight, &s);
+    print_message("exact copies: rho(mean, truth) %.3g, rmsrho %.3g, %d sweeps, %d rounds\n",
+                  dist(ELSA_PROCRUSTES_RIEMANNIAN, 0, k, 3, g->mean, mu), g->rmsrho, g->sweeps,
+                  g->rounds);
     assert_true(dist(ELSA_PROCRUSTES_RIEMANNIAN, 0, k, 3, g->mean, mu) < 1e-10);
     assert_true(g->rmsrho < 1e-10);
-    /* every fitted configuration is the mean */
+    /* every fitted configuration is the mean (to the angle sqrt(tol) that the
+     * objective-decrease criterion leaves) */
     double F[30 * 3];
     for (int64_t i = 0; i < n; i++) {
         elsa_procrustes_gpa_fitted(g, s, i, F);
         for (int q = 0; q < k * 3; q++)
-            assert_double_equal(F[q], g->mean[q], 1e-9 * elsa_procrustes_centroid_size(k, 3, mu));
+            assert_double_equal(F[q], g->mean[q], 1e-5 * elsa_procrustes_centroid_size(k, 3, mu));
     }
     elsa_procrustes_gpa_free(&g);
     elsa_procrustes_set_free(&s);
     free(X);
-    /* noise 0.01: the mean is within the noise; one dominant mode */
-    X = copies(mu, n, k, 0.01, 0.3, 2);
+    /* noise 0.01: the mean is within the noise */
+    X = copies(mu, n, k, 0.01, 0.0, 2);
     elsa_procrustes_gpa_options o = elsa_procrustes_gpa_options_default();
     o.n_modes = 2;
     g = gpa_of(X, n, k, &o, NULL);
     double r = dist(ELSA_PROCRUSTES_RIEMANNIAN, 0, k, 3, g->mean, mu);
-    print_message("noisy copies: rho(mean, truth) %.3g, rmsrho %.3g, percent %.2f %.2f, %d "
-                  "sweeps, %d rounds\n",
-                  r, g->rmsrho, g->percent[0], g->percent[1], g->sweeps, g->rounds);
-    assert_true(r < 0.01);
-    assert_true(g->percent[0] > 90);
+    print_message("noisy copies: rho(mean, truth) %.3g, rmsrho %.3g, %d sweeps, %d rounds\n", r,
+                  g->rmsrho, g->sweeps, g->rounds);
+    assert_true(r < 2 * g->rmsrho / sqrt((double)n)); /* the noise of a mean of n */
     assert_true(g->converged);
+    elsa_procrustes_gpa_free(&g);
+    free(X);
+    /* one shear mode of variation and little noise: one dominant component */
+    X = copies(mu, n, k, 0.002, 0.3, 3);
+    g = gpa_of(X, n, k, &o, NULL);
+    print_message("one mode: percent %.2f %.2f\n", g->percent[0], g->percent[1]);
+    assert_true(g->percent[0] > 95);
     /* loadings are unit vectors, orthogonal */
     double n0 = 0, n1 = 0, d01 = 0;
     for (int q = 0; q < k * 3; q++) {
