@@ -27,6 +27,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 
 #include "elsa.h"
 #include "synth.h"
@@ -53,8 +54,11 @@ static int die(elsa_context *ctx, const char *what)
 
 static const char *data_root(char *buf, size_t size)
 {
+#ifndef BENCH_DATA_DIR
+#define BENCH_DATA_DIR "../shared/data"
+#endif
     const char *env = getenv("ELSA_DATA");
-    snprintf(buf, size, "%s", env && *env ? env : "../shared/data");
+    snprintf(buf, size, "%s", env && *env ? env : BENCH_DATA_DIR);
     return buf;
 }
 
@@ -149,12 +153,14 @@ static int bench_set(elsa_context *ctx, const char *name, const elsa_mesh *A, co
     printf("\n== %s: V %d E %d F %d, %s, %d frames ==\n", name, t->V, t->E, t->F,
            t->n_boundary_edges ? "open" : "closed", n);
     fflush(stdout);
-    double secs[N_MODES] = {0};
+    double secs[N_MODES] = {0}, cpu[N_MODES] = {0};
     for (int m = 0; !rc && m < M_FLOOR; m++) {
         double t0 = elsa_now();
+        clock_t c0 = clock();
         rc = run_mode(ctx, t, X, path, m, bo->key, rows[m], m == M_VERTEX ? Xvert : NULL,
                       m == M_VERTEX ? Lall : NULL, &analysis[m]);
         secs[m] = elsa_now() - t0;
+        cpu[m] = (double)(clock() - c0) / CLOCKS_PER_SEC;
     }
     /* the floor, from the vertex-interpolated mesh */
     elsa_polisher *pol = NULL;
@@ -255,8 +261,10 @@ static int bench_set(elsa_context *ctx, const char *name, const elsa_mesh *A, co
            floor_ok ? "meets them" : "does NOT meet them (targets not realisable)");
     if (!(ok_a && ok_b) && floor_ok)
         *all_ok = 0;
-    printf("time: %d frames, full %.2f s (%.3f s/frame + analysis %.2f s), key %.2f s\n", n,
-           secs[M_FULL], sm[M_FULL].total_seconds / n, analysis[M_FULL], secs[M_KEY]);
+    printf("time: %d frames, full %.2f s wall / %.2f s CPU (%.3f s/frame + analysis %.2f s), "
+           "key %.2f s wall / %.2f s CPU, vertex %.2f s\n", n, secs[M_FULL], cpu[M_FULL],
+           sm[M_FULL].total_seconds / n, analysis[M_FULL], secs[M_KEY], cpu[M_KEY],
+           secs[M_VERTEX]);
 done:
     elsa_interp_path_free(&path);
     for (int m = 0; m < N_MODES; m++)

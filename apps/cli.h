@@ -70,6 +70,7 @@ int elsa_cmd_export(int argc, char **argv);
 int cli_is_store(const char *path);
 int cli_info_store(int n, char **paths, int json);
 int elsa_cmd_synth(int argc, char **argv);
+int elsa_cmd_procrustes(int argc, char **argv);
 int elsa_cmd_render(int argc, char **argv);
 int elsa_cmd_plot(int argc, char **argv);
 int elsa_cmd_embed(int argc, char **argv);

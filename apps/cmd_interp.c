@@ -718,11 +718,9 @@ int elsa_cmd_interp(int argc, char **argv)
         json_summary(&a, pname, K, inputs, topo, n, &sm, elsa_interp_seconds_analysis(s), total,
                      first_out, last_out);
     else if (!a.quiet) {
-        printf("elsa interp: %d of %d frames written (%s path, %s%s%s) of V %d E %d F %d: %s .. "
+        printf("elsa interp: %d of %d frames written (%s path, %s) of V %d E %d F %d: %s .. "
                "%s\n", sm.written, n, pname, a.vertex ? "vertex interpolation" : "embedded",
-               !a.vertex && a.keyframe_every > 1 ? ", key frames every " : "",
-               !a.vertex && a.keyframe_every > 1 ? "K" : "", topo->V, topo->E, topo->F,
-               first_out, last_out);
+               topo->V, topo->E, topo->F, first_out, last_out);
         if (!a.vertex && a.keyframe_every > 1)
             printf("  key frames every %d frames (and the last)\n", a.keyframe_every);
         printf("  against each frame's target lengths: max_rel %.4g%% (frame %d), rms_rel "

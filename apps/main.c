@@ -16,6 +16,7 @@ static const command commands[] = {
     {"import", elsa_cmd_import, "import meshes of one connectivity into a shape-space store"},
     {"export", elsa_cmd_export, "write a stored mesh, its lengths or a result back out"},
     {"synth", elsa_cmd_synth, "generate synthetic mesh sets with known truth"},
+    {"procrustes", elsa_cmd_procrustes, "Procrustes distances and GPA of the stored positions"},
     {"render", elsa_cmd_render, "draw meshes into a PNG: shaded views, colour maps, contact sheets"},
     {"plot", elsa_cmd_plot, "plot a CSV table with gnuplot: scatter, lines, bars, heat map"},
     {"embed", elsa_cmd_embed, "realise edge lengths as a mesh (the embedder)"},

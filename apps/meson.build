@@ -2,6 +2,7 @@
 elsa_cmd_sources = files('cli.c', 'cmd_info.c')
 elsa_cmd_sources += files('cmd_import.c', 'cmd_export.c', 'cmd_info_store.c')
 elsa_cmd_sources += files('cmd_synth.c')
+elsa_cmd_sources += files('cmd_procrustes.c')
 elsa_cmd_sources += files('cmd_render.c', 'cmd_plot.c')
 elsa_cmd_sources += files('cmd_embed.c')
 elsa_cmd_sources += files('cmd_interp.c')

@@ -13,6 +13,7 @@
 #include "mesh/rigid.h"
 #include "io/mesh_file.h"
 #include "store/store.h"
+#include "stats/stats.h"
 #include "procrustes/set.h"
 #include "procrustes/distance.h"
 #include "procrustes/opa.h"

@@ -15,6 +15,7 @@ subdir('embed')
 subdir('conformal')
 subdir('interp')
 subdir('store')
+subdir('stats')
 subdir('procrustes')
 subdir('render')
 

@@ -96,6 +96,11 @@ int64_t elsa_dihedral_solver_factor_nnz(const elsa_dihedral_solver *s)
     return s->spd ? elsa_spd_factor_nnz(s->spd) : 0;
 }
 
+double elsa_dihedral_solver_factor_flops(const elsa_dihedral_solver *s)
+{
+    return s->spd ? elsa_spd_factor_flops(s->spd) : 0;
+}
+
 /* Variables, interior vertices and block offsets. */
 static int build_maps(elsa_context *ctx, elsa_dihedral_solver *s)
 {

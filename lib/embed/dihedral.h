@@ -108,8 +108,10 @@ ELSA_API int elsa_dihedral_solve(elsa_context *ctx, elsa_dihedral_solver *s, con
 ELSA_API int32_t elsa_dihedral_solver_unknowns(const elsa_dihedral_solver *s);
 ELSA_API int32_t elsa_dihedral_solver_residuals(const elsa_dihedral_solver *s);
 
-/* Nonzeros of the Cholesky factor of J^T J (0 before analysis). */
+/* Nonzeros of the Cholesky factor of J^T J and the flops of one numeric
+ * factorization, from the analysis. */
 ELSA_API int64_t elsa_dihedral_solver_factor_nnz(const elsa_dihedral_solver *s);
+ELSA_API double elsa_dihedral_solver_factor_flops(const elsa_dihedral_solver *s);
 
 /* Short name of a stop reason ("energy", "step", ...). */
 ELSA_API const char *elsa_stop_reason_name(int stop);

@@ -65,8 +65,6 @@ int elsa_embedder_alloc(elsa_context *ctx, const elsa_topology *t, const elsa_em
     int rc = elsa_dihedral_solver_alloc(ctx, t, &e->opts.dihedral, &e->dihedral);
     if (!rc)
         rc = elsa_reconstructor_alloc(ctx, t, &e->recon);
-    if (!rc)
-        rc = elsa_polisher_alloc(ctx, t, &e->polisher);
     if (!rc) {
         e->theta = elsa_malloc(ctx, (size_t)t->F * 3, sizeof(double));
         e->beta = elsa_malloc(ctx, (size_t)t->E, sizeof(double));
@@ -194,7 +192,11 @@ int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L, 
                   r.max_rel_unpolished > emb->opts.polish_threshold);
     double t2 = elsa_now();
     if (polish) {
-        rc = elsa_polish(ctx, emb->polisher, L, X, &emb->opts.polish, &r.polish);
+        /* analysed at the first polish: exact targets never pay for it */
+        if (!emb->polisher)
+            rc = elsa_polisher_alloc(ctx, t, &emb->polisher);
+        if (!rc)
+            rc = elsa_polish(ctx, emb->polisher, L, X, &emb->opts.polish, &r.polish);
         if (rc)
             return rc;
         r.polished = 1;

@@ -9,7 +9,11 @@
  * directions of a -> b in the two layouts.  Two sparse least-squares solves:
  *   1. frames: min sum_e ||G_f2 - G_f1 M_e||^2, one face per component
  *      fixed to I (the three rows of G decouple: one SPD matrix, three
- *      right-hand sides), then each G_f replaced by its nearest rotation;
+ *      right-hand sides), then each G_f replaced by its nearest rotation.
+ *      Solved in the gauge of frames propagated along a breadth-first tree
+ *      (exact when the angles close) by conjugate gradients preconditioned
+ *      with the dual-graph Laplacian, which the system equals for closing
+ *      angles: factored once per topology, a few iterations per solve;
  *   2. positions: min sum over face sides |x_b - x_a - R_f d_side|^2, one
  *      vertex per component fixed at the origin (a graph Laplacian, factored
  *      once per topology).
@@ -29,6 +33,7 @@ typedef struct elsa_reconstructor elsa_reconstructor;
 
 typedef struct elsa_reconstruct_report {
     double frame_residual;    /* RMS over interior edges of ||G_f2 - G_f1 M||_F */
+    int frame_iterations;     /* conjugate-gradient iterations of the frame solve */
     double frame_orthogonality; /* max over faces of ||G_f - R_f||_F */
     double position_residual; /* RMS over face sides of the position equations */
     double seconds_frames;

@@ -49,8 +49,10 @@ ELSA_API int elsa_spd_factor(elsa_context *ctx, elsa_spd *s, double shift);
  * column-major (X may equal B).  Requires a successful elsa_spd_factor. */
 ELSA_API int elsa_spd_solve(elsa_context *ctx, elsa_spd *s, int nrhs, const double *B, double *X);
 
-/* Nonzeros in the Cholesky factor (after analysis), for reports. */
+/* Nonzeros in the Cholesky factor and floating-point operations of one
+ * numeric factorization, as estimated by the analysis (for reports). */
 ELSA_API int64_t elsa_spd_factor_nnz(const elsa_spd *s);
+ELSA_API double elsa_spd_factor_flops(const elsa_spd *s);
 
 /* Builds an upper pattern from n_pairs (row, col) pairs (any order, either
  * triangle, duplicates allowed; the diagonal is always added): *colptr

@@ -1,0 +1,92 @@
+/* elsa stats: the selected rows of a store, read once, and their centred
+ * Gram matrix.
+ *
+ * Every analysis in elsa stats needs the n x n inner products of the
+ * centred length vectors (PCA by the Gram trick, distances, leave-one-out)
+ * and then, once more, the rows themselves (to form the modes).  The store
+ * is chunked by rows, while the Gram matrix wants columns: a block of rows
+ * alone can only give the inner products within the block.  So the rows are
+ * read from HDF5 once, in blocks of about block_bytes, (scaled when asked,)
+ * summed for the mean, and written as raw doubles to an unlinked temporary
+ * "spill" file (n x E row-major).  The Gram matrix is then accumulated over
+ * column stripes of the spill, each n x w with w chosen so the stripe is
+ * about stripe_bytes, centred by the mean and passed to BLAS dsyrk:
+ *
+ *     G = sum_stripes (X_s - 1 m_s^T)(X_s - 1 m_s^T)^T      (n x n)
+ *
+ * Memory: G (n^2 doubles) + one stripe + one block of rows + the mean;
+ * never the n x E matrix (the spill lives in the file system: n E doubles
+ * of disk or page cache, released when the data object is freed).
+ */
+#ifndef ELSA_STATS_DATA_H
+#define ELSA_STATS_DATA_H
+
+#include "stats/selection.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct elsa_stats_data_options {
+    int scale_normalise;   /* divide every row by the sum of its lengths, the
+                              paper's Eq. 12 (default 0) */
+    int64_t block_bytes;   /* rows read per HDF5 call, in bytes (default 4 MiB) */
+    int64_t stripe_bytes;  /* bytes of one n x w stripe (default 8 MiB) */
+    const char *spill_dir; /* folder of the spill file (default $TMPDIR, else /tmp) */
+} elsa_stats_data_options;
+
+ELSA_API elsa_stats_data_options elsa_stats_data_options_default(void);
+
+typedef struct elsa_stats_data elsa_stats_data;
+
+/* Reads the selected rows of the lengths matrix of s.  opts may be NULL.
+ * Errors: ELSA_EINPUT a length that is not positive and finite (naming row
+ * and edge), ELSA_EIO the spill file, the store's own read errors,
+ * ELSA_ENOMEM. */
+ELSA_API int elsa_stats_data_load(elsa_context *ctx, const elsa_store *s,
+                                  const elsa_stats_selection *sel,
+                                  const elsa_stats_data_options *opts, elsa_stats_data **out);
+
+/* Builds a data object from rows in memory (n x E row-major; rows is NULL
+ * or n store row numbers).  For tests and for data that do not come from a
+ * store. */
+ELSA_API int elsa_stats_data_from_matrix(elsa_context *ctx, int64_t n, int32_t E,
+                                         const double *X, const elsa_stats_data_options *opts,
+                                         elsa_stats_data **out);
+
+ELSA_API void elsa_stats_data_free(elsa_stats_data **d);
+
+ELSA_API int64_t elsa_stats_data_n(const elsa_stats_data *d);
+ELSA_API int32_t elsa_stats_data_E(const elsa_stats_data *d);
+/* The mean row (E), after scaling. */
+ELSA_API const double *elsa_stats_data_mean(const elsa_stats_data *d);
+/* The divisor of every row (n): its length sum with scale_normalise, else 1. */
+ELSA_API const double *elsa_stats_data_scale(const elsa_stats_data *d);
+/* The store rows (n; 0..n-1 for data from a matrix). */
+ELSA_API const int64_t *elsa_stats_data_rows(const elsa_stats_data *d);
+ELSA_API int elsa_stats_data_scale_normalised(const elsa_stats_data *d);
+
+/* Rows i0..i0+count-1 (of the selection), scaled, not centred, into out
+ * (count x E). */
+ELSA_API int elsa_stats_data_read_rows(elsa_context *ctx, const elsa_stats_data *d, int64_t i0,
+                                       int64_t count, double *out);
+
+/* Columns c0..c0+w-1 of every row, centred by the mean, into out (n x w). */
+ELSA_API int elsa_stats_data_read_stripe(elsa_context *ctx, const elsa_stats_data *d,
+                                         int32_t c0, int32_t w, double *out);
+
+/* Columns per stripe the options ask for. */
+ELSA_API int32_t elsa_stats_data_stripe_width(const elsa_stats_data *d);
+
+/* The centred Gram matrix G (n x n, row-major, both triangles filled).
+ * Cost n^2 E flops (dsyrk), reported in *flops (may be NULL). */
+ELSA_API int elsa_stats_data_gram(elsa_context *ctx, const elsa_stats_data *d, double *G,
+                                  double *flops);
+
+/* Seconds spent reading the store (and writing the spill) at load. */
+ELSA_API double elsa_stats_data_seconds_read(const elsa_stats_data *d);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

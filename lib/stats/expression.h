@@ -1,0 +1,73 @@
+/* elsa stats: the average expression change (the paper's section 4,
+ * Fig. 10).
+ *
+ * Rows are grouped into subjects by the label pair_by (e.g. subject =
+ * s0042); within a subject the label key (e.g. expression) picks the `from`
+ * rows and the `to` rows.  For every subject with both,
+ *   d_s = mean(to rows' lengths) - mean(from rows' lengths),
+ * and the result is delta = mean_s d_s (E).  Added to the mean of the
+ * subjects' `from` shapes it realises the average expression; added to one
+ * subject's `from` shape it gives that person the expression.  Bending
+ * angles follow for the initial guess: the wrapped difference of the first
+ * `to` and `from` rows' angles, averaged over the subjects, and the circular
+ * mean (stats/mean.h) of the first `from` rows.  Subjects lacking either
+ * label (and rows without a pair_by label) are listed, never silently
+ * dropped.
+ */
+#ifndef ELSA_STATS_EXPRESSION_H
+#define ELSA_STATS_EXPRESSION_H
+
+#include "store/store.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct elsa_stats_expression_options {
+    const char *pair_by; /* label naming the subject (default "subject") */
+    const char *key;     /* label naming the expression (default "expression") */
+    const char *from;    /* e.g. "neutral" (required) */
+    const char *to;      /* e.g. "happy" (required) */
+} elsa_stats_expression_options;
+
+ELSA_API elsa_stats_expression_options elsa_stats_expression_options_default(void);
+
+typedef struct elsa_stats_expression {
+    int32_t E;
+    int64_t n_pairs;          /* subjects used */
+    char **subjects;          /* n_pairs names, sorted */
+    int64_t *from_row;        /* n_pairs: each subject's first `from` row */
+    int64_t *to_row;          /* n_pairs: first `to` row */
+    int64_t multiple;         /* subjects with more than one from or to row (averaged) */
+    double *delta;            /* E: mean over subjects of to - from lengths */
+    double *delta_sd;         /* E: its standard deviation over subjects (0 when 1) */
+    double *bending_delta;    /* E: mean wrapped angle change, NaN on boundary */
+    double *from_mean;        /* E: mean of the subjects' from lengths */
+    double *from_bending;     /* E: circular mean of their from angles */
+    int64_t n_skipped;        /* subjects lacking from or to */
+    char **skipped;           /* n_skipped names */
+    char **skipped_reason;    /* n_skipped: "no 'happy' row", ... */
+    int64_t unlabelled;       /* from/to rows with an empty pair_by label */
+} elsa_stats_expression;
+
+/* Computes the expression change.  Errors: ELSA_EUSAGE from/to missing or
+ * equal; ELSA_EINPUT unknown label key or value (the message lists what
+ * there is), no subject with both labels (the message lists the skipped). */
+ELSA_API int elsa_stats_expression_run(elsa_context *ctx, const elsa_store *s,
+                                       const elsa_stats_expression_options *opts,
+                                       elsa_stats_expression **out);
+
+ELSA_API void elsa_stats_expression_free(elsa_stats_expression **x);
+
+/* One subject's `from` shape: the mean of its from rows' lengths into L
+ * (E), the first from row's angles into beta (E, may be NULL), that row in
+ * *row (may be NULL).  ELSA_EINPUT when the subject has no from row. */
+ELSA_API int elsa_stats_expression_subject(elsa_context *ctx, const elsa_store *s,
+                                           const elsa_stats_expression_options *opts,
+                                           const char *subject, double *L, double *beta,
+                                           int64_t *row);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,142 @@
+/* elsa stats: means of lengths and (circular) bending angles. */
+#include "stats/mean.h"
+
+#include <cblas.h>
+#include <math.h>
+#include <string.h>
+
+#include "interp/combine.h"
+#include "stats/stats_internal.h"
+
+int stats_bending_pass(elsa_context *ctx, const elsa_store *s, const int64_t *rows, int64_t n,
+                       const double *W, int32_t k, double *mean, double *B)
+{
+    const int32_t E = elsa_store_E(s);
+    int64_t b = ((int64_t)4 << 20) / (8 * (int64_t)E);
+    if (b < 1)
+        b = 1;
+    if (b > n)
+        b = n;
+    double *U = elsa_malloc(ctx, (size_t)(b * E), sizeof *U);
+    double *ref = elsa_malloc(ctx, (size_t)E, sizeof *ref);
+    double *wsum = W ? elsa_malloc(ctx, (size_t)k, sizeof *wsum) : NULL;
+    int rc = U && ref && (!W || wsum) ? ELSA_OK : ELSA_ENOMEM;
+    if (!rc)
+        rc = elsa_store_row(ctx, s, ELSA_STORE_BENDING, rows[0], ref);
+    if (!rc) {
+        memset(mean, 0, sizeof(double) * (size_t)E);
+        if (W)
+            memset(B, 0, sizeof(double) * (size_t)E * (size_t)k);
+    }
+    for (int64_t i = 0; i < n && !rc;) {
+        int64_t cnt = 1;
+        while (i + cnt < n && cnt < b && rows[i + cnt] == rows[i] + cnt)
+            cnt++;
+        rc = elsa_store_rows(ctx, s, ELSA_STORE_BENDING, rows[i], cnt, U);
+        if (rc)
+            break;
+        for (int64_t r = 0; r < cnt; r++) {
+            double *u = U + r * E;
+            for (int32_t e = 0; e < E; e++) {
+                if (isnan(ref[e])) {
+                    u[e] = 0; /* boundary edge: no angle */
+                    continue;
+                }
+                u[e] = elsa_interp_unwrap(u[e], ref[e]);
+                mean[e] += u[e];
+            }
+        }
+        if (W)
+            cblas_dgemm(CblasRowMajor, CblasTrans, CblasNoTrans, E, k, (int)cnt, 1.0, U, E,
+                        W + i * k, k, 1.0, B, k);
+        i += cnt;
+    }
+    if (!rc) {
+        for (int32_t e = 0; e < E; e++)
+            mean[e] /= (double)n;
+        if (W) {
+            /* B = sum_i (u_i - mean) w_i^T = sum_i u_i w_i^T - mean (sum_i w_i)^T */
+            for (int32_t j = 0; j < k; j++) {
+                wsum[j] = 0;
+                for (int64_t i = 0; i < n; i++)
+                    wsum[j] += W[i * k + j];
+            }
+            for (int32_t e = 0; e < E; e++)
+                for (int32_t j = 0; j < k; j++)
+                    B[(int64_t)e * k + j] = isnan(ref[e]) ? 0 : B[(int64_t)e * k + j] -
+                                                                   mean[e] * wsum[j];
+        }
+        for (int32_t e = 0; e < E; e++)
+            mean[e] = isnan(ref[e]) ? NAN : elsa_interp_unwrap(mean[e], 0.0);
+    }
+    elsa_free(U);
+    elsa_free(ref);
+    elsa_free(wsum);
+    return rc;
+}
+
+void elsa_stats_mean_free(elsa_stats_mean **m)
+{
+    if (!m || !*m)
+        return;
+    elsa_free((*m)->lengths);
+    elsa_free((*m)->bending);
+    elsa_free(*m);
+    *m = NULL;
+}
+
+int elsa_stats_mean_run(elsa_context *ctx, const elsa_store *s, const elsa_stats_selection *sel,
+                        const elsa_stats_data_options *opts, elsa_stats_mean **out)
+{
+    const double t0 = elsa_now();
+    elsa_stats_data *d = NULL;
+    int rc = elsa_stats_data_load(ctx, s, sel, opts, &d);
+    if (rc)
+        return rc;
+    const int32_t E = elsa_store_E(s);
+    const int64_t n = sel->n;
+    elsa_stats_mean *m = elsa_malloc(ctx, 1, sizeof *m);
+    double *row = elsa_malloc(ctx, (size_t)E, sizeof *row);
+    rc = m && row ? ELSA_OK : ELSA_ENOMEM;
+    if (!rc) {
+        m->n = n;
+        m->E = E;
+        m->lengths = elsa_malloc(ctx, (size_t)E, sizeof *m->lengths);
+        m->bending = elsa_malloc(ctx, (size_t)E, sizeof *m->bending);
+        rc = m->lengths && m->bending ? ELSA_OK : ELSA_ENOMEM;
+    }
+    if (!rc) {
+        const double *mu = elsa_stats_data_mean(d);
+        /* the row nearest the mean (in the scaled space) */
+        m->nearest_row = sel->rows[0];
+        m->nearest_distance = INFINITY;
+        for (int64_t i = 0; i < n && !rc; i++) {
+            rc = elsa_stats_data_read_rows(ctx, d, i, 1, row);
+            double d2 = 0;
+            for (int32_t e = 0; e < E && !rc; e++)
+                d2 += (row[e] - mu[e]) * (row[e] - mu[e]);
+            if (!rc && d2 < m->nearest_distance) {
+                m->nearest_distance = d2;
+                m->nearest_row = sel->rows[i];
+            }
+        }
+        m->nearest_distance = sqrt(m->nearest_distance);
+        double size = 0;
+        const double *sc = elsa_stats_data_scale(d);
+        for (int64_t i = 0; i < n; i++)
+            size += sc[i] / (double)n;
+        for (int32_t e = 0; e < E; e++)
+            m->lengths[e] = mu[e] * size;
+    }
+    if (!rc)
+        rc = stats_bending_pass(ctx, s, sel->rows, n, NULL, 0, m->bending, NULL);
+    elsa_free(row);
+    elsa_stats_data_free(&d);
+    if (rc) {
+        elsa_stats_mean_free(&m);
+        return rc;
+    }
+    m->seconds = elsa_now() - t0;
+    *out = m;
+    return ELSA_OK;
+}

@@ -1,0 +1,623 @@
+/* elsa stats: PCA by the Gram trick (or the covariance), modes, scores and
+ * the bending regression; reading and writing the model in a store. */
+#include "stats/pca.h"
+
+#include <cblas.h>
+#include <lapacke.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "interp/combine.h"
+#include "stats/stats_internal.h"
+
+elsa_stats_pca_options elsa_stats_pca_options_default(void)
+{
+    elsa_stats_pca_options o;
+    memset(&o, 0, sizeof o);
+    o.method = ELSA_STATS_PCA_AUTO;
+    o.bending = 1;
+    o.keep_gram = -1; /* auto: n <= 4096 */
+    o.data = elsa_stats_data_options_default();
+    return o;
+}
+
+void elsa_stats_pca_free(elsa_stats_pca **p)
+{
+    if (!p || !*p)
+        return;
+    elsa_stats_pca *q = *p;
+    elsa_free(q->rows);
+    elsa_free(q->mean);
+    elsa_free(q->modes);
+    elsa_free(q->variances);
+    elsa_free(q->explained);
+    elsa_free(q->cumulative);
+    elsa_free(q->scores);
+    elsa_free(q->scale);
+    elsa_free(q->row_norms2);
+    elsa_free(q->gram);
+    elsa_free(q->bending_mean);
+    elsa_free(q->bending_modes);
+    elsa_free(q);
+    *p = NULL;
+}
+
+/* Allocates the arrays of a model of n rows, E edges, k modes. */
+static int pca_alloc(elsa_context *ctx, int64_t n, int32_t E, int32_t k, int gram, int bending,
+                     elsa_stats_pca **out)
+{
+    elsa_stats_pca *p = elsa_malloc(ctx, 1, sizeof *p);
+    if (!p)
+        return ELSA_ENOMEM;
+    p->n = n;
+    p->E = E;
+    p->k = k;
+    size_t kk = (size_t)(k > 0 ? k : 1);
+    p->rows = elsa_malloc(ctx, (size_t)n, sizeof *p->rows);
+    p->mean = elsa_malloc(ctx, (size_t)E, sizeof(double));
+    p->modes = elsa_malloc(ctx, kk * (size_t)E, sizeof(double));
+    p->variances = elsa_malloc(ctx, kk, sizeof(double));
+    p->explained = elsa_malloc(ctx, kk, sizeof(double));
+    p->cumulative = elsa_malloc(ctx, kk, sizeof(double));
+    p->scores = elsa_malloc(ctx, (size_t)n * kk, sizeof(double));
+    p->scale = elsa_malloc(ctx, (size_t)n, sizeof(double));
+    p->row_norms2 = elsa_malloc(ctx, (size_t)n, sizeof(double));
+    int ok = p->rows && p->mean && p->modes && p->variances && p->explained && p->cumulative &&
+             p->scores && p->scale && p->row_norms2;
+    if (ok && gram)
+        ok = (p->gram = elsa_malloc(ctx, (size_t)(n * n), sizeof(double))) != NULL;
+    if (ok && bending) {
+        p->bending_mean = elsa_malloc(ctx, (size_t)E, sizeof(double));
+        p->bending_modes = elsa_malloc(ctx, (size_t)E * kk, sizeof(double));
+        ok = p->bending_mean && p->bending_modes;
+    }
+    if (!ok) {
+        elsa_stats_pca_free(&p);
+        return ELSA_ENOMEM;
+    }
+    *out = p;
+    return ELSA_OK;
+}
+
+/* Top-k eigenpairs of the symmetric m x m matrix A (destroyed), in
+ * decreasing order: values w (k), vectors Z (m x k, column j for w[j]). */
+static int top_eigen(elsa_context *ctx, int64_t m, double *A, int32_t k, double *w, double *Z)
+{
+    lapack_int found = 0;
+    lapack_int *isuppz = elsa_malloc(ctx, 2 * (size_t)k, sizeof *isuppz);
+    double *wa = elsa_malloc(ctx, (size_t)m, sizeof *wa);
+    if (!isuppz || !wa) {
+        elsa_free(isuppz);
+        elsa_free(wa);
+        return ELSA_ENOMEM;
+    }
+    lapack_int info = LAPACKE_dsyevr(LAPACK_ROW_MAJOR, 'V', 'I', 'L', (lapack_int)m, A,
+                                     (lapack_int)m, 0.0, 0.0, (lapack_int)(m - k + 1),
+                                     (lapack_int)m, 0.0, &found, wa, Z, (lapack_int)k, isuppz);
+    elsa_free(isuppz);
+    if (info != 0 || found != k) {
+        elsa_free(wa);
+        return elsa_error(ctx, ELSA_ENUMERIC, "the eigensolver (LAPACK dsyevr) failed on the "
+                          "%lld x %lld matrix (info %d, %d of %d eigenpairs)", (long long)m,
+                          (long long)m, (int)info, (int)found, k);
+    }
+    /* ascending -> descending: reverse values and the columns of Z */
+    for (int32_t j = 0; j < k; j++)
+        w[j] = wa[k - 1 - j];
+    for (int64_t i = 0; i < m; i++) {
+        double *z = Z + i * k;
+        for (int32_t a = 0, b = k - 1; a < b; a++, b--) {
+            double t = z[a];
+            z[a] = z[b];
+            z[b] = t;
+        }
+    }
+    elsa_free(wa);
+    return ELSA_OK;
+}
+
+/* The number of modes with variance above the rank tolerance. */
+static int32_t numerical_rank(const double *lambda, int32_t k)
+{
+    int32_t r = 0;
+    while (r < k && lambda[r] > ELSA_STATS_PCA_RANK_TOL * lambda[0] && lambda[r] > 0)
+        r++;
+    return r;
+}
+
+static int pca_core(elsa_context *ctx, const elsa_stats_data *d, const elsa_stats_pca_options *o,
+                    int bending, elsa_stats_pca **out)
+{
+    const double t0 = elsa_now();
+    const int64_t n = elsa_stats_data_n(d);
+    const int32_t E = elsa_stats_data_E(d);
+    if (n < 2)
+        return elsa_error(ctx, ELSA_EINPUT, "PCA needs at least 2 rows, the selection has %lld",
+                          (long long)n);
+    const int64_t kmax64 = n - 1 < E ? n - 1 : E;
+    const int32_t kmax = (int32_t)kmax64;
+    if (o->modes < 0 || o->modes > kmax)
+        return elsa_error(ctx, ELSA_EUSAGE, "--modes %d: %lld rows of %d edges have at most "
+                          "%d modes (min(n - 1, E))", o->modes, (long long)n, E, kmax);
+    int method = o->method;
+    if (method == ELSA_STATS_PCA_AUTO)
+        method = n < E ? ELSA_STATS_PCA_GRAM : ELSA_STATS_PCA_COVARIANCE;
+    if (method != ELSA_STATS_PCA_GRAM && method != ELSA_STATS_PCA_COVARIANCE)
+        return elsa_error(ctx, ELSA_EUSAGE, "PCA: unknown method %d", o->method);
+    int keep_gram = o->keep_gram < 0 ? n <= 4096 : o->keep_gram != 0;
+    int32_t k = o->modes ? o->modes : kmax;
+    elsa_stats_pca *p = NULL;
+    int rc = pca_alloc(ctx, n, E, k, keep_gram || method == ELSA_STATS_PCA_GRAM, bending, &p);
+    if (rc)
+        return rc;
+    p->method = method;
+    p->scale_normalise = elsa_stats_data_scale_normalised(d);
+    memcpy(p->rows, elsa_stats_data_rows(d), sizeof(int64_t) * (size_t)n);
+    memcpy(p->mean, elsa_stats_data_mean(d), sizeof(double) * (size_t)E);
+    memcpy(p->scale, elsa_stats_data_scale(d), sizeof(double) * (size_t)n);
+    p->mean_scale = 0;
+    for (int64_t i = 0; i < n; i++)
+        p->mean_scale += p->scale[i] / (double)n;
+    p->seconds_read = elsa_stats_data_seconds_read(d);
+
+    double *lambda = elsa_malloc(ctx, (size_t)k, sizeof *lambda);
+    double *A = NULL, *V = NULL, *S = NULL;
+    const int32_t w = elsa_stats_data_stripe_width(d);
+    rc = lambda ? ELSA_OK : ELSA_ENOMEM;
+    double t = elsa_now();
+    if (!rc && p->gram) {
+        rc = elsa_stats_data_gram(ctx, d, p->gram, &p->gram_flops);
+        p->seconds_gram = elsa_now() - t;
+        double tr = 0;
+        for (int64_t i = 0; i < n && !rc; i++) {
+            p->row_norms2[i] = p->gram[i * n + i];
+            tr += p->row_norms2[i];
+        }
+        p->total_variance = tr / (double)(n - 1);
+    }
+    if (!rc && method == ELSA_STATS_PCA_GRAM) {
+        /* eigenpairs of G, then phi_j = Y^T v_j / sqrt(lambda_j) */
+        A = elsa_malloc(ctx, (size_t)(n * n), sizeof *A);
+        V = elsa_malloc(ctx, (size_t)(n * k), sizeof *V);
+        S = elsa_malloc(ctx, (size_t)(n * w), sizeof *S);
+        rc = A && V && S ? ELSA_OK : ELSA_ENOMEM;
+        t = elsa_now();
+        if (!rc) {
+            memcpy(A, p->gram, sizeof(double) * (size_t)(n * n));
+            rc = top_eigen(ctx, n, A, k, lambda, V);
+        }
+        p->seconds_eigen = elsa_now() - t;
+        elsa_free(A);
+        A = NULL;
+        t = elsa_now();
+        int32_t r = rc ? 0 : numerical_rank(lambda, k);
+        if (!rc && r == 0)
+            rc = elsa_error(ctx, ELSA_EINPUT, "PCA: the %lld selected rows are all identical "
+                            "(zero variance)", (long long)n);
+        else if (!rc && r < k && o->modes)
+            rc = elsa_error(ctx, ELSA_EINPUT, "PCA: mode %d has zero variance: the %lld rows "
+                            "span only %d dimensions (ask for --modes %d or fewer)", r + 1,
+                            (long long)n, r, r);
+        if (!rc && r < k) { /* auto: keep the modes of non-zero variance */
+            for (int64_t i = 0; i < n; i++)
+                memmove(V + i * r, V + i * k, sizeof(double) * (size_t)r);
+            k = p->k = r;
+        }
+        for (int32_t j = 0; j < k && !rc; j++) {
+            double f = 1.0 / sqrt(lambda[j]);
+            for (int64_t i = 0; i < n; i++)
+                V[i * k + j] *= f; /* V Lambda^-1/2 */
+        }
+        for (int32_t c0 = 0; c0 < E && !rc; c0 += w) {
+            int32_t wc = E - c0 < w ? E - c0 : w;
+            rc = elsa_stats_data_read_stripe(ctx, d, c0, wc, S);
+            if (!rc)
+                cblas_dgemm(CblasRowMajor, CblasTrans, CblasNoTrans, k, wc, (int)n, 1.0, V, k,
+                            S, wc, 0.0, p->modes + c0, E);
+        }
+        for (int64_t i = 0; i < n && !rc; i++)
+            for (int32_t j = 0; j < k; j++)
+                p->scores[i * k + j] = V[i * k + j] * lambda[j]; /* sqrt(l) v_ij */
+        p->seconds_modes = elsa_now() - t;
+    } else if (!rc) {
+        /* the E x E scatter over blocks of rows */
+        int64_t b = ((int64_t)4 << 20) / (8 * (int64_t)E);
+        b = b < 1 ? 1 : b > n ? n : b;
+        A = elsa_malloc(ctx, (size_t)E * (size_t)E, sizeof *A);
+        V = elsa_malloc(ctx, (size_t)E * (size_t)k, sizeof *V);
+        S = elsa_malloc(ctx, (size_t)(b * E), sizeof *S);
+        rc = A && V && S ? ELSA_OK : ELSA_ENOMEM;
+        t = elsa_now();
+        const double *mu = elsa_stats_data_mean(d);
+        for (int64_t i = 0; i < n && !rc; i += b) {
+            int64_t cnt = n - i < b ? n - i : b;
+            rc = elsa_stats_data_read_rows(ctx, d, i, cnt, S);
+            for (int64_t r = 0; r < cnt * E && !rc; r++)
+                S[r] -= mu[r % E];
+            if (!rc)
+                cblas_dsyrk(CblasRowMajor, CblasLower, CblasTrans, E, (int)cnt, 1.0, S, E,
+                            i ? 1.0 : 0.0, A, E);
+        }
+        if (!rc && !p->gram) {
+            double tr = 0;
+            for (int32_t e = 0; e < E; e++)
+                tr += A[(int64_t)e * E + e];
+            p->total_variance = tr / (double)(n - 1);
+        }
+        if (!rc)
+            p->gram_flops = (double)E * (double)(E + 1) * (double)n;
+        p->seconds_gram += elsa_now() - t;
+        t = elsa_now();
+        if (!rc)
+            rc = top_eigen(ctx, E, A, k, lambda, V);
+        p->seconds_eigen = elsa_now() - t;
+        t = elsa_now();
+        int32_t r = rc ? 0 : numerical_rank(lambda, k);
+        if (!rc && r == 0)
+            rc = elsa_error(ctx, ELSA_EINPUT, "PCA: the %lld selected rows are all identical "
+                            "(zero variance)", (long long)n);
+        else if (!rc && r < k && o->modes)
+            rc = elsa_error(ctx, ELSA_EINPUT, "PCA: mode %d has zero variance: the %lld rows "
+                            "span only %d dimensions (ask for --modes %d or fewer)", r + 1,
+                            (long long)n, r, r);
+        if (!rc && r < k)
+            p->k = r;
+        for (int32_t j = 0; j < p->k && !rc; j++)
+            for (int32_t e = 0; e < E; e++)
+                p->modes[(int64_t)j * E + e] = V[(int64_t)e * k + j];
+        k = p->k;
+        for (int64_t i = 0; i < n && !rc; i += b) {
+            int64_t cnt = n - i < b ? n - i : b;
+            rc = elsa_stats_data_read_rows(ctx, d, i, cnt, S);
+            for (int64_t q = 0; q < cnt * E && !rc; q++)
+                S[q] -= mu[q % E];
+            if (!rc)
+                cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)cnt, k, E, 1.0, S, E,
+                            p->modes, E, 0.0, p->scores + i * k, k);
+            for (int64_t q = 0; q < cnt && !rc && !p->gram; q++) {
+                double s2 = 0;
+                for (int32_t e = 0; e < E; e++)
+                    s2 += S[q * E + e] * S[q * E + e];
+                p->row_norms2[i + q] = s2;
+            }
+        }
+        p->seconds_modes = elsa_now() - t;
+    }
+    if (!rc) {
+        /* the scores' layout was written with the first k columns; compact
+         * when the auto rank cut k (gram: V was compacted before) */
+        for (int32_t j = 0; j < k; j++) {
+            p->variances[j] = lambda[j] / (double)(n - 1);
+            p->explained[j] = p->total_variance > 0 ? p->variances[j] / p->total_variance : 0;
+            p->cumulative[j] = p->explained[j] + (j ? p->cumulative[j - 1] : 0);
+        }
+        /* deterministic signs: the entry of largest magnitude positive */
+        for (int32_t j = 0; j < k; j++) {
+            double *phi = p->modes + (int64_t)j * E, big = 0;
+            int32_t at = 0;
+            for (int32_t e = 0; e < E; e++)
+                if (fabs(phi[e]) > big) {
+                    big = fabs(phi[e]);
+                    at = e;
+                }
+            if (phi[at] < 0) {
+                for (int32_t e = 0; e < E; e++)
+                    phi[e] = -phi[e];
+                for (int64_t i = 0; i < n; i++)
+                    p->scores[i * k + j] = -p->scores[i * k + j];
+            }
+        }
+    }
+    elsa_free(A);
+    elsa_free(V);
+    elsa_free(S);
+    elsa_free(lambda);
+    if (!rc && !keep_gram) {
+        elsa_free(p->gram);
+        p->gram = NULL;
+    }
+    if (rc) {
+        elsa_stats_pca_free(&p);
+        return rc;
+    }
+    p->seconds_total = elsa_now() - t0 + p->seconds_read;
+    *out = p;
+    return ELSA_OK;
+}
+
+int elsa_stats_pca_data(elsa_context *ctx, const elsa_stats_data *d,
+                        const elsa_stats_pca_options *opts, elsa_stats_pca **out)
+{
+    elsa_stats_pca_options dflt = elsa_stats_pca_options_default();
+    return pca_core(ctx, d, opts ? opts : &dflt, 0, out);
+}
+
+int elsa_stats_pca_run(elsa_context *ctx, const elsa_store *s, const elsa_stats_selection *sel,
+                       const elsa_stats_pca_options *opts, elsa_stats_pca **out)
+{
+    elsa_stats_pca_options dflt = elsa_stats_pca_options_default();
+    if (!opts)
+        opts = &dflt;
+    if (sel->n < 2)
+        return elsa_error(ctx, ELSA_EINPUT, "%s: PCA needs at least 2 rows, the selection (%s) "
+                          "has %lld", elsa_store_path(s), sel->where[0] ? sel->where : "all",
+                          (long long)sel->n);
+    int64_t kmax = sel->n - 1 < elsa_store_E(s) ? sel->n - 1 : elsa_store_E(s);
+    if (opts->modes < 0 || opts->modes > kmax)
+        return elsa_error(ctx, ELSA_EUSAGE, "--modes %d: %lld rows of %d edges have at most "
+                          "%lld modes (min(n - 1, E))", opts->modes, (long long)sel->n,
+                          elsa_store_E(s), (long long)kmax);
+    elsa_stats_data *d = NULL;
+    int rc = elsa_stats_data_load(ctx, s, sel, &opts->data, &d);
+    elsa_stats_pca *p = NULL;
+    if (!rc)
+        rc = pca_core(ctx, d, opts, opts->bending, &p);
+    elsa_stats_data_free(&d);
+    if (!rc && opts->bending) {
+        const double t = elsa_now();
+        /* W = S (S^T S)^-1: column j of the scores over (n - 1) var_j */
+        double *W = elsa_malloc(ctx, (size_t)(p->n * p->k), sizeof *W);
+        rc = W ? ELSA_OK : ELSA_ENOMEM;
+        for (int64_t i = 0; i < p->n && !rc; i++)
+            for (int32_t j = 0; j < p->k; j++)
+                W[i * p->k + j] = p->scores[i * p->k + j] /
+                                  ((double)(p->n - 1) * p->variances[j]);
+        if (!rc)
+            rc = stats_bending_pass(ctx, s, p->rows, p->n, W, p->k, p->bending_mean,
+                                    p->bending_modes);
+        elsa_free(W);
+        p->seconds_bending = elsa_now() - t;
+        p->seconds_total += p->seconds_bending;
+    }
+    if (!rc)
+        snprintf(p->where, sizeof p->where, "%s", sel->where);
+    if (rc) {
+        elsa_stats_pca_free(&p);
+        return rc;
+    }
+    *out = p;
+    return ELSA_OK;
+}
+
+/* ---- the store ---------------------------------------------------------- */
+
+static int put(elsa_context *ctx, elsa_store *s, const char *name, const char *ds, int rank,
+               int64_t d0, int64_t d1, const double *v)
+{
+    int64_t dims[2] = {d0, d1};
+    return elsa_store_result_write(ctx, s, name, ds, rank, dims, v);
+}
+
+int elsa_stats_pca_write(elsa_context *ctx, elsa_store *s, const char *name,
+                         const elsa_stats_pca *p)
+{
+    const int64_t n = p->n, k = p->k, E = p->E;
+    double *rows = elsa_malloc(ctx, (size_t)n, sizeof *rows);
+    if (!rows)
+        return ELSA_ENOMEM;
+    for (int64_t i = 0; i < n; i++)
+        rows[i] = (double)p->rows[i];
+    int rc = put(ctx, s, name, "mean", 1, E, 0, p->mean);
+    if (!rc)
+        rc = put(ctx, s, name, "modes", 2, k, E, p->modes);
+    if (!rc)
+        rc = put(ctx, s, name, "variances", 1, k, 0, p->variances);
+    if (!rc)
+        rc = put(ctx, s, name, "explained", 1, k, 0, p->explained);
+    if (!rc)
+        rc = put(ctx, s, name, "cumulative", 1, k, 0, p->cumulative);
+    if (!rc)
+        rc = put(ctx, s, name, "scores", 2, n, k, p->scores);
+    if (!rc)
+        rc = put(ctx, s, name, "rows", 1, n, 0, rows);
+    if (!rc)
+        rc = put(ctx, s, name, "scale", 1, n, 0, p->scale);
+    if (!rc)
+        rc = put(ctx, s, name, "row_norms2", 1, n, 0, p->row_norms2);
+    if (!rc && p->gram)
+        rc = put(ctx, s, name, "gram", 2, n, n, p->gram);
+    if (!rc && p->bending_mean)
+        rc = put(ctx, s, name, "bending_mean", 1, E, 0, p->bending_mean);
+    if (!rc && p->bending_modes)
+        rc = put(ctx, s, name, "bending_modes", 2, E, k, p->bending_modes);
+    elsa_free(rows);
+    char path[ELSA_STORE_STRING_MAX + 16];
+    snprintf(path, sizeof path, "/results/%s", name);
+    if (!rc)
+        rc = elsa_store_attr_set(ctx, s, path, "kind", "pca");
+    if (!rc)
+        rc = elsa_store_attr_set_double(ctx, s, path, "modes", (double)k);
+    if (!rc)
+        rc = elsa_store_attr_set_double(ctx, s, path, "n", (double)n);
+    if (!rc)
+        rc = elsa_store_attr_set_double(ctx, s, path, "E", (double)E);
+    if (!rc)
+        rc = elsa_store_attr_set(ctx, s, path, "method",
+                                 p->method == ELSA_STATS_PCA_GRAM ? "gram" : "covariance");
+    if (!rc)
+        rc = elsa_store_attr_set_double(ctx, s, path, "scale_normalise", p->scale_normalise);
+    if (!rc)
+        rc = elsa_store_attr_set(ctx, s, path, "where", p->where[0] ? p->where : "");
+    if (!rc)
+        rc = elsa_store_attr_set_double(ctx, s, path, "total_variance", p->total_variance);
+    if (!rc)
+        rc = elsa_store_attr_set(ctx, s, path, "variance_denominator", "n - 1");
+    return rc;
+}
+
+static int get(elsa_context *ctx, const elsa_store *s, const char *name, const char *ds,
+               int64_t size, double *v)
+{
+    int rank = 0;
+    int64_t dims[ELSA_STORE_MAX_RANK];
+    int rc = elsa_store_result_dims(ctx, s, name, ds, &rank, dims);
+    if (rc)
+        return rc;
+    int64_t total = 1;
+    for (int i = 0; i < rank; i++)
+        total *= dims[i];
+    if (total != size)
+        return elsa_error(ctx, ELSA_EINPUT, "%s: /results/%s/%s has %lld values, expected %lld",
+                          elsa_store_path(s), name, ds, (long long)total, (long long)size);
+    return elsa_store_result_read(ctx, s, name, ds, v, size);
+}
+
+int elsa_stats_pca_read(elsa_context *ctx, const elsa_store *s, const char *name,
+                        elsa_stats_pca **out)
+{
+    char path[ELSA_STORE_STRING_MAX + 16], text[ELSA_STATS_WHERE_MAX];
+    snprintf(path, sizeof path, "/results/%s", name);
+    if (elsa_store_path_kind(s, path) != 1)
+        return elsa_error(ctx, ELSA_EINPUT, "%s: no result '%s' (run 'elsa pca' first)",
+                          elsa_store_path(s), name);
+    double dk = 0, dn = 0, dE = 0, sn = 0;
+    int rc = elsa_store_attr_get(ctx, s, path, "kind", text, sizeof text);
+    if (!rc && strcmp(text, "pca"))
+        rc = elsa_error(ctx, ELSA_EINPUT, "%s: /results/%s is a '%s' result, not a PCA",
+                        elsa_store_path(s), name, text);
+    if (!rc)
+        rc = elsa_store_attr_get_double(ctx, s, path, "modes", &dk);
+    if (!rc)
+        rc = elsa_store_attr_get_double(ctx, s, path, "n", &dn);
+    if (!rc)
+        rc = elsa_store_attr_get_double(ctx, s, path, "E", &dE);
+    if (!rc)
+        rc = elsa_store_attr_get_double(ctx, s, path, "scale_normalise", &sn);
+    if (rc)
+        return elsa_error_prefix(ctx, "%s: not a PCA result: ", path);
+    if ((int32_t)dE != elsa_store_E(s) || dn < 2 || dk < 1)
+        return elsa_error(ctx, ELSA_EINPUT, "%s: /results/%s: %g modes of %g rows x %g edges, "
+                          "but the store has %d edges", elsa_store_path(s), name, dk, dn, dE,
+                          elsa_store_E(s));
+    const int64_t n = (int64_t)dn, E = (int64_t)dE;
+    const int32_t k = (int32_t)dk;
+    int has_gram = 0, has_bending = 0;
+    {
+        char p2[ELSA_STORE_STRING_MAX + 32];
+        snprintf(p2, sizeof p2, "%s/gram", path);
+        has_gram = elsa_store_path_kind(s, p2) == 2;
+        snprintf(p2, sizeof p2, "%s/bending_modes", path);
+        has_bending = elsa_store_path_kind(s, p2) == 2;
+    }
+    elsa_stats_pca *p = NULL;
+    rc = pca_alloc(ctx, n, (int32_t)E, k, has_gram, has_bending, &p);
+    if (rc)
+        return rc;
+    p->scale_normalise = sn != 0;
+    double *rows = elsa_malloc(ctx, (size_t)n, sizeof *rows);
+    rc = rows ? ELSA_OK : ELSA_ENOMEM;
+    if (!rc)
+        rc = get(ctx, s, name, "mean", E, p->mean);
+    if (!rc)
+        rc = get(ctx, s, name, "modes", k * E, p->modes);
+    if (!rc)
+        rc = get(ctx, s, name, "variances", k, p->variances);
+    if (!rc)
+        rc = get(ctx, s, name, "explained", k, p->explained);
+    if (!rc)
+        rc = get(ctx, s, name, "cumulative", k, p->cumulative);
+    if (!rc)
+        rc = get(ctx, s, name, "scores", n * k, p->scores);
+    if (!rc)
+        rc = get(ctx, s, name, "rows", n, rows);
+    if (!rc)
+        rc = get(ctx, s, name, "scale", n, p->scale);
+    if (!rc)
+        rc = get(ctx, s, name, "row_norms2", n, p->row_norms2);
+    if (!rc && has_gram)
+        rc = get(ctx, s, name, "gram", n * n, p->gram);
+    if (!rc && has_bending)
+        rc = get(ctx, s, name, "bending_mean", E, p->bending_mean);
+    if (!rc && has_bending)
+        rc = get(ctx, s, name, "bending_modes", E * k, p->bending_modes);
+    if (!rc)
+        rc = elsa_store_attr_get_double(ctx, s, path, "total_variance", &p->total_variance);
+    if (!rc && elsa_store_attr_get(ctx, s, path, "method", text, sizeof text) == ELSA_OK)
+        p->method = strcmp(text, "gram") ? ELSA_STATS_PCA_COVARIANCE : ELSA_STATS_PCA_GRAM;
+    if (!rc && elsa_store_attr_get(ctx, s, path, "where", p->where, sizeof p->where))
+        p->where[0] = '\0';
+    elsa_context_clear(ctx);
+    for (int64_t i = 0; i < n && !rc; i++) {
+        p->rows[i] = (int64_t)rows[i];
+        if (p->rows[i] < 0 || p->rows[i] >= elsa_store_N(s))
+            rc = elsa_error(ctx, ELSA_EINPUT, "%s: /results/%s/rows: row %lld is not in the "
+                            "store (N = %lld)", elsa_store_path(s), name, (long long)p->rows[i],
+                            (long long)elsa_store_N(s));
+    }
+    elsa_free(rows);
+    if (!rc) {
+        p->mean_scale = 0;
+        for (int64_t i = 0; i < n; i++)
+            p->mean_scale += p->scale[i] / (double)n;
+    }
+    if (rc) {
+        elsa_stats_pca_free(&p);
+        return rc;
+    }
+    *out = p;
+    return ELSA_OK;
+}
+
+/* ---- using the model ------------------------------------------------------ */
+
+void elsa_stats_pca_project(const elsa_stats_pca *p, const double *L, int32_t k, double *scores,
+                            double *residual)
+{
+    const int32_t E = p->E;
+    double sum = 0;
+    if (p->scale_normalise)
+        for (int32_t e = 0; e < E; e++)
+            sum += L[e];
+    const double f = p->scale_normalise ? 1.0 / sum : 1.0;
+    double r2 = 0;
+    for (int32_t e = 0; e < E; e++) {
+        double y = L[e] * f - p->mean[e];
+        r2 += y * y;
+    }
+    double s2 = 0;
+    for (int32_t j = 0; j < k; j++) {
+        const double *phi = p->modes + (int64_t)j * E;
+        double s = 0;
+        for (int32_t e = 0; e < E; e++)
+            s += phi[e] * (L[e] * f - p->mean[e]);
+        scores[j] = s;
+        s2 += s * s;
+    }
+    if (residual)
+        *residual = sqrt(r2 > s2 ? r2 - s2 : 0);
+}
+
+void elsa_stats_pca_shape(const elsa_stats_pca *p, int32_t k, const double *c, double *L,
+                          double *beta)
+{
+    const int32_t E = p->E;
+    for (int32_t e = 0; e < E; e++)
+        L[e] = p->mean[e];
+    for (int32_t j = 0; j < k; j++) {
+        const double *phi = p->modes + (int64_t)j * E;
+        for (int32_t e = 0; e < E; e++)
+            L[e] += c[j] * phi[e];
+    }
+    for (int32_t e = 0; e < E; e++)
+        L[e] *= p->mean_scale;
+    if (!beta)
+        return;
+    if (!p->bending_mean) {
+        for (int32_t e = 0; e < E; e++)
+            beta[e] = NAN;
+        return;
+    }
+    for (int32_t e = 0; e < E; e++) {
+        if (isnan(p->bending_mean[e])) {
+            beta[e] = NAN;
+            continue;
+        }
+        double b = p->bending_mean[e];
+        const double *B = p->bending_modes + (int64_t)e * p->k;
+        for (int32_t j = 0; j < k; j++)
+            b += B[j] * c[j];
+        beta[e] = elsa_interp_unwrap(b, 0.0);
+    }
+}

@@ -1,0 +1,51 @@
+/* elsa stats: which rows of a store an analysis uses (`--where key=value`).
+ *
+ * A condition is "key=value" on a label (/shapes/labels/<key>); the value
+ * may list alternatives separated by commas ("expression=happy,angry").
+ * Several conditions must all hold.  No condition selects every row.
+ */
+#ifndef ELSA_STATS_SELECTION_H
+#define ELSA_STATS_SELECTION_H
+
+#include "store/store.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Longest canonical description of a selection, NUL included. */
+#define ELSA_STATS_WHERE_MAX 1024
+
+typedef struct elsa_stats_selection {
+    int64_t n;                        /* rows selected (>= 1) */
+    int64_t *rows;                    /* n store rows, ascending */
+    char where[ELSA_STATS_WHERE_MAX]; /* the conditions as given, joined by
+                                         ';' ("" when every row is used) */
+} elsa_stats_selection;
+
+/* Selects the rows of s meeting every condition where[0..n_where-1]
+ * (n_where may be 0: all rows).  Errors: ELSA_EUSAGE a condition without
+ * '=' or with an empty key or value; ELSA_EINPUT an unknown label key (the
+ * message lists the keys), a value no row has (the message lists the
+ * values with their counts), a combination that selects no row, an empty
+ * store. */
+ELSA_API int elsa_stats_selection_alloc(elsa_context *ctx, const elsa_store *s, int n_where,
+                                        const char *const *where, elsa_stats_selection **out);
+
+/* Every row of s. */
+ELSA_API int elsa_stats_selection_all(elsa_context *ctx, const elsa_store *s,
+                                      elsa_stats_selection **out);
+
+/* Frees *sel and sets *sel = NULL; NULL-safe. */
+ELSA_API void elsa_stats_selection_free(elsa_stats_selection **sel);
+
+/* The name of a result for an analysis: base ("mean", "pca", ...) when the
+ * selection is everything, else base-<where> with '/' replaced by '_'
+ * (HDF5 names cannot hold it), e.g. "mean-expression=neutral". */
+ELSA_API void elsa_stats_result_name(const char *base, const elsa_stats_selection *sel,
+                                     char *buf, size_t size);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

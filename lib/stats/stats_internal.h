@@ -1,0 +1,28 @@
+/* elsa stats internals shared by the files of lib/stats.  Not installed;
+ * the functions are hidden (no ELSA_API). */
+#ifndef ELSA_STATS_INTERNAL_H
+#define ELSA_STATS_INTERNAL_H
+
+#include "stats/data.h"
+
+/* One streaming pass over the bending angles of rows[0..n-1] of s: every
+ * row is unwrapped to the representative nearest the first row's angle
+ * (elsa_interp_unwrap), so angles near +-pi average correctly.
+ *   mean (E, out): the mean of the unwrapped angles, wrapped into [-pi, pi]
+ *                  (NaN on boundary edges);
+ *   W (n x k, may be NULL), B (E x k, out when W is given): B = sum_i
+ *                  (u_i - mean) W_i^T, the least-squares regression
+ *                  coefficients of the angles on the scores when W = S
+ *                  (S^T S)^-1 (0 on boundary edges). */
+int stats_bending_pass(elsa_context *ctx, const elsa_store *s, const int64_t *rows, int64_t n,
+                       const double *W, int32_t k, double *mean, double *B);
+
+/* Deterministic normal random numbers: splitmix64-seeded xoshiro256**. */
+typedef struct stats_rng {
+    uint64_t s[4];
+} stats_rng;
+void stats_rng_seed(stats_rng *r, uint64_t seed);
+double stats_rng_uniform(stats_rng *r);
+double stats_rng_normal(stats_rng *r);
+
+#endif

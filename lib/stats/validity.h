@@ -1,0 +1,55 @@
+/* elsa stats: is a length vector a shape point, and how far outside is it?
+ *
+ * Walking along a mode or adding an expression difference can leave the
+ * valid set: a length <= 0 (or not finite), or a face whose longest side c
+ * is not shorter than the sum a + b of the other two.  The report says how
+ * far: the smallest length, and the worst face's excess (c - (a + b)) /
+ * (a + b) (> 0 outside, <= 0 inside; the margin of the tightest face).
+ * The remedies offered by the commands are
+ *   fail   (default) refuse with the report;
+ *   clamp  elsa_interp_clamp (interp/clamp.h): the bad faces' longest sides
+ *          shortened to just inside;
+ *   shrink L = base + t (target - base) with t = 1, 1/2, 1/4, ... the first
+ *          that is valid (base must be valid: the mean, the `from` shape).
+ */
+#ifndef ELSA_STATS_VALIDITY_H
+#define ELSA_STATS_VALIDITY_H
+
+#include "mesh/topology.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct elsa_stats_validity {
+    int valid;               /* 1 when every length > 0 and every face strict */
+    int32_t nonpositive;     /* lengths <= 0 or not finite */
+    int32_t first_nonpositive; /* the first such edge, -1 if none */
+    double min_length;       /* the smallest length */
+    int32_t bad_faces;       /* faces violating the strict triangle inequality */
+    int32_t worst_face;      /* the face of largest excess (-1 when F == 0) */
+    double worst_excess;     /* its (c - (a + b)) / (a + b) */
+} elsa_stats_validity;
+
+/* Checks L (E) for topology t.  Faces with a non-positive side count as bad
+ * with excess +inf. */
+ELSA_API void elsa_stats_validity_check(const elsa_topology *t, const double *L,
+                                        elsa_stats_validity *v);
+
+/* A one-line description: "valid (tightest face 12: margin 3.2%)" or
+ * "2 lengths <= 0 (smallest -0.013 at edge 5); 7 faces violate the triangle
+ * inequality, worst face 12 by 4.1% of the sum of its other sides". */
+ELSA_API void elsa_stats_validity_text(const elsa_stats_validity *v, char *buf, size_t size);
+
+/* Shrinks the step from base to target (both E) until valid: writes
+ * base + t (target - base) into L for the largest t = 2^-j, j = 0..max_halvings,
+ * that passes; *t receives it.  Errors: ELSA_EINPUT base itself invalid, or
+ * no t down to 2^-max_halvings works. */
+ELSA_API int elsa_stats_shrink(elsa_context *ctx, const elsa_topology *t, const double *base,
+                               const double *target, int max_halvings, double *L,
+                               double *step);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
