@@ -30,3 +30,9 @@ benchmark('embed_paper_sizes', bench_embed_exe, timeout : 3600)
 #   build/analysis/fig11_conformal OUTDIR [STEPS]
 fig11_conformal_exe = executable('fig11_conformal', files('fig11_conformal.c'),
   dependencies : elsa_synth_dep)
+
+# bench_gpa: GPA of 600 faces x 11,248 landmarks (time, peak memory) and
+# R procGPA against elsa where R runs (issue 8: >= 10x faster, equal results)
+bench_gpa_exe = executable('bench_gpa', files('bench_gpa.c'), dependencies : elsa_dep)
+benchmark('procrustes_gpa', bench_gpa_exe, timeout : 3600,
+  env : {'ELSA_DATA' : data_dir, 'ELSA_SOURCE' : meson.project_source_root()})

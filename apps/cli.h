@@ -77,5 +77,13 @@ int elsa_cmd_embed(int argc, char **argv);
 int elsa_cmd_interp(int argc, char **argv);
 int elsa_cmd_conformal(int argc, char **argv);
 int elsa_cmd_close_holes(int argc, char **argv);
+/* statistics in edge-length space (cmd_stats*.c) */
+int elsa_cmd_mean(int argc, char **argv);
+int elsa_cmd_pca(int argc, char **argv);
+int elsa_cmd_project(int argc, char **argv);
+int elsa_cmd_walk(int argc, char **argv);
+int elsa_cmd_dist(int argc, char **argv);
+int elsa_cmd_expr(int argc, char **argv);
+int elsa_cmd_compare(int argc, char **argv);
 
 #endif

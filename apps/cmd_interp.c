@@ -619,7 +619,7 @@ int elsa_cmd_interp(int argc, char **argv)
         for (int k = 0; k < K; k++)
             fprintf(rep, ",w%d", k + 1);
         fprintf(rep, ",kind,closure_energy,rms_rel,max_rel,rms_rel_edge,max_rel_edge,flips,"
-                     "volume,bad_faces,clamped_faces,converged,iterations,seconds,file\n");
+                     "volume,bad_faces,clamped_faces,converged,iterations,retried,seconds,file\n");
     }
     elsa_mesh out = {topo->V, topo->F, Xf, meshes[0]->faces};
     cli_progress prog;
@@ -683,10 +683,10 @@ int elsa_cmd_interp(int argc, char **argv)
             fprintf(rep, "%d", i);
             for (int k = 0; k < K; k++)
                 fprintf(rep, ",%.17g", P->w[(size_t)i * K + k]);
-            fprintf(rep, ",%s,%.9g,%.9g,%.9g,%.9g,%d,%d,%.12g,%d,%d,%d,%d,%.6f,", kinds[fr.kind],
-                    fr.closure_energy, fr.rms_rel, fr.max_rel, fr.rms_rel_edge, fr.max_rel_edge,
-                    fr.flipped, fr.volume, fr.bad_faces, fr.clamped_faces, fr.converged,
-                    fr.iterations, fr.seconds);
+            fprintf(rep, ",%s,%.9g,%.9g,%.9g,%.9g,%d,%d,%.12g,%d,%d,%d,%d,%d,%.6f,",
+                    kinds[fr.kind], fr.closure_energy, fr.rms_rel, fr.max_rel, fr.rms_rel_edge,
+                    fr.max_rel_edge, fr.flipped, fr.volume, fr.bad_faces, fr.clamped_faces,
+                    fr.converged, fr.iterations, fr.retried, fr.seconds);
             if (strchr(name, ',') || strchr(name, '"')) {
                 fputc('"', rep);
                 for (const char *c = name; *c; c++) {

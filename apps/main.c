@@ -23,6 +23,13 @@ static const command commands[] = {
     {"interp", elsa_cmd_interp, "in-betweens and sequences from a few meshes (edge-length interpolation)"},
     {"conformal", elsa_cmd_conformal, "conformal map of a genus-0 mesh to the sphere, as a morph"},
     {"close-holes", elsa_cmd_close_holes, "close the boundary loops of a mesh with fans"},
+    {"mean", elsa_cmd_mean, "mean shape of stored rows (lengths, circular-mean angles), embedded"},
+    {"pca", elsa_cmd_pca, "principal modes of the stored length vectors (Gram trick)"},
+    {"project", elsa_cmd_project, "scores on the PCA modes; compactness, generalisation, specificity"},
+    {"walk", elsa_cmd_walk, "shapes along PCA modes, embedded as meshes"},
+    {"dist", elsa_cmd_dist, "distance matrix of the stored length vectors"},
+    {"expr", elsa_cmd_expr, "mean expression change over paired subjects, realised as a mesh"},
+    {"compare", elsa_cmd_compare, "edge-length against Procrustes distances (Spearman, Mantel)"},
 };
 
 static void usage(FILE *f)

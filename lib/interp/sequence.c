@@ -32,7 +32,7 @@ struct elsa_interp {
     double *X_b, *beta_b, *bc_b;
     elsa_interp_frame rep_b;
     /* work */
-    double *L, *bc, *beta, *theta, *scratch;
+    double *L, *bc, *beta, *theta, *scratch, *X_alt;
 };
 
 elsa_interp_options elsa_interp_options_default(void)
@@ -46,6 +46,7 @@ elsa_interp_options elsa_interp_options_default(void)
     o.clamp = 0;
     o.clamp_margin = 1e-3;
     o.align = 1;
+    o.retry_cold = 1;
     o.embed = elsa_embed_options_default();
     /* warm starts are close: little initial damping (measured on the arm, 20
      * frames: 1e-3 -> 0.67 s/frame, 1e-6 -> 0.36 s/frame, same results) */
@@ -62,7 +63,8 @@ void elsa_interp_free(elsa_interp **sp)
     elsa_reconstructor_free(&s->recon);
     elsa_interp_path_free(&s->path);
     double *arrays[] = {s->L_in, s->beta_in, s->X_in, s->X_prev, s->beta_a, s->bc_a, s->X_b,
-                        s->beta_b, s->bc_b, s->L, s->bc, s->beta, s->theta, s->scratch};
+                        s->beta_b, s->bc_b, s->L, s->bc, s->beta, s->theta, s->scratch,
+                        s->X_alt};
     for (size_t i = 0; i < sizeof arrays / sizeof *arrays; i++)
         elsa_free(arrays[i]);
     elsa_free(s->Lp);
@@ -105,6 +107,7 @@ int elsa_interp_alloc(elsa_context *ctx, const elsa_topology *t, int32_t K,
     s->bp = elsa_malloc(ctx, Kz, sizeof *s->bp);
     s->X_prev = elsa_malloc(ctx, V3, sizeof(double));
     s->X_b = elsa_malloc(ctx, V3, sizeof(double));
+    s->X_alt = elsa_malloc(ctx, V3, sizeof(double));
     s->beta_a = elsa_malloc(ctx, E, sizeof(double));
     s->bc_a = elsa_malloc(ctx, E, sizeof(double));
     s->beta_b = elsa_malloc(ctx, E, sizeof(double));
@@ -117,7 +120,7 @@ int elsa_interp_alloc(elsa_context *ctx, const elsa_topology *t, int32_t K,
     int rc = ELSA_OK;
     if (!s->L_in || !s->beta_in || !s->X_in || !s->Lp || !s->bp || !s->X_prev || !s->X_b ||
         !s->beta_a || !s->bc_a || !s->beta_b || !s->bc_b || !s->L || !s->bc || !s->beta ||
-        !s->scratch || !s->theta)
+        !s->scratch || !s->theta || !s->X_alt)
         rc = ELSA_ENOMEM;
     for (int32_t k = 0; !rc && k < K; k++) {
         double *Lk = s->L_in + k * E, *Xk = s->X_in + k * V3;
@@ -286,6 +289,29 @@ static int embed_frame(elsa_context *ctx, elsa_interp *s, int32_t j, const doubl
     rc = elsa_embedder_embed(ctx, s->emb, s->L, beta_out, Xref, X, &res);
     if (rc)
         return elsa_error_prefix(ctx, "frame %d: ", j);
+    int32_t flipped = elsa_embed_flipped_faces(t, X, Xref);
+    int warm_used = unit < 0 && s->has_key && s->o.warm != ELSA_WARM_NONE;
+    r->retried = 0;
+    if (warm_used && flipped > 0 && s->o.retry_cold) {
+        /* The warm start led to faces flipped against the previous frame (a
+         * dent carried along, or a jump to another branch): try the frame's
+         * own combined angles and keep whichever flips fewer faces (then the
+         * smaller max_rel). */
+        elsa_embed_result res2;
+        memcpy(s->beta, s->bc, sizeof(double) * (size_t)t->E);
+        rc = elsa_embedder_embed(ctx, s->emb, s->L, s->beta, Xref, s->X_alt, &res2);
+        if (rc)
+            return elsa_error_prefix(ctx, "frame %d (cold retry): ", j);
+        int32_t flipped2 = elsa_embed_flipped_faces(t, s->X_alt, Xref);
+        r->retried = 1;
+        if (flipped2 < flipped || (flipped2 == flipped && res2.max_rel < res.max_rel)) {
+            r->retried = 2;
+            res = res2;
+            flipped = flipped2;
+            memcpy(X, s->X_alt, sizeof(double) * 3 * (size_t)t->V);
+            memcpy(beta_out, s->beta, sizeof(double) * (size_t)t->E);
+        }
+    }
     r->index = j;
     r->kind = ELSA_FRAME_KEY;
     r->closure_energy = res.closure_energy;
@@ -293,7 +319,7 @@ static int embed_frame(elsa_context *ctx, elsa_interp *s, int32_t j, const doubl
     r->max_rel = res.max_rel;
     r->rms_rel_edge = res.rms_rel_edge;
     r->max_rel_edge = res.max_rel_edge;
-    r->flipped = elsa_embed_flipped_faces(t, X, Xref);
+    r->flipped = flipped;
     r->align_rms = res.align_rms;
     r->volume = frame_volume(s, X);
     r->converged = res.converged;

@@ -69,6 +69,10 @@ typedef struct elsa_interp_options {
     int clamp;              /* 0: refuse bad targets (default); 1: clamp them */
     double clamp_margin;    /* interp/clamp.h margin, default 1e-3 */
     int align;              /* align each frame to the previous (default 1) */
+    int retry_cold;         /* when a warm-started frame flips faces against the
+                               previous frame, embed it again from its own
+                               combined angles and keep the result with fewer
+                               flips (default 1) */
     elsa_embed_options embed; /* the embedder's options (embed/embedder.h);
                                  the default differs from the embedder's in
                                  dihedral.initial_damping = 1e-6 (warm starts
@@ -101,6 +105,8 @@ typedef struct elsa_interp_frame {
     int stop;               /* key: enum elsa_stop_reason; else -1 */
     int iterations;         /* key: dihedral steps; else 0 */
     int polished;           /* key: the polish ran */
+    int retried;            /* key: 0 no cold retry, 1 retried and kept the
+                               warm result, 2 retried and kept the cold one */
     double seconds;         /* wall time spent on this frame */
     char warning[320];      /* "" or the first triangle-inequality violation */
 } elsa_interp_frame;

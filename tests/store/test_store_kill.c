@@ -103,13 +103,17 @@ static int64_t check_store(const char *path, elsa_mesh **meshes, const elsa_topo
     return N;
 }
 
-static int count_temporaries(const char *dir)
+/* Temporary files in dir belonging to the store named base (NULL: any). */
+static int count_temporaries(const char *dir, const char *base)
 {
     DIR *d = opendir(dir);
     int n = 0;
     struct dirent *e;
+    char prefix[300];
+    snprintf(prefix, sizeof prefix, ".%s.elsa-tmp", base ? base : "");
     while ((e = readdir(d)))
-        n += strstr(e->d_name, "elsa-tmp") != NULL;
+        n += base ? strncmp(e->d_name, prefix, strlen(prefix)) == 0
+                  : strstr(e->d_name, "elsa-tmp") != NULL;
     closedir(d);
     return n;
 }
@@ -200,7 +204,7 @@ static void test_kill(void **state)
     }
     print_message("  %d trials kept the old rows, %d had all new rows; %d temporary files "
                   "left by killed processes\n",
-                  old_seen, new_seen, count_temporaries(dir));
+                  old_seen, new_seen, count_temporaries(dir, NULL));
     assert_true(old_seen > 0); /* the kills did land mid-append */
     /* a new store killed while being created: absent or complete */
     char fresh[720];
@@ -230,12 +234,14 @@ static void test_kill(void **state)
     }
     args[5] = path;
     args[2] = "--append";
-    /* the next update removes the temporaries of the killed processes */
+    /* the next update of a store removes the temporaries its killed
+     * updaters left (those of the killed creates of fresh.h5 belong to that
+     * name, and go with its next create) */
     copy(base, path);
     st = finish(start(args));
     assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
     assert_int_equal(check_store(path, meshes, t), TOTAL);
-    assert_int_equal(count_temporaries(dir), 0);
+    assert_int_equal(count_temporaries(dir, "space.h5"), 0);
     elsa_topology_free(&t);
     for (int i = 0; i < TOTAL; i++)
         elsa_mesh_free(&meshes[i]);

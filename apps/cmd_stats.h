@@ -1,0 +1,71 @@
+/* Shared plumbing of the statistics commands (cmd_stats*.c): mean, pca,
+ * project, walk, dist, expr, compare.  Internal to the elsa program. */
+#ifndef ELSA_APPS_CMD_STATS_H
+#define ELSA_APPS_CMD_STATS_H
+
+#include <stdio.h>
+
+#include "cli.h"
+
+#define SC_MAX_WHERE 32
+
+/* What to do with lengths outside the valid set (stats/validity.h). */
+enum { SC_FIX_FAIL = 0, SC_FIX_CLAMP = 1, SC_FIX_SHRINK = 2 };
+
+/* Appends a --where condition; returns CLI_USAGE (with a message) when
+ * there are too many. */
+int sc_add_where(const char *cmd, const char **where, int *n, const char *cond);
+
+/* "elsa <argv joined by spaces>" into buf (for the provenance). */
+void sc_command_line(int argc, char **argv, char *buf, size_t size);
+
+/* Writes to a temporary file beside path; sc_csv_commit renames it over
+ * path (atomic), sc_csv_abort removes it.  path "-" means stdout. */
+typedef struct sc_out {
+    FILE *f;
+    char tmp[4200];
+    const char *path;
+} sc_out;
+int sc_out_open(elsa_context *ctx, const char *path, sc_out *o);
+int sc_out_commit(elsa_context *ctx, sc_out *o);
+void sc_out_abort(sc_out *o);
+
+/* Writes a CSV field (quoted when it holds a comma, quote or newline). */
+void sc_csv_field(FILE *f, const char *s);
+
+/* Opens the store for update, records the command line as provenance,
+ * calls write(ctx, s, data), commits.  Returns an elsa status. */
+typedef int (*sc_writer)(elsa_context *ctx, elsa_store *s, const void *data);
+int sc_store_results(elsa_context *ctx, const char *path, const char *cmdline, sc_writer write,
+                     const void *data);
+
+/* Brings L (E) into the valid set as fix says, from base (E, valid, may be
+ * NULL when fix != SHRINK).  what names the shape in messages.  Returns
+ * ELSA_OK (*note describes what was done, "" when L was valid) or
+ * ELSA_EINPUT with the validity report in ctx. */
+int sc_fix_lengths(elsa_context *ctx, const elsa_topology *t, const double *base, double *L,
+                   int fix, const char *what, char *note, size_t note_size);
+
+/* Embeds L with initial angles beta (in/out, may be NULL) and reference
+ * Xref (V x 3) and writes the mesh to path (faces of t); *res receives the
+ * report.  Returns ELSA_OK when written; the caller checks res->converged. */
+int sc_embed_write(elsa_context *ctx, elsa_embedder *emb, const elsa_topology *t,
+                   const double *L, double *beta, const double *Xref, const char *path,
+                   int strict, elsa_embed_result *res);
+
+/* One line of quality for a mesh: "closure 1.2e-20  rms_rel ...". */
+void sc_print_quality(FILE *f, const char *label, const elsa_embed_result *r);
+/* The same as a JSON object (no trailing newline). */
+void sc_json_quality(FILE *f, const elsa_embed_result *r);
+
+/* Pattern with exactly one integer conversion: 1; none: 0; malformed: -1. */
+int sc_pattern_kind(const char *p);
+void sc_pattern_name(char *buf, size_t size, const char *pattern, int i);
+
+/* Parses an integer >= lo into *out; -1 when malformed. */
+int sc_parse_int(const char *text, long lo, long *out);
+
+/* The shape-fix options parsed by the commands that derive lengths. */
+const char *sc_fix_name(int fix);
+
+#endif

@@ -1,0 +1,710 @@
+/* elsa project, elsa walk: using a stored PCA model (elsa pca). */
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmd_stats.h"
+
+/* The model named name (or the default for the selection) from the store;
+ * computed in memory (not stored) when absent, with a note on stderr. */
+static int load_model(const char *cmd, elsa_context *ctx, const elsa_store *s, const char *name,
+                      int n_where, const char **where, int scale_normalise, int32_t modes,
+                      int quiet, elsa_stats_pca **p, char *used, size_t used_size)
+{
+    elsa_stats_selection *sel = NULL;
+    int rc = elsa_stats_selection_alloc(ctx, s, n_where, where, &sel);
+    if (rc)
+        return elsa_context_status(ctx) == ELSA_EUSAGE
+                   ? cli_usage_error(cmd, "%s", elsa_context_message(ctx))
+                   : cli_fail(cmd, ctx);
+    if (name)
+        snprintf(used, used_size, "%s", name);
+    else
+        elsa_stats_result_name(scale_normalise ? "pca-scaled" : "pca", sel, used, used_size);
+    char path[ELSA_STORE_STRING_MAX + ELSA_STATS_WHERE_MAX + 16];
+    snprintf(path, sizeof path, "/results/%s", used);
+    if (elsa_store_path_kind(s, path) == 1 || name) {
+        elsa_stats_selection_free(&sel);
+        if (elsa_stats_pca_read(ctx, s, used, p))
+            return cli_fail(cmd, ctx);
+        if (modes > (*p)->k) {
+            int32_t k = (*p)->k;
+            elsa_stats_pca_free(p);
+            return cli_usage_error(cmd, "--modes %d: /results/%s has %d modes", modes, used, k);
+        }
+        return CLI_OK;
+    }
+    if (!quiet)
+        fprintf(stderr, "elsa %s: no stored /results/%s; computing the PCA now (not stored: "
+                "run 'elsa pca' to keep it)\n", cmd, used);
+    elsa_stats_pca_options o = elsa_stats_pca_options_default();
+    o.data.scale_normalise = scale_normalise;
+    rc = elsa_stats_pca_run(ctx, s, sel, &o, p);
+    elsa_stats_selection_free(&sel);
+    if (rc)
+        return elsa_context_status(ctx) == ELSA_EUSAGE
+                   ? cli_usage_error(cmd, "%s", elsa_context_message(ctx))
+                   : cli_fail(cmd, ctx);
+    if (modes > (*p)->k) {
+        int32_t k = (*p)->k;
+        elsa_stats_pca_free(p);
+        return cli_usage_error(cmd, "--modes %d: the data have %d modes of non-zero variance",
+                               modes, k);
+    }
+    return CLI_OK;
+}
+
+/* ---- elsa project --------------------------------------------------------- */
+
+static const char *project_help =
+    "usage: elsa project STORE [--modes K] [-o SCORES.csv] [MESH...] [--quality]\n\n"
+    "Scores of every row of the store (and of any MESH files given, which must\n"
+    "have the store's connectivity) on the first K modes of the PCA model\n"
+    "/results/pca[-scaled][-WHERE] (computed on the fly, not stored, when\n"
+    "absent), with the rows' labels: ready for a scatter plot (the paper's\n"
+    "Fig. 9; 'elsa plot scatter').  CSV columns: name, every label, in_model\n"
+    "(1 when the row was used to fit the model), s1..sK, residual (what the K\n"
+    "modes leave out).\n"
+    "--quality reports the model-quality measures for k = 1..K: compactness\n"
+    "(cumulative variance), generalisation (mean leave-one-out reconstruction\n"
+    "error, by the Gram trick), specificity (mean distance of seeded random\n"
+    "model samples to the nearest training row).  Distances are Euclidean in\n"
+    "the model's space.\n\n"
+    "options:\n"
+    "  -k, --modes K          modes (default 3, at most the model's)\n"
+    "  -o, --output FILE      the scores CSV (default stdout; \"-\" stdout)\n"
+    "      --pca NAME         the model /results/NAME\n"
+    "  -w, --where KEY=VALUE  the default model's selection (repeatable)\n"
+    "  -s, --scale-normalise  the scale-normalised model (pca-scaled...)\n"
+    "      --quality          compactness, generalisation, specificity\n"
+    "      --quality-output FILE  them as CSV: k,compactness,generalisation,\n"
+    "                         generalisation_sd,specificity,specificity_sd\n"
+    "      --samples N        specificity samples (default 1000)\n"
+    "      --seed S           specificity seed (default 1)\n"
+    "      --json             the quality summary as JSON on stdout\n"
+    "  -t, --triangulate      split polygons of the MESH files into fans\n"
+    "  -q, --quiet            no summary\n"
+    "  -h, --help             this text\n\n"
+    "exit status: 0 ok, 1 usage (K larger than the model), 2 bad input (not a\n"
+    "store, a mesh of another connectivity, no such model), 4 I/O failure.\n";
+
+int elsa_cmd_project(int argc, char **argv)
+{
+    const char *cmd = "project";
+    static const struct option longopts[] = {
+        {"modes", required_argument, NULL, 'k'}, {"output", required_argument, NULL, 'o'},
+        {"pca", required_argument, NULL, 'P'}, {"where", required_argument, NULL, 'w'},
+        {"scale-normalise", no_argument, NULL, 's'}, {"scale-normalize", no_argument, NULL, 's'},
+        {"quality", no_argument, NULL, 'Q'}, {"quality-output", required_argument, NULL, 'R'},
+        {"samples", required_argument, NULL, 'n'}, {"seed", required_argument, NULL, 'S'},
+        {"json", no_argument, NULL, 'j'}, {"triangulate", no_argument, NULL, 't'},
+        {"quiet", no_argument, NULL, 'q'}, {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    const char *where[SC_MAX_WHERE], *output = NULL, *pca_name = NULL, *qout = NULL;
+    int n_where = 0, sn = 0, quality = 0, json = 0, quiet = 0, c;
+    long modes = 3, samples = 1000, seed = 1;
+    int modes_given = 0;
+    elsa_read_options ro = elsa_read_options_default();
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "k:o:w:stqh", longopts, NULL)) != -1) {
+        switch (c) {
+        case 'k':
+            if (sc_parse_int(optarg, 1, &modes))
+                return cli_usage_error(cmd, "--modes '%s': need a whole number >= 1", optarg);
+            modes_given = 1;
+            break;
+        case 'o': output = optarg; break;
+        case 'P': pca_name = optarg; break;
+        case 'w':
+            if (sc_add_where(cmd, where, &n_where, optarg))
+                return CLI_USAGE;
+            break;
+        case 's': sn = 1; break;
+        case 'Q': quality = 1; break;
+        case 'R': qout = optarg; quality = 1; break;
+        case 'n':
+            if (sc_parse_int(optarg, 1, &samples))
+                return cli_usage_error(cmd, "--samples '%s': need a whole number >= 1", optarg);
+            break;
+        case 'S':
+            if (sc_parse_int(optarg, 0, &seed))
+                return cli_usage_error(cmd, "--seed '%s': need a whole number >= 0", optarg);
+            break;
+        case 'j': json = 1; break;
+        case 't': ro.triangulate = 1; break;
+        case 'q': quiet = 1; break;
+        case 'h': fputs(project_help, stdout); return CLI_OK;
+        default: return cli_usage_error(cmd, "unknown option");
+        }
+    }
+    if (argc - optind < 1)
+        return cli_usage_error(cmd, "no store given");
+    const char *path = argv[optind];
+    char **meshes = argv + optind + 1;
+    const int n_meshes = argc - optind - 1;
+    if (!output && quality && !n_meshes)
+        output = NULL; /* quality only */
+    else if (!output)
+        output = "-";
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_store *s = NULL;
+    elsa_stats_pca *p = NULL;
+    double *L = NULL, *sc = NULL, *gm = NULL, *gs = NULL, *sm = NULL, *ss = NULL;
+    uint8_t *in_model = NULL;
+    char **keys = NULL;
+    int64_t n_keys = 0;
+    sc_out out = {0}, qo = {0};
+    char used[ELSA_STORE_STRING_MAX + ELSA_STATS_WHERE_MAX];
+    int code = CLI_OK;
+    if (elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s)) {
+        code = cli_fail(cmd, ctx);
+        goto done;
+    }
+    code = load_model(cmd, ctx, s, pca_name, n_where, where, sn,
+                      modes_given ? (int32_t)modes : 0, quiet, &p, used, sizeof used);
+    if (code)
+        goto done;
+    if (!modes_given && modes > p->k)
+        modes = p->k;
+    const int32_t k = (int32_t)modes, E = p->E;
+    const int64_t N = elsa_store_N(s);
+    L = malloc(sizeof(double) * (size_t)E);
+    sc = malloc(sizeof(double) * (size_t)(k > 0 ? k : 1));
+    in_model = calloc((size_t)N, 1);
+    if (!L || !sc || !in_model) {
+        code = cli_error(cmd, CLI_IO, "out of memory");
+        goto done;
+    }
+    for (int64_t i = 0; i < p->n; i++)
+        in_model[p->rows[i]] = 1;
+    if (elsa_store_child_count(ctx, s, "/shapes/labels", &n_keys)) {
+        code = cli_fail(cmd, ctx);
+        goto done;
+    }
+    keys = calloc((size_t)(n_keys + 1), sizeof *keys);
+    for (int64_t j = 0; keys && j < n_keys; j++) {
+        keys[j] = malloc(ELSA_STORE_STRING_MAX);
+        if (!keys[j] || elsa_store_child_name(ctx, s, "/shapes/labels", j, keys[j],
+                                               ELSA_STORE_STRING_MAX)) {
+            code = keys[j] ? cli_fail(cmd, ctx) : cli_error(cmd, CLI_IO, "out of memory");
+            goto done;
+        }
+    }
+    if (output) {
+        if (sc_out_open(ctx, output, &out)) {
+            code = cli_fail(cmd, ctx);
+            goto done;
+        }
+        fputs("name", out.f);
+        for (int64_t j = 0; j < n_keys; j++) {
+            fputc(',', out.f);
+            sc_csv_field(out.f, keys[j]);
+        }
+        fputs(",in_model", out.f);
+        for (int32_t j = 0; j < k; j++)
+            fprintf(out.f, ",s%d", j + 1);
+        fputs(",residual\n", out.f);
+        char buf[ELSA_STORE_STRING_MAX];
+        for (int64_t i = 0; i < N; i++) {
+            double res;
+            if (elsa_store_row(ctx, s, ELSA_STORE_LENGTHS, i, L) ||
+                elsa_store_row_name(ctx, s, i, buf, sizeof buf)) {
+                code = cli_fail(cmd, ctx);
+                goto done;
+            }
+            elsa_stats_pca_project(p, L, k, sc, &res);
+            sc_csv_field(out.f, buf);
+            for (int64_t j = 0; j < n_keys; j++) {
+                if (elsa_store_label_get(ctx, s, keys[j], i, buf, sizeof buf)) {
+                    code = cli_fail(cmd, ctx);
+                    goto done;
+                }
+                fputc(',', out.f);
+                sc_csv_field(out.f, buf);
+            }
+            fprintf(out.f, ",%d", in_model[i]);
+            for (int32_t j = 0; j < k; j++)
+                fprintf(out.f, ",%.17g", sc[j]);
+            fprintf(out.f, ",%.17g\n", res);
+        }
+        const elsa_topology *t = elsa_store_topology(s);
+        for (int f = 0; f < n_meshes; f++) {
+            elsa_mesh *m = NULL;
+            int32_t bad = -1;
+            if (elsa_mesh_read(ctx, meshes[f], &ro, &m, NULL)) {
+                code = cli_fail(cmd, ctx);
+                goto done;
+            }
+            elsa_mesh tm = {t->V, t->F, NULL, t->faces};
+            int same = elsa_mesh_same_connectivity(&tm, m, &bad);
+            if (same) {
+                code = cli_error(cmd, CLI_INPUT, same == 1
+                                 ? "%s: V %d F %d, but the store has V %d F %d"
+                                 : "%s: face %d differs from the store's (another connectivity)",
+                                 meshes[f], same == 1 ? m->V : bad, m->F, t->V, t->F);
+                elsa_mesh_free(&m);
+                goto done;
+            }
+            elsa_mesh_edge_lengths(t, m->X, L);
+            elsa_mesh_free(&m);
+            double res;
+            elsa_stats_pca_project(p, L, k, sc, &res);
+            sc_csv_field(out.f, meshes[f]);
+            for (int64_t j = 0; j < n_keys; j++)
+                fputc(',', out.f);
+            fputs(",0", out.f);
+            for (int32_t j = 0; j < k; j++)
+                fprintf(out.f, ",%.17g", sc[j]);
+            fprintf(out.f, ",%.17g\n", res);
+        }
+        if (sc_out_commit(ctx, &out)) {
+            code = cli_fail(cmd, ctx);
+            goto done;
+        }
+    }
+    if (quality) {
+        int32_t kg = k < p->n - 2 ? k : (int32_t)(p->n - 2);
+        gm = calloc((size_t)k, sizeof *gm);
+        gs = calloc((size_t)k, sizeof *gs);
+        sm = calloc((size_t)k, sizeof *sm);
+        ss = calloc((size_t)k, sizeof *ss);
+        if (!gm || !gs || !sm || !ss) {
+            code = cli_error(cmd, CLI_IO, "out of memory");
+            goto done;
+        }
+        double t0 = elsa_now();
+        if (kg >= 1 && p->gram && elsa_stats_generalisation(ctx, p, kg, gm, gs)) {
+            code = cli_fail(cmd, ctx);
+            goto done;
+        }
+        for (int32_t j = kg > 0 ? kg : 0; j < k; j++)
+            gm[j] = gs[j] = NAN;
+        if (!p->gram)
+            for (int32_t j = 0; j < k; j++)
+                gm[j] = gs[j] = NAN;
+        double t_gen = elsa_now() - t0;
+        if (elsa_stats_specificity(ctx, p, k, samples, (uint64_t)seed, sm, ss)) {
+            code = cli_fail(cmd, ctx);
+            goto done;
+        }
+        if (qout) {
+            if (sc_out_open(ctx, qout, &qo)) {
+                code = cli_fail(cmd, ctx);
+                goto done;
+            }
+            fputs("k,compactness,generalisation,generalisation_sd,specificity,specificity_sd\n",
+                  qo.f);
+            for (int32_t j = 0; j < k; j++)
+                fprintf(qo.f, "%d,%.17g,%.17g,%.17g,%.17g,%.17g\n", j + 1, p->cumulative[j],
+                        gm[j], gs[j], sm[j], ss[j]);
+            if (sc_out_commit(ctx, &qo)) {
+                code = cli_fail(cmd, ctx);
+                goto done;
+            }
+        }
+        FILE *f = output && !strcmp(output, "-") ? stderr : stdout;
+        if (json && !quiet) {
+            fprintf(f, "{\"model\": ");
+            cli_json_string(f, used);
+            fprintf(f, ", \"rows\": %lld, \"modes\": %d, \"samples\": %ld, \"seed\": %ld, "
+                    "\"quality\": [", (long long)p->n, k, samples, seed);
+            for (int32_t j = 0; j < k; j++) {
+                fprintf(f, "%s{\"k\": %d, \"compactness\": %.9g, ", j ? ", " : "", j + 1,
+                        p->cumulative[j]);
+                if (isnan(gm[j]))
+                    fprintf(f, "\"generalisation\": null, ");
+                else
+                    fprintf(f, "\"generalisation\": %.9g, \"generalisation_sd\": %.9g, ", gm[j],
+                            gs[j]);
+                fprintf(f, "\"specificity\": %.9g, \"specificity_sd\": %.9g}", sm[j], ss[j]);
+            }
+            fprintf(f, "], \"seconds_generalisation\": %.4f}\n", t_gen);
+        } else if (!quiet) {
+            fprintf(f, "model /results/%s: %lld rows, %d modes%s\n", used, (long long)p->n, p->k,
+                    p->scale_normalise ? " (scale-normalised)" : "");
+            fprintf(f, "     k  compactness  generalisation (sd)        specificity (sd)\n");
+            for (int32_t j = 0; j < k; j++)
+                fprintf(f, "  %4d  %10.4f%%  %-12.6g (%-10.4g)  %-12.6g (%.4g)\n", j + 1,
+                        100 * p->cumulative[j], gm[j], gs[j], sm[j], ss[j]);
+            fprintf(f, "  (leave-one-out over %lld rows in %.2fs; specificity from %ld samples, "
+                    "seed %ld)\n", (long long)p->n, t_gen, samples, seed);
+        }
+    }
+done:
+    sc_out_abort(&out);
+    sc_out_abort(&qo);
+    if (keys)
+        for (int64_t j = 0; j < n_keys; j++)
+            free(keys[j]);
+    free(keys);
+    free(L);
+    free(sc);
+    free(gm);
+    free(gs);
+    free(sm);
+    free(ss);
+    free(in_model);
+    elsa_stats_pca_free(&p);
+    elsa_store_close(&s);
+    elsa_context_free(&ctx);
+    return code;
+}
+
+/* ---- elsa walk ----------------------------------------------------------------- */
+
+static const char *walk_help =
+    "usage: elsa walk STORE --mode I --sigmas FROM:TO:COUNT -o WALK_%d.obj\n"
+    "       elsa walk STORE --coeffs \"I:C,J:C,...\" -o SHAPE.obj\n\n"
+    "Shapes along the principal modes of the PCA model /results/pca[-scaled]\n"
+    "[-WHERE] (computed on the fly, not stored, when absent): mean + s sqrt(var_I)\n"
+    "mode_I for every s of --sigmas (in standard deviations), or one shape with\n"
+    "several modes at once (--coeffs, modes numbered from 1, coefficients in\n"
+    "standard deviations).  Each is embedded as a mesh by one embedder (the\n"
+    "topology analysed once); the initial bending angles come from the model's\n"
+    "regression of the bending angles on the scores, the reference is the\n"
+    "training row nearest the mean.  A scale-normalised model gives shapes of the\n"
+    "average size.  Quality (closure energy, edge errors) is reported per mesh.\n"
+    "Lengths that leave the valid set (a length <= 0, a violated triangle\n"
+    "inequality) are refused with how far outside they are, unless --clamp or\n"
+    "--shrink; every shape is checked before anything is written.\n\n"
+    "options:\n"
+    "  -m, --mode I           the mode (1 = largest variance)\n"
+    "      --sigmas A:B:N     N values from A to B standard deviations (default\n"
+    "                         -3:3:7)\n"
+    "      --coeffs LIST      I:C pairs, comma-separated\n"
+    "  -o, --output PATTERN   meshes: a pattern with one integer conversion\n"
+    "                         (walk_%d.obj: 0, 1, ...) or, for --coeffs, a file\n"
+    "      --pca NAME         the model /results/NAME\n"
+    "  -w, --where KEY=VALUE  the default model's selection (repeatable)\n"
+    "  -s, --scale-normalise  the scale-normalised model\n"
+    "      --clamp            shorten the longest sides of bad faces to just inside\n"
+    "      --shrink           halve the step from the mean until valid\n"
+    "      --report FILE.csv  one line per mesh: index, sigma, file, quality\n"
+    "      --strict           do not write meshes whose solve did not converge\n"
+    "      --json             the summary as JSON on stdout\n"
+    "  -q, --quiet            no report\n"
+    "  -h, --help             this text\n\n"
+    "exit status: 0 ok, 1 usage (bad --sigmas or --coeffs, mode out of range), 2\n"
+    "bad input (not a store, no model, lengths outside the valid set), 3 a solve\n"
+    "did not converge (written unless --strict), 4 I/O failure.\n";
+
+/* Parses "i:c,j:c" into mode indices (1-based) and coefficients. */
+static int parse_coeffs(const char *text, int *n, int32_t **modes, double **coef)
+{
+    int cnt = 1;
+    for (const char *q = text; *q; q++)
+        cnt += *q == ',';
+    *modes = malloc(sizeof(int32_t) * (size_t)cnt);
+    *coef = malloc(sizeof(double) * (size_t)cnt);
+    if (!*modes || !*coef)
+        return -1;
+    const char *q = text;
+    for (int i = 0; i < cnt; i++) {
+        char *end;
+        long m = strtol(q, &end, 10);
+        if (end == q || *end != ':' || m < 1 || m > 1000000)
+            return -1;
+        q = end + 1;
+        double v = strtod(q, &end);
+        if (end == q || (*end != ',' && *end) || !isfinite(v))
+            return -1;
+        (*modes)[i] = (int32_t)m;
+        (*coef)[i] = v;
+        q = end + (*end == ',');
+    }
+    *n = cnt;
+    return 0;
+}
+
+int elsa_cmd_walk(int argc, char **argv)
+{
+    const char *cmd = "walk";
+    static const struct option longopts[] = {
+        {"mode", required_argument, NULL, 'm'}, {"sigmas", required_argument, NULL, 'S'},
+        {"coeffs", required_argument, NULL, 'C'}, {"output", required_argument, NULL, 'o'},
+        {"pca", required_argument, NULL, 'P'}, {"where", required_argument, NULL, 'w'},
+        {"scale-normalise", no_argument, NULL, 's'}, {"scale-normalize", no_argument, NULL, 's'},
+        {"clamp", no_argument, NULL, 'c'}, {"shrink", no_argument, NULL, 'r'},
+        {"report", required_argument, NULL, 'R'}, {"strict", no_argument, NULL, 'x'},
+        {"json", no_argument, NULL, 'j'}, {"quiet", no_argument, NULL, 'q'},
+        {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
+    const char *where[SC_MAX_WHERE], *output = NULL, *pca_name = NULL, *report = NULL;
+    const char *sigmas_text = NULL, *coeffs_text = NULL;
+    int n_where = 0, sn = 0, fix = SC_FIX_FAIL, strict = 0, json = 0, quiet = 0, c;
+    long mode = 0;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "m:o:w:sqh", longopts, NULL)) != -1) {
+        switch (c) {
+        case 'm':
+            if (sc_parse_int(optarg, 1, &mode))
+                return cli_usage_error(cmd, "--mode '%s': need a mode number >= 1", optarg);
+            break;
+        case 'S': sigmas_text = optarg; break;
+        case 'C': coeffs_text = optarg; break;
+        case 'o': output = optarg; break;
+        case 'P': pca_name = optarg; break;
+        case 'w':
+            if (sc_add_where(cmd, where, &n_where, optarg))
+                return CLI_USAGE;
+            break;
+        case 's': sn = 1; break;
+        case 'c':
+            if (fix == SC_FIX_SHRINK)
+                return cli_usage_error(cmd, "--clamp and --shrink exclude each other");
+            fix = SC_FIX_CLAMP;
+            break;
+        case 'r':
+            if (fix == SC_FIX_CLAMP)
+                return cli_usage_error(cmd, "--clamp and --shrink exclude each other");
+            fix = SC_FIX_SHRINK;
+            break;
+        case 'R': report = optarg; break;
+        case 'x': strict = 1; break;
+        case 'j': json = 1; break;
+        case 'q': quiet = 1; break;
+        case 'h': fputs(walk_help, stdout); return CLI_OK;
+        default: return cli_usage_error(cmd, "unknown option");
+        }
+    }
+    if (argc - optind != 1)
+        return cli_usage_error(cmd, argc - optind < 1 ? "no store given" : "one store only");
+    if (!output)
+        return cli_usage_error(cmd, "no output given (-o WALK_%%d.obj)");
+    if (coeffs_text && (mode || sigmas_text))
+        return cli_usage_error(cmd, "--coeffs excludes --mode and --sigmas");
+    if (!coeffs_text && !mode)
+        return cli_usage_error(cmd, "give --mode I (with --sigmas) or --coeffs");
+    double *sig = NULL, *coef = NULL;
+    int32_t *cmodes = NULL;
+    int n_frames = 0, n_coef = 0;
+    if (coeffs_text) {
+        if (parse_coeffs(coeffs_text, &n_coef, &cmodes, &coef)) {
+            free(cmodes);
+            free(coef);
+            return cli_usage_error(cmd, "--coeffs '%s': need I:C pairs such as \"1:2.0,3:-1.5\"",
+                                   coeffs_text);
+        }
+        n_frames = 1;
+    } else {
+        n_frames = cli_parse_range(cmd, sigmas_text ? sigmas_text : "-3:3:7", &sig);
+        if (n_frames < 0)
+            return CLI_USAGE;
+        for (int i = 0; i < n_frames; i++)
+            if (!isfinite(sig[i])) {
+                free(sig);
+                return cli_usage_error(cmd, "--sigmas '%s': not finite", sigmas_text);
+            }
+    }
+    int pk = sc_pattern_kind(output);
+    char first[4200];
+    if (pk < 0 || (pk == 0 && n_frames > 1)) {
+        free(sig);
+        free(cmodes);
+        free(coef);
+        return cli_usage_error(cmd, pk < 0 ? "-o '%s': a pattern needs exactly one integer "
+                               "conversion such as %%d" : "-o '%s': %d shapes need a pattern "
+                               "such as walk_%%d.obj", output, n_frames);
+    }
+    sc_pattern_name(first, sizeof first, output, 0);
+    if (!elsa_mesh_file_supported(first)) {
+        free(sig);
+        free(cmodes);
+        free(coef);
+        return cli_usage_error(cmd, "-o '%s': unknown mesh format (use .obj, .off, .ply or .stl)",
+                               output);
+    }
+    const char *path = argv[optind];
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_store *s = NULL;
+    elsa_stats_pca *p = NULL;
+    elsa_embedder *emb = NULL;
+    elsa_mesh *ref = NULL;
+    double *Ls = NULL, *betas = NULL, *c_all = NULL, *base = NULL, *beta = NULL, *steps = NULL;
+    elsa_embed_result *res = NULL;
+    char **notes = NULL;
+    sc_out rep = {0};
+    char used[ELSA_STORE_STRING_MAX + ELSA_STATS_WHERE_MAX];
+    int code = CLI_OK;
+    if (elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s)) {
+        code = cli_fail(cmd, ctx);
+        goto done;
+    }
+    int32_t need = (int32_t)mode;
+    for (int i = 0; i < n_coef; i++)
+        need = cmodes[i] > need ? cmodes[i] : need;
+    code = load_model(cmd, ctx, s, pca_name, n_where, where, sn, 0, quiet, &p, used, sizeof used);
+    if (code)
+        goto done;
+    if (need > p->k) {
+        code = cli_usage_error(cmd, "mode %d: /results/%s has %d modes", need, used, p->k);
+        goto done;
+    }
+    const elsa_topology *t = elsa_store_topology(s);
+    const int32_t E = t->E, K = p->k;
+    Ls = malloc(sizeof(double) * (size_t)E * (size_t)n_frames);
+    betas = malloc(sizeof(double) * (size_t)E * (size_t)n_frames);
+    c_all = calloc((size_t)K * (size_t)n_frames, sizeof(double));
+    base = malloc(sizeof(double) * (size_t)E);
+    beta = malloc(sizeof(double) * (size_t)E);
+    steps = malloc(sizeof(double) * (size_t)n_frames);
+    res = calloc((size_t)n_frames, sizeof *res);
+    notes = calloc((size_t)n_frames, sizeof *notes);
+    if (!Ls || !betas || !c_all || !base || !beta || !steps || !res || !notes) {
+        code = cli_error(cmd, CLI_IO, "out of memory");
+        goto done;
+    }
+    /* every frame's lengths first: refused ones write nothing */
+    {
+        double *zero = calloc((size_t)K, sizeof(double));
+        if (!zero) {
+            code = cli_error(cmd, CLI_IO, "out of memory");
+            goto done;
+        }
+        elsa_stats_pca_shape(p, K, zero, base, NULL);
+        free(zero);
+    }
+    for (int i = 0; i < n_frames; i++) {
+        double *ci = c_all + (size_t)i * K;
+        if (coeffs_text)
+            for (int j = 0; j < n_coef; j++)
+                ci[cmodes[j] - 1] += coef[j] * sqrt(p->variances[cmodes[j] - 1]);
+        else
+            ci[mode - 1] = sig[i] * sqrt(p->variances[mode - 1]);
+        double *L = Ls + (size_t)i * E;
+        elsa_stats_pca_shape(p, K, ci, L, betas + (size_t)i * E);
+        char what[128], note[900];
+        if (coeffs_text)
+            snprintf(what, sizeof what, "--coeffs %s", coeffs_text);
+        else
+            snprintf(what, sizeof what, "mode %ld at %g sd", mode, sig[i]);
+        if (sc_fix_lengths(ctx, t, base, L, fix, what, note, sizeof note)) {
+            code = cli_fail(cmd, ctx);
+            goto done;
+        }
+        steps[i] = 1;
+        if (note[0]) {
+            notes[i] = strdup(note);
+            if (!quiet)
+                fprintf(stderr, "elsa walk: %s: %s\n", what, note);
+        }
+    }
+    /* the reference: the training row nearest the mean in score space */
+    int64_t best = 0;
+    double bd = INFINITY;
+    for (int64_t i = 0; i < p->n; i++) {
+        double d2 = 0;
+        for (int32_t j = 0; j < K; j++)
+            d2 += p->scores[i * K + j] * p->scores[i * K + j];
+        if (d2 < bd) {
+            bd = d2;
+            best = i;
+        }
+    }
+    if (elsa_store_row_mesh(ctx, s, p->rows[best], &ref) ||
+        elsa_embedder_alloc(ctx, t, NULL, &emb)) {
+        code = cli_fail(cmd, ctx);
+        goto done;
+    }
+    if (!p->bending_mean && !quiet)
+        fprintf(stderr, "elsa walk: the model has no bending regression; the reference's angles "
+                "are the initial guess\n");
+    int not_converged = 0, written = 0;
+    double worst_max = 0, worst_closure = 0;
+    for (int i = 0; i < n_frames; i++) {
+        char name[4200];
+        sc_pattern_name(name, sizeof name, output, i);
+        double *bi = p->bending_mean ? betas + (size_t)i * E : NULL;
+        if (sc_embed_write(ctx, emb, t, Ls + (size_t)i * E, bi, ref->X, name, strict, &res[i])) {
+            code = cli_fail(cmd, ctx);
+            elsa_error_prefix(ctx, "%s: ", name);
+            goto done;
+        }
+        not_converged += !res[i].converged;
+        written += res[i].converged || !strict;
+        worst_max = res[i].max_rel > worst_max ? res[i].max_rel : worst_max;
+        worst_closure = res[i].closure_energy_final > worst_closure ? res[i].closure_energy_final
+                                                                    : worst_closure;
+        if (!quiet && !json) {
+            char label[4300];
+            if (coeffs_text)
+                snprintf(label, sizeof label, "%s", name);
+            else
+                snprintf(label, sizeof label, "%s (%+.3g sd)", name, sig[i]);
+            sc_print_quality(stdout, label, &res[i]);
+        }
+    }
+    if (report) {
+        if (sc_out_open(ctx, report, &rep)) {
+            code = cli_fail(cmd, ctx);
+            goto done;
+        }
+        fputs("index,sigma,file,converged,closure_energy,rms_rel,max_rel,rms_rel_edge,flipped,"
+              "fixed\n", rep.f);
+        for (int i = 0; i < n_frames; i++) {
+            char name[4200];
+            sc_pattern_name(name, sizeof name, output, i);
+            fprintf(rep.f, "%d,%.17g,", i, coeffs_text ? NAN : sig[i]);
+            sc_csv_field(rep.f, name);
+            fprintf(rep.f, ",%d,%.9g,%.9g,%.9g,%.9g,%d,", res[i].converged,
+                    res[i].closure_energy_final, res[i].rms_rel, res[i].max_rel,
+                    res[i].rms_rel_edge, res[i].flipped);
+            sc_csv_field(rep.f, notes[i] ? notes[i] : "");
+            fputc('\n', rep.f);
+        }
+        if (sc_out_commit(ctx, &rep)) {
+            code = cli_fail(cmd, ctx);
+            goto done;
+        }
+    }
+    if (json && !quiet) {
+        printf("{\"model\": ");
+        cli_json_string(stdout, used);
+        printf(", \"mode\": %ld, \"meshes\": [", mode);
+        for (int i = 0; i < n_frames; i++) {
+            char name[4200];
+            sc_pattern_name(name, sizeof name, output, i);
+            printf("%s{\"file\": ", i ? ",\n  " : "\n  ");
+            cli_json_string(stdout, name);
+            if (!coeffs_text)
+                printf(", \"sigma\": %.9g", sig[i]);
+            printf(", \"fixed\": %s, \"quality\": ", notes[i] ? "true" : "false");
+            sc_json_quality(stdout, &res[i]);
+            printf("}");
+        }
+        printf("],\n \"written\": %d, \"not_converged\": %d, \"worst_max_rel\": %.6g, "
+               "\"worst_closure_energy\": %.6g}\n", written, not_converged, worst_max,
+               worst_closure);
+    } else if (!quiet) {
+        printf("walk on /results/%s: %d meshes written, worst max_rel %.3g, worst closure "
+               "energy %.3g%s\n", used, written, worst_max, worst_closure,
+               not_converged ? " (some solves did not converge)" : "");
+    }
+    if (not_converged) {
+        fprintf(stderr, "elsa walk: %d of %d solves did not converge%s\n", not_converged,
+                n_frames, strict ? "; those meshes were not written (--strict)" : "");
+        code = CLI_NUMERIC;
+    }
+done:
+    sc_out_abort(&rep);
+    if (notes)
+        for (int i = 0; i < n_frames; i++)
+            free(notes[i]);
+    free(notes);
+    free(res);
+    free(Ls);
+    free(betas);
+    free(c_all);
+    free(base);
+    free(beta);
+    free(steps);
+    free(sig);
+    free(cmodes);
+    free(coef);
+    elsa_embedder_free(&emb);
+    elsa_mesh_free(&ref);
+    elsa_stats_pca_free(&p);
+    elsa_store_close(&s);
+    elsa_context_free(&ctx);
+    return code;
+}

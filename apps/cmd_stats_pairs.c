@@ -1,0 +1,545 @@
+/* elsa expr, elsa compare: expression differences over paired subjects, and
+ * edge-length against Procrustes distances. */
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cmd_stats.h"
+
+/* ---- elsa expr ---------------------------------------------------------------- */
+
+static const char *expr_help =
+    "usage: elsa expr STORE --from A --to B [--pair-by subject] [--key expression]\n"
+    "                 [-o OUT.obj] [--subject S]\n\n"
+    "The average expression change (the paper's Fig. 10): for every subject\n"
+    "(rows sharing the --pair-by label) with both a --from and a --to row (by the\n"
+    "--key label), the difference of their length vectors (several rows of one\n"
+    "kind are averaged); the mean over subjects is stored as\n"
+    "/results/expr-A-B (delta, delta_sd, bending_delta, from_mean, from_bending;\n"
+    "attributes kind, pair_by, key, from, to, subjects, skipped).  Subjects\n"
+    "lacking either label are listed on stderr and skipped.  With -o the change is\n"
+    "realised: added to the mean of the subjects' A shapes, or with --subject S\n"
+    "to S's A shape (S need not have a B row: that gives S the expression), and\n"
+    "embedded (initial angles: the A angles plus the mean angle change).  Lengths\n"
+    "that leave the valid set are refused with how far outside they are, unless\n"
+    "--clamp or --shrink.\n\n"
+    "options:\n"
+    "      --from A           the starting label value (e.g. neutral)\n"
+    "      --to B             the target label value (e.g. happy)\n"
+    "      --pair-by KEY      the label naming the subject (default subject)\n"
+    "      --key KEY          the label naming the expression (default expression)\n"
+    "      --subject S        realise on subject S instead of the mean\n"
+    "      --scale F          add F times the change (default 1)\n"
+    "  -o, --output FILE      the realised mesh (.obj, .off, .ply, .stl)\n"
+    "      --clamp            shorten the longest sides of bad faces to just inside\n"
+    "      --shrink           halve the step from the base shape until valid\n"
+    "      --name NAME        the result name (default expr-A-B)\n"
+    "      --no-store         do not write the result into the store\n"
+    "      --strict           do not write the mesh when the solve did not converge\n"
+    "      --json             the summary as JSON on stdout\n"
+    "  -q, --quiet            no report on stdout (skipped subjects still go to stderr)\n"
+    "  -h, --help             this text\n\n"
+    "exit status: 0 ok, 1 usage, 2 bad input (not a store, unknown label or value,\n"
+    "no subject with both, unknown --subject, invalid lengths), 3 the solve did not\n"
+    "converge, 4 I/O failure.\n";
+
+typedef struct expr_write {
+    const char *name;
+    const elsa_stats_expression *x;
+    const elsa_stats_expression_options *o;
+} expr_write;
+
+static int write_expr(elsa_context *ctx, elsa_store *s, const void *data)
+{
+    const expr_write *w = data;
+    const elsa_stats_expression *x = w->x;
+    int64_t d1[1] = {x->E};
+    int rc = elsa_store_result_write(ctx, s, w->name, "delta", 1, d1, x->delta);
+    if (!rc)
+        rc = elsa_store_result_write(ctx, s, w->name, "delta_sd", 1, d1, x->delta_sd);
+    if (!rc)
+        rc = elsa_store_result_write(ctx, s, w->name, "bending_delta", 1, d1, x->bending_delta);
+    if (!rc)
+        rc = elsa_store_result_write(ctx, s, w->name, "from_mean", 1, d1, x->from_mean);
+    if (!rc)
+        rc = elsa_store_result_write(ctx, s, w->name, "from_bending", 1, d1, x->from_bending);
+    char path[ELSA_STORE_STRING_MAX + 16];
+    snprintf(path, sizeof path, "/results/%s", w->name);
+    if (!rc)
+        rc = elsa_store_attr_set(ctx, s, path, "kind", "expr");
+    if (!rc)
+        rc = elsa_store_attr_set(ctx, s, path, "pair_by", w->o->pair_by);
+    if (!rc)
+        rc = elsa_store_attr_set(ctx, s, path, "key", w->o->key);
+    if (!rc)
+        rc = elsa_store_attr_set(ctx, s, path, "from", w->o->from);
+    if (!rc)
+        rc = elsa_store_attr_set(ctx, s, path, "to", w->o->to);
+    if (!rc)
+        rc = elsa_store_attr_set_double(ctx, s, path, "subjects", (double)x->n_pairs);
+    /* the skipped subjects, as text */
+    size_t cap = 64;
+    for (int64_t i = 0; i < x->n_skipped; i++)
+        cap += strlen(x->skipped[i]) + strlen(x->skipped_reason[i]) + 8;
+    if (cap > 60000)
+        cap = 60000;
+    char *text = elsa_malloc(ctx, cap, 1);
+    if (!rc && !text)
+        rc = ELSA_ENOMEM;
+    if (!rc) {
+        size_t used = 0;
+        for (int64_t i = 0; i < x->n_skipped; i++) {
+            int n = snprintf(text + used, cap - used, "%s%s (%s)", i ? ", " : "", x->skipped[i],
+                             x->skipped_reason[i]);
+            if (n < 0 || (size_t)n >= cap - used)
+                break;
+            used += (size_t)n;
+        }
+        rc = elsa_store_attr_set(ctx, s, path, "skipped", text);
+    }
+    elsa_free(text);
+    return rc;
+}
+
+int elsa_cmd_expr(int argc, char **argv)
+{
+    const char *cmd = "expr";
+    static const struct option longopts[] = {
+        {"from", required_argument, NULL, 'F'}, {"to", required_argument, NULL, 'T'},
+        {"pair-by", required_argument, NULL, 'p'}, {"key", required_argument, NULL, 'K'},
+        {"subject", required_argument, NULL, 'S'}, {"scale", required_argument, NULL, 'f'},
+        {"output", required_argument, NULL, 'o'}, {"clamp", no_argument, NULL, 'c'},
+        {"shrink", no_argument, NULL, 'r'}, {"name", required_argument, NULL, 'N'},
+        {"no-store", no_argument, NULL, 'n'}, {"strict", no_argument, NULL, 'x'},
+        {"json", no_argument, NULL, 'j'}, {"quiet", no_argument, NULL, 'q'},
+        {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
+    elsa_stats_expression_options o = elsa_stats_expression_options_default();
+    const char *subject = NULL, *output = NULL, *rname = NULL;
+    int fix = SC_FIX_FAIL, no_store = 0, strict = 0, json = 0, quiet = 0, c;
+    double factor = 1;
+    char cmdline[4096]; /* before getopt_long permutes argv */
+    sc_command_line(argc, argv, cmdline, sizeof cmdline);
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
+        switch (c) {
+        case 'F': o.from = optarg; break;
+        case 'T': o.to = optarg; break;
+        case 'p': o.pair_by = optarg; break;
+        case 'K': o.key = optarg; break;
+        case 'S': subject = optarg; break;
+        case 'f': {
+            char *end;
+            factor = strtod(optarg, &end);
+            if (end == optarg || *end || !isfinite(factor))
+                return cli_usage_error(cmd, "--scale '%s': need a number", optarg);
+            break;
+        }
+        case 'o': output = optarg; break;
+        case 'c':
+            if (fix == SC_FIX_SHRINK)
+                return cli_usage_error(cmd, "--clamp and --shrink exclude each other");
+            fix = SC_FIX_CLAMP;
+            break;
+        case 'r':
+            if (fix == SC_FIX_CLAMP)
+                return cli_usage_error(cmd, "--clamp and --shrink exclude each other");
+            fix = SC_FIX_SHRINK;
+            break;
+        case 'N': rname = optarg; break;
+        case 'n': no_store = 1; break;
+        case 'x': strict = 1; break;
+        case 'j': json = 1; break;
+        case 'q': quiet = 1; break;
+        case 'h': fputs(expr_help, stdout); return CLI_OK;
+        default: return cli_usage_error(cmd, "unknown option");
+        }
+    }
+    if (argc - optind != 1)
+        return cli_usage_error(cmd, argc - optind < 1 ? "no store given" : "one store only");
+    if (!o.from || !o.to)
+        return cli_usage_error(cmd, "give --from and --to (label values, e.g. --from neutral "
+                               "--to happy)");
+    if (output && !elsa_mesh_file_supported(output))
+        return cli_usage_error(cmd, "-o '%s': unknown mesh format (use .obj, .off, .ply or .stl)",
+                               output);
+    if (subject && !output)
+        return cli_usage_error(cmd, "--subject realises the change: give -o FILE");
+    const char *path = argv[optind];
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_store *s = NULL;
+    elsa_stats_expression *x = NULL;
+    elsa_embedder *emb = NULL;
+    elsa_mesh *ref = NULL;
+    double *L = NULL, *base = NULL, *beta = NULL;
+    elsa_embed_result r;
+    memset(&r, 0, sizeof r);
+    char name[3 * ELSA_STORE_STRING_MAX], note[900] = "";
+    int code = CLI_OK;
+    if (elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s)) {
+        code = cli_fail(cmd, ctx);
+        goto done;
+    }
+    if (elsa_stats_expression_run(ctx, s, &o, &x)) {
+        code = elsa_context_status(ctx) == ELSA_EUSAGE
+                   ? cli_usage_error(cmd, "%s", elsa_context_message(ctx))
+                   : cli_fail(cmd, ctx);
+        goto done;
+    }
+    if (x->n_skipped) {
+        fprintf(stderr, "elsa expr: skipped %lld %s%s lacking a row: ", (long long)x->n_skipped,
+                o.pair_by, x->n_skipped == 1 ? "" : "s");
+        for (int64_t i = 0; i < x->n_skipped; i++)
+            fprintf(stderr, "%s%s (%s)", i ? ", " : "", x->skipped[i], x->skipped_reason[i]);
+        fputc('\n', stderr);
+    }
+    if (x->unlabelled)
+        fprintf(stderr, "elsa expr: skipped %lld %s/%s rows without a %s label\n",
+                (long long)x->unlabelled, o.from, o.to, o.pair_by);
+    if (rname)
+        snprintf(name, sizeof name, "%s", rname);
+    else
+        snprintf(name, sizeof name, "expr-%s-%s", o.from, o.to);
+    for (char *q = name; *q; q++)
+        if (*q == '/')
+            *q = '_';
+    if (strlen(name) >= ELSA_STORE_STRING_MAX || !name[0]) {
+        code = cli_usage_error(cmd, "result name '%s': 1 to 255 bytes", name);
+        goto done;
+    }
+    const elsa_topology *t = elsa_store_topology(s);
+    const int32_t E = t->E;
+    int64_t ref_row = x->from_row[0];
+    if (output) {
+        L = malloc(sizeof(double) * (size_t)E);
+        base = malloc(sizeof(double) * (size_t)E);
+        beta = malloc(sizeof(double) * (size_t)E);
+        if (!L || !base || !beta) {
+            code = cli_error(cmd, CLI_IO, "out of memory");
+            goto done;
+        }
+        if (subject) {
+            if (elsa_stats_expression_subject(ctx, s, &o, subject, base, beta, &ref_row)) {
+                code = cli_fail(cmd, ctx);
+                goto done;
+            }
+        } else {
+            memcpy(base, x->from_mean, sizeof(double) * (size_t)E);
+            memcpy(beta, x->from_bending, sizeof(double) * (size_t)E);
+        }
+        for (int32_t e = 0; e < E; e++) {
+            L[e] = base[e] + factor * x->delta[e];
+            if (!isnan(beta[e]))
+                beta[e] = elsa_interp_unwrap(beta[e] + factor * x->bending_delta[e], 0.0);
+        }
+        char what[600];
+        snprintf(what, sizeof what, "%s + (%s - %s)", subject ? subject : "the mean", o.to,
+                 o.from);
+        if (sc_fix_lengths(ctx, t, base, L, fix, what, note, sizeof note)) {
+            code = cli_fail(cmd, ctx);
+            goto done;
+        }
+        if (note[0])
+            fprintf(stderr, "elsa expr: %s: %s\n", what, note);
+        if (elsa_store_row_mesh(ctx, s, ref_row, &ref) ||
+            elsa_embedder_alloc(ctx, t, NULL, &emb) ||
+            sc_embed_write(ctx, emb, t, L, beta, ref->X, output, strict, &r)) {
+            code = cli_fail(cmd, ctx);
+            goto done;
+        }
+    }
+    elsa_store_close(&s);
+    if (!no_store) {
+        expr_write w = {name, x, &o};
+        if (sc_store_results(ctx, path, cmdline, write_expr, &w)) {
+            code = cli_fail(cmd, ctx);
+            goto done;
+        }
+    }
+    double dn = 0, dsd = 0;
+    for (int32_t e = 0; e < E; e++) {
+        dn += x->delta[e] * x->delta[e];
+        dsd += x->delta_sd[e] * x->delta_sd[e];
+    }
+    if (json && !quiet) {
+        printf("{\"store\": ");
+        cli_json_string(stdout, path);
+        printf(", \"from\": ");
+        cli_json_string(stdout, o.from);
+        printf(", \"to\": ");
+        cli_json_string(stdout, o.to);
+        printf(", \"pair_by\": ");
+        cli_json_string(stdout, o.pair_by);
+        printf(", \"subjects\": %lld, \"skipped\": %lld, \"averaged_groups\": %lld, "
+               "\"delta_norm\": %.9g, \"delta_sd_norm\": %.9g, \"result\": ",
+               (long long)x->n_pairs, (long long)x->n_skipped, (long long)x->multiple, sqrt(dn),
+               sqrt(dsd));
+        cli_json_string(stdout, no_store ? "" : name);
+        if (output) {
+            printf(", \"output\": ");
+            cli_json_string(stdout, output);
+            printf(", \"base\": ");
+            cli_json_string(stdout, subject ? subject : "mean");
+            printf(", \"fixed\": %s, \"quality\": ", note[0] ? "true" : "false");
+            sc_json_quality(stdout, &r);
+        }
+        printf("}\n");
+    } else if (!quiet) {
+        printf("%s -> %s over %lld %ss (%lld skipped): |delta| %.6g (per-subject sd %.6g)\n",
+               o.from, o.to, (long long)x->n_pairs, o.pair_by, (long long)x->n_skipped,
+               sqrt(dn), sqrt(dsd));
+        if (x->multiple)
+            printf("  %lld subjects had several rows of one kind: averaged\n",
+                   (long long)x->multiple);
+        if (!no_store)
+            printf("  stored: /results/%s\n", name);
+        if (output) {
+            printf("  realised on %s%s: %s\n", subject ? "subject " : "the mean of the ",
+                   subject ? subject : o.from, output);
+            sc_print_quality(stdout, "embedded", &r);
+        }
+    }
+    code = output && !r.converged ? CLI_NUMERIC : CLI_OK;
+    if (output && !r.converged)
+        fprintf(stderr, "elsa expr: the embedding did not converge (closure energy %.3g)%s\n",
+                r.closure_energy, strict ? "; nothing written (--strict)" : "");
+done:
+    elsa_embedder_free(&emb);
+    elsa_mesh_free(&ref);
+    free(L);
+    free(base);
+    free(beta);
+    elsa_stats_expression_free(&x);
+    elsa_store_close(&s);
+    elsa_context_free(&ctx);
+    return code;
+}
+
+/* ---- elsa compare -------------------------------------------------------------------- */
+
+static const char *compare_help =
+    "usage: elsa compare STORE [--where KEY=VALUE]... [options]\n\n"
+    "Compares edge-length distances with Procrustes distances for the same rows:\n"
+    "the Euclidean distances of the (by default scale-normalised, the paper's\n"
+    "Eq. 12) length vectors against the Procrustes distances of the stored\n"
+    "vertex positions (full Procrustes by default; procrustes/distance.h).\n"
+    "Reports the Pearson and Spearman correlations of the n (n - 1) / 2 pairs, a\n"
+    "Mantel test (seeded permutations of rows and columns; p one-sided) and the\n"
+    "nearest-neighbour agreement (rows whose nearest other row is the same under\n"
+    "both).\n\n"
+    "options:\n"
+    "  -w, --where KEY=VALUE     select rows by label (repeatable)\n"
+    "      --no-scale-normalise  raw lengths (then compare with size-and-shape)\n"
+    "      --type T              full (default), partial, riemannian,\n"
+    "                            size-and-shape or rms\n"
+    "      --reflect             allow reflections in the Procrustes fits\n"
+    "      --permutations N      Mantel permutations (default 999)\n"
+    "      --seed S              permutation seed (default 1)\n"
+    "      --pearson             Mantel on the values (default: on the ranks)\n"
+    "      --edge-output FILE    the edge-length distance matrix (CSV)\n"
+    "      --procrustes-output FILE  the Procrustes distance matrix (CSV)\n"
+    "      --json                the summary as JSON on stdout\n"
+    "  -q, --quiet               no summary\n"
+    "  -h, --help                this text\n\n"
+    "Memory: the positions of the selected rows (n V 3 doubles) and (3n)^2 for\n"
+    "the Procrustes cross products.\n\n"
+    "exit status: 0 ok, 1 usage, 2 bad input (not a store, unknown label, fewer\n"
+    "than 3 rows), 3 a Procrustes fit failed, 4 I/O failure.\n";
+
+static int write_matrix(elsa_context *ctx, const char *path, int64_t n, char **names,
+                        const double *D)
+{
+    sc_out o = {0};
+    int rc = sc_out_open(ctx, path, &o);
+    if (rc)
+        return rc;
+    fputs("name", o.f);
+    for (int64_t j = 0; j < n; j++) {
+        fputc(',', o.f);
+        sc_csv_field(o.f, names[j]);
+    }
+    fputc('\n', o.f);
+    for (int64_t i = 0; i < n; i++) {
+        sc_csv_field(o.f, names[i]);
+        for (int64_t j = 0; j < n; j++)
+            fprintf(o.f, ",%.17g", D[i * n + j]);
+        fputc('\n', o.f);
+    }
+    rc = sc_out_commit(ctx, &o);
+    sc_out_abort(&o);
+    return rc;
+}
+
+int elsa_cmd_compare(int argc, char **argv)
+{
+    const char *cmd = "compare";
+    static const struct option longopts[] = {
+        {"where", required_argument, NULL, 'w'}, {"no-scale-normalise", no_argument, NULL, 'U'},
+        {"no-scale-normalize", no_argument, NULL, 'U'}, {"type", required_argument, NULL, 'T'},
+        {"reflect", no_argument, NULL, 'r'}, {"permutations", required_argument, NULL, 'P'},
+        {"seed", required_argument, NULL, 'S'}, {"pearson", no_argument, NULL, 'p'},
+        {"edge-output", required_argument, NULL, 'E'},
+        {"procrustes-output", required_argument, NULL, 'R'}, {"json", no_argument, NULL, 'j'},
+        {"quiet", no_argument, NULL, 'q'}, {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    const char *where[SC_MAX_WHERE], *eout = NULL, *pout = NULL;
+    int n_where = 0, scale = 1, reflect = 0, pearson = 0, json = 0, quiet = 0, c;
+    int type = ELSA_PROCRUSTES_FULL;
+    long perms = 999, seed = 1;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "w:qh", longopts, NULL)) != -1) {
+        switch (c) {
+        case 'w':
+            if (sc_add_where(cmd, where, &n_where, optarg))
+                return CLI_USAGE;
+            break;
+        case 'U': scale = 0; break;
+        case 'T':
+            type = elsa_procrustes_type_parse(optarg);
+            if (type < 0)
+                return cli_usage_error(cmd, "--type '%s': full, partial, riemannian, "
+                                       "size-and-shape or rms", optarg);
+            break;
+        case 'r': reflect = 1; break;
+        case 'P':
+            if (sc_parse_int(optarg, 0, &perms))
+                return cli_usage_error(cmd, "--permutations '%s': need a whole number >= 0",
+                                       optarg);
+            break;
+        case 'S':
+            if (sc_parse_int(optarg, 0, &seed))
+                return cli_usage_error(cmd, "--seed '%s': need a whole number >= 0", optarg);
+            break;
+        case 'p': pearson = 1; break;
+        case 'E': eout = optarg; break;
+        case 'R': pout = optarg; break;
+        case 'j': json = 1; break;
+        case 'q': quiet = 1; break;
+        case 'h': fputs(compare_help, stdout); return CLI_OK;
+        default: return cli_usage_error(cmd, "unknown option");
+        }
+    }
+    if (argc - optind != 1)
+        return cli_usage_error(cmd, argc - optind < 1 ? "no store given" : "one store only");
+    const char *path = argv[optind];
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_store *s = NULL;
+    elsa_stats_selection *sel = NULL;
+    elsa_stats_data *d = NULL;
+    elsa_procrustes_set *ps = NULL;
+    double *A = NULL, *B = NULL, *X = NULL;
+    char **names = NULL;
+    int64_t n = 0;
+    int code = CLI_OK;
+    double t0 = elsa_now(), t_edge = 0, t_proc = 0;
+    if (elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s)) {
+        code = cli_fail(cmd, ctx);
+        goto done;
+    }
+    if (elsa_stats_selection_alloc(ctx, s, n_where, where, &sel)) {
+        code = elsa_context_status(ctx) == ELSA_EUSAGE
+                   ? cli_usage_error(cmd, "%s", elsa_context_message(ctx))
+                   : cli_fail(cmd, ctx);
+        goto done;
+    }
+    n = sel->n;
+    if (n < 3) {
+        code = cli_error(cmd, CLI_INPUT, "%s: the selection has %lld rows; comparing needs 3 or "
+                         "more", path, (long long)n);
+        goto done;
+    }
+    const int32_t V = elsa_store_V(s);
+    A = malloc(sizeof(double) * (size_t)(n * n));
+    B = malloc(sizeof(double) * (size_t)(n * n));
+    X = malloc(sizeof(double) * 3 * (size_t)V);
+    names = calloc((size_t)n, sizeof *names);
+    if (!A || !B || !X || !names) {
+        code = cli_error(cmd, CLI_IO, "out of memory");
+        goto done;
+    }
+    for (int64_t i = 0; i < n; i++) {
+        names[i] = malloc(ELSA_STORE_STRING_MAX);
+        if (!names[i] ||
+            elsa_store_row_name(ctx, s, sel->rows[i], names[i], ELSA_STORE_STRING_MAX)) {
+            code = names[i] ? cli_fail(cmd, ctx) : cli_error(cmd, CLI_IO, "out of memory");
+            goto done;
+        }
+    }
+    elsa_stats_data_options dopt = elsa_stats_data_options_default();
+    dopt.scale_normalise = scale;
+    if (elsa_stats_data_load(ctx, s, sel, &dopt, &d) ||
+        elsa_stats_distance_matrix(ctx, d, NULL, A, NULL)) {
+        code = cli_fail(cmd, ctx);
+        goto done;
+    }
+    elsa_stats_data_free(&d);
+    t_edge = elsa_now() - t0;
+    double t1 = elsa_now();
+    if (elsa_procrustes_set_alloc(ctx, n, V, 3, &ps)) {
+        code = cli_fail(cmd, ctx);
+        goto done;
+    }
+    for (int64_t i = 0; i < n; i++)
+        if (elsa_store_row(ctx, s, ELSA_STORE_POSITIONS, sel->rows[i], X) ||
+            elsa_procrustes_set_put(ctx, ps, i, X)) {
+            code = cli_fail(cmd, ctx);
+            goto done;
+        }
+    if (elsa_procrustes_distance_matrix(ctx, ps, type, reflect, B)) {
+        code = cli_fail(cmd, ctx);
+        goto done;
+    }
+    elsa_procrustes_set_free(&ps);
+    t_proc = elsa_now() - t1;
+    elsa_stats_comparison cr;
+    if (elsa_stats_compare(ctx, n, A, B, perms, (uint64_t)seed, !pearson, &cr)) {
+        code = cli_fail(cmd, ctx);
+        goto done;
+    }
+    if ((eout && write_matrix(ctx, eout, n, names, A)) ||
+        (pout && write_matrix(ctx, pout, n, names, B))) {
+        code = cli_fail(cmd, ctx);
+        goto done;
+    }
+    const char *tname = elsa_procrustes_type_name(type);
+    if (json && !quiet) {
+        printf("{\"store\": ");
+        cli_json_string(stdout, path);
+        printf(", \"where\": ");
+        cli_json_string(stdout, sel->where);
+        printf(", \"rows\": %lld, \"pairs\": %lld, \"edge\": \"%s\", \"procrustes\": \"%s\", "
+               "\"reflect\": %s, \"pearson\": %.9g, \"spearman\": %.9g, \"mantel\": {\"on\": "
+               "\"%s\", \"r\": %.9g, \"p\": %.9g, \"permutations\": %ld, \"seed\": %ld}, "
+               "\"nearest_agreement\": %.9g, \"nearest_same\": %lld, \"seconds\": {\"edge\": "
+               "%.4f, \"procrustes\": %.4f, \"total\": %.4f}}\n",
+               (long long)n, (long long)cr.pairs, scale ? "scale-normalised" : "raw", tname,
+               reflect ? "true" : "false", cr.pearson, cr.spearman, pearson ? "values" : "ranks",
+               cr.mantel_r, cr.mantel_p, perms, seed, cr.nearest_agreement,
+               (long long)cr.nearest_same, t_edge, t_proc, elsa_now() - t0);
+    } else if (!quiet) {
+        printf("%lld rows%s%s%s: %s edge-length distances vs %s Procrustes distances%s\n",
+               (long long)n, sel->where[0] ? " (" : "", sel->where, sel->where[0] ? ")" : "",
+               scale ? "scale-normalised" : "raw", tname, reflect ? " (reflections allowed)" : "");
+        printf("  pearson %.4f  spearman %.4f over %lld pairs\n", cr.pearson, cr.spearman,
+               (long long)cr.pairs);
+        printf("  mantel (%s): r %.4f, p %.4g from %ld permutations (seed %ld)\n",
+               pearson ? "values" : "ranks", cr.mantel_r, cr.mantel_p, perms, seed);
+        printf("  nearest neighbour agreement: %lld of %lld rows (%.1f%%)\n",
+               (long long)cr.nearest_same, (long long)n, 100 * cr.nearest_agreement);
+        printf("  time: edge lengths %.2fs, procrustes %.2fs\n", t_edge, t_proc);
+    }
+done:
+    if (names)
+        for (int64_t i = 0; i < n; i++)
+            free(names[i]);
+    free(names);
+    free(A);
+    free(B);
+    free(X);
+    elsa_procrustes_set_free(&ps);
+    elsa_stats_data_free(&d);
+    elsa_stats_selection_free(&sel);
+    elsa_store_close(&s);
+    elsa_context_free(&ctx);
+    return code;
+}

@@ -1,0 +1,140 @@
+#!/bin/sh
+# The statistics commands (elsa mean, pca, project, walk, dist, expr,
+# compare): outputs, results read back from the store, and every bad-input
+# path with its exit status (DESIGN.md section 6: 0 ok, 1 usage, 2 bad
+# input, 3 numerical, 4 I/O).  Usage: test_stats_cli.sh PATH/TO/elsa
+set -u
+ELSA=$1
+T=$(mktemp -d "${TMPDIR:-/tmp}/elsa-stats-cli-XXXXXX")
+trap 'rm -rf "$T"' EXIT
+export OPENBLAS_NUM_THREADS=1
+fails=0
+ok() { echo "ok: $1"; }
+bad() { echo "FAIL: $1"; fails=$((fails + 1)); }
+# expect CODE DESCRIPTION command...
+expect() {
+    want=$1; what=$2; shift 2
+    "$@" >"$T/out" 2>"$T/err"
+    got=$?
+    if [ "$got" -eq "$want" ]; then ok "$what (exit $got)"; else
+        bad "$what: exit $got, wanted $want"; cat "$T/err"; fi
+}
+err_has() { grep -q -- "$1" "$T/err" && ok "$2" || { bad "$2: stderr lacks '$1'"; cat "$T/err"; }; }
+out_has() { grep -q -- "$1" "$T/out" && ok "$2" || { bad "$2: stdout lacks '$1'"; cat "$T/out"; }; }
+exists() { [ -s "$1" ] && ok "$2" || bad "$2: $1 missing or empty"; }
+json_ok() { python3 -c 'import json,sys; json.load(open(sys.argv[1]))' "$T/out" 2>/dev/null \
+    && ok "$1: valid JSON" || { bad "$1: invalid JSON"; cat "$T/out"; }; }
+
+"$ELSA" synth faces --subjects 5 --vertices 300 --seed 4 -q -o "$T/faces" || { echo "FAIL: synth"; exit 1; }
+# s0004 loses its happy face: expr must skip it and say so
+rm "$T/faces/s0004_happy.ply"
+grep -v '^s0004_happy,' "$T/faces/labels.csv" > "$T/labels.csv"
+"$ELSA" import -q -o "$T/space.h5" --labels "$T/labels.csv" "$T/faces" || { echo "FAIL: import"; exit 1; }
+S=$T/space.h5
+
+for c in mean pca project walk dist expr compare; do
+    expect 0 "$c --help" "$ELSA" $c --help
+    out_has "usage: elsa $c" "$c --help text"
+done
+
+# mean: stored and embedded
+expect 0 "mean of the neutral faces" "$ELSA" mean "$S" --where expression=neutral -o "$T/mean.obj"
+exists "$T/mean.obj" "mean mesh written"
+out_has "/results/mean-expression=neutral" "mean result name"
+expect 0 "mean --json" "$ELSA" mean "$S" --json --no-store
+json_ok "mean --json"
+expect 0 "export the stored mean" "$ELSA" export "$S" --result mean-expression=neutral/lengths -o "$T/mean.txt"
+exists "$T/mean.txt" "stored mean read back"
+
+# pca: stored; project reads it back
+expect 0 "pca" "$ELSA" pca "$S" --modes 4
+out_has "stored: /results/pca" "pca stored"
+expect 0 "pca --json, scale-normalised" "$ELSA" pca "$S" --scale-normalise --json
+json_ok "pca --json"
+expect 0 "pca --method covariance --no-store" "$ELSA" pca "$S" --method covariance --modes 3 --no-store -q
+expect 0 "project scores" "$ELSA" project "$S" --modes 3 -o "$T/scores.csv"
+head -1 "$T/scores.csv" | grep -q '^name,.*expression.*,in_model,s1,s2,s3,residual$' \
+    && ok "scores header" || { bad "scores header"; head -1 "$T/scores.csv"; }
+[ "$(wc -l < "$T/scores.csv")" -eq 15 ] && ok "14 rows of scores" || bad "score row count"
+expect 0 "project a new mesh" "$ELSA" project "$S" --modes 2 -o "$T/s2.csv" "$T/faces/s0004_angry.ply"
+grep -q "s0004_angry.ply" "$T/s2.csv" && ok "new mesh projected" || bad "new mesh missing"
+expect 0 "project --quality --json" "$ELSA" project "$S" --modes 3 --quality --json --quality-output "$T/q.csv"
+json_ok "quality --json"
+exists "$T/q.csv" "quality CSV"
+expect 1 "project --modes beyond the model" "$ELSA" project "$S" --modes 9 -o "$T/x.csv"
+err_has "has 4 modes" "names the model's modes"
+
+# walk
+expect 0 "walk mode 1" "$ELSA" walk "$S" --mode 1 --sigmas -1:1:3 -o "$T/walk_%d.obj" --report "$T/walk.csv"
+exists "$T/walk_2.obj" "walk meshes written"
+[ "$(wc -l < "$T/walk.csv")" -eq 4 ] && ok "walk report rows" || bad "walk report rows"
+expect 0 "walk --coeffs" "$ELSA" walk "$S" --coeffs "1:1.5,2:-1" -o "$T/c.obj" --json
+json_ok "walk --json"
+expect 2 "walk far outside the valid set" "$ELSA" walk "$S" --mode 1 --sigmas 200:200:1 -o "$T/far_%d.obj"
+err_has "leave the valid set" "says the lengths are invalid"
+err_has "violate the triangle inequality\|<= 0" "says how far outside"
+[ ! -e "$T/far_0.obj" ] && ok "nothing written when refused" || bad "refused walk wrote a mesh"
+"$ELSA" walk "$S" --mode 1 --sigmas 200:200:1 -o "$T/shr_%d.obj" --shrink >"$T/out" 2>"$T/err"
+rc=$?; [ $rc -eq 0 ] || [ $rc -eq 3 ] && ok "walk --shrink (exit $rc)" || { bad "walk --shrink exit $rc"; cat "$T/err"; }
+err_has "step shrunk" "shrink reported"
+"$ELSA" walk "$S" --mode 1 --sigmas 200:200:1 -o "$T/clp_%d.obj" --clamp >"$T/out" 2>"$T/err"
+rc=$?; [ $rc -eq 0 ] || [ $rc -eq 3 ] && ok "walk --clamp (exit $rc)" || { bad "walk --clamp exit $rc"; cat "$T/err"; }
+err_has "clamped" "clamp reported"
+expect 1 "bad --sigmas" "$ELSA" walk "$S" --mode 1 --sigmas 1:2 -o "$T/w_%d.obj"
+expect 1 "bad --coeffs" "$ELSA" walk "$S" --coeffs "1=2" -o "$T/w.obj"
+expect 1 "mode out of range" "$ELSA" walk "$S" --mode 9 -o "$T/w_%d.obj"
+expect 1 "several shapes need a pattern" "$ELSA" walk "$S" --mode 1 -o "$T/w.obj"
+expect 1 "--clamp with --shrink" "$ELSA" walk "$S" --mode 1 --clamp --shrink -o "$T/w_%d.obj"
+
+# dist
+expect 0 "dist" "$ELSA" dist "$S" --scale-normalise -o "$T/dist.csv" --nearest 2 --nearest-output "$T/nn.csv" --store
+[ "$(wc -l < "$T/dist.csv")" -eq 15 ] && ok "dist rows" || bad "dist rows"
+[ "$(wc -l < "$T/nn.csv")" -eq 29 ] && ok "nearest rows" || bad "nearest rows"
+expect 1 "dist --nearest too many" "$ELSA" dist "$S" --nearest 14 -o "$T/d.csv"
+expect 1 "dist without output" "$ELSA" dist "$S"
+
+# expr: s0004 lacks happy
+expect 0 "expr neutral -> happy" "$ELSA" expr "$S" --from neutral --to happy -o "$T/happy.obj"
+err_has "s0004 (no 'happy' row)" "skipped subject listed"
+exists "$T/happy.obj" "expression mesh"
+expect 0 "expr on one subject" "$ELSA" expr "$S" --from neutral --to happy --subject s0004 -o "$T/s4.obj" --json
+json_ok "expr --json"
+expect 2 "expr unknown subject" "$ELSA" expr "$S" --from neutral --to happy --subject s9 -o "$T/x.obj"
+expect 2 "expr unknown value" "$ELSA" expr "$S" --from neutral --to sleepy
+err_has "sleepy" "names the value"
+expect 2 "expr unknown pair-by" "$ELSA" expr "$S" --from neutral --to happy --pair-by person
+expect 1 "expr without --to" "$ELSA" expr "$S" --from neutral
+expect 2 "expr far outside" "$ELSA" expr "$S" --from neutral --to happy --scale 80 -o "$T/x.obj" --no-store
+err_has "leave the valid set" "expr says invalid"
+
+# compare
+expect 0 "compare" "$ELSA" compare "$S" --permutations 99 --edge-output "$T/e.csv" --procrustes-output "$T/p.csv"
+out_has "spearman" "compare summary"
+exists "$T/p.csv" "procrustes matrix"
+expect 0 "compare --json" "$ELSA" compare "$S" --permutations 9 --json --type rms --no-scale-normalise
+json_ok "compare --json"
+expect 1 "compare bad type" "$ELSA" compare "$S" --type wobbly
+expect 2 "compare too few rows" "$ELSA" compare "$S" --where subject=s0004
+
+# bad inputs shared by the store commands
+expect 2 "unknown label key" "$ELSA" pca "$S" --where colour=red
+err_has "no label 'colour'" "names the key"
+expect 2 "unknown label value" "$ELSA" mean "$S" --where expression=sleepy
+err_has "values: angry" "lists the values"
+expect 2 "empty selection" "$ELSA" pca "$S" --where expression=happy --where subject=s0004
+err_has "no row meets" "says the selection is empty"
+expect 1 "malformed --where" "$ELSA" dist "$S" --where expression -o "$T/d.csv"
+expect 1 "k > N - 1" "$ELSA" pca "$S" --modes 14
+err_has "at most 13 modes" "gives the bound"
+expect 2 "one row: no PCA" "$ELSA" pca "$S" --where subject=s0004 --where expression=angry
+echo "not a store" > "$T/plain.h5"
+for c in mean pca dist; do
+    expect 2 "$c on a non-store file" "$ELSA" $c "$T/plain.h5" -o "$T/o.csv"
+done
+expect 2 "project on a non-store file" "$ELSA" project "$T/plain.h5"
+expect 4 "missing store" "$ELSA" pca "$T/absent.h5"
+expect 1 "no store" "$ELSA" pca
+expect 1 "unknown option" "$ELSA" mean "$S" --frobnicate
+
+if [ $fails -ne 0 ]; then echo "$fails FAILED"; exit 1; fi
+echo "all passed"
