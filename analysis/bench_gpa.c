@@ -263,6 +263,7 @@ static void compare_with_r(const char *label, int n, int32_t k, const double *X)
 
 int main(int argc, char **argv)
 {
+    setvbuf(stdout, NULL, _IOLBF, 0);
     int n_faces = argc > 1 ? atoi(argv[1]) : 600;
     /* 1. mesh scale */
     int n_base = 0, real = 0;

@@ -36,3 +36,11 @@ fig11_conformal_exe = executable('fig11_conformal', files('fig11_conformal.c'),
 bench_gpa_exe = executable('bench_gpa', files('bench_gpa.c'), dependencies : elsa_dep)
 benchmark('procrustes_gpa', bench_gpa_exe, timeout : 3600,
   env : {'ELSA_DATA' : data_dir, 'ELSA_SOURCE' : meson.project_source_root()})
+
+# bench_pca: PCA of 600 x 33,538 (ICT) and 600 x 175,000 (synthetic faces)
+# through the store against the bare dsyrk + dsyevr in memory (issue 7).
+#   build/analysis/bench_pca [ict|faces|both] [rows] [modes] [vertices]
+bench_pca_exe = executable('bench_pca', files('bench_pca.c'),
+  dependencies : elsa_synth_dep)
+benchmark('stats_pca_600', bench_pca_exe, timeout : 3600,
+  env : {'ELSA_DATA' : data_dir})

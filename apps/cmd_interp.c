@@ -48,7 +48,8 @@ static const char *interp_help =
     "      --vertex            plain linear interpolation of the positions after\n"
     "                          rigid alignment of the inputs to the first\n"
     "      --warm MODE         predict (default: previous angles plus the change of\n"
-    "                          the combined input angles), previous, none (cold)\n"
+    "                          the combined input angles), previous, none (cold),\n"
+    "                          anchored (cold; warm again where cold flips faces)\n"
     "      --clamp             clamp faces outside the triangle inequalities (the\n"
     "                          longest side shortened to just inside) and go on\n"
     "      --margin M          how far inside, relative (default 0.001)\n"
@@ -161,9 +162,11 @@ static int parse(int argc, char **argv, interp_args *a)
                 a->warm = ELSA_WARM_PREVIOUS;
             else if (!strcmp(optarg, "none"))
                 a->warm = ELSA_WARM_NONE;
+            else if (!strcmp(optarg, "anchored"))
+                a->warm = ELSA_WARM_ANCHORED;
             else
-                return cli_usage_error("interp", "--warm '%s': predict, previous or none",
-                                       optarg);
+                return cli_usage_error("interp", "--warm '%s': predict, previous, none or "
+                                       "anchored", optarg);
             break;
         case 'c': a->clamp = 1; break;
         case 'm':

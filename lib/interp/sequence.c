@@ -84,7 +84,7 @@ int elsa_interp_alloc(elsa_context *ctx, const elsa_topology *t, int32_t K,
     if (o.keyframe_every < 1)
         return elsa_error(ctx, ELSA_EUSAGE, "interp: key frames every %d frames (need >= 1)",
                           o.keyframe_every);
-    if (o.warm < ELSA_WARM_PREDICT || o.warm > ELSA_WARM_NONE)
+    if (o.warm < ELSA_WARM_PREDICT || o.warm > ELSA_WARM_ANCHORED)
         return elsa_error(ctx, ELSA_EUSAGE, "interp: unknown warm-start mode %d", o.warm);
     if (o.clamp && !(o.clamp_margin > 0 && o.clamp_margin < 0.5))
         return elsa_error(ctx, ELSA_EUSAGE, "interp: clamp margin %g not in (0, 0.5)",
@@ -275,14 +275,20 @@ static int embed_frame(elsa_context *ctx, elsa_interp *s, int32_t j, const doubl
             unit = -1;
             break;
         }
-    /* beta_out and bc_out may be beta_a and bc_a themselves: elementwise */
+    /* The warm guess (PREDICT or PREVIOUS) into s->scratch; the primary
+     * guess into beta_out: the combined angles for the first frame, an input
+     * frame, NONE and ANCHORED, else the warm guess.  beta_out and bc_out may
+     * be beta_a and bc_a themselves: elementwise. */
+    int cold_primary = unit >= 0 || !s->has_key || s->o.warm == ELSA_WARM_NONE ||
+                       s->o.warm == ELSA_WARM_ANCHORED;
     for (int32_t e = 0; e < t->E; e++) {
-        if (unit >= 0 || !s->has_key || s->o.warm == ELSA_WARM_NONE || isnan(s->bc[e]))
-            beta_out[e] = s->bc[e];
-        else if (s->o.warm == ELSA_WARM_PREVIOUS)
-            beta_out[e] = s->beta_a[e];
-        else
-            beta_out[e] = s->beta_a[e] + remainder(s->bc[e] - s->bc_a[e], 2 * M_PI);
+        double warm = NAN;
+        if (s->has_key && !isnan(s->bc[e]))
+            warm = s->o.warm == ELSA_WARM_PREVIOUS
+                       ? s->beta_a[e]
+                       : s->beta_a[e] + remainder(s->bc[e] - s->bc_a[e], 2 * M_PI);
+        s->scratch[e] = warm;
+        beta_out[e] = cold_primary || isnan(s->bc[e]) ? s->bc[e] : warm;
         bc_out[e] = s->bc[e];
     }
     elsa_embed_result res;
@@ -290,15 +296,15 @@ static int embed_frame(elsa_context *ctx, elsa_interp *s, int32_t j, const doubl
     if (rc)
         return elsa_error_prefix(ctx, "frame %d: ", j);
     int32_t flipped = elsa_embed_flipped_faces(t, X, Xref);
-    int warm_used = unit < 0 && s->has_key && s->o.warm != ELSA_WARM_NONE;
+    int alternative = unit < 0 && s->has_key && s->o.warm != ELSA_WARM_NONE;
     r->retried = 0;
-    if (warm_used && flipped > 0 && s->o.retry_cold) {
-        /* The warm start led to faces flipped against the previous frame (a
-         * dent carried along, or a jump to another branch): try the frame's
-         * own combined angles and keep whichever flips fewer faces (then the
-         * smaller max_rel). */
+    if (alternative && flipped > 0 && s->o.retry_cold) {
+        /* The primary guess led to faces flipped against the previous frame
+         * (a dent, or a jump to another branch): try the other guess (warm
+         * primary: the frame's own combined angles; ANCHORED: the warm guess)
+         * and keep whichever flips fewer faces (then the smaller max_rel). */
         elsa_embed_result res2;
-        memcpy(s->beta, s->bc, sizeof(double) * (size_t)t->E);
+        memcpy(s->beta, cold_primary ? s->scratch : s->bc, sizeof(double) * (size_t)t->E);
         rc = elsa_embedder_embed(ctx, s->emb, s->L, s->beta, Xref, s->X_alt, &res2);
         if (rc)
             return elsa_error_prefix(ctx, "frame %d (cold retry): ", j);

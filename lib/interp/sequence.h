@@ -58,7 +58,11 @@ enum elsa_interp_warm {
                                (default: tracks the inputs' own flex on open
                                meshes, where lengths leave a family of shapes) */
     ELSA_WARM_PREVIOUS = 1, /* previous frame's output angles as they are */
-    ELSA_WARM_NONE = 2      /* every frame from the combined input angles (cold) */
+    ELSA_WARM_NONE = 2,     /* every frame from the combined input angles (cold) */
+    ELSA_WARM_ANCHORED = 3  /* from the combined angles; when that flips faces
+                               against the previous frame, again from the
+                               PREDICT guess, keeping the one with fewer flips
+                               (no drift along soft modes, no jumps) */
 };
 
 typedef struct elsa_interp_options {
@@ -69,9 +73,10 @@ typedef struct elsa_interp_options {
     int clamp;              /* 0: refuse bad targets (default); 1: clamp them */
     double clamp_margin;    /* interp/clamp.h margin, default 1e-3 */
     int align;              /* align each frame to the previous (default 1) */
-    int retry_cold;         /* when a warm-started frame flips faces against the
-                               previous frame, embed it again from its own
-                               combined angles and keep the result with fewer
+    int retry_cold;         /* when a frame flips faces against the previous
+                               frame, embed it again from the other guess (warm
+                               modes: its own combined angles; ANCHORED: the
+                               PREDICT guess) and keep the result with fewer
                                flips (default 1) */
     elsa_embed_options embed; /* the embedder's options (embed/embedder.h);
                                  the default differs from the embedder's in
@@ -105,8 +110,8 @@ typedef struct elsa_interp_frame {
     int stop;               /* key: enum elsa_stop_reason; else -1 */
     int iterations;         /* key: dihedral steps; else 0 */
     int polished;           /* key: the polish ran */
-    int retried;            /* key: 0 no cold retry, 1 retried and kept the
-                               warm result, 2 retried and kept the cold one */
+    int retried;            /* key: 0 no retry, 1 retried with the other guess
+                               and kept the first result, 2 kept the retry's */
     double seconds;         /* wall time spent on this frame */
     char warning[320];      /* "" or the first triangle-inequality violation */
 } elsa_interp_frame;

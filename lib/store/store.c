@@ -75,7 +75,8 @@ hid_t store_dcpl(const elsa_store *s, int rank, const hsize_t *chunk, int level,
         return p;
     if (level < 0)
         level = s->opts.deflate;
-    if (H5Pset_chunk(p, rank, chunk) < 0 || H5Pset_shuffle(p) < 0 ||
+    /* shuffle only helps deflate; the checksum is always on */
+    if (H5Pset_chunk(p, rank, chunk) < 0 || (level > 0 && H5Pset_shuffle(p) < 0) ||
         (level > 0 && H5Pset_deflate(p, (unsigned)level) < 0) || H5Pset_fletcher32(p) < 0 ||
         (fill && H5Pset_fill_value(p, type, fill) < 0) ||
         H5Pset_fill_time(p, H5D_FILL_TIME_IFSET) < 0) {
@@ -216,7 +217,10 @@ int store_read_string(elsa_context *ctx, const elsa_store *s, hid_t d, const cha
 
 elsa_store_options elsa_store_options_default(void)
 {
-    elsa_store_options o = {1, 1, 0};
+    /* No compression by default: float64 shape data deflates to only ~86%
+     * of its size (measured on 600 ICT faces) at a cost larger than parsing
+     * the meshes; --deflate N turns it on. */
+    elsa_store_options o = {0, 1, 0};
     return o;
 }
 

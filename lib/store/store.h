@@ -84,13 +84,14 @@ typedef enum elsa_store_mode {
 } elsa_store_mode;
 
 typedef struct elsa_store_options {
-    int deflate;     /* zlib level 0-9 for the shape matrices (default 1) */
+    int deflate;     /* zlib level 0-9 for the shape matrices (default 0: off;
+                        float64 shapes compress only to ~86%) */
     int chunk_rows;  /* rows per chunk of the shape matrices (default 1) */
     int overwrite;   /* create: replace an existing file at commit (default 0:
                         refuse with ELSA_EUSAGE when path exists) */
 } elsa_store_options;
 
-/* Defaults: deflate 1, chunk_rows 1, overwrite 0. */
+/* Defaults: deflate 0, chunk_rows 1, overwrite 0. */
 ELSA_API elsa_store_options elsa_store_options_default(void);
 
 /* 1 when the file at path starts with the HDF5 signature (at offset 0 or at

@@ -357,7 +357,9 @@ static void test_warm_and_key_agree(void **st)
     o.warm = ELSA_WARM_NONE;
     run(p.t, 2, X, &o, path, Xc, Lc, rc);
     double d = diag(p.t->V, p.A->X);
-    for (int warm = ELSA_WARM_PREDICT; warm <= ELSA_WARM_PREVIOUS; warm++) {
+    for (int warm = ELSA_WARM_PREDICT; warm <= ELSA_WARM_ANCHORED; warm++) {
+        if (warm == ELSA_WARM_NONE)
+            continue;
         o.warm = warm;
         run(p.t, 2, X, &o, path, Xw, NULL, rw);
         for (int i = 0; i < n; i++) {

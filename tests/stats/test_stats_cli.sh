@@ -128,9 +128,11 @@ expect 1 "k > N - 1" "$ELSA" pca "$S" --modes 14
 err_has "at most 13 modes" "gives the bound"
 expect 2 "one row: no PCA" "$ELSA" pca "$S" --where subject=s0004 --where expression=angry
 echo "not a store" > "$T/plain.h5"
-for c in mean pca dist; do
-    expect 2 "$c on a non-store file" "$ELSA" $c "$T/plain.h5" -o "$T/o.csv"
-done
+expect 2 "mean on a non-store file" "$ELSA" mean "$T/plain.h5"
+err_has "not an HDF5 file" "says it is not a store"
+expect 2 "pca on a non-store file" "$ELSA" pca "$T/plain.h5"
+expect 2 "dist on a non-store file" "$ELSA" dist "$T/plain.h5" -o "$T/o.csv"
+expect 2 "walk on a non-store file" "$ELSA" walk "$T/plain.h5" --mode 1 -o "$T/w_%d.obj"
 expect 2 "project on a non-store file" "$ELSA" project "$T/plain.h5"
 expect 4 "missing store" "$ELSA" pca "$T/absent.h5"
 expect 1 "no store" "$ELSA" pca

@@ -1,0 +1,213 @@
+/* bench_pca: PCA of 600 rows through the store (issue 7), against the bare
+ * BLAS dsyrk + LAPACK dsyevr on the same matrix held in memory, in one run.
+ *
+ *   bench_pca [ict|faces|both] [rows] [modes] [vertices]
+ *
+ *  ict    600 ICT-face subjects (3 expressions x 200 identities, 11,248
+ *         vertices, 33,538 edges) composed from $ELSA_DATA/ict-face; falls
+ *         back to synthetic faces of about that size when absent;
+ *  faces  600 synthetic faces at the paper's 58k vertices (175k edges).
+ * The store is written directly through the store API (no mesh files) in
+ * $TMPDIR (or /tmp) and removed afterwards.  For each case it prints the
+ * time and GFLOP/s of the Gram step, the whole PCA from the store (read +
+ * Gram + eigen + modes; and with the bending regression), the bare in-memory
+ * dsyrk + dsyevr, and the peak resident memory of the PCA above the baseline
+ * (getrusage), against the targets: within 1.5x the bare time, peak under
+ * 2 (N^2 + k E) doubles plus a chunk. */
+#include <cblas.h>
+#include <lapacke.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include "synth.h"
+
+static double peak_mib(void)
+{
+    struct rusage ru;
+    getrusage(RUSAGE_SELF, &ru);
+    return (double)ru.ru_maxrss / 1024.0;
+}
+
+/* Current resident set (MiB) from /proc/self/statm. */
+static double rss_mib(void)
+{
+    FILE *f = fopen("/proc/self/statm", "r");
+    long pages = 0, res = 0;
+    if (f) {
+        if (fscanf(f, "%ld %ld", &pages, &res) != 2)
+            res = 0;
+        fclose(f);
+    }
+    return (double)res * (double)sysconf(_SC_PAGESIZE) / (1024.0 * 1024.0);
+}
+
+static int die(elsa_context *ctx, const char *what)
+{
+    fprintf(stderr, "bench_pca: %s: %s\n", what, elsa_context_message(ctx));
+    return 1;
+}
+
+static int run_case(const char *kind, int rows, int modes, int vertices)
+{
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_synth_set *set = NULL;
+    char model[4096];
+    const char *data = getenv("ELSA_DATA");
+    snprintf(model, sizeof model, "%s/ict-face", data && data[0] ? data : "../shared/data");
+    int ict = !strcmp(kind, "ict") && access(model, R_OK) == 0;
+    double t0 = elsa_now();
+    if (ict) {
+        elsa_synth_ict_options o = elsa_synth_ict_options_default();
+        o.model = model;
+        o.subjects = (rows + 2) / 3;
+        if (elsa_synth_ict(ctx, &o, &set))
+            return die(ctx, "ict");
+    } else {
+        elsa_synth_faces_options o = elsa_synth_faces_options_default();
+        o.subjects = (rows + 2) / 3;
+        o.vertices = vertices > 0 ? vertices : !strcmp(kind, "ict") ? 11248 : 58327;
+        if (elsa_synth_faces(ctx, &o, &set))
+            return die(ctx, "faces");
+    }
+    elsa_topology *t = NULL;
+    if (elsa_topology_alloc(ctx, set->V, set->F, set->faces, &t))
+        return die(ctx, "topology");
+    const char *tmp = getenv("TMPDIR");
+    char path[4096];
+    snprintf(path, sizeof path, "%s/bench_pca_%s_%d.h5", tmp && tmp[0] ? tmp : "/tmp", kind,
+             (int)getpid());
+    elsa_store_options so = elsa_store_options_default();
+    so.overwrite = 1;
+    elsa_store *s = NULL;
+    if (elsa_store_create(ctx, path, t, &so, &s))
+        return die(ctx, "create");
+    double *X = malloc(sizeof(double) * 3 * (size_t)set->V);
+    const int n = rows < set->n ? rows : set->n;
+    for (int i = 0; i < n; i++) {
+        if (elsa_synth_set_positions(ctx, set, i, X) ||
+            elsa_store_append(ctx, s, set->names[i], X, NULL))
+            return die(ctx, "append");
+    }
+    free(X);
+    if (elsa_store_commit(ctx, &s))
+        return die(ctx, "commit");
+    const int32_t E = t->E;
+    printf("\n== %s: %d rows x %d edges (V %d%s), store written in %.1fs\n", kind, n, E, set->V,
+           ict ? ", ICT subjects" : ", synthetic faces", elsa_now() - t0);
+    elsa_synth_set_free(&set);
+    if (elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s))
+        return die(ctx, "open");
+    elsa_stats_selection *sel = NULL;
+    if (elsa_stats_selection_all(ctx, s, &sel))
+        return die(ctx, "selection");
+
+    /* 1. elsa's PCA from the store (no bending regression), memory measured */
+    const double base_rss = rss_mib(), base_peak = peak_mib();
+    elsa_stats_pca_options o = elsa_stats_pca_options_default();
+    o.modes = modes;
+    o.bending = 0;
+    elsa_stats_pca *p = NULL;
+    double ta = elsa_now();
+    if (elsa_stats_pca_run(ctx, s, sel, &o, &p))
+        return die(ctx, "pca");
+    double t_pca = elsa_now() - ta;
+    double peak = peak_mib();
+    double used = (peak > base_peak ? peak : base_peak) - base_rss;
+    double budget = 2.0 * ((double)n * n + (double)modes * E) * 8 / (1024.0 * 1024.0);
+    double chunk = (double)(o.data.stripe_bytes + o.data.block_bytes) / (1024.0 * 1024.0);
+    double v1 = p->variances[0];
+    printf("elsa pca (from the store, k = %d): %.3fs = read %.3fs + gram %.3fs (%.2f GFLOP/s) + "
+           "eigen %.3fs + modes %.3fs\n", p->k, t_pca, p->seconds_read, p->seconds_gram,
+           p->gram_flops / p->seconds_gram * 1e-9, p->seconds_eigen, p->seconds_modes);
+    double compute = p->seconds_gram + p->seconds_eigen;
+    elsa_stats_pca_free(&p);
+    /* 2. with the bending regression (one more pass over the angles) */
+    o.bending = 1;
+    ta = elsa_now();
+    if (elsa_stats_pca_run(ctx, s, sel, &o, &p))
+        return die(ctx, "pca + bending");
+    double t_bend = elsa_now() - ta;
+    printf("elsa pca + bending regression: %.3fs (bending pass %.3fs)\n", t_bend,
+           p->seconds_bending);
+    elsa_stats_pca_free(&p);
+    double peak2 = peak_mib() - base_rss;
+
+    /* 3. the bare dsyrk + dsyevr on the matrix in memory */
+    double *M = malloc(sizeof(double) * (size_t)n * (size_t)E);
+    double *G = calloc((size_t)n * (size_t)n, sizeof(double));
+    double *w = malloc(sizeof(double) * (size_t)n);
+    double *Z = malloc(sizeof(double) * (size_t)n * (size_t)modes);
+    lapack_int *isuppz = malloc(sizeof(lapack_int) * 2 * (size_t)modes);
+    double *mu = calloc((size_t)E, sizeof(double));
+    if (!M || !G || !w || !Z || !isuppz || !mu) {
+        fprintf(stderr, "bench_pca: out of memory for the bare matrix\n");
+        return 1;
+    }
+    double tl = elsa_now();
+    if (elsa_store_rows(ctx, s, ELSA_STORE_LENGTHS, 0, n, M))
+        return die(ctx, "rows");
+    double t_load = elsa_now() - tl;
+    for (int i = 0; i < n; i++)
+        for (int32_t e = 0; e < E; e++)
+            mu[e] += M[(size_t)i * E + e] / n;
+    for (int i = 0; i < n; i++)
+        for (int32_t e = 0; e < E; e++)
+            M[(size_t)i * E + e] -= mu[e];
+    double tb = elsa_now();
+    cblas_dsyrk(CblasRowMajor, CblasLower, CblasNoTrans, n, E, 1.0, M, E, 0.0, G, n);
+    double t_syrk = elsa_now() - tb;
+    lapack_int found = 0;
+    double te = elsa_now();
+    LAPACKE_dsyevr(LAPACK_ROW_MAJOR, 'V', 'I', 'L', n, G, n, 0, 0, n - modes + 1, n, 0, &found,
+                   w, Z, modes, isuppz);
+    double t_eig = elsa_now() - te;
+    double bare = t_syrk + t_eig;
+    printf("bare dsyrk + dsyevr in memory: %.3fs = dsyrk %.3fs (%.2f GFLOP/s) + dsyevr %.3fs "
+           "(loading the %.0f MiB matrix took %.3fs more)\n", bare, t_syrk,
+           (double)n * (n + 1) * E / t_syrk * 1e-9, t_eig, (double)n * E * 8 / 1048576.0,
+           t_load);
+    printf("check: largest variance elsa %.12g, bare %.12g\n", v1, w[modes - 1] / (n - 1));
+    printf("time: elsa %.3fs vs bare %.3fs: %.2fx (target <= 1.5x) %s; compute only (gram + "
+           "eigen) %.3fs: %.2fx; bare incl. loading %.3fs: elsa is %.2fx of that\n",
+           t_pca, bare, t_pca / bare, t_pca <= 1.5 * bare ? "MET" : "NOT MET", compute,
+           compute / bare, bare + t_load, t_pca / (bare + t_load));
+    printf("memory: peak %.1f MiB above the baseline (%.1f MiB with the bending pass); budget "
+           "2 (N^2 + k E) doubles = %.1f MiB plus a chunk (stripe + block %.0f MiB) = %.1f MiB: "
+           "%s; the matrix itself is %.0f MiB\n", used, peak2, budget, chunk, budget + chunk,
+           used <= budget + chunk ? "MET" : "NOT MET", (double)n * E * 8 / 1048576.0);
+    free(M);
+    free(G);
+    free(w);
+    free(Z);
+    free(isuppz);
+    free(mu);
+    elsa_stats_selection_free(&sel);
+    elsa_store_close(&s);
+    unlink(path);
+    elsa_topology_free(&t);
+    elsa_context_free(&ctx);
+    return 0;
+}
+
+int main(int argc, char **argv)
+{
+    const char *which = argc > 1 ? argv[1] : "both";
+    int rows = argc > 2 ? atoi(argv[2]) : 600;
+    int modes = argc > 3 ? atoi(argv[3]) : 10;
+    int vertices = argc > 4 ? atoi(argv[4]) : 0;
+    if (rows < 3 || modes < 1 || modes > rows - 1) {
+        fprintf(stderr, "usage: bench_pca [ict|faces|both] [rows >= 3] [modes < rows] "
+                        "[vertices]\n");
+        return 1;
+    }
+    int rc = 0;
+    if (!strcmp(which, "ict") || !strcmp(which, "both"))
+        rc |= run_case("ict", rows, modes, vertices);
+    if (!strcmp(which, "faces") || !strcmp(which, "both"))
+        rc |= run_case("faces", rows, modes, vertices);
+    return rc;
+}
