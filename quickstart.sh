@@ -49,7 +49,7 @@ case "${1:-demo}" in
 demo)
     install_packages
     build
-    exec "$BUILD/apps/elsa" demo -o "$OUT"
+    ELSA="$BUILD/apps/elsa" exec analysis/demo.sh "$OUT"
     ;;
 test)
     install_packages

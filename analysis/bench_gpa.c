@@ -214,7 +214,8 @@ static int run_elsa(int64_t n, int32_t k, const double *X, int n_base, const dou
     o.n_modes = 5;
     if (!rc)
         rc = elsa_procrustes_gpa_run(ctx, s, &o, &r->g);
-    r->seconds = elsa_now() - t1;
+    /* with given data the copy + centring counts (R's procGPA centres too) */
+    r->seconds = elsa_now() - (X ? t0 : t1);
     if (rc)
         fprintf(stderr, "bench_gpa: %s\n", elsa_context_message(ctx));
     else if (!X)

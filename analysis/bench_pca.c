@@ -204,6 +204,11 @@ int main(int argc, char **argv)
                         "[vertices]\n");
         return 1;
     }
+    /* warm BLAS up (thread pool, buffers) so neither side pays it */
+    double a[64 * 64], c[64 * 64];
+    for (int i = 0; i < 64 * 64; i++)
+        a[i] = 1.0 / (1 + i);
+    cblas_dsyrk(CblasRowMajor, CblasLower, CblasNoTrans, 64, 64, 1.0, a, 64, 0.0, c, 64);
     int rc = 0;
     if (!strcmp(which, "ict") || !strcmp(which, "both"))
         rc |= run_case("ict", rows, modes, vertices);

@@ -44,3 +44,17 @@ bench_pca_exe = executable('bench_pca', files('bench_pca.c'),
   dependencies : elsa_synth_dep)
 benchmark('stats_pca_600', bench_pca_exe, timeout : 3600,
   env : {'ELSA_DATA' : data_dir})
+
+# The paper's experiments (issue 9): one program per figure or table, each
+#   build/analysis/<prog> OUTDIR
+# writes its PNG figures, a CSV of the numbers and OUTDIR/<fig>_summary.md;
+# analysis/run_all.sh OUTDIR runs them all and writes OUTDIR/index.md.
+figutil_lib = static_library('figutil', files('figutil.c'),
+  dependencies : elsa_synth_dep, c_args : ['-DFIG_DATA_DIR="' + data_dir + '"'])
+figutil_dep = declare_dependency(link_with : figutil_lib,
+  include_directories : include_directories('.'), dependencies : elsa_synth_dep)
+analysis_figures = {}
+foreach prog : ['fig01_icosahedra', 'fig03_arm', 'fig04_bilinear', 'fig05_barycentric']
+  analysis_figures += {prog : executable(prog, files(prog + '.c'),
+    dependencies : figutil_dep)}
+endforeach

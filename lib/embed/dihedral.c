@@ -45,11 +45,13 @@ elsa_dihedral_options elsa_dihedral_options_default(void)
     o.max_iterations = 100;
     o.energy_tol = 1e-24;
     o.step_tol = 1e-13;
-    o.stall_tol = 0.05;
+    o.stall_tol = 0.2;
     o.stall_window = 5;
     o.max_seconds = 0;
     o.lbfgs_memory = 10;
     o.initial_damping = 1e-3;
+    o.max_chord = 3;
+    o.chord_ratio = 0.5;
     return o;
 }
 
@@ -302,6 +304,10 @@ static int solve_gauss_newton(elsa_context *ctx, elsa_dihedral_solver *s, const 
     double mu = fmax(mu_min, o->initial_damping * dmax), nu = 2;
     double hist[STALL_WINDOW_MAX];
     hist[0] = E;
+    /* chord: steps taken with the factorization of an earlier iterate (the
+     * gradient is fresh); near-singular solutions converge only linearly,
+     * and there a solve costs a fraction of a factorization */
+    int factored = 0, chord = 0;
     rep->stop = ELSA_STOP_ITERATIONS;
     while (rep->iterations < o->max_iterations) {
         if (E <= o->energy_tol) {
@@ -312,19 +318,24 @@ static int solve_gauss_newton(elsa_context *ctx, elsa_dihedral_solver *s, const 
             rep->stop = ELSA_STOP_TIME;
             break;
         }
-        int rc = elsa_spd_factor(ctx, s->spd, mu);
-        rep->factorizations++;
-        if (rc == ELSA_ENUMERIC) { /* not positive definite: damp more */
-            elsa_context_clear(ctx);
-            mu = fmax(10 * mu, 1e-9 * dmax);
-            if (mu > 1e6 * dmax) {
-                rep->stop = ELSA_STOP_FAILED;
-                break;
+        int rc;
+        if (!factored) {
+            rc = elsa_spd_factor(ctx, s->spd, mu);
+            rep->factorizations++;
+            if (rc == ELSA_ENUMERIC) { /* not positive definite: damp more */
+                elsa_context_clear(ctx);
+                mu = fmax(10 * mu, 1e-9 * dmax);
+                if (mu > 1e6 * dmax) {
+                    rep->stop = ELSA_STOP_FAILED;
+                    break;
+                }
+                continue;
             }
-            continue;
+            if (rc)
+                return rc;
+            factored = 1;
+            chord = 0;
         }
-        if (rc)
-            return rc;
         rc = elsa_spd_solve(ctx, s->spd, 1, s->g, s->step);
         if (rc)
             return rc;
@@ -341,16 +352,19 @@ static int solve_gauss_newton(elsa_context *ctx, elsa_dihedral_solver *s, const 
         rep->evaluations++;
         double pred = -(2 * gd + model_curvature(s, s->step));
         double rho = pred > 0 ? (E - En) / pred : -1;
-        if (En < E && rho > 0) {
+        int accept = chord ? En < o->chord_ratio * E : En < E && rho > 0;
+        if (accept) {
             double decrease = E - En;
             memcpy(s->x, s->trial, sizeof(double) * (size_t)s->t->E);
             rep->iterations++;
             E = linearise(s, theta);
             note_thresholds(rep, E, elsa_now() - t0);
-            double f = 1 - pow(2 * rho - 1, 3);
-            /* Nielsen's update, faster when the model is excellent */
-            mu = fmax(mu_min, mu * (rho > 0.9 ? 0.1 : fmax(1.0 / 3.0, f)));
-            nu = 2;
+            if (!chord) {
+                double f = 1 - pow(2 * rho - 1, 3);
+                /* Nielsen's update, faster when the model is excellent */
+                mu = fmax(mu_min, mu * (rho > 0.9 ? 0.1 : fmax(1.0 / 3.0, f)));
+                nu = 2;
+            }
             if (E <= o->energy_tol) {
                 rep->stop = ELSA_STOP_ENERGY;
                 break;
@@ -370,7 +384,16 @@ static int solve_gauss_newton(elsa_context *ctx, elsa_dihedral_solver *s, const 
                 rep->stop = ELSA_STOP_STALL;
                 break;
             }
+            /* the next step reuses this factorization while that pays */
+            if (chord < o->max_chord && rho > 0.5) {
+                chord++;
+            } else {
+                assemble(s);
+                factored = 0;
+            }
+        } else if (chord) { /* the stale factorization no longer pays */
             assemble(s);
+            factored = 0;
         } else {
             if (smax <= o->step_tol) { /* no progress possible at this precision */
                 rep->stop = ELSA_STOP_STEP;
@@ -378,6 +401,7 @@ static int solve_gauss_newton(elsa_context *ctx, elsa_dihedral_solver *s, const 
             }
             mu *= nu;
             nu *= 2;
+            factored = 0;
             if (mu > 1e8 * dmax) {
                 rep->stop = ELSA_STOP_FAILED;
                 break;

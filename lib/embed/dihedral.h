@@ -46,7 +46,7 @@ typedef struct elsa_dihedral_options {
     double energy_tol;   /* stop when the closure energy <= this (1e-24) */
     double step_tol;     /* stop when max |step| <= this, radians (1e-13) */
     double stall_tol;    /* stop when the energy falls by less than this
-                            fraction over stall_window accepted steps (0.05) */
+                            fraction over stall_window accepted steps (0.2) */
     int stall_window;    /* steps of that window (5; at most 64; 0 = off) */
     double max_seconds;  /* wall-clock limit, 0 = none (default 0) */
     int lbfgs_memory;    /* L-BFGS history length (10, as SciPy's default) */
@@ -54,6 +54,10 @@ typedef struct elsa_dihedral_options {
                             diagonal entry of J^T J (1e-3): damped first steps
                             keep near-flexible meshes in the basin of their
                             guess; mu falls 10x per excellent step */
+    int max_chord;       /* steps that may reuse one factorization with a
+                            fresh gradient (3; 0 = a factorization per step) */
+    double chord_ratio;  /* such a step is kept when it cuts the energy to
+                            below this fraction (0.5) */
 } elsa_dihedral_options;
 
 ELSA_API elsa_dihedral_options elsa_dihedral_options_default(void);

@@ -16,7 +16,7 @@ struct elsa_polisher {
 
 elsa_polish_options elsa_polish_options_default(void)
 {
-    elsa_polish_options o = {30, 0.02, 3, 0.0};
+    elsa_polish_options o = {30, 0.1, 3, 0.0};
     return o;
 }
 

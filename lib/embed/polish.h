@@ -24,7 +24,7 @@ extern "C" {
 typedef struct elsa_polish_options {
     int max_iterations;  /* accepted steps at most (default 30) */
     double stall_tol;    /* stop when f falls by less than this fraction over
-                            stall_window accepted steps (0.02) */
+                            stall_window accepted steps (0.1) */
     int stall_window;    /* 3 (at most 15; 0 = off) */
     double lambda;       /* proximal weight (default 0) */
 } elsa_polish_options;

@@ -1,0 +1,2 @@
+tutorial_exe = executable('tutorial_01', files('main.c'),
+  include_directories : tutorial_inc, dependencies : tutorial_deps)
