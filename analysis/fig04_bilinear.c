@@ -1,9 +1,11 @@
 /* fig04_bilinear: the paper's Fig. 4 -- bilinear interpolation of four hand
- * poses (../shared/data/hand-gestures: 6 open palm, 2 V sign, 19 pointing
- * with the thumb out, 15 fingers curled) at the corners of the unit square,
+ * poses (../shared/data/hand-gestures: 6 open palm, 2 V sign, 13 flat hand
+ * with the fingers together, 3 three fingers and the thumb out; FIG_HANDS=a,b,c,d
+ * picks others) at the corners of the unit square,
  * along the circle inscribed in it: w = ((1-u)(1-v), u(1-v), (1-u)v, uv) at
  * (u, v) = (0.5, 0.5) + 0.5 (cos phi, sin phi).  Every frame is embedded
- * (lib/interp, one embedder, warm start, aligned to the previous frame).
+ * (lib/interp, one embedder, cold starts -- see below --, each frame aligned
+ * to the previous one).
  * Without the data: four poses of the synthetic bent ellipsoid (elsa synth
  * bend, 2562 vertices), with a note.
  *
@@ -33,9 +35,9 @@ int main(int argc, char **argv)
     int code = fig_init(&f, "fig04_bilinear", argc, argv);
     if (code)
         return code;
-    const char *pick[K] = {"6", "2", "19", "15"};
-    const char *what[K] = {"open", "V sign", "pointing", "curled"};
-    char src[256] = "hand-gestures (poses 6, 2, 19, 15)";
+    const char *pick[K] = {"6", "2", "13", "3"};
+    const char *what[K] = {"open", "V sign", "flat, closed", "three fingers"};
+    char src[256] = "hand-gestures";
     elsa_mesh *in[K] = {NULL};
     elsa_synth_set *set = NULL;
     char path[4096];
@@ -47,6 +49,11 @@ int main(int argc, char **argv)
         for (int k = 0; k < K; k++)
             pick[k] = envpick[k];
     if (real) {
+        snprintf(src, sizeof src, "hand-gestures, poses %s, %s, %s, %s", pick[0], pick[1],
+                 pick[2], pick[3]);
+        if (env)
+            for (int k = 0; k < K; k++)
+                what[k] = pick[k];
         for (int k = 0; k < K; k++) {
             char sub[64];
             snprintf(sub, sizeof sub, "hand-gestures/%s.off", pick[k]);
@@ -84,11 +91,20 @@ int main(int argc, char **argv)
     elsa_interp_path *p = NULL;
     elsa_interp *s = NULL;
     elsa_interp_options o = elsa_interp_options_default();
+    /* Cold starts (every frame from its own combined input angles): with the
+     * default PREDICT warm start a crumpled frame on this loop was carried
+     * on round it (seen with poses 6, 2, 19, 15: frames 8-11 crumpled with
+     * flips = 0, while the same frames from cold starts were clean).
+     * FIG_WARM=predict|anchored|previous selects the others. */
+    o.warm = ELSA_WARM_NONE;
     const char *warm = getenv("FIG_WARM");
     if (warm && !strcmp(warm, "anchored"))
         o.warm = ELSA_WARM_ANCHORED;
-    if (warm && !strcmp(warm, "none"))
-        o.warm = ELSA_WARM_NONE;
+    if (warm && !strcmp(warm, "predict"))
+        o.warm = ELSA_WARM_PREDICT;
+    if (warm && !strcmp(warm, "previous"))
+        o.warm = ELSA_WARM_PREVIOUS;
+    static const char *warm_name[4] = {"predict", "previous", "none (cold)", "anchored"};
     const double phase = -M_PI / 2; /* start at the bottom edge, between A and B */
     if (elsa_interp_path_bilinear(f.ctx, FRAMES, 0.5, 0.5, 0.5, phase, &p) ||
         elsa_interp_alloc(f.ctx, t, K, X, &o, &s) || elsa_interp_start(f.ctx, s, p))
@@ -135,8 +151,8 @@ int main(int argc, char **argv)
     }
     for (int k = 0; k < K; k++) {
         items[k] = fig_item(corner[k], k, 1 + k);
-        snprintf(capbuf[k], sizeof capbuf[0], "%s: %s %s", cn[k], real ? "hand" : "",
-                 real ? pick[k] : what[k]);
+        snprintf(capbuf[k], sizeof capbuf[0], "%s: %s%s %s", cn[k], real ? "hand " : "",
+                 real ? pick[k] : "", what[k]);
     }
     for (int i = 0; i < FRAMES; i++) {
         items[K + i] = fig_item(frame[i], COLS + i, 0);
@@ -161,8 +177,9 @@ int main(int argc, char **argv)
                 "Inputs: %s, V %d, E %d. Corners A (0,0) = %s, B (1,0) = %s, C (0,1) = %s, "
                 "D (1,1) = %s. %d frames on the circle inscribed in the unit square, "
                 "(u, v) = (0.5, 0.5) + 0.5 (cos phi, sin phi), phi from -90 degrees; every frame "
-                "embedded (`elsa_interp`, warm start, each frame aligned to the previous).\n\n",
-            src, t->V, t->E, what[0], what[1], what[2], what[3], FRAMES);
+                "embedded (`elsa_interp`, warm start: %s, each frame aligned to the "
+                "previous).\n\n",
+            src, t->V, t->E, what[0], what[1], what[2], what[3], FRAMES, warm_name[o.warm]);
     if (png)
         fprintf(md, "![fig04](fig04_bilinear.png)\n\nTop row: the corners (aligned to A). "
                     "Rows 2-3: the loop, one camera for all panels.\n\n");
@@ -174,6 +191,11 @@ int main(int argc, char **argv)
                 0.5 + 0.5 * cos(phi), 0.5 + 0.5 * sin(phi), rep[i].closure_energy,
                 rep[i].max_rel, rep[i].rms_rel, rep[i].flipped, rep[i].seconds);
     }
+    fprintf(md, "\nWhy cold starts: with the default warm start (PREDICT) on poses 6, 2, 19, "
+                "15, a frame that came out crumpled (fingers folded, yet max_rel < 3%% and no "
+                "flipped face detected) was carried on to the following frames round the "
+                "loop; the same frames from cold starts were clean. Run with "
+                "FIG_WARM=predict to see it.\n");
     fprintf(md, "\nWorst frame: max_rel %.3g, rms_rel %.3g; %d flipped faces in all; "
                 "%.1f s for %d frames (+ %.2f s analysis). The paper shows this figure "
                 "without numbers; its Fig. 12 quotes rms_rel peaks of 0.75%% (the paper) and "

@@ -23,8 +23,8 @@
 #include "synth.h"
 
 #define K 3
-#define FRAMES 12
-#define COLS 6
+#define FRAMES 9
+#define COLS 3
 
 int main(int argc, char **argv)
 {
@@ -77,6 +77,9 @@ int main(int argc, char **argv)
     elsa_interp_path *p = NULL;
     elsa_interp *s = NULL;
     elsa_interp_options o = elsa_interp_options_default();
+    /* the spline overshoots (weights down to -0.12): a few faces of the
+     * extrapolated lengths leave the triangle inequalities; clamp them */
+    o.clamp = 1;
     if (elsa_interp_path_spline(f.ctx, FRAMES, 3, P, &p) ||
         elsa_interp_alloc(f.ctx, t, K, X, &o, &s) || elsa_interp_start(f.ctx, s, p))
         return fig_done(&f, fig_fail(&f, "interp"));
@@ -86,17 +89,20 @@ int main(int argc, char **argv)
     FILE *csv = fig_open(&f, "fig05_frames.csv");
     if (!csv || !Xf)
         return fig_done(&f, 4);
-    fprintf(csv, "frame,wA,wB,wC,closure_energy,rms_rel,max_rel,rms_rel_edge,flips,iterations,"
-                 "seconds\n");
+    fprintf(csv, "frame,wA,wB,wC,closure_energy,rms_rel,max_rel,rms_rel_edge,flips,"
+                 "clamped_faces,iterations,seconds\n");
     double worst = 0, worst_rms = 0, secs = 0, wmin = 0;
+    int clamped = 0;
     for (int i = 0; i < FRAMES; i++) {
         if (elsa_interp_next(f.ctx, s, Xf, NULL, &rep[i]))
             return fig_done(&f, fig_fail(&f, "frame"));
         frame[i] = fig_mesh(t, Xf);
         const double *w = p->w + K * i;
-        fprintf(csv, "%d,%.5f,%.5f,%.5f,%.6g,%.6g,%.6g,%.6g,%d,%d,%.4f\n", i, w[0], w[1], w[2],
-                rep[i].closure_energy, rep[i].rms_rel, rep[i].max_rel, rep[i].rms_rel_edge,
-                rep[i].flipped, rep[i].iterations, rep[i].seconds);
+        fprintf(csv, "%d,%.5f,%.5f,%.5f,%.6g,%.6g,%.6g,%.6g,%d,%d,%d,%.4f\n", i, w[0], w[1],
+                w[2], rep[i].closure_energy, rep[i].rms_rel, rep[i].max_rel,
+                rep[i].rms_rel_edge, rep[i].flipped, rep[i].clamped_faces, rep[i].iterations,
+                rep[i].seconds);
+        clamped += rep[i].clamped_faces;
         for (int k = 0; k < K; k++)
             wmin = fmin(wmin, w[k]);
         worst = fmax(worst, rep[i].max_rel);
@@ -123,8 +129,8 @@ int main(int argc, char **argv)
     elsa_render_options ro = elsa_render_options_default();
     ro.cols = COLS;
     ro.rows = FRAMES / COLS;
-    ro.panel_width = 260;
-    ro.panel_height = 240;
+    ro.panel_width = 330;
+    ro.panel_height = 230;
     memcpy(ro.view, view, sizeof view);
     memcpy(ro.up, up, sizeof up);
     ro.captions = caps;
@@ -148,21 +154,22 @@ int main(int argc, char **argv)
                 "Inputs: %s (V %d, E %d). A closed uniform Catmull-Rom spline through the "
                 "barycentric corners A, B, C; %d frames, frames 0, %d, %d are the inputs. The "
                 "spline overshoots between the corners (smallest weight %.3f: a mild "
-                "extrapolation). Every frame embedded (`elsa_interp`, warm start, aligned to "
+                "extrapolation; %d faces of the targets left the triangle inequalities and "
+                "were clamped, `interp/clamp.h`). Every frame embedded (`elsa_interp`, warm start, aligned to "
                 "the previous frame).\n\n",
-            src, t->V, t->E, FRAMES, FRAMES / 3, 2 * FRAMES / 3, wmin);
+            src, t->V, t->E, FRAMES, FRAMES / 3, 2 * FRAMES / 3, wmin, clamped);
     if (png[0])
         fprintf(md, "![fig05](fig05_barycentric.png)\n\nInputs in colour, in-betweens in "
                     "blue; one camera.\n\n");
     if (png[1])
         fprintf(md, "![weights](fig05_weights.png)\n\n");
-    fprintf(md, "| frame | wA | wB | wC | closure energy | max_rel | rms_rel | flips | time (s) "
-                "|\n|---|---|---|---|---|---|---|---|---|\n");
+    fprintf(md, "| frame | wA | wB | wC | closure energy | max_rel | rms_rel | flips | clamped "
+                "| time (s) |\n|---|---|---|---|---|---|---|---|---|---|\n");
     for (int i = 0; i < FRAMES; i++) {
         const double *w = p->w + K * i;
-        fprintf(md, "| %d | %.3f | %.3f | %.3f | %.3g | %.3g | %.3g | %d | %.2f |\n", i, w[0],
-                w[1], w[2], rep[i].closure_energy, rep[i].max_rel, rep[i].rms_rel,
-                rep[i].flipped, rep[i].seconds);
+        fprintf(md, "| %d | %.3f | %.3f | %.3f | %.3g | %.3g | %.3g | %d | %d | %.2f |\n", i,
+                w[0], w[1], w[2], rep[i].closure_energy, rep[i].max_rel, rep[i].rms_rel,
+                rep[i].flipped, rep[i].clamped_faces, rep[i].seconds);
     }
     fprintf(md, "\nWorst frame: max_rel %.3g, rms_rel %.3g; %.1f s for %d frames (+ %.2f s "
                 "analysis). The paper gives no numbers for this figure.\n",

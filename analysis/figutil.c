@@ -15,6 +15,7 @@ int fig_init(fig *f, const char *prog, int argc, char **argv)
 {
     memset(f, 0, sizeof *f);
     f->prog = prog;
+    setvbuf(stdout, NULL, _IOLBF, 0); /* progress lines as they come, also into a log */
     if (argc != 2 || !argv[1][0] || !strcmp(argv[1], "--help")) {
         fprintf(stderr, "usage: %s OUTDIR\n", prog);
         return 1;

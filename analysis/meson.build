@@ -54,7 +54,11 @@ figutil_lib = static_library('figutil', files('figutil.c'),
 figutil_dep = declare_dependency(link_with : figutil_lib,
   include_directories : include_directories('.'), dependencies : elsa_synth_dep)
 analysis_figures = {}
-foreach prog : ['fig01_icosahedra', 'fig03_arm', 'fig04_bilinear', 'fig05_barycentric']
+foreach prog : ['fig01_icosahedra', 'fig03_arm', 'fig04_bilinear', 'fig05_barycentric', 'fig12_error_curves', 'fig06_10_expressions', 'fig09_pca_scatter', 'table1_sizes', 'sec6_torus_barrel']
   analysis_figures += {prog : executable(prog, files(prog + '.c'),
     dependencies : figutil_dep)}
 endforeach
+
+# barbells: the paper's Fig. 7 table (aligned RMS vs scaled edge lengths)
+barbells_exe = executable('barbells', files('barbells.c'),
+  dependencies : [elsa_dep, elsa_synth_dep])

@@ -158,8 +158,8 @@ static void print_report(const embed_args *a, const elsa_topology *t, const elsa
            "(stop: %s%s)\n", a->solver, d->iterations, d->factorizations, d->energy_initial,
            r->closure_energy, elsa_stop_reason_name(d->stop),
            !r->converged ? ", NOT converged"
-           : r->closure_energy > 1e-12 ? ", a least-squares compromise: the lengths are not "
-                                         "exactly realisable" : ", converged");
+           : r->closure_energy > 1e-12 ? ", stationary: a least-squares compromise, the lengths "
+                                         "are not met exactly" : ", converged");
     printf("  lengths: rms_rel %.3g  max_rel %.3g (edge %d)  per-edge rms %.3g  folded faces %d\n",
            r->rms_rel, r->max_rel, r->max_rel_edge, r->rms_rel_edge, r->flipped);
     if (r->polished)

@@ -72,8 +72,10 @@ int main(int argc, char **argv)
     for (int i = 0; i < 3; i++)
         TRY(ctx, elsa_mesh_copy(ctx, ref, &m[i]));
 
-    /* 3. A realisable target: the happy face's own lengths, starting from
-     * the neutral face (beta NULL: the reference's bending angles). */
+    /* 3. A realisable target: the happy face's own lengths, in one jump
+     * from the neutral face (beta NULL: the reference's bending angles).
+     * Check the result: "converged" includes a stall (energy falling by
+     * less than 5% over 5 steps), so look at closure_energy and max_rel. */
     TRY(ctx, elsa_embedder_embed(ctx, emb, L, NULL, ref->X, m[0]->X, &r));
     print_result("happy lengths from the neutral face", &r);
     printf("  analysis (once, at alloc): %.3f s\n", r.seconds_analysis);
@@ -81,32 +83,24 @@ int main(int argc, char **argv)
     TRY(ctx, elsa_rigid_align(ctx, t->V, m[0]->X, happy->X, &rms));
     printf("  RMS distance to the true happy face: %.2e\n", rms);
 
-    /* 4. A target no mesh has: every length off by ~1% at random.  The
-     * closure solve finds a least-squares compromise; the polish then
-     * moves the vertices to fit the lengths themselves. */
+    /* 4. The polish: Levenberg-Marquardt on the vertex positions against
+     * the relative length error, after the closure solve.  The same
+     * embedder, new options (the default AUTO polishes when max_rel > 1e-9). */
+    o.polish_mode = ELSA_POLISH_AUTO;
+    elsa_embedder_set_options(emb, &o);
+    TRY(ctx, elsa_embedder_embed(ctx, emb, L, NULL, ref->X, m[1]->X, &r));
+    print_result("the same, polished", &r);
+    TRY(ctx, elsa_rigid_align(ctx, t->V, m[1]->X, happy->X, &rms));
+    printf("  RMS distance to the true happy face: %.2e\n", rms);
+
+    /* 5. A target no mesh has: every length off by ~1% at random.  The
+     * closure energy cannot reach 0; the polish finds the best fit. */
     elsa_synth_rng rng;
     elsa_synth_rng_seed(&rng, 7);
     for (size_t e = 0; e < E; e++)
         Ln[e] = L[e] * (1 + 0.01 * elsa_synth_rng_normal(&rng));
-    TRY(ctx, elsa_embedder_embed(ctx, emb, Ln, NULL, ref->X, m[1]->X, &r));
-    print_result("noisy lengths, no polish", &r);
-    o.polish_mode = ELSA_POLISH_ON;
-    elsa_embedder_set_options(emb, &o);
     TRY(ctx, elsa_embedder_embed(ctx, emb, Ln, NULL, ref->X, m[2]->X, &r));
-    print_result("noisy lengths, polished", &r);
-
-    /* 5. Reuse: every face of the set as a target, same embedder. */
-    double seconds = 0, worst = 0;
-    for (int32_t i = 0; i < set->n; i++) {
-        elsa_mesh *target = NULL;
-        TRY(ctx, elsa_synth_set_mesh(ctx, set, i, &target));
-        elsa_mesh_edge_lengths(t, target->X, Ls);
-        TRY(ctx, elsa_embedder_embed(ctx, emb, Ls, NULL, ref->X, Xs, &r));
-        seconds += r.seconds_total, worst = fmax(worst, r.max_rel);
-        elsa_mesh_free(&target);
-    }
-    printf("%d targets with one embedder: %.3f s each on average, worst max_rel %.1e\n",
-           set->n, seconds / set->n, worst);
+    print_result("noisy lengths (1%), polished", &r);
 
     /* 6. Errors: a status code, and the reason in the context. */
     memcpy(Ls, L, sizeof(double) * E);
@@ -121,10 +115,10 @@ int main(int argc, char **argv)
            elsa_context_message(ctx));
     elsa_context_clear(ctx);
 
-    /* The noisy target's errors before and after the polish, on one scale. */
-    double *err[3] = {face_errors(t, m[0]->X, L), face_errors(t, m[1]->X, Ln),
+    /* The relative length errors of the three embeddings, on one scale. */
+    double *err[3] = {face_errors(t, m[0]->X, L), face_errors(t, m[1]->X, L),
                       face_errors(t, m[2]->X, Ln)};
-    const char *captions[3] = {"exact target", "noisy, no polish", "noisy, polished"};
+    const char *captions[3] = {"no polish", "polished", "noisy, polished"};
     elsa_render_item items[3];
     for (int i = 0; i < 3; i++)
         items[i] = (elsa_render_item){.mesh = m[i], .panel = i, .scalar = err[i],
@@ -132,7 +126,7 @@ int main(int argc, char **argv)
     elsa_render_options ro = elsa_render_options_default();
     ro.width = 800, ro.height = 300, ro.cols = 3, ro.captions = captions, ro.n_captions = 3;
     ro.view[0] = 0.4, ro.view[1] = 0.1, ro.view[2] = 1;
-    ro.colorbar = 1, ro.colorbar_label = "|l-L|/L", ro.range_lo = 0, ro.range_hi = 0.02;
+    ro.colorbar = 1, ro.colorbar_label = "|l-L|/L", ro.range_lo = 0, ro.range_hi = 0.01;
     tutorial_path(path, sizeof path, out, "07_embed_api.png");
     TRY(ctx, tutorial_picture(ctx, path, items, 3, &ro));
 

@@ -1,0 +1,164 @@
+/* fig09_pca_scatter: the paper's Fig. 9 -- PCA of faces with expressions in
+ * edge-length space: scatter plots of the scores on modes 1-2 and 1-3
+ * coloured by expression, and the variance the top modes explain.  Faces:
+ * ICT face model subjects (neutral, happy, angry; composed as `elsa synth
+ * ict` does, from ../shared/data/ict-face), else synthetic `elsa synth
+ * faces` (with a note).  PCA: lib/stats (elsa_stats_pca_data on the length
+ * matrix, the Gram path).
+ *
+ * usage: fig09_pca_scatter OUTDIR
+ *
+ * Writes into OUTDIR:
+ *   fig09_scores.csv         name,subject,expression,pc1,pc2,pc3,pc4
+ *   fig09_explained.csv      mode,explained,cumulative
+ *   fig09_pc1_pc2.png, fig09_pc1_pc3.png   scatter plots by expression
+ *   fig09_explained.png      explained variance of the first 10 modes
+ *   fig09_summary.md
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "figutil.h"
+#include "synth.h"
+
+#define SUBJECTS 20
+#define SHOWN_MODES 10
+
+int main(int argc, char **argv)
+{
+    fig f;
+    int code = fig_init(&f, "fig09_pca_scatter", argc, argv);
+    if (code)
+        return code;
+    elsa_synth_set *set = NULL;
+    char model[4096], src[4400];
+    if (fig_data(model, sizeof model, "ict-face/neutral.obj")) {
+        fig_data(model, sizeof model, "ict-face");
+        elsa_synth_ict_options io = elsa_synth_ict_options_default();
+        io.model = model;
+        io.subjects = SUBJECTS;
+        if (elsa_synth_ict(f.ctx, &io, &set))
+            return fig_done(&f, fig_fail(&f, "ict"));
+        snprintf(src, sizeof src, "ICT face model (%s): %d subjects x (neutral, happy, angry), "
+                                  "intensities U[0.5, 1]", model, SUBJECTS);
+    } else {
+        printf("fig09_pca_scatter: %s absent (set ELSA_DATA): using synthetic faces\n", model);
+        elsa_synth_faces_options fo = elsa_synth_faces_options_default();
+        fo.subjects = SUBJECTS;
+        fo.vertices = 5000;
+        if (elsa_synth_faces(f.ctx, &fo, &set))
+            return fig_done(&f, fig_fail(&f, "faces"));
+        snprintf(src, sizeof src, "synthetic faces (`elsa synth faces`): %d subjects x "
+                                  "(neutral, happy, angry)", SUBJECTS);
+    }
+    elsa_topology *t = NULL;
+    if (elsa_topology_alloc(f.ctx, set->V, set->F, set->faces, &t))
+        return fig_done(&f, fig_fail(&f, "topology"));
+    const int32_t n = set->n, E = t->E;
+    double *Lall = malloc(sizeof(double) * (size_t)E * n), *X = malloc(sizeof(double) * 3 * t->V);
+    if (!Lall || !X)
+        return fig_done(&f, 4);
+    for (int32_t i = 0; i < n; i++) {
+        if (elsa_synth_set_positions(f.ctx, set, i, X))
+            return fig_done(&f, fig_fail(&f, "positions"));
+        elsa_mesh_edge_lengths(t, X, Lall + (size_t)i * E);
+    }
+    elsa_stats_data *d = NULL;
+    elsa_stats_pca *p = NULL;
+    elsa_stats_pca_options po = elsa_stats_pca_options_default();
+    elsa_stats_data_options dop = elsa_stats_data_options_default();
+    dop.scale_normalise = getenv("FIG_SCALE") != NULL;
+    po.data = dop;
+    double t0 = elsa_now();
+    if (elsa_stats_data_from_matrix(f.ctx, n, E, Lall, &dop, &d) ||
+        elsa_stats_pca_data(f.ctx, d, &po, &p))
+        return fig_done(&f, fig_fail(&f, "pca"));
+    double secs = elsa_now() - t0;
+    printf("PCA of %d x %d: %d modes, %.3f s; explained %.4f %.4f %.4f (top 3: %.4f)\n", n, E,
+           p->k, secs, p->explained[0], p->k > 1 ? p->explained[1] : 0,
+           p->k > 2 ? p->explained[2] : 0, p->k > 2 ? p->cumulative[2] : p->cumulative[p->k - 1]);
+    FILE *csv = fig_open(&f, "fig09_scores.csv");
+    if (!csv)
+        return fig_done(&f, 4);
+    fprintf(csv, "name,subject,expression,pc1,pc2,pc3,pc4\n");
+    /* per-expression mean scores, to say which mode separates them */
+    double mean[3][4] = {{0}};
+    int cnt[3] = {0};
+    for (int32_t i = 0; i < n; i++) {
+        const char *e = elsa_synth_set_label(set, i, "expression");
+        fprintf(csv, "%s,%s,%s", set->names[i], elsa_synth_set_label(set, i, "subject"), e);
+        int xi = !strcmp(e, "neutral") ? 0 : !strcmp(e, "happy") ? 1 : 2;
+        cnt[xi]++;
+        for (int j = 0; j < 4; j++) {
+            double sc = j < p->k ? p->scores[(size_t)i * p->k + j] : 0;
+            fprintf(csv, ",%.9g", sc);
+            mean[xi][j] += sc;
+        }
+        fprintf(csv, "\n");
+    }
+    fclose(csv);
+    FILE *ev = fig_open(&f, "fig09_explained.csv");
+    if (!ev)
+        return fig_done(&f, 4);
+    fprintf(ev, "mode,explained,cumulative\n");
+    for (int j = 0; j < p->k && j < SHOWN_MODES; j++)
+        fprintf(ev, "%d,%.6g,%.6g\n", j + 1, p->explained[j], p->cumulative[j]);
+    fclose(ev);
+    int png[3] = {0, 0, 0};
+    elsa_plot_options pl = elsa_plot_options_default();
+    pl.x = "pc1";
+    pl.y = "pc2";
+    pl.color_by = "expression";
+    pl.width = 640;
+    pl.height = 520;
+    char title[128];
+    snprintf(title, sizeof title, "edge-length PCA: modes 1 and 2 (%.1f%% + %.1f%%)",
+             100 * p->explained[0], 100 * p->explained[1]);
+    pl.title = title;
+    if (fig_plot(&f, elsa_plot_scatter, "fig09_scores.csv", "fig09_pc1_pc2.png", &pl, &png[0]))
+        return fig_done(&f, fig_fail(&f, "scatter"));
+    pl.y = "pc3";
+    snprintf(title, sizeof title, "edge-length PCA: modes 1 and 3 (%.1f%% + %.1f%%)",
+             100 * p->explained[0], 100 * p->explained[2]);
+    if (fig_plot(&f, elsa_plot_scatter, "fig09_scores.csv", "fig09_pc1_pc3.png", &pl, &png[1]))
+        return fig_done(&f, fig_fail(&f, "scatter"));
+    elsa_plot_options pb = elsa_plot_options_default();
+    pb.x = "mode";
+    pb.y = "explained,cumulative";
+    pb.title = "explained variance";
+    pb.width = 640;
+    pb.height = 420;
+    if (fig_plot(&f, elsa_plot_bars, "fig09_explained.csv", "fig09_explained.png", &pb, &png[2]))
+        return fig_done(&f, fig_fail(&f, "bars"));
+    FILE *md = fig_open(&f, "fig09_summary.md");
+    if (!md)
+        return fig_done(&f, 4);
+    fprintf(md, "# Fig. 9: PCA of faces with expressions, scores by expression\n\n"
+                "Data: %s; %d shapes, V %d, E %d. PCA of the edge-length vectors "
+                "(`elsa_stats_pca_data`, no scale normalisation), %.2f s.\n\n",
+            src, n, t->V, E, secs);
+    if (png[0] && png[1])
+        fprintf(md, "![pc1-pc2](fig09_pc1_pc2.png) ![pc1-pc3](fig09_pc1_pc3.png)\n\n");
+    if (png[2])
+        fprintf(md, "![explained](fig09_explained.png)\n\n");
+    fprintf(md, "| mode | explained | cumulative | mean score neutral | happy | angry |\n"
+                "|---|---|---|---|---|---|\n");
+    for (int j = 0; j < 4 && j < p->k; j++)
+        fprintf(md, "| %d | %.2f%% | %.2f%% | %.4g | %.4g | %.4g |\n", j + 1,
+                100 * p->explained[j], 100 * p->cumulative[j], mean[0][j] / cnt[0],
+                mean[1][j] / cnt[1], mean[2][j] / cnt[2]);
+    fprintf(md, "\nThe top 3 modes explain %.2f%% of the variance. The paper's Fig. 9 shows the "
+                "same kind of scatter (expressions separate along the leading modes); the "
+                "numbers here are for this data set, not the paper's.\n",
+            100 * p->cumulative[p->k > 2 ? 2 : p->k - 1]);
+    fclose(md);
+    printf("fig09_pca_scatter: %.1f s\n", fig_elapsed(&f));
+    elsa_stats_pca_free(&p);
+    elsa_stats_data_free(&d);
+    free(Lall);
+    free(X);
+    elsa_topology_free(&t);
+    elsa_synth_set_free(&set);
+    return fig_done(&f, 0);
+}
