@@ -151,8 +151,8 @@ int main(int argc, char **argv)
     FILE *csv = fig_open(&f, "fig03_path.csv");
     if (!csv)
         return fig_done(&f, 4);
-    fprintf(csv, "frame,t,volume_lengths,volume_vertex,max_rel_lengths,max_rel_vertex,rms_rel_lengths,"
-                 "rms_rel_vertex,closure_lengths,seconds_lengths\n");
+    fprintf(csv, "frame,t,volume_lengths,volume_vertex,max_rel_lengths,max_rel_vertex,"
+                 "rms_rel_lengths,rms_rel_vertex,closure_lengths,seconds_lengths\n");
     double worst[2] = {0, 0}, vmin[2] = {INFINITY, INFINITY}, rmsw[2] = {0, 0};
     for (int i = 0; i < FRAMES; i++) {
         fprintf(csv, "%d,%.4f,%.9g,%.9g,%.6g,%.6g,%.6g,%.6g,%.6g,%.4f\n", i,

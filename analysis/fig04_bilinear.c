@@ -94,17 +94,11 @@ int main(int argc, char **argv)
     /* Cold starts (every frame from its own combined input angles): with the
      * default PREDICT warm start a crumpled frame on this loop was carried
      * on round it (seen with poses 6, 2, 19, 15: frames 8-11 crumpled with
-     * flips = 0, while the same frames from cold starts were clean).
-     * FIG_WARM=predict|anchored|previous selects the others. */
-    o.warm = ELSA_WARM_NONE;
-    const char *warm = getenv("FIG_WARM");
-    if (warm && !strcmp(warm, "anchored"))
-        o.warm = ELSA_WARM_ANCHORED;
-    if (warm && !strcmp(warm, "predict"))
-        o.warm = ELSA_WARM_PREDICT;
-    if (warm && !strcmp(warm, "previous"))
-        o.warm = ELSA_WARM_PREVIOUS;
-    static const char *warm_name[4] = {"predict", "previous", "none (cold)", "anchored"};
+     * flips = 0; cold starts fixed frames 10-11, not 8-9).  The poses used
+     * here embed cleanly from cold starts.  FIG_WARM=predict|anchored|previous
+     * selects the others (figutil.h). */
+    const char *warm_name = NULL;
+    o.warm = fig_warm(ELSA_WARM_NONE, &warm_name);
     const double phase = -M_PI / 2; /* start at the bottom edge, between A and B */
     if (elsa_interp_path_bilinear(f.ctx, FRAMES, 0.5, 0.5, 0.5, phase, &p) ||
         elsa_interp_alloc(f.ctx, t, K, X, &o, &s) || elsa_interp_start(f.ctx, s, p))
@@ -179,7 +173,7 @@ int main(int argc, char **argv)
                 "(u, v) = (0.5, 0.5) + 0.5 (cos phi, sin phi), phi from -90 degrees; every frame "
                 "embedded (`elsa_interp`, warm start: %s, each frame aligned to the "
                 "previous).\n\n",
-            src, t->V, t->E, what[0], what[1], what[2], what[3], FRAMES, warm_name[o.warm]);
+            src, t->V, t->E, what[0], what[1], what[2], what[3], FRAMES, warm_name);
     if (png)
         fprintf(md, "![fig04](fig04_bilinear.png)\n\nTop row: the corners (aligned to A). "
                     "Rows 2-3: the loop, one camera for all panels.\n\n");
@@ -191,11 +185,13 @@ int main(int argc, char **argv)
                 0.5 + 0.5 * cos(phi), 0.5 + 0.5 * sin(phi), rep[i].closure_energy,
                 rep[i].max_rel, rep[i].rms_rel, rep[i].flipped, rep[i].seconds);
     }
-    fprintf(md, "\nWhy cold starts: with the default warm start (PREDICT) on poses 6, 2, 19, "
-                "15, a frame that came out crumpled (fingers folded, yet max_rel < 3%% and no "
-                "flipped face detected) was carried on to the following frames round the "
-                "loop; the same frames from cold starts were clean. Run with "
-                "FIG_WARM=predict to see it.\n");
+    fprintf(md, "\nWhy cold starts and these poses: with poses 6, 2, 19, 15 and the default warm "
+                "start (PREDICT), frames 8-11 came out crumpled (fingers folded, yet max_rel < "
+                "3%% and no flipped face counted); from cold starts frames 10-11 were clean "
+                "but 8-9 (between hands 19 and 6) stayed crumpled. So the warm start carries "
+                "a crumpled frame on round the loop, and some in-betweens of very different "
+                "hand poses have no clean embedding from either start. "
+                "`FIG_HANDS=6,2,19,15 FIG_WARM=predict` reproduces it.\n");
     fprintf(md, "\nWorst frame: max_rel %.3g, rms_rel %.3g; %d flipped faces in all; "
                 "%.1f s for %d frames (+ %.2f s analysis). The paper shows this figure "
                 "without numbers; its Fig. 12 quotes rms_rel peaks of 0.75%% (the paper) and "

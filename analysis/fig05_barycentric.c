@@ -4,7 +4,9 @@
  * 0, n/3 and 2n/3 are the inputs themselves.  Poses: Sumner's horse
  * (../shared/data/horse-poses: horse-01 gallop, horse-08 trot with the head
  * up, horse-09 head down), else three hand gestures (0, 6, 2), else the
- * synthetic bent ellipsoid (with a note).  Every frame embedded (lib/interp).
+ * synthetic bent ellipsoid (with a note).  Every frame embedded (lib/interp),
+ * from its own combined angles (cold; FIG_WARM=predict for warm starts: the
+ * same pictures on the horse, 1.6x slower).
  *
  * usage: fig05_barycentric OUTDIR
  *
@@ -80,6 +82,8 @@ int main(int argc, char **argv)
     /* the spline overshoots (weights down to -0.12): a few faces of the
      * extrapolated lengths leave the triangle inequalities; clamp them */
     o.clamp = 1;
+    const char *warm_name = NULL;
+    o.warm = fig_warm(ELSA_WARM_NONE, &warm_name); /* cold: as good here, and faster */
     if (elsa_interp_path_spline(f.ctx, FRAMES, 3, P, &p) ||
         elsa_interp_alloc(f.ctx, t, K, X, &o, &s) || elsa_interp_start(f.ctx, s, p))
         return fig_done(&f, fig_fail(&f, "interp"));
@@ -155,9 +159,9 @@ int main(int argc, char **argv)
                 "barycentric corners A, B, C; %d frames, frames 0, %d, %d are the inputs. The "
                 "spline overshoots between the corners (smallest weight %.3f: a mild "
                 "extrapolation; %d faces of the targets left the triangle inequalities and "
-                "were clamped, `interp/clamp.h`). Every frame embedded (`elsa_interp`, warm start, aligned to "
-                "the previous frame).\n\n",
-            src, t->V, t->E, FRAMES, FRAMES / 3, 2 * FRAMES / 3, wmin, clamped);
+                "were clamped, `interp/clamp.h`). Every frame embedded (`elsa_interp`, warm start: "
+                "%s; aligned to the previous frame).\n\n",
+            src, t->V, t->E, FRAMES, FRAMES / 3, 2 * FRAMES / 3, wmin, clamped, warm_name);
     if (png[0])
         fprintf(md, "![fig05](fig05_barycentric.png)\n\nInputs in colour, in-betweens in "
                     "blue; one camera.\n\n");

@@ -216,10 +216,14 @@ static int run_faces(fig *fp, elsa_synth_set *set, const char *tag, const char *
     ro.rows = 2;
     ro.panel_width = 340;
     ro.panel_height = 380;
+    ro.view[0] = 0.45; /* a little from the side: relief reads better */
+    ro.view[1] = 0.1;
+    ro.view[2] = 1;
     ro.captions = shape_name;
     ro.n_captions = N_SHAPES;
     int png[2] = {0, 0};
-    if (fig_sheet(fp, fname(name, sizeof name, tag, "expressions.png"), items, N_SHAPES, &ro, &png[0]))
+    if (fig_sheet(fp, fname(name, sizeof name, tag, "expressions.png"), items, N_SHAPES, &ro,
+                  &png[0]))
         return (fig_fail(fp, "sheet"));
     elsa_render_item di[3] = {fig_item(m[S_HAPPY], 0, 0), fig_item(m[S_ANGRY], 1, 0),
                               fig_item(m[S_SUBJ_HAPPY], 2, 0)};
@@ -249,17 +253,28 @@ static int run_faces(fig *fp, elsa_synth_set *set, const char *tag, const char *
     if (png[1])
         fprintf(md, "Displacement from the neutral mesh, per vertex (one colour scale):\n\n"
                     "![displacement](fig06_10_%s_displacement.png)\n\n", tag);
-    fprintf(md, "| shape | closure energy | max_rel | rms_rel | max displacement | RMS "
-                "displacement | time (s) |\n|---|---|---|---|---|---|---|\n");
+    fprintf(md, "| shape | closure energy | max_rel | rms_rel | folded faces | clamped faces | "
+                "max displacement | RMS displacement | time (s) |\n"
+                "|---|---|---|---|---|---|---|---|---|\n");
     for (int k = 0; k < N_SHAPES; k++) {
         if (embedded[k])
-            fprintf(md, "| %s | %.3g | %.3g | %.3g | %.4g | %.4g | %.2f |\n", shape_name[k],
-                    res[k].closure_energy, res[k].max_rel, res[k].rms_rel, dmax[k], drms[k],
-                    res[k].seconds_total);
+            fprintf(md, "| %s | %.3g | %.3g | %.3g | %d | %d | %.4g | %.4g | %.2f |\n",
+                    shape_name[k], res[k].closure_energy, res[k].max_rel, res[k].rms_rel,
+                    res[k].flipped, clamped[k], dmax[k], drms[k], res[k].seconds_total);
         else
-            fprintf(md, "| %s (input mesh) | | | | %.4g | %.4g | |\n", shape_name[k], dmax[k],
-                    drms[k]);
+            fprintf(md, "| %s (input mesh) | | | | | | %.4g | %.4g | |\n", shape_name[k],
+                    dmax[k], drms[k]);
     }
+    int unfaithful = 0;
+    for (int k = 0; k < N_SHAPES; k++)
+        unfaithful += embedded[k] && (res[k].flipped > 0 || res[k].max_rel > 0.05);
+    if (unfaithful)
+        fprintf(md, "\n**Warning:** %d of the 4 embeddings fold faces against their initial "
+                    "guess or miss a length by more than 5%%: they are least-squares "
+                    "compromises, not realisations, and the pictures show creases (on ICT: "
+                    "around the mouth, the eyes and the neck; not diagnosed further -- perhaps "
+                    "the thin fan-split quads there make averaged lengths barely realisable).\n",
+                unfaithful);
     fprintf(md, "\nSubject %s given the mean happy change against its own happy face (its "
                 "own intensity differs from the mean's): RMS distance %.4g, largest %.4g "
                 "(bounding-box diagonal %.4g). Displacements are from the neutral of the same "

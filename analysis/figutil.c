@@ -169,3 +169,21 @@ double fig_diagonal(int32_t V, const double *X)
         s += (hi[c] - lo[c]) * (hi[c] - lo[c]);
     return sqrt(s);
 }
+
+int fig_warm(int def, const char **name)
+{
+    static const char *names[4] = {"predict", "previous", "none (cold)", "anchored"};
+    const char *env = getenv("FIG_WARM");
+    int w = def;
+    if (env && !strcmp(env, "predict"))
+        w = ELSA_WARM_PREDICT;
+    else if (env && !strcmp(env, "previous"))
+        w = ELSA_WARM_PREVIOUS;
+    else if (env && !strcmp(env, "none"))
+        w = ELSA_WARM_NONE;
+    else if (env && !strcmp(env, "anchored"))
+        w = ELSA_WARM_ANCHORED;
+    if (name)
+        *name = w >= 0 && w < 4 ? names[w] : "?";
+    return w;
+}

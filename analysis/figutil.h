@@ -63,6 +63,11 @@ typedef int (*fig_plot_fn)(elsa_context *, const char *, const char *, const els
 int fig_plot(fig *f, fig_plot_fn fn, const char *csv, const char *png,
              const elsa_plot_options *opts, int *written);
 
+/* The warm-start mode of interpolation sequences: FIG_WARM=predict|previous|
+ * none|anchored when set, else def (enum elsa_interp_warm).  name (may be
+ * NULL) receives a short description. */
+int fig_warm(int def, const char **name);
+
 /* Seconds since fig_init. */
 double fig_elapsed(const fig *f);
 

@@ -161,23 +161,23 @@ int main(int argc, char **argv)
         return code;
     static row rows[MAX_ROWS];
     int n = 0, ran = 0;
-    paper(&rows[n], "arm", 2502, 3.9, 0.053);
+    paper(&rows[n], "arm-sized", 2502, 3.9, 0.053);
     if (synth_row(&f, "arm", 2500, &rows[n]))
         return fig_done(&f, fig_fail(&f, "arm"));
     n++;
-    paper(&rows[n], "hand", 10000, 9.1, 0.172);
+    paper(&rows[n], "hand-sized", 10000, 9.1, 0.172);
     if (synth_row(&f, "bend", 10242, &rows[n]))
         return fig_done(&f, fig_fail(&f, "hand-sized bend"));
     n++;
-    paper(&rows[n], "centaur", 15768, NAN, 2.601);
+    paper(&rows[n], "centaur-sized", 15768, NAN, 2.601);
     if (synth_row(&f, "bend", 16002, &rows[n]))
         return fig_done(&f, fig_fail(&f, "centaur-sized bend"));
     n++;
-    paper(&rows[n], "face", 58327, 20.6, 0.077);
+    paper(&rows[n], "face-sized", 58327, 20.6, 0.077);
     if (synth_row(&f, "faces", 58327, &rows[n]))
         return fig_done(&f, fig_fail(&f, "face"));
     n++;
-    paper(&rows[n], "hand (real)", NAN, NAN, NAN);
+    paper(&rows[n], "hand gestures", NAN, NAN, NAN);
     if (file_row(&f, "hand-gestures/0.off", "hand-gestures/5.off", &rows[n], &ran))
         return fig_done(&f, fig_fail(&f, "hand gestures"));
     n += ran;
@@ -254,7 +254,13 @@ int main(int argc, char **argv)
     fprintf(md, "\nPaper (Table 1): arm 2,502 V 3.9 min 0.053; hand 10,000 V 9.1 min 0.172; "
                 "centaur 15,768 V (time not given) 2.601; face 58,327 V 20.6 min 0.077 "
                 "(L-BFGS on the closure energy). Times here are wall seconds on a shared "
-                "2-core machine.\n");
+                "2-core machine.\n\n"
+                "Reading the closure energies: the midpoint of two arc bends (arm, bent "
+                "ellipsoids) is itself (to rounding) an arc bend of half the angle, so those "
+                "targets are realisable and the solve reaches ~1e-26; the real poses (hand "
+                "gestures, horse) and the face give non-realisable midpoints, closer to the "
+                "paper's situation. The face row has V %d (the nearest hexagonal-lattice size "
+                "to 58,327).\n", n > 3 ? rows[3].V : 0);
     fclose(md);
     printf("table1_sizes: %.1f s\n", fig_elapsed(&f));
     for (int i = 0; i < n; i++)

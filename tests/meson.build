@@ -27,6 +27,7 @@ subdir('procrustes')
 subdir('synth')
 subdir('apps')
 subdir('render')
+subdir('analysis')
 
 foreach t : elsa_tests
   exe = executable('test_' + t[0], t[1], dependencies : testutil_dep)

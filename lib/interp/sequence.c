@@ -18,6 +18,7 @@ struct elsa_interp {
     const double **Lp, **bp;        /* K pointers into L_in, beta_in */
     elsa_embedder *emb;
     elsa_reconstructor *recon;      /* key-frame mode only */
+    elsa_polisher *polisher;        /* key-frame mode: fill frames (made at first use) */
     double seconds_analysis;
     int closed;
     /* the sequence */
@@ -47,6 +48,7 @@ elsa_interp_options elsa_interp_options_default(void)
     o.clamp_margin = 1e-3;
     o.align = 1;
     o.retry_cold = 1;
+    o.polish_fill = 1;
     o.embed = elsa_embed_options_default();
     /* warm starts are close: little initial damping (measured on the arm, 20
      * frames: 1e-3 -> 0.67 s/frame, 1e-6 -> 0.36 s/frame, same results) */
@@ -61,6 +63,7 @@ void elsa_interp_free(elsa_interp **sp)
     elsa_interp *s = *sp;
     elsa_embedder_free(&s->emb);
     elsa_reconstructor_free(&s->recon);
+    elsa_polisher_free(&s->polisher);
     elsa_interp_path_free(&s->path);
     double *arrays[] = {s->L_in, s->beta_in, s->X_in, s->X_prev, s->beta_a, s->bc_a, s->X_b,
                         s->beta_b, s->bc_b, s->L, s->bc, s->beta, s->theta, s->scratch,
@@ -351,6 +354,20 @@ static int fill_frame(elsa_context *ctx, elsa_interp *s, int32_t i, double *X,
     rc = elsa_interp_combine(ctx, t->E, 2, Lk, bk, w, 0, s->scratch, s->beta, NULL);
     if (!rc)
         rc = elsa_reconstruct(ctx, s->recon, s->L, s->beta, X, NULL);
+    /* the reconstruction of interpolated angles misses the frame's own
+     * lengths where the key frames bend differently: polish it as the
+     * embedder would (positions only, no closure solve) */
+    double mx = 0;
+    if (!rc && s->o.polish_fill) {
+        elsa_embed_length_errors(t, X, s->L, NULL, &mx, NULL, NULL);
+        if (mx > s->o.embed.polish_threshold) {
+            if (!s->polisher)
+                rc = elsa_polisher_alloc(ctx, t, &s->polisher);
+            if (!rc)
+                rc = elsa_polish(ctx, s->polisher, s->L, X, &s->o.embed.polish, NULL);
+            r->polished = !rc;
+        }
+    }
     if (!rc && s->o.align)
         rc = elsa_rigid_align(ctx, t->V, X, s->X_prev, &r->align_rms);
     if (rc)

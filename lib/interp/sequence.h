@@ -78,6 +78,10 @@ typedef struct elsa_interp_options {
                                modes: its own combined angles; ANCHORED: the
                                PREDICT guess) and keep the result with fewer
                                flips (default 1) */
+    int polish_fill;        /* key-frame mode: polish the reconstructed fill
+                               frames to their own lengths (embed/polish.h)
+                               when max_rel exceeds embed.polish_threshold
+                               (default 1) */
     elsa_embed_options embed; /* the embedder's options (embed/embedder.h);
                                  the default differs from the embedder's in
                                  dihedral.initial_damping = 1e-6 (warm starts
@@ -88,7 +92,8 @@ ELSA_API elsa_interp_options elsa_interp_options_default(void);
 
 enum elsa_frame_kind {
     ELSA_FRAME_KEY = 0,    /* embedded (closure solve + reconstruction + polish) */
-    ELSA_FRAME_FILL = 1,   /* reconstruction from interpolated key-frame angles */
+    ELSA_FRAME_FILL = 1,   /* reconstruction from interpolated key-frame angles
+                              (+ polish, see polish_fill) */
     ELSA_FRAME_VERTEX = 2  /* vertex interpolation */
 };
 
@@ -109,7 +114,7 @@ typedef struct elsa_interp_frame {
     int converged;          /* key: the dihedral solve converged; else 1 */
     int stop;               /* key: enum elsa_stop_reason; else -1 */
     int iterations;         /* key: dihedral steps; else 0 */
-    int polished;           /* key: the polish ran */
+    int polished;           /* key or fill: the polish ran */
     int retried;            /* key: 0 no retry, 1 retried with the other guess
                                and kept the first result, 2 kept the retry's */
     double seconds;         /* wall time spent on this frame */

@@ -17,7 +17,7 @@ int main(int argc, char **argv)
     /* Ten synthetic people, each with a neutral and a happy face. */
     elsa_synth_faces_options fo = elsa_synth_faces_options_default();
     fo.subjects = 10;
-    fo.vertices = 1500;
+    fo.vertices = 1000;
     fo.expressions = 1u << ELSA_SYNTH_NEUTRAL | 1u << ELSA_SYNTH_HAPPY;
     elsa_store *s = NULL;
     tutorial_path(path, sizeof path, out, "02_faces.h5");

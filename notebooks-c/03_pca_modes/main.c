@@ -18,7 +18,7 @@ int main(int argc, char **argv)
      * the generator drew (width, nose, chin, cheeks, brow). */
     elsa_synth_faces_options fo = elsa_synth_faces_options_default();
     fo.subjects = 20;
-    fo.vertices = 1500;
+    fo.vertices = 1000;
     fo.expressions = 1u << ELSA_SYNTH_NEUTRAL;
     elsa_store *s = NULL;
     tutorial_path(path, sizeof path, out, "03_faces.h5");

@@ -44,7 +44,7 @@ int main(int argc, char **argv)
     /* Twelve people, each neutral and happy (smiling at their own intensity). */
     elsa_synth_faces_options fo = elsa_synth_faces_options_default();
     fo.subjects = 12;
-    fo.vertices = 1500;
+    fo.vertices = 1000;
     fo.expressions = 1u << ELSA_SYNTH_NEUTRAL | 1u << ELSA_SYNTH_HAPPY;
     elsa_store *s = NULL;
     tutorial_path(path, sizeof path, out, "05_faces.h5");

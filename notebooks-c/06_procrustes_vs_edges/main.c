@@ -17,7 +17,7 @@ int main(int argc, char **argv)
     /* Eight people with three expressions each: 24 faces. */
     elsa_synth_faces_options fo = elsa_synth_faces_options_default();
     fo.subjects = 8;
-    fo.vertices = 1500;
+    fo.vertices = 1000;
     elsa_store *s = NULL;
     elsa_synth_set *set = NULL;
     tutorial_path(path, sizeof path, out, "06_faces.h5");
@@ -71,7 +71,8 @@ int main(int argc, char **argv)
     if (elsa_plot_available()) {
         elsa_plot_options po = elsa_plot_options_default();
         po.x = "edge_length", po.y = "procrustes_rms", po.color_by = "pair";
-        po.width = 800, po.height = 500;
+        po.xlabel = "edge-length distance", po.ylabel = "Procrustes RMS distance";
+        po.width = 800, po.height = 400;
         tutorial_path(png, sizeof png, out, "06_scatter.png");
         TRY(ctx, elsa_plot_scatter(ctx, path, png, &po));
         printf("wrote %s\n", png);

@@ -43,7 +43,7 @@ int main(int argc, char **argv)
     /* Four faces in memory: two people, neutral and happy. */
     elsa_synth_faces_options fo = elsa_synth_faces_options_default();
     fo.subjects = 2;
-    fo.vertices = 1500;
+    fo.vertices = 1000;
     fo.expressions = 1u << ELSA_SYNTH_NEUTRAL | 1u << ELSA_SYNTH_HAPPY;
     elsa_synth_set *set = NULL;
     elsa_topology *t = NULL;
@@ -93,14 +93,14 @@ int main(int argc, char **argv)
     TRY(ctx, elsa_rigid_align(ctx, t->V, m[1]->X, happy->X, &rms));
     printf("  RMS distance to the true happy face: %.2e\n", rms);
 
-    /* 5. A target no mesh has: every length off by ~1% at random.  The
+    /* 5. A target no mesh has: every length off by ~0.3% at random.  The
      * closure energy cannot reach 0; the polish finds the best fit. */
     elsa_synth_rng rng;
     elsa_synth_rng_seed(&rng, 7);
     for (size_t e = 0; e < E; e++)
-        Ln[e] = L[e] * (1 + 0.01 * elsa_synth_rng_normal(&rng));
+        Ln[e] = L[e] * (1 + 0.003 * elsa_synth_rng_normal(&rng));
     TRY(ctx, elsa_embedder_embed(ctx, emb, Ln, NULL, ref->X, m[2]->X, &r));
-    print_result("noisy lengths (1%), polished", &r);
+    print_result("noisy lengths (0.3%), polished", &r);
 
     /* 6. Errors: a status code, and the reason in the context. */
     memcpy(Ls, L, sizeof(double) * E);
@@ -126,7 +126,7 @@ int main(int argc, char **argv)
     elsa_render_options ro = elsa_render_options_default();
     ro.width = 800, ro.height = 300, ro.cols = 3, ro.captions = captions, ro.n_captions = 3;
     ro.view[0] = 0.4, ro.view[1] = 0.1, ro.view[2] = 1;
-    ro.colorbar = 1, ro.colorbar_label = "|l-L|/L", ro.range_lo = 0, ro.range_hi = 0.01;
+    ro.colorbar = 1, ro.colorbar_label = "|l-L|/L", ro.range_lo = 0, ro.range_hi = 0.005;
     tutorial_path(path, sizeof path, out, "07_embed_api.png");
     TRY(ctx, tutorial_picture(ctx, path, items, 3, &ro));
 

@@ -1,0 +1,19 @@
+# tests/analysis: the quickest of the paper's experiment programs (analysis/)
+# run into a temporary folder; their PNGs must exist, have the expected
+# dimensions and not be blank (issue 9).
+analysis_test_env = environment()
+analysis_test_env.set('ELSA_DATA', data_dir)
+analysis_test_env.set('ASAN_OPTIONS', 'detect_leaks=1:abort_on_error=1')
+analysis_test_env.set('UBSAN_OPTIONS', 'print_stacktrace=1:halt_on_error=1')
+analysis_test_env.set('LSAN_OPTIONS', 'suppressions='
+  + meson.project_source_root() / 'tests' / 'render' / 'lsan.supp' + ':print_suppressions=0')
+test_figures_exe = executable('test_figures', files('test_figures.c'),
+  dependencies : elsa_dep)
+test('analysis_figures', test_figures_exe,
+  args : [analysis_figures['fig01_icosahedra'].full_path(),
+          analysis_figures['fig03_arm'].full_path(),
+          analysis_figures['fig09_pca_scatter'].full_path()],
+  depends : [analysis_figures['fig01_icosahedra'], analysis_figures['fig03_arm'],
+             analysis_figures['fig09_pca_scatter']],
+  suite : ['analysis', 'slow'], env : analysis_test_env, timeout : 600,
+  workdir : meson.current_build_dir())
