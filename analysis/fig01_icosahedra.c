@@ -42,9 +42,12 @@ int main(int argc, char **argv)
         elsa_mesh_bending_angles(t, in[k]->X, beta[k]);
     }
     double dl = 0, db = 0;
+    int changed = 0, flipped_sign = 0;
     for (int32_t e = 0; e < E; e++) {
         dl = fmax(dl, fabs(L[0][e] - L[1][e]));
         db = fmax(db, fabs(beta[0][e] - beta[1][e]));
+        changed += fabs(beta[0][e] - beta[1][e]) > 1e-9;
+        flipped_sign += beta[0][e] * beta[1][e] < 0;
     }
     printf("icosahedra: V %d E %d; largest length difference %.3g, largest bending-angle "
            "difference %.4f rad\n", V, E, dl, db);
@@ -126,8 +129,8 @@ int main(int argc, char **argv)
                 "`elsa synth icosahedron`: the regular icosahedron (circumradius 1) and the "
                 "same with vertex 0 reflected through the plane of its five neighbours. "
                 "V %d, E %d. Largest difference of their edge lengths: %.2g; of their bending "
-                "angles: %.3f rad (the five edges at the pushed vertex and the five around "
-                "it change sign).\n\n", V, E, dl, db);
+                "angles: %.3f rad; %d of the %d bending angles differ, %d of them change "
+                "sign.\n\n", V, E, dl, db, changed, E, flipped_sign);
     if (png)
         fprintf(md, "![fig01](fig01_icosahedra.png)\n\n");
     fprintf(md, "Both rows use one camera. Bottom: the regular icosahedron's lengths embedded "

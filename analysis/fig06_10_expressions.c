@@ -216,9 +216,6 @@ static int run_faces(fig *fp, elsa_synth_set *set, const char *tag, const char *
     ro.rows = 2;
     ro.panel_width = 340;
     ro.panel_height = 380;
-    ro.view[0] = 0.45; /* a little from the side: relief reads better */
-    ro.view[1] = 0.1;
-    ro.view[2] = 1;
     ro.captions = shape_name;
     ro.n_captions = N_SHAPES;
     int png[2] = {0, 0};

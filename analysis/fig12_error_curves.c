@@ -12,7 +12,8 @@
  * 0 -> 5) and the horse (horse-01 -> horse-06) when ../shared/data has them,
  * else the synthetic arm straight -> arc bend (with a note).
  *
- * usage: fig12_error_curves OUTDIR
+ * usage: fig12_error_curves OUTDIR     (FIG_SETS=hand: the hand only; the
+ *                                     horse's 100 frames take ~15 min here)
  *
  * Writes into OUTDIR, per set S:
  *   fig12_S.csv            frame,t,max_rel_full,max_rel_key20,max_rel_vertex,
@@ -228,14 +229,21 @@ int main(int argc, char **argv)
         return code;
     static set_result res[3];
     int n = 0, ran = 0;
-    if (run_files(&f, "hand", "hand-gestures/0.off", "hand-gestures/5.off", 5, 300, NULL,
-                  &res[n], &ran))
-        return fig_done(&f, fig_fail(&f, "hand"));
-    n += ran;
-    if (run_files(&f, "horse", "horse-poses/horse-01.obj", "horse-poses/horse-06.obj", 10,
-                  150, "left", &res[n], &ran))
-        return fig_done(&f, fig_fail(&f, "horse"));
-    n += ran;
+    const char *sets = getenv("FIG_SETS"); /* e.g. "hand": skip the (slow) horse */
+    if (!sets || !*sets)
+        sets = "hand,horse";
+    if (strstr(sets, "hand")) {
+        if (run_files(&f, "hand", "hand-gestures/0.off", "hand-gestures/5.off", 5, 300, NULL,
+                      &res[n], &ran))
+            return fig_done(&f, fig_fail(&f, "hand"));
+        n += ran;
+    }
+    if (strstr(sets, "horse")) {
+        if (run_files(&f, "horse", "horse-poses/horse-01.obj", "horse-poses/horse-06.obj", 10,
+                      150, "left", &res[n], &ran))
+            return fig_done(&f, fig_fail(&f, "horse"));
+        n += ran;
+    }
     if (!n) {
         printf("fig12_error_curves: no real poses: using the synthetic arm straight -> arc "
                "bend\n");

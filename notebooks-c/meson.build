@@ -9,6 +9,10 @@ tutorial_env = environment()
 tutorial_env.set('ASAN_OPTIONS', 'detect_leaks=1:abort_on_error=1')
 tutorial_env.set('UBSAN_OPTIONS', 'print_stacktrace=1:halt_on_error=1')
 tutorial_env.set('OPENBLAS_NUM_THREADS', '1')
+# Mesa's OSMesa/LLVM keep allocations until exit: the render tests' suppressions
+# (leaks inside Mesa only, never elsa's own).
+tutorial_env.set('LSAN_OPTIONS', 'suppressions=' + meson.project_source_root() / 'tests'
+  / 'render' / 'lsan.supp' + ':print_suppressions=0')
 
 tutorials = ['01_import', '02_mean_shape', '03_pca_modes', '04_interpolate',
              '05_expressions', '06_procrustes_vs_edges', '07_embed_api']

@@ -59,9 +59,10 @@ int main(int argc, char **argv)
 
     /* 1. Options: a struct with documented defaults; change what you need. */
     elsa_embed_options o = elsa_embed_options_default();
-    printf("defaults: Gauss-Newton %d steps at most, energy tol %.0e, initial damping %.0e, "
-           "polish when max_rel > %.0e, align %d, check lengths %d\n",
-           o.dihedral.max_iterations, o.dihedral.energy_tol, o.dihedral.initial_damping,
+    printf("defaults: Gauss-Newton %d steps at most, energy tol %.0e, stall below %.0f%% "
+           "over %d steps, initial damping %.0e, polish when max_rel > %.0e, align %d, "
+           "check lengths %d\n", o.dihedral.max_iterations, o.dihedral.energy_tol,
+           100 * o.dihedral.stall_tol, o.dihedral.stall_window, o.dihedral.initial_damping,
            o.polish_threshold, o.align, o.check_lengths);
     o.polish_mode = ELSA_POLISH_OFF; /* to see what the closure solve alone gives */
 
@@ -74,8 +75,9 @@ int main(int argc, char **argv)
 
     /* 3. A realisable target: the happy face's own lengths, in one jump
      * from the neutral face (beta NULL: the reference's bending angles).
-     * Check the result: "converged" includes a stall (energy falling by
-     * less than 5% over 5 steps), so look at closure_energy and max_rel. */
+     * Check the result: "converged" includes a stall (the energy falling
+     * by less than stall_tol over stall_window steps), so look at
+     * closure_energy and max_rel too. */
     TRY(ctx, elsa_embedder_embed(ctx, emb, L, NULL, ref->X, m[0]->X, &r));
     print_result("happy lengths from the neutral face", &r);
     printf("  analysis (once, at alloc): %.3f s\n", r.seconds_analysis);
@@ -85,7 +87,7 @@ int main(int argc, char **argv)
 
     /* 4. The polish: Levenberg-Marquardt on the vertex positions against
      * the relative length error, after the closure solve.  The same
-     * embedder, new options (the default AUTO polishes when max_rel > 1e-9). */
+     * embedder, new options (AUTO, the default: when max_rel > polish_threshold). */
     o.polish_mode = ELSA_POLISH_AUTO;
     elsa_embedder_set_options(emb, &o);
     TRY(ctx, elsa_embedder_embed(ctx, emb, L, NULL, ref->X, m[1]->X, &r));
