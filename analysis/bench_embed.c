@@ -118,8 +118,8 @@ static void run_case(const elsa_topology *t, const double *XA, const double *XB,
             die(ctx, "polisher");
         memcpy(Xf, XA, sizeof(double) * 3 * V);
         elsa_polish_options po = elsa_polish_options_default();
-        po.max_iterations = 200;
-        po.stall_tol = 1e-4;
+        po.max_iterations = 60;
+        po.stall_tol = 1e-2;
         po.stall_window = 5;
         if (elsa_polish(ctx, p, L, Xf, &po, NULL))
             die(ctx, "floor");

@@ -198,7 +198,7 @@ int cli_write_vector(elsa_context *ctx, const char *path, const double *v, int64
     char tmp[4096];
     if (snprintf(tmp, sizeof tmp, "%s.tmp-XXXXXX", path) >= (int)sizeof tmp)
         return elsa_error(ctx, ELSA_EIO, "%s: path too long", path);
-    int fd = mkstemp(tmp);
+    int fd = elsa_file_temp(tmp);
     if (fd < 0)
         return elsa_error(ctx, ELSA_EIO, "%s: cannot create: %s", path, strerror(errno));
     FILE *f = fdopen(fd, "w");

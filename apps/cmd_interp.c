@@ -611,7 +611,7 @@ int elsa_cmd_interp(int argc, char **argv)
     }
     if (a.report) {
         snprintf(rep_tmp, sizeof rep_tmp, "%s.tmp-XXXXXX", a.report);
-        int fd = mkstemp(rep_tmp);
+        int fd = elsa_file_temp(rep_tmp);
         rep = fd >= 0 ? fdopen(fd, "w") : NULL;
         if (!rep) {
             code = cli_error(cmd, CLI_IO, "%s: cannot create: %s", a.report, strerror(errno));

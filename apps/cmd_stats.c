@@ -43,7 +43,7 @@ int sc_out_open(elsa_context *ctx, const char *path, sc_out *o)
     }
     if (snprintf(o->tmp, sizeof o->tmp, "%s.tmp-XXXXXX", path) >= (int)sizeof o->tmp)
         return elsa_error(ctx, ELSA_EIO, "%s: path too long", path);
-    int fd = mkstemp(o->tmp);
+    int fd = elsa_file_temp(o->tmp);
     if (fd < 0) {
         o->tmp[0] = '\0';
         return elsa_error(ctx, ELSA_EIO, "%s: cannot create: %s", path, strerror(errno));

@@ -6,6 +6,7 @@
 #define ELSA_H
 
 #include "core/context.h"
+#include "core/file.h"
 #include "linalg/spd.h"
 #include "mesh/mesh.h"
 #include "mesh/topology.h"

@@ -1,2 +1,2 @@
-elsa_sources += files('context.c')
-elsa_headers += {'core' : files('context.h')}
+elsa_sources += files('context.c', 'file.c')
+elsa_headers += {'core' : files('context.h', 'file.h')}

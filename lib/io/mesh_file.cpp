@@ -633,8 +633,10 @@ bool pt_integer(PT t)
 /* One binary value at p (size pt_size(t)), byte-swapped when swap. */
 double bin_value(const unsigned char *p, PT t, bool swap)
 {
-    unsigned char b[8];
+    unsigned char b[8] = {0};
     size_t n = pt_size(t);
+    if (n > sizeof b) /* no PLY scalar is wider; keeps the copy provably in bounds */
+        n = sizeof b;
     for (size_t i = 0; i < n; i++)
         b[i] = swap ? p[n - 1 - i] : p[i];
     switch (t) {

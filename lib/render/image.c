@@ -1,5 +1,6 @@
 /* elsa render: RGB images and PNG files (libpng). */
 #include "render/image.h"
+#include "core/file.h"
 
 #include <errno.h>
 #include <stdio.h>
@@ -87,7 +88,7 @@ static int temp_beside(const char *path, char *name, size_t size)
         errno = ENAMETOOLONG;
         return -1;
     }
-    return mkstemp(name);
+    return elsa_file_temp(name);
 }
 
 typedef struct png_failure {

@@ -1,5 +1,6 @@
 /* elsa render: plots drawn by gnuplot from CSV files (see plot.h). */
 #include "render/plot.h"
+#include "core/file.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -618,7 +619,7 @@ static int plot(elsa_context *ctx, plot_kind kind, const char *csv, const char *
     if ((size_t)snprintf(tmp, sizeof tmp, "%s/.%s.XXXXXX", preal, base_of(png)) >= sizeof tmp ||
         strchr(tmp, '\''))
         return elsa_error(ctx, ELSA_EIO, "%s: unusable file name", png);
-    int fd = mkstemp(tmp);
+    int fd = elsa_file_temp(tmp);
     if (fd < 0)
         return elsa_error(ctx, ELSA_EIO, "%s: cannot create a temporary file beside it: %s", png,
                           strerror(errno));
