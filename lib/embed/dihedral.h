@@ -72,9 +72,12 @@ typedef struct elsa_dihedral_report {
     int factorizations;     /* numeric Cholesky factorizations */
     int stop;               /* enum elsa_stop_reason */
     int converged;          /* a stationary point or the energy tolerance was
-                               reached (stop ENERGY, STEP or STALL); with
+                               reached (stop ENERGY, STEP or STALL).  With
                                energy > 1e-12 the result is a least-squares
-                               compromise: the targets are not realisable */
+                               compromise: the targets are not realisable, or
+                               the mesh is nearly flat (near-singular J) and
+                               the solve crawls -- judge it by the energy and
+                               the edge-length errors, not by this flag */
     double seconds;         /* wall time of the solve */
     double time_to_1e6;     /* seconds until energy <= 1e-6 (-1: never) */
     double time_to_1e12;    /* seconds until energy <= 1e-12 (-1: never) */
