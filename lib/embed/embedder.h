@@ -4,7 +4,7 @@
  *      corner angles of the target lengths (embed/dihedral.h);
  *   2. reconstruction: frames, then positions (embed/reconstruct.h);
  *   3. rigid alignment to the reference mesh (the initial guess), if given;
- *   4. polish (by default when the lengths are not met to 1e-6): a few
+ *   4. polish (by default when the lengths are not met to 1e-5): a few
  *      Levenberg-Marquardt steps on the positions (embed/polish.h).
  *
  * An elsa_embedder analyses a topology once (CHOLMOD symbolic analyses, the
@@ -39,7 +39,7 @@ typedef struct elsa_embed_options {
     elsa_dihedral_options dihedral; /* see embed/dihedral.h */
     elsa_polish_options polish;     /* see embed/polish.h */
     int polish_mode;                /* enum elsa_polish_mode, default AUTO */
-    double polish_threshold;        /* AUTO polishes when max_rel exceeds this (1e-6) */
+    double polish_threshold;        /* AUTO polishes when max_rel exceeds this (1e-5) */
     int align;                      /* align rigidly to the reference (default 1) */
     int check_lengths;              /* refuse lengths violating triangle
                                        inequalities (default 1) */
