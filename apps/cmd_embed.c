@@ -163,7 +163,9 @@ static void print_report(const embed_args *a, const elsa_topology *t, const elsa
     printf("  lengths: rms_rel %.3g  max_rel %.3g (edge %d)  per-edge rms %.3g  folded faces %d\n",
            r->rms_rel, r->max_rel, r->max_rel_edge, r->rms_rel_edge, r->flipped);
     if (r->polished)
-        printf("  polish: %d steps, max_rel %.3g -> %.3g\n", r->polish.iterations,
+        printf("  polish: %d steps%s, max_rel %.3g -> %.3g\n", r->polish.iterations,
+               r->polish_from_reference ? " from the reference mesh (it fit the lengths better "
+                                          "than the reconstruction)" : "",
                r->max_rel_unpolished, r->max_rel);
     printf("  closure energy of the output mesh %.3g\n", r->closure_energy_final);
     printf("  time: analysis %.3fs  dihedral %.3fs  frames %.3fs  positions %.3fs  polish %.3fs  "

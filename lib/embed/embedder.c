@@ -187,7 +187,21 @@ int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L, 
     if (rc)
         return rc;
     elsa_embed_length_errors(t, X, L, &r.rms_rel_unpolished, &r.max_rel_unpolished, NULL, NULL);
-    int polish = emb->opts.polish_mode == ELSA_POLISH_ON ||
+    /* Vertex closure does not constrain the holonomy around holes and
+     * handles; where that leaves the reconstruction worse than the
+     * reference itself, polish from the reference instead. */
+    if (Xref && emb->opts.polish_mode != ELSA_POLISH_OFF) {
+        double ref_rms, ref_max, rec_edge, ref_edge;
+        elsa_embed_length_errors(t, X, L, NULL, NULL, &rec_edge, NULL);
+        elsa_embed_length_errors(t, Xref, L, &ref_rms, &ref_max, &ref_edge, NULL);
+        if (ref_edge < rec_edge) {
+            memcpy(X, Xref, sizeof(double) * 3 * (size_t)t->V);
+            r.polish_from_reference = 1;
+            r.rms_rel_unpolished = ref_rms;
+            r.max_rel_unpolished = ref_max;
+        }
+    }
+    int polish = emb->opts.polish_mode == ELSA_POLISH_ON || r.polish_from_reference ||
                  (emb->opts.polish_mode == ELSA_POLISH_AUTO &&
                   r.max_rel_unpolished > emb->opts.polish_threshold);
     double t2 = elsa_now();

@@ -61,6 +61,11 @@ typedef struct elsa_embed_result {
                                     edge's bending angle moved by more than pi/2 */
     double align_rms;            /* RMS distance to the reference after alignment (-1: none) */
     int polished;                /* the polish ran */
+    int polish_from_reference;   /* the reconstruction fitted the target lengths
+                                    worse than the reference mesh (per-edge rms),
+                                    so the polish started from the reference --
+                                    typical of meshes with holes or handles,
+                                    whose holonomy vertex closure leaves free */
     int converged;               /* the dihedral solve converged (see dihedral.h) */
     double seconds_analysis;     /* one-time analysis at elsa_embedder_alloc */
     double seconds_dihedral, seconds_frames, seconds_positions, seconds_polish, seconds_total;
