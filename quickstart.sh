@@ -14,7 +14,7 @@ OUT=${OUT:-out}
 # Debian packages elsa builds, tests and draws with.
 PACKAGES="gcc g++ meson ninja-build pkg-config libopenmesh-dev libsuitesparse-dev \
 libhdf5-dev hdf5-tools libcmocka-dev liblapacke-dev libopenblas-dev liblbfgs-dev \
-libpng-dev libosmesa6-dev gnuplot-nox r-base-core r-cran-shapes"
+libpng-dev libosmesa6-dev gnuplot-nox fonts-dejavu-core r-base-core r-cran-shapes"
 
 install_packages() {
     [ "${ELSA_SKIP_APT:-0}" = 1 ] && return 0
