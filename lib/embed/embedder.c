@@ -194,7 +194,9 @@ int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L, 
         double ref_rms, ref_max, rec_edge, ref_edge;
         elsa_embed_length_errors(t, X, L, NULL, NULL, &rec_edge, NULL);
         elsa_embed_length_errors(t, Xref, L, &ref_rms, &ref_max, &ref_edge, NULL);
-        if (ref_edge < rec_edge) {
+        /* only when the reconstruction is poor: an exact one is never
+         * replaced by the reference (that would hide what was solved) */
+        if (rec_edge > emb->opts.polish_threshold && ref_edge < 0.5 * rec_edge) {
             memcpy(X, Xref, sizeof(double) * 3 * (size_t)t->V);
             r.polish_from_reference = 1;
             r.rms_rel_unpolished = ref_rms;

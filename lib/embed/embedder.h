@@ -62,7 +62,8 @@ typedef struct elsa_embed_result {
     double align_rms;            /* RMS distance to the reference after alignment (-1: none) */
     int polished;                /* the polish ran */
     int polish_from_reference;   /* the reconstruction fitted the target lengths
-                                    worse than the reference mesh (per-edge rms),
+                                    poorly (per-edge rms above polish_threshold)
+                                    and worse than half as well as the reference,
                                     so the polish started from the reference --
                                     typical of meshes with holes or handles,
                                     whose holonomy vertex closure leaves free */

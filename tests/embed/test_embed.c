@@ -92,6 +92,8 @@ static void expect_reembedding(fixture *f, double *b, double angle_tol, const ch
                       elsa_stop_reason_name(r.dihedral.stop), r.dihedral.iterations, r.max_rel,
                       r.align_rms, size, dbeta);
     assert_true(r.converged);
+    assert_int_equal(r.polish_from_reference, 0); /* solved, not copied from the reference */
+    assert_int_equal(r.polished, 0);              /* exact targets need no polish */
     assert_true(r.closure_energy < 1e-20);
     assert_true(r.closure_energy_final < 1e-18);
     assert_true(r.max_rel < 1e-9);
