@@ -218,3 +218,33 @@ int cli_write_vector(elsa_context *ctx, const char *path, const double *v, int64
     }
     return ELSA_OK;
 }
+
+int cli_pattern_kind(const char *p)
+{
+    int conversions = 0;
+    for (; *p; p++) {
+        if (*p != '%')
+            continue;
+        if (p[1] == '%') {
+            p++;
+            continue;
+        }
+        p++;
+        while (*p == '0' || *p == '-')
+            p++;
+        while (*p >= '0' && *p <= '9')
+            p++;
+        if (*p != 'd' && *p != 'i' && *p != 'u')
+            return -1;
+        conversions++;
+    }
+    return conversions == 0 ? 0 : conversions == 1 ? 1 : -1;
+}
+
+void cli_pattern_name(char *buf, size_t size, const char *pattern, int i)
+{
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wformat-nonliteral"
+    snprintf(buf, size, pattern, i);
+#pragma GCC diagnostic pop
+}

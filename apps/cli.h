@@ -60,6 +60,14 @@ int cli_read_vector(elsa_context *ctx, const char *path, double **out, int64_t *
  * rename.  Errors: ELSA_EIO. */
 int cli_write_vector(elsa_context *ctx, const char *path, const double *v, int64_t n);
 
+/* An output pattern such as "walk_%d.obj": 1 with exactly one integer
+ * conversion (%d, %i, %u, optionally with flags 0/- and a width; %% escapes
+ * allowed), 0 with none, -1 when malformed. */
+int cli_pattern_kind(const char *p);
+
+/* The file name for index i from a pattern that cli_pattern_kind accepted. */
+void cli_pattern_name(char *buf, size_t size, const char *pattern, int i);
+
 /* The commands. */
 int elsa_cmd_info(int argc, char **argv);
 int elsa_cmd_import(int argc, char **argv);

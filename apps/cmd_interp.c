@@ -232,40 +232,6 @@ static int parse(int argc, char **argv, interp_args *a)
     return CLI_OK;
 }
 
-/* Checks a printf pattern with exactly one %d-like conversion (flags 0 or -,
- * a width) and %% escapes; returns 1 when valid, 0 when it holds no '%'
- * conversion, -1 when malformed. */
-static int pattern_kind(const char *p)
-{
-    int conversions = 0;
-    for (; *p; p++) {
-        if (*p != '%')
-            continue;
-        if (p[1] == '%') {
-            p++;
-            continue;
-        }
-        p++;
-        while (*p == '0' || *p == '-')
-            p++;
-        while (*p >= '0' && *p <= '9')
-            p++;
-        if (*p != 'd' && *p != 'i' && *p != 'u')
-            return -1;
-        conversions++;
-    }
-    return conversions == 0 ? 0 : conversions == 1 ? 1 : -1;
-}
-
-/* Frame i's file name from pattern (validated by pattern_kind). */
-static void frame_name(char *buf, size_t size, const char *pattern, int i)
-{
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wformat-nonliteral"
-    snprintf(buf, size, pattern, i);
-#pragma GCC diagnostic pop
-}
-
 /* An input mesh: a file, or a store row "STORE.h5:NAME" / "STORE.h5:#ROW". */
 static int read_input(elsa_context *ctx, const char *arg, const elsa_read_options *ro,
                       elsa_mesh **out)
@@ -415,7 +381,7 @@ int elsa_cmd_interp(int argc, char **argv)
         return cli_usage_error(cmd, "--weights has %d values for %d input meshes", a.n_weights,
                                K);
     }
-    int pk = pattern_kind(a.output);
+    int pk = cli_pattern_kind(a.output);
     if (pk < 0) {
         free(a.weights);
         return cli_usage_error(cmd, "-o '%s': a pattern needs exactly one integer conversion "
@@ -518,7 +484,7 @@ int elsa_cmd_interp(int argc, char **argv)
         snprintf(pattern, plen, "%s%sout_%%04d.%s", a.output,
                  len && a.output[len - 1] == '/' ? "" : "/", a.format);
     }
-    frame_name(first_out, sizeof first_out, pattern, 0);
+    cli_pattern_name(first_out, sizeof first_out, pattern, 0);
     if (!elsa_mesh_file_supported(first_out)) {
         code = cli_usage_error(cmd, "-o '%s': unknown mesh extension (use .obj, .ply, .off or "
                                ".stl)", first_out);
@@ -631,7 +597,7 @@ int elsa_cmd_interp(int argc, char **argv)
     for (int i = 0; i < n; i++) {
         elsa_interp_frame fr;
         char name[4200];
-        frame_name(name, sizeof name, pattern, i);
+        cli_pattern_name(name, sizeof name, pattern, i);
         rc = elsa_interp_next(ctx, s, Xf, NULL, &fr);
         int bad_solve = rc == ELSA_OK && fr.kind == ELSA_FRAME_KEY &&
                         (fr.stop == ELSA_STOP_ITERATIONS || fr.stop == ELSA_STOP_TIME ||

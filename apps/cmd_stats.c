@@ -197,36 +197,6 @@ void sc_json_quality(FILE *f, const elsa_embed_result *r)
             r->polished ? "true" : "false", r->seconds_total);
 }
 
-int sc_pattern_kind(const char *p)
-{
-    int conversions = 0;
-    for (; *p; p++) {
-        if (*p != '%')
-            continue;
-        if (p[1] == '%') {
-            p++;
-            continue;
-        }
-        p++;
-        while (*p == '0' || *p == '-')
-            p++;
-        while (*p >= '0' && *p <= '9')
-            p++;
-        if (*p != 'd' && *p != 'i' && *p != 'u')
-            return -1;
-        conversions++;
-    }
-    return conversions == 0 ? 0 : conversions == 1 ? 1 : -1;
-}
-
-void sc_pattern_name(char *buf, size_t size, const char *pattern, int i)
-{
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wformat-nonliteral"
-    snprintf(buf, size, pattern, i);
-#pragma GCC diagnostic pop
-}
-
 int sc_parse_int(const char *text, long lo, long *out)
 {
     char *end;

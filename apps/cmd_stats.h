@@ -58,9 +58,6 @@ void sc_print_quality(FILE *f, const char *label, const elsa_embed_result *r);
 /* The same as a JSON object (no trailing newline). */
 void sc_json_quality(FILE *f, const elsa_embed_result *r);
 
-/* Pattern with exactly one integer conversion: 1; none: 0; malformed: -1. */
-int sc_pattern_kind(const char *p);
-void sc_pattern_name(char *buf, size_t size, const char *pattern, int i);
 
 /* Parses an integer >= lo into *out; -1 when malformed. */
 int sc_parse_int(const char *text, long lo, long *out);

@@ -496,7 +496,7 @@ int elsa_cmd_walk(int argc, char **argv)
                 return cli_usage_error(cmd, "--sigmas '%s': not finite", sigmas_text);
             }
     }
-    int pk = sc_pattern_kind(output);
+    int pk = cli_pattern_kind(output);
     char first[4200];
     if (pk < 0 || (pk == 0 && n_frames > 1)) {
         free(sig);
@@ -506,7 +506,7 @@ int elsa_cmd_walk(int argc, char **argv)
                                "conversion such as %%d" : "-o '%s': %d shapes need a pattern "
                                "such as walk_%%d.obj", output, n_frames);
     }
-    sc_pattern_name(first, sizeof first, output, 0);
+    cli_pattern_name(first, sizeof first, output, 0);
     if (!elsa_mesh_file_supported(first)) {
         free(sig);
         free(cmodes);
@@ -613,7 +613,7 @@ int elsa_cmd_walk(int argc, char **argv)
     double worst_max = 0, worst_closure = 0;
     for (int i = 0; i < n_frames; i++) {
         char name[4200];
-        sc_pattern_name(name, sizeof name, output, i);
+        cli_pattern_name(name, sizeof name, output, i);
         double *bi = p->bending_mean ? betas + (size_t)i * E : NULL;
         if (sc_embed_write(ctx, emb, t, Ls + (size_t)i * E, bi, ref->X, name, strict, &res[i])) {
             code = cli_fail(cmd, ctx);
@@ -643,7 +643,7 @@ int elsa_cmd_walk(int argc, char **argv)
               "fixed\n", rep.f);
         for (int i = 0; i < n_frames; i++) {
             char name[4200];
-            sc_pattern_name(name, sizeof name, output, i);
+            cli_pattern_name(name, sizeof name, output, i);
             fprintf(rep.f, "%d,%.17g,", i, coeffs_text ? NAN : sig[i]);
             sc_csv_field(rep.f, name);
             fprintf(rep.f, ",%d,%.9g,%.9g,%.9g,%.9g,%d,", res[i].converged,
@@ -663,7 +663,7 @@ int elsa_cmd_walk(int argc, char **argv)
         printf(", \"mode\": %ld, \"meshes\": [", mode);
         for (int i = 0; i < n_frames; i++) {
             char name[4200];
-            sc_pattern_name(name, sizeof name, output, i);
+            cli_pattern_name(name, sizeof name, output, i);
             printf("%s{\"file\": ", i ? ",\n  " : "\n  ");
             cli_json_string(stdout, name);
             if (!coeffs_text)
