@@ -197,6 +197,16 @@ void sc_json_quality(FILE *f, const elsa_embed_result *r)
             r->polished ? "true" : "false", r->seconds_total);
 }
 
+int sc_set_fix(const char *cmd, int *fix, int want)
+{
+    if (*fix != SC_FIX_FAIL && *fix != want) {
+        cli_usage_error(cmd, "--clamp and --shrink exclude each other");
+        return 1;
+    }
+    *fix = want;
+    return 0;
+}
+
 int sc_parse_int(const char *text, long lo, long *out)
 {
     char *end;

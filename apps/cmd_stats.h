@@ -12,6 +12,10 @@
 /* What to do with lengths outside the valid set (stats/validity.h). */
 enum { SC_FIX_FAIL = 0, SC_FIX_CLAMP = 1, SC_FIX_SHRINK = 2 };
 
+/* Sets *fix to want (--clamp or --shrink); the two exclude each other:
+ * returns nonzero after a usage message when *fix already holds the other. */
+int sc_set_fix(const char *cmd, int *fix, int want);
+
 /* Appends a --where condition; returns CLI_USAGE (with a message) when
  * there are too many. */
 int sc_add_where(const char *cmd, const char **where, int *n, const char *cond);

@@ -450,14 +450,9 @@ int elsa_cmd_walk(int argc, char **argv)
             break;
         case 's': sn = 1; break;
         case 'c':
-            if (fix == SC_FIX_SHRINK)
-                return cli_usage_error(cmd, "--clamp and --shrink exclude each other");
-            fix = SC_FIX_CLAMP;
-            break;
         case 'r':
-            if (fix == SC_FIX_CLAMP)
-                return cli_usage_error(cmd, "--clamp and --shrink exclude each other");
-            fix = SC_FIX_SHRINK;
+            if (sc_set_fix(cmd, &fix, c == 'c' ? SC_FIX_CLAMP : SC_FIX_SHRINK))
+                return CLI_USAGE;
             break;
         case 'R': report = optarg; break;
         case 'x': strict = 1; break;

@@ -137,14 +137,9 @@ int elsa_cmd_expr(int argc, char **argv)
         }
         case 'o': output = optarg; break;
         case 'c':
-            if (fix == SC_FIX_SHRINK)
-                return cli_usage_error(cmd, "--clamp and --shrink exclude each other");
-            fix = SC_FIX_CLAMP;
-            break;
         case 'r':
-            if (fix == SC_FIX_CLAMP)
-                return cli_usage_error(cmd, "--clamp and --shrink exclude each other");
-            fix = SC_FIX_SHRINK;
+            if (sc_set_fix(cmd, &fix, c == 'c' ? SC_FIX_CLAMP : SC_FIX_SHRINK))
+                return CLI_USAGE;
             break;
         case 'N': rname = optarg; break;
         case 'n': no_store = 1; break;
