@@ -186,13 +186,14 @@ int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L, 
         rc = elsa_rigid_align(ctx, t->V, X, Xref, &r.align_rms);
     if (rc)
         return rc;
-    elsa_embed_length_errors(t, X, L, &r.rms_rel_unpolished, &r.max_rel_unpolished, NULL, NULL);
+    double rec_edge;
+    elsa_embed_length_errors(t, X, L, &r.rms_rel_unpolished, &r.max_rel_unpolished, &rec_edge,
+                             NULL);
     /* Vertex closure does not constrain the holonomy around holes and
      * handles; where that leaves the reconstruction worse than the
      * reference itself, polish from the reference instead. */
     if (Xref && emb->opts.polish_mode != ELSA_POLISH_OFF) {
-        double ref_rms, ref_max, rec_edge, ref_edge;
-        elsa_embed_length_errors(t, X, L, NULL, NULL, &rec_edge, NULL);
+        double ref_rms, ref_max, ref_edge;
         elsa_embed_length_errors(t, Xref, L, &ref_rms, &ref_max, &ref_edge, NULL);
         /* only when the reconstruction is poor: an exact one is never
          * replaced by the reference (that would hide what was solved) */
