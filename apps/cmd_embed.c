@@ -9,11 +9,11 @@
 static const char *embed_help =
     "usage: elsa embed [options] MESH [MESH...] -o OUT\n\n"
     "Realises target edge lengths as a mesh: a Gauss-Newton solve for the bending\n"
-    "angles that close every vertex figure, two sparse linear solves for frames\n"
-    "and positions, a rigid alignment to the first mesh, and (when the lengths\n"
-    "are not met exactly) a polish of the positions.  Prints the quality: closure\n"
-    "energy, edge-length errors, flipped faces, iterations and the time of each\n"
-    "stage.\n\n"
+    "angles that close every vertex figure (and, on meshes with holes or handles,\n"
+    "every loop around them), two sparse linear solves for frames and positions,\n"
+    "a rigid alignment to the first mesh, and (when the lengths are not met\n"
+    "exactly) a polish of the positions.  Prints the quality: closure energy,\n"
+    "edge-length errors, flipped faces, iterations and the time of each stage.\n\n"
     "targets:\n"
     "  -l, --lengths FILE   one length per line, in edge order (edge k = (a, b),\n"
     "                       a < b, sorted); the first MESH gives the connectivity,\n"
@@ -139,14 +139,16 @@ static void print_report(const embed_args *a, const elsa_topology *t, const elsa
         printf(", \"V\": %d, \"E\": %d, \"F\": %d, \"solver\": \"%s\", \"iterations\": %d, "
                "\"factorizations\": %d, \"evaluations\": %d, \"stop\": \"%s\", \"converged\": %s, "
                "\"closure_energy_initial\": %.6g, \"closure_energy\": %.6g, "
-               "\"closure_energy_final\": %.6g, \"rms_rel\": %.6g, \"max_rel\": %.6g, "
+               "\"closure_energy_final\": %.6g, \"loops\": %d, \"holonomy\": %.6g, "
+               "\"rms_rel\": %.6g, \"max_rel\": %.6g, "
                "\"max_rel_edge\": %d, \"rms_rel_edge\": %.6g, \"flipped\": %d, \"polished\": %s, "
                "\"polish_iterations\": %d, \"seconds\": {\"analysis\": %.6f, \"dihedral\": %.6f, "
                "\"frames\": %.6f, \"positions\": %.6f, \"polish\": %.6f, \"total\": %.6f}, "
                "\"time_to_1e-6\": %.6f, \"time_to_1e-12\": %.6f}\n",
                t->V, t->E, t->F, a->solver, d->iterations, d->factorizations, d->evaluations,
                elsa_stop_reason_name(d->stop), r->converged ? "true" : "false", d->energy_initial,
-               r->closure_energy, r->closure_energy_final, r->rms_rel, r->max_rel, r->max_rel_edge,
+               r->closure_energy, r->closure_energy_final, d->loops, d->holonomy, r->rms_rel,
+               r->max_rel, r->max_rel_edge,
                r->rms_rel_edge, r->flipped, r->polished ? "true" : "false", r->polish.iterations,
                r->seconds_analysis, r->seconds_dihedral, r->seconds_frames, r->seconds_positions,
                r->seconds_polish, r->seconds_total + r->seconds_analysis, d->time_to_1e6,
@@ -160,6 +162,9 @@ static void print_report(const embed_args *a, const elsa_topology *t, const elsa
            !r->converged ? ", NOT converged"
            : r->closure_energy > 1e-12 ? ", stationary: a least-squares compromise, the lengths "
                                          "are not met exactly" : ", converged");
+    if (d->loops > 0)
+        printf("  holonomy of %d loops around holes and handles %.3g (included above)\n", d->loops,
+               d->holonomy);
     printf("  lengths: rms_rel %.3g  max_rel %.3g (edge %d)  per-edge rms %.3g  folded faces %d\n",
            r->rms_rel, r->max_rel, r->max_rel_edge, r->rms_rel_edge, r->flipped);
     if (r->polished)

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "embed/closure.h"
+#include "embed/holonomy.h"
 #include "linalg/spd.h"
 
 #ifdef ELSA_HAVE_LBFGS
@@ -16,18 +17,56 @@ struct elsa_dihedral_solver {
     const elsa_topology *t;
     elsa_dihedral_options opts;
     int32_t n;          /* unknowns: interior edges */
-    int32_t nres;       /* interior vertices */
+    /* Residual blocks: one per interior vertex (3 residuals over its ring
+     * edges), then one per loop (6 residuals over the loop's edges). */
+    int32_t nvert;      /* interior vertices */
+    int32_t nblk;       /* nvert + loops->n */
+    elsa_loops *loops;  /* non-contractible loops (embed/holonomy.h) */
     int32_t *var;       /* E: variable of edge, -1 on the boundary */
     int32_t *edge_of;   /* n: edge of variable */
-    int32_t *verts;     /* nres interior vertices */
-    int64_t *jstart;    /* nres + 1: offsets of each vertex's k x 3 Jacobian */
-    int64_t *sstart;    /* nres + 1: offsets of each vertex's k x k slot table */
-    int32_t *slot;      /* value index of (var_i, var_j) for each vertex */
+    int32_t *verts;     /* nvert interior vertices */
+    int64_t *vstart;    /* nblk + 1: offsets of each block's variables in bvar */
+    int32_t *bvar;      /* the variables of every block */
+    int64_t *sstart;    /* nblk + 1: offsets of each block's k x k slot table */
+    int32_t *slot;      /* value index of (var_i, var_j) for each block */
     int32_t *diag;      /* n: value index of each diagonal entry */
-    double *J, *r;      /* Jacobian blocks and residuals (3 per vertex) */
+    double *J, *r;      /* Jacobian blocks (k x 3 or k x 6) and residuals */
     double *g, *step, *x, *trial;  /* n-vectors; x, trial are full E-vectors */
+    const double *L;    /* target lengths of the current solve (loops) */
+    double h;           /* their mean: the loops' translation scale */
     elsa_spd *spd;
 };
+
+static int32_t blk_size(const elsa_dihedral_solver *s, int32_t q)
+{
+    return (int32_t)(s->vstart[q + 1] - s->vstart[q]);
+}
+
+static int blk_nres(const elsa_dihedral_solver *s, int32_t q)
+{
+    return q < s->nvert ? 3 : 6;
+}
+
+/* Offset of block q's residuals (and, times the block sizes, of J). */
+static int64_t blk_roff(const elsa_dihedral_solver *s, int32_t q)
+{
+    return q < s->nvert ? 3 * (int64_t)q : 3 * (int64_t)s->nvert + 6 * (int64_t)(q - s->nvert);
+}
+
+static int64_t blk_joff(const elsa_dihedral_solver *s, int32_t q)
+{
+    return q < s->nvert ? 3 * s->vstart[q]
+                        : 3 * s->vstart[s->nvert] + 6 * (s->vstart[q] - s->vstart[s->nvert]);
+}
+
+/* Residual of block q at angles x; J (k x nres) when non-NULL. */
+static double blk_residual(const elsa_dihedral_solver *s, const double *theta, const double *x,
+                           int32_t q, double *r, double *J)
+{
+    if (q < s->nvert)
+        return elsa_closure_residual(s->t, theta, x, s->verts[q], r, J);
+    return elsa_holonomy_residual(s->t, s->loops, q - s->nvert, s->L, x, s->h, r, J);
+}
 
 #define STALL_WINDOW_MAX 64
 
@@ -63,7 +102,9 @@ void elsa_dihedral_solver_free(elsa_dihedral_solver **s)
     elsa_free(p->var);
     elsa_free(p->edge_of);
     elsa_free(p->verts);
-    elsa_free(p->jstart);
+    elsa_free(p->vstart);
+    elsa_free(p->bvar);
+    elsa_loops_free(&p->loops);
     elsa_free(p->sstart);
     elsa_free(p->slot);
     elsa_free(p->diag);
@@ -90,7 +131,12 @@ int32_t elsa_dihedral_solver_unknowns(const elsa_dihedral_solver *s)
 
 int32_t elsa_dihedral_solver_residuals(const elsa_dihedral_solver *s)
 {
-    return 3 * s->nres;
+    return (int32_t)blk_roff(s, s->nblk);
+}
+
+int32_t elsa_dihedral_solver_loops(const elsa_dihedral_solver *s)
+{
+    return s->loops->n;
 }
 
 int64_t elsa_dihedral_solver_factor_nnz(const elsa_dihedral_solver *s)
@@ -103,57 +149,79 @@ double elsa_dihedral_solver_factor_flops(const elsa_dihedral_solver *s)
     return s->spd ? elsa_spd_factor_flops(s->spd) : 0;
 }
 
-/* Variables, interior vertices and block offsets. */
+/* Variables, interior vertices, loops and the blocks' variable lists. */
 static int build_maps(elsa_context *ctx, elsa_dihedral_solver *s)
 {
     const elsa_topology *t = s->t;
+    int rc = elsa_loops_alloc(ctx, t, &s->loops);
+    if (rc)
+        return rc;
     s->var = elsa_malloc(ctx, (size_t)t->E, sizeof(int32_t));
     s->edge_of = elsa_malloc(ctx, (size_t)t->E, sizeof(int32_t));
     s->verts = elsa_malloc(ctx, (size_t)t->V, sizeof(int32_t));
-    s->jstart = elsa_malloc(ctx, (size_t)t->V + 1, sizeof(int64_t));
-    s->sstart = elsa_malloc(ctx, (size_t)t->V + 1, sizeof(int64_t));
-    if (!s->var || !s->edge_of || !s->verts || !s->jstart || !s->sstart)
+    s->vstart = elsa_malloc(ctx, (size_t)t->V + (size_t)s->loops->n + 1, sizeof(int64_t));
+    s->sstart = elsa_malloc(ctx, (size_t)t->V + (size_t)s->loops->n + 1, sizeof(int64_t));
+    if (!s->var || !s->edge_of || !s->verts || !s->vstart || !s->sstart)
         return ELSA_ENOMEM;
     for (int32_t e = 0; e < t->E; e++) {
         s->var[e] = elsa_topology_edge_interior(t, e) ? s->n : -1;
         if (s->var[e] >= 0)
             s->edge_of[s->n++] = e;
     }
+    s->vstart[0] = s->sstart[0] = 0;
     for (int32_t v = 0; v < t->V; v++)
         if (!t->vertex_boundary[v]) {
             int64_t k = elsa_topology_degree(t, v);
-            s->verts[s->nres] = v;
-            s->jstart[s->nres + 1] = s->jstart[s->nres] + 3 * k;
-            s->sstart[s->nres + 1] = s->sstart[s->nres] + k * k;
-            s->nres++;
+            s->verts[s->nvert] = v;
+            s->vstart[s->nvert + 1] = s->vstart[s->nvert] + k;
+            s->sstart[s->nvert + 1] = s->sstart[s->nvert] + k * k;
+            s->nvert++;
         }
-    if (s->n == 0 || s->nres == 0)
+    s->nblk = s->nvert + s->loops->n;
+    for (int32_t l = 0; l < s->loops->n; l++) {
+        int32_t q = s->nvert + l;
+        int64_t k = s->loops->start[l + 1] - s->loops->start[l];
+        s->vstart[q + 1] = s->vstart[q] + k;
+        s->sstart[q + 1] = s->sstart[q] + k * k;
+    }
+    if (s->n == 0 || s->nvert == 0)
         return elsa_error(ctx, ELSA_EINPUT,
                           "the mesh has no interior %s: there are no bending angles to solve for",
                           s->n == 0 ? "edge" : "vertex");
+    s->bvar = elsa_malloc(ctx, (size_t)s->vstart[s->nblk], sizeof(int32_t));
+    if (!s->bvar)
+        return ELSA_ENOMEM;
+    for (int32_t q = 0; q < s->nvert; q++) {
+        int32_t v = s->verts[q], s0 = t->ring_start[v];
+        for (int32_t i = 0; i < blk_size(s, q); i++)
+            s->bvar[s->vstart[q] + i] = s->var[t->ring_edge[s0 + i]];
+    }
+    for (int32_t l = 0; l < s->loops->n; l++)
+        for (int32_t i = s->loops->start[l]; i < s->loops->start[l + 1]; i++)
+            s->bvar[s->vstart[s->nvert] + i] = s->var[s->loops->edge[i]];
     return ELSA_OK;
 }
 
-/* The pattern of J^T J (edges sharing an interior vertex), its analysis and
- * the slot table mapping each vertex block entry to a value index. */
+/* The pattern of J^T J (variables sharing a block: edges sharing an
+ * interior vertex, and the edges of each loop), its analysis and the slot
+ * table mapping each block entry to a value index. */
 static int build_system(elsa_context *ctx, elsa_dihedral_solver *s)
 {
-    const elsa_topology *t = s->t;
     int64_t npairs = 0;
-    for (int32_t q = 0; q < s->nres; q++) {
-        int64_t k = (s->jstart[q + 1] - s->jstart[q]) / 3;
+    for (int32_t q = 0; q < s->nblk; q++) {
+        int64_t k = blk_size(s, q);
         npairs += k * (k + 1) / 2;
     }
     int32_t *pairs = elsa_malloc(ctx, (size_t)npairs * 2, sizeof *pairs);
     if (!pairs)
         return ELSA_ENOMEM;
     int64_t p = 0;
-    for (int32_t q = 0; q < s->nres; q++) {
-        int32_t v = s->verts[q], s0 = t->ring_start[v], k = elsa_topology_degree(t, v);
+    for (int32_t q = 0; q < s->nblk; q++) {
+        const int32_t *bv = s->bvar + s->vstart[q], k = blk_size(s, q);
         for (int32_t i = 0; i < k; i++)
             for (int32_t j = i; j < k; j++) {
-                pairs[2 * p] = s->var[t->ring_edge[s0 + i]];
-                pairs[2 * p + 1] = s->var[t->ring_edge[s0 + j]];
+                pairs[2 * p] = bv[i];
+                pairs[2 * p + 1] = bv[j];
                 p++;
             }
     }
@@ -166,17 +234,16 @@ static int build_system(elsa_context *ctx, elsa_dihedral_solver *s)
     elsa_free(ri);
     if (rc)
         return rc;
-    s->slot = elsa_malloc(ctx, (size_t)s->sstart[s->nres], sizeof(int32_t));
+    s->slot = elsa_malloc(ctx, (size_t)s->sstart[s->nblk], sizeof(int32_t));
     s->diag = elsa_malloc(ctx, (size_t)s->n, sizeof(int32_t));
     if (!s->slot || !s->diag)
         return ELSA_ENOMEM;
-    for (int32_t q = 0; q < s->nres; q++) {
-        int32_t v = s->verts[q], s0 = t->ring_start[v], k = elsa_topology_degree(t, v);
+    for (int32_t q = 0; q < s->nblk; q++) {
+        const int32_t *bv = s->bvar + s->vstart[q], k = blk_size(s, q);
         int32_t *sl = s->slot + s->sstart[q];
         for (int32_t i = 0; i < k; i++)
             for (int32_t j = 0; j < k; j++)
-                sl[i * k + j] = (int32_t)elsa_spd_slot(s->spd, s->var[t->ring_edge[s0 + i]],
-                                                       s->var[t->ring_edge[s0 + j]]);
+                sl[i * k + j] = (int32_t)elsa_spd_slot(s->spd, bv[i], bv[j]);
     }
     for (int32_t i = 0; i < s->n; i++)
         s->diag[i] = (int32_t)elsa_spd_slot(s->spd, i, i);
@@ -195,8 +262,8 @@ int elsa_dihedral_solver_alloc(elsa_context *ctx, const elsa_topology *t,
     if (!rc)
         rc = build_system(ctx, s);
     if (!rc) {
-        s->J = elsa_malloc(ctx, (size_t)s->jstart[s->nres], sizeof(double));
-        s->r = elsa_malloc(ctx, (size_t)s->nres * 3, sizeof(double));
+        s->J = elsa_malloc(ctx, (size_t)blk_joff(s, s->nblk), sizeof(double));
+        s->r = elsa_malloc(ctx, (size_t)blk_roff(s, s->nblk), sizeof(double));
         s->g = elsa_malloc(ctx, (size_t)s->n, sizeof(double));
         s->step = elsa_malloc(ctx, (size_t)s->n, sizeof(double));
         s->x = elsa_malloc(ctx, (size_t)t->E, sizeof(double));
@@ -212,28 +279,37 @@ int elsa_dihedral_solver_alloc(elsa_context *ctx, const elsa_topology *t,
     return ELSA_OK;
 }
 
-/* Energy only, at full-length angle vector x. */
+/* Energy only, at full-length angle vector x: blocks [q0, q1). */
+static double energy_range(const elsa_dihedral_solver *s, const double *theta, const double *x,
+                           int32_t q0, int32_t q1)
+{
+    double E = 0, r[6];
+    for (int32_t q = q0; q < q1; q++)
+        E += blk_residual(s, theta, x, q, r, NULL);
+    return E;
+}
+
 static double energy_at(const elsa_dihedral_solver *s, const double *theta, const double *x)
 {
-    double E = 0, r[3];
-    for (int32_t q = 0; q < s->nres; q++)
-        E += elsa_closure_residual(s->t, theta, x, s->verts[q], r, NULL);
-    return E;
+    return energy_range(s, theta, x, 0, s->nblk);
 }
 
 /* Residuals, Jacobian blocks and the gradient g = J^T r at s->x. */
 static double linearise(elsa_dihedral_solver *s, const double *theta)
 {
-    const elsa_topology *t = s->t;
     double E = 0;
     memset(s->g, 0, sizeof(double) * (size_t)s->n);
-    for (int32_t q = 0; q < s->nres; q++) {
-        int32_t v = s->verts[q], s0 = t->ring_start[v], k = elsa_topology_degree(t, v);
-        double *J = s->J + s->jstart[q], *r = s->r + 3 * q;
-        E += elsa_closure_residual(t, theta, s->x, v, r, J);
-        for (int32_t i = 0; i < k; i++)
-            s->g[s->var[t->ring_edge[s0 + i]]] +=
-                J[3 * i] * r[0] + J[3 * i + 1] * r[1] + J[3 * i + 2] * r[2];
+    for (int32_t q = 0; q < s->nblk; q++) {
+        const int32_t *bv = s->bvar + s->vstart[q], k = blk_size(s, q);
+        const int nr = blk_nres(s, q);
+        double *J = s->J + blk_joff(s, q), *r = s->r + blk_roff(s, q);
+        E += blk_residual(s, theta, s->x, q, r, J);
+        for (int32_t i = 0; i < k; i++) {
+            double gi = 0;
+            for (int c = 0; c < nr; c++)
+                gi += J[nr * i + c] * r[c];
+            s->g[bv[i]] += gi;
+        }
     }
     return E;
 }
@@ -243,13 +319,16 @@ static void assemble(elsa_dihedral_solver *s)
 {
     double *A = elsa_spd_values(s->spd);
     memset(A, 0, sizeof(double) * (size_t)elsa_spd_nnz(s->spd));
-    for (int32_t q = 0; q < s->nres; q++) {
-        int32_t k = (int32_t)((s->jstart[q + 1] - s->jstart[q]) / 3);
-        const double *J = s->J + s->jstart[q];
+    for (int32_t q = 0; q < s->nblk; q++) {
+        const int32_t k = blk_size(s, q);
+        const int nr = blk_nres(s, q);
+        const double *J = s->J + blk_joff(s, q);
         const int32_t *sl = s->slot + s->sstart[q];
         for (int32_t i = 0; i < k; i++)
             for (int32_t j = i; j < k; j++) {
-                double h = J[3 * i] * J[3 * j] + J[3 * i + 1] * J[3 * j + 1] + J[3 * i + 2] * J[3 * j + 2];
+                double h = 0;
+                for (int c = 0; c < nr; c++)
+                    h += J[nr * i + c] * J[nr * j + c];
                 A[sl[i * k + j]] += h; /* (i, j) and (j, i) share one upper slot */
             }
     }
@@ -258,19 +337,17 @@ static void assemble(elsa_dihedral_solver *s)
 /* |J d|^2 for a step d in variables. */
 static double model_curvature(const elsa_dihedral_solver *s, const double *d)
 {
-    const elsa_topology *t = s->t;
     double c = 0;
-    for (int32_t q = 0; q < s->nres; q++) {
-        int32_t v = s->verts[q], s0 = t->ring_start[v], k = elsa_topology_degree(t, v);
-        const double *J = s->J + s->jstart[q];
-        double y[3] = {0, 0, 0};
-        for (int32_t i = 0; i < k; i++) {
-            double di = d[s->var[t->ring_edge[s0 + i]]];
-            y[0] += J[3 * i] * di;
-            y[1] += J[3 * i + 1] * di;
-            y[2] += J[3 * i + 2] * di;
-        }
-        c += y[0] * y[0] + y[1] * y[1] + y[2] * y[2];
+    for (int32_t q = 0; q < s->nblk; q++) {
+        const int32_t *bv = s->bvar + s->vstart[q], k = blk_size(s, q);
+        const int nr = blk_nres(s, q);
+        const double *J = s->J + blk_joff(s, q);
+        double y[6] = {0, 0, 0, 0, 0, 0};
+        for (int32_t i = 0; i < k; i++)
+            for (int cc = 0; cc < nr; cc++)
+                y[cc] += J[nr * i + cc] * d[bv[i]];
+        for (int cc = 0; cc < nr; cc++)
+            c += y[cc] * y[cc];
     }
     return c;
 }
@@ -503,10 +580,15 @@ static int solve_lbfgs(elsa_context *ctx, elsa_dihedral_solver *s, const double 
 }
 #endif
 
-int elsa_dihedral_solve(elsa_context *ctx, elsa_dihedral_solver *s, const double *theta,
-                        double *beta, elsa_dihedral_report *report)
+int elsa_dihedral_solve(elsa_context *ctx, elsa_dihedral_solver *s, const double *L,
+                        const double *theta, double *beta, elsa_dihedral_report *report)
 {
     const elsa_topology *t = s->t;
+    if (s->loops->n > 0 && !L)
+        return elsa_error(ctx, ELSA_EUSAGE, "dihedral solve: the mesh has %d holonomy loops, "
+                          "which need the target lengths", s->loops->n);
+    s->L = L;
+    s->h = L ? elsa_holonomy_scale(t, L) : 1.0;
     elsa_dihedral_report rep = {0};
     rep.time_to_1e6 = rep.time_to_1e12 = -1;
     for (int k = 0; k < ELSA_DECADES; k++)
@@ -525,6 +607,8 @@ int elsa_dihedral_solve(elsa_context *ctx, elsa_dihedral_solver *s, const double
         rc = solve_gauss_newton(ctx, s, theta, &rep, t0);
     }
     rep.seconds = elsa_now() - t0;
+    rep.loops = s->loops->n;
+    rep.holonomy = energy_range(s, theta, s->x, s->nvert, s->nblk);
     rep.converged = rep.stop == ELSA_STOP_ENERGY || rep.stop == ELSA_STOP_STEP ||
                     rep.stop == ELSA_STOP_STALL;
     for (int32_t e = 0; e < t->E; e++) /* wrap into (-pi, pi] */

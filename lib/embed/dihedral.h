@@ -2,7 +2,12 @@
  * figure for given corner angles (from the target lengths).
  *
  * Unknowns: the bending angles of interior edges.  Residuals: 3 per interior
- * vertex (embed/closure.h).  Two methods:
+ * vertex (embed/closure.h) and, on meshes with holes or handles, 6 per
+ * non-contractible loop (the rotation and translation of its holonomy,
+ * embed/holonomy.h), without which closed vertex figures can still leave a
+ * torn or twisted mesh.  The energy minimised is the sum of both; on a disk
+ * or a sphere there are no loops and it is the paper's closure energy.
+ * Two methods:
  *  - Gauss-Newton / Levenberg-Marquardt on the sparse normal equations
  *    J^T J + mu I, factorized by CHOLMOD (symbolic analysis once per
  *    topology, numeric factorization per iteration), steps accepted by the
@@ -65,8 +70,11 @@ ELSA_API elsa_dihedral_options elsa_dihedral_options_default(void);
 #define ELSA_DECADES 31
 
 typedef struct elsa_dihedral_report {
-    double energy_initial;  /* closure energy at the initial guess */
-    double energy;          /* closure energy at the result */
+    double energy_initial;  /* energy at the initial guess */
+    double energy;          /* energy at the result: vertex closure plus
+                               holonomy */
+    double holonomy;        /* the loops' part of energy (0 without loops) */
+    int loops;              /* holonomy loops of the topology */
     int iterations;         /* accepted steps (L-BFGS: iterations) */
     int evaluations;        /* energy evaluations */
     int factorizations;     /* numeric Cholesky factorizations */
@@ -103,17 +111,21 @@ ELSA_API void elsa_dihedral_solver_free(elsa_dihedral_solver **s);
 ELSA_API void elsa_dihedral_solver_set_options(elsa_dihedral_solver *s,
                                                const elsa_dihedral_options *opts);
 
-/* Solves for the bending angles: beta holds the initial guess on entry
+/* Solves for the bending angles given corner angles theta of target lengths
+ * L (E; needed for the loops' translations, may be NULL only on a topology
+ * without loops): beta holds the initial guess on entry
  * (NaN entries on interior edges are read as 0) and the result on return
  * (boundary edges NaN).  report may be NULL.  Returns ELSA_OK whenever a
  * result was produced -- check report->converged -- and ELSA_ENUMERIC only
  * when the solve broke down (then beta holds the best iterate). */
-ELSA_API int elsa_dihedral_solve(elsa_context *ctx, elsa_dihedral_solver *s, const double *theta,
-                                 double *beta, elsa_dihedral_report *report);
+ELSA_API int elsa_dihedral_solve(elsa_context *ctx, elsa_dihedral_solver *s, const double *L,
+                                 const double *theta, double *beta, elsa_dihedral_report *report);
 
-/* Number of unknowns (interior edges) and of closure residuals. */
+/* Number of unknowns (interior edges), of residuals (3 per interior vertex,
+ * 6 per loop) and of holonomy loops. */
 ELSA_API int32_t elsa_dihedral_solver_unknowns(const elsa_dihedral_solver *s);
 ELSA_API int32_t elsa_dihedral_solver_residuals(const elsa_dihedral_solver *s);
+ELSA_API int32_t elsa_dihedral_solver_loops(const elsa_dihedral_solver *s);
 
 /* Nonzeros of the Cholesky factor of J^T J and the flops of one numeric
  * factorization, from the analysis. */

@@ -173,7 +173,7 @@ int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L, 
         memset(emb->beta, 0, sizeof(double) * (size_t)t->E);
     memcpy(emb->guess, emb->beta, sizeof(double) * (size_t)t->E);
     elsa_mesh_corner_angles(t, L, emb->theta);
-    rc = elsa_dihedral_solve(ctx, emb->dihedral, emb->theta, emb->beta, &r.dihedral);
+    rc = elsa_dihedral_solve(ctx, emb->dihedral, L, emb->theta, emb->beta, &r.dihedral);
     double t1 = elsa_now();
     r.seconds_dihedral = t1 - t0;
     r.closure_energy = r.dihedral.energy;
@@ -189,9 +189,9 @@ int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L, 
     double rec_edge;
     elsa_embed_length_errors(t, X, L, &r.rms_rel_unpolished, &r.max_rel_unpolished, &rec_edge,
                              NULL);
-    /* Vertex closure does not constrain the holonomy around holes and
-     * handles; where that leaves the reconstruction worse than the
-     * reference itself, polish from the reference instead. */
+    /* Targets far from realisable: where the least-squares compromise
+     * reconstructs worse than the reference itself fits, polish from the
+     * reference instead. */
     if (Xref && emb->opts.polish_mode != ELSA_POLISH_OFF) {
         double ref_rms, ref_max, ref_edge;
         elsa_embed_length_errors(t, Xref, L, &ref_rms, &ref_max, &ref_edge, NULL);

@@ -64,9 +64,8 @@ typedef struct elsa_embed_result {
     int polish_from_reference;   /* the reconstruction fitted the target lengths
                                     poorly (per-edge rms above polish_threshold)
                                     and worse than half as well as the reference,
-                                    so the polish started from the reference --
-                                    typical of meshes with holes or handles,
-                                    whose holonomy vertex closure leaves free */
+                                    so the polish started from the reference
+                                    (targets far from realisable) */
     int converged;               /* the dihedral solve converged (see dihedral.h) */
     double seconds_analysis;     /* one-time analysis at elsa_embedder_alloc */
     double seconds_dihedral, seconds_frames, seconds_positions, seconds_polish, seconds_total;

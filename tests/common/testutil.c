@@ -203,6 +203,42 @@ elsa_mesh *tu_grid(int nx, int ny)
     return m;
 }
 
+elsa_mesh *tu_grid_holes(int nx, int ny, int holes)
+{
+    elsa_mesh *g = tu_grid(nx, ny), *m = NULL;
+    int32_t *keep = calloc((size_t)g->F, sizeof *keep), *map = malloc(sizeof *map * g->V);
+    assert_true(keep && map);
+    int32_t F = 0, V = 0;
+    for (int32_t f = 0; f < g->F; f++) {
+        int i = (f / 2) % nx, j = (f / 2) / nx, in = 0;
+        for (int h = 0; h < holes; h++) /* hole h: cells [2 + 4h, 4 + 4h) x [ny/2 - 1, ny/2 + 1) */
+            in |= i >= 2 + 4 * h && i < 4 + 4 * h && j >= ny / 2 - 1 && j < ny / 2 + 1;
+        if ((keep[f] = !in))
+            F++;
+    }
+    for (int32_t v = 0; v < g->V; v++)
+        map[v] = -1;
+    for (int32_t f = 0; f < g->F; f++)
+        for (int k = 0; keep[f] && k < 3; k++)
+            if (map[g->faces[3 * f + k]] < 0)
+                map[g->faces[3 * f + k]] = V++;
+    assert_int_equal(elsa_mesh_alloc(NULL, V, F, &m), 0);
+    for (int32_t v = 0; v < g->V; v++)
+        if (map[v] >= 0)
+            memcpy(m->X + 3 * map[v], g->X + 3 * v, 3 * sizeof(double));
+    F = 0;
+    for (int32_t f = 0; f < g->F; f++)
+        if (keep[f]) {
+            for (int k = 0; k < 3; k++)
+                m->faces[3 * F + k] = map[g->faces[3 * f + k]];
+            F++;
+        }
+    free(keep);
+    free(map);
+    elsa_mesh_free(&g);
+    return m;
+}
+
 elsa_mesh *tu_two_tetrahedra(void)
 {
     elsa_mesh *t = tu_tetrahedron(), *m = NULL;

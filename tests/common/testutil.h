@@ -51,6 +51,8 @@ elsa_mesh *tu_icosahedron(void);                 /* unit circumradius */
 elsa_mesh *tu_icosphere(int subdivisions);       /* on the unit sphere */
 elsa_mesh *tu_torus(int nu, int nv, double R, double r); /* genus 1 */
 elsa_mesh *tu_grid(int nx, int ny);              /* open disk in z = bump */
+elsa_mesh *tu_grid_holes(int nx, int ny, int holes); /* tu_grid minus 2 x 2-cell holes
+                                                      along the middle row (nx >= 4 holes + 2) */
 elsa_mesh *tu_two_tetrahedra(void);              /* two components */
 
 /* Deterministic pseudo-random numbers in [0, 1) (splitmix64 on *state). */
