@@ -150,8 +150,11 @@ static int run_faces(fig *fp, elsa_synth_set *set, const char *tag, const char *
                 return (fig_fail(fp, shape_name[k]));
             clamped[k] = cr.clamped_faces;
         }
-        const double *ref = k == S_SUBJ_HAPPY ? Xsub : Xmean;
-        if (elsa_embedder_embed(fp->ctx, emb, L[k], B[k], ref, Xo[k], &res[k]))
+        /* the reference: the same change made in vertex space */
+        const elsa_stats_expression *xk = k == S_ANGRY ? xa : xh;
+        if (elsa_stats_expression_reference(fp->ctx, st, xk, k == S_SUBJ_HAPPY ? srow : -1,
+                                            k == S_NEUTRAL ? 0.0 : 1.0, X) ||
+            elsa_embedder_embed(fp->ctx, emb, L[k], B[k], X, Xo[k], &res[k]))
             return (fig_fail(fp, shape_name[k]));
         printf("%-16s closure %.3g max_rel %.3g rms_rel %.3g flips %d %.2f s%s\n",
                shape_name[k], res[k].closure_energy, res[k].max_rel, res[k].rms_rel,

@@ -142,14 +142,16 @@ static void print_report(const embed_args *a, const elsa_topology *t, const elsa
                "\"closure_energy_final\": %.6g, \"loops\": %d, \"holonomy\": %.6g, "
                "\"rms_rel\": %.6g, \"max_rel\": %.6g, "
                "\"max_rel_edge\": %d, \"rms_rel_edge\": %.6g, \"flipped\": %d, \"polished\": %s, "
-               "\"polish_iterations\": %d, \"seconds\": {\"analysis\": %.6f, \"dihedral\": %.6f, "
+               "\"polish_from_reference\": %s, \"polish_iterations\": %d, "
+               "\"seconds\": {\"analysis\": %.6f, \"dihedral\": %.6f, "
                "\"frames\": %.6f, \"positions\": %.6f, \"polish\": %.6f, \"total\": %.6f}, "
                "\"time_to_1e-6\": %.6f, \"time_to_1e-12\": %.6f}\n",
                t->V, t->E, t->F, a->solver, d->iterations, d->factorizations, d->evaluations,
                elsa_stop_reason_name(d->stop), r->converged ? "true" : "false", d->energy_initial,
                r->closure_energy, r->closure_energy_final, d->loops, d->holonomy, r->rms_rel,
                r->max_rel, r->max_rel_edge,
-               r->rms_rel_edge, r->flipped, r->polished ? "true" : "false", r->polish.iterations,
+               r->rms_rel_edge, r->flipped, r->polished ? "true" : "false",
+               r->polish_from_reference ? "true" : "false", r->polish.iterations,
                r->seconds_analysis, r->seconds_dihedral, r->seconds_frames, r->seconds_positions,
                r->seconds_polish, r->seconds_total + r->seconds_analysis, d->time_to_1e6,
                d->time_to_1e12);

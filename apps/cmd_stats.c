@@ -183,18 +183,22 @@ void sc_print_quality(FILE *f, const char *label, const elsa_embed_result *r)
             r->max_rel, r->max_rel_edge, r->rms_rel_edge, r->flipped,
             r->converged ? "" : ", NOT converged (stop: ",
             r->converged ? "" : elsa_stop_reason_name(r->dihedral.stop),
-            r->converged ? "" : ")", r->polished ? ", polished" : "");
+            r->converged ? "" : ")",
+            r->polish_from_reference ? ", polished from the reference mesh"
+            : r->polished ? ", polished" : "");
 }
 
 void sc_json_quality(FILE *f, const elsa_embed_result *r)
 {
     fprintf(f, "{\"converged\": %s, \"stop\": \"%s\", \"closure_energy\": %.6g, \"closure_energy_final\": %.6g, "
             "\"rms_rel\": %.6g, \"max_rel\": %.6g, \"max_rel_edge\": %d, \"rms_rel_edge\": "
-            "%.6g, \"flipped\": %d, \"polished\": %s, \"seconds\": %.4f}",
+            "%.6g, \"flipped\": %d, \"polished\": %s, \"polish_from_reference\": %s, "
+            "\"seconds\": %.4f}",
             r->converged ? "true" : "false", elsa_stop_reason_name(r->dihedral.stop),
             r->closure_energy, r->closure_energy_final,
             r->rms_rel, r->max_rel, r->max_rel_edge, r->rms_rel_edge, r->flipped,
-            r->polished ? "true" : "false", r->seconds_total);
+            r->polished ? "true" : "false", r->polish_from_reference ? "true" : "false",
+            r->seconds_total);
 }
 
 int sc_set_fix(const char *cmd, int *fix, int want)

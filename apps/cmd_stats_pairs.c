@@ -236,7 +236,9 @@ int elsa_cmd_expr(int argc, char **argv)
         }
         if (note[0])
             fprintf(stderr, "elsa expr: %s: %s\n", what, note);
+        /* the reference: the same change made in vertex space */
         if (elsa_store_row_mesh(ctx, s, ref_row, &ref) ||
+            elsa_stats_expression_reference(ctx, s, x, subject ? ref_row : -1, factor, ref->X) ||
             elsa_embedder_alloc(ctx, t, NULL, &emb) ||
             sc_embed_write(ctx, emb, t, L, beta, ref->X, output, strict, &r)) {
             code = cli_fail(cmd, ctx);

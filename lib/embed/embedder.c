@@ -26,6 +26,7 @@ elsa_embed_options elsa_embed_options_default(void)
     o.polish = elsa_polish_options_default();
     o.polish_mode = ELSA_POLISH_AUTO;
     o.polish_threshold = 1e-5;
+    o.retry_threshold = 0.01;
     o.align = 1;
     o.check_lengths = 1;
     return o;
@@ -147,6 +148,33 @@ int32_t elsa_embed_folded_faces(const elsa_topology *t, const double *guess, con
     return n;
 }
 
+/* Polishes the reference too and keeps it in X when it fits L better (per-
+ * edge rms): the second start of retry_threshold. */
+static int polish_reference(elsa_context *ctx, elsa_embedder *emb, const double *L,
+                            const double *Xref, double *X, elsa_embed_result *r)
+{
+    const elsa_topology *t = emb->t;
+    elsa_polish_report pr;
+    memcpy(emb->X, Xref, sizeof(double) * 3 * (size_t)t->V);
+    int rc = elsa_polish(ctx, emb->polisher, L, emb->X, &emb->opts.polish, &pr);
+    if (rc)
+        return rc;
+    r->polish_retried = 1;
+    double rms, mx, edge;
+    int32_t arg;
+    elsa_embed_length_errors(t, emb->X, L, &rms, &mx, &edge, &arg);
+    if (!(edge < r->rms_rel_edge))
+        return ELSA_OK;
+    memcpy(X, emb->X, sizeof(double) * 3 * (size_t)t->V);
+    if (emb->opts.align)
+        elsa_rigid_align(ctx, t->V, X, Xref, &r->align_rms);
+    elsa_embed_length_errors(t, X, L, &r->rms_rel, &r->max_rel, &r->rms_rel_edge,
+                             &r->max_rel_edge);
+    r->polish_from_reference = 1;
+    r->polish = pr;
+    return ELSA_OK;
+}
+
 int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L, double *beta,
                         const double *Xref, double *X, elsa_embed_result *res)
 {
@@ -220,8 +248,14 @@ int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L, 
         if (Xref && emb->opts.align)
             elsa_rigid_align(ctx, t->V, X, Xref, &r.align_rms);
     }
-    r.seconds_polish = polish ? elsa_now() - t2 : 0;
     elsa_embed_length_errors(t, X, L, &r.rms_rel, &r.max_rel, &r.rms_rel_edge, &r.max_rel_edge);
+    if (polish && Xref && !r.polish_from_reference && emb->opts.retry_threshold > 0 &&
+        r.max_rel > emb->opts.retry_threshold) {
+        rc = polish_reference(ctx, emb, L, Xref, X, &r);
+        if (rc)
+            return rc;
+    }
+    r.seconds_polish = polish ? elsa_now() - t2 : 0;
     for (int32_t i = 0; i < 3 * t->V; i++)
         if (!isfinite(X[i]))
             return elsa_error(ctx, ELSA_ENUMERIC, "embedding produced a non-finite position "

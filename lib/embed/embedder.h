@@ -40,6 +40,14 @@ typedef struct elsa_embed_options {
     elsa_polish_options polish;     /* see embed/polish.h */
     int polish_mode;                /* enum elsa_polish_mode, default AUTO */
     double polish_threshold;        /* AUTO polishes when max_rel exceeds this (1e-5) */
+    double retry_threshold;         /* when the polished result still misses an
+                                       edge by more than this (0.01) and a
+                                       reference is given, the reference is
+                                       polished too and the better fit (per-edge
+                                       rms) kept: a locally wrong initial guess
+                                       (averaged angles in a crumpled region)
+                                       can fold what the reference does not;
+                                       0 = never */
     int align;                      /* align rigidly to the reference (default 1) */
     int check_lengths;              /* refuse lengths violating triangle
                                        inequalities (default 1) */
@@ -65,7 +73,10 @@ typedef struct elsa_embed_result {
                                     poorly (per-edge rms above polish_threshold)
                                     and worse than half as well as the reference,
                                     so the polish started from the reference
-                                    (targets far from realisable) */
+                                    (targets far from realisable), or a second
+                                    polish from the reference fitted better
+                                    (retry_threshold) */
+    int polish_retried;          /* that second polish from the reference ran */
     int converged;               /* the dihedral solve converged (see dihedral.h) */
     double seconds_analysis;     /* one-time analysis at elsa_embedder_alloc */
     double seconds_dihedral, seconds_frames, seconds_positions, seconds_polish, seconds_total;

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "interp/combine.h"
+#include "mesh/rigid.h"
 #include "stats/selection.h"
 
 elsa_stats_expression_options elsa_stats_expression_options_default(void)
@@ -306,5 +307,58 @@ int elsa_stats_expression_subject(elsa_context *ctx, const elsa_store *s,
         *row = sel->rows[0];
     elsa_free(r);
     elsa_stats_selection_free(&sel);
+    return rc;
+}
+
+/* acc += R (T - F), all V x 3. */
+static void add_rotated_difference(int32_t V, const double *R, const double *T, const double *F,
+                                   double *acc)
+{
+    for (int32_t v = 0; v < V; v++) {
+        double d[3] = {T[3 * v] - F[3 * v], T[3 * v + 1] - F[3 * v + 1],
+                       T[3 * v + 2] - F[3 * v + 2]};
+        for (int i = 0; i < 3; i++)
+            acc[3 * v + i] += R[3 * i] * d[0] + R[3 * i + 1] * d[1] + R[3 * i + 2] * d[2];
+    }
+}
+
+int elsa_stats_expression_reference(elsa_context *ctx, const elsa_store *s,
+                                    const elsa_stats_expression *x, int64_t base_row,
+                                    double factor, double *X)
+{
+    const int32_t V = elsa_store_V(s);
+    const size_t n3 = 3 * (size_t)V;
+    double *F = elsa_malloc(ctx, n3, sizeof(double)), *T = elsa_malloc(ctx, n3, sizeof(double));
+    double *D = elsa_malloc(ctx, n3, sizeof(double)), *B0 = elsa_malloc(ctx, n3, sizeof(double));
+    int rc = F && T && D && B0 ? ELSA_OK : ELSA_ENOMEM;
+    if (!rc)
+        rc = elsa_store_row(ctx, s, ELSA_STORE_POSITIONS, base_row >= 0 ? base_row : x->from_row[0],
+                            B0);
+    if (!rc) {
+        memset(X, 0, n3 * sizeof(double));
+        memset(D, 0, n3 * sizeof(double));
+    }
+    for (int64_t i = 0; i < x->n_pairs && !rc; i++) {
+        double R[9], t[3];
+        rc = elsa_store_row(ctx, s, ELSA_STORE_POSITIONS, x->from_row[i], F);
+        if (!rc)
+            rc = elsa_store_row(ctx, s, ELSA_STORE_POSITIONS, x->to_row[i], T);
+        if (!rc)
+            rc = elsa_rigid_fit(ctx, V, F, B0, NULL, R, t);
+        if (rc)
+            break;
+        add_rotated_difference(V, R, T, F, D);
+        if (base_row < 0) { /* the mean base: the aligned from rows */
+            elsa_rigid_apply(V, F, R, t);
+            for (size_t k = 0; k < n3; k++)
+                X[k] += F[k] / (double)x->n_pairs;
+        }
+    }
+    for (size_t k = 0; !rc && k < n3; k++)
+        X[k] = (base_row >= 0 ? B0[k] : X[k]) + factor * D[k] / (double)x->n_pairs;
+    elsa_free(F);
+    elsa_free(T);
+    elsa_free(D);
+    elsa_free(B0);
     return rc;
 }

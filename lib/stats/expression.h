@@ -67,6 +67,18 @@ ELSA_API int elsa_stats_expression_subject(elsa_context *ctx, const elsa_store *
                                            const char *subject, double *L, double *beta,
                                            int64_t *row);
 
+/* A reference mesh for realising base + factor delta: the positions of
+ * base_row (a subject's from row; -1: the mean of the subjects' first from
+ * rows, each rigidly aligned to the first subject's) plus factor times the
+ * mean over subjects of the vertex displacement to - from, each subject's
+ * displacement rotated into the base by the rigid fit of its from row.  It
+ * is the vertex-space counterpart of the edge-length target: the embedder's
+ * reference and second polish start (embed/embedder.h, retry_threshold).
+ * X: V x 3 out.  Errors: from the store, ELSA_ENOMEM. */
+ELSA_API int elsa_stats_expression_reference(elsa_context *ctx, const elsa_store *s,
+                                             const elsa_stats_expression *x, int64_t base_row,
+                                             double factor, double *X);
+
 #ifdef __cplusplus
 }
 #endif

@@ -238,6 +238,45 @@ static void test_unrealisable_midpoint(void **s)
     fixture_free(&f);
 }
 
+/* A wildly wrong initial guess folds the mesh; a second polish from the
+ * reference (retry_threshold, here low to force it) finds the better fit
+ * and says so.  Off, the folded result stays. */
+static void test_retry_from_reference(void **s)
+{
+    (void)s;
+    fixture f = fixture_of(ellipsoid(2, 0.02));
+    uint64_t seed = 31;
+    double *Ln = malloc(sizeof(double) * f.t->E);
+    for (int32_t e = 0; e < f.t->E; e++) /* not exactly realisable */
+        Ln[e] = f.L[e] * (1 + 0.002 * (2 * tu_uniform(&seed) - 1));
+    double *b = malloc(sizeof(double) * f.t->E), *ref = malloc(sizeof(double) * 3 * f.t->V);
+    for (int32_t i = 0; i < 3 * f.t->V; i++) /* a reference far off in every length */
+        ref[i] = 1.2 * f.m->X[i];
+    elsa_embed_options o = elsa_embed_options_default();
+    elsa_embed_result r[2];
+    for (int k = 0; k < 2; k++) {
+        seed = 32;
+        for (int32_t e = 0; e < f.t->E; e++) /* garbage angles, the same twice */
+            b[e] = M_PI * (2 * tu_uniform(&seed) - 1);
+        o.retry_threshold = k ? 1e-4 : 0;
+        assert_int_equal(elsa_embed(NULL, f.t, Ln, b, ref, &o, f.X, &r[k]), ELSA_OK);
+        print_message("retry %s: max_rel %.3g rms_rel_edge %.3g from reference %d\n",
+                      k ? "on" : "off", r[k].max_rel, r[k].rms_rel_edge,
+                      r[k].polish_from_reference);
+    }
+    assert_int_equal(r[0].polish_retried, 0);
+    assert_int_equal(r[0].polish_from_reference, 0);
+    assert_true(r[0].max_rel > 1e-3); /* folded by the guess */
+    assert_int_equal(r[1].polish_retried, 1);
+    assert_int_equal(r[1].polish_from_reference, 1);
+    assert_true(r[1].rms_rel_edge < 0.5 * r[0].rms_rel_edge);
+    assert_true(r[1].max_rel < 1e-3);
+    free(Ln);
+    free(b);
+    free(ref);
+    fixture_free(&f);
+}
+
 static void test_refusals(void **s)
 {
     (void)s;
@@ -327,6 +366,7 @@ int main(void)
         cmocka_unit_test(test_open_mesh),
         cmocka_unit_test(test_reusable_embedder),
         cmocka_unit_test(test_unrealisable_midpoint),
+        cmocka_unit_test(test_retry_from_reference),
         cmocka_unit_test(test_refusals),
         cmocka_unit_test(test_allocation_failures),
         cmocka_unit_test(test_real_meshes),

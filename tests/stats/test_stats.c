@@ -648,6 +648,71 @@ static void test_expression_faces(void **state)
     elsa_context_free(&ctx);
 }
 
+/* The vertex-space reference of an expression change: subject b is subject
+ * a moved rigidly, so the change made on the mean (or on b) is a's (b's)
+ * own `to` mesh exactly. */
+static void test_expression_reference(void **state)
+{
+    (void)state;
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_mesh *m = tu_grid(6, 5);
+    elsa_topology *t = NULL;
+    assert_int_equal(elsa_topology_alloc(ctx, m->V, m->F, m->faces, &t), ELSA_OK);
+    const int32_t V = m->V;
+    double *X[4];
+    for (int k = 0; k < 4; k++)
+        X[k] = malloc(sizeof(double) * 3 * V);
+    const double c = cos(0.7), sn = sin(0.7), R[9] = {c, -sn, 0, sn, c, 0, 0, 0, 1};
+    const double tr[3] = {3, -1, 2};
+    memcpy(X[0], m->X, sizeof(double) * 3 * V);
+    memcpy(X[1], m->X, sizeof(double) * 3 * V);
+    for (int32_t v = 0; v < V; v++) /* a smile: lift the middle */
+        X[1][3 * v + 2] += 0.2 * sin(M_PI * X[1][3 * v]) * X[1][3 * v + 1];
+    for (int k = 0; k < 2; k++) {
+        memcpy(X[2 + k], X[k], sizeof(double) * 3 * V);
+        elsa_rigid_apply(V, X[2 + k], R, tr);
+    }
+    char path[600];
+    snprintf(path, sizeof path, "%s/reference.h5", dir);
+    elsa_store *s = NULL;
+    assert_int_equal(elsa_store_create(ctx, path, t, NULL, &s), ELSA_OK);
+    const char *names[4] = {"a_n", "a_h", "b_n", "b_h"}, *subj[4] = {"a", "a", "b", "b"};
+    const char *expr[4] = {"neutral", "happy", "neutral", "happy"};
+    for (int k = 0; k < 4; k++) {
+        assert_int_equal(elsa_store_append(ctx, s, names[k], X[k], NULL), ELSA_OK);
+        assert_int_equal(elsa_store_label_set(ctx, s, "subject", k, subj[k]), ELSA_OK);
+        assert_int_equal(elsa_store_label_set(ctx, s, "expression", k, expr[k]), ELSA_OK);
+    }
+    assert_int_equal(elsa_store_commit(ctx, &s), ELSA_OK);
+    assert_int_equal(elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s), ELSA_OK);
+    elsa_stats_expression_options eo = elsa_stats_expression_options_default();
+    eo.from = "neutral";
+    eo.to = "happy";
+    elsa_stats_expression *x = NULL;
+    assert_int_equal(elsa_stats_expression_run(ctx, s, &eo, &x), ELSA_OK);
+    assert_int_equal(x->n_pairs, 2);
+    double *Y = malloc(sizeof(double) * 3 * V);
+    const int64_t base[3] = {-1, 2, 2};
+    const double factor[3] = {1.0, 1.0, 0.5};
+    const int want[3] = {1, 3, -1};
+    for (int k = 0; k < 3; k++) {
+        assert_int_equal(elsa_stats_expression_reference(ctx, s, x, base[k], factor[k], Y),
+                         ELSA_OK);
+        for (int32_t i = 0; i < 3 * V; i++) {
+            double w = want[k] >= 0 ? X[want[k]][i] : 0.5 * (X[2][i] + X[3][i]);
+            assert_double_equal(Y[i], w, 1e-12);
+        }
+    }
+    elsa_stats_expression_free(&x);
+    elsa_store_close(&s);
+    for (int k = 0; k < 4; k++)
+        free(X[k]);
+    free(Y);
+    elsa_topology_free(&t);
+    elsa_mesh_free(&m);
+    elsa_context_free(&ctx);
+}
+
 static void test_compare(void **state)
 {
     (void)state;
@@ -740,6 +805,7 @@ int main(void)
         cmocka_unit_test(test_store_pca_and_mean),
         cmocka_unit_test(test_validity),
         cmocka_unit_test(test_expression_faces),
+        cmocka_unit_test(test_expression_reference),
         cmocka_unit_test(test_compare),
         cmocka_unit_test(test_fault_injection),
     };
