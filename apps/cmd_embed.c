@@ -29,7 +29,7 @@ static const char *embed_help =
     "      --solver NAME    gauss-newton (default) or lbfgs (the paper's method)\n"
     "      --max-iterations N  Gauss-Newton iterations (default 100; L-BFGS 50x)\n"
     "      --energy-tol X   stop at closure energy X (default 1e-24)\n"
-    "      --polish MODE    auto (default: when max_rel > 1e-5), on, off\n"
+    "      --polish MODE    auto (default: when max_rel > 1e-3), on, off\n"
     "output:\n"
     "  -o, --output FILE    the mesh (.obj, .off, .ply, .stl)\n"
     "      --angles-out FILE  the output mesh's bending angles, one per line\n"

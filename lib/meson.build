@@ -6,6 +6,12 @@ elsa_deps = [m_dep, lapacke_dep, lapack_dep, blas_dep, cholmod_dep, hdf5_dep, op
 if lbfgs_dep.found()
   elsa_deps += lbfgs_dep
 endif
+# CHOLMOD is built with OpenMP: elsa needs the runtime's API to keep it serial
+# (linalg/spd.c).
+openmp_dep = dependency('openmp', required : false)
+if openmp_dep.found()
+  elsa_deps += openmp_dep
+endif
 
 subdir('core')
 subdir('linalg')
@@ -22,6 +28,12 @@ subdir('render')
 elsa_build_args = ['-DELSA_BUILDING', '-fvisibility=hidden']
 if lbfgs_dep.found()
   elsa_build_args += '-DELSA_HAVE_LBFGS=1'
+endif
+if openmp_dep.found()
+  elsa_build_args += '-DELSA_HAVE_OPENMP=1'
+endif
+if blas_dep.name() == 'openblas'
+  elsa_build_args += '-DELSA_HAVE_OPENBLAS=1'
 endif
 
 elsa_lib = both_libraries('elsa', elsa_sources,

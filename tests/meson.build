@@ -11,11 +11,20 @@ test_env.set('UBSAN_OPTIONS', 'print_stacktrace=1:halt_on_error=1')
 
 testutil = static_library('testutil', files('common/testutil.c'),
   dependencies : [elsa_dep, cmocka_dep])
+test_args = []
+if openmp_dep.found()
+  test_args += '-DELSA_TEST_OPENMP=1'
+endif
+if blas_dep.name() == 'openblas'
+  test_args += '-DELSA_TEST_OPENBLAS=1'
+endif
 testutil_dep = declare_dependency(link_with : testutil,
   include_directories : include_directories('common'),
-  dependencies : [elsa_dep, cmocka_dep])
+  dependencies : [elsa_dep, cmocka_dep],
+  compile_args : test_args)
 
 subdir('core')
+subdir('linalg')
 subdir('mesh')
 subdir('io')
 subdir('embed')

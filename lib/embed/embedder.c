@@ -25,7 +25,7 @@ elsa_embed_options elsa_embed_options_default(void)
     o.dihedral = elsa_dihedral_options_default();
     o.polish = elsa_polish_options_default();
     o.polish_mode = ELSA_POLISH_AUTO;
-    o.polish_threshold = 1e-5;
+    o.polish_threshold = 1e-3;
     o.retry_threshold = 0.01;
     o.align = 1;
     o.check_lengths = 1;

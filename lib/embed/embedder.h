@@ -4,7 +4,7 @@
  *      corner angles of the target lengths (embed/dihedral.h);
  *   2. reconstruction: frames, then positions (embed/reconstruct.h);
  *   3. rigid alignment to the reference mesh (the initial guess), if given;
- *   4. polish (by default when the lengths are not met to 1e-5): a few
+ *   4. polish (by default when the lengths are not met to 1e-3): a few
  *      Levenberg-Marquardt steps on the positions (embed/polish.h).
  *
  * An elsa_embedder analyses a topology once (CHOLMOD symbolic analyses, the
@@ -39,7 +39,12 @@ typedef struct elsa_embed_options {
     elsa_dihedral_options dihedral; /* see embed/dihedral.h */
     elsa_polish_options polish;     /* see embed/polish.h */
     int polish_mode;                /* enum elsa_polish_mode, default AUTO */
-    double polish_threshold;        /* AUTO polishes when max_rel exceeds this (1e-5) */
+    double polish_threshold;        /* AUTO polishes when max_rel exceeds this
+                                       (1e-3: below, the polish of a least-
+                                       squares compromise on a near-singular
+                                       mesh crawls -- 8 s to take a 10k bend
+                                       frame from 1e-4 to 3e-5 -- for a gain
+                                       no target needs) */
     double retry_threshold;         /* when the polished result still misses an
                                        edge by more than this (0.01) and a
                                        reference is given, the reference is

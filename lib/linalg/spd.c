@@ -5,6 +5,14 @@
 #include <stdlib.h>
 #include <string.h>
 
+#ifdef ELSA_HAVE_OPENMP
+#include <omp.h>
+#endif
+#ifdef ELSA_HAVE_OPENBLAS
+void openblas_set_num_threads(int num_threads); /* OpenBLAS's own API (cblas.h) */
+int openblas_get_num_threads(void);
+#endif
+
 /* Systems at least this large are ordered by METIS, smaller ones by AMD. */
 #define ELSA_SPD_METIS_SIZE 20000
 
@@ -52,6 +60,16 @@ int elsa_spd_alloc(elsa_context *ctx, int32_t n, const int32_t *colptr, const in
     s->cm.nmethods = 1;
     s->cm.method[0].ordering = n >= ELSA_SPD_METIS_SIZE ? CHOLMOD_METIS : CHOLMOD_AMD;
     s->cm.postorder = 1;
+    /* Coarser supernodes than CHOLMOD's {4, 16, 48}: every supernode costs
+     * an OpenMP region (serial_begin) and small BLAS calls; measured on the
+     * dihedral systems: a 58k-vertex solve 13.3 -> 9.0 s, 30 frames of a
+     * 10k sequence 18.2 -> 12.3 s, with the same iterates. */
+    /* LL' also for simplicial factors: an LDL' of an indefinite matrix
+     * "succeeds", and callers rely on ELSA_ENUMERIC to raise their shift */
+    s->cm.final_ll = 1;
+    s->cm.nrelax[0] = 16;
+    s->cm.nrelax[1] = 64;
+    s->cm.nrelax[2] = 256;
     s->n = n;
     size_t nnz = (size_t)colptr[n];
     s->A = cholmod_allocate_sparse((size_t)n, (size_t)n, nnz, 1, 1, 1, CHOLMOD_REAL, &s->cm);
@@ -135,11 +153,53 @@ int64_t elsa_spd_slot(const elsa_spd *s, int32_t row, int32_t col)
     return -1;
 }
 
+/* Debian's CHOLMOD runs its supernodal loops on a compile-time 4 OpenMP
+ * threads (CHOLMOD_OMP_NUM_THREADS), whatever OMP_NUM_THREADS says, and
+ * OpenBLAS runs its own threads beneath: on this 2-core machine the
+ * handshakes (a million futex calls per 10 frames of a 10k sequence) cost
+ * more than they bring -- 100 frames took 68 s threaded and 54 s serial.
+ * So factorizations and solves run on the calling thread alone: dynamic
+ * OpenMP teams capped at one thread (that caps a num_threads clause too),
+ * OpenBLAS at one thread; the caller's settings are restored afterwards. */
+typedef struct serial_guard {
+    int omp_dynamic, omp_threads, blas_threads;
+} serial_guard;
+
+static serial_guard serial_begin(void)
+{
+    serial_guard g = {0, 0, 0};
+#ifdef ELSA_HAVE_OPENMP
+    g.omp_dynamic = omp_get_dynamic();
+    g.omp_threads = omp_get_max_threads();
+    omp_set_dynamic(1);
+    omp_set_num_threads(1);
+#endif
+#ifdef ELSA_HAVE_OPENBLAS
+    g.blas_threads = openblas_get_num_threads();
+    openblas_set_num_threads(1);
+#endif
+    return g;
+}
+
+static void serial_end(const serial_guard *g)
+{
+    (void)g;
+#ifdef ELSA_HAVE_OPENMP
+    omp_set_dynamic(g->omp_dynamic);
+    omp_set_num_threads(g->omp_threads);
+#endif
+#ifdef ELSA_HAVE_OPENBLAS
+    openblas_set_num_threads(g->blas_threads);
+#endif
+}
+
 int elsa_spd_factor(elsa_context *ctx, elsa_spd *s, double shift)
 {
     double beta[2] = {shift, 0};
     s->factored = 0;
+    serial_guard g = serial_begin();
     int ok = cholmod_factorize_p(s->A, beta, NULL, 0, s->L, &s->cm);
+    serial_end(&g);
     if (!ok || s->cm.status == CHOLMOD_OUT_OF_MEMORY)
         return cholmod_failure(ctx, s, "factorization");
     if (s->cm.status == CHOLMOD_NOT_POSDEF || s->L->minor < s->L->n)
@@ -161,7 +221,10 @@ int elsa_spd_solve(elsa_context *ctx, elsa_spd *s, int nrhs, const double *B, do
             return cholmod_failure(ctx, s, "solve allocation");
     }
     memcpy(s->B->x, B, sizeof(double) * (size_t)s->n * (size_t)nrhs);
-    if (!cholmod_solve2(CHOLMOD_A, s->L, s->B, NULL, &s->X, NULL, &s->Y, &s->E, &s->cm))
+    serial_guard g = serial_begin();
+    int ok = cholmod_solve2(CHOLMOD_A, s->L, s->B, NULL, &s->X, NULL, &s->Y, &s->E, &s->cm);
+    serial_end(&g);
+    if (!ok)
         return cholmod_failure(ctx, s, "solve");
     memcpy(X, s->X->x, sizeof(double) * (size_t)s->n * (size_t)nrhs);
     return ELSA_OK;

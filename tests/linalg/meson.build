@@ -1,0 +1,1 @@
+elsa_tests += [['linalg_spd', files('test_spd.c'), ['unit']]]

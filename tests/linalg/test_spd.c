@@ -1,0 +1,142 @@
+/* linalg/spd: CHOLMOD factor and solve against a dense reference, shifts,
+ * a matrix that is not positive definite, malformed patterns, and that the
+ * serial guard leaves the caller's OpenMP and OpenBLAS settings as found. */
+#include "testutil.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "linalg/spd.h"
+
+#ifdef ELSA_TEST_OPENMP
+#include <omp.h>
+#endif
+#ifdef ELSA_TEST_OPENBLAS
+void openblas_set_num_threads(int num_threads);
+int openblas_get_num_threads(void);
+#endif
+
+/* The path-graph Laplacian of n nodes plus d I: tridiagonal, SPD for d > 0. */
+static elsa_spd *path_laplacian(int32_t n, double d)
+{
+    int32_t *pairs = malloc(sizeof(int32_t) * 2 * (size_t)n), *cp = NULL, *ri = NULL;
+    for (int32_t i = 0; i + 1 < n; i++) {
+        pairs[2 * i] = i + 1; /* lower triangle on purpose: either is accepted */
+        pairs[2 * i + 1] = i;
+    }
+    assert_int_equal(elsa_spd_pattern(NULL, n, n - 1, pairs, &cp, &ri), ELSA_OK);
+    elsa_spd *s = NULL;
+    assert_int_equal(elsa_spd_alloc(NULL, n, cp, ri, &s), ELSA_OK);
+    elsa_free(cp);
+    elsa_free(ri);
+    free(pairs);
+    double *A = elsa_spd_values(s);
+    for (int32_t i = 0; i < n; i++) {
+        A[elsa_spd_slot(s, i, i)] = d + (i > 0) + (i + 1 < n);
+        if (i + 1 < n)
+            A[elsa_spd_slot(s, i + 1, i)] = -1;
+    }
+    return s;
+}
+
+static void test_solve(void **state)
+{
+    (void)state;
+    const int32_t n = 400;
+    elsa_spd *s = path_laplacian(n, 0.01);
+    assert_int_equal(elsa_spd_size(s), n);
+    assert_int_equal(elsa_spd_nnz(s), 2 * n - 1);
+    assert_int_equal(elsa_spd_slot(s, 0, 5), -1);
+    double *x = malloc(sizeof(double) * 2 * n), *b = malloc(sizeof(double) * 2 * n);
+    for (int32_t i = 0; i < 2 * n; i++) /* two right-hand sides: A x_true */
+        x[i] = sin(0.1 * i) + (i >= n);
+    for (int k = 0; k < 2; k++)
+        for (int32_t i = 0; i < n; i++) {
+            const double *xk = x + k * n;
+            double di = 0.01 + (i > 0) + (i + 1 < n);
+            b[k * n + i] = di * xk[i] - (i > 0 ? xk[i - 1] : 0) - (i + 1 < n ? xk[i + 1] : 0);
+        }
+    double *y = malloc(sizeof(double) * 2 * n);
+    assert_int_equal(elsa_spd_solve(NULL, s, 1, b, y), ELSA_EUSAGE); /* not factored */
+    assert_int_equal(elsa_spd_factor(NULL, s, 0.0), ELSA_OK);
+    assert_true(elsa_spd_factor_nnz(s) >= 2 * n - 1);
+    assert_true(elsa_spd_factor_flops(s) > 0);
+    assert_int_equal(elsa_spd_solve(NULL, s, 2, b, y), ELSA_OK);
+    for (int32_t i = 0; i < 2 * n; i++)
+        assert_double_equal(y[i], x[i], 1e-9);
+    /* a shift: (A + I) y = b has y != x, and A y + y = b */
+    assert_int_equal(elsa_spd_factor(NULL, s, 1.0), ELSA_OK);
+    assert_int_equal(elsa_spd_solve(NULL, s, 1, b, y), ELSA_OK);
+    for (int32_t i = 0; i < n; i++) {
+        double di = 1.01 + (i > 0) + (i + 1 < n);
+        double r = di * y[i] - (i > 0 ? y[i - 1] : 0) - (i + 1 < n ? y[i + 1] : 0) - b[i];
+        assert_double_equal(r, 0.0, 1e-10);
+    }
+    free(x);
+    free(b);
+    free(y);
+    elsa_spd_free(&s);
+    assert_null(s);
+    elsa_spd_free(&s);
+}
+
+static void test_not_positive_definite(void **state)
+{
+    (void)state;
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_spd *s = path_laplacian(50, -0.5);
+    assert_int_equal(elsa_spd_factor(ctx, s, 0.0), ELSA_ENUMERIC);
+    assert_non_null(strstr(elsa_context_message(ctx), "not positive definite"));
+    int rc = elsa_spd_factor(ctx, s, 1.0); /* the shift repairs it */
+    if (rc)
+        print_message("%s\n", elsa_context_message(ctx));
+    assert_int_equal(rc, ELSA_OK);
+    elsa_spd_free(&s);
+    /* malformed patterns */
+    const int32_t cp[3] = {0, 1, 2}, ri_missing_diag[2] = {0, 0};
+    assert_int_equal(elsa_spd_alloc(ctx, 2, cp, ri_missing_diag, &s), ELSA_EUSAGE);
+    assert_non_null(strstr(elsa_context_message(ctx), "column 1"));
+    assert_int_equal(elsa_spd_alloc(ctx, 0, cp, ri_missing_diag, &s), ELSA_EUSAGE);
+    assert_null(s);
+    elsa_context_free(&ctx);
+}
+
+/* CHOLMOD's OpenMP loops and OpenBLAS run serially inside elsa (spd.c);
+ * whatever the caller had set comes back. */
+static void test_thread_settings_restored(void **state)
+{
+    (void)state;
+    elsa_spd *s = path_laplacian(3000, 0.1);
+#ifdef ELSA_TEST_OPENMP
+    omp_set_dynamic(0);
+    omp_set_num_threads(3);
+#endif
+#ifdef ELSA_TEST_OPENBLAS
+    openblas_set_num_threads(2);
+    int blas = openblas_get_num_threads();
+#endif
+    assert_int_equal(elsa_spd_factor(NULL, s, 0.0), ELSA_OK);
+    double *b = calloc(3000, sizeof(double));
+    b[7] = 1;
+    assert_int_equal(elsa_spd_solve(NULL, s, 1, b, b), ELSA_OK);
+    assert_true(b[7] > 0);
+#ifdef ELSA_TEST_OPENMP
+    assert_int_equal(omp_get_dynamic(), 0);
+    assert_int_equal(omp_get_max_threads(), 3);
+#endif
+#ifdef ELSA_TEST_OPENBLAS
+    assert_int_equal(openblas_get_num_threads(), blas);
+#endif
+    free(b);
+    elsa_spd_free(&s);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_solve),
+        cmocka_unit_test(test_not_positive_definite),
+        cmocka_unit_test(test_thread_settings_restored),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
