@@ -3,6 +3,7 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <getopt.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -36,6 +37,30 @@ int cli_usage_error(const char *cmd, const char *fmt, ...)
     fprintf(stderr, "\ntry 'elsa %s --help'\n", cmd);
     va_end(ap);
     return CLI_USAGE;
+}
+
+/* The program's arguments, kept once by main for cli_unknown_option: getopt
+ * leaves the offending element at argv[optind - 1] but the parsers that see
+ * it do not all have argv. */
+static char *const *cli_args;
+static int cli_nargs;
+
+void cli_keep_args(int argc, char *const *argv)
+{
+    cli_nargs = argc;
+    cli_args = argv;
+}
+
+int cli_unknown_option(const char *cmd)
+{
+    /* main hands each command argv + 1 */
+    int i = optind; /* the command's own index: one less than the program's */
+    const char *what = cli_args && i >= 1 && i < cli_nargs ? cli_args[i] : NULL;
+    if (what && what[0] == '-')
+        return cli_usage_error(cmd, "option '%s' is unknown or lacks its argument", what);
+    if (optopt > ' ' && optopt < 127)
+        return cli_usage_error(cmd, "option '-%c' is unknown or lacks its argument", optopt);
+    return cli_usage_error(cmd, "unknown option");
 }
 
 double cli_now(void)

@@ -21,6 +21,12 @@ int cli_error(const char *cmd, int code, const char *fmt, ...) ELSA_PRINTF(3, 4)
 /* Prints a usage error plus "try 'elsa <cmd> --help'" and returns CLI_USAGE. */
 int cli_usage_error(const char *cmd, const char *fmt, ...) ELSA_PRINTF(2, 3);
 
+/* main keeps the program's arguments here once (getopt's own messages are
+ * off: opterr = 0), so that a command's getopt '?' becomes one line naming
+ * the option: cli_unknown_option(cmd) returns CLI_USAGE. */
+void cli_keep_args(int argc, char *const *argv);
+int cli_unknown_option(const char *cmd);
+
 /* Progress on stderr, only when stderr is a terminal and not quiet. */
 typedef struct cli_progress {
     int enabled;

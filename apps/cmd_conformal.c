@@ -199,7 +199,7 @@ int elsa_cmd_conformal(int argc, char **argv)
         case O_JSON: json = 1; break;
         case 'q': quiet = 1; break;
         case 'h': fputs(conformal_help, stdout); return CLI_OK;
-        default: return cli_usage_error("conformal", "unknown option");
+        default: return cli_unknown_option("conformal");
         }
     }
     if (modes == 3)
@@ -430,7 +430,7 @@ int elsa_cmd_close_holes(int argc, char **argv)
         case O_JSON: json = 1; break;
         case 'q': quiet = 1; break;
         case 'h': fputs(close_holes_help, stdout); return CLI_OK;
-        default: return cli_usage_error("close-holes", "unknown option");
+        default: return cli_unknown_option("close-holes");
         }
     }
     if (argc - optind != 1)

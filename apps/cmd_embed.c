@@ -109,7 +109,7 @@ static int parse(int argc, char **argv, embed_args *a)
         case 't': a->ro.triangulate = 1; break;
         case 'q': a->quiet = 1; break;
         case 'h': fputs(embed_help, stdout); return -1;
-        default: return cli_usage_error("embed", "unknown option");
+        default: return cli_unknown_option("embed");
         }
     }
     int nm = argc - optind;

@@ -90,7 +90,7 @@ int elsa_cmd_export(int argc, char **argv)
         case 'b': binary = 1; break;
         case 'q': quiet = 1; break;
         case 'h': fputs(export_help, stdout); return CLI_OK;
-        default: return cli_usage_error("export", "unknown option");
+        default: return cli_unknown_option("export");
         }
     }
     if (argc - optind != 1)

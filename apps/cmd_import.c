@@ -477,7 +477,7 @@ int elsa_cmd_import(int argc, char **argv)
         case 'j': o.json = 1; break;
         case 'q': o.quiet = 1; break;
         case 'h': fputs(import_help, stdout); return CLI_OK;
-        default: return cli_usage_error("import", "unknown option");
+        default: return cli_unknown_option("import");
         }
     }
     if (!o.output)

@@ -117,7 +117,7 @@ int elsa_cmd_info(int argc, char **argv)
         case 'j': json = 1; break;
         case 'q': quiet = 1; break;
         case 'h': fputs(info_help, stdout); return CLI_OK;
-        default: return cli_usage_error("info", "unknown option");
+        default: return cli_unknown_option("info");
         }
     }
     int n = argc - optind;

@@ -217,7 +217,7 @@ static int parse(int argc, char **argv, interp_args *a)
         case 't': a->ro.triangulate = 1; break;
         case 'q': a->quiet = 1; break;
         case 'h': fputs(interp_help, stdout); return -1;
-        default: return cli_usage_error("interp", "unknown option");
+        default: return cli_unknown_option("interp");
         }
     }
     if (a->weights && a->weights_csv)

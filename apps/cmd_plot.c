@@ -58,7 +58,6 @@ int elsa_cmd_plot(int argc, char **argv)
     const char *output = NULL;
     int quiet = 0, c;
     optind = 1;
-    opterr = 0; /* one message, ours */
     while ((c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
         switch (c) {
         case 'o': output = optarg; break;
@@ -82,8 +81,7 @@ int elsa_cmd_plot(int argc, char **argv)
         case OPT_SCRIPT: o.script = optarg; break;
         case 'q': quiet = 1; break;
         case 'h': fputs(plot_help, stdout); return CLI_OK;
-        default: return cli_usage_error("plot", "unknown option or missing argument: '%s'",
-                                        argv[optind - 1]);
+        default: return cli_unknown_option("plot");
         }
     }
     if (argc - optind < 1)

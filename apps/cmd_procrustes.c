@@ -335,7 +335,6 @@ int elsa_cmd_procrustes(int argc, char **argv)
     int c;
     char *end;
     optind = 1;
-    opterr = 0; /* one message of ours instead of getopt's */
     while ((c = getopt_long(argc, argv, ":t:o:qh", longopts, NULL)) != -1) {
         switch (c) {
         case 't':
@@ -397,7 +396,7 @@ int elsa_cmd_procrustes(int argc, char **argv)
         case 'h': fputs(procrustes_help, stdout); return CLI_OK;
         case ':':
             return cli_usage_error("procrustes", "option '%s' needs a value", argv[optind - 1]);
-        default: return cli_usage_error("procrustes", "unknown option '%s'", argv[optind - 1]);
+        default: return cli_unknown_option("procrustes");
         }
     }
     if (argc - optind < 1)

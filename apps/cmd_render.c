@@ -282,7 +282,6 @@ int elsa_cmd_render(int argc, char **argv)
     int c;
     char *end;
     optind = 1;
-    opterr = 0; /* one message, ours */
     while ((c = getopt_long(argc, argv, "o:tqh", longopts, NULL)) != -1) {
         switch (c) {
         case 'o': a.output = optarg; break;
@@ -367,8 +366,7 @@ int elsa_cmd_render(int argc, char **argv)
         case 't': ro.triangulate = 1; break;
         case 'q': a.quiet = 1; break;
         case 'h': fputs(render_help, stdout); return CLI_OK;
-        default: return cli_usage_error("render", "unknown option or missing argument: '%s'",
-                                        argv[optind - 1]);
+        default: return cli_unknown_option("render");
         }
     }
     int n = argc - optind;

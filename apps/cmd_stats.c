@@ -319,7 +319,7 @@ static int parse_common(const char *cmd, int c, common_args *a)
     case 'j': a->json = 1; return CLI_OK;
     case 'q': a->quiet = 1; return CLI_OK;
     case 's': a->scale_normalise = 1; return CLI_OK;
-    default: return cli_usage_error(cmd, "unknown option");
+    default: return cli_unknown_option(cmd);
     }
 }
 

@@ -135,7 +135,7 @@ int elsa_cmd_project(int argc, char **argv)
         case 't': ro.triangulate = 1; break;
         case 'q': quiet = 1; break;
         case 'h': fputs(project_help, stdout); return CLI_OK;
-        default: return cli_usage_error(cmd, "unknown option");
+        default: return cli_unknown_option(cmd);
         }
     }
     if (argc - optind < 1)
@@ -459,7 +459,7 @@ int elsa_cmd_walk(int argc, char **argv)
         case 'j': json = 1; break;
         case 'q': quiet = 1; break;
         case 'h': fputs(walk_help, stdout); return CLI_OK;
-        default: return cli_usage_error(cmd, "unknown option");
+        default: return cli_unknown_option(cmd);
         }
     }
     if (argc - optind != 1)

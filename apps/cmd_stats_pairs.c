@@ -147,7 +147,7 @@ int elsa_cmd_expr(int argc, char **argv)
         case 'j': json = 1; break;
         case 'q': quiet = 1; break;
         case 'h': fputs(expr_help, stdout); return CLI_OK;
-        default: return cli_usage_error(cmd, "unknown option");
+        default: return cli_unknown_option(cmd);
         }
     }
     if (argc - optind != 1)
@@ -413,7 +413,7 @@ int elsa_cmd_compare(int argc, char **argv)
         case 'j': json = 1; break;
         case 'q': quiet = 1; break;
         case 'h': fputs(compare_help, stdout); return CLI_OK;
-        default: return cli_usage_error(cmd, "unknown option");
+        default: return cli_unknown_option(cmd);
         }
     }
     if (argc - optind != 1)

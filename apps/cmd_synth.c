@@ -359,7 +359,7 @@ int elsa_cmd_synth(int argc, char **argv)
             used |= O_STRETCH;
             rc = parse_double("--stretch", optarg, 1e-6, 1e6, &stretch);
             break;
-        default: return cli_usage_error("synth", "unknown option");
+        default: return cli_unknown_option("synth");
         }
         if (rc)
             return rc;

@@ -1,5 +1,6 @@
 /* elsa: the command-line dispatcher, in the manner of git:
  * `elsa <command> [options] [files]`. */
+#include <getopt.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -65,6 +66,8 @@ int main(int argc, char **argv)
         printf("elsa %s\n", elsa_version());
         return CLI_OK;
     }
+    opterr = 0; /* one message per error, elsa's own (cli_unknown_option) */
+    cli_keep_args(argc, argv);
     for (size_t i = 0; i < sizeof commands / sizeof *commands; i++)
         if (!strcmp(commands[i].name, argv[1]))
             return commands[i].run(argc - 1, argv + 1);

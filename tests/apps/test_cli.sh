@@ -4,21 +4,8 @@
 # Usage: test_cli.sh PATH/TO/elsa
 set -u
 ELSA=$1
-T=$(mktemp -d "${TMPDIR:-/tmp}/elsa-cli-XXXXXX")
-trap 'rm -rf "$T"' EXIT
-fails=0
-ok() { echo "ok: $1"; }
-bad() { echo "FAIL: $1"; fails=$((fails + 1)); }
-# expect CODE DESCRIPTION command...
-expect() {
-    want=$1; what=$2; shift 2
-    "$@" >"$T/out" 2>"$T/err"
-    got=$?
-    if [ "$got" -eq "$want" ]; then ok "$what (exit $got)"; else
-        bad "$what: exit $got, wanted $want"; cat "$T/out" "$T/err"; fi
-}
-# has FILE PATTERN DESCRIPTION
-has() { grep -q -- "$2" "$1" && ok "$3" || { bad "$3: no '$2' in $(cat "$1")"; }; }
+CLI_NAME=cli
+. "$(dirname "$0")/../common/cli.sh"
 
 # --- dispatcher ---------------------------------------------------------
 expect 0 "elsa --help" "$ELSA" --help

@@ -4,18 +4,9 @@
 # Usage: test_cli.sh PATH/TO/elsa
 set -u
 ELSA=$1
-T=$(mktemp -d "${TMPDIR:-/tmp}/elsa-conformal-cli-XXXXXX")
-trap 'rm -rf "$T"' EXIT
-fails=0
-ok() { echo "ok: $1"; }
-bad() { echo "FAIL: $1"; fails=$((fails + 1)); }
-expect() {
-    want=$1; what=$2; shift 2
-    "$@" >"$T/out" 2>"$T/err"
-    got=$?
-    if [ "$got" -eq "$want" ]; then ok "$what (exit $got)"; else
-        bad "$what: exit $got, wanted $want"; cat "$T/err"; fi
-}
+CLI_NAME=conformal-cli
+CLI_ONE_LINE=1
+. "$(dirname "$0")/../common/cli.sh"
 # inputs: an icosahedron (closed), an open face disk, a torus
 expect 0 "synth icosahedron" "$ELSA" synth icosahedron --format obj -q -o "$T/ico"
 expect 0 "synth faces" "$ELSA" synth faces --subjects 1 --expressions neutral --vertices 400 --format obj -q -o "$T/face"

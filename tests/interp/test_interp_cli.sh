@@ -4,22 +4,10 @@
 # 2 bad input, 3 numerical, 4 I/O).  Usage: test_interp_cli.sh PATH/TO/elsa
 set -u
 ELSA=$1
-T=$(mktemp -d "${TMPDIR:-/tmp}/elsa-interp-cli-XXXXXX")
-trap 'rm -rf "$T"' EXIT
+CLI_NAME=interp-cli
+CLI_ONE_LINE=1
+. "$(dirname "$0")/../common/cli.sh"
 export OPENBLAS_NUM_THREADS=1
-fails=0
-ok() { echo "ok: $1"; }
-bad() { echo "FAIL: $1"; fails=$((fails + 1)); }
-# expect CODE DESCRIPTION command...
-expect() {
-    want=$1; what=$2; shift 2
-    "$@" >"$T/out" 2>"$T/err"
-    got=$?
-    if [ "$got" -eq "$want" ]; then ok "$what (exit $got)"; else
-        bad "$what: exit $got, wanted $want"; cat "$T/err"; fi
-}
-# err_has TEXT DESCRIPTION: the last command's stderr contains TEXT
-err_has() { grep -q -- "$1" "$T/err" && ok "$2" || { bad "$2: stderr lacks '$1'"; cat "$T/err"; }; }
 
 "$ELSA" synth arm --vertices 600 -q -o "$T/arm" || { echo "FAIL: synth arm"; exit 1; }
 "$ELSA" synth bend --vertices 600 --steps 4 --angle 60 -q -o "$T/bend" || { echo "FAIL: synth bend"; exit 1; }

@@ -4,27 +4,9 @@
 # Usage: test_cli.sh PATH/TO/elsa
 set -u
 ELSA=$1
-T=$(mktemp -d "${TMPDIR:-/tmp}/elsa-render-cli-XXXXXX")
-trap 'rm -rf "$T"' EXIT
-fails=0
-ok() { echo "ok: $1"; }
-bad() { echo "FAIL: $1"; fails=$((fails + 1)); }
-# expect CODE DESCRIPTION command...: exit status, and on failure one line
-# "elsa <cmd>: ..." on stderr (plus the "try --help" hint for usage errors)
-expect() {
-    want=$1; what=$2; shift 2
-    "$@" >"$T/out" 2>"$T/err"
-    got=$?
-    if [ "$got" -eq "$want" ]; then ok "$what (exit $got)"; else
-        bad "$what: exit $got, wanted $want"; cat "$T/err"; return; fi
-    if [ "$want" -ne 0 ]; then
-        lines=$(wc -l <"$T/err")
-        max=1; [ "$want" -eq 1 ] && max=2
-        if [ "$lines" -lt 1 ] || [ "$lines" -gt "$max" ] || ! head -n 1 "$T/err" | grep -q '^elsa [a-z]*: '; then
-            bad "$what: message is not one 'elsa <cmd>: ...' line:"; cat "$T/err"
-        else echo "   $(head -n 1 "$T/err")"; fi
-    fi
-}
+CLI_NAME=render-cli
+CLI_ONE_LINE=1
+. "$(dirname "$0")/../common/cli.sh"
 # png_size FILE: "W H" from the IHDR chunk
 png_size() {
     od -An -tu1 -j16 -N8 "$1" | awk '{printf "%d %d\n", $1*16777216+$2*65536+$3*256+$4, $5*16777216+$6*65536+$7*256+$8}'

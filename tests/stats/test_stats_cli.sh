@@ -5,25 +5,9 @@
 # input, 3 numerical, 4 I/O).  Usage: test_stats_cli.sh PATH/TO/elsa
 set -u
 ELSA=$1
-T=$(mktemp -d "${TMPDIR:-/tmp}/elsa-stats-cli-XXXXXX")
-trap 'rm -rf "$T"' EXIT
+CLI_NAME=stats-cli
+. "$(dirname "$0")/../common/cli.sh"
 export OPENBLAS_NUM_THREADS=1
-fails=0
-ok() { echo "ok: $1"; }
-bad() { echo "FAIL: $1"; fails=$((fails + 1)); }
-# expect CODE DESCRIPTION command...
-expect() {
-    want=$1; what=$2; shift 2
-    "$@" >"$T/out" 2>"$T/err"
-    got=$?
-    if [ "$got" -eq "$want" ]; then ok "$what (exit $got)"; else
-        bad "$what: exit $got, wanted $want"; cat "$T/err"; fi
-}
-err_has() { grep -q -- "$1" "$T/err" && ok "$2" || { bad "$2: stderr lacks '$1'"; cat "$T/err"; }; }
-out_has() { grep -q -- "$1" "$T/out" && ok "$2" || { bad "$2: stdout lacks '$1'"; cat "$T/out"; }; }
-exists() { [ -s "$1" ] && ok "$2" || bad "$2: $1 missing or empty"; }
-json_ok() { python3 -c 'import json,sys; json.load(open(sys.argv[1]))' "$T/out" 2>/dev/null \
-    && ok "$1: valid JSON" || { bad "$1: invalid JSON"; cat "$T/out"; }; }
 
 "$ELSA" synth faces --subjects 5 --vertices 300 --seed 4 -q -o "$T/faces" || { echo "FAIL: synth"; exit 1; }
 # s0004 loses its happy face: expr must skip it and say so

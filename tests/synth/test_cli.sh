@@ -3,19 +3,9 @@
 # with its exit status.  Usage: test_cli.sh PATH/TO/elsa
 set -u
 ELSA=$1
-T=$(mktemp -d "${TMPDIR:-/tmp}/elsa-synth-cli-XXXXXX")
-trap 'rm -rf "$T"' EXIT
-fails=0
-ok() { echo "ok: $1"; }
-bad() { echo "FAIL: $1"; fails=$((fails + 1)); }
-# expect CODE DESCRIPTION command...
-expect() {
-    want=$1; what=$2; shift 2
-    "$@" >"$T/out" 2>"$T/err"
-    got=$?
-    if [ "$got" -eq "$want" ]; then ok "$what (exit $got)"; else
-        bad "$what: exit $got, wanted $want"; cat "$T/err"; fi
-}
+CLI_NAME=synth-cli
+CLI_ONE_LINE=1
+. "$(dirname "$0")/../common/cli.sh"
 
 # faces --subjects 3: 9 meshes + labels.csv, names = files, header row
 expect 0 "faces --subjects 3" "$ELSA" synth faces --subjects 3 --vertices 2000 -q -o "$T/faces"
