@@ -65,8 +65,7 @@ void elsa_closure_product(const elsa_topology *t, const double *theta, const dou
     product_with_axes(t, theta, beta, v, P, NULL);
 }
 
-/* Unit quaternion (w, x, y, z) of rotation matrix P with w >= 0 (Shepperd). */
-static void quaternion_of(const double *P, double q[4])
+void elsa_rotation_quaternion(const double P[9], double q[4])
 {
     double tr = P[0] + P[4] + P[8];
     if (tr > 0) {
@@ -111,7 +110,7 @@ double elsa_closure_energy(const elsa_topology *t, const double *theta, const do
             /* ||P - I||_F^2 = 2 (3 - trace P) for a rotation; accurate form
              * 8 |q_vec|^2 avoids cancellation near the identity. */
             double q[4];
-            quaternion_of(P, q);
+            elsa_rotation_quaternion(P, q);
             ev = 8 * (q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
         }
         if (per_vertex)
@@ -135,7 +134,7 @@ double elsa_closure_residual(const elsa_topology *t, const double *theta, const 
             memset(J, 0, sizeof(double) * 3 * (size_t)k);
         return 0;
     }
-    quaternion_of(P, q);
+    elsa_rotation_quaternion(P, q);
     const double c = sqrt(8.0);
     for (int d = 0; d < 3; d++)
         r[d] = c * q[d + 1];

@@ -25,6 +25,10 @@
 extern "C" {
 #endif
 
+/* Unit quaternion q = (w, x, y, z) of the rotation matrix P (3 x 3,
+ * row-major) with w >= 0, by Shepperd's method (stable near any angle). */
+ELSA_API void elsa_rotation_quaternion(const double P[9], double q[4]);
+
 /* P (3 x 3, row-major) of interior vertex v.  Boundary vertices: identity. */
 ELSA_API void elsa_closure_product(const elsa_topology *t, const double *theta,
                                    const double *beta, int32_t v, double P[9]);

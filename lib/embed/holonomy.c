@@ -4,6 +4,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "embed/closure.h"
 #include "mesh/geometry.h"
 
 void elsa_loops_free(elsa_loops **lp)
@@ -223,40 +224,6 @@ static void layout_point(const elsa_topology *t, const double *L, int32_t f, int
     }
 }
 
-/* Unit quaternion (w, x, y, z) of rotation matrix P with w >= 0. */
-static void quaternion_of(const double *P, double q[4])
-{
-    double tr = P[0] + P[4] + P[8];
-    if (tr > 0) {
-        double s = 2 * sqrt(1 + tr);
-        q[0] = 0.25 * s;
-        q[1] = (P[7] - P[5]) / s;
-        q[2] = (P[2] - P[6]) / s;
-        q[3] = (P[3] - P[1]) / s;
-    } else if (P[0] > P[4] && P[0] > P[8]) {
-        double s = 2 * sqrt(1 + P[0] - P[4] - P[8]);
-        q[0] = (P[7] - P[5]) / s;
-        q[1] = 0.25 * s;
-        q[2] = (P[1] + P[3]) / s;
-        q[3] = (P[2] + P[6]) / s;
-    } else if (P[4] > P[8]) {
-        double s = 2 * sqrt(1 + P[4] - P[0] - P[8]);
-        q[0] = (P[2] - P[6]) / s;
-        q[1] = (P[1] + P[3]) / s;
-        q[2] = 0.25 * s;
-        q[3] = (P[5] + P[7]) / s;
-    } else {
-        double s = 2 * sqrt(1 + P[8] - P[0] - P[4]);
-        q[0] = (P[3] - P[1]) / s;
-        q[1] = (P[2] + P[6]) / s;
-        q[2] = (P[5] + P[7]) / s;
-        q[3] = 0.25 * s;
-    }
-    if (q[0] < 0)
-        for (int i = 0; i < 4; i++)
-            q[i] = -q[i];
-}
-
 static void cross(const double *a, const double *b, double *c)
 {
     double c0 = a[1] * b[2] - a[2] * b[1], c1 = a[2] * b[0] - a[0] * b[2];
@@ -335,7 +302,7 @@ double elsa_holonomy_residual(const elsa_topology *t, const elsa_loops *lp, int3
         memcpy(R, RM, sizeof R);
     }
     double q[4];
-    quaternion_of(R, q);
+    elsa_rotation_quaternion(R, q);
     const double c = sqrt(8.0);
     for (int i = 0; i < 3; i++) {
         r[i] = c * q[i + 1];
