@@ -1,11 +1,13 @@
 #include "testutil.h"
 
 #include <dirent.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 void tu_assert_close(double a, double b, double eps, const char *ea, const char *eb,
@@ -266,4 +268,41 @@ void tu_jitter(elsa_mesh *m, double amp, uint64_t seed)
 {
     for (int32_t i = 0; i < 3 * m->V; i++)
         m->X[i] += amp * (2 * tu_uniform(&seed) - 1);
+}
+
+static void slurp(const char *path, char *buf, size_t size)
+{
+    FILE *f = fopen(path, "rb");
+    size_t n = f ? fread(buf, 1, size - 1, f) : 0;
+    buf[n] = '\0';
+    if (f)
+        fclose(f);
+}
+
+int tu_run(const char *dir, const char *const *args, char *out, size_t out_size, char *err,
+           size_t err_size)
+{
+    char o[600], e[600];
+    snprintf(o, sizeof o, "%s/stdout.txt", dir);
+    snprintf(e, sizeof e, "%s/stderr.txt", dir);
+    pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        int fo = open(o, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        int fe = open(e, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        dup2(fo, 1);
+        dup2(fe, 2);
+        execv(args[0], (char *const *)args);
+        _exit(127);
+    }
+    int status;
+    assert_int_equal(waitpid(pid, &status, 0), pid);
+    slurp(o, out, out_size);
+    slurp(e, err, err_size);
+    assert_true(WIFEXITED(status));
+    print_message("  $ elsa");
+    for (int i = 1; args[i]; i++)
+        print_message(" %s", args[i]);
+    print_message("  -> %d %s", WEXITSTATUS(status), err[0] ? err : "\n");
+    return WEXITSTATUS(status);
 }

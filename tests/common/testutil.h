@@ -41,6 +41,13 @@ const char *tu_data_path(const char *sub, char *buf, size_t size);
 void tu_tmpdir(char *buf, size_t size);
 void tu_rmdir_all(const char *path);
 
+/* Runs the program args[0] with args (NULL-terminated) as a user would, its
+ * stdout and stderr written to files in dir and read back into out and err
+ * (NUL-terminated, truncated to their sizes); prints the command line and
+ * the exit code.  Returns the exit code (asserts the program exited). */
+int tu_run(const char *dir, const char *const *args, char *out, size_t out_size, char *err,
+           size_t err_size);
+
 /* Writes text to path (asserts on failure). */
 void tu_write_file(const char *path, const char *text);
 

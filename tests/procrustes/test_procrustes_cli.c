@@ -2,27 +2,17 @@
  * the store, and every error path with its exit code.  argv[1] is elsa. */
 #include "testutil.h"
 
-#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 static const char *elsa;
 static char dir[512];
 static char out_text[1 << 17], err_text[1 << 16];
 
-static void slurp(const char *path, char *buf, size_t size)
-{
-    FILE *f = fopen(path, "rb");
-    size_t n = f ? fread(buf, 1, size - 1, f) : 0;
-    buf[n] = '\0';
-    if (f)
-        fclose(f);
-}
-
+/* Runs `elsa procrustes` with the NULL-terminated arguments (tu_run). */
 static int run(const char *first, ...)
 {
     const char *args[64];
@@ -35,29 +25,7 @@ static int run(const char *first, ...)
         args[n++] = a;
     va_end(ap);
     args[n] = NULL;
-    char o[600], e[600];
-    snprintf(o, sizeof o, "%s/stdout.txt", dir);
-    snprintf(e, sizeof e, "%s/stderr.txt", dir);
-    pid_t pid = fork();
-    assert_true(pid >= 0);
-    if (pid == 0) {
-        int fo = open(o, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        int fe = open(e, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        dup2(fo, 1);
-        dup2(fe, 2);
-        execv(elsa, (char *const *)args);
-        _exit(127);
-    }
-    int status;
-    assert_int_equal(waitpid(pid, &status, 0), pid);
-    slurp(o, out_text, sizeof out_text);
-    slurp(e, err_text, sizeof err_text);
-    assert_true(WIFEXITED(status));
-    print_message("  $ elsa");
-    for (int i = 1; i < n; i++)
-        print_message(" %s", args[i]);
-    print_message("  -> %d %s", WEXITSTATUS(status), err_text[0] ? err_text : "\n");
-    return WEXITSTATUS(status);
+    return tu_run(dir, args, out_text, sizeof out_text, err_text, sizeof err_text);
 }
 
 /* exit code want, and stderr one line holding text (when given) */
