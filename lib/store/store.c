@@ -1238,30 +1238,30 @@ int elsa_store_column(elsa_context *ctx, const elsa_store *s, elsa_store_matrix 
     return rc;
 }
 
-int elsa_store_row_name(elsa_context *ctx, const elsa_store *s, int64_t row, char *buf,
-                        size_t size)
+/* One row's string of dataset d (names or sources), range-checked. */
+static int row_string(elsa_context *ctx, const elsa_store *s, int64_t row, hid_t d,
+                      const char *dname, size_t max, char *buf, size_t size)
 {
     if (row < 0 || row >= s->N)
         return elsa_error(ctx, ELSA_EUSAGE, "%s: row %lld is out of range (N = %lld)", s->path,
                           (long long)row, (long long)s->N);
     store_quiet q = store_quiet_begin();
-    int rc = store_read_string(ctx, s, s->d_names, "/shapes/names", ELSA_STORE_STRING_MAX, row,
-                               buf, size);
+    int rc = store_read_string(ctx, s, d, dname, max, row, buf, size);
     store_quiet_end(q);
     return rc;
+}
+
+int elsa_store_row_name(elsa_context *ctx, const elsa_store *s, int64_t row, char *buf,
+                        size_t size)
+{
+    return row_string(ctx, s, row, s->d_names, "/shapes/names", ELSA_STORE_STRING_MAX, buf, size);
 }
 
 int elsa_store_row_source(elsa_context *ctx, const elsa_store *s, int64_t row, char *buf,
                           size_t size)
 {
-    if (row < 0 || row >= s->N)
-        return elsa_error(ctx, ELSA_EUSAGE, "%s: row %lld is out of range (N = %lld)", s->path,
-                          (long long)row, (long long)s->N);
-    store_quiet q = store_quiet_begin();
-    int rc = store_read_string(ctx, s, s->d_inputs, "/provenance/inputs", ELSA_STORE_SOURCE_MAX,
-                               row, buf, size);
-    store_quiet_end(q);
-    return rc;
+    return row_string(ctx, s, row, s->d_inputs, "/provenance/inputs", ELSA_STORE_SOURCE_MAX, buf,
+                      size);
 }
 
 int elsa_store_row_mesh(elsa_context *ctx, const elsa_store *s, int64_t row, elsa_mesh **out)
