@@ -64,8 +64,13 @@ static int embed_mid(fig *f, const elsa_mesh *A, const elsa_mesh *B, row *r)
     if (!rc)
         rc = elsa_embedder_alloc(f->ctx, t, NULL, &emb);
     r->analysis = elsa_now() - t0;
+    /* the reference: the same midpoint in vertex space (as `elsa embed`) */
+    double *ref = malloc(sizeof(double) * 3 * (size_t)t->V);
     if (!rc)
-        rc = elsa_embedder_embed(f->ctx, emb, L, beta, A->X, Xo, &res);
+        rc = elsa_interp_blend_positions(f->ctx, t->V, 2, X, w, ref);
+    if (!rc)
+        rc = elsa_embedder_embed(f->ctx, emb, L, beta, ref, Xo, &res);
+    free(ref);
     if (!rc) {
         r->seconds = res.seconds_total;
         r->dihedral = res.seconds_dihedral;

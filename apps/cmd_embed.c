@@ -11,9 +11,11 @@ static const char *embed_help =
     "Realises target edge lengths as a mesh: a Gauss-Newton solve for the bending\n"
     "angles that close every vertex figure (and, on meshes with holes or handles,\n"
     "every loop around them), two sparse linear solves for frames and positions,\n"
-    "a rigid alignment to the first mesh, and (when the lengths are not met\n"
-    "exactly) a polish of the positions.  Prints the quality: closure energy,\n"
-    "edge-length errors, flipped faces, iterations and the time of each stage.\n\n"
+    "a rigid alignment to the reference (the first mesh, or with --weights the\n"
+    "same combination of the aligned meshes' positions), and (when the lengths\n"
+    "are not met to 1e-3) a polish of the positions.  Prints the quality:\n"
+    "closure energy, edge-length errors, flipped faces, iterations and the time\n"
+    "of each stage.\n\n"
     "targets:\n"
     "  -l, --lengths FILE   one length per line, in edge order (edge k = (a, b),\n"
     "                       a < b, sorted); the first MESH gives the connectivity,\n"
@@ -181,7 +183,8 @@ static void print_report(const embed_args *a, const elsa_topology *t, const elsa
 }
 
 /* Reads the meshes and forms the target lengths, initial angles and the
- * reference positions (the first mesh). */
+ * reference positions (the first mesh; with weights, the blend of the
+ * aligned meshes). */
 static int targets(elsa_context *ctx, const embed_args *a, char **files, int nm,
                    elsa_mesh **ref, elsa_topology **t, double **L, double **beta)
 {
@@ -256,6 +259,21 @@ static int targets(elsa_context *ctx, const embed_args *a, char **files, int nm,
         if (!rc)
             memcpy(*beta, v, sizeof(double) * (size_t)(*t)->E);
         free(v);
+    }
+    /* the reference: the first mesh, or with several the same combination
+     * made in vertex space (aligned inputs), the better polish start */
+    if (!rc && !a->lengths && nm > 1) {
+        const double **X = malloc(sizeof *X * (size_t)nm);
+        double *blend = malloc(sizeof(double) * 3 * (size_t)m[0]->V);
+        rc = X && blend ? ELSA_OK : elsa_error(ctx, ELSA_ENOMEM, "out of memory");
+        for (int k = 0; !rc && k < nm; k++)
+            X[k] = m[k]->X;
+        if (!rc)
+            rc = elsa_interp_blend_positions(ctx, m[0]->V, nm, X, w, blend);
+        if (!rc)
+            memcpy(m[0]->X, blend, sizeof(double) * 3 * (size_t)m[0]->V);
+        free(X);
+        free(blend);
     }
     if (!rc) {
         *ref = m[0];

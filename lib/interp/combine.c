@@ -2,6 +2,9 @@
 #include "interp/combine.h"
 
 #include <math.h>
+#include <string.h>
+
+#include "mesh/rigid.h"
 
 double elsa_interp_unwrap(double a, double ref)
 {
@@ -52,4 +55,24 @@ int elsa_interp_combine(elsa_context *ctx, int32_t E, int K, const double *const
     if (info)
         *info = in;
     return ELSA_OK;
+}
+
+int elsa_interp_blend_positions(elsa_context *ctx, int32_t V, int K, const double *const *X,
+                                const double *w, double *Xout)
+{
+    const size_t n3 = 3 * (size_t)V;
+    double *Y = elsa_malloc(ctx, n3, sizeof(double));
+    if (!Y)
+        return ELSA_ENOMEM;
+    for (size_t c = 0; c < n3; c++)
+        Xout[c] = w[0] * X[0][c];
+    int rc = ELSA_OK;
+    for (int k = 1; k < K && !rc; k++) {
+        memcpy(Y, X[k], n3 * sizeof(double));
+        rc = elsa_rigid_align(ctx, V, Y, X[0], NULL);
+        for (size_t c = 0; !rc && c < n3; c++)
+            Xout[c] += w[k] * Y[c];
+    }
+    elsa_free(Y);
+    return rc;
 }

@@ -256,6 +256,50 @@ static void frame_quality(const elsa_interp *s, const double *X, const double *L
     r->volume = frame_volume(s, X);
 }
 
+/* The second candidate of a poor key frame j: the vertex-interpolated mesh
+ * polished to the frame's lengths s->L and aligned to Xref.  Kept in X (and
+ * its angles in beta_out, the next frame's warm start) when it fits better
+ * per edge without flipping more faces against Xref. */
+static int vertex_candidate(elsa_context *ctx, elsa_interp *s, int32_t j, const double *Xref,
+                            double *X, double *beta_out, elsa_embed_result *res,
+                            int32_t *flipped, elsa_interp_frame *r)
+{
+    const elsa_topology *t = s->t;
+    const size_t V3 = 3 * (size_t)t->V;
+    const double *w = frame_weights(s, j);
+    for (size_t c = 0; c < V3; c++) {
+        double x = 0;
+        for (int32_t k = 0; k < s->K; k++)
+            x += w[k] * s->X_in[(size_t)k * V3 + c];
+        s->X_alt[c] = x;
+    }
+    int rc = s->polisher ? ELSA_OK : elsa_polisher_alloc(ctx, t, &s->polisher);
+    if (!rc)
+        rc = elsa_polish(ctx, s->polisher, s->L, s->X_alt, &s->o.embed.polish, NULL);
+    if (!rc && s->o.align)
+        rc = elsa_rigid_align(ctx, t->V, s->X_alt, Xref, NULL);
+    if (rc)
+        return elsa_error_prefix(ctx, "frame %d (vertex candidate): ", j);
+    r->retried += 4;
+    double rms, mx, edge;
+    int32_t arg, fl = elsa_embed_flipped_faces(t, s->X_alt, Xref);
+    elsa_embed_length_errors(t, s->X_alt, s->L, &rms, &mx, &edge, &arg);
+    if (!(edge < res->rms_rel_edge) || fl > *flipped)
+        return ELSA_OK;
+    r->retried += 4;
+    memcpy(X, s->X_alt, sizeof(double) * V3);
+    elsa_mesh_bending_angles(t, X, beta_out);
+    elsa_mesh_corner_angles(t, s->L, s->theta);
+    res->closure_energy = elsa_closure_energy(t, s->theta, beta_out, NULL);
+    res->rms_rel = rms;
+    res->max_rel = mx;
+    res->rms_rel_edge = edge;
+    res->max_rel_edge = arg;
+    res->polished = 1;
+    *flipped = fl;
+    return ELSA_OK;
+}
+
 /* Embeds frame j into X (aligned to Xref), its output angles into beta_out
  * and its combined input angles into bc_out; warm start from the last
  * embedded frame (beta_a, bc_a) when there is one. */
@@ -320,6 +364,15 @@ static int embed_frame(elsa_context *ctx, elsa_interp *s, int32_t j, const doubl
             memcpy(X, s->X_alt, sizeof(double) * 3 * (size_t)t->V);
             memcpy(beta_out, s->beta, sizeof(double) * (size_t)t->E);
         }
+    }
+    /* Far from the inputs a warm-started sequence can slide, frame by
+     * frame, into a worse branch (horse-01 -> 06 reached max_rel 25% while
+     * the floor stayed under 4%): a poor frame also tries the vertex-
+     * interpolated mesh, polished, and the next frame starts from it. */
+    if (unit < 0 && s->o.embed.retry_threshold > 0 && res.max_rel > s->o.embed.retry_threshold) {
+        rc = vertex_candidate(ctx, s, j, Xref, X, beta_out, &res, &flipped, r);
+        if (rc)
+            return rc;
     }
     r->index = j;
     r->kind = ELSA_FRAME_KEY;

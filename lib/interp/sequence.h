@@ -116,7 +116,11 @@ typedef struct elsa_interp_frame {
     int iterations;         /* key: dihedral steps; else 0 */
     int polished;           /* key or fill: the polish ran */
     int retried;            /* key: 0 no retry, 1 retried with the other guess
-                               and kept the first result, 2 kept the retry's */
+                               and kept the first result, 2 kept the retry's;
+                               +4 when the result missed an edge by more than
+                               embed.retry_threshold and the vertex-
+                               interpolated mesh, polished, was tried, +8 when
+                               that was kept (it fit better, no more flips) */
     double seconds;         /* wall time spent on this frame */
     char warning[320];      /* "" or the first triangle-inequality violation */
 } elsa_interp_frame;

@@ -60,9 +60,42 @@ static void test_bad_weights(void **s)
     elsa_context_free(&ctx);
 }
 
+/* The vertex-space blend aligns every input to the first: a rigidly moved
+ * copy blends to the mesh itself; a moved, stretched copy to the halfway
+ * stretch. */
+static void test_blend_positions(void **state)
+{
+    (void)state;
+    elsa_mesh *m = tu_icosphere(1);
+    const int32_t V = m->V;
+    const size_t n3 = 3 * (size_t)V;
+    double *B = malloc(sizeof(double) * n3), *C = malloc(sizeof(double) * n3);
+    double *out = malloc(sizeof(double) * n3);
+    const double c = cos(1.1), sn = sin(1.1), R[9] = {1, 0, 0, 0, c, -sn, 0, sn, c};
+    const double tr[3] = {2, 3, -1};
+    memcpy(B, m->X, sizeof(double) * n3);
+    elsa_rigid_apply(V, B, R, tr);
+    for (size_t i = 0; i < n3; i++) /* stretched by 1.5 in x, then moved */
+        C[i] = m->X[i] * (i % 3 == 0 ? 1.5 : 1.0);
+    elsa_rigid_apply(V, C, R, tr);
+    const double *X2[2] = {m->X, B}, w2[2] = {0.3, 0.7};
+    assert_int_equal(elsa_interp_blend_positions(NULL, V, 2, X2, w2, out), ELSA_OK);
+    for (size_t i = 0; i < n3; i++)
+        assert_double_equal(out[i], m->X[i], 1e-12);
+    const double *X3[3] = {m->X, B, C}, w3[3] = {0.25, 0.25, 0.5};
+    assert_int_equal(elsa_interp_blend_positions(NULL, V, 3, X3, w3, out), ELSA_OK);
+    for (size_t i = 0; i < n3; i++) /* x: 0.5 x + 0.5 (1.5 x); the stretch is symmetric */
+        assert_double_equal(out[i], m->X[i] * (i % 3 == 0 ? 1.25 : 1.0), 1e-9);
+    free(B);
+    free(C);
+    free(out);
+    elsa_mesh_free(&m);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_blend_positions),
         cmocka_unit_test(test_lengths_and_angles),
         cmocka_unit_test(test_squared_and_extrapolation),
         cmocka_unit_test(test_bad_weights),

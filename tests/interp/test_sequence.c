@@ -406,6 +406,48 @@ static void test_warm_and_key_agree(void **st)
     pair_free(&p);
 }
 
+/* A poor frame also tries the vertex-interpolated mesh, polished (forced
+ * here by a tiny retry threshold): the first in-between fits at least as
+ * well, every report matches its mesh, and the ends are still the inputs. */
+static void test_vertex_candidate(void **st)
+{
+    (void)st;
+    pair p;
+    pair_synth(&p, "arm", 600, 0, 1); /* straight -> LBS bend: not isometric */
+    const int n = 5;
+    const size_t V3 = 3 * (size_t)p.t->V, E = (size_t)p.t->E;
+    double *X0 = malloc(sizeof(double) * V3 * n), *X1 = malloc(sizeof(double) * V3 * n);
+    double *L1 = malloc(sizeof(double) * E * n);
+    elsa_interp_frame r0[5], r1[5];
+    elsa_interp_path *path = NULL;
+    assert_int_equal(elsa_interp_path_linear(NULL, n, 0, 1, &path), ELSA_OK);
+    const double *X[2] = {p.A->X, p.B->X};
+    elsa_interp_options o = elsa_interp_options_default();
+    o.embed.retry_threshold = 0;
+    run(p.t, 2, X, &o, path, X0, NULL, r0);
+    o.embed.retry_threshold = 1e-9;
+    run(p.t, 2, X, &o, path, X1, L1, r1);
+    for (int i = 0; i < n; i++) {
+        int inner = i > 0 && i < n - 1;
+        assert_true(r0[i].retried < 4);
+        assert_int_equal(r1[i].retried >= 4, inner);
+        double rms, mx, edge;
+        elsa_embed_length_errors(p.t, X1 + i * V3, L1 + i * E, &rms, &mx, &edge, NULL);
+        assert_double_equal(mx, r1[i].max_rel, 1e-15);
+        assert_double_equal(edge, r1[i].rms_rel_edge, 1e-15);
+        print_message("frame %d: max_rel %.3g without, %.3g with the candidate (%s)\n", i,
+                      r0[i].max_rel, r1[i].max_rel, r1[i].retried >= 8 ? "kept" : "not kept");
+    }
+    assert_true(r1[1].rms_rel_edge <= r0[1].rms_rel_edge * (1 + 1e-12));
+    assert_true(r1[n - 1].max_rel < 1e-9);
+    assert_true(aligned_rms(p.t->V, X1 + (n - 1) * V3, p.B->X) < 1e-9 * diag(p.t->V, p.B->X));
+    free(X0);
+    free(X1);
+    free(L1);
+    elsa_interp_path_free(&path);
+    pair_free(&p);
+}
+
 /* Vertex mode is exact linear interpolation of the aligned inputs. */
 static void test_vertex_mode(void **st)
 {
@@ -727,7 +769,8 @@ int main(void)
         cmocka_unit_test(test_linear_path),     cmocka_unit_test(test_bilinear),
         cmocka_unit_test(test_spline),          cmocka_unit_test(test_csv),
         cmocka_unit_test(test_clamp),           cmocka_unit_test(test_ends_at_inputs),
-        cmocka_unit_test(test_warm_and_key_agree), cmocka_unit_test(test_vertex_mode),
+        cmocka_unit_test(test_warm_and_key_agree), cmocka_unit_test(test_vertex_candidate),
+        cmocka_unit_test(test_vertex_mode),
         cmocka_unit_test(test_squared),         cmocka_unit_test(test_straddling_pi),
         cmocka_unit_test(test_extrapolation),   cmocka_unit_test(test_loops_embed),
         cmocka_unit_test(test_fault_injection),
