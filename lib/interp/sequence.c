@@ -258,8 +258,9 @@ static void frame_quality(const elsa_interp *s, const double *X, const double *L
 
 /* The second candidate of a poor key frame j: the vertex-interpolated mesh
  * polished to the frame's lengths s->L and aligned to Xref.  Kept in X (and
- * its angles in beta_out, the next frame's warm start) when it fits better
- * per edge without flipping more faces against Xref. */
+ * its angles in beta_out, the next frame's warm start) when it misses no
+ * edge by as much (max_rel: flips against a crumpled previous frame are no
+ * reason to keep the crumple). */
 static int vertex_candidate(elsa_context *ctx, elsa_interp *s, int32_t j, const double *Xref,
                             double *X, double *beta_out, elsa_embed_result *res,
                             int32_t *flipped, elsa_interp_frame *r)
@@ -284,7 +285,7 @@ static int vertex_candidate(elsa_context *ctx, elsa_interp *s, int32_t j, const 
     double rms, mx, edge;
     int32_t arg, fl = elsa_embed_flipped_faces(t, s->X_alt, Xref);
     elsa_embed_length_errors(t, s->X_alt, s->L, &rms, &mx, &edge, &arg);
-    if (!(edge < res->rms_rel_edge) || fl > *flipped)
+    if (!(mx < res->max_rel))
         return ELSA_OK;
     r->retried += 4;
     memcpy(X, s->X_alt, sizeof(double) * V3);

@@ -120,7 +120,7 @@ typedef struct elsa_interp_frame {
                                +4 when the result missed an edge by more than
                                embed.retry_threshold and the vertex-
                                interpolated mesh, polished, was tried, +8 when
-                               that was kept (it fit better, no more flips) */
+                               that was kept (its max_rel was lower) */
     double seconds;         /* wall time spent on this frame */
     char warning[320];      /* "" or the first triangle-inequality violation */
 } elsa_interp_frame;

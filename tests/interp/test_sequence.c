@@ -438,7 +438,7 @@ static void test_vertex_candidate(void **st)
         print_message("frame %d: max_rel %.3g without, %.3g with the candidate (%s)\n", i,
                       r0[i].max_rel, r1[i].max_rel, r1[i].retried >= 8 ? "kept" : "not kept");
     }
-    assert_true(r1[1].rms_rel_edge <= r0[1].rms_rel_edge * (1 + 1e-12));
+    assert_true(r1[1].max_rel <= r0[1].max_rel);
     assert_true(r1[n - 1].max_rel < 1e-9);
     assert_true(aligned_rms(p.t->V, X1 + (n - 1) * V3, p.B->X) < 1e-9 * diag(p.t->V, p.B->X));
     free(X0);
