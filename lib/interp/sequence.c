@@ -274,9 +274,13 @@ static int vertex_candidate(elsa_context *ctx, elsa_interp *s, int32_t j, const 
             x += w[k] * s->X_in[(size_t)k * V3 + c];
         s->X_alt[c] = x;
     }
+    /* twice the embedder's polish steps: the blend starts far from the
+     * frame's lengths (the floor took 100 steps on the horse) */
+    elsa_polish_options po = s->o.embed.polish;
+    po.max_iterations *= 2;
     int rc = s->polisher ? ELSA_OK : elsa_polisher_alloc(ctx, t, &s->polisher);
     if (!rc)
-        rc = elsa_polish(ctx, s->polisher, s->L, s->X_alt, &s->o.embed.polish, NULL);
+        rc = elsa_polish(ctx, s->polisher, s->L, s->X_alt, &po, NULL);
     if (!rc && s->o.align)
         rc = elsa_rigid_align(ctx, t->V, s->X_alt, Xref, NULL);
     if (rc)
@@ -421,6 +425,18 @@ static int fill_frame(elsa_context *ctx, elsa_interp *s, int32_t i, double *X,
                 rc = elsa_polish(ctx, s->polisher, s->L, X, &s->o.embed.polish, NULL);
             r->polished = !rc;
         }
+    }
+    /* a fill frame still far off tries the vertex candidate as key frames do */
+    if (!rc && s->o.polish_fill && s->o.embed.retry_threshold > 0) {
+        elsa_embed_result fr;
+        memset(&fr, 0, sizeof fr);
+        elsa_embed_length_errors(t, X, s->L, &fr.rms_rel, &fr.max_rel, &fr.rms_rel_edge,
+                                 &fr.max_rel_edge);
+        int32_t fl = elsa_embed_flipped_faces(t, X, s->X_prev);
+        if (fr.max_rel > s->o.embed.retry_threshold)
+            rc = vertex_candidate(ctx, s, i, s->X_prev, X, s->beta, &fr, &fl, r);
+        if (rc)
+            return rc;
     }
     if (!rc && s->o.align)
         rc = elsa_rigid_align(ctx, t->V, X, s->X_prev, &r->align_rms);

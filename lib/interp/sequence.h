@@ -115,7 +115,7 @@ typedef struct elsa_interp_frame {
     int stop;               /* key: enum elsa_stop_reason; else -1 */
     int iterations;         /* key: dihedral steps; else 0 */
     int polished;           /* key or fill: the polish ran */
-    int retried;            /* key: 0 no retry, 1 retried with the other guess
+    int retried;            /* key (fill: only the +4/+8): 0 no retry, 1 retried with the other guess
                                and kept the first result, 2 kept the retry's;
                                +4 when the result missed an edge by more than
                                embed.retry_threshold and the vertex-
