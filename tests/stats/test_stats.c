@@ -558,6 +558,21 @@ static void test_validity(void **state)
 }
 
 /* The expression change on synthetic faces points along the true one. */
+/* Commits the store being written, reopens it for reading and computes
+ * its neutral -> happy change (eo is set to that). */
+static elsa_stats_expression *commit_and_express(elsa_context *ctx, elsa_store **s,
+                                                 const char *path,
+                                                 elsa_stats_expression_options *eo)
+{
+    assert_int_equal(elsa_store_commit(ctx, s), ELSA_OK);
+    assert_int_equal(elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, s), ELSA_OK);
+    eo->from = "neutral";
+    eo->to = "happy";
+    elsa_stats_expression *x = NULL;
+    assert_int_equal(elsa_stats_expression_run(ctx, *s, eo, &x), ELSA_OK);
+    return x;
+}
+
 static void test_expression_faces(void **state)
 {
     (void)state;
@@ -588,13 +603,8 @@ static void test_expression_faces(void **state)
                              ELSA_OK);
         row++;
     }
-    assert_int_equal(elsa_store_commit(ctx, &s), ELSA_OK);
-    assert_int_equal(elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s), ELSA_OK);
     elsa_stats_expression_options eo = elsa_stats_expression_options_default();
-    eo.from = "neutral";
-    eo.to = "happy";
-    elsa_stats_expression *x = NULL;
-    assert_int_equal(elsa_stats_expression_run(ctx, s, &eo, &x), ELSA_OK);
+    elsa_stats_expression *x = commit_and_express(ctx, &s, path, &eo);
     assert_int_equal(x->n_pairs, 5);
     assert_int_equal(x->n_skipped, 1);
     assert_string_equal(x->skipped[0], "s0004");
@@ -683,13 +693,8 @@ static void test_expression_reference(void **state)
         assert_int_equal(elsa_store_label_set(ctx, s, "subject", k, subj[k]), ELSA_OK);
         assert_int_equal(elsa_store_label_set(ctx, s, "expression", k, expr[k]), ELSA_OK);
     }
-    assert_int_equal(elsa_store_commit(ctx, &s), ELSA_OK);
-    assert_int_equal(elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s), ELSA_OK);
     elsa_stats_expression_options eo = elsa_stats_expression_options_default();
-    eo.from = "neutral";
-    eo.to = "happy";
-    elsa_stats_expression *x = NULL;
-    assert_int_equal(elsa_stats_expression_run(ctx, s, &eo, &x), ELSA_OK);
+    elsa_stats_expression *x = commit_and_express(ctx, &s, path, &eo);
     assert_int_equal(x->n_pairs, 2);
     double *Y = malloc(sizeof(double) * 3 * V);
     const int64_t base[3] = {-1, 2, 2};
