@@ -60,13 +60,13 @@ int elsa_spd_alloc(elsa_context *ctx, int32_t n, const int32_t *colptr, const in
     s->cm.nmethods = 1;
     s->cm.method[0].ordering = n >= ELSA_SPD_METIS_SIZE ? CHOLMOD_METIS : CHOLMOD_AMD;
     s->cm.postorder = 1;
+    /* LL' also for simplicial factors: an LDL' of an indefinite matrix
+     * "succeeds", and callers rely on ELSA_ENUMERIC to raise their shift */
+    s->cm.final_ll = 1;
     /* Coarser supernodes than CHOLMOD's {4, 16, 48}: every supernode costs
      * an OpenMP region (serial_begin) and small BLAS calls; measured on the
      * dihedral systems: a 58k-vertex solve 13.3 -> 9.0 s, 30 frames of a
      * 10k sequence 18.2 -> 12.3 s, with the same iterates. */
-    /* LL' also for simplicial factors: an LDL' of an indefinite matrix
-     * "succeeds", and callers rely on ELSA_ENUMERIC to raise their shift */
-    s->cm.final_ll = 1;
     s->cm.nrelax[0] = 16;
     s->cm.nrelax[1] = 64;
     s->cm.nrelax[2] = 256;
