@@ -14,7 +14,10 @@
  * vertex merged into one root: a breadth-first tree T of interior edges over
  * the interior vertices plus that root, a breadth-first tree C of the faces
  * over interior edges not in T; each interior edge in neither closes one
- * loop through C.  Topology only: built once per topology.
+ * loop through C.  Topology only: built once per topology.  Cost: a loop
+ * of m edges couples all m bending angles, an m x m dense block in the
+ * solve's J^T J (the ICT face: 3 loops of a few hundred faces); a scan with
+ * hundreds of small holes would pay for each.
  *
  * Face layouts are those of embed/reconstruct.h (first vertex at the origin,
  * first side along +x).  Crossing interior edge e = (a, b) from face f to
