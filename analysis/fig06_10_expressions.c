@@ -321,23 +321,18 @@ int main(int argc, char **argv)
                 "`elsa synth ict` does (%d subjects, V 11,248).\n\n", SUBJECTS, SUBJECTS);
     elsa_synth_set *set = NULL;
     char model[4096], src[4400];
-    elsa_synth_faces_options fo = elsa_synth_faces_options_default();
-    fo.subjects = SUBJECTS;
-    fo.vertices = 5000;
-    if (elsa_synth_faces(f.ctx, &fo, &set))
-        return fig_done(&f, fig_fail(&f, "faces"));
+    code = fig_faces(&f, 0, SUBJECTS, model, sizeof model, &set);
+    if (code)
+        return fig_done(&f, code);
     snprintf(src, sizeof src, "synthetic faces (`elsa synth faces`), %d subjects", SUBJECTS);
     code = run_faces(&f, set, "synth", src, md);
     elsa_synth_set_free(&set);
     if (code)
         return fig_done(&f, code);
-    if (fig_data(model, sizeof model, "ict-face/neutral.obj")) {
-        fig_data(model, sizeof model, "ict-face");
-        elsa_synth_ict_options io = elsa_synth_ict_options_default();
-        io.model = model;
-        io.subjects = SUBJECTS;
-        if (elsa_synth_ict(f.ctx, &io, &set))
-            return fig_done(&f, fig_fail(&f, "ict"));
+    code = fig_faces(&f, 1, SUBJECTS, model, sizeof model, &set);
+    if (code > 0)
+        return fig_done(&f, code);
+    if (code == 0) {
         snprintf(src, sizeof src, "ICT face model (%s), %d subjects composed as `elsa synth "
                                   "ict` does", model, SUBJECTS);
         code = run_faces(&f, set, "ict", src, md);

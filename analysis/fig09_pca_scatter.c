@@ -36,22 +36,17 @@ int main(int argc, char **argv)
         return code;
     elsa_synth_set *set = NULL;
     char model[4096], src[4400];
-    if (fig_data(model, sizeof model, "ict-face/neutral.obj")) {
-        fig_data(model, sizeof model, "ict-face");
-        elsa_synth_ict_options io = elsa_synth_ict_options_default();
-        io.model = model;
-        io.subjects = SUBJECTS;
-        if (elsa_synth_ict(f.ctx, &io, &set))
-            return fig_done(&f, fig_fail(&f, "ict"));
+    code = fig_faces(&f, 1, SUBJECTS, model, sizeof model, &set);
+    if (code > 0)
+        return fig_done(&f, code);
+    if (code == 0) {
         snprintf(src, sizeof src, "ICT face model (%s): %d subjects x (neutral, happy, angry), "
                                   "intensities U[0.5, 1]", model, SUBJECTS);
     } else {
         printf("fig09_pca_scatter: %s absent (set ELSA_DATA): using synthetic faces\n", model);
-        elsa_synth_faces_options fo = elsa_synth_faces_options_default();
-        fo.subjects = SUBJECTS;
-        fo.vertices = 5000;
-        if (elsa_synth_faces(f.ctx, &fo, &set))
-            return fig_done(&f, fig_fail(&f, "faces"));
+        code = fig_faces(&f, 0, SUBJECTS, model, sizeof model, &set);
+        if (code)
+            return fig_done(&f, code);
         snprintf(src, sizeof src, "synthetic faces (`elsa synth faces`): %d subjects x "
                                   "(neutral, happy, angry)", SUBJECTS);
     }

@@ -74,6 +74,25 @@ int fig_data(char *buf, size_t size, const char *sub)
     return stat(buf, &st) == 0;
 }
 
+int fig_faces(fig *f, int ict, int subjects, char *model, size_t size, elsa_synth_set **set)
+{
+    *set = NULL;
+    int have = fig_data(model, size, "ict-face/neutral.obj");
+    fig_data(model, size, "ict-face");
+    if (ict && !have)
+        return -1;
+    if (ict) {
+        elsa_synth_ict_options io = elsa_synth_ict_options_default();
+        io.model = model;
+        io.subjects = subjects;
+        return elsa_synth_ict(f->ctx, &io, set) ? fig_fail(f, "ict") : 0;
+    }
+    elsa_synth_faces_options fo = elsa_synth_faces_options_default();
+    fo.subjects = subjects;
+    fo.vertices = 5000;
+    return elsa_synth_faces(f->ctx, &fo, set) ? fig_fail(f, "faces") : 0;
+}
+
 elsa_mesh *fig_mesh(const elsa_topology *t, const double *X)
 {
     elsa_mesh *m = NULL;

@@ -16,6 +16,7 @@
 #include <stdio.h>
 
 #include "elsa.h"
+#include "synth.h"
 
 typedef struct fig {
     const char *prog;   /* program name for messages */
@@ -43,6 +44,13 @@ FILE *fig_open(const fig *f, const char *name);
 
 /* buf = <data root>/sub.  Returns 1 when that file or folder exists. */
 int fig_data(char *buf, size_t size, const char *sub);
+
+/* The faces of the face experiments, subjects x (neutral, happy, angry):
+ * with ict = 1 the ICT face model's subjects composed from <data>/ict-face
+ * (as `elsa synth ict`), else synthetic faces of 5,000 vertices.  model
+ * (size bytes) receives the ICT folder.  Returns 0 with *set made, -1 when
+ * the ICT model is absent (*set NULL), else fig_fail's exit status. */
+int fig_faces(fig *f, int ict, int subjects, char *model, size_t size, elsa_synth_set **set);
 
 /* A new mesh with the faces of topology t and positions X (V x 3, copied);
  * NULL when out of memory. */
