@@ -256,6 +256,18 @@ static void frame_quality(const elsa_interp *s, const double *X, const double *L
     r->volume = frame_volume(s, X);
 }
 
+/* X = sum_k w_k X_k of the inputs (aligned to input 0 at alloc). */
+static void blend_inputs(const elsa_interp *s, const double *w, double *X)
+{
+    const size_t V3 = 3 * (size_t)s->t->V;
+    for (size_t c = 0; c < V3; c++) {
+        double x = 0;
+        for (int32_t k = 0; k < s->K; k++)
+            x += w[k] * s->X_in[(size_t)k * V3 + c];
+        X[c] = x;
+    }
+}
+
 /* The second candidate of a poor key frame j: the vertex-interpolated mesh
  * polished to the frame's lengths s->L and aligned to Xref.  Kept in X (and
  * its angles in beta_out, the next frame's warm start) when it misses no
@@ -267,13 +279,7 @@ static int vertex_candidate(elsa_context *ctx, elsa_interp *s, int32_t j, const 
 {
     const elsa_topology *t = s->t;
     const size_t V3 = 3 * (size_t)t->V;
-    const double *w = frame_weights(s, j);
-    for (size_t c = 0; c < V3; c++) {
-        double x = 0;
-        for (int32_t k = 0; k < s->K; k++)
-            x += w[k] * s->X_in[(size_t)k * V3 + c];
-        s->X_alt[c] = x;
-    }
+    blend_inputs(s, frame_weights(s, j), s->X_alt);
     /* twice the embedder's polish steps: the blend starts far from the
      * frame's lengths (the floor took 100 steps on the horse) */
     elsa_polish_options po = s->o.embed.polish;
@@ -432,7 +438,7 @@ static int fill_frame(elsa_context *ctx, elsa_interp *s, int32_t i, double *X,
         memset(&fr, 0, sizeof fr);
         elsa_embed_length_errors(t, X, s->L, &fr.rms_rel, &fr.max_rel, &fr.rms_rel_edge,
                                  &fr.max_rel_edge);
-        int32_t fl = elsa_embed_flipped_faces(t, X, s->X_prev);
+        int32_t fl = 0; /* r->flipped is measured below, after the choice */
         if (fr.max_rel > s->o.embed.retry_threshold)
             rc = vertex_candidate(ctx, s, i, s->X_prev, X, s->beta, &fr, &fl, r);
         if (rc)
@@ -469,13 +475,7 @@ static int vertex_frame(elsa_context *ctx, elsa_interp *s, int32_t i, double *X,
     int rc = elsa_interp_targets(ctx, s, w, s->L, NULL, r);
     if (rc)
         return elsa_error_prefix(ctx, "frame %d: ", i);
-    const size_t V3 = 3 * (size_t)t->V;
-    for (size_t c = 0; c < V3; c++) {
-        double x = 0;
-        for (int32_t k = 0; k < s->K; k++)
-            x += w[k] * s->X_in[(size_t)k * V3 + c];
-        X[c] = x;
-    }
+    blend_inputs(s, w, X);
     r->index = i;
     r->kind = ELSA_FRAME_VERTEX;
     elsa_mesh_corner_angles(t, s->L, s->theta);
