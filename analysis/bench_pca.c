@@ -10,10 +10,11 @@
  * The store is written directly through the store API (no mesh files) in
  * $TMPDIR (or /tmp) and removed afterwards.  For each case it prints the
  * time and GFLOP/s of the Gram step, the whole PCA from the store (read +
- * Gram + eigen + modes; and with the bending regression), the bare in-memory
+ * Gram + eigen + modes; through the spill file as deflated stores do; and
+ * with the bending regression), the bare in-memory
  * dsyrk + dsyevr, and the peak resident memory of the PCA above the baseline
  * (getrusage), against the targets: within 1.5x the bare time, peak under
- * 2 (N^2 + k E) doubles plus a chunk. */
+ * 2 (N^2 + k E) doubles plus a chunk.  Each case runs in its own process. */
 #include <cblas.h>
 #include <lapacke.h>
 #include <math.h>
@@ -21,6 +22,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "synth.h"
@@ -125,6 +127,17 @@ static int run_case(const char *kind, int rows, int modes, int vertices)
            p->gram_flops / p->seconds_gram * 1e-9, p->seconds_eigen, p->seconds_modes);
     double compute = p->seconds_gram + p->seconds_eigen;
     elsa_stats_pca_free(&p);
+    /* 1b. the same through the spill file (the path of deflated stores) */
+    o.data.direct = 0;
+    ta = elsa_now();
+    if (elsa_stats_pca_run(ctx, s, sel, &o, &p))
+        return die(ctx, "pca (spill)");
+    double t_spill = elsa_now() - ta;
+    printf("elsa pca through the spill file (deflated stores): %.3fs = read %.3fs + gram %.3fs + "
+           "modes %.3fs; direct reads are %.2fx faster\n", t_spill, p->seconds_read,
+           p->seconds_gram, p->seconds_modes, t_spill / t_pca);
+    elsa_stats_pca_free(&p);
+    o.data.direct = 1;
     /* 2. with the bending regression (one more pass over the angles) */
     o.bending = 1;
     ta = elsa_now();
@@ -204,15 +217,27 @@ int main(int argc, char **argv)
                         "[vertices]\n");
         return 1;
     }
-    /* warm BLAS up (thread pool, buffers) so neither side pays it */
-    double a[64 * 64], c[64 * 64];
-    for (int i = 0; i < 64 * 64; i++)
-        a[i] = 1.0 / (1 + i);
-    cblas_dsyrk(CblasRowMajor, CblasLower, CblasNoTrans, 64, 64, 1.0, a, 64, 0.0, c, 64);
     int rc = 0;
-    if (!strcmp(which, "ict") || !strcmp(which, "both"))
-        rc |= run_case("ict", rows, modes, vertices);
-    if (!strcmp(which, "faces") || !strcmp(which, "both"))
-        rc |= run_case("faces", rows, modes, vertices);
+    const char *cases[2] = {"ict", "faces"};
+    for (int k = 0; k < 2; k++) {
+        if (strcmp(which, cases[k]) && strcmp(which, "both"))
+            continue;
+        /* each case in its own process: the peak memory is that case's own */
+        fflush(stdout);
+        pid_t pid = fork();
+        if (pid == 0) {
+            /* warm BLAS up (thread pool, buffers) so neither side pays it */
+            double a[64 * 64], c[64 * 64];
+            for (int i = 0; i < 64 * 64; i++)
+                a[i] = 1.0 / (1 + i);
+            cblas_dsyrk(CblasRowMajor, CblasLower, CblasNoTrans, 64, 64, 1.0, a, 64, 0.0, c, 64);
+            int r = run_case(cases[k], rows, modes, vertices);
+            fflush(stdout);
+            _exit(r);
+        }
+        int st = 0;
+        if (pid < 0 || waitpid(pid, &st, 0) < 0 || !WIFEXITED(st) || WEXITSTATUS(st))
+            rc = 1;
+    }
     return rc;
 }

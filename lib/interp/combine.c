@@ -8,6 +8,10 @@
 
 double elsa_interp_unwrap(double a, double ref)
 {
+    /* the common case exactly (and without remainder(): 13% of a PCA's
+     * bending pass) */
+    if (fabs(a - ref) <= M_PI)
+        return a;
     return ref + remainder(a - ref, 2 * M_PI);
 }
 

@@ -1,6 +1,8 @@
 /* elsa stats: the selected rows, spilled once, and their centred Gram matrix. */
 #include "stats/data.h"
 
+#include "core/file.h"
+
 #include <cblas.h>
 #include <errno.h>
 #include <math.h>
@@ -16,7 +18,8 @@ struct elsa_stats_data {
     int64_t *rows;
     double *mean;
     double *scale;
-    int fd;                /* the spill: n x E doubles, row-major; unlinked */
+    int fd;                /* the spill: n x E doubles, row-major; unlinked (-1: direct) */
+    elsa_store_stripes *direct; /* or the rows read straight from the store file */
     int32_t stripe_cols;
     double seconds_read;
 };
@@ -27,6 +30,7 @@ elsa_stats_data_options elsa_stats_data_options_default(void)
     memset(&o, 0, sizeof o);
     o.block_bytes = (int64_t)4 << 20;
     o.stripe_bytes = (int64_t)8 << 20;
+    o.direct = 1;
     return o;
 }
 
@@ -36,6 +40,7 @@ void elsa_stats_data_free(elsa_stats_data **d)
         return;
     if ((*d)->fd >= 0)
         close((*d)->fd);
+    elsa_store_stripes_free(&(*d)->direct);
     elsa_free((*d)->rows);
     elsa_free((*d)->mean);
     elsa_free((*d)->scale);
@@ -51,42 +56,17 @@ const int64_t *elsa_stats_data_rows(const elsa_stats_data *d) { return d->rows; 
 int elsa_stats_data_scale_normalised(const elsa_stats_data *d) { return d->scale_normalise; }
 int32_t elsa_stats_data_stripe_width(const elsa_stats_data *d) { return d->stripe_cols; }
 double elsa_stats_data_seconds_read(const elsa_stats_data *d) { return d->seconds_read; }
+int elsa_stats_data_direct(const elsa_stats_data *d) { return d->direct != NULL; }
 
-static int full_pwrite(int fd, const void *buf, size_t len, off_t off)
+static int spill_error(elsa_context *ctx, const char *what)
 {
-    const char *p = buf;
-    while (len) {
-        ssize_t w = pwrite(fd, p, len, off);
-        if (w < 0 && errno == EINTR)
-            continue;
-        if (w <= 0)
-            return -1;
-        p += w;
-        len -= (size_t)w;
-        off += w;
-    }
-    return 0;
+    return elsa_error(ctx, ELSA_EIO, "cannot %s the spill file: %s", what,
+                      errno ? strerror(errno) : "end of file");
 }
 
-static int full_pread(int fd, void *buf, size_t len, off_t off)
-{
-    char *p = buf;
-    while (len) {
-        ssize_t r = pread(fd, p, len, off);
-        if (r < 0 && errno == EINTR)
-            continue;
-        if (r <= 0)
-            return -1;
-        p += r;
-        len -= (size_t)r;
-        off += r;
-    }
-    return 0;
-}
-
-/* A new data object with its spill file open (unlinked at once). */
+/* A new data object, with its spill file open (unlinked at once) when spill. */
 static int data_begin(elsa_context *ctx, int64_t n, int32_t E,
-                      const elsa_stats_data_options *opts, elsa_stats_data **out)
+                      const elsa_stats_data_options *opts, int spill, elsa_stats_data **out)
 {
     if (n < 1 || E < 1)
         return elsa_error(ctx, ELSA_EINPUT, "no data: %lld rows of %d lengths", (long long)n, E);
@@ -111,6 +91,10 @@ static int data_begin(elsa_context *ctx, int64_t n, int32_t E,
     if (w > E)
         w = E;
     d->stripe_cols = (int32_t)w;
+    if (!spill) {
+        *out = d;
+        return ELSA_OK;
+    }
     const char *dir = opts->spill_dir;
     if (!dir || !dir[0])
         dir = getenv("TMPDIR");
@@ -133,7 +117,8 @@ static int data_begin(elsa_context *ctx, int64_t n, int32_t E,
     return ELSA_OK;
 }
 
-/* Scales, checks and sums a block of rows, then appends it to the spill. */
+/* Scales, checks and sums a block of rows, then appends it to the spill (if
+ * any). */
 static int data_put(elsa_context *ctx, elsa_stats_data *d, int64_t i0, int64_t count,
                     double *X, double *sum, const char *where)
 {
@@ -154,9 +139,9 @@ static int data_put(elsa_context *ctx, elsa_stats_data *d, int64_t i0, int64_t c
         for (int32_t e = 0; e < E; e++)
             sum[e] += x[e];
     }
-    if (full_pwrite(d->fd, X, sizeof(double) * (size_t)(count * E),
-                    (off_t)(i0 * E) * (off_t)sizeof(double)))
-        return elsa_error(ctx, ELSA_EIO, "cannot write the spill file: %s", strerror(errno));
+    if (d->fd >= 0 && elsa_file_pwrite_full(d->fd, X, sizeof(double) * (size_t)(count * E),
+                                            i0 * E * (int64_t)sizeof(double)))
+        return spill_error(ctx, "write");
     return ELSA_OK;
 }
 
@@ -168,10 +153,20 @@ int elsa_stats_data_load(elsa_context *ctx, const elsa_store *s, const elsa_stat
         opts = &dflt;
     const double t0 = elsa_now();
     const int32_t E = elsa_store_E(s);
+    elsa_store_stripes *direct = NULL;
+    /* a deflated store's rows are not plain bytes: the spill it is */
+    if (opts->direct && sel->n > 0 && elsa_store_stripes_plain(s, ELSA_STORE_LENGTHS)) {
+        int st = elsa_store_stripes_alloc(ctx, s, ELSA_STORE_LENGTHS, sel->rows, sel->n, &direct);
+        if (st)
+            return st;
+    }
     elsa_stats_data *d = NULL;
-    int rc = data_begin(ctx, sel->n, E, opts, &d);
-    if (rc)
+    int rc = data_begin(ctx, sel->n, E, opts, !direct, &d);
+    if (rc) {
+        elsa_store_stripes_free(&direct);
         return rc;
+    }
+    d->direct = direct;
     memcpy(d->rows, sel->rows, sizeof(int64_t) * (size_t)sel->n);
     int64_t bb = opts->block_bytes > 0 ? opts->block_bytes : (int64_t)4 << 20;
     int64_t b = bb / (8 * (int64_t)E);
@@ -216,7 +211,7 @@ int elsa_stats_data_from_matrix(elsa_context *ctx, int64_t n, int32_t E, const d
         opts = &dflt;
     const double t0 = elsa_now();
     elsa_stats_data *d = NULL;
-    int rc = data_begin(ctx, n, E, opts, &d);
+    int rc = data_begin(ctx, n, E, opts, 1, &d);
     if (rc)
         return rc;
     for (int64_t i = 0; i < n; i++)
@@ -242,15 +237,33 @@ int elsa_stats_data_from_matrix(elsa_context *ctx, int64_t n, int32_t E, const d
     return ELSA_OK;
 }
 
+/* Rows i0.. x columns c0.. straight from the store, scaled as data_put scales
+ * them on the way to the spill (the same division: identical values). */
+static int block_direct(elsa_context *ctx, const elsa_stats_data *d, int64_t i0, int64_t count,
+                        int32_t c0, int32_t w, double *out)
+{
+    int rc = elsa_store_stripes_read(ctx, d->direct, i0, count, c0, w, out);
+    if (rc || !d->scale_normalise)
+        return rc;
+    for (int64_t i = 0; i < count; i++) {
+        double *x = out + i * w, total = d->scale[i0 + i];
+        for (int32_t j = 0; j < w; j++)
+            x[j] /= total;
+    }
+    return ELSA_OK;
+}
+
 int elsa_stats_data_read_rows(elsa_context *ctx, const elsa_stats_data *d, int64_t i0,
                               int64_t count, double *out)
 {
     if (i0 < 0 || count < 0 || i0 + count > d->n)
         return elsa_error(ctx, ELSA_EUSAGE, "rows %lld..%lld out of range (n = %lld)",
                           (long long)i0, (long long)(i0 + count - 1), (long long)d->n);
-    if (full_pread(d->fd, out, sizeof(double) * (size_t)(count * d->E),
-                   (off_t)(i0 * d->E) * (off_t)sizeof(double)))
-        return elsa_error(ctx, ELSA_EIO, "cannot read the spill file: %s", strerror(errno));
+    if (d->direct)
+        return block_direct(ctx, d, i0, count, 0, d->E, out);
+    if (elsa_file_pread_full(d->fd, out, sizeof(double) * (size_t)(count * d->E),
+                             i0 * d->E * (int64_t)sizeof(double)))
+        return spill_error(ctx, "read");
     return ELSA_OK;
 }
 
@@ -260,16 +273,16 @@ int elsa_stats_data_read_stripe(elsa_context *ctx, const elsa_stats_data *d, int
     if (c0 < 0 || w < 1 || (int64_t)c0 + w > d->E)
         return elsa_error(ctx, ELSA_EUSAGE, "columns %d..%d out of range (E = %d)", c0,
                           c0 + w - 1, d->E);
-    if (w == d->E) {
-        int rc = elsa_stats_data_read_rows(ctx, d, 0, d->n, out);
+    if (d->direct || w == d->E) {
+        int rc = d->direct ? block_direct(ctx, d, 0, d->n, c0, w, out)
+                           : elsa_stats_data_read_rows(ctx, d, 0, d->n, out);
         if (rc)
             return rc;
     } else {
         for (int64_t i = 0; i < d->n; i++)
-            if (full_pread(d->fd, out + i * w, sizeof(double) * (size_t)w,
-                           (off_t)(i * d->E + c0) * (off_t)sizeof(double)))
-                return elsa_error(ctx, ELSA_EIO, "cannot read the spill file: %s",
-                                  strerror(errno));
+            if (elsa_file_pread_full(d->fd, out + i * w, sizeof(double) * (size_t)w,
+                                     (i * d->E + c0) * (int64_t)sizeof(double)))
+                return spill_error(ctx, "read");
     }
     const double *m = d->mean + c0;
     for (int64_t i = 0; i < d->n; i++) {

@@ -17,6 +17,14 @@
  * Memory: G (n^2 doubles) + one stripe + one block of rows + the mean;
  * never the n x E matrix (the spill lives in the file system: n E doubles
  * of disk or page cache, released when the data object is freed).
+ *
+ * Direct mode (the default, whenever the store keeps its lengths as plain
+ * bytes, i.e. was not made with --deflate): no spill at all.  The first
+ * pass still reads every row through HDF5, which verifies its checksum, and
+ * checks and sums it; later stripes and rows are read straight from the
+ * store file (elsa_store_stripes), scaled on the way.  The values are the
+ * same bit for bit as through the spill; on a 600 x 174,306 store it saved
+ * the spill's 837 MB write and half the read time.
  */
 #ifndef ELSA_STATS_DATA_H
 #define ELSA_STATS_DATA_H
@@ -33,6 +41,8 @@ typedef struct elsa_stats_data_options {
     int64_t block_bytes;   /* rows read per HDF5 call, in bytes (default 4 MiB) */
     int64_t stripe_bytes;  /* bytes of one n x w stripe (default 8 MiB) */
     const char *spill_dir; /* folder of the spill file (default $TMPDIR, else /tmp) */
+    int direct;            /* read stripes straight from the store when its lengths
+                              are plain bytes (default 1); 0: always spill */
 } elsa_stats_data_options;
 
 ELSA_API elsa_stats_data_options elsa_stats_data_options_default(void);
@@ -42,7 +52,8 @@ typedef struct elsa_stats_data elsa_stats_data;
 /* Reads the selected rows of the lengths matrix of s.  opts may be NULL.
  * Errors: ELSA_EINPUT a length that is not positive and finite (naming row
  * and edge), ELSA_EIO the spill file, the store's own read errors,
- * ELSA_ENOMEM. */
+ * ELSA_ENOMEM.  Direct mode (above) reads s later: keep s open while the
+ * data object is used. */
 ELSA_API int elsa_stats_data_load(elsa_context *ctx, const elsa_store *s,
                                   const elsa_stats_selection *sel,
                                   const elsa_stats_data_options *opts, elsa_stats_data **out);
@@ -85,6 +96,9 @@ ELSA_API int elsa_stats_data_gram(elsa_context *ctx, const elsa_stats_data *d, d
 
 /* Seconds spent reading the store (and writing the spill) at load. */
 ELSA_API double elsa_stats_data_seconds_read(const elsa_stats_data *d);
+
+/* 1 when stripes and rows come straight from the store file (no spill). */
+ELSA_API int elsa_stats_data_direct(const elsa_stats_data *d);
 
 #ifdef __cplusplus
 }

@@ -8,8 +8,47 @@
 #include "interp/combine.h"
 #include "stats/stats_internal.h"
 
+/* Row u unwrapped to ref in place (0 where ref is NaN: a boundary edge). */
+static void unwrap_row(int32_t w, const double *ref, double *u)
+{
+    for (int32_t e = 0; e < w; e++)
+        u[e] = isnan(ref[e]) ? 0 : elsa_interp_unwrap(u[e], ref[e]);
+}
+
+/* B += U^T W over column stripes read straight from the store (one dgemm per
+ * stripe with the n rows as inner dimension: accumulating B over blocks of
+ * a few rows instead streams the E x k matrix B through memory once per
+ * block, 2.3 s of the 600 x 174k pass).  ELSA_EUSAGE when the bending matrix
+ * is not plain bytes (deflated). */
+static int bending_stripes(elsa_context *ctx, const elsa_store *s, const int64_t *rows,
+                           int64_t n, const double *ref, const double *W, int32_t k,
+                           int64_t stripe_bytes, double *B)
+{
+    const int32_t E = elsa_store_E(s);
+    elsa_store_stripes *st = NULL;
+    int rc = elsa_store_stripes_alloc(ctx, s, ELSA_STORE_BENDING, rows, n, &st);
+    if (rc)
+        return rc;
+    int64_t w = (stripe_bytes > 0 ? stripe_bytes : (int64_t)8 << 20) / (8 * n);
+    w = w < 256 ? 256 : w > E ? E : w;
+    double *U = elsa_malloc(ctx, (size_t)(n * w), sizeof *U);
+    rc = U ? ELSA_OK : ELSA_ENOMEM;
+    for (int32_t c0 = 0; c0 < E && !rc; c0 += (int32_t)w) {
+        int32_t wc = E - c0 < w ? E - c0 : (int32_t)w;
+        rc = elsa_store_stripes_read(ctx, st, 0, n, c0, wc, U);
+        for (int64_t i = 0; i < n && !rc; i++)
+            unwrap_row(wc, ref + c0, U + i * wc);
+        if (!rc)
+            cblas_dgemm(CblasRowMajor, CblasTrans, CblasNoTrans, wc, k, (int)n, 1.0, U, wc, W, k,
+                        0.0, B + (int64_t)c0 * k, k);
+    }
+    elsa_free(U);
+    elsa_store_stripes_free(&st);
+    return rc;
+}
+
 int stats_bending_pass(elsa_context *ctx, const elsa_store *s, const int64_t *rows, int64_t n,
-                       const double *W, int32_t k, double *mean, double *B)
+                       const double *W, int32_t k, int64_t stripe_bytes, double *mean, double *B)
 {
     const int32_t E = elsa_store_E(s);
     int64_t b = ((int64_t)4 << 20) / (8 * (int64_t)E);
@@ -23,10 +62,15 @@ int stats_bending_pass(elsa_context *ctx, const elsa_store *s, const int64_t *ro
     int rc = U && ref && (!W || wsum) ? ELSA_OK : ELSA_ENOMEM;
     if (!rc)
         rc = elsa_store_row(ctx, s, ELSA_STORE_BENDING, rows[0], ref);
+    /* the rows once through HDF5 (checksums verified) for the mean; B from
+     * stripes afterwards, or here, block by block, for a deflated store */
+    int by_rows = 0;
     if (!rc) {
         memset(mean, 0, sizeof(double) * (size_t)E);
-        if (W)
+        if (W) {
             memset(B, 0, sizeof(double) * (size_t)E * (size_t)k);
+            by_rows = !elsa_store_stripes_plain(s, ELSA_STORE_BENDING);
+        }
     }
     for (int64_t i = 0; i < n && !rc;) {
         int64_t cnt = 1;
@@ -37,20 +81,18 @@ int stats_bending_pass(elsa_context *ctx, const elsa_store *s, const int64_t *ro
             break;
         for (int64_t r = 0; r < cnt; r++) {
             double *u = U + r * E;
-            for (int32_t e = 0; e < E; e++) {
-                if (isnan(ref[e])) {
-                    u[e] = 0; /* boundary edge: no angle */
-                    continue;
-                }
-                u[e] = elsa_interp_unwrap(u[e], ref[e]);
+            unwrap_row(E, ref, u);
+            for (int32_t e = 0; e < E; e++)
                 mean[e] += u[e];
-            }
         }
-        if (W)
+        if (by_rows)
             cblas_dgemm(CblasRowMajor, CblasTrans, CblasNoTrans, E, k, (int)cnt, 1.0, U, E,
                         W + i * k, k, 1.0, B, k);
         i += cnt;
     }
+    elsa_free(U);
+    if (!rc && W && !by_rows)
+        rc = bending_stripes(ctx, s, rows, n, ref, W, k, stripe_bytes, B);
     if (!rc) {
         for (int32_t e = 0; e < E; e++)
             mean[e] /= (double)n;
@@ -69,7 +111,6 @@ int stats_bending_pass(elsa_context *ctx, const elsa_store *s, const int64_t *ro
         for (int32_t e = 0; e < E; e++)
             mean[e] = isnan(ref[e]) ? NAN : elsa_interp_unwrap(mean[e], 0.0);
     }
-    elsa_free(U);
     elsa_free(ref);
     elsa_free(wsum);
     return rc;
@@ -129,7 +170,7 @@ int elsa_stats_mean_run(elsa_context *ctx, const elsa_store *s, const elsa_stats
             m->lengths[e] = mu[e] * size;
     }
     if (!rc)
-        rc = stats_bending_pass(ctx, s, sel->rows, n, NULL, 0, m->bending, NULL);
+        rc = stats_bending_pass(ctx, s, sel->rows, n, NULL, 0, 0, m->bending, NULL);
     elsa_free(row);
     elsa_stats_data_free(&d);
     if (rc) {

@@ -365,8 +365,9 @@ int elsa_stats_pca_run(elsa_context *ctx, const elsa_store *s, const elsa_stats_
                 W[i * p->k + j] = p->scores[i * p->k + j] /
                                   ((double)(p->n - 1) * p->variances[j]);
         if (!rc)
-            rc = stats_bending_pass(ctx, s, p->rows, p->n, W, p->k, p->bending_mean,
-                                    p->bending_modes);
+            /* stripes of block_bytes: the pass's peak stays that of its row blocks */
+            rc = stats_bending_pass(ctx, s, p->rows, p->n, W, p->k, opts->data.block_bytes,
+                                    p->bending_mean, p->bending_modes);
         elsa_free(W);
         p->seconds_bending = elsa_now() - t;
         p->seconds_total += p->seconds_bending;

@@ -32,13 +32,10 @@ static int write_row(elsa_context *ctx, const elsa_store *s, hid_t d, const char
     if (!data)
         goto done;
     fs = H5Dget_space(d);
-    hsize_t n = 1;
-    for (int i = 0; i < rank; i++) {
+    for (int i = 0; i < rank; i++)
         count[i] = i == 0 ? 1 : dims[i];
-        n *= count[i];
-    }
     start[0] = (hsize_t)s->N;
-    hid_t ms = H5Screate_simple(1, &n, NULL);
+    hid_t ms = H5Screate_simple(rank, count, NULL);
     if (fs < 0 || ms < 0 || H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL) < 0 ||
         H5Dwrite(d, mtype, ms, fs, H5P_DEFAULT, data) < 0)
         rc = store_h5_error(ctx, s, ELSA_EIO, dname, "cannot write row %lld", (long long)s->N);

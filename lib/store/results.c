@@ -522,14 +522,12 @@ static int result_rows_io(elsa_context *ctx, const elsa_store *s, hid_t d, const
     if (count == 0)
         return ELSA_OK;
     hsize_t start[ELSA_STORE_MAX_RANK] = {0}, cnt[ELSA_STORE_MAX_RANK];
-    hsize_t total = (hsize_t)count;
     start[0] = (hsize_t)row0;
     cnt[0] = (hsize_t)count;
-    for (int i = 1; i < rank; i++) {
+    for (int i = 1; i < rank; i++)
         cnt[i] = dims[i];
-        total *= dims[i];
-    }
-    hid_t fs = H5Dget_space(d), ms = H5Screate_simple(1, &total, NULL);
+    /* memory shaped as the selection: HDF5's fast path (see store.c read_block) */
+    hid_t fs = H5Dget_space(d), ms = H5Screate_simple(rank, cnt, NULL);
     int rc = ELSA_OK;
     herr_t e = fs < 0 || ms < 0 ? -1
                                 : H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, cnt, NULL);

@@ -1153,7 +1153,7 @@ int64_t elsa_store_row_width(const elsa_store *s, elsa_store_matrix which)
 
 /* ---- reading rows and columns ------------------------------------------------------ */
 
-static hid_t matrix_dataset(const elsa_store *s, elsa_store_matrix which, const char **name)
+hid_t store_matrix_dataset(const elsa_store *s, elsa_store_matrix which, const char **name)
 {
     switch (which) {
     case ELSA_STORE_LENGTHS: *name = "/shapes/lengths"; return s->d_lengths;
@@ -1170,7 +1170,7 @@ static int read_block(elsa_context *ctx, const elsa_store *s, elsa_store_matrix 
                       int64_t row0, int64_t count, int64_t col0, int64_t ncols, double *out)
 {
     const char *name;
-    hid_t d = matrix_dataset(s, which, &name);
+    hid_t d = store_matrix_dataset(s, which, &name);
     if (d < 0)
         return elsa_error(ctx, ELSA_EUSAGE, "%s: unknown matrix %d", s->path, (int)which);
     hid_t fs = H5Dget_space(d);
@@ -1187,8 +1187,9 @@ static int read_block(elsa_context *ctx, const elsa_store *s, elsa_store_matrix 
         start[2] = (hsize_t)(col0 % 3);
         cnt[1] = cnt[2] = 1;
     }
-    hsize_t mcount = (hsize_t)count * (hsize_t)ncols;
-    hid_t ms = H5Screate_simple(1, &mcount, NULL);
+    /* The memory space has the selection's own shape: with a flat one HDF5 leaves its
+     * contiguous fast path and a block of rows reads ten times slower (measured). */
+    hid_t ms = H5Screate_simple(rank, cnt, NULL);
     int rc = ELSA_OK;
     if (fs < 0 || ms < 0 || H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, cnt, NULL) < 0 ||
         H5Dread(d, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, out) < 0)

@@ -213,6 +213,44 @@ ELSA_API int elsa_store_row(elsa_context *ctx, const elsa_store *s, elsa_store_m
 ELSA_API int elsa_store_column(elsa_context *ctx, const elsa_store *s, elsa_store_matrix which,
                                int64_t col, double *out);
 
+/* ---- column stripes straight from the file ------------------------------- */
+
+/* A matrix is chunked by rows, so reading a stripe of columns over many rows
+ * through HDF5 reads every row chunk once per stripe.  Where the rows are
+ * stored as plain bytes - no deflate or shuffle (the default; the Fletcher-32
+ * checksum is appended after the data and changes nothing), IEEE float64
+ * little-endian on a little-endian host, the default sec2 file driver - a
+ * stripes reader finds where each selected row lies in the file once and
+ * then reads any columns of any of them with one pread per row.
+ *
+ * These reads bypass HDF5's filters, so the checksum is NOT verified: read
+ * every row once through elsa_store_rows (which does) before relying on
+ * stripes, as elsa stats does.  The reader is valid while s stays open and
+ * its selected rows are not rewritten. */
+typedef struct elsa_store_stripes elsa_store_stripes;
+
+/* A reader of matrix which over the n store rows rows[0..n-1] (copied).
+ * A writable store is flushed first.  Errors: ELSA_EUSAGE rows out of range
+ * or the matrix is not stored as plain bytes (deflated, another driver or
+ * byte order: the message says which; callers fall back to elsa_store_rows),
+ * ELSA_EINPUT a selected row never written, ELSA_EIO, ELSA_ENOMEM. */
+ELSA_API int elsa_store_stripes_alloc(elsa_context *ctx, const elsa_store *s,
+                                      elsa_store_matrix which, const int64_t *rows, int64_t n,
+                                      elsa_store_stripes **out);
+
+/* 1 when matrix which of s is stored as plain bytes, so that
+ * elsa_store_stripes_alloc can serve it; 0 otherwise (never an error). */
+ELSA_API int elsa_store_stripes_plain(const elsa_store *s, elsa_store_matrix which);
+
+/* Columns col0..col0+ncols-1 of the selected rows i0..i0+count-1 (indices
+ * into rows[]) into out (count x ncols, row-major).  Errors: ELSA_EUSAGE
+ * out of range, ELSA_EIO a short read (file truncated meanwhile). */
+ELSA_API int elsa_store_stripes_read(elsa_context *ctx, const elsa_store_stripes *r, int64_t i0,
+                                     int64_t count, int64_t col0, int64_t ncols, double *out);
+
+/* NULL-safe; sets *r to NULL. */
+ELSA_API void elsa_store_stripes_free(elsa_store_stripes **r);
+
 /* The row named name in *row; ELSA_EINPUT "no row named ..." when absent.
  * The first call reads all names into a sorted index kept by s. */
 ELSA_API int elsa_store_row_index(elsa_context *ctx, const elsa_store *s, const char *name,

@@ -115,6 +115,9 @@ void store_names_clear(store_names *nm);
  * -2 when not a string. */
 int store_read_string_attr(hid_t obj, const char *key, char *buf, size_t size);
 
+/* The dataset of matrix which and its path (-1 and "?" for an unknown one). */
+hid_t store_matrix_dataset(const elsa_store *s, elsa_store_matrix which, const char **name);
+
 /* Extends every label dataset to s->N rows (commit). */
 int store_labels_extend(elsa_context *ctx, elsa_store *s);
 

@@ -362,8 +362,9 @@ static void test_quality(void **state)
 
 static char dir[512];
 
-/* A store of n jittered grids, labels group = a|b alternating. */
-static void grid_store(const char *path, int n, int nx)
+/* A store of n jittered grids, labels group = a|b alternating (lengths
+ * deflated at level deflate, 0 none). */
+static void grid_store(const char *path, int n, int nx, int deflate)
 {
     elsa_context *ctx = elsa_context_alloc();
     elsa_mesh *m = tu_grid(nx, nx);
@@ -371,6 +372,7 @@ static void grid_store(const char *path, int n, int nx)
     assert_int_equal(elsa_topology_alloc(ctx, m->V, m->F, m->faces, &t), ELSA_OK);
     elsa_store_options so = elsa_store_options_default();
     so.overwrite = 1;
+    so.deflate = deflate;
     elsa_store *s = NULL;
     assert_int_equal(elsa_store_create(ctx, path, t, &so, &s), ELSA_OK);
     for (int i = 0; i < n; i++) {
@@ -394,7 +396,7 @@ static void test_store_pca_and_mean(void **state)
     (void)state;
     char path[600];
     snprintf(path, sizeof path, "%s/grid.h5", dir);
-    grid_store(path, 10, 5);
+    grid_store(path, 10, 5, 0);
     elsa_context *ctx = elsa_context_alloc();
     elsa_store *s = NULL;
     assert_int_equal(elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s), ELSA_OK);
@@ -512,6 +514,101 @@ static void test_store_pca_and_mean(void **state)
     snprintf(txt, sizeof txt, "%s/not.h5", dir);
     tu_write_file(txt, "hello\n");
     assert_int_equal(elsa_store_open(ctx, txt, ELSA_STORE_READ, NULL, &s), ELSA_EINPUT);
+    elsa_context_free(&ctx);
+}
+
+/* The data of a selection read straight from the store file (direct) equal,
+ * bit for bit, those that went through the spill: mean, scales, rows, stripes
+ * and Gram matrix, plain and scale-normalised; a deflated store falls back
+ * to the spill with the same values. */
+static int same_or_nan(double a, double b) { return a == b || (isnan(a) && isnan(b)); }
+
+static void load_data(elsa_context *ctx, const elsa_store *s, const elsa_stats_selection *sel,
+                      int direct, int scale, elsa_stats_data **d)
+{
+    elsa_stats_data_options o = elsa_stats_data_options_default();
+    o.direct = direct;
+    o.scale_normalise = scale;
+    o.stripe_bytes = 1; /* the narrowest stripes, 256 columns: the last one narrower */
+    assert_int_equal(elsa_stats_data_load(ctx, s, sel, &o, d), ELSA_OK);
+}
+
+static void test_data_direct(void **state)
+{
+    (void)state;
+    char path[600], zpath[600];
+    snprintf(path, sizeof path, "%s/direct.h5", dir);
+    snprintf(zpath, sizeof zpath, "%s/direct-deflated.h5", dir);
+    grid_store(path, 10, 13, 0); /* 533 edges */
+    grid_store(zpath, 10, 13, 6);
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_store *s = NULL, *z = NULL;
+    assert_int_equal(elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s), ELSA_OK);
+    assert_int_equal(elsa_store_open(ctx, zpath, ELSA_STORE_READ, NULL, &z), ELSA_OK);
+    const char *w[] = {"group=b"}; /* rows 1, 3, 5, 7, 9 */
+    elsa_stats_selection *sel = NULL;
+    assert_int_equal(elsa_stats_selection_alloc(ctx, s, 1, w, &sel), ELSA_OK);
+    const int64_t n = sel->n;
+    const int32_t E = elsa_store_E(s);
+    double *ga = malloc(sizeof(double) * (size_t)(n * n)), *gb = malloc(sizeof(double) * (size_t)(n * n));
+    double *ra = malloc(sizeof(double) * (size_t)(n * E)), *rb = malloc(sizeof(double) * (size_t)(n * E));
+    for (int scale = 0; scale < 2; scale++)
+        for (int fallback = 0; fallback < 2; fallback++) {
+            elsa_stats_data *a = NULL, *b = NULL;
+            load_data(ctx, s, sel, 1, scale, &a);
+            load_data(ctx, fallback ? z : s, sel, fallback, scale, &b);
+            assert_int_equal(elsa_stats_data_direct(a), 1);
+            assert_int_equal(elsa_stats_data_direct(b), 0);
+            assert_true(elsa_stats_data_stripe_width(a) == 256 && E % 256 != 0);
+            assert_memory_equal(elsa_stats_data_mean(a), elsa_stats_data_mean(b),
+                                sizeof(double) * (size_t)E);
+            assert_memory_equal(elsa_stats_data_scale(a), elsa_stats_data_scale(b),
+                                sizeof(double) * (size_t)n);
+            assert_int_equal(elsa_stats_data_read_rows(ctx, a, 1, n - 1, ra), ELSA_OK);
+            assert_int_equal(elsa_stats_data_read_rows(ctx, b, 1, n - 1, rb), ELSA_OK);
+            assert_memory_equal(ra, rb, sizeof(double) * (size_t)((n - 1) * E));
+            assert_int_equal(elsa_stats_data_read_stripe(ctx, a, 3, 9, ra), ELSA_OK);
+            assert_int_equal(elsa_stats_data_read_stripe(ctx, b, 3, 9, rb), ELSA_OK);
+            assert_memory_equal(ra, rb, sizeof(double) * (size_t)(n * 9));
+            assert_int_equal(elsa_stats_data_gram(ctx, a, ga, NULL), ELSA_OK);
+            assert_int_equal(elsa_stats_data_gram(ctx, b, gb, NULL), ELSA_OK);
+            assert_memory_equal(ga, gb, sizeof(double) * (size_t)(n * n));
+            /* and the rows are the store's own, scaled */
+            double *row = malloc(sizeof(double) * (size_t)E);
+            assert_int_equal(elsa_store_row(ctx, s, ELSA_STORE_LENGTHS, sel->rows[2], row),
+                             ELSA_OK);
+            assert_int_equal(elsa_stats_data_read_rows(ctx, a, 2, 1, ra), ELSA_OK);
+            for (int32_t e = 0; e < E; e++)
+                assert_true(ra[e] == row[e] / elsa_stats_data_scale(a)[2]);
+            free(row);
+            assert_int_equal(elsa_stats_data_read_rows(ctx, a, n - 1, 2, ra), ELSA_EUSAGE);
+            elsa_stats_data_free(&a);
+            elsa_stats_data_free(&b);
+        }
+    /* the bending regression: by stripes (plain) and by blocks of rows (deflated) */
+    elsa_stats_pca_options po = elsa_stats_pca_options_default();
+    po.modes = 3;
+    po.data.block_bytes = 1; /* three stripes of the bending matrix */
+    elsa_stats_pca *pa = NULL, *pb = NULL;
+    assert_int_equal(elsa_stats_pca_run(ctx, s, sel, &po, &pa), ELSA_OK);
+    assert_int_equal(elsa_stats_pca_run(ctx, z, sel, &po, &pb), ELSA_OK);
+    double bmax = 0;
+    for (int64_t q = 0; q < (int64_t)E * 3; q++)
+        bmax = fmax(bmax, fabs(pa->bending_modes[q]));
+    assert_true(bmax > 1e-3);
+    for (int64_t q = 0; q < (int64_t)E * 3; q++)
+        assert_double_equal(pa->bending_modes[q], pb->bending_modes[q], 1e-12 * bmax);
+    for (int32_t e = 0; e < E; e++)
+        assert_true(same_or_nan(pa->bending_mean[e], pb->bending_mean[e]));
+    elsa_stats_pca_free(&pa);
+    elsa_stats_pca_free(&pb);
+    free(ga);
+    free(gb);
+    free(ra);
+    free(rb);
+    elsa_stats_selection_free(&sel);
+    elsa_store_close(&s);
+    elsa_store_close(&z);
     elsa_context_free(&ctx);
 }
 
@@ -808,6 +905,7 @@ int main(void)
         cmocka_unit_test(test_distances),
         cmocka_unit_test(test_quality),
         cmocka_unit_test(test_store_pca_and_mean),
+        cmocka_unit_test(test_data_direct),
         cmocka_unit_test(test_validity),
         cmocka_unit_test(test_expression_faces),
         cmocka_unit_test(test_expression_reference),

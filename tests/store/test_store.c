@@ -191,6 +191,95 @@ static void test_round_trip(void **state)
     tu_rmdir_all(dir);
 }
 
+/* Column stripes read straight from the file equal the rows HDF5 reads, for
+ * chunks of one and of three rows, unordered selections, positions, and a
+ * store still being written; a deflated store and bad ranges are refused. */
+static void stripes_equal_rows(elsa_context *ctx, const elsa_store *s, elsa_store_matrix which)
+{
+    const int64_t rows[4] = {3, 0, 4, 1}, W = elsa_store_row_width(s, which);
+    elsa_store_stripes *r = NULL;
+    expect_ok(ctx, elsa_store_stripes_alloc(ctx, s, which, rows, 4, &r));
+    double *want = malloc(sizeof(double) * (size_t)W), *got = malloc(sizeof(double) * 4 * 7);
+    const int64_t c0 = W / 3;
+    expect_ok(ctx, elsa_store_stripes_read(ctx, r, 0, 4, c0, 7, got));
+    for (int i = 0; i < 4; i++) {
+        expect_ok(ctx, elsa_store_row(ctx, s, which, rows[i], want));
+        for (int j = 0; j < 7; j++)
+            assert_true(same_double(got[i * 7 + j], want[c0 + j]));
+    }
+    double *all = malloc(sizeof(double) * (size_t)W);
+    expect_ok(ctx, elsa_store_stripes_read(ctx, r, 2, 1, 0, W, all)); /* a whole row */
+    expect_ok(ctx, elsa_store_row(ctx, s, which, rows[2], want));
+    assert_memory_equal(all, want, sizeof(double) * (size_t)W);
+    expect_error(ctx, elsa_store_stripes_read(ctx, r, 3, 2, 0, 1, got), ELSA_EUSAGE,
+                 "out of range", NULL);
+    expect_error(ctx, elsa_store_stripes_read(ctx, r, 0, 1, W - 3, 7, got), ELSA_EUSAGE,
+                 "out of range", NULL);
+    elsa_store_stripes_free(&r);
+    elsa_store_stripes_free(&r); /* NULL-safe */
+    free(want);
+    free(got);
+    free(all);
+}
+
+static void test_stripes(void **state)
+{
+    (void)state;
+    char dir[256], path[300];
+    tu_tmpdir(dir, sizeof dir);
+    elsa_context *ctx = elsa_context_alloc();
+    for (int chunk = 1; chunk <= 3; chunk += 2) {
+        elsa_mesh *m0 = shape(1, 0); /* open: boundary edges have NaN bending */
+        elsa_topology *t = topo_of(m0);
+        elsa_store_options o = elsa_store_options_default();
+        o.chunk_rows = chunk;
+        snprintf(path, sizeof path, "%s/stripes%d.h5", dir, chunk);
+        elsa_store *s = NULL;
+        expect_ok(ctx, elsa_store_create(ctx, path, t, &o, &s));
+        for (int i = 0; i < NSHAPES; i++) {
+            elsa_mesh *m = shape(1, i);
+            char name[32];
+            snprintf(name, sizeof name, "shape%02d", i);
+            expect_ok(ctx, elsa_store_append(ctx, s, name, m->X, NULL));
+            elsa_mesh_free(&m);
+        }
+        stripes_equal_rows(ctx, s, ELSA_STORE_LENGTHS); /* not committed: flushed first */
+        expect_ok(ctx, elsa_store_commit(ctx, &s));
+        expect_ok(ctx, elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s));
+        assert_int_equal(elsa_store_stripes_plain(s, ELSA_STORE_BENDING), 1);
+        stripes_equal_rows(ctx, s, ELSA_STORE_LENGTHS);
+        stripes_equal_rows(ctx, s, ELSA_STORE_BENDING); /* NaN on boundary edges too */
+        stripes_equal_rows(ctx, s, ELSA_STORE_POSITIONS);
+        const int64_t bad[2] = {1, NSHAPES};
+        elsa_store_stripes *r = NULL;
+        expect_error(ctx, elsa_store_stripes_alloc(ctx, s, ELSA_STORE_LENGTHS, bad, 2, &r),
+                     ELSA_EUSAGE, "row 5 is out of range", NULL);
+        assert_null(r);
+        elsa_store_close(&s);
+        elsa_topology_free(&t);
+        elsa_mesh_free(&m0);
+    }
+    /* deflated: not plain bytes */
+    elsa_mesh *m0 = shape(0, 0);
+    elsa_topology *t = topo_of(m0);
+    elsa_store_options o = elsa_store_options_default();
+    o.deflate = 4;
+    snprintf(path, sizeof path, "%s/deflated.h5", dir);
+    elsa_store *s = NULL;
+    expect_ok(ctx, elsa_store_create(ctx, path, t, &o, &s));
+    expect_ok(ctx, elsa_store_append(ctx, s, "shape00", m0->X, NULL));
+    const int64_t one = 0;
+    assert_int_equal(elsa_store_stripes_plain(s, ELSA_STORE_LENGTHS), 0);
+    elsa_store_stripes *r = NULL;
+    expect_error(ctx, elsa_store_stripes_alloc(ctx, s, ELSA_STORE_LENGTHS, &one, 1, &r),
+                 ELSA_EUSAGE, "deflated.h5", "not plain bytes");
+    assert_null(r);
+    elsa_store_close(&s);
+    elsa_topology_free(&t);
+    elsa_mesh_free(&m0);
+    elsa_context_free(&ctx);
+}
+
 static void test_labels(void **state)
 {
     (void)state;
@@ -850,7 +939,8 @@ static void test_real_cactus(void **state) { (void)state; import_set("cactus", 0
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_round_trip),    cmocka_unit_test(test_labels),
+        cmocka_unit_test(test_round_trip),    cmocka_unit_test(test_stripes),
+        cmocka_unit_test(test_labels),
         cmocka_unit_test(test_label_csv),     cmocka_unit_test(test_results),
         cmocka_unit_test(test_refusals),      cmocka_unit_test(test_connectivity),
         cmocka_unit_test(test_append),        cmocka_unit_test(test_fault_injection),
