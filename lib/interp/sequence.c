@@ -268,11 +268,36 @@ static void blend_inputs(const elsa_interp *s, const double *w, double *X)
     }
 }
 
+enum { EXTEND_ROUNDS = 3 }; /* rounds of the extended polish of a poor frame */
+
+typedef struct frame_fit {
+    double rms, mx, edge; /* rms_rel, max_rel, per-edge rms */
+    int32_t arg;          /* the edge of max_rel */
+} frame_fit;
+
+/* Polishes s->X_alt towards frame j's lengths with po, aligns it to Xref and
+ * measures it; what names the attempt in errors. */
+static int polish_alt(elsa_context *ctx, elsa_interp *s, int32_t j, const double *Xref,
+                      const elsa_polish_options *po, const char *what, frame_fit *f)
+{
+    const elsa_topology *t = s->t;
+    int rc = s->polisher ? ELSA_OK : elsa_polisher_alloc(ctx, t, &s->polisher);
+    if (!rc)
+        rc = elsa_polish(ctx, s->polisher, s->L, s->X_alt, po, NULL);
+    if (!rc && s->o.align)
+        rc = elsa_rigid_align(ctx, t->V, s->X_alt, Xref, NULL);
+    if (rc)
+        return elsa_error_prefix(ctx, "frame %d (%s): ", j, what);
+    elsa_embed_length_errors(t, s->X_alt, s->L, &f->rms, &f->mx, &f->edge, &f->arg);
+    return ELSA_OK;
+}
+
 /* The second candidate of a poor key frame j: the vertex-interpolated mesh
  * polished to the frame's lengths s->L and aligned to Xref.  Kept in X (and
  * its angles in beta_out, the next frame's warm start) when it misses no
  * edge by as much (max_rel: flips against a crumpled previous frame are no
- * reason to keep the crumple). */
+ * reason to keep the crumple).  The better of the two, still poor, is
+ * polished further. */
 static int vertex_candidate(elsa_context *ctx, elsa_interp *s, int32_t j, const double *Xref,
                             double *X, double *beta_out, elsa_embed_result *res,
                             int32_t *flipped, elsa_interp_frame *r)
@@ -284,30 +309,52 @@ static int vertex_candidate(elsa_context *ctx, elsa_interp *s, int32_t j, const 
      * frame's lengths (the floor took 100 steps on the horse) */
     elsa_polish_options po = s->o.embed.polish;
     po.max_iterations *= 2;
-    int rc = s->polisher ? ELSA_OK : elsa_polisher_alloc(ctx, t, &s->polisher);
-    if (!rc)
-        rc = elsa_polish(ctx, s->polisher, s->L, s->X_alt, &po, NULL);
-    if (!rc && s->o.align)
-        rc = elsa_rigid_align(ctx, t->V, s->X_alt, Xref, NULL);
+    frame_fit c, best = {res->rms_rel, res->max_rel, res->rms_rel_edge, res->max_rel_edge};
+    int rc = polish_alt(ctx, s, j, Xref, &po, "vertex candidate", &c);
     if (rc)
-        return elsa_error_prefix(ctx, "frame %d (vertex candidate): ", j);
+        return rc;
     r->retried += 4;
-    double rms, mx, edge;
-    int32_t arg, fl = elsa_embed_flipped_faces(t, s->X_alt, Xref);
-    elsa_embed_length_errors(t, s->X_alt, s->L, &rms, &mx, &edge, &arg);
-    if (!(mx < res->max_rel))
+    int changed = c.mx < best.mx;
+    if (changed) {
+        r->retried += 8;
+        memcpy(X, s->X_alt, sizeof(double) * V3);
+        best = c;
+    }
+    /* Still short: the polish was cut off while it was still gaining (on the
+     * horse, 30 more steps from a 30-step result took max_rel 8.3% -> 2.2%),
+     * so polish the better of the two further, in rounds while a round lowers
+     * max_rel by a tenth (at most EXTEND_ROUNDS), each on a copy: the polish
+     * lowers the sum of squares, and max_rel, the measure kept, can rise. */
+    for (int round = 0; round < EXTEND_ROUNDS && !(best.mx <= s->o.embed.retry_threshold);
+         round++) {
+        memcpy(s->X_alt, X, sizeof(double) * V3);
+        rc = polish_alt(ctx, s, j, Xref, &po, "extended polish", &c);
+        if (rc)
+            return rc;
+        if (round == 0)
+            r->retried += 16;
+        if (!(c.mx < best.mx))
+            break;
+        if (!(r->retried & 32))
+            r->retried += 32;
+        memcpy(X, s->X_alt, sizeof(double) * V3);
+        const double gain = c.mx / best.mx;
+        best = c;
+        changed = 1;
+        if (gain > 0.9)
+            break;
+    }
+    if (!changed)
         return ELSA_OK;
-    r->retried += 4;
-    memcpy(X, s->X_alt, sizeof(double) * V3);
+    *flipped = elsa_embed_flipped_faces(t, X, Xref);
     elsa_mesh_bending_angles(t, X, beta_out);
     elsa_mesh_corner_angles(t, s->L, s->theta);
     res->closure_energy = elsa_closure_energy(t, s->theta, beta_out, NULL);
-    res->rms_rel = rms;
-    res->max_rel = mx;
-    res->rms_rel_edge = edge;
-    res->max_rel_edge = arg;
+    res->rms_rel = best.rms;
+    res->max_rel = best.mx;
+    res->rms_rel_edge = best.edge;
+    res->max_rel_edge = best.arg;
     res->polished = 1;
-    *flipped = fl;
     return ELSA_OK;
 }
 

@@ -120,7 +120,11 @@ typedef struct elsa_interp_frame {
                                +4 when the result missed an edge by more than
                                embed.retry_threshold and the vertex-
                                interpolated mesh, polished, was tried, +8 when
-                               that was kept (its max_rel was lower) */
+                               that was kept (its max_rel was lower), +16 when
+                               the better of the two still missed by more and
+                               was polished further (rounds of twice the steps,
+                               up to 3, while a round lowers max_rel by a
+                               tenth), +32 when a round was kept */
     double seconds;         /* wall time spent on this frame */
     char warning[320];      /* "" or the first triangle-inequality violation */
 } elsa_interp_frame;

@@ -406,9 +406,10 @@ static void test_warm_and_key_agree(void **st)
     pair_free(&p);
 }
 
-/* A poor frame also tries the vertex-interpolated mesh, polished (forced
- * here by a tiny retry threshold): the first in-between fits at least as
- * well, every report matches its mesh, and the ends are still the inputs. */
+/* A poor frame also tries the vertex-interpolated mesh, polished, and polishes
+ * the better of the two further (both forced here by a tiny retry
+ * threshold): the first in-between fits at least as well, every report
+ * matches its mesh, and the ends are still the inputs. */
 static void test_vertex_candidate(void **st)
 {
     (void)st;
@@ -427,10 +428,17 @@ static void test_vertex_candidate(void **st)
     run(p.t, 2, X, &o, path, X0, NULL, r0);
     o.embed.retry_threshold = 1e-9;
     run(p.t, 2, X, &o, path, X1, L1, r1);
+    int extended = 0;
     for (int i = 0; i < n; i++) {
         int inner = i > 0 && i < n - 1;
         assert_true(r0[i].retried < 4);
         assert_int_equal(r1[i].retried >= 4, inner);
+        /* still above the (tiny) threshold after the choice: polished further,
+         * kept only when that lowered max_rel */
+        if (inner)
+            assert_true((r1[i].retried & 16) || r1[i].max_rel <= 1e-9);
+        assert_true(!(r1[i].retried & 32) || (r1[i].retried & 16));
+        extended += (r1[i].retried & 16) != 0;
         double rms, mx, edge;
         elsa_embed_length_errors(p.t, X1 + i * V3, L1 + i * E, &rms, &mx, &edge, NULL);
         assert_double_equal(mx, r1[i].max_rel, 1e-15);
@@ -438,6 +446,7 @@ static void test_vertex_candidate(void **st)
         print_message("frame %d: max_rel %.3g without, %.3g with the candidate (%s)\n", i,
                       r0[i].max_rel, r1[i].max_rel, r1[i].retried >= 8 ? "kept" : "not kept");
     }
+    assert_true(extended > 0);
     assert_true(r1[1].max_rel <= r0[1].max_rel);
     assert_true(r1[n - 1].max_rel < 1e-9);
     assert_true(aligned_rms(p.t->V, X1 + (n - 1) * V3, p.B->X) < 1e-9 * diag(p.t->V, p.B->X));
