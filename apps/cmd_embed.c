@@ -31,7 +31,8 @@ static const char *embed_help =
     "      --solver NAME    gauss-newton (default) or lbfgs (the paper's method)\n"
     "      --max-iterations N  Gauss-Newton iterations (default 100; L-BFGS 50x)\n"
     "      --energy-tol X   stop at closure energy X (default 1e-24)\n"
-    "      --polish MODE    auto (default: when max_rel > 1e-3), on, off\n"
+    "      --polish MODE    auto (default: when max_rel > 1e-3, until it is\n"
+    "                       below 1e-4), on (always, to the end), off\n"
     "output:\n"
     "  -o, --output FILE    the mesh (.obj, .off, .ply, .stl)\n"
     "      --angles-out FILE  the output mesh's bending angles, one per line\n"
@@ -319,6 +320,8 @@ int elsa_cmd_embed(int argc, char **argv)
     if (a.energy_tol >= 0)
         o.dihedral.energy_tol = a.energy_tol;
     o.polish_mode = a.polish;
+    if (a.polish == ELSA_POLISH_ON)
+        o.polish.max_rel_target = 0; /* asked for: polish to the end */
     elsa_embed_result r;
     if (!rc)
         rc = elsa_mesh_copy(ctx, ref, &out);

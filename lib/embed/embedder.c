@@ -24,6 +24,9 @@ elsa_embed_options elsa_embed_options_default(void)
     memset(&o, 0, sizeof o);
     o.dihedral = elsa_dihedral_options_default();
     o.polish = elsa_polish_options_default();
+    /* a tenth of polish_threshold: further, the polish of a compromise crawls
+     * (a 52k open midpoint: 5 steps, 3.5 s, to 6.3e-5; 9 s more to 1.8e-5) */
+    o.polish.max_rel_target = 1e-4;
     o.polish_mode = ELSA_POLISH_AUTO;
     o.polish_threshold = 1e-3;
     o.retry_threshold = 0.01;

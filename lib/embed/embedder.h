@@ -37,7 +37,9 @@ enum elsa_polish_mode {
 
 typedef struct elsa_embed_options {
     elsa_dihedral_options dihedral; /* see embed/dihedral.h */
-    elsa_polish_options polish;     /* see embed/polish.h */
+    elsa_polish_options polish;     /* see embed/polish.h; here max_rel_target
+                                       defaults to 1e-4 (a tenth of
+                                       polish_threshold) */
     int polish_mode;                /* enum elsa_polish_mode, default AUTO */
     double polish_threshold;        /* AUTO polishes when max_rel exceeds this
                                        (1e-3: below, the polish of a least-

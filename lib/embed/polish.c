@@ -16,7 +16,7 @@ struct elsa_polisher {
 
 elsa_polish_options elsa_polish_options_default(void)
 {
-    elsa_polish_options o = {30, 0.1, 3, 0.0};
+    elsa_polish_options o = {30, 0.1, 3, 0.0, 0.0};
     return o;
 }
 
@@ -96,19 +96,22 @@ int elsa_polisher_alloc(elsa_context *ctx, const elsa_topology *t, elsa_polisher
     return ELSA_OK;
 }
 
-/* f(x) with the proximal term. */
-static double objective(const elsa_polisher *p, const double *L, const double *X, double prox)
+/* f(x) with the proximal term; *maxr receives max_e |r_e| (max_rel). */
+static double objective(const elsa_polisher *p, const double *L, const double *X, double prox,
+                        double *maxr)
 {
     const elsa_topology *t = p->t;
-    double f = 0;
+    double f = 0, m = 0;
     for (int32_t e = 0; e < t->E; e++) {
         const double *a = X + 3 * t->edges[2 * e], *b = X + 3 * t->edges[2 * e + 1];
         double d0 = b[0] - a[0], d1 = b[1] - a[1], d2 = b[2] - a[2];
         double r = (sqrt(d0 * d0 + d1 * d1 + d2 * d2) - L[e]) / L[e];
         f += r * r;
+        m = fmax(m, fabs(r));
     }
     for (int32_t i = 0; i < 3 * t->V; i++)
         f += prox * (X[i] - p->x0[i]) * (X[i] - p->x0[i]);
+    *maxr = m;
     return f;
 }
 
@@ -191,7 +194,7 @@ int elsa_polish(elsa_context *ctx, elsa_polisher *p, const double *L, double *X,
             break;
         for (int32_t i = 0; i < n; i++)
             p->trial[i] = X[i] - p->step[i];
-        double fn = objective(p, L, p->trial, prox);
+        double maxr = 0, fn = objective(p, L, p->trial, prox, &maxr);
         if (fn < f) {
             double decrease = f - fn;
             memcpy(X, p->trial, sizeof(double) * (size_t)n);
@@ -201,7 +204,7 @@ int elsa_polish(elsa_context *ctx, elsa_polisher *p, const double *L, double *X,
             f = linearise(p, L, X, prox);
             hist[rep.iterations % 16] = f;
             int w = o.stall_window > 15 ? 15 : o.stall_window;
-            if (decrease <= 1e-15 * f || f < 1e-28 ||
+            if (decrease <= 1e-15 * f || f < 1e-28 || maxr <= o.max_rel_target ||
                 (w > 0 && rep.iterations >= w && f > (1 - o.stall_tol) * hist[(rep.iterations - w) % 16]))
                 break;
         } else {

@@ -27,6 +27,8 @@ typedef struct elsa_polish_options {
                             stall_window accepted steps (0.1) */
     int stall_window;    /* 3 (at most 15; 0 = off) */
     double lambda;       /* proximal weight (default 0) */
+    double max_rel_target; /* stop once max_e |l_e - L_e| / L_e is at most this
+                              (default 0: never) */
 } elsa_polish_options;
 
 ELSA_API elsa_polish_options elsa_polish_options_default(void);

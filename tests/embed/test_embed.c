@@ -238,6 +238,45 @@ static void test_unrealisable_midpoint(void **s)
     fixture_free(&f);
 }
 
+/* The polish stops once max_rel reaches max_rel_target: fewer steps than
+ * without, at a fit within the target. */
+static void test_polish_target(void **s)
+{
+    (void)s;
+    fixture f = fixture_of(ellipsoid(2, 0.0));
+    elsa_mesh *g = ellipsoid(2, 0.08);
+    double *Lg = malloc(sizeof(double) * f.t->E);
+    elsa_mesh_edge_lengths(f.t, g->X, Lg);
+    const size_t V3 = 3 * (size_t)f.t->V;
+    double *X1 = malloc(sizeof(double) * V3), *X2 = malloc(sizeof(double) * V3);
+    memcpy(X1, f.m->X, sizeof(double) * V3);
+    memcpy(X2, f.m->X, sizeof(double) * V3);
+    elsa_polisher *p = NULL;
+    assert_int_equal(elsa_polisher_alloc(NULL, f.t, &p), ELSA_OK);
+    elsa_polish_options po = elsa_polish_options_default();
+    assert_true(po.max_rel_target == 0);
+    elsa_polish_report r1, r2;
+    double m0, m1, m2;
+    elsa_embed_length_errors(f.t, X1, Lg, NULL, &m0, NULL, NULL);
+    assert_int_equal(elsa_polish(NULL, p, Lg, X1, &po, &r1), ELSA_OK);
+    elsa_embed_length_errors(f.t, X1, Lg, NULL, &m1, NULL, NULL);
+    po.max_rel_target = sqrt(m0 * m1);
+    assert_int_equal(elsa_polish(NULL, p, Lg, X2, &po, &r2), ELSA_OK);
+    elsa_embed_length_errors(f.t, X2, Lg, NULL, &m2, NULL, NULL);
+    print_message("max_rel %.3g -> %.3g in %d steps; target %.3g: %.3g in %d steps\n", m0, m1,
+                  r1.iterations, po.max_rel_target, m2, r2.iterations);
+    assert_true(m1 < m0);
+    assert_true(m2 <= po.max_rel_target);
+    assert_true(m2 > m1);
+    assert_true(r2.iterations >= 1 && r2.iterations < r1.iterations);
+    elsa_polisher_free(&p);
+    free(X1);
+    free(X2);
+    free(Lg);
+    elsa_mesh_free(&g);
+    fixture_free(&f);
+}
+
 /* A wildly wrong initial guess folds the mesh; a second polish from the
  * reference (retry_threshold, here low to force it) finds the better fit
  * and says so.  Off, the folded result stays. */
@@ -366,6 +405,7 @@ int main(void)
         cmocka_unit_test(test_open_mesh),
         cmocka_unit_test(test_reusable_embedder),
         cmocka_unit_test(test_unrealisable_midpoint),
+        cmocka_unit_test(test_polish_target),
         cmocka_unit_test(test_retry_from_reference),
         cmocka_unit_test(test_refusals),
         cmocka_unit_test(test_allocation_failures),
