@@ -66,7 +66,7 @@ int elsa_polisher_alloc(elsa_context *ctx, const elsa_topology *t, elsa_polisher
         rc = elsa_spd_pattern(ctx, n, npairs, pairs, &cp, &ri);
     elsa_free(pairs);
     if (!rc)
-        rc = elsa_spd_alloc(ctx, n, cp, ri, &p->spd);
+        rc = elsa_spd_alloc_blocked(ctx, n, 3, cp, ri, &p->spd); /* 3 x 3 per vertex pair */
     elsa_free(cp);
     elsa_free(ri);
     if (!rc) {

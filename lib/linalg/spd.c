@@ -34,9 +34,72 @@ static int cholmod_failure(elsa_context *ctx, const elsa_spd *s, const char *wha
     return elsa_error(ctx, ELSA_ENUMERIC, "CHOLMOD failed in %s (status %d)", what, st);
 }
 
+/* The fill-reducing order of a pattern made of b x b blocks, found on the
+ * (n / b) x (n / b) graph of the blocks and expanded (each block's b
+ * unknowns stay together, in order): METIS then orders a graph with b^2
+ * fewer edges.  perm: n entries.  cm: the common whose settings pick AMD or
+ * METIS as for the whole system. */
+static int block_order(elsa_context *ctx, elsa_spd *s, int32_t b, const int32_t *colptr,
+                       const int32_t *rowind, int *perm)
+{
+    const int32_t n = s->n, m = n / b;
+    int64_t npairs = 0;
+    for (int32_t j = 0; j < n; j += b) /* the first column of each block column suffices */
+        npairs += colptr[j + 1] - colptr[j];
+    int32_t *pairs = elsa_malloc(ctx, (size_t)(npairs > 0 ? npairs : 1) * 2, sizeof *pairs);
+    if (!pairs)
+        return ELSA_ENOMEM;
+    npairs = 0;
+    for (int32_t j = 0; j < n; j += b)
+        for (int32_t q = colptr[j]; q < colptr[j + 1]; q++) {
+            pairs[2 * npairs] = rowind[q] / b;
+            pairs[2 * npairs + 1] = j / b;
+            npairs++;
+        }
+    int32_t *cp = NULL, *ri = NULL;
+    int rc = elsa_spd_pattern(ctx, m, npairs, pairs, &cp, &ri);
+    elsa_free(pairs);
+    cholmod_sparse *C = NULL;
+    int *pm = NULL;
+    if (!rc) {
+        C = cholmod_allocate_sparse((size_t)m, (size_t)m, (size_t)cp[m], 1, 1, 1, CHOLMOD_PATTERN,
+                                    &s->cm);
+        pm = elsa_malloc(ctx, (size_t)m, sizeof *pm);
+        rc = C && pm ? ELSA_OK : ELSA_ENOMEM;
+    }
+    if (!rc) {
+        int *Cp = C->p, *Ci = C->i;
+        for (int32_t j = 0; j <= m; j++)
+            Cp[j] = cp[j];
+        for (int32_t q = 0; q < cp[m]; q++)
+            Ci[q] = ri[q];
+        int ok = m >= ELSA_SPD_METIS_SIZE / b ? cholmod_metis(C, NULL, 0, 0, pm, &s->cm)
+                                               : cholmod_amd(C, NULL, 0, pm, &s->cm);
+        if (!ok)
+            rc = cholmod_failure(ctx, s, "block ordering");
+    }
+    for (int32_t k = 0; k < m && !rc; k++)
+        for (int32_t c = 0; c < b; c++)
+            perm[b * k + c] = b * pm[k] + c;
+    cholmod_free_sparse(&C, &s->cm);
+    elsa_free(pm);
+    elsa_free(cp);
+    elsa_free(ri);
+    return rc;
+}
+
 int elsa_spd_alloc(elsa_context *ctx, int32_t n, const int32_t *colptr, const int32_t *rowind,
                    elsa_spd **out)
 {
+    return elsa_spd_alloc_blocked(ctx, n, 1, colptr, rowind, out);
+}
+
+int elsa_spd_alloc_blocked(elsa_context *ctx, int32_t n, int32_t block, const int32_t *colptr,
+                           const int32_t *rowind, elsa_spd **out)
+{
+    if (block < 1 || (n > 0 && n % block))
+        return elsa_error(ctx, ELSA_EUSAGE, "spd: block size %d does not divide n = %d", block,
+                          n);
     if (n <= 0 || colptr[0] != 0)
         return elsa_error(ctx, ELSA_EUSAGE, "spd: invalid pattern size %d", n);
     for (int32_t j = 0; j < n; j++) {
@@ -87,7 +150,19 @@ int elsa_spd_alloc(elsa_context *ctx, int32_t n, const int32_t *colptr, const in
     memset(s->A->x, 0, nnz * sizeof(double));
     for (int32_t j = 0; j < n; j++)
         ((double *)s->A->x)[colptr[j + 1] - 1] = 1.0;
-    s->L = cholmod_analyze(s->A, &s->cm);
+    int *perm = NULL;
+    if (block > 1) {
+        perm = elsa_malloc(ctx, (size_t)n, sizeof *perm);
+        int rc = perm ? block_order(ctx, s, block, colptr, rowind, perm) : ELSA_ENOMEM;
+        if (rc) {
+            elsa_free(perm);
+            elsa_spd_free(&s);
+            return rc;
+        }
+        s->cm.method[0].ordering = CHOLMOD_GIVEN;
+    }
+    s->L = cholmod_analyze_p(s->A, perm, NULL, 0, &s->cm);
+    elsa_free(perm);
     if (!s->L) {
         int rc = cholmod_failure(ctx, s, "analysis");
         elsa_spd_free(&s);

@@ -27,6 +27,15 @@ typedef struct elsa_spd elsa_spd;
 ELSA_API int elsa_spd_alloc(elsa_context *ctx, int32_t n, const int32_t *colptr,
                             const int32_t *rowind, elsa_spd **out);
 
+/* As elsa_spd_alloc for a pattern made of block x block dense blocks (block
+ * divides n; unknowns b k .. b k + b - 1 form block k): the fill-reducing
+ * order is found on the graph of the blocks, block^2 times smaller, and
+ * keeps each block's unknowns together.  block 1 is elsa_spd_alloc.  Extra
+ * error: ELSA_EUSAGE when block does not divide n. */
+ELSA_API int elsa_spd_alloc_blocked(elsa_context *ctx, int32_t n, int32_t block,
+                                    const int32_t *colptr, const int32_t *rowind,
+                                    elsa_spd **out);
+
 /* Frees *s and sets *s = NULL; NULL-safe. */
 ELSA_API void elsa_spd_free(elsa_spd **s);
 

@@ -80,6 +80,89 @@ static void test_solve(void **state)
     elsa_spd_free(&s);
 }
 
+/* (L + I) kron B for the gx x gy grid Laplacian L and a 3 x 3 SPD B: a
+ * pattern of 3 x 3 blocks, allocated blocked (block) or not (1). */
+static elsa_spd *grid_blocks(int32_t gx, int32_t gy, int32_t block)
+{
+    static const double B[9] = {4, 1, 0.5, 1, 3, 0.25, 0.5, 0.25, 2};
+    const int32_t m = gx * gy, n = 3 * m;
+    int32_t *pairs = malloc(sizeof(int32_t) * 2 * 9 * 3 * (size_t)m), *cp = NULL, *ri = NULL;
+    int64_t k = 0;
+    for (int32_t v = 0; v < m; v++) {
+        int32_t nb[3] = {v, v % gx + 1 < gx ? v + 1 : -1, v + gx < m ? v + gx : -1};
+        for (int q = 0; q < 3; q++)
+            for (int a = 0; a < 3 && nb[q] >= 0; a++)
+                for (int c = 0; c < 3; c++) {
+                    pairs[2 * k] = 3 * v + a;
+                    pairs[2 * k + 1] = 3 * nb[q] + c;
+                    k++;
+                }
+    }
+    assert_int_equal(elsa_spd_pattern(NULL, n, k, pairs, &cp, &ri), ELSA_OK);
+    elsa_spd *s = NULL;
+    assert_int_equal(elsa_spd_alloc_blocked(NULL, n, block, cp, ri, &s), ELSA_OK);
+    elsa_free(cp);
+    elsa_free(ri);
+    free(pairs);
+    double *A = elsa_spd_values(s);
+    for (int32_t v = 0; v < m; v++) {
+        int32_t x = v % gx, y = v / gx;
+        double deg = (x > 0) + (x + 1 < gx) + (y > 0) + (y + 1 < gy);
+        int32_t nb[3] = {v, x + 1 < gx ? v + 1 : -1, v + gx < m ? v + gx : -1};
+        for (int q = 0; q < 3; q++)
+            for (int a = 0; a < 3 && nb[q] >= 0; a++)
+                for (int c = 0; c < 3; c++) {
+                    int32_t i = 3 * v + a, j = 3 * nb[q] + c;
+                    if (q == 0 && j < i)
+                        continue; /* the diagonal block's lower half is the same slot */
+                    A[elsa_spd_slot(s, i, j)] = (q == 0 ? deg + 1 : -1) * B[3 * a + c];
+                }
+    }
+    return s;
+}
+
+/* The blocked ordering (AMD for a small grid, METIS for n >= 20000) solves
+ * the same system to the same answer with no more fill than the plain one. */
+static void test_blocked(void **state)
+{
+    (void)state;
+    const int32_t sizes[2][2] = {{20, 20}, {90, 80}};
+    for (int c = 0; c < 2; c++) {
+        const int32_t gx = sizes[c][0], gy = sizes[c][1], n = 3 * gx * gy;
+        elsa_spd *s1 = grid_blocks(gx, gy, 1), *s3 = grid_blocks(gx, gy, 3);
+        assert_int_equal(elsa_spd_factor(NULL, s1, 0.0), ELSA_OK);
+        assert_int_equal(elsa_spd_factor(NULL, s3, 0.0), ELSA_OK);
+        double *b = malloc(sizeof(double) * (size_t)n), *y1 = malloc(sizeof(double) * (size_t)n);
+        double *y3 = malloc(sizeof(double) * (size_t)n);
+        for (int32_t i = 0; i < n; i++)
+            b[i] = cos(0.37 * i);
+        assert_int_equal(elsa_spd_solve(NULL, s1, 1, b, y1), ELSA_OK);
+        assert_int_equal(elsa_spd_solve(NULL, s3, 1, b, y3), ELSA_OK);
+        double d = 0, ymax = 0;
+        for (int32_t i = 0; i < n; i++) {
+            d = fmax(d, fabs(y1[i] - y3[i]));
+            ymax = fmax(ymax, fabs(y1[i]));
+        }
+        print_message("n %d: factor nnz %lld plain, %lld blocked; solutions differ by %.3g\n", n,
+                      (long long)elsa_spd_factor_nnz(s1), (long long)elsa_spd_factor_nnz(s3), d);
+        assert_true(d <= 1e-10 * ymax);
+        assert_true(elsa_spd_factor_nnz(s3) <= 1.2 * elsa_spd_factor_nnz(s1));
+        free(b);
+        free(y1);
+        free(y3);
+        elsa_spd_free(&s1);
+        elsa_spd_free(&s3);
+    }
+    /* a block size that does not divide n */
+    int32_t cp[4] = {0, 1, 2, 3}, ri[3] = {0, 1, 2};
+    elsa_spd *s = NULL;
+    elsa_context *ctx = elsa_context_alloc();
+    assert_int_equal(elsa_spd_alloc_blocked(ctx, 3, 2, cp, ri, &s), ELSA_EUSAGE);
+    assert_non_null(strstr(elsa_context_message(ctx), "block size 2 does not divide n = 3"));
+    assert_null(s);
+    elsa_context_free(&ctx);
+}
+
 static void test_not_positive_definite(void **state)
 {
     (void)state;
@@ -135,6 +218,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_solve),
+        cmocka_unit_test(test_blocked),
         cmocka_unit_test(test_not_positive_definite),
         cmocka_unit_test(test_thread_settings_restored),
     };
