@@ -1,4 +1,5 @@
-/* elsa stats: the selected rows, spilled once, and their centred Gram matrix. */
+/* elsa stats: the selected rows, read once (spilled for deflated stores), and their
+ * centred Gram matrix. */
 #include "stats/data.h"
 
 #include "core/file.h"
