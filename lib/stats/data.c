@@ -6,6 +6,7 @@
 
 #include <cblas.h>
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -126,17 +127,22 @@ static int data_put(elsa_context *ctx, elsa_stats_data *d, int64_t i0, int64_t c
     const int32_t E = d->E;
     for (int64_t r = 0; r < count; r++) {
         double *x = X + r * E, total = 0;
-        for (int32_t e = 0; e < E; e++) {
-            if (!(x[e] > 0) || !isfinite(x[e]))
+        /* the check without a branch per element (it vectorises), the culprit after */
+        int bad = 0;
+        for (int32_t e = 0; e < E; e++)
+            bad |= !(x[e] > 0 && x[e] <= DBL_MAX);
+        for (int32_t e = 0; bad && e < E; e++)
+            if (!(x[e] > 0 && x[e] <= DBL_MAX))
                 return elsa_error(ctx, ELSA_EINPUT, "%srow %lld: edge %d has length %g (not "
                                   "positive and finite)", where, (long long)d->rows[i0 + r], e,
                                   x[e]);
-            total += x[e];
-        }
-        d->scale[i0 + r] = d->scale_normalise ? total : 1.0;
-        if (d->scale_normalise)
+        if (d->scale_normalise) {
+            for (int32_t e = 0; e < E; e++)
+                total += x[e];
             for (int32_t e = 0; e < E; e++)
                 x[e] /= total;
+        }
+        d->scale[i0 + r] = d->scale_normalise ? total : 1.0;
         for (int32_t e = 0; e < E; e++)
             sum[e] += x[e];
     }

@@ -294,6 +294,17 @@ static void test_distances(void **state)
     elsa_stats_data *d = NULL;
     assert_int_equal(elsa_stats_data_from_matrix(ctx, n, E, X, NULL, &d), ELSA_EINPUT);
     assert_non_null(strstr(elsa_context_message(ctx), "row 3: edge 17"));
+    /* NaN and infinity, later in a row than a good value */
+    const double odd[2] = {NAN, INFINITY};
+    for (int k = 0; k < 2; k++) {
+        X[3 * E + 17] = 1.0;
+        X[4 * E + E - 1] = odd[k];
+        assert_int_equal(elsa_stats_data_from_matrix(ctx, n, E, X, NULL, &d), ELSA_EINPUT);
+        assert_non_null(strstr(elsa_context_message(ctx), "edge"));
+        char want[64];
+        snprintf(want, sizeof want, "row 4: edge %d has length %s", E - 1, k ? "inf" : "nan");
+        assert_non_null(strstr(elsa_context_message(ctx), want));
+    }
     elsa_context_free(&ctx);
     free(X);
 }
