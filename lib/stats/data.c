@@ -3,6 +3,7 @@
 #include "stats/data.h"
 
 #include "core/file.h"
+#include "stats/stats_internal.h"
 
 #include <cblas.h>
 #include <errno.h>
@@ -60,6 +61,12 @@ int32_t elsa_stats_data_stripe_width(const elsa_stats_data *d) { return d->strip
 double elsa_stats_data_seconds_read(const elsa_stats_data *d) { return d->seconds_read; }
 int elsa_stats_data_direct(const elsa_stats_data *d) { return d->direct != NULL; }
 
+int32_t stats_stripe_width(int64_t stripe_bytes, int64_t n, int32_t E)
+{
+    int64_t w = (stripe_bytes > 0 ? stripe_bytes : (int64_t)8 << 20) / (8 * n);
+    return (int32_t)(w < 256 ? (256 < E ? 256 : E) : w > E ? E : w);
+}
+
 static int spill_error(elsa_context *ctx, const char *what)
 {
     return elsa_error(ctx, ELSA_EIO, "cannot %s the spill file: %s", what,
@@ -86,13 +93,7 @@ static int data_begin(elsa_context *ctx, int64_t n, int32_t E,
         elsa_stats_data_free(&d);
         return ELSA_ENOMEM;
     }
-    int64_t sb = opts->stripe_bytes > 0 ? opts->stripe_bytes : (int64_t)8 << 20;
-    int64_t w = sb / (8 * n);
-    if (w < 256)
-        w = 256;
-    if (w > E)
-        w = E;
-    d->stripe_cols = (int32_t)w;
+    d->stripe_cols = stats_stripe_width(opts->stripe_bytes, n, E);
     if (!spill) {
         *out = d;
         return ELSA_OK;

@@ -29,12 +29,11 @@ static int bending_stripes(elsa_context *ctx, const elsa_store *s, const int64_t
     int rc = elsa_store_stripes_alloc(ctx, s, ELSA_STORE_BENDING, rows, n, &st);
     if (rc)
         return rc;
-    int64_t w = (stripe_bytes > 0 ? stripe_bytes : (int64_t)8 << 20) / (8 * n);
-    w = w < 256 ? 256 : w > E ? E : w;
+    const int32_t w = stats_stripe_width(stripe_bytes, n, E);
     double *U = elsa_malloc(ctx, (size_t)(n * w), sizeof *U);
     rc = U ? ELSA_OK : ELSA_ENOMEM;
-    for (int32_t c0 = 0; c0 < E && !rc; c0 += (int32_t)w) {
-        int32_t wc = E - c0 < w ? E - c0 : (int32_t)w;
+    for (int32_t c0 = 0; c0 < E && !rc; c0 += w) {
+        int32_t wc = E - c0 < w ? E - c0 : w;
         rc = elsa_store_stripes_read(ctx, st, 0, n, c0, wc, U);
         for (int64_t i = 0; i < n && !rc; i++)
             unwrap_row(wc, ref + c0, U + i * wc);

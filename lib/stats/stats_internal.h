@@ -19,6 +19,10 @@
 int stats_bending_pass(elsa_context *ctx, const elsa_store *s, const int64_t *rows, int64_t n,
                        const double *W, int32_t k, int64_t stripe_bytes, double *mean, double *B);
 
+/* Columns of an n-row stripe of about stripe_bytes (<= 0: 8 MiB), at least
+ * 256 and at most E. */
+int32_t stats_stripe_width(int64_t stripe_bytes, int64_t n, int32_t E);
+
 /* Deterministic normal random numbers: splitmix64-seeded xoshiro256**. */
 typedef struct stats_rng {
     uint64_t s[4];

@@ -27,7 +27,8 @@ void elsa_store_stripes_free(elsa_store_stripes **r)
 }
 
 /* ELSA_OK when the rows of d lie in the file as plain float64 bytes, chunked
- * by whole rows; *chunk_rows receives the rows per chunk. */
+ * by whole rows, in a file read through the sec2 driver; *chunk_rows
+ * receives the rows per chunk. */
 static int plain_layout(elsa_context *ctx, const elsa_store *s, hid_t d, const char *name,
                         int64_t width, hsize_t *chunk_rows)
 {
@@ -57,6 +58,11 @@ static int plain_layout(elsa_context *ctx, const elsa_store *s, hid_t d, const c
                 H5Tequal(H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE) <= 0))
         rc = elsa_error(ctx, ELSA_EUSAGE, "%s: %s is not little-endian float64 on a "
                         "little-endian host", s->path, name);
+    hid_t fapl = rc ? -1 : H5Fget_access_plist(s->file);
+    if (!rc && (fapl < 0 || H5Pget_driver(fapl) != H5FD_SEC2))
+        rc = elsa_error(ctx, ELSA_EUSAGE, "%s: not opened with the sec2 driver", s->path);
+    if (fapl >= 0)
+        H5Pclose(fapl);
     if (dcpl >= 0)
         H5Pclose(dcpl);
     if (type >= 0)
@@ -67,8 +73,9 @@ static int plain_layout(elsa_context *ctx, const elsa_store *s, hid_t d, const c
     return rc;
 }
 
-/* A private descriptor of the file HDF5 reads (sec2 driver only) and the
- * size of its user block, which chunk addresses are relative to. */
+/* A private descriptor of the file HDF5 reads (sec2, as plain_layout
+ * checked) and the size of its user block, which chunk addresses are
+ * relative to. */
 static int file_descriptor(elsa_context *ctx, const elsa_store *s, int *fd, int64_t *base)
 {
     hid_t fapl = H5Fget_access_plist(s->file), fcpl = H5Fget_create_plist(s->file);
@@ -77,8 +84,6 @@ static int file_descriptor(elsa_context *ctx, const elsa_store *s, int *fd, int6
     int rc = ELSA_OK;
     if (fapl < 0 || fcpl < 0 || H5Pget_userblock(fcpl, &ub) < 0)
         rc = store_h5_error(ctx, s, ELSA_EIO, NULL, "cannot read the file properties");
-    else if (H5Pget_driver(fapl) != H5FD_SEC2)
-        rc = elsa_error(ctx, ELSA_EUSAGE, "%s: not opened with the sec2 driver", s->path);
     else if (H5Fget_vfd_handle(s->file, fapl, &handle) < 0 || !handle)
         rc = store_h5_error(ctx, s, ELSA_EIO, NULL, "cannot get the file descriptor");
     else if ((*fd = dup(*(int *)handle)) < 0)
@@ -129,11 +134,7 @@ int elsa_store_stripes_plain(const elsa_store *s, elsa_store_matrix which)
         return 0;
     store_quiet q = store_quiet_begin();
     hsize_t cr = 0;
-    hid_t fapl = H5Fget_access_plist(s->file);
-    int plain = !plain_layout(NULL, s, d, name, elsa_store_row_width(s, which), &cr) &&
-                fapl >= 0 && H5Pget_driver(fapl) == H5FD_SEC2;
-    if (fapl >= 0)
-        H5Pclose(fapl);
+    int plain = !plain_layout(NULL, s, d, name, elsa_store_row_width(s, which), &cr);
     H5Eclear2(H5E_DEFAULT);
     store_quiet_end(q);
     return plain;

@@ -48,6 +48,19 @@ static void expect_error(elsa_context *ctx, int rc, int status, const char *a, c
         assert_non_null(strstr(msg, b));
 }
 
+/* Appends shapes i0..i1-1 of kind open to s, named shapeNN. */
+static void append_shapes(elsa_context *ctx, elsa_store *s, int open, int i0, int i1,
+                          const char *source)
+{
+    for (int i = i0; i < i1; i++) {
+        elsa_mesh *m = shape(open, i);
+        char name[32];
+        snprintf(name, sizeof name, "shape%02d", i);
+        expect_ok(ctx, elsa_store_append(ctx, s, name, m->X, source));
+        elsa_mesh_free(&m);
+    }
+}
+
 /* Writes a committed store of NSHAPES rows to path. */
 static void make_store(const char *path, int open)
 {
@@ -56,13 +69,7 @@ static void make_store(const char *path, int open)
     elsa_topology *t = topo_of(m0);
     elsa_store *s = NULL;
     expect_ok(ctx, elsa_store_create(ctx, path, t, NULL, &s));
-    for (int i = 0; i < NSHAPES; i++) {
-        elsa_mesh *m = shape(open, i);
-        char name[32];
-        snprintf(name, sizeof name, "shape%02d", i);
-        expect_ok(ctx, elsa_store_append(ctx, s, name, m->X, "made/by/test.obj"));
-        elsa_mesh_free(&m);
-    }
+    append_shapes(ctx, s, open, 0, NSHAPES, "made/by/test.obj");
     expect_ok(ctx, elsa_store_label_set(ctx, s, "parity", 0, "even"));
     expect_ok(ctx, elsa_store_label_set(ctx, s, "parity", 1, "odd"));
     expect_ok(ctx, elsa_store_label_set(ctx, s, "parity", 2, "even"));
@@ -236,13 +243,7 @@ static void test_stripes(void **state)
         snprintf(path, sizeof path, "%s/stripes%d.h5", dir, chunk);
         elsa_store *s = NULL;
         expect_ok(ctx, elsa_store_create(ctx, path, t, &o, &s));
-        for (int i = 0; i < NSHAPES; i++) {
-            elsa_mesh *m = shape(1, i);
-            char name[32];
-            snprintf(name, sizeof name, "shape%02d", i);
-            expect_ok(ctx, elsa_store_append(ctx, s, name, m->X, NULL));
-            elsa_mesh_free(&m);
-        }
+        append_shapes(ctx, s, 1, 0, NSHAPES, NULL);
         stripes_equal_rows(ctx, s, ELSA_STORE_LENGTHS); /* not committed: flushed first */
         expect_ok(ctx, elsa_store_commit(ctx, &s));
         expect_ok(ctx, elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s));
@@ -800,13 +801,7 @@ static void test_append(void **state)
     /* the reader keeps the old rows across a commit */
     expect_ok(ctx, elsa_store_open(ctx, path, ELSA_STORE_UPDATE, NULL, &s));
     assert_int_equal(elsa_store_N(s), NSHAPES);
-    for (int i = NSHAPES; i < NSHAPES + 3; i++) {
-        elsa_mesh *mi = shape(0, i);
-        char name[32];
-        snprintf(name, sizeof name, "shape%02d", i);
-        expect_ok(ctx, elsa_store_append(ctx, s, name, mi->X, NULL));
-        elsa_mesh_free(&mi);
-    }
+    append_shapes(ctx, s, 0, NSHAPES, NSHAPES + 3, NULL);
     expect_error(ctx, elsa_store_append(ctx, s, "shape01", m->X, NULL), ELSA_EINPUT,
                  "already used by row 1", NULL);
     expect_ok(ctx, elsa_store_label_set(ctx, s, "parity", NSHAPES + 1, "odd"));
