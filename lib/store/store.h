@@ -223,10 +223,14 @@ ELSA_API int elsa_store_column(elsa_context *ctx, const elsa_store *s, elsa_stor
  * stripes reader finds where each selected row lies in the file once and
  * then reads any columns of any of them with one pread per row.
  *
- * These reads bypass HDF5's filters, so the checksum is NOT verified: read
- * every row once through elsa_store_rows (which does) before relying on
- * stripes, as elsa stats does.  The reader is valid while s stays open and
- * its selected rows are not rewritten. */
+ * These reads bypass HDF5's filters, so elsa_store_stripes_read does NOT
+ * verify the checksum.  elsa_store_stripes_read_verified does, where the
+ * matrix is chunked by single rows (the default): it sums each row's
+ * Fletcher-32 checksum as HDF5 does, piece by piece, and compares it with
+ * the stored one once the row's last column arrives.  Otherwise read every
+ * row once through elsa_store_rows (which verifies) before relying on
+ * stripes.  The reader is valid while s stays open and its selected rows
+ * are not rewritten. */
 typedef struct elsa_store_stripes elsa_store_stripes;
 
 /* A reader of matrix which over the n store rows rows[0..n-1] (copied).
@@ -247,6 +251,27 @@ ELSA_API int elsa_store_stripes_plain(const elsa_store *s, elsa_store_matrix whi
  * out of range, ELSA_EIO a short read (file truncated meanwhile). */
 ELSA_API int elsa_store_stripes_read(elsa_context *ctx, const elsa_store_stripes *r, int64_t i0,
                                      int64_t count, int64_t col0, int64_t ncols, double *out);
+
+/* As elsa_store_stripes_read, and for every row whose columns 0..col0-1
+ * were read by earlier calls of this function (in increasing order, col0 =
+ * 0 the first time), sums the new columns into the row's checksum; when the
+ * row's last column arrives, compares the sum with the checksum stored in
+ * the file.  Reading stripes left to right thus verifies every row once;
+ * other reads are not summed again.  Mutates r: not for concurrent calls on
+ * one reader.  Errors: those of elsa_store_stripes_read, ELSA_EINPUT
+ * "checksum mismatch" naming the file and the selected row. */
+ELSA_API int elsa_store_stripes_read_verified(elsa_context *ctx, elsa_store_stripes *r,
+                                              int64_t i0, int64_t count, int64_t col0,
+                                              int64_t ncols, double *out);
+
+/* 1 when elsa_store_stripes_read_verified can verify the rows (the matrix
+ * is chunked by single rows), else 0. */
+ELSA_API int elsa_store_stripes_verifies(const elsa_store_stripes *r);
+
+/* Rows not verified yet: n until read_verified has covered every column of
+ * every row (rows whose chunk keeps no checksum count as verified); always
+ * n when the reader cannot verify. */
+ELSA_API int64_t elsa_store_stripes_unverified(const elsa_store_stripes *r);
 
 /* NULL-safe; sets *r to NULL. */
 ELSA_API void elsa_store_stripes_free(elsa_store_stripes **r);

@@ -124,4 +124,18 @@ int store_labels_extend(elsa_context *ctx, elsa_store *s);
 /* Creates the session's provenance group if needed and returns it (close). */
 hid_t store_provenance_group(elsa_context *ctx, elsa_store *s);
 
+
+/* HDF5's Fletcher-32 chunk checksum (H5Z_FILTER_FLETCHER32) of a chunk of
+ * total bytes (even), accumulated over pieces in any order and grouping:
+ * store_fletcher_add sums nbytes (even) bytes that lie offset (even) bytes
+ * into the chunk; store_fletcher_value gives the checksum HDF5 stores once
+ * every byte was added exactly once.  Start from {0}. */
+typedef struct store_fletcher {
+    uint32_t sum1, sum2;
+    int nonzero;
+} store_fletcher;
+void store_fletcher_add(store_fletcher *f, const void *bytes, uint64_t nbytes, uint64_t offset,
+                        uint64_t total);
+uint32_t store_fletcher_value(const store_fletcher *f);
+
 #endif

@@ -281,6 +281,113 @@ static void test_stripes(void **state)
     elsa_context_free(&ctx);
 }
 
+/* Stripes read left to right verify every row's Fletcher-32 sum against the
+ * one HDF5 stored (rows of 1,920 and 1,926 doubles: several blocks of the
+ * vectorised sum, pieces at odd offsets); one flipped bit in the file is
+ * caught and named; chunks of three rows cannot be verified. */
+static void verify_all(elsa_context *ctx, const elsa_store *s, elsa_store_matrix which, int *bad)
+{
+    const int64_t rows[4] = {3, 0, 4, 1}, W = elsa_store_row_width(s, which);
+    elsa_store_stripes *r = NULL;
+    expect_ok(ctx, elsa_store_stripes_alloc(ctx, s, which, rows, 4, &r));
+    assert_int_equal(elsa_store_stripes_verifies(r), 1);
+    assert_int_equal(elsa_store_stripes_unverified(r), 4);
+    double *got = malloc(sizeof(double) * 4 * 1001);
+    int rc = ELSA_OK;
+    for (int64_t c0 = 0; c0 < W && !rc; c0 += 1001) {
+        int64_t w = W - c0 < 1001 ? W - c0 : 1001;
+        rc = elsa_store_stripes_read_verified(ctx, r, 0, 4, c0, w, got);
+        if (!rc && c0 == 0) /* a piece read twice is summed once */
+            rc = elsa_store_stripes_read_verified(ctx, r, 0, 4, 0, w, got);
+    }
+    if (bad) {
+        expect_error(ctx, rc, ELSA_EINPUT, "checksum mismatch", "the file is damaged");
+        *bad = 1;
+    } else {
+        expect_ok(ctx, rc);
+        assert_int_equal(elsa_store_stripes_unverified(r), 0);
+    }
+    free(got);
+    elsa_store_stripes_free(&r);
+}
+
+static void test_stripes_verified(void **state)
+{
+    (void)state;
+    char dir[256], path[300];
+    tu_tmpdir(dir, sizeof dir);
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_mesh *m = tu_icosphere(3);
+    elsa_topology *t = topo_of(m);
+    elsa_store_options o = elsa_store_options_default();
+    snprintf(path, sizeof path, "%s/verified.h5", dir);
+    elsa_store *s = NULL;
+    expect_ok(ctx, elsa_store_create(ctx, path, t, &o, &s));
+    double *row2 = malloc(sizeof(double) * (size_t)elsa_store_E(s));
+    for (int i = 0; i < NSHAPES; i++) {
+        elsa_mesh *mi = tu_icosphere(3);
+        tu_jitter(mi, 0.01 + 0.003 * i, 77u + (uint64_t)i);
+        char name[32];
+        snprintf(name, sizeof name, "shape%02d", i);
+        expect_ok(ctx, elsa_store_append(ctx, s, name, mi->X, NULL));
+        elsa_mesh_free(&mi);
+    }
+    verify_all(ctx, s, ELSA_STORE_LENGTHS, NULL); /* not committed yet */
+    expect_ok(ctx, elsa_store_commit(ctx, &s));
+    expect_ok(ctx, elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s));
+    verify_all(ctx, s, ELSA_STORE_LENGTHS, NULL);
+    verify_all(ctx, s, ELSA_STORE_BENDING, NULL);
+    verify_all(ctx, s, ELSA_STORE_POSITIONS, NULL);
+    expect_ok(ctx, elsa_store_row(ctx, s, ELSA_STORE_LENGTHS, 4, row2));
+    elsa_store_close(&s);
+
+    /* flip the lowest bit of length 100 of row 4 (selected row 2) */
+    FILE *f = fopen(path, "r+b");
+    assert_non_null(f);
+    fseek(f, 0, SEEK_END);
+    long size = ftell(f), at = -1;
+    unsigned char *bytes = malloc((size_t)size);
+    rewind(f);
+    assert_int_equal(fread(bytes, 1, (size_t)size, f), (size_t)size);
+    for (long i = 0; i + 8 <= size && at < 0; i++)
+        if (!memcmp(bytes + i, &row2[100], 8))
+            at = i;
+    assert_true(at >= 0);
+    bytes[at] ^= 1;
+    fseek(f, at, SEEK_SET);
+    fputc(bytes[at], f);
+    fclose(f);
+    free(bytes);
+    expect_ok(ctx, elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s));
+    expect_error(ctx, elsa_store_row(ctx, s, ELSA_STORE_LENGTHS, 4, row2), ELSA_EINPUT,
+                 "Fletcher32", NULL); /* HDF5 agrees */
+    int bad = 0;
+    verify_all(ctx, s, ELSA_STORE_LENGTHS, &bad);
+    assert_non_null(strstr(elsa_context_message(ctx), "/shapes/lengths: row 4: checksum"));
+    verify_all(ctx, s, ELSA_STORE_BENDING, NULL); /* the other matrices are intact */
+    elsa_store_close(&s);
+
+    /* chunks of three rows: nothing verified */
+    o.chunk_rows = 3;
+    snprintf(path, sizeof path, "%s/chunk3.h5", dir);
+    expect_ok(ctx, elsa_store_create(ctx, path, t, &o, &s));
+    expect_ok(ctx, elsa_store_append(ctx, s, "shape00", m->X, NULL));
+    const int64_t one = 0;
+    elsa_store_stripes *r = NULL;
+    expect_ok(ctx, elsa_store_stripes_alloc(ctx, s, ELSA_STORE_LENGTHS, &one, 1, &r));
+    assert_int_equal(elsa_store_stripes_verifies(r), 0);
+    assert_int_equal(elsa_store_stripes_unverified(r), 1);
+    expect_ok(ctx, elsa_store_stripes_read_verified(ctx, r, 0, 1, 0, elsa_store_E(s), row2));
+    assert_int_equal(elsa_store_stripes_unverified(r), 1);
+    elsa_store_stripes_free(&r);
+    elsa_store_close(&s);
+    free(row2);
+    elsa_topology_free(&t);
+    elsa_mesh_free(&m);
+    elsa_context_free(&ctx);
+    tu_rmdir_all(dir);
+}
+
 static void test_labels(void **state)
 {
     (void)state;
@@ -935,6 +1042,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip),    cmocka_unit_test(test_stripes),
+        cmocka_unit_test(test_stripes_verified),
         cmocka_unit_test(test_labels),
         cmocka_unit_test(test_label_csv),     cmocka_unit_test(test_results),
         cmocka_unit_test(test_refusals),      cmocka_unit_test(test_connectivity),
