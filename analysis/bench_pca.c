@@ -112,6 +112,7 @@ static int run_case(const char *kind, int rows, int modes, int vertices)
     elsa_stats_pca_options o = elsa_stats_pca_options_default();
     o.modes = modes;
     o.bending = 0;
+    if (getenv("ELSA_STRIPE_MB")) o.data.stripe_bytes = atoi(getenv("ELSA_STRIPE_MB")) << 20;
     elsa_stats_pca *p = NULL;
     double ta = elsa_now();
     if (elsa_stats_pca_run(ctx, s, sel, &o, &p))

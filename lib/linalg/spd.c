@@ -8,10 +8,7 @@
 #ifdef ELSA_HAVE_OPENMP
 #include <omp.h>
 #endif
-#ifdef ELSA_HAVE_OPENBLAS
-void openblas_set_num_threads(int num_threads); /* OpenBLAS's own API (cblas.h) */
-int openblas_get_num_threads(void);
-#endif
+#include "linalg/blas_threads.h"
 
 /* Systems at least this large are ordered by METIS, smaller ones by AMD. */
 #define ELSA_SPD_METIS_SIZE 20000
@@ -249,10 +246,8 @@ static serial_guard serial_begin(void)
     omp_set_dynamic(1);
     omp_set_num_threads(1);
 #endif
-#ifdef ELSA_HAVE_OPENBLAS
-    g.blas_threads = openblas_get_num_threads();
-    openblas_set_num_threads(1);
-#endif
+    g.blas_threads = elsa_blas_threads();
+    elsa_blas_threads_set(1);
     return g;
 }
 
@@ -263,9 +258,7 @@ static void serial_end(const serial_guard *g)
     omp_set_dynamic(g->omp_dynamic);
     omp_set_num_threads(g->omp_threads);
 #endif
-#ifdef ELSA_HAVE_OPENBLAS
-    openblas_set_num_threads(g->blas_threads);
-#endif
+    elsa_blas_threads_set(g->blas_threads);
 }
 
 int elsa_spd_factor(elsa_context *ctx, elsa_spd *s, double shift)

@@ -24,7 +24,9 @@ struct elsa_stats_data {
     int fd;                /* the spill: n x E doubles, row-major; unlinked (-1: direct) */
     elsa_store_stripes *direct; /* or the rows read straight from the store file */
     int32_t stripe_cols;
-    double seconds_read;
+    double *gram;          /* n x n when formed at load (opts.gram), else NULL */
+    double seconds_read, seconds_gram;
+    int single_pass;       /* the load read the store once, the Gram formed on the way */
 };
 
 elsa_stats_data_options elsa_stats_data_options_default(void)
@@ -47,6 +49,7 @@ void elsa_stats_data_free(elsa_stats_data **d)
     elsa_free((*d)->rows);
     elsa_free((*d)->mean);
     elsa_free((*d)->scale);
+    elsa_free((*d)->gram);
     elsa_free(*d);
     *d = NULL;
 }
@@ -59,7 +62,9 @@ const int64_t *elsa_stats_data_rows(const elsa_stats_data *d) { return d->rows; 
 int elsa_stats_data_scale_normalised(const elsa_stats_data *d) { return d->scale_normalise; }
 int32_t elsa_stats_data_stripe_width(const elsa_stats_data *d) { return d->stripe_cols; }
 double elsa_stats_data_seconds_read(const elsa_stats_data *d) { return d->seconds_read; }
+double elsa_stats_data_seconds_gram(const elsa_stats_data *d) { return d->seconds_gram; }
 int elsa_stats_data_direct(const elsa_stats_data *d) { return d->direct != NULL; }
+int elsa_stats_data_single_pass(const elsa_stats_data *d) { return d->single_pass; }
 
 int32_t stats_stripe_width(int64_t stripe_bytes, int64_t n, int32_t E)
 {
@@ -93,7 +98,9 @@ static int data_begin(elsa_context *ctx, int64_t n, int32_t E,
         elsa_stats_data_free(&d);
         return ELSA_ENOMEM;
     }
-    d->stripe_cols = stats_stripe_width(opts->stripe_bytes, n, E);
+    /* two stripes in memory at once: the one read ahead and the one in use */
+    int64_t sb = opts->stripe_bytes > 0 ? opts->stripe_bytes : (int64_t)8 << 20;
+    d->stripe_cols = stats_stripe_width(sb > 1 ? sb / 2 : 1, n, E);
     if (!spill) {
         *out = d;
         return ELSA_OK;
@@ -153,6 +160,98 @@ static int data_put(elsa_context *ctx, elsa_stats_data *d, int64_t i0, int64_t c
     return ELSA_OK;
 }
 
+/* The first length of an n x w stripe (columns c0..) that is not positive
+ * and finite, raised as data_put raises it. */
+static int stripe_check(elsa_context *ctx, const elsa_stats_data *d, const double *S, int32_t c0,
+                        int32_t w, const char *where)
+{
+    for (int64_t q = 0; q < d->n * w; q++)
+        if (!(S[q] > 0 && S[q] <= DBL_MAX))
+            return elsa_error(ctx, ELSA_EINPUT, "%srow %lld: edge %lld has length %g (not "
+                              "positive and finite)", where, (long long)d->rows[q / w],
+                              (long long)(c0 + q % w), S[q]);
+    return ELSA_OK;
+}
+
+/* The single pass over stripes that verify their checksums: each stripe is
+ * checked, summed for its columns' mean (in row order, as data_put sums:
+ * the same mean bit for bit) and centred on the reader thread, then added
+ * to the Gram matrix. */
+typedef struct fused_pass {
+    elsa_stats_data *d;
+    const char *where;
+    double seconds_blas;
+} fused_pass;
+
+static int fused_prepare(elsa_context *ctx, void *arg, int32_t c0, int32_t w, double *S)
+{
+    fused_pass *f = arg;
+    elsa_stats_data *d = f->d;
+    const int64_t n = d->n;
+    int rc = elsa_store_stripes_read_verified(ctx, d->direct, 0, n, c0, w, S);
+    if (rc)
+        return rc;
+    /* check and sum in one sweep; the culprit, if any, after */
+    double *m = d->mean + c0;
+    int bad = 0;
+    for (int64_t i = 0; i < n; i++) {
+        const double *x = S + i * w;
+        for (int32_t j = 0; j < w; j++) {
+            bad |= !(x[j] > 0 && x[j] <= DBL_MAX);
+            m[j] += x[j];
+        }
+    }
+    if (bad)
+        return stripe_check(ctx, d, S, c0, w, f->where);
+    for (int32_t j = 0; j < w; j++)
+        m[j] /= (double)n;
+    for (int64_t i = 0; i < n; i++)
+        for (int32_t j = 0; j < w; j++)
+            S[i * w + j] -= m[j];
+    return ELSA_OK;
+}
+
+/* dsyrk of a centred stripe into G (lower triangle), timed */
+static void gram_add(const elsa_stats_data *d, int32_t w, const double *S, double *G,
+                     double *seconds)
+{
+    const double t = elsa_now();
+    cblas_dsyrk(CblasRowMajor, CblasLower, CblasNoTrans, (int)d->n, w, 1.0, S, w, 1.0, G,
+                (int)d->n);
+    *seconds += elsa_now() - t;
+}
+
+static void fused_consume(void *arg, int32_t c0, int32_t w, const double *S)
+{
+    (void)c0;
+    fused_pass *f = arg;
+    gram_add(f->d, w, S, f->d->gram, &f->seconds_blas);
+}
+
+static void gram_symmetrise(int64_t n, double *G)
+{
+    for (int64_t i = 0; i < n; i++)
+        for (int64_t j = i + 1; j < n; j++)
+            G[i * n + j] = G[j * n + i];
+}
+
+static int data_fused(elsa_context *ctx, elsa_stats_data *d, const char *where)
+{
+    const int64_t n = d->n;
+    d->gram = elsa_malloc(ctx, (size_t)(n * n), sizeof *d->gram);
+    if (!d->gram)
+        return ELSA_ENOMEM;
+    fused_pass f = {d, where, 0};
+    int rc = stats_stripe_pass(ctx, n, d->E, d->stripe_cols, fused_prepare, fused_consume, &f);
+    for (int64_t i = 0; i < n; i++)
+        d->scale[i] = 1.0;
+    gram_symmetrise(n, d->gram);
+    d->seconds_gram = f.seconds_blas;
+    return rc;
+}
+
+static int data_keep_gram(elsa_context *ctx, elsa_stats_data *d);
+
 int elsa_stats_data_load(elsa_context *ctx, const elsa_store *s, const elsa_stats_selection *sel,
                          const elsa_stats_data_options *opts, elsa_stats_data **out)
 {
@@ -176,6 +275,17 @@ int elsa_stats_data_load(elsa_context *ctx, const elsa_store *s, const elsa_stat
     }
     d->direct = direct;
     memcpy(d->rows, sel->rows, sizeof(int64_t) * (size_t)sel->n);
+    char where[300];
+    snprintf(where, sizeof where, "%s: ", elsa_store_path(s));
+    if (direct && opts->gram && !opts->scale_normalise && elsa_store_stripes_verifies(direct)) {
+        rc = data_fused(ctx, d, where);
+        d->single_pass = 1;
+        d->seconds_read = elsa_now() - t0 - d->seconds_gram;
+        if (rc)
+            elsa_stats_data_free(&d);
+        *out = d;
+        return rc;
+    }
     int64_t bb = opts->block_bytes > 0 ? opts->block_bytes : (int64_t)4 << 20;
     int64_t b = bb / (8 * (int64_t)E);
     if (b < 1)
@@ -185,8 +295,6 @@ int elsa_stats_data_load(elsa_context *ctx, const elsa_store *s, const elsa_stat
     double *X = elsa_malloc(ctx, (size_t)(b * E), sizeof *X);
     double *sum = elsa_malloc(ctx, (size_t)E, sizeof *sum);
     rc = X && sum ? ELSA_OK : ELSA_ENOMEM;
-    char where[300];
-    snprintf(where, sizeof where, "%s: ", elsa_store_path(s));
     for (int64_t i = 0; i < sel->n && !rc;) {
         /* a run of consecutive store rows, at most b long */
         int64_t cnt = 1;
@@ -202,11 +310,13 @@ int elsa_stats_data_load(elsa_context *ctx, const elsa_store *s, const elsa_stat
             d->mean[e] = sum[e] / (double)d->n;
     elsa_free(X);
     elsa_free(sum);
+    d->seconds_read = elsa_now() - t0;
+    if (!rc && opts->gram)
+        rc = data_keep_gram(ctx, d);
     if (rc) {
         elsa_stats_data_free(&d);
         return rc;
     }
-    d->seconds_read = elsa_now() - t0;
     *out = d;
     return ELSA_OK;
 }
@@ -301,29 +411,54 @@ int elsa_stats_data_read_stripe(elsa_context *ctx, const elsa_stats_data *d, int
     return ELSA_OK;
 }
 
+/* The Gram matrix over centred stripes (elsa_stats_data_read_stripe). */
+typedef struct gram_pass {
+    const elsa_stats_data *d;
+    double *G;
+    double seconds_blas;
+} gram_pass;
+
+static int gram_prepare(elsa_context *ctx, void *arg, int32_t c0, int32_t w, double *S)
+{
+    return elsa_stats_data_read_stripe(ctx, ((gram_pass *)arg)->d, c0, w, S);
+}
+
+static void gram_consume(void *arg, int32_t c0, int32_t w, const double *S)
+{
+    (void)c0;
+    gram_pass *g = arg;
+    gram_add(g->d, w, S, g->G, &g->seconds_blas);
+}
+
 int elsa_stats_data_gram(elsa_context *ctx, const elsa_stats_data *d, double *G, double *flops)
 {
     const int64_t n = d->n;
-    const int32_t w = d->stripe_cols;
-    double *S = elsa_malloc(ctx, (size_t)(n * w), sizeof *S);
-    if (!S)
-        return ELSA_ENOMEM;
-    memset(G, 0, sizeof(double) * (size_t)(n * n));
-    int rc = ELSA_OK;
-    for (int32_t c0 = 0; c0 < d->E && !rc; c0 += w) {
-        int32_t wc = d->E - c0 < w ? d->E - c0 : w;
-        rc = elsa_stats_data_read_stripe(ctx, d, c0, wc, S);
-        if (!rc)
-            cblas_dsyrk(CblasRowMajor, CblasLower, CblasNoTrans, (int)n, wc, 1.0, S, wc, 1.0, G,
-                        (int)n);
-    }
-    elsa_free(S);
-    if (rc)
-        return rc;
-    for (int64_t i = 0; i < n; i++)
-        for (int64_t j = i + 1; j < n; j++)
-            G[i * n + j] = G[j * n + i];
     if (flops)
         *flops = (double)n * (double)(n + 1) * (double)d->E;
-    return ELSA_OK;
+    if (d->gram) {
+        memcpy(G, d->gram, sizeof(double) * (size_t)(n * n));
+        return ELSA_OK;
+    }
+    memset(G, 0, sizeof(double) * (size_t)(n * n));
+    gram_pass g = {d, G, 0};
+    int rc = stats_stripe_pass(ctx, n, d->E, d->stripe_cols, gram_prepare, gram_consume, &g);
+    if (!rc)
+        gram_symmetrise(n, G);
+    return rc;
+}
+
+/* opts.gram after the first pass: the Gram matrix over the stripes, kept. */
+static int data_keep_gram(elsa_context *ctx, elsa_stats_data *d)
+{
+    double *G = elsa_malloc(ctx, (size_t)(d->n * d->n), sizeof *G);
+    if (!G)
+        return ELSA_ENOMEM;
+    const double t = elsa_now();
+    int rc = elsa_stats_data_gram(ctx, d, G, NULL);
+    d->seconds_gram = elsa_now() - t;
+    if (rc)
+        elsa_free(G);
+    else
+        d->gram = G;
+    return rc;
 }

@@ -10,11 +10,12 @@
  * summed for the mean, and written as raw doubles to an unlinked temporary
  * "spill" file (n x E row-major).  The Gram matrix is then accumulated over
  * column stripes of the spill, each n x w with w chosen so the stripe is
- * about stripe_bytes, centred by the mean and passed to BLAS dsyrk:
+ * about stripe_bytes / 2, centred by the mean and passed to BLAS dsyrk:
  *
  *     G = sum_stripes (X_s - 1 m_s^T)(X_s - 1 m_s^T)^T      (n x n)
  *
- * Memory: G (n^2 doubles) + one stripe + one block of rows + the mean;
+ * Memory: G (n^2 doubles) + two stripes (one read ahead on a thread of its
+ * own while BLAS works on the other) + one block of rows + the mean;
  * never the n x E matrix (the spill lives in the file system: n E doubles
  * of disk or page cache, released when the data object is freed).
  *
@@ -25,6 +26,14 @@
  * store file (elsa_store_stripes), scaled on the way.  The values are the
  * same bit for bit as through the spill; on a 600 x 174,306 store it saved
  * the spill's 837 MB write and half the read time.
+ *
+ * Single pass (opts.gram, as PCA asks): where the store also keeps each row
+ * in a chunk of its own (the default) and rows are not scale-normalised, no
+ * first pass either.  The stripes reader verifies every row's checksum
+ * itself as the stripes arrive (elsa_store_stripes_read_verified), and each
+ * stripe is checked, summed for its columns' mean, centred and added to the
+ * Gram matrix: the store is read once before the modes.  Same values bit
+ * for bit as the two passes.
  */
 #ifndef ELSA_STATS_DATA_H
 #define ELSA_STATS_DATA_H
@@ -39,10 +48,14 @@ typedef struct elsa_stats_data_options {
     int scale_normalise;   /* divide every row by the sum of its lengths, the
                               paper's Eq. 12 (default 0) */
     int64_t block_bytes;   /* rows read per HDF5 call, in bytes (default 4 MiB) */
-    int64_t stripe_bytes;  /* bytes of one n x w stripe (default 8 MiB) */
+    int64_t stripe_bytes;  /* bytes of the two n x w stripes in memory at once, the
+                              one in use and the one read ahead (default 8 MiB) */
     const char *spill_dir; /* folder of the spill file (default $TMPDIR, else /tmp) */
     int direct;            /* read stripes straight from the store when its lengths
                               are plain bytes (default 1); 0: always spill */
+    int gram;              /* form the centred Gram matrix at load, in the same
+                              pass where possible (above), and keep it for
+                              elsa_stats_data_gram (default 0) */
 } elsa_stats_data_options;
 
 ELSA_API elsa_stats_data_options elsa_stats_data_options_default(void);
@@ -90,15 +103,23 @@ ELSA_API int elsa_stats_data_read_stripe(elsa_context *ctx, const elsa_stats_dat
 ELSA_API int32_t elsa_stats_data_stripe_width(const elsa_stats_data *d);
 
 /* The centred Gram matrix G (n x n, row-major, both triangles filled).
- * Cost n^2 E flops (dsyrk), reported in *flops (may be NULL). */
+ * Cost n^2 E flops (dsyrk), reported in *flops (may be NULL); a copy when
+ * it was formed at load (opts.gram). */
 ELSA_API int elsa_stats_data_gram(elsa_context *ctx, const elsa_stats_data *d, double *G,
                                   double *flops);
 
-/* Seconds spent reading the store (and writing the spill) at load. */
+/* Seconds spent reading the store (and writing the spill) at load, and
+ * forming the Gram matrix there (opts.gram; in the single pass: dsyrk's
+ * share of it, the reading and checking counted as read). */
 ELSA_API double elsa_stats_data_seconds_read(const elsa_stats_data *d);
+ELSA_API double elsa_stats_data_seconds_gram(const elsa_stats_data *d);
 
 /* 1 when stripes and rows come straight from the store file (no spill). */
 ELSA_API int elsa_stats_data_direct(const elsa_stats_data *d);
+
+/* 1 when the load read the store once, checksums verified by the stripes,
+ * and formed the Gram matrix on the way (see Single pass above). */
+ELSA_API int elsa_stats_data_single_pass(const elsa_stats_data *d);
 
 #ifdef __cplusplus
 }

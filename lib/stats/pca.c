@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "interp/combine.h"
+#include "linalg/blas_threads.h"
 #include "stats/stats_internal.h"
 
 elsa_stats_pca_options elsa_stats_pca_options_default(void)
@@ -127,6 +128,30 @@ static int32_t numerical_rank(const double *lambda, int32_t k)
     return r;
 }
 
+/* Up to this many modes the modes' dgemm runs on one BLAS thread. */
+#define ELSA_STATS_PCA_LIGHT_MODES 32
+
+/* The modes from the stripes: phi = Y^T (V Lambda^-1/2), columns c0.. at a time. */
+typedef struct modes_pass {
+    const elsa_stats_data *d;
+    const double *V; /* n x k */
+    int32_t k;
+    double *modes;   /* k x E */
+} modes_pass;
+
+static int modes_prepare(elsa_context *ctx, void *arg, int32_t c0, int32_t w, double *S)
+{
+    return elsa_stats_data_read_stripe(ctx, ((modes_pass *)arg)->d, c0, w, S);
+}
+
+static void modes_consume(void *arg, int32_t c0, int32_t w, const double *S)
+{
+    modes_pass *m = arg;
+    const int64_t n = elsa_stats_data_n(m->d);
+    cblas_dgemm(CblasRowMajor, CblasTrans, CblasNoTrans, m->k, w, (int)n, 1.0, m->V, m->k, S,
+                w, 0.0, m->modes + c0, elsa_stats_data_E(m->d));
+}
+
 static int pca_core(elsa_context *ctx, const elsa_stats_data *d, const elsa_stats_pca_options *o,
                     int bending, elsa_stats_pca **out)
 {
@@ -169,7 +194,7 @@ static int pca_core(elsa_context *ctx, const elsa_stats_data *d, const elsa_stat
     double t = elsa_now();
     if (!rc && p->gram) {
         rc = elsa_stats_data_gram(ctx, d, p->gram, &p->gram_flops);
-        p->seconds_gram = elsa_now() - t;
+        p->seconds_gram = elsa_now() - t + elsa_stats_data_seconds_gram(d);
         double tr = 0;
         for (int64_t i = 0; i < n && !rc; i++) {
             p->row_norms2[i] = p->gram[i * n + i];
@@ -181,8 +206,7 @@ static int pca_core(elsa_context *ctx, const elsa_stats_data *d, const elsa_stat
         /* eigenpairs of G, then phi_j = Y^T v_j / sqrt(lambda_j) */
         A = elsa_malloc(ctx, (size_t)(n * n), sizeof *A);
         V = elsa_malloc(ctx, (size_t)(n * k), sizeof *V);
-        S = elsa_malloc(ctx, (size_t)(n * w), sizeof *S);
-        rc = A && V && S ? ELSA_OK : ELSA_ENOMEM;
+        rc = A && V ? ELSA_OK : ELSA_ENOMEM;
         t = elsa_now();
         if (!rc) {
             memcpy(A, p->gram, sizeof(double) * (size_t)(n * n));
@@ -210,13 +234,15 @@ static int pca_core(elsa_context *ctx, const elsa_stats_data *d, const elsa_stat
             for (int64_t i = 0; i < n; i++)
                 V[i * k + j] *= f; /* V Lambda^-1/2 */
         }
-        for (int32_t c0 = 0; c0 < E && !rc; c0 += w) {
-            int32_t wc = E - c0 < w ? E - c0 : w;
-            rc = elsa_stats_data_read_stripe(ctx, d, c0, wc, S);
-            if (!rc)
-                cblas_dgemm(CblasRowMajor, CblasTrans, CblasNoTrans, k, wc, (int)n, 1.0, V, k,
-                            S, wc, 0.0, p->modes + c0, E);
-        }
+        modes_pass mp = {d, V, k, p->modes};
+        /* with few modes the dgemm is light: one BLAS thread, the other core
+         * reads ahead (0.28 s against 0.35 s at 600 x 174,306, k = 10) */
+        const int blas = elsa_blas_threads();
+        if (k <= ELSA_STATS_PCA_LIGHT_MODES)
+            elsa_blas_threads_set(1);
+        if (!rc)
+            rc = stats_stripe_pass(ctx, n, E, w, modes_prepare, modes_consume, &mp);
+        elsa_blas_threads_set(blas);
         for (int64_t i = 0; i < n && !rc; i++)
             for (int32_t j = 0; j < k; j++)
                 p->scores[i * k + j] = V[i * k + j] * lambda[j]; /* sqrt(l) v_ij */
@@ -322,7 +348,7 @@ static int pca_core(elsa_context *ctx, const elsa_stats_data *d, const elsa_stat
         elsa_stats_pca_free(&p);
         return rc;
     }
-    p->seconds_total = elsa_now() - t0 + p->seconds_read;
+    p->seconds_total = elsa_now() - t0 + p->seconds_read + elsa_stats_data_seconds_gram(d);
     *out = p;
     return ELSA_OK;
 }
@@ -349,8 +375,13 @@ int elsa_stats_pca_run(elsa_context *ctx, const elsa_store *s, const elsa_stats_
         return elsa_error(ctx, ELSA_EUSAGE, "--modes %d: %lld rows of %d edges have at most "
                           "%lld modes (min(n - 1, E))", opts->modes, (long long)sel->n,
                           elsa_store_E(s), (long long)kmax);
+    /* the Gram matrix in the load's own pass when PCA will use it */
+    elsa_stats_data_options dopt = opts->data;
+    dopt.gram = opts->method == ELSA_STATS_PCA_GRAM || opts->keep_gram > 0 ||
+                (opts->method == ELSA_STATS_PCA_AUTO && sel->n < elsa_store_E(s)) ||
+                (opts->keep_gram < 0 && sel->n <= 4096);
     elsa_stats_data *d = NULL;
-    int rc = elsa_stats_data_load(ctx, s, sel, &opts->data, &d);
+    int rc = elsa_stats_data_load(ctx, s, sel, &dopt, &d);
     elsa_stats_pca *p = NULL;
     if (!rc)
         rc = pca_core(ctx, d, opts, opts->bending, &p);

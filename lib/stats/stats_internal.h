@@ -23,6 +23,22 @@ int stats_bending_pass(elsa_context *ctx, const elsa_store *s, const int64_t *ro
  * 256 and at most E. */
 int32_t stats_stripe_width(int64_t stripe_bytes, int64_t n, int32_t E);
 
+/* One stripe of a pass: columns c0..c0+w-1 of all n rows in S (n x w),
+ * filled (returning a status) or used. */
+typedef int (*stats_stripe_fill)(elsa_context *ctx, void *arg, int32_t c0, int32_t w, double *S);
+typedef void (*stats_stripe_use)(void *arg, int32_t c0, int32_t w, const double *S);
+
+/* A pass over the stripes of w columns (the last one narrower) of n x E
+ * data, in column order: prepare fills S (n x w) on a reader thread, one
+ * stripe ahead of consume, which uses S on the calling thread.  prepare must
+ * not touch what consume uses, nor allocate through ctx (it gets a context
+ * of its own; its error is moved to ctx).  The first error stops the pass
+ * and is returned; the stripes prepared before it are consumed in order.
+ * Runs on the calling thread alone when there is one stripe or no thread
+ * can be made. */
+int stats_stripe_pass(elsa_context *ctx, int64_t n, int32_t E, int32_t w,
+                      stats_stripe_fill prepare, stats_stripe_use consume, void *arg);
+
 /* Deterministic normal random numbers: splitmix64-seeded xoshiro256**. */
 typedef struct stats_rng {
     uint64_t s[4];

@@ -4,6 +4,8 @@
  * synthetic faces, validity, and every bad-input path of the library. */
 #include "testutil.h"
 
+#include <hdf5.h>
+
 #include <cblas.h>
 #include <lapacke.h>
 #include <math.h>
@@ -530,16 +532,18 @@ static void test_store_pca_and_mean(void **state)
 
 /* The data of a selection read straight from the store file (direct) equal,
  * bit for bit, those that went through the spill: mean, scales, rows, stripes
- * and Gram matrix, plain and scale-normalised; a deflated store falls back
- * to the spill with the same values. */
+ * and Gram matrix, plain and scale-normalised, in two passes and in the
+ * single pass (gram at load, not scale-normalised); a deflated store falls
+ * back to the spill with the same values. */
 static int same_or_nan(double a, double b) { return a == b || (isnan(a) && isnan(b)); }
 
 static void load_data(elsa_context *ctx, const elsa_store *s, const elsa_stats_selection *sel,
-                      int direct, int scale, elsa_stats_data **d)
+                      int direct, int scale, int gram, elsa_stats_data **d)
 {
     elsa_stats_data_options o = elsa_stats_data_options_default();
     o.direct = direct;
     o.scale_normalise = scale;
+    o.gram = gram;
     o.stripe_bytes = 1; /* the narrowest stripes, 256 columns: the last one narrower */
     assert_int_equal(elsa_stats_data_load(ctx, s, sel, &o, d), ELSA_OK);
 }
@@ -564,12 +568,15 @@ static void test_data_direct(void **state)
     double *ga = malloc(sizeof(double) * (size_t)(n * n)), *gb = malloc(sizeof(double) * (size_t)(n * n));
     double *ra = malloc(sizeof(double) * (size_t)(n * E)), *rb = malloc(sizeof(double) * (size_t)(n * E));
     for (int scale = 0; scale < 2; scale++)
-        for (int fallback = 0; fallback < 2; fallback++) {
+        for (int fallback = 0; fallback < 4; fallback++) {
+            const int gram = fallback >= 2;
             elsa_stats_data *a = NULL, *b = NULL;
-            load_data(ctx, s, sel, 1, scale, &a);
-            load_data(ctx, fallback ? z : s, sel, fallback, scale, &b);
+            load_data(ctx, s, sel, 1, scale, gram, &a);
+            load_data(ctx, fallback % 2 ? z : s, sel, fallback % 2, scale, 0, &b);
             assert_int_equal(elsa_stats_data_direct(a), 1);
             assert_int_equal(elsa_stats_data_direct(b), 0);
+            assert_int_equal(elsa_stats_data_single_pass(a), gram && !scale);
+            assert_int_equal(elsa_stats_data_single_pass(b), 0);
             assert_true(elsa_stats_data_stripe_width(a) == 256 && E % 256 != 0);
             assert_memory_equal(elsa_stats_data_mean(a), elsa_stats_data_mean(b),
                                 sizeof(double) * (size_t)E);
@@ -620,6 +627,86 @@ static void test_data_direct(void **state)
     elsa_stats_selection_free(&sel);
     elsa_store_close(&s);
     elsa_store_close(&z);
+    elsa_context_free(&ctx);
+}
+
+/* The single pass refuses what the two passes refuse: a length that is not
+ * positive (written into the store through HDF5, checksum and all) names its
+ * row and edge; one flipped bit in the file is a checksum mismatch, also for
+ * the PCA; nothing is returned. */
+static void test_single_pass_errors(void **state)
+{
+    (void)state;
+    char path[600];
+    snprintf(path, sizeof path, "%s/single.h5", dir);
+    elsa_context *ctx = elsa_context_alloc();
+    for (int damage = 0; damage < 2; damage++) {
+        grid_store(path, 6, 13, 0); /* 533 edges: three stripes of 256 columns */
+        elsa_store *s = NULL;
+        elsa_stats_selection *sel = NULL;
+        double v = 0;
+        assert_int_equal(elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s), ELSA_OK);
+        {
+            double row[600];
+            assert_int_equal(elsa_store_row(ctx, s, ELSA_STORE_LENGTHS, 3, row), ELSA_OK);
+            v = row[300];
+        }
+        elsa_store_close(&s);
+        if (!damage) { /* length 300 of row 3 := -0.5, through HDF5 */
+            hid_t f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+            hid_t ds = H5Dopen2(f, "/shapes/lengths", H5P_DEFAULT);
+            hid_t fs = H5Dget_space(ds);
+            hsize_t start[2] = {3, 300}, count[2] = {1, 1};
+            H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL);
+            hid_t ms = H5Screate_simple(2, count, NULL);
+            const double bad = -0.5;
+            assert_true(H5Dwrite(ds, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, &bad) >= 0);
+            H5Sclose(ms);
+            H5Sclose(fs);
+            H5Dclose(ds);
+            H5Fclose(f);
+        } else { /* the lowest bit of that length flipped in the file's bytes */
+            FILE *f = fopen(path, "r+b");
+            assert_non_null(f);
+            fseek(f, 0, SEEK_END);
+            long size = ftell(f), at = -1;
+            unsigned char *bytes = malloc((size_t)size);
+            rewind(f);
+            assert_int_equal(fread(bytes, 1, (size_t)size, f), (size_t)size);
+            for (long i = 0; i + 8 <= size && at < 0; i++)
+                if (!memcmp(bytes + i, &v, 8))
+                    at = i;
+            assert_true(at >= 0);
+            fseek(f, at, SEEK_SET);
+            fputc(bytes[at] ^ 1, f);
+            fclose(f);
+            free(bytes);
+        }
+        assert_int_equal(elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s), ELSA_OK);
+        assert_int_equal(elsa_stats_selection_all(ctx, s, &sel), ELSA_OK);
+        const char *want = damage ? "/shapes/lengths: row 3: checksum mismatch"
+                                  : "row 3: edge 300 has length -0.5 (not positive";
+        elsa_stats_data *d = NULL;
+        elsa_stats_data_options o = elsa_stats_data_options_default();
+        o.stripe_bytes = 1;
+        o.gram = 1;
+        assert_int_equal(elsa_stats_data_load(ctx, s, sel, &o, &d), ELSA_EINPUT);
+        print_message("  expected error: %s\n", elsa_context_message(ctx));
+        assert_non_null(strstr(elsa_context_message(ctx), want));
+        assert_null(d);
+        o.gram = 0; /* the two passes agree (HDF5's own check for the flipped bit) */
+        assert_int_equal(elsa_stats_data_load(ctx, s, sel, &o, &d), ELSA_EINPUT);
+        assert_non_null(strstr(elsa_context_message(ctx), damage ? "Fletcher32" : want));
+        assert_null(d);
+        elsa_stats_pca_options po = elsa_stats_pca_options_default();
+        po.modes = 2;
+        elsa_stats_pca *p = NULL;
+        assert_int_equal(elsa_stats_pca_run(ctx, s, sel, &po, &p), ELSA_EINPUT);
+        assert_non_null(strstr(elsa_context_message(ctx), want));
+        assert_null(p);
+        elsa_stats_selection_free(&sel);
+        elsa_store_close(&s);
+    }
     elsa_context_free(&ctx);
 }
 
@@ -917,6 +1004,7 @@ int main(void)
         cmocka_unit_test(test_quality),
         cmocka_unit_test(test_store_pca_and_mean),
         cmocka_unit_test(test_data_direct),
+        cmocka_unit_test(test_single_pass_errors),
         cmocka_unit_test(test_validity),
         cmocka_unit_test(test_expression_faces),
         cmocka_unit_test(test_expression_reference),

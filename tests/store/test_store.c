@@ -2,6 +2,8 @@
  * files, connectivity checks, appends. */
 #include "testutil.h"
 
+#include "store/store_internal.h"
+
 #include <fcntl.h>
 #include <hdf5.h>
 #include <math.h>
@@ -279,6 +281,55 @@ static void test_stripes(void **state)
     elsa_topology_free(&t);
     elsa_mesh_free(&m0);
     elsa_context_free(&ctx);
+}
+
+/* HDF5's own whole-buffer Fletcher-32 (exported by libhdf5, not declared
+ * in its public headers): the reference for the piecewise sums. */
+uint32_t H5_checksum_fletcher32(const void *data, size_t len);
+
+/* Piecewise sums equal HDF5's checksum: random buffers of up to 128 KiB (many
+ * blocks of the vectorised loop and every tail length), cut into random
+ * pieces added in reverse order; all-zero data; words of 0xffff (sums that
+ * are 0 modulo 65535 but not zero). */
+static void test_fletcher(void **state)
+{
+    (void)state;
+    const size_t cap = 128 * 1024;
+    uint8_t *buf = malloc(cap);
+    uint64_t seed = 12345;
+    for (size_t i = 0; i < cap; i++) {
+        seed = seed * 6364136223846793005u + 1442695040888963407u;
+        buf[i] = (uint8_t)(seed >> 56);
+    }
+    for (int trial = 0; trial < 300; trial++) {
+        size_t len = trial < 70 ? (size_t)(2 * trial) : 2 * (1 + (size_t)(seed >> 40) % (cap / 2));
+        seed = seed * 6364136223846793005u + 1442695040888963407u;
+        size_t cut[64], nc = 0, o = 0;
+        while (o < len && nc < 63) { /* piece boundaries, then add back to front */
+            cut[nc++] = o;
+            seed = seed * 6364136223846793005u + 1442695040888963407u;
+            o += 2 * (1 + (size_t)(seed >> 40) % 12000);
+        }
+        cut[nc] = len;
+        store_fletcher f = {0, 0, 0};
+        for (size_t c = nc; c-- > 0;) {
+            size_t end = cut[c + 1] < len ? cut[c + 1] : len;
+            store_fletcher_add(&f, buf + cut[c], end - cut[c], cut[c], len);
+        }
+        assert_int_equal(store_fletcher_value(&f), H5_checksum_fletcher32(buf, len));
+    }
+    for (int fill = 0; fill <= 0xff; fill += 0xff) {
+        memset(buf, fill, 65535 * 2);
+        for (size_t len = 2; len <= 65535 * 2; len = len * 3 + 2) {
+            store_fletcher f = {0, 0, 0};
+            store_fletcher_add(&f, buf, len, 0, len);
+            assert_int_equal(store_fletcher_value(&f), H5_checksum_fletcher32(buf, len));
+        }
+        store_fletcher f = {0, 0, 0}; /* 65535 words of 0xffff: both sums 0 mod 65535 */
+        store_fletcher_add(&f, buf, 65535 * 2, 0, 65535 * 2);
+        assert_int_equal(store_fletcher_value(&f), H5_checksum_fletcher32(buf, 65535 * 2));
+    }
+    free(buf);
 }
 
 /* Stripes read left to right verify every row's Fletcher-32 sum against the
@@ -1042,7 +1093,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_round_trip),    cmocka_unit_test(test_stripes),
-        cmocka_unit_test(test_stripes_verified),
+        cmocka_unit_test(test_fletcher), cmocka_unit_test(test_stripes_verified),
         cmocka_unit_test(test_labels),
         cmocka_unit_test(test_label_csv),     cmocka_unit_test(test_results),
         cmocka_unit_test(test_refusals),      cmocka_unit_test(test_connectivity),
