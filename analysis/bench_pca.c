@@ -112,7 +112,6 @@ static int run_case(const char *kind, int rows, int modes, int vertices)
     elsa_stats_pca_options o = elsa_stats_pca_options_default();
     o.modes = modes;
     o.bending = 0;
-    if (getenv("ELSA_STRIPE_MB")) o.data.stripe_bytes = atoi(getenv("ELSA_STRIPE_MB")) << 20;
     elsa_stats_pca *p = NULL;
     double ta = elsa_now();
     if (elsa_stats_pca_run(ctx, s, sel, &o, &p))
@@ -121,24 +120,15 @@ static int run_case(const char *kind, int rows, int modes, int vertices)
     double peak = peak_mib();
     double used = (peak > base_peak ? peak : base_peak) - base_rss;
     double budget = 2.0 * ((double)n * n + (double)modes * E) * 8 / (1024.0 * 1024.0);
-    double chunk = (double)(o.data.stripe_bytes + o.data.block_bytes) / (1024.0 * 1024.0);
+    /* a chunk: 8 MiB of stripes and a block of rows (PCA's stripes may be
+     * larger, up to the size of the modes: inside the 2 k E) */
+    double chunk = (double)(((int64_t)8 << 20) + o.data.block_bytes) / (1024.0 * 1024.0);
     double v1 = p->variances[0];
     printf("elsa pca (from the store, k = %d): %.3fs = read %.3fs + gram %.3fs (%.2f GFLOP/s) + "
            "eigen %.3fs + modes %.3fs\n", p->k, t_pca, p->seconds_read, p->seconds_gram,
            p->gram_flops / p->seconds_gram * 1e-9, p->seconds_eigen, p->seconds_modes);
     double compute = p->seconds_gram + p->seconds_eigen;
     elsa_stats_pca_free(&p);
-    /* 1b. the same through the spill file (the path of deflated stores) */
-    o.data.direct = 0;
-    ta = elsa_now();
-    if (elsa_stats_pca_run(ctx, s, sel, &o, &p))
-        return die(ctx, "pca (spill)");
-    double t_spill = elsa_now() - ta;
-    printf("elsa pca through the spill file (deflated stores): %.3fs = read %.3fs + gram %.3fs + "
-           "modes %.3fs; direct reads are %.2fx faster\n", t_spill, p->seconds_read,
-           p->seconds_gram, p->seconds_modes, t_spill / t_pca);
-    elsa_stats_pca_free(&p);
-    o.data.direct = 1;
     /* 2. with the bending regression (one more pass over the angles) */
     o.bending = 1;
     ta = elsa_now();
@@ -149,6 +139,18 @@ static int run_case(const char *kind, int rows, int modes, int vertices)
            p->seconds_bending);
     elsa_stats_pca_free(&p);
     double peak2 = peak_mib() - base_rss;
+    /* 1b. the same through the spill file (the path of deflated stores) */
+    o.bending = 0;
+    o.data.direct = 0;
+    ta = elsa_now();
+    if (elsa_stats_pca_run(ctx, s, sel, &o, &p))
+        return die(ctx, "pca (spill)");
+    double t_spill = elsa_now() - ta;
+    printf("elsa pca through the spill file (deflated stores): %.3fs = read %.3fs + gram %.3fs + "
+           "modes %.3fs; direct reads are %.2fx faster\n", t_spill, p->seconds_read,
+           p->seconds_gram, p->seconds_modes, t_spill / t_pca);
+    elsa_stats_pca_free(&p);
+    o.data.direct = 1;
 
     /* 3. the bare dsyrk + dsyevr on the matrix in memory */
     double *M = malloc(sizeof(double) * (size_t)n * (size_t)E);
@@ -190,7 +192,8 @@ static int run_case(const char *kind, int rows, int modes, int vertices)
            t_pca, bare, t_pca / bare, t_pca <= 1.5 * bare ? "MET" : "NOT MET", compute,
            compute / bare, bare + t_load, t_pca / (bare + t_load));
     printf("memory: peak %.1f MiB above the baseline (%.1f MiB with the bending pass); budget "
-           "2 (N^2 + k E) doubles = %.1f MiB plus a chunk (stripe + block %.0f MiB) = %.1f MiB: "
+           "2 (N^2 + k E) doubles = %.1f MiB plus a chunk (8 MiB of stripes + a block: %.0f MiB) = "
+           "%.1f MiB: "
            "%s; the matrix itself is %.0f MiB\n", used, peak2, budget, chunk, budget + chunk,
            used <= budget + chunk ? "MET" : "NOT MET", (double)n * E * 8 / 1048576.0);
     free(M);

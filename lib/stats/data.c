@@ -34,7 +34,7 @@ elsa_stats_data_options elsa_stats_data_options_default(void)
     elsa_stats_data_options o;
     memset(&o, 0, sizeof o);
     o.block_bytes = (int64_t)4 << 20;
-    o.stripe_bytes = (int64_t)8 << 20;
+    o.stripe_bytes = 0; /* 8 MiB here; PCA sizes them by its modes */
     o.direct = 1;
     return o;
 }

@@ -49,7 +49,9 @@ typedef struct elsa_stats_data_options {
                               paper's Eq. 12 (default 0) */
     int64_t block_bytes;   /* rows read per HDF5 call, in bytes (default 4 MiB) */
     int64_t stripe_bytes;  /* bytes of the two n x w stripes in memory at once, the
-                              one in use and the one read ahead (default 8 MiB) */
+                              one in use and the one read ahead (default 0: 8 MiB;
+                              elsa_stats_pca_run makes them as large as its modes,
+                              8 k E bytes, within 8..32 MiB) */
     const char *spill_dir; /* folder of the spill file (default $TMPDIR, else /tmp) */
     int direct;            /* read stripes straight from the store when its lengths
                               are plain bytes (default 1); 0: always spill */

@@ -15,34 +15,61 @@ static void unwrap_row(int32_t w, const double *ref, double *u)
         u[e] = isnan(ref[e]) ? 0 : elsa_interp_unwrap(u[e], ref[e]);
 }
 
-/* B += U^T W over column stripes read straight from the store (one dgemm per
- * stripe with the n rows as inner dimension: accumulating B over blocks of
- * a few rows instead streams the E x k matrix B through memory once per
- * block, 2.3 s of the 600 x 174k pass).  ELSA_EUSAGE when the bending matrix
- * is not plain bytes (deflated). */
-static int bending_stripes(elsa_context *ctx, const elsa_store *s, const int64_t *rows,
-                           int64_t n, const double *ref, const double *W, int32_t k,
-                           int64_t stripe_bytes, double *B)
+/* B = U^T W and the column sums of U over column stripes read straight from
+ * the store, each stripe read, verified and unwrapped on a reader thread
+ * while dgemm works on the one before (one dgemm per stripe with the n rows
+ * as inner dimension: accumulating B over blocks of a few rows instead
+ * streams the E x k matrix B through memory once per block, 2.3 s of the
+ * 600 x 174k pass).  The sums go row after row, as the row pass sums: the
+ * same mean bit for bit. */
+typedef struct bending_stripes {
+    elsa_store_stripes *st;
+    int64_t n;
+    const double *ref, *W;
+    int32_t k;
+    double *sum, *B;
+} bending_stripes;
+
+static int bending_fill(elsa_context *ctx, void *arg, int32_t c0, int32_t w, double *U)
 {
-    const int32_t E = elsa_store_E(s);
-    elsa_store_stripes *st = NULL;
-    int rc = elsa_store_stripes_alloc(ctx, s, ELSA_STORE_BENDING, rows, n, &st);
-    if (rc)
-        return rc;
-    const int32_t w = stats_stripe_width(stripe_bytes, n, E);
-    double *U = elsa_malloc(ctx, (size_t)(n * w), sizeof *U);
-    rc = U ? ELSA_OK : ELSA_ENOMEM;
-    for (int32_t c0 = 0; c0 < E && !rc; c0 += w) {
-        int32_t wc = E - c0 < w ? E - c0 : w;
-        rc = elsa_store_stripes_read(ctx, st, 0, n, c0, wc, U);
-        for (int64_t i = 0; i < n && !rc; i++)
-            unwrap_row(wc, ref + c0, U + i * wc);
-        if (!rc)
-            cblas_dgemm(CblasRowMajor, CblasTrans, CblasNoTrans, wc, k, (int)n, 1.0, U, wc, W, k,
-                        0.0, B + (int64_t)c0 * k, k);
+    bending_stripes *b = arg;
+    int rc = elsa_store_stripes_read_verified(ctx, b->st, 0, b->n, c0, w, U);
+    for (int64_t i = 0; i < b->n && !rc; i++) {
+        double *u = U + i * w;
+        unwrap_row(w, b->ref + c0, u);
+        for (int32_t e = 0; e < w; e++)
+            b->sum[c0 + e] += u[e];
     }
-    elsa_free(U);
-    elsa_store_stripes_free(&st);
+    return rc;
+}
+
+static void bending_use(void *arg, int32_t c0, int32_t w, const double *U)
+{
+    const bending_stripes *b = arg;
+    cblas_dgemm(CblasRowMajor, CblasTrans, CblasNoTrans, w, b->k, (int)b->n, 1.0, U, w, b->W,
+                b->k, 0.0, b->B + (int64_t)c0 * b->k, b->k);
+}
+
+/* The whole pass by stripes when the store can verify them (plain bytes in
+ * chunks of one row); *done = 0 otherwise, nothing read. */
+static int bending_by_stripes(elsa_context *ctx, const elsa_store *s, const int64_t *rows,
+                              int64_t n, const double *ref, const double *W, int32_t k,
+                              int64_t stripe_bytes, double *sum, double *B, int *done)
+{
+    *done = 0;
+    if (!W || !elsa_store_stripes_plain(s, ELSA_STORE_BENDING))
+        return ELSA_OK;
+    const int32_t E = elsa_store_E(s);
+    bending_stripes b = {NULL, n, ref, W, k, sum, B};
+    int rc = elsa_store_stripes_alloc(ctx, s, ELSA_STORE_BENDING, rows, n, &b.st);
+    if (!rc && elsa_store_stripes_verifies(b.st)) {
+        /* two stripes in memory at once: the one read ahead and the one in use */
+        int64_t half = (stripe_bytes > 0 ? stripe_bytes : (int64_t)8 << 20) / 2;
+        const int32_t w = stats_stripe_width(half > 0 ? half : 1, n, E);
+        rc = stats_stripe_pass(ctx, n, E, w, bending_fill, bending_use, &b);
+        *done = 1;
+    }
+    elsa_store_stripes_free(&b.st);
     return rc;
 }
 
@@ -55,23 +82,24 @@ int stats_bending_pass(elsa_context *ctx, const elsa_store *s, const int64_t *ro
         b = 1;
     if (b > n)
         b = n;
-    double *U = elsa_malloc(ctx, (size_t)(b * E), sizeof *U);
+    double *U = NULL;
     double *ref = elsa_malloc(ctx, (size_t)E, sizeof *ref);
     double *wsum = W ? elsa_malloc(ctx, (size_t)k, sizeof *wsum) : NULL;
-    int rc = U && ref && (!W || wsum) ? ELSA_OK : ELSA_ENOMEM;
+    int rc = ref && (!W || wsum) ? ELSA_OK : ELSA_ENOMEM;
     if (!rc)
         rc = elsa_store_row(ctx, s, ELSA_STORE_BENDING, rows[0], ref);
-    /* the rows once through HDF5 (checksums verified) for the mean; B from
-     * stripes afterwards, or here, block by block, for a deflated store */
-    int by_rows = 0;
+    /* one pass by verifying stripes where the store allows; else the rows
+     * through HDF5 (checksums verified), B block by block */
+    int done = 0;
     if (!rc) {
         memset(mean, 0, sizeof(double) * (size_t)E);
-        if (W) {
+        if (W)
             memset(B, 0, sizeof(double) * (size_t)E * (size_t)k);
-            by_rows = !elsa_store_stripes_plain(s, ELSA_STORE_BENDING);
-        }
+        rc = bending_by_stripes(ctx, s, rows, n, ref, W, k, stripe_bytes, mean, B, &done);
     }
-    for (int64_t i = 0; i < n && !rc;) {
+    if (!rc && !done && !(U = elsa_malloc(ctx, (size_t)(b * E), sizeof *U)))
+        rc = ELSA_ENOMEM;
+    for (int64_t i = 0; i < n && !rc && !done;) {
         int64_t cnt = 1;
         while (i + cnt < n && cnt < b && rows[i + cnt] == rows[i] + cnt)
             cnt++;
@@ -84,14 +112,12 @@ int stats_bending_pass(elsa_context *ctx, const elsa_store *s, const int64_t *ro
             for (int32_t e = 0; e < E; e++)
                 mean[e] += u[e];
         }
-        if (by_rows)
+        if (W)
             cblas_dgemm(CblasRowMajor, CblasTrans, CblasNoTrans, E, k, (int)cnt, 1.0, U, E,
                         W + i * k, k, 1.0, B, k);
         i += cnt;
     }
     elsa_free(U);
-    if (!rc && W && !by_rows)
-        rc = bending_stripes(ctx, s, rows, n, ref, W, k, stripe_bytes, B);
     if (!rc) {
         for (int32_t e = 0; e < E; e++)
             mean[e] /= (double)n;

@@ -377,6 +377,13 @@ int elsa_stats_pca_run(elsa_context *ctx, const elsa_store *s, const elsa_stats_
                           elsa_store_E(s), (long long)kmax);
     /* the Gram matrix in the load's own pass when PCA will use it */
     elsa_stats_data_options dopt = opts->data;
+    if (dopt.stripe_bytes <= 0) {
+        /* stripes as large as the modes, within 8..32 MiB: fewer, longer reads
+         * (a read per row per stripe) at no cost beyond O(k E) */
+        int64_t k = opts->modes ? opts->modes : kmax;
+        int64_t modes_bytes = 8 * k * (int64_t)elsa_store_E(s), lo = (int64_t)8 << 20;
+        dopt.stripe_bytes = modes_bytes < lo ? lo : modes_bytes > 4 * lo ? 4 * lo : modes_bytes;
+    }
     dopt.gram = opts->method == ELSA_STATS_PCA_GRAM || opts->keep_gram > 0 ||
                 (opts->method == ELSA_STATS_PCA_AUTO && sel->n < elsa_store_E(s)) ||
                 (opts->keep_gram < 0 && sel->n <= 4096);
@@ -396,8 +403,7 @@ int elsa_stats_pca_run(elsa_context *ctx, const elsa_store *s, const elsa_stats_
                 W[i * p->k + j] = p->scores[i * p->k + j] /
                                   ((double)(p->n - 1) * p->variances[j]);
         if (!rc)
-            /* stripes of block_bytes: the pass's peak stays that of its row blocks */
-            rc = stats_bending_pass(ctx, s, p->rows, p->n, W, p->k, opts->data.block_bytes,
+            rc = stats_bending_pass(ctx, s, p->rows, p->n, W, p->k, dopt.stripe_bytes,
                                     p->bending_mean, p->bending_modes);
         elsa_free(W);
         p->seconds_bending = elsa_now() - t;

@@ -5,7 +5,7 @@
 
 #include "stats/data.h"
 
-/* One streaming pass (two with W) over the bending angles of rows[0..n-1] of s: every
+/* One streaming pass over the bending angles of rows[0..n-1] of s: every
  * row is unwrapped to the representative nearest the first row's angle
  * (elsa_interp_unwrap), so angles near +-pi average correctly.
  *   mean (E, out): the mean of the unwrapped angles, wrapped into [-pi, pi]
@@ -13,9 +13,11 @@
  *   W (n x k, may be NULL), B (E x k, out when W is given): B = sum_i
  *                  (u_i - mean) W_i^T, the least-squares regression
  *                  coefficients of the angles on the scores when W = S
- *                  (S^T S)^-1 (0 on boundary edges); from column stripes of
- *                  about stripe_bytes (0: 8 MiB) when the store's bending
- *                  matrix is plain bytes, else accumulated over the rows. */
+ *                  (S^T S)^-1 (0 on boundary edges).
+ * With W, where the store keeps the bending matrix as plain bytes in chunks
+ * of one row, the pass goes by column stripes (two of about stripe_bytes in
+ * all; <= 0: 8 MiB), their checksums verified on the way; else by blocks of
+ * rows through HDF5. */
 int stats_bending_pass(elsa_context *ctx, const elsa_store *s, const int64_t *rows, int64_t n,
                        const double *W, int32_t k, int64_t stripe_bytes, double *mean, double *B);
 

@@ -633,14 +633,15 @@ static void test_data_direct(void **state)
 /* The single pass refuses what the two passes refuse: a length that is not
  * positive (written into the store through HDF5, checksum and all) names its
  * row and edge; one flipped bit in the file is a checksum mismatch, also for
- * the PCA; nothing is returned. */
+ * the PCA; nothing is returned.  A flipped bit in a bending angle fails the
+ * PCA's bending regression (by stripes too) and nothing else. */
 static void test_single_pass_errors(void **state)
 {
     (void)state;
     char path[600];
     snprintf(path, sizeof path, "%s/single.h5", dir);
     elsa_context *ctx = elsa_context_alloc();
-    for (int damage = 0; damage < 2; damage++) {
+    for (int damage = 0; damage < 3; damage++) {
         grid_store(path, 6, 13, 0); /* 533 edges: three stripes of 256 columns */
         elsa_store *s = NULL;
         elsa_stats_selection *sel = NULL;
@@ -648,8 +649,11 @@ static void test_single_pass_errors(void **state)
         assert_int_equal(elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s), ELSA_OK);
         {
             double row[600];
-            assert_int_equal(elsa_store_row(ctx, s, ELSA_STORE_LENGTHS, 3, row), ELSA_OK);
+            assert_int_equal(elsa_store_row(ctx, s, damage == 2 ? ELSA_STORE_BENDING
+                                                                : ELSA_STORE_LENGTHS, 3, row),
+                             ELSA_OK);
             v = row[300];
+            assert_false(isnan(v)); /* an interior edge */
         }
         elsa_store_close(&s);
         if (!damage) { /* length 300 of row 3 := -0.5, through HDF5 */
@@ -684,6 +688,22 @@ static void test_single_pass_errors(void **state)
         }
         assert_int_equal(elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s), ELSA_OK);
         assert_int_equal(elsa_stats_selection_all(ctx, s, &sel), ELSA_OK);
+        elsa_stats_pca_options po = elsa_stats_pca_options_default();
+        po.modes = 2;
+        elsa_stats_pca *p = NULL;
+        if (damage == 2) {
+            po.bending = 0;
+            assert_int_equal(elsa_stats_pca_run(ctx, s, sel, &po, &p), ELSA_OK);
+            elsa_stats_pca_free(&p);
+            po.bending = 1;
+            assert_int_equal(elsa_stats_pca_run(ctx, s, sel, &po, &p), ELSA_EINPUT);
+            assert_non_null(strstr(elsa_context_message(ctx),
+                                   "/shapes/bending: row 3: checksum mismatch"));
+            assert_null(p);
+            elsa_stats_selection_free(&sel);
+            elsa_store_close(&s);
+            continue;
+        }
         const char *want = damage ? "/shapes/lengths: row 3: checksum mismatch"
                                   : "row 3: edge 300 has length -0.5 (not positive";
         elsa_stats_data *d = NULL;
@@ -698,9 +718,6 @@ static void test_single_pass_errors(void **state)
         assert_int_equal(elsa_stats_data_load(ctx, s, sel, &o, &d), ELSA_EINPUT);
         assert_non_null(strstr(elsa_context_message(ctx), damage ? "Fletcher32" : want));
         assert_null(d);
-        elsa_stats_pca_options po = elsa_stats_pca_options_default();
-        po.modes = 2;
-        elsa_stats_pca *p = NULL;
         assert_int_equal(elsa_stats_pca_run(ctx, s, sel, &po, &p), ELSA_EINPUT);
         assert_non_null(strstr(elsa_context_message(ctx), want));
         assert_null(p);
