@@ -98,9 +98,7 @@ static int data_begin(elsa_context *ctx, int64_t n, int32_t E,
         elsa_stats_data_free(&d);
         return ELSA_ENOMEM;
     }
-    /* two stripes in memory at once: the one read ahead and the one in use */
-    int64_t sb = opts->stripe_bytes > 0 ? opts->stripe_bytes : (int64_t)8 << 20;
-    d->stripe_cols = stats_stripe_width(sb > 1 ? sb / 2 : 1, n, E);
+    d->stripe_cols = stats_stripe_width(opts->stripe_bytes, n, E);
     if (!spill) {
         *out = d;
         return ELSA_OK;
@@ -127,6 +125,23 @@ static int data_begin(elsa_context *ctx, int64_t n, int32_t E,
     return ELSA_OK;
 }
 
+/* The first length of rows i0..i0+count-1 of a stripe (columns c0.., w
+ * wide; X points at row i0) that is not positive and finite, raised as
+ * data_put raises it; ELSA_OK when there is none. */
+static int stripe_check(elsa_context *ctx, const elsa_stats_data *d, const double *X, int64_t i0,
+                        int64_t count, int32_t c0, int32_t w, const char *where)
+{
+    int bad = 0; /* without a branch per element (it vectorises), the culprit after */
+    for (int64_t q = 0; q < count * w; q++)
+        bad |= !(X[q] > 0 && X[q] <= DBL_MAX);
+    for (int64_t q = 0; bad && q < count * w; q++)
+        if (!(X[q] > 0 && X[q] <= DBL_MAX))
+            return elsa_error(ctx, ELSA_EINPUT, "%srow %lld: edge %lld has length %g (not "
+                              "positive and finite)", where, (long long)d->rows[i0 + q / w],
+                              (long long)(c0 + q % w), X[q]);
+    return ELSA_OK;
+}
+
 /* Scales, checks and sums a block of rows, then appends it to the spill (if
  * any). */
 static int data_put(elsa_context *ctx, elsa_stats_data *d, int64_t i0, int64_t count,
@@ -135,15 +150,9 @@ static int data_put(elsa_context *ctx, elsa_stats_data *d, int64_t i0, int64_t c
     const int32_t E = d->E;
     for (int64_t r = 0; r < count; r++) {
         double *x = X + r * E, total = 0;
-        /* the check without a branch per element (it vectorises), the culprit after */
-        int bad = 0;
-        for (int32_t e = 0; e < E; e++)
-            bad |= !(x[e] > 0 && x[e] <= DBL_MAX);
-        for (int32_t e = 0; bad && e < E; e++)
-            if (!(x[e] > 0 && x[e] <= DBL_MAX))
-                return elsa_error(ctx, ELSA_EINPUT, "%srow %lld: edge %d has length %g (not "
-                                  "positive and finite)", where, (long long)d->rows[i0 + r], e,
-                                  x[e]);
+        int rc = stripe_check(ctx, d, x, i0 + r, 1, 0, E, where);
+        if (rc)
+            return rc;
         if (d->scale_normalise) {
             for (int32_t e = 0; e < E; e++)
                 total += x[e];
@@ -160,93 +169,91 @@ static int data_put(elsa_context *ctx, elsa_stats_data *d, int64_t i0, int64_t c
     return ELSA_OK;
 }
 
-/* The first length of an n x w stripe (columns c0..) that is not positive
- * and finite, raised as data_put raises it. */
-static int stripe_check(elsa_context *ctx, const elsa_stats_data *d, const double *S, int32_t c0,
-                        int32_t w, const char *where)
+/* m[j0..j0+cnt-1] := the mean of those columns of a stripe (all n rows),
+ * summed row after row as data_put sums: the same mean bit for bit. */
+static void stripe_mean(int64_t n, int32_t wc, int32_t j0, int32_t cnt, const double *S,
+                        double *m)
 {
-    for (int64_t q = 0; q < d->n * w; q++)
-        if (!(S[q] > 0 && S[q] <= DBL_MAX))
-            return elsa_error(ctx, ELSA_EINPUT, "%srow %lld: edge %lld has length %g (not "
-                              "positive and finite)", where, (long long)d->rows[q / w],
-                              (long long)(c0 + q % w), S[q]);
-    return ELSA_OK;
-}
-
-/* The single pass over stripes that verify their checksums: each stripe is
- * checked, summed for its columns' mean (in row order, as data_put sums:
- * the same mean bit for bit) and centred on the reader thread, then added
- * to the Gram matrix. */
-typedef struct fused_pass {
-    elsa_stats_data *d;
-    const char *where;
-    double seconds_blas;
-} fused_pass;
-
-static int fused_prepare(elsa_context *ctx, void *arg, int32_t c0, int32_t w, double *S)
-{
-    fused_pass *f = arg;
-    elsa_stats_data *d = f->d;
-    const int64_t n = d->n;
-    int rc = elsa_store_stripes_read_verified(ctx, d->direct, 0, n, c0, w, S);
-    if (rc)
-        return rc;
-    /* check and sum in one sweep; the culprit, if any, after */
-    double *m = d->mean + c0;
-    int bad = 0;
-    for (int64_t i = 0; i < n; i++) {
-        const double *x = S + i * w;
-        for (int32_t j = 0; j < w; j++) {
-            bad |= !(x[j] > 0 && x[j] <= DBL_MAX);
-            m[j] += x[j];
-        }
-    }
-    if (bad)
-        return stripe_check(ctx, d, S, c0, w, f->where);
-    for (int32_t j = 0; j < w; j++)
-        m[j] /= (double)n;
+    for (int32_t j = j0; j < j0 + cnt; j++)
+        m[j] = 0;
     for (int64_t i = 0; i < n; i++)
-        for (int32_t j = 0; j < w; j++)
-            S[i * w + j] -= m[j];
-    return ELSA_OK;
+        for (int32_t j = j0; j < j0 + cnt; j++)
+            m[j] += S[i * wc + j];
+    for (int32_t j = j0; j < j0 + cnt; j++)
+        m[j] /= (double)n;
 }
 
-/* dsyrk of a centred stripe into G (lower triangle), timed */
-static void gram_add(const elsa_stats_data *d, int32_t w, const double *S, double *G,
-                     double *seconds)
+/* Columns j0..j0+cnt-1 of a stripe (all n rows) less m (the stripe's part
+ * of the mean). */
+static void stripe_centre(int64_t n, int32_t wc, int32_t j0, int32_t cnt, const double *m,
+                          double *S)
 {
-    const double t = elsa_now();
-    cblas_dsyrk(CblasRowMajor, CblasLower, CblasNoTrans, (int)d->n, w, 1.0, S, w, 1.0, G,
-                (int)d->n);
-    *seconds += elsa_now() - t;
+    for (int64_t i = 0; i < n; i++)
+        for (int32_t j = j0; j < j0 + cnt; j++)
+            S[i * wc + j] -= m[j];
 }
 
-static void fused_consume(void *arg, int32_t c0, int32_t w, const double *S)
+/* The Gram matrix over stripes: read (and, in the single pass, verified,
+ * checked and summed for the mean), centred, added; both triangles at the
+ * end.  One code for both passes: the same sums in the same order. */
+typedef struct gram_pass {
+    const elsa_stats_data *d;
+    double *mean;      /* the single pass: the mean it forms (d->mean); else NULL */
+    const char *where; /* the single pass: the store, for messages */
+    double *G;
+} gram_pass;
+
+static int gram_fill(elsa_context *ctx, void *arg, int64_t i0, int64_t count, int32_t c0,
+                     int32_t wc, double *X)
+{
+    const gram_pass *g = arg;
+    if (!g->mean)
+        return elsa_stats_data_read_block(ctx, g->d, i0, count, c0, wc, X);
+    int rc = elsa_store_stripes_read_verified(ctx, g->d->direct, i0, count, c0, wc, X);
+    return rc ? rc : stripe_check(ctx, g->d, X, i0, count, c0, wc, g->where);
+}
+
+static void gram_columns(void *arg, int32_t c0, int32_t wc, int32_t j0, int32_t cnt, double *S)
+{
+    const gram_pass *g = arg;
+    if (g->mean)
+        stripe_mean(g->d->n, wc, j0, cnt, S, g->mean + c0);
+    stripe_centre(g->d->n, wc, j0, cnt, (g->mean ? g->mean : g->d->mean) + c0, S);
+}
+
+static void gram_use(void *arg, int part, int32_t c0, int32_t wc, const double *S)
 {
     (void)c0;
-    fused_pass *f = arg;
-    gram_add(f->d, w, S, f->d->gram, &f->seconds_blas);
+    const gram_pass *g = arg;
+    stats_gram_part(part, g->d->n, wc, S, g->G);
 }
 
-static void gram_symmetrise(int64_t n, double *G)
+static int gram_run(elsa_context *ctx, const elsa_stats_data *d, double *mean, const char *where,
+                    double *G)
 {
-    for (int64_t i = 0; i < n; i++)
+    const int64_t n = d->n;
+    memset(G, 0, sizeof(double) * (size_t)(n * n));
+    gram_pass g = {d, mean, where, G};
+    stats_stripe_job job = {n, d->E, d->stripe_cols, gram_fill, gram_columns, gram_use, &g};
+    int rc = stats_stripe_pass(ctx, &job);
+    for (int64_t i = 0; i < n && !rc; i++)
         for (int64_t j = i + 1; j < n; j++)
             G[i * n + j] = G[j * n + i];
+    return rc;
 }
 
+/* The single pass over stripes that verify their checksums. */
 static int data_fused(elsa_context *ctx, elsa_stats_data *d, const char *where)
 {
     const int64_t n = d->n;
     d->gram = elsa_malloc(ctx, (size_t)(n * n), sizeof *d->gram);
     if (!d->gram)
         return ELSA_ENOMEM;
-    fused_pass f = {d, where, 0};
-    int rc = stats_stripe_pass(ctx, n, d->E, d->stripe_cols, fused_prepare, fused_consume, &f);
     for (int64_t i = 0; i < n; i++)
         d->scale[i] = 1.0;
-    gram_symmetrise(n, d->gram);
-    d->seconds_gram = f.seconds_blas;
+    const double t = elsa_now();
+    int rc = gram_run(ctx, d, d->mean, where, d->gram);
+    d->seconds_gram = elsa_now() - t;
     return rc;
 }
 
@@ -385,49 +392,31 @@ int elsa_stats_data_read_rows(elsa_context *ctx, const elsa_stats_data *d, int64
     return ELSA_OK;
 }
 
-int elsa_stats_data_read_stripe(elsa_context *ctx, const elsa_stats_data *d, int32_t c0,
-                                int32_t w, double *out)
+int elsa_stats_data_read_block(elsa_context *ctx, const elsa_stats_data *d, int64_t i0,
+                               int64_t count, int32_t c0, int32_t w, double *out)
 {
-    if (c0 < 0 || w < 1 || (int64_t)c0 + w > d->E)
-        return elsa_error(ctx, ELSA_EUSAGE, "columns %d..%d out of range (E = %d)", c0,
-                          c0 + w - 1, d->E);
-    if (d->direct || w == d->E) {
-        int rc = d->direct ? block_direct(ctx, d, 0, d->n, c0, w, out)
-                           : elsa_stats_data_read_rows(ctx, d, 0, d->n, out);
-        if (rc)
-            return rc;
-    } else {
-        for (int64_t i = 0; i < d->n; i++)
-            if (elsa_file_pread_full(d->fd, out + i * w, sizeof(double) * (size_t)w,
-                                     (i * d->E + c0) * (int64_t)sizeof(double)))
-                return spill_error(ctx, "read");
-    }
-    const double *m = d->mean + c0;
-    for (int64_t i = 0; i < d->n; i++) {
-        double *x = out + i * w;
-        for (int32_t j = 0; j < w; j++)
-            x[j] -= m[j];
-    }
+    if (i0 < 0 || count < 0 || i0 + count > d->n || c0 < 0 || w < 1 || (int64_t)c0 + w > d->E)
+        return elsa_error(ctx, ELSA_EUSAGE, "rows %lld+%lld, columns %d+%d out of range "
+                          "(%lld x %d)", (long long)i0, (long long)count, c0, w,
+                          (long long)d->n, d->E);
+    if (d->direct)
+        return block_direct(ctx, d, i0, count, c0, w, out);
+    if (w == d->E)
+        return elsa_stats_data_read_rows(ctx, d, i0, count, out);
+    for (int64_t i = 0; i < count; i++)
+        if (elsa_file_pread_full(d->fd, out + i * w, sizeof(double) * (size_t)w,
+                                 ((i0 + i) * d->E + c0) * (int64_t)sizeof(double)))
+            return spill_error(ctx, "read");
     return ELSA_OK;
 }
 
-/* The Gram matrix over centred stripes (elsa_stats_data_read_stripe). */
-typedef struct gram_pass {
-    const elsa_stats_data *d;
-    double *G;
-    double seconds_blas;
-} gram_pass;
-
-static int gram_prepare(elsa_context *ctx, void *arg, int32_t c0, int32_t w, double *S)
+int elsa_stats_data_read_stripe(elsa_context *ctx, const elsa_stats_data *d, int32_t c0,
+                                int32_t w, double *out)
 {
-    return elsa_stats_data_read_stripe(ctx, ((gram_pass *)arg)->d, c0, w, S);
-}
-
-static void gram_consume(void *arg, int32_t c0, int32_t w, const double *S)
-{
-    (void)c0;
-    gram_pass *g = arg;
-    gram_add(g->d, w, S, g->G, &g->seconds_blas);
+    int rc = elsa_stats_data_read_block(ctx, d, 0, d->n, c0, w, out);
+    if (!rc)
+        stripe_centre(d->n, w, 0, w, d->mean + c0, out);
+    return rc;
 }
 
 int elsa_stats_data_gram(elsa_context *ctx, const elsa_stats_data *d, double *G, double *flops)
@@ -439,12 +428,7 @@ int elsa_stats_data_gram(elsa_context *ctx, const elsa_stats_data *d, double *G,
         memcpy(G, d->gram, sizeof(double) * (size_t)(n * n));
         return ELSA_OK;
     }
-    memset(G, 0, sizeof(double) * (size_t)(n * n));
-    gram_pass g = {d, G, 0};
-    int rc = stats_stripe_pass(ctx, n, d->E, d->stripe_cols, gram_prepare, gram_consume, &g);
-    if (!rc)
-        gram_symmetrise(n, G);
-    return rc;
+    return gram_run(ctx, d, NULL, NULL, G);
 }
 
 /* opts.gram after the first pass: the Gram matrix over the stripes, kept. */

@@ -10,12 +10,11 @@
  * summed for the mean, and written as raw doubles to an unlinked temporary
  * "spill" file (n x E row-major).  The Gram matrix is then accumulated over
  * column stripes of the spill, each n x w with w chosen so the stripe is
- * about stripe_bytes / 2, centred by the mean and passed to BLAS dsyrk:
+ * about stripe_bytes, centred by the mean and passed to BLAS dsyrk:
  *
  *     G = sum_stripes (X_s - 1 m_s^T)(X_s - 1 m_s^T)^T      (n x n)
  *
- * Memory: G (n^2 doubles) + two stripes (one read ahead on a thread of its
- * own while BLAS works on the other) + one block of rows + the mean;
+ * Memory: G (n^2 doubles) + one stripe + one block of rows + the mean;
  * never the n x E matrix (the spill lives in the file system: n E doubles
  * of disk or page cache, released when the data object is freed).
  *
@@ -34,6 +33,10 @@
  * stripe is checked, summed for its columns' mean, centred and added to the
  * Gram matrix: the store is read once before the modes.  Same values bit
  * for bit as the two passes.
+ *
+ * Every pass over stripes runs on two workers, each reading half the rows,
+ * then centring half the columns, then doing half the BLAS work, single-
+ * threaded (lib/stats/stripe_pass.c says why).
  */
 #ifndef ELSA_STATS_DATA_H
 #define ELSA_STATS_DATA_H
@@ -48,9 +51,8 @@ typedef struct elsa_stats_data_options {
     int scale_normalise;   /* divide every row by the sum of its lengths, the
                               paper's Eq. 12 (default 0) */
     int64_t block_bytes;   /* rows read per HDF5 call, in bytes (default 4 MiB) */
-    int64_t stripe_bytes;  /* bytes of the two n x w stripes in memory at once, the
-                              one in use and the one read ahead (default 0: 8 MiB;
-                              elsa_stats_pca_run makes them as large as its modes,
+    int64_t stripe_bytes;  /* bytes of one n x w stripe (default 0: 8 MiB;
+                              elsa_stats_pca_run makes it as large as its modes,
                               8 k E bytes, within 8..32 MiB) */
     const char *spill_dir; /* folder of the spill file (default $TMPDIR, else /tmp) */
     int direct;            /* read stripes straight from the store when its lengths
@@ -96,6 +98,11 @@ ELSA_API int elsa_stats_data_scale_normalised(const elsa_stats_data *d);
  * (count x E). */
 ELSA_API int elsa_stats_data_read_rows(elsa_context *ctx, const elsa_stats_data *d, int64_t i0,
                                        int64_t count, double *out);
+
+/* Rows i0..i0+count-1, columns c0..c0+w-1, scaled, not centred, into out
+ * (count x w). */
+ELSA_API int elsa_stats_data_read_block(elsa_context *ctx, const elsa_stats_data *d, int64_t i0,
+                                        int64_t count, int32_t c0, int32_t w, double *out);
 
 /* Columns c0..c0+w-1 of every row, centred by the mean, into out (n x w). */
 ELSA_API int elsa_stats_data_read_stripe(elsa_context *ctx, const elsa_stats_data *d,

@@ -16,12 +16,11 @@ static void unwrap_row(int32_t w, const double *ref, double *u)
 }
 
 /* B = U^T W and the column sums of U over column stripes read straight from
- * the store, each stripe read, verified and unwrapped on a reader thread
- * while dgemm works on the one before (one dgemm per stripe with the n rows
- * as inner dimension: accumulating B over blocks of a few rows instead
- * streams the E x k matrix B through memory once per block, 2.3 s of the
- * 600 x 174k pass).  The sums go row after row, as the row pass sums: the
- * same mean bit for bit. */
+ * the store, verified on the way (one dgemm per stripe with the n rows as
+ * inner dimension: accumulating B over blocks of a few rows instead streams
+ * the E x k matrix B through memory once per block, 2.3 s of the 600 x 174k
+ * pass).  The sums go row after row, as the row pass sums: the same mean
+ * bit for bit. */
 typedef struct bending_stripes {
     elsa_store_stripes *st;
     int64_t n;
@@ -30,24 +29,32 @@ typedef struct bending_stripes {
     double *sum, *B;
 } bending_stripes;
 
-static int bending_fill(elsa_context *ctx, void *arg, int32_t c0, int32_t w, double *U)
+static int bending_fill(elsa_context *ctx, void *arg, int64_t i0, int64_t count, int32_t c0,
+                        int32_t wc, double *U)
 {
-    bending_stripes *b = arg;
-    int rc = elsa_store_stripes_read_verified(ctx, b->st, 0, b->n, c0, w, U);
-    for (int64_t i = 0; i < b->n && !rc; i++) {
-        double *u = U + i * w;
-        unwrap_row(w, b->ref + c0, u);
-        for (int32_t e = 0; e < w; e++)
-            b->sum[c0 + e] += u[e];
-    }
+    const bending_stripes *b = arg;
+    int rc = elsa_store_stripes_read_verified(ctx, b->st, i0, count, c0, wc, U);
+    for (int64_t i = 0; i < count && !rc; i++)
+        unwrap_row(wc, b->ref + c0, U + i * wc);
     return rc;
 }
 
-static void bending_use(void *arg, int32_t c0, int32_t w, const double *U)
+static void bending_columns(void *arg, int32_t c0, int32_t wc, int32_t j0, int32_t cnt,
+                            double *U)
 {
     const bending_stripes *b = arg;
-    cblas_dgemm(CblasRowMajor, CblasTrans, CblasNoTrans, w, b->k, (int)b->n, 1.0, U, w, b->W,
-                b->k, 0.0, b->B + (int64_t)c0 * b->k, b->k);
+    for (int64_t i = 0; i < b->n; i++)
+        for (int32_t e = j0; e < j0 + cnt; e++)
+            b->sum[c0 + e] += U[i * wc + e];
+}
+
+static void bending_use(void *arg, int part, int32_t c0, int32_t wc, const double *U)
+{
+    const bending_stripes *b = arg;
+    const int32_t h = wc / 2, j0 = part ? h : 0, cnt = part ? wc - h : h;
+    if (cnt > 0)
+        cblas_dgemm(CblasRowMajor, CblasTrans, CblasNoTrans, cnt, b->k, (int)b->n, 1.0, U + j0,
+                    wc, b->W, b->k, 0.0, b->B + (int64_t)(c0 + j0) * b->k, b->k);
 }
 
 /* The whole pass by stripes when the store can verify them (plain bytes in
@@ -63,10 +70,9 @@ static int bending_by_stripes(elsa_context *ctx, const elsa_store *s, const int6
     bending_stripes b = {NULL, n, ref, W, k, sum, B};
     int rc = elsa_store_stripes_alloc(ctx, s, ELSA_STORE_BENDING, rows, n, &b.st);
     if (!rc && elsa_store_stripes_verifies(b.st)) {
-        /* two stripes in memory at once: the one read ahead and the one in use */
-        int64_t half = (stripe_bytes > 0 ? stripe_bytes : (int64_t)8 << 20) / 2;
-        const int32_t w = stats_stripe_width(half > 0 ? half : 1, n, E);
-        rc = stats_stripe_pass(ctx, n, E, w, bending_fill, bending_use, &b);
+        const int32_t w = stats_stripe_width(stripe_bytes, n, E);
+        stats_stripe_job job = {n, E, w, bending_fill, bending_columns, bending_use, &b};
+        rc = stats_stripe_pass(ctx, &job);
         *done = 1;
     }
     elsa_store_stripes_free(&b.st);

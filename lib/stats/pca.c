@@ -128,10 +128,8 @@ static int32_t numerical_rank(const double *lambda, int32_t k)
     return r;
 }
 
-/* Up to this many modes the modes' dgemm runs on one BLAS thread. */
-#define ELSA_STATS_PCA_LIGHT_MODES 32
-
-/* The modes from the stripes: phi = Y^T (V Lambda^-1/2), columns c0.. at a time. */
+/* The modes from the stripes: phi = Y^T (V Lambda^-1/2), columns c0.. at a
+ * time, each worker half of them. */
 typedef struct modes_pass {
     const elsa_stats_data *d;
     const double *V; /* n x k */
@@ -139,17 +137,29 @@ typedef struct modes_pass {
     double *modes;   /* k x E */
 } modes_pass;
 
-static int modes_prepare(elsa_context *ctx, void *arg, int32_t c0, int32_t w, double *S)
+static int modes_fill(elsa_context *ctx, void *arg, int64_t i0, int64_t count, int32_t c0,
+                      int32_t wc, double *X)
 {
-    return elsa_stats_data_read_stripe(ctx, ((modes_pass *)arg)->d, c0, w, S);
+    return elsa_stats_data_read_block(ctx, ((const modes_pass *)arg)->d, i0, count, c0, wc, X);
 }
 
-static void modes_consume(void *arg, int32_t c0, int32_t w, const double *S)
+static void modes_columns(void *arg, int32_t c0, int32_t wc, int32_t j0, int32_t cnt, double *S)
 {
-    modes_pass *m = arg;
-    const int64_t n = elsa_stats_data_n(m->d);
-    cblas_dgemm(CblasRowMajor, CblasTrans, CblasNoTrans, m->k, w, (int)n, 1.0, m->V, m->k, S,
-                w, 0.0, m->modes + c0, elsa_stats_data_E(m->d));
+    const elsa_stats_data *d = ((const modes_pass *)arg)->d;
+    const double *m = elsa_stats_data_mean(d) + c0;
+    for (int64_t i = 0; i < elsa_stats_data_n(d); i++)
+        for (int32_t j = j0; j < j0 + cnt; j++)
+            S[i * wc + j] -= m[j];
+}
+
+static void modes_use(void *arg, int part, int32_t c0, int32_t wc, const double *S)
+{
+    const modes_pass *m = arg;
+    const int32_t h = wc / 2, j0 = part ? h : 0, cnt = part ? wc - h : h;
+    if (cnt > 0)
+        cblas_dgemm(CblasRowMajor, CblasTrans, CblasNoTrans, m->k, cnt,
+                    (int)elsa_stats_data_n(m->d), 1.0, m->V, m->k, S + j0, wc, 0.0,
+                    m->modes + c0 + j0, elsa_stats_data_E(m->d));
 }
 
 static int pca_core(elsa_context *ctx, const elsa_stats_data *d, const elsa_stats_pca_options *o,
@@ -235,14 +245,9 @@ static int pca_core(elsa_context *ctx, const elsa_stats_data *d, const elsa_stat
                 V[i * k + j] *= f; /* V Lambda^-1/2 */
         }
         modes_pass mp = {d, V, k, p->modes};
-        /* with few modes the dgemm is light: one BLAS thread, the other core
-         * reads ahead (0.28 s against 0.35 s at 600 x 174,306, k = 10) */
-        const int blas = elsa_blas_threads();
-        if (k <= ELSA_STATS_PCA_LIGHT_MODES)
-            elsa_blas_threads_set(1);
+        stats_stripe_job job = {n, E, w, modes_fill, modes_columns, modes_use, &mp};
         if (!rc)
-            rc = stats_stripe_pass(ctx, n, E, w, modes_prepare, modes_consume, &mp);
-        elsa_blas_threads_set(blas);
+            rc = stats_stripe_pass(ctx, &job);
         for (int64_t i = 0; i < n && !rc; i++)
             for (int32_t j = 0; j < k; j++)
                 p->scores[i * k + j] = V[i * k + j] * lambda[j]; /* sqrt(l) v_ij */
@@ -387,6 +392,12 @@ int elsa_stats_pca_run(elsa_context *ctx, const elsa_store *s, const elsa_stats_
     dopt.gram = opts->method == ELSA_STATS_PCA_GRAM || opts->keep_gram > 0 ||
                 (opts->method == ELSA_STATS_PCA_AUTO && sel->n < elsa_store_E(s)) ||
                 (opts->keep_gram < 0 && sel->n <= 4096);
+    /* The passes over stripes run on two workers with single-threaded BLAS;
+     * stay single-threaded in between (the n x n eigenproblem is small), or
+     * OpenBLAS's idle worker spins in sched_yield into the next pass. */
+    const int blas = elsa_blas_threads();
+    if (dopt.gram)
+        elsa_blas_threads_set(1);
     elsa_stats_data *d = NULL;
     int rc = elsa_stats_data_load(ctx, s, sel, &dopt, &d);
     elsa_stats_pca *p = NULL;
@@ -409,6 +420,7 @@ int elsa_stats_pca_run(elsa_context *ctx, const elsa_store *s, const elsa_stats_
         p->seconds_bending = elsa_now() - t;
         p->seconds_total += p->seconds_bending;
     }
+    elsa_blas_threads_set(blas);
     if (!rc)
         snprintf(p->where, sizeof p->where, "%s", sel->where);
     if (rc) {

@@ -25,21 +25,34 @@ int stats_bending_pass(elsa_context *ctx, const elsa_store *s, const int64_t *ro
  * 256 and at most E. */
 int32_t stats_stripe_width(int64_t stripe_bytes, int64_t n, int32_t E);
 
-/* One stripe of a pass: columns c0..c0+w-1 of all n rows in S (n x w),
- * filled (returning a status) or used. */
-typedef int (*stats_stripe_fill)(elsa_context *ctx, void *arg, int32_t c0, int32_t w, double *S);
-typedef void (*stats_stripe_use)(void *arg, int32_t c0, int32_t w, const double *S);
+/* A pass over the column stripes of n x E data, w columns each (the last
+ * one narrower), in column order, on two workers (the calling thread and
+ * one more; BLAS single-threaded meanwhile).  For each stripe at column c0
+ * of wc columns, in a buffer S (n x wc, row-major):
+ *   fill    puts rows i0..i0+count-1 at S + i0 wc (each worker its half of
+ *           the rows, always the same half; on a context of its own: the
+ *           error is moved to the caller's), returns a status;
+ *   columns (may be NULL) then works on columns j0..j0+cnt-1 of all rows
+ *           (each worker its half: sums, centring);
+ *   use     then does its part (0 or 1) of the work on S (BLAS; the two
+ *           parts must write disjoint memory).
+ * The first failing fill stops the pass (the first half's error first).
+ * Without a second thread both workers' stages run on the calling thread. */
+typedef struct stats_stripe_job {
+    int64_t n;
+    int32_t E, w;
+    int (*fill)(elsa_context *ctx, void *arg, int64_t i0, int64_t count, int32_t c0, int32_t wc,
+                double *S);
+    void (*columns)(void *arg, int32_t c0, int32_t wc, int32_t j0, int32_t cnt, double *S);
+    void (*use)(void *arg, int part, int32_t c0, int32_t wc, const double *S);
+    void *arg;
+} stats_stripe_job;
 
-/* A pass over the stripes of w columns (the last one narrower) of n x E
- * data, in column order: prepare fills S (n x w) on a reader thread, one
- * stripe ahead of consume, which uses S on the calling thread.  prepare must
- * not touch what consume uses, nor allocate through ctx (it gets a context
- * of its own; its error is moved to ctx).  The first error stops the pass
- * and is returned; the stripes prepared before it are consumed in order.
- * Runs on the calling thread alone when there is one stripe or no thread
- * can be made. */
-int stats_stripe_pass(elsa_context *ctx, int64_t n, int32_t E, int32_t w,
-                      stats_stripe_fill prepare, stats_stripe_use consume, void *arg);
+int stats_stripe_pass(elsa_context *ctx, const stats_stripe_job *job);
+
+/* Part 0 or 1 of G += S S^T (S n x w row-major, G n x n, lower triangle),
+ * split by rows so the parts cost the same and write disjoint blocks. */
+void stats_gram_part(int part, int64_t n, int32_t w, const double *S, double *G);
 
 /* Deterministic normal random numbers: splitmix64-seeded xoshiro256**. */
 typedef struct stats_rng {
