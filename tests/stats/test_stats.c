@@ -167,7 +167,9 @@ static void test_known_modes_covariance(void **state)
 }
 
 /* Random data: PCA against LAPACK dsyev on the dense covariance, and the two
- * paths against each other; small stripes so several stripes are used. */
+ * paths against each other; small stripes so several stripes are used.  The
+ * Gram matrix of the first 1, 2, 3, 8, 9 rows (the two workers split rows
+ * and blocks; with few rows some parts are empty) against the plain sum. */
 static void test_dense_and_paths(void **state)
 {
     (void)state;
@@ -224,6 +226,25 @@ static void test_dense_and_paths(void **state)
     elsa_stats_pca_free(&g);
     elsa_stats_pca_free(&c);
     elsa_stats_data_free(&d);
+    const int64_t sizes[5] = {1, 2, 3, 8, 9};
+    double G[81];
+    for (int q = 0; q < 5; q++) {
+        const int64_t m = sizes[q];
+        assert_int_equal(elsa_stats_data_from_matrix(ctx, m, E, X, &dopt, &d), ELSA_OK);
+        assert_int_equal(elsa_stats_data_gram(ctx, d, G, NULL), ELSA_OK);
+        const double *mu = elsa_stats_data_mean(d);
+        for (int64_t i = 0; i < m; i++)
+            for (int64_t j = 0; j < m; j++) {
+                double want = 0, big = 0;
+                for (int32_t e = 0; e < E; e++) {
+                    double a = X[i * E + e] - mu[e], b = X[j * E + e] - mu[e];
+                    want += a * b;
+                    big += fabs(a * b);
+                }
+                assert_double_equal(G[i * m + j], want, 1e-13 * big + 1e-300);
+            }
+        elsa_stats_data_free(&d);
+    }
     elsa_context_free(&ctx);
     free(X);
     free(C);
@@ -656,11 +677,12 @@ static void test_single_pass_errors(void **state)
             assert_false(isnan(v)); /* an interior edge */
         }
         elsa_store_close(&s);
-        if (!damage) { /* length 300 of row 3 := -0.5, through HDF5 */
+        if (!damage) { /* length 300 of row 1 := -0.5, through HDF5 (the first worker's
+                        half of the rows; the flipped bits are in the second's) */
             hid_t f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
             hid_t ds = H5Dopen2(f, "/shapes/lengths", H5P_DEFAULT);
             hid_t fs = H5Dget_space(ds);
-            hsize_t start[2] = {3, 300}, count[2] = {1, 1};
+            hsize_t start[2] = {1, 300}, count[2] = {1, 1};
             H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL);
             hid_t ms = H5Screate_simple(2, count, NULL);
             const double bad = -0.5;
@@ -705,7 +727,7 @@ static void test_single_pass_errors(void **state)
             continue;
         }
         const char *want = damage ? "/shapes/lengths: row 3: checksum mismatch"
-                                  : "row 3: edge 300 has length -0.5 (not positive";
+                                  : "row 1: edge 300 has length -0.5 (not positive";
         elsa_stats_data *d = NULL;
         elsa_stats_data_options o = elsa_stats_data_options_default();
         o.stripe_bytes = 1;
