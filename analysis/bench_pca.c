@@ -13,8 +13,9 @@
  * Gram + eigen + modes; through the spill file as deflated stores do; and
  * with the bending regression), the bare in-memory
  * dsyrk + dsyevr, and the peak resident memory of the PCA above the baseline
- * (getrusage), against the targets: within 1.5x the bare time, peak under
- * 2 (N^2 + k E) doubles plus a chunk.  Each case runs in its own process. */
+ * (getrusage), against the targets: within 1.5x the bare time (medians of
+ * three runs each, and the range of the ratio), peak under 2 (N^2 + k E)
+ * doubles plus a chunk.  Each case runs in its own process. */
 #include <cblas.h>
 #include <lapacke.h>
 #include <math.h>
@@ -45,6 +46,14 @@ static double rss_mib(void)
         fclose(f);
     }
     return (double)res * (double)sysconf(_SC_PAGESIZE) / (1024.0 * 1024.0);
+}
+
+enum { BENCH_RUNS = 3 };
+
+static double median3(const double *t)
+{
+    double a = t[0], b = t[1], c = t[2];
+    return a > b ? (b > c ? b : a > c ? c : a) : (a > c ? a : b > c ? c : b);
 }
 
 static int die(elsa_context *ctx, const char *what)
@@ -97,6 +106,9 @@ static int run_case(const char *kind, int rows, int modes, int vertices)
     free(X);
     if (elsa_store_commit(ctx, &s))
         return die(ctx, "commit");
+    /* on disk before timing, as a store made earlier is: writeback of the
+     * fresh file's dirty pages otherwise competes with the first run */
+    sync();
     const int32_t E = t->E;
     printf("\n== %s: %d rows x %d edges (V %d%s), store written in %.1fs\n", kind, n, E, set->V,
            ict ? ", ICT subjects" : ", synthetic faces", elsa_now() - t0);
@@ -124,11 +136,22 @@ static int run_case(const char *kind, int rows, int modes, int vertices)
      * larger, up to the size of the modes: inside the 2 k E) */
     double chunk = (double)(((int64_t)8 << 20) + o.data.block_bytes) / (1024.0 * 1024.0);
     double v1 = p->variances[0];
-    printf("elsa pca (from the store, k = %d): %.3fs = read %.3fs + gram %.3fs (%.2f GFLOP/s) + "
-           "eigen %.3fs + modes %.3fs\n", p->k, t_pca, p->seconds_read, p->seconds_gram,
+    printf("elsa pca (from the store, k = %d): %.3fs = read %.3fs + Gram pass %.3fs (%.2f "
+           "GFLOP/s, reading included in the single pass) + eigen %.3fs + modes %.3fs\n", p->k, t_pca, p->seconds_read, p->seconds_gram,
            p->gram_flops / p->seconds_gram * 1e-9, p->seconds_eigen, p->seconds_modes);
-    double compute = p->seconds_gram + p->seconds_eigen;
     elsa_stats_pca_free(&p);
+    /* two more runs: this VM's timings vary by 10-20% from run to run */
+    double t_runs[BENCH_RUNS] = {t_pca};
+    for (int r = 1; r < BENCH_RUNS; r++) {
+        ta = elsa_now();
+        if (elsa_stats_pca_run(ctx, s, sel, &o, &p))
+            return die(ctx, "pca");
+        t_runs[r] = elsa_now() - ta;
+        elsa_stats_pca_free(&p);
+    }
+    t_pca = median3(t_runs);
+    printf("elsa pca runs: %.3fs %.3fs %.3fs, median %.3fs\n", t_runs[0], t_runs[1], t_runs[2],
+           t_pca);
     /* 2. with the bending regression (one more pass over the angles) */
     o.bending = 1;
     ta = elsa_now();
@@ -173,24 +196,31 @@ static int run_case(const char *kind, int rows, int modes, int vertices)
     for (int i = 0; i < n; i++)
         for (int32_t e = 0; e < E; e++)
             M[(size_t)i * E + e] -= mu[e];
-    double tb = elsa_now();
-    cblas_dsyrk(CblasRowMajor, CblasLower, CblasNoTrans, n, E, 1.0, M, E, 0.0, G, n);
-    double t_syrk = elsa_now() - tb;
-    lapack_int found = 0;
-    double te = elsa_now();
-    LAPACKE_dsyevr(LAPACK_ROW_MAJOR, 'V', 'I', 'L', n, G, n, 0, 0, n - modes + 1, n, 0, &found,
-                   w, Z, modes, isuppz);
-    double t_eig = elsa_now() - te;
-    double bare = t_syrk + t_eig;
-    printf("bare dsyrk + dsyevr in memory: %.3fs = dsyrk %.3fs (%.2f GFLOP/s) + dsyevr %.3fs "
-           "(loading the %.0f MiB matrix took %.3fs more)\n", bare, t_syrk,
+    double b_runs[BENCH_RUNS], t_syrk = 0, t_eig = 0;
+    for (int r = 0; r < BENCH_RUNS; r++) {
+        double tb = elsa_now();
+        cblas_dsyrk(CblasRowMajor, CblasLower, CblasNoTrans, n, E, 1.0, M, E, 0.0, G, n);
+        t_syrk = elsa_now() - tb;
+        lapack_int found = 0;
+        double te = elsa_now();
+        LAPACKE_dsyevr(LAPACK_ROW_MAJOR, 'V', 'I', 'L', n, G, n, 0, 0, n - modes + 1, n, 0,
+                       &found, w, Z, modes, isuppz);
+        t_eig = elsa_now() - te;
+        b_runs[r] = t_syrk + t_eig;
+    }
+    double bare = median3(b_runs);
+    printf("bare dsyrk + dsyevr in memory: runs %.3fs %.3fs %.3fs, median %.3fs; the last = dsyrk "
+           "%.3fs (%.2f GFLOP/s) + dsyevr %.3fs (loading the %.0f MiB matrix took %.3fs more)\n",
+           b_runs[0], b_runs[1], b_runs[2], bare, t_syrk,
            (double)n * (n + 1) * E / t_syrk * 1e-9, t_eig, (double)n * E * 8 / 1048576.0,
            t_load);
     printf("check: largest variance elsa %.12g, bare %.12g\n", v1, w[modes - 1] / (n - 1));
-    printf("time: elsa %.3fs vs bare %.3fs: %.2fx (target <= 1.5x) %s; compute only (gram + "
-           "eigen) %.3fs: %.2fx; bare incl. loading %.3fs: elsa is %.2fx of that\n",
-           t_pca, bare, t_pca / bare, t_pca <= 1.5 * bare ? "MET" : "NOT MET", compute,
-           compute / bare, bare + t_load, t_pca / (bare + t_load));
+    printf("time (medians): elsa %.3fs vs bare %.3fs: %.2fx (target <= 1.5x) %s; the runs' range "
+           "%.2f-%.2fx; bare incl. loading %.3fs: elsa is %.2fx of that\n", t_pca, bare,
+           t_pca / bare, t_pca <= 1.5 * bare ? "MET" : "NOT MET",
+           fmin(fmin(t_runs[0], t_runs[1]), t_runs[2]) / fmax(fmax(b_runs[0], b_runs[1]), b_runs[2]),
+           fmax(fmax(t_runs[0], t_runs[1]), t_runs[2]) / fmin(fmin(b_runs[0], b_runs[1]), b_runs[2]),
+           bare + t_load, t_pca / (bare + t_load));
     printf("memory: peak %.1f MiB above the baseline (%.1f MiB with the bending pass); budget "
            "2 (N^2 + k E) doubles = %.1f MiB plus a chunk (8 MiB of stripes + a block: %.0f MiB) = "
            "%.1f MiB: "
