@@ -10,7 +10,9 @@
  *                least-squares fit of positions to the same lengths started
  *                from the straight pose (DESIGN.md section 4);
  *   reembed   -- pose B's own lengths from its bending angles
- *                perturbed by 0.05 rad (uniform, seeded): exactly realisable.
+ *                perturbed by 0.05 rad (uniform, seeded): exactly realisable;
+ *                embedded without a reference mesh (pose B would be the
+ *                answer), aligned to pose B afterwards.
  * Printed per case: stage times, iterations, closure energy, rms_rel,
  * max_rel, the time to reach closure energy 1e-6 and 1e-12, the speed-up of
  * Gauss-Newton over the L-BFGS baseline in the same run, and the peak memory
@@ -82,7 +84,10 @@ static void run_case(const elsa_topology *t, const double *XA, const double *XB,
         memcpy(L, LB, sizeof(double) * E);
         for (int32_t e = 0; e < E; e++)
             beta[e] = bB[e] + 0.05 * (2 * urand(&seed) - 1);
-        ref = XB;
+        /* no reference: pose B is the answer, and a poor dihedral solve would
+         * be rescued by polishing from it (the embedder's fallback); the
+         * result is aligned to pose B afterwards, below */
+        ref = NULL;
     }
     elsa_embed_options o = elsa_embed_options_default();
     o.dihedral.method = solver;
