@@ -57,26 +57,16 @@ static void bending_use(void *arg, int part, int32_t c0, int32_t wc, const doubl
                     wc, b->W, b->k, 0.0, b->B + (int64_t)(c0 + j0) * b->k, b->k);
 }
 
-/* The whole pass by stripes when the store can verify them (plain bytes in
- * chunks of one row); *done = 0 otherwise, nothing read. */
-static int bending_by_stripes(elsa_context *ctx, const elsa_store *s, const int64_t *rows,
-                              int64_t n, const double *ref, const double *W, int32_t k,
-                              int64_t stripe_bytes, double *sum, double *B, int *done)
+/* B (and with sum the column sums of the unwrapped angles) over the
+ * stripes of the reader st. */
+static int bending_by_stripes(elsa_context *ctx, elsa_store_stripes *st, int64_t n, int32_t E,
+                              const double *ref, const double *W, int32_t k, int64_t stripe_bytes,
+                              double *sum, double *B)
 {
-    *done = 0;
-    if (!W || !elsa_store_stripes_plain(s, ELSA_STORE_BENDING))
-        return ELSA_OK;
-    const int32_t E = elsa_store_E(s);
-    bending_stripes b = {NULL, n, ref, W, k, sum, B};
-    int rc = elsa_store_stripes_alloc(ctx, s, ELSA_STORE_BENDING, rows, n, &b.st);
-    if (!rc && elsa_store_stripes_verifies(b.st)) {
-        const int32_t w = stats_stripe_width(stripe_bytes, n, E);
-        stats_stripe_job job = {n, E, w, bending_fill, bending_columns, bending_use, &b};
-        rc = stats_stripe_pass(ctx, &job);
-        *done = 1;
-    }
-    elsa_store_stripes_free(&b.st);
-    return rc;
+    bending_stripes b = {st, n, ref, W, k, sum, B};
+    stats_stripe_job job = {n,           E,   stats_stripe_width(stripe_bytes, n, E),
+                            bending_fill, sum ? bending_columns : NULL, bending_use, &b};
+    return stats_stripe_pass(ctx, &job);
 }
 
 int stats_bending_pass(elsa_context *ctx, const elsa_store *s, const int64_t *rows, int64_t n,
@@ -94,18 +84,22 @@ int stats_bending_pass(elsa_context *ctx, const elsa_store *s, const int64_t *ro
     int rc = ref && (!W || wsum) ? ELSA_OK : ELSA_ENOMEM;
     if (!rc)
         rc = elsa_store_row(ctx, s, ELSA_STORE_BENDING, rows[0], ref);
-    /* one pass by verifying stripes where the store allows; else the rows
-     * through HDF5 (checksums verified), B block by block */
-    int done = 0;
+    /* B from stripes straight from the file where the angles are plain bytes;
+     * the mean there too when the stripes verify the checksums (one row per
+     * chunk), else from the rows through HDF5 (which verifies), and B there
+     * as well, block by block, for a deflated store */
+    elsa_store_stripes *st = NULL;
+    if (!rc && W && elsa_store_stripes_plain(s, ELSA_STORE_BENDING))
+        rc = elsa_store_stripes_alloc(ctx, s, ELSA_STORE_BENDING, rows, n, &st);
+    const int by_stripes = st && elsa_store_stripes_verifies(st);
     if (!rc) {
         memset(mean, 0, sizeof(double) * (size_t)E);
         if (W)
             memset(B, 0, sizeof(double) * (size_t)E * (size_t)k);
-        rc = bending_by_stripes(ctx, s, rows, n, ref, W, k, stripe_bytes, mean, B, &done);
     }
-    if (!rc && !done && !(U = elsa_malloc(ctx, (size_t)(b * E), sizeof *U)))
+    if (!rc && !by_stripes && !(U = elsa_malloc(ctx, (size_t)(b * E), sizeof *U)))
         rc = ELSA_ENOMEM;
-    for (int64_t i = 0; i < n && !rc && !done;) {
+    for (int64_t i = 0; i < n && !rc && !by_stripes;) {
         int64_t cnt = 1;
         while (i + cnt < n && cnt < b && rows[i + cnt] == rows[i] + cnt)
             cnt++;
@@ -118,12 +112,16 @@ int stats_bending_pass(elsa_context *ctx, const elsa_store *s, const int64_t *ro
             for (int32_t e = 0; e < E; e++)
                 mean[e] += u[e];
         }
-        if (W)
+        if (W && !st)
             cblas_dgemm(CblasRowMajor, CblasTrans, CblasNoTrans, E, k, (int)cnt, 1.0, U, E,
                         W + i * k, k, 1.0, B, k);
         i += cnt;
     }
     elsa_free(U);
+    if (!rc && st)
+        rc = bending_by_stripes(ctx, st, n, E, ref, W, k, stripe_bytes,
+                                by_stripes ? mean : NULL, B);
+    elsa_store_stripes_free(&st);
     if (!rc) {
         for (int32_t e = 0; e < E; e++)
             mean[e] /= (double)n;

@@ -398,7 +398,7 @@ static char dir[512];
 
 /* A store of n jittered grids, labels group = a|b alternating (lengths
  * deflated at level deflate, 0 none). */
-static void grid_store(const char *path, int n, int nx, int deflate)
+static void grid_store_chunked(const char *path, int n, int nx, int deflate, int chunk_rows)
 {
     elsa_context *ctx = elsa_context_alloc();
     elsa_mesh *m = tu_grid(nx, nx);
@@ -407,6 +407,7 @@ static void grid_store(const char *path, int n, int nx, int deflate)
     elsa_store_options so = elsa_store_options_default();
     so.overwrite = 1;
     so.deflate = deflate;
+    so.chunk_rows = chunk_rows;
     elsa_store *s = NULL;
     assert_int_equal(elsa_store_create(ctx, path, t, &so, &s), ELSA_OK);
     for (int i = 0; i < n; i++) {
@@ -423,6 +424,11 @@ static void grid_store(const char *path, int n, int nx, int deflate)
     elsa_topology_free(&t);
     elsa_mesh_free(&m);
     elsa_context_free(&ctx);
+}
+
+static void grid_store(const char *path, int n, int nx, int deflate)
+{
+    grid_store_chunked(path, n, nx, deflate, 1);
 }
 
 static void test_store_pca_and_mean(void **state)
@@ -554,8 +560,10 @@ static void test_store_pca_and_mean(void **state)
 /* The data of a selection read straight from the store file (direct) equal,
  * bit for bit, those that went through the spill: mean, scales, rows, stripes
  * and Gram matrix, plain and scale-normalised, in two passes and in the
- * single pass (gram at load, not scale-normalised); a deflated store falls
- * back to the spill with the same values. */
+ * single pass (gram at load, not scale-normalised; not from a store in
+ * chunks of 3 rows, which stripes cannot verify); a deflated store falls
+ * back to the spill with the same values; the bending regression agrees
+ * across the three layouts. */
 static int same_or_nan(double a, double b) { return a == b || (isnan(a) && isnan(b)); }
 
 static void load_data(elsa_context *ctx, const elsa_store *s, const elsa_stats_selection *sel,
@@ -572,15 +580,18 @@ static void load_data(elsa_context *ctx, const elsa_store *s, const elsa_stats_s
 static void test_data_direct(void **state)
 {
     (void)state;
-    char path[600], zpath[600];
+    char path[600], zpath[600], cpath[600];
     snprintf(path, sizeof path, "%s/direct.h5", dir);
     snprintf(zpath, sizeof zpath, "%s/direct-deflated.h5", dir);
+    snprintf(cpath, sizeof cpath, "%s/direct-chunk3.h5", dir);
     grid_store(path, 10, 13, 0); /* 533 edges */
     grid_store(zpath, 10, 13, 6);
+    grid_store_chunked(cpath, 10, 13, 0, 3); /* plain, but chunks of 3 rows: not verifiable */
     elsa_context *ctx = elsa_context_alloc();
-    elsa_store *s = NULL, *z = NULL;
+    elsa_store *s = NULL, *z = NULL, *c3 = NULL;
     assert_int_equal(elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s), ELSA_OK);
     assert_int_equal(elsa_store_open(ctx, zpath, ELSA_STORE_READ, NULL, &z), ELSA_OK);
+    assert_int_equal(elsa_store_open(ctx, cpath, ELSA_STORE_READ, NULL, &c3), ELSA_OK);
     const char *w[] = {"group=b"}; /* rows 1, 3, 5, 7, 9 */
     elsa_stats_selection *sel = NULL;
     assert_int_equal(elsa_stats_selection_alloc(ctx, s, 1, w, &sel), ELSA_OK);
@@ -589,14 +600,14 @@ static void test_data_direct(void **state)
     double *ga = malloc(sizeof(double) * (size_t)(n * n)), *gb = malloc(sizeof(double) * (size_t)(n * n));
     double *ra = malloc(sizeof(double) * (size_t)(n * E)), *rb = malloc(sizeof(double) * (size_t)(n * E));
     for (int scale = 0; scale < 2; scale++)
-        for (int fallback = 0; fallback < 4; fallback++) {
+        for (int fallback = 0; fallback < 6; fallback++) {
             const int gram = fallback >= 2;
             elsa_stats_data *a = NULL, *b = NULL;
-            load_data(ctx, s, sel, 1, scale, gram, &a);
+            load_data(ctx, fallback >= 4 ? c3 : s, sel, 1, scale, gram, &a);
             load_data(ctx, fallback % 2 ? z : s, sel, fallback % 2, scale, 0, &b);
             assert_int_equal(elsa_stats_data_direct(a), 1);
             assert_int_equal(elsa_stats_data_direct(b), 0);
-            assert_int_equal(elsa_stats_data_single_pass(a), gram && !scale);
+            assert_int_equal(elsa_stats_data_single_pass(a), gram && !scale && fallback < 4);
             assert_int_equal(elsa_stats_data_single_pass(b), 0);
             assert_true(elsa_stats_data_stripe_width(a) == 256 && E % 256 != 0);
             assert_memory_equal(elsa_stats_data_mean(a), elsa_stats_data_mean(b),
@@ -630,17 +641,19 @@ static void test_data_direct(void **state)
     po.data.block_bytes = 1; /* three stripes of the bending matrix */
     elsa_stats_pca *pa = NULL, *pb = NULL;
     assert_int_equal(elsa_stats_pca_run(ctx, s, sel, &po, &pa), ELSA_OK);
-    assert_int_equal(elsa_stats_pca_run(ctx, z, sel, &po, &pb), ELSA_OK);
-    double bmax = 0;
-    for (int64_t q = 0; q < (int64_t)E * 3; q++)
-        bmax = fmax(bmax, fabs(pa->bending_modes[q]));
-    assert_true(bmax > 1e-3);
-    for (int64_t q = 0; q < (int64_t)E * 3; q++)
-        assert_double_equal(pa->bending_modes[q], pb->bending_modes[q], 1e-12 * bmax);
-    for (int32_t e = 0; e < E; e++)
-        assert_true(same_or_nan(pa->bending_mean[e], pb->bending_mean[e]));
+    for (int other = 0; other < 2; other++) { /* deflated: by rows; chunks of 3: rows + stripes */
+        assert_int_equal(elsa_stats_pca_run(ctx, other ? c3 : z, sel, &po, &pb), ELSA_OK);
+        double bmax = 0;
+        for (int64_t q = 0; q < (int64_t)E * 3; q++)
+            bmax = fmax(bmax, fabs(pa->bending_modes[q]));
+        assert_true(bmax > 1e-3);
+        for (int64_t q = 0; q < (int64_t)E * 3; q++)
+            assert_double_equal(pa->bending_modes[q], pb->bending_modes[q], 1e-12 * bmax);
+        for (int32_t e = 0; e < E; e++)
+            assert_true(same_or_nan(pa->bending_mean[e], pb->bending_mean[e]));
+        elsa_stats_pca_free(&pb);
+    }
     elsa_stats_pca_free(&pa);
-    elsa_stats_pca_free(&pb);
     free(ga);
     free(gb);
     free(ra);
@@ -648,6 +661,7 @@ static void test_data_direct(void **state)
     elsa_stats_selection_free(&sel);
     elsa_store_close(&s);
     elsa_store_close(&z);
+    elsa_store_close(&c3);
     elsa_context_free(&ctx);
 }
 
