@@ -257,9 +257,10 @@ ELSA_API int elsa_store_stripes_read(elsa_context *ctx, const elsa_store_stripes
  * 0 the first time), sums the new columns into the row's checksum; when the
  * row's last column arrives, compares the sum with the checksum stored in
  * the file.  Reading stripes left to right thus verifies every row once;
- * other reads are not summed again.  Mutates r: not for concurrent calls on
- * one reader.  Errors: those of elsa_store_stripes_read, ELSA_EINPUT
- * "checksum mismatch" naming the file and the selected row. */
+ * other reads are not summed again.  Mutates the state of the rows read:
+ * concurrent calls on one reader must read disjoint rows (elsa stats' two
+ * workers each read their half).  Errors: those of elsa_store_stripes_read,
+ * ELSA_EINPUT "checksum mismatch" naming the file, matrix and store row. */
 ELSA_API int elsa_store_stripes_read_verified(elsa_context *ctx, elsa_store_stripes *r,
                                               int64_t i0, int64_t count, int64_t col0,
                                               int64_t ncols, double *out);

@@ -243,77 +243,67 @@ int64_t elsa_store_stripes_unverified(const elsa_store_stripes *r)
     return u;
 }
 
-/* One row's piece: read, and with verify summed into the row's checksum
- * when it extends the prefix summed so far.  Returns 0, errno (or -1 at end
- * of file) for a failed read, or 1 for a checksum mismatch (*got, *want). */
-static int row_piece(elsa_store_stripes *r, int verify, int64_t i, int64_t col0, int64_t ncols,
-                     double *out, uint32_t *got, uint32_t *want)
+static int range_error(elsa_context *ctx, const elsa_store_stripes *r, int64_t i0, int64_t count,
+                       int64_t col0, int64_t ncols)
+{
+    if (i0 >= 0 && count >= 0 && i0 + count <= r->n && col0 >= 0 && ncols >= 0 &&
+        col0 + ncols <= r->width)
+        return ELSA_OK;
+    return elsa_error(ctx, ELSA_EUSAGE, "%s: rows %lld+%lld, columns %lld+%lld are out of range "
+                      "(%lld x %lld)", r->path, (long long)i0, (long long)count,
+                      (long long)col0, (long long)ncols, (long long)r->n, (long long)r->width);
+}
+
+static int row_read(elsa_context *ctx, const elsa_store_stripes *r, int64_t i, int64_t col0,
+                    int64_t ncols, double *out)
 {
     if (elsa_file_pread_full(r->fd, out, 8 * (size_t)ncols, r->offset[i] + 8 * col0))
-        return errno ? errno : -1;
+        return elsa_error(ctx, ELSA_EIO, "%s: cannot read selected row %lld: %s", r->path,
+                          (long long)i, errno ? strerror(errno) : "end of file");
+    return ELSA_OK;
+}
+
+/* Sums columns col0.. of selected row i (in x) into its checksum when they
+ * extend the prefix summed so far; at the row's end, compares. */
+static int row_sum(elsa_context *ctx, elsa_store_stripes *r, int64_t i, int64_t col0,
+                   int64_t ncols, const double *x)
+{
     const int64_t row_bytes = 8 * r->width;
-    if (!verify || r->summed[i] != 8 * col0)
-        return 0; /* checked, nothing to check, or not the next piece */
-    store_fletcher_add(&r->sum[i], out, 8 * (uint64_t)ncols, (uint64_t)r->summed[i],
+    if (r->summed[i] != 8 * col0)
+        return ELSA_OK; /* checked, nothing to check, or not the next piece */
+    store_fletcher_add(&r->sum[i], x, 8 * (uint64_t)ncols, (uint64_t)r->summed[i],
                        (uint64_t)row_bytes);
     r->summed[i] += 8 * ncols;
     if (r->summed[i] < row_bytes)
-        return 0;
-    r->summed[i] = -1;
-    *got = store_fletcher_value(&r->sum[i]);
-    *want = r->stored[i];
-    /* HDF5 1.6 wrote the sum byte-swapped; HDF5 accepts both, so do we */
-    uint32_t swapped = *want >> 24 | (*want >> 8 & 0xff00u) | (*want << 8 & 0xff0000u) |
-                       *want << 24;
-    return *got != *want && *got != swapped;
-}
-
-/* The rows i0.. in parallel (copying out of the page cache is the cost, and
- * two threads copy faster than one); the first failing row is reported. */
-static int stripes_rows(elsa_context *ctx, elsa_store_stripes *r, int verify, int64_t i0,
-                        int64_t count, int64_t col0, int64_t ncols, double *out)
-{
-    if (i0 < 0 || count < 0 || i0 + count > r->n || col0 < 0 || ncols < 0 ||
-        col0 + ncols > r->width)
-        return elsa_error(ctx, ELSA_EUSAGE, "%s: rows %lld+%lld, columns %lld+%lld are out of "
-                          "range (%lld x %lld)", r->path, (long long)i0, (long long)count,
-                          (long long)col0, (long long)ncols, (long long)r->n,
-                          (long long)r->width);
-    int64_t first = count;
-    int status = 0;
-    uint32_t got = 0, want = 0;
-    verify = verify && r->verify;
-    for (int64_t i = 0; i < count; i++) {
-        uint32_t g = 0, w = 0;
-        int st = row_piece(r, verify, i0 + i, col0, ncols, out + i * ncols, &g, &w);
-        if (st) {
-            if (i < first) {
-                first = i;
-                status = st;
-                got = g;
-                want = w;
-            }
-        }
-    }
-    if (first == count)
         return ELSA_OK;
-    if (status == 1)
-        return elsa_error(ctx, ELSA_EINPUT, "%s: %s: row %lld: checksum mismatch (stored %08x, "
-                          "the data sum to %08x): the file is damaged", r->path, r->name,
-                          (long long)r->row[i0 + first], want, got);
-    return elsa_error(ctx, ELSA_EIO, "%s: cannot read selected row %lld: %s", r->path,
-                      (long long)(i0 + first), status > 0 ? strerror(status) : "end of file");
+    r->summed[i] = -1;
+    uint32_t got = store_fletcher_value(&r->sum[i]), want = r->stored[i];
+    /* HDF5 1.6 wrote the sum byte-swapped; HDF5 accepts both, so do we */
+    uint32_t swapped = want >> 24 | (want >> 8 & 0xff00u) | (want << 8 & 0xff0000u) | want << 24;
+    if (got == want || got == swapped)
+        return ELSA_OK;
+    return elsa_error(ctx, ELSA_EINPUT, "%s: %s: row %lld: checksum mismatch (stored %08x, the "
+                      "data sum to %08x): the file is damaged", r->path, r->name,
+                      (long long)r->row[i], want, got);
 }
 
 int elsa_store_stripes_read_verified(elsa_context *ctx, elsa_store_stripes *r, int64_t i0,
                                      int64_t count, int64_t col0, int64_t ncols, double *out)
 {
-    return stripes_rows(ctx, r, 1, i0, count, col0, ncols, out);
+    int rc = range_error(ctx, r, i0, count, col0, ncols);
+    for (int64_t i = 0; i < count && !rc; i++) {
+        rc = row_read(ctx, r, i0 + i, col0, ncols, out + i * ncols);
+        if (!rc && r->verify)
+            rc = row_sum(ctx, r, i0 + i, col0, ncols, out + i * ncols);
+    }
+    return rc;
 }
 
 int elsa_store_stripes_read(elsa_context *ctx, const elsa_store_stripes *r, int64_t i0,
                             int64_t count, int64_t col0, int64_t ncols, double *out)
 {
-    /* verify = 0 leaves r untouched */
-    return stripes_rows(ctx, (elsa_store_stripes *)r, 0, i0, count, col0, ncols, out);
+    int rc = range_error(ctx, r, i0, count, col0, ncols);
+    for (int64_t i = 0; i < count && !rc; i++)
+        rc = row_read(ctx, r, i0 + i, col0, ncols, out + i * ncols);
+    return rc;
 }
