@@ -8,7 +8,7 @@
 
 /* Both cores work on every stripe, each on its own part of every stage:
  * the rows of its half are read (copying out of the page cache: system
- * calls and memory traffic, a third of the work at 600 x 174k), then the
+ * calls and memory traffic, a sixth of the work at 600 x 174k), then the
  * columns of its half are summed and centred, then its half of the BLAS
  * work runs, single-threaded.  The other arrangements measured worse: one
  * reader thread ahead of two-threaded BLAS left OpenBLAS's idle workers
