@@ -389,14 +389,14 @@ int elsa_stats_pca_run(elsa_context *ctx, const elsa_store *s, const elsa_stats_
         int64_t modes_bytes = 8 * k * (int64_t)elsa_store_E(s), lo = (int64_t)8 << 20;
         dopt.stripe_bytes = modes_bytes < lo ? lo : modes_bytes > 4 * lo ? 4 * lo : modes_bytes;
     }
-    dopt.gram = opts->method == ELSA_STATS_PCA_GRAM || opts->keep_gram > 0 ||
-                (opts->method == ELSA_STATS_PCA_AUTO && sel->n < elsa_store_E(s)) ||
-                (opts->keep_gram < 0 && sel->n <= 4096);
+    const int gram_method = opts->method == ELSA_STATS_PCA_GRAM ||
+                            (opts->method == ELSA_STATS_PCA_AUTO && sel->n < elsa_store_E(s));
+    dopt.gram = gram_method || opts->keep_gram > 0 || (opts->keep_gram < 0 && sel->n <= 4096);
     /* The passes over stripes run on two workers with single-threaded BLAS;
      * stay single-threaded in between (the n x n eigenproblem is small), or
      * OpenBLAS's idle worker spins in sched_yield into the next pass. */
     const int blas = elsa_blas_threads();
-    if (dopt.gram)
+    if (gram_method)
         elsa_blas_threads_set(1);
     elsa_stats_data *d = NULL;
     int rc = elsa_stats_data_load(ctx, s, sel, &dopt, &d);
