@@ -83,11 +83,15 @@ typedef struct elsa_stats_pca {
         seconds_total, gram_flops;
 } elsa_stats_pca;
 
-/* PCA of the selected rows of s (sel->n >= 2).  opts may be NULL.
+/* PCA of the selected rows of s (sel->n >= 2).  opts may be NULL.  The
+ * passes over the data run on two threads of their own, and with the Gram
+ * method OpenBLAS is set to one thread (process-wide, like its own
+ * openblas_set_num_threads) for the call's duration and restored after.
  * Errors: ELSA_EUSAGE modes > min(n - 1, E) (the message says the bound);
- * ELSA_EINPUT fewer than 2 rows, bad lengths, every row identical, an
- * asked-for mode with zero variance (the message gives the rank);
- * ELSA_ENUMERIC the eigensolver failed; ELSA_EIO, ELSA_ENOMEM. */
+ * ELSA_EINPUT fewer than 2 rows, bad lengths, a damaged store (checksum),
+ * every row identical, an asked-for mode with zero variance (the message
+ * gives the rank); ELSA_ENUMERIC the eigensolver failed; ELSA_EIO,
+ * ELSA_ENOMEM. */
 ELSA_API int elsa_stats_pca_run(elsa_context *ctx, const elsa_store *s,
                                 const elsa_stats_selection *sel,
                                 const elsa_stats_pca_options *opts, elsa_stats_pca **out);
