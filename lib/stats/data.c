@@ -183,10 +183,8 @@ static void stripe_mean(int64_t n, int32_t wc, int32_t j0, int32_t cnt, const do
         m[j] /= (double)n;
 }
 
-/* Columns j0..j0+cnt-1 of a stripe (all n rows) less m (the stripe's part
- * of the mean). */
-static void stripe_centre(int64_t n, int32_t wc, int32_t j0, int32_t cnt, const double *m,
-                          double *S)
+void stats_stripe_centre(int64_t n, int32_t wc, int32_t j0, int32_t cnt, const double *m,
+                         double *S)
 {
     for (int64_t i = 0; i < n; i++)
         for (int32_t j = j0; j < j0 + cnt; j++)
@@ -218,7 +216,7 @@ static void gram_columns(void *arg, int32_t c0, int32_t wc, int32_t j0, int32_t 
     const gram_pass *g = arg;
     if (g->mean)
         stripe_mean(g->d->n, wc, j0, cnt, S, g->mean + c0);
-    stripe_centre(g->d->n, wc, j0, cnt, (g->mean ? g->mean : g->d->mean) + c0, S);
+    stats_stripe_centre(g->d->n, wc, j0, cnt, (g->mean ? g->mean : g->d->mean) + c0, S);
 }
 
 static void gram_use(void *arg, int part, int32_t c0, int32_t wc, const double *S)
@@ -415,7 +413,7 @@ int elsa_stats_data_read_stripe(elsa_context *ctx, const elsa_stats_data *d, int
 {
     int rc = elsa_stats_data_read_block(ctx, d, 0, d->n, c0, w, out);
     if (!rc)
-        stripe_centre(d->n, w, 0, w, d->mean + c0, out);
+        stats_stripe_centre(d->n, w, 0, w, d->mean + c0, out);
     return rc;
 }
 

@@ -146,10 +146,7 @@ static int modes_fill(elsa_context *ctx, void *arg, int64_t i0, int64_t count, i
 static void modes_columns(void *arg, int32_t c0, int32_t wc, int32_t j0, int32_t cnt, double *S)
 {
     const elsa_stats_data *d = ((const modes_pass *)arg)->d;
-    const double *m = elsa_stats_data_mean(d) + c0;
-    for (int64_t i = 0; i < elsa_stats_data_n(d); i++)
-        for (int32_t j = j0; j < j0 + cnt; j++)
-            S[i * wc + j] -= m[j];
+    stats_stripe_centre(elsa_stats_data_n(d), wc, j0, cnt, elsa_stats_data_mean(d) + c0, S);
 }
 
 static void modes_use(void *arg, int part, int32_t c0, int32_t wc, const double *S)

@@ -50,6 +50,11 @@ typedef struct stats_stripe_job {
 
 int stats_stripe_pass(elsa_context *ctx, const stats_stripe_job *job);
 
+/* Columns j0..j0+cnt-1 of a stripe S (n x wc, row-major) less m (the
+ * stripe's part of the mean, indexed like the stripe's columns). */
+void stats_stripe_centre(int64_t n, int32_t wc, int32_t j0, int32_t cnt, const double *m,
+                         double *S);
+
 /* Part 0 or 1 of G += S S^T (S n x w row-major, G n x n, lower triangle),
  * split by rows so the parts cost the same and write disjoint blocks. */
 void stats_gram_part(int part, int64_t n, int32_t w, const double *S, double *G);

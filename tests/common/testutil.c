@@ -66,6 +66,25 @@ void tu_write_file(const char *path, const char *text)
     assert_int_equal(fclose(f), 0);
 }
 
+void tu_flip_double_bit(const char *path, double value)
+{
+    FILE *f = fopen(path, "r+b");
+    assert_non_null(f);
+    fseek(f, 0, SEEK_END);
+    long size = ftell(f), at = -1;
+    unsigned char *bytes = malloc((size_t)size);
+    rewind(f);
+    assert_int_equal(fread(bytes, 1, (size_t)size, f), (size_t)size);
+    for (long i = 0; i + 8 <= size && at < 0; i++)
+        if (!memcmp(bytes + i, &value, 8))
+            at = i;
+    assert_true(at >= 0);
+    fseek(f, at, SEEK_SET);
+    fputc(bytes[at] ^ 1, f);
+    assert_int_equal(fclose(f), 0);
+    free(bytes);
+}
+
 static elsa_mesh *mesh_from(int V, int F, const double *X, const int32_t *faces)
 {
     elsa_mesh *m = NULL;

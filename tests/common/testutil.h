@@ -51,6 +51,10 @@ int tu_run(const char *dir, const char *const *args, char *out, size_t out_size,
 /* Writes text to path (asserts on failure). */
 void tu_write_file(const char *path, const char *text);
 
+/* Damages the file at path: flips the lowest bit of the first 8 bytes equal
+ * to value (a double the file stores; asserts it is there). */
+void tu_flip_double_bit(const char *path, double value);
+
 /* Known meshes, consistently oriented outward, as elsa_mesh (assert on OOM). */
 elsa_mesh *tu_tetrahedron(void);
 elsa_mesh *tu_octahedron(void);

@@ -706,21 +706,7 @@ static void test_single_pass_errors(void **state)
             H5Dclose(ds);
             H5Fclose(f);
         } else { /* the lowest bit of that length flipped in the file's bytes */
-            FILE *f = fopen(path, "r+b");
-            assert_non_null(f);
-            fseek(f, 0, SEEK_END);
-            long size = ftell(f), at = -1;
-            unsigned char *bytes = malloc((size_t)size);
-            rewind(f);
-            assert_int_equal(fread(bytes, 1, (size_t)size, f), (size_t)size);
-            for (long i = 0; i + 8 <= size && at < 0; i++)
-                if (!memcmp(bytes + i, &v, 8))
-                    at = i;
-            assert_true(at >= 0);
-            fseek(f, at, SEEK_SET);
-            fputc(bytes[at] ^ 1, f);
-            fclose(f);
-            free(bytes);
+            tu_flip_double_bit(path, v);
         }
         assert_int_equal(elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s), ELSA_OK);
         assert_int_equal(elsa_stats_selection_all(ctx, s, &sel), ELSA_OK);

@@ -393,22 +393,7 @@ static void test_stripes_verified(void **state)
     elsa_store_close(&s);
 
     /* flip the lowest bit of length 100 of row 4 (selected row 2) */
-    FILE *f = fopen(path, "r+b");
-    assert_non_null(f);
-    fseek(f, 0, SEEK_END);
-    long size = ftell(f), at = -1;
-    unsigned char *bytes = malloc((size_t)size);
-    rewind(f);
-    assert_int_equal(fread(bytes, 1, (size_t)size, f), (size_t)size);
-    for (long i = 0; i + 8 <= size && at < 0; i++)
-        if (!memcmp(bytes + i, &row2[100], 8))
-            at = i;
-    assert_true(at >= 0);
-    bytes[at] ^= 1;
-    fseek(f, at, SEEK_SET);
-    fputc(bytes[at], f);
-    fclose(f);
-    free(bytes);
+    tu_flip_double_bit(path, row2[100]);
     expect_ok(ctx, elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s));
     expect_error(ctx, elsa_store_row(ctx, s, ELSA_STORE_LENGTHS, 4, row2), ELSA_EINPUT,
                  "Fletcher32", NULL); /* HDF5 agrees */
