@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #include <time.h>
 
 #define ELSA_MESSAGE_SIZE 1024
@@ -105,6 +106,34 @@ void *elsa_malloc(elsa_context *ctx, size_t n, size_t size)
     void *p = injected_failure(ctx) ? NULL : calloc(n ? n : 1, size ? size : 1);
     if (!p)
         elsa_error(ctx, ELSA_ENOMEM, "out of memory allocating %zu bytes", n * size);
+    return p;
+}
+
+void *elsa_malloc_large(elsa_context *ctx, size_t n, size_t size)
+{
+    const size_t huge = (size_t)2 << 20;
+    if (size && n > SIZE_MAX / size) {
+        elsa_error(ctx, ELSA_ENOMEM, "allocation of %zu x %zu bytes overflows", n, size);
+        return NULL;
+    }
+    const size_t bytes = n * size;
+    if (bytes < huge)
+        return elsa_malloc(ctx, n, size);
+    /* whole huge pages: one more at the end when it is nearly full, else the
+     * tail stays in small pages (a huge page resident for a few bytes of it
+     * would count against the memory the buffer may take) */
+    size_t marked = bytes / huge * huge;
+    if (bytes - marked > huge - bytes / 16)
+        marked += huge;
+    void *p = NULL;
+    if (injected_failure(ctx) || posix_memalign(&p, huge, marked > bytes ? marked : bytes) != 0) {
+        elsa_error(ctx, ELSA_ENOMEM, "out of memory allocating %zu bytes", bytes);
+        return NULL;
+    }
+#ifdef MADV_HUGEPAGE
+    (void)madvise(p, marked, MADV_HUGEPAGE);
+#endif
+    memset(p, 0, bytes);
     return p;
 }
 

@@ -25,6 +25,9 @@ struct elsa_stats_data {
     elsa_store_stripes *direct; /* or the rows read straight from the store file */
     int32_t stripe_cols;
     double *gram;          /* n x n when formed at load (opts.gram), else NULL */
+    double *stripes;       /* n x stripe_cols, kept for the passes (stats_data_stripes) */
+    double *shift;         /* E: subtracted from the rows before the Gram and modes products
+                              (stats_data_shift) */
     double seconds_read, seconds_gram;
     int single_pass;       /* the load read the store once, the Gram formed on the way */
 };
@@ -50,6 +53,8 @@ void elsa_stats_data_free(elsa_stats_data **d)
     elsa_free((*d)->mean);
     elsa_free((*d)->scale);
     elsa_free((*d)->gram);
+    elsa_free((*d)->stripes);
+    elsa_free((*d)->shift);
     elsa_free(*d);
     *d = NULL;
 }
@@ -65,6 +70,22 @@ double elsa_stats_data_seconds_read(const elsa_stats_data *d) { return d->second
 double elsa_stats_data_seconds_gram(const elsa_stats_data *d) { return d->seconds_gram; }
 int elsa_stats_data_direct(const elsa_stats_data *d) { return d->direct != NULL; }
 int elsa_stats_data_single_pass(const elsa_stats_data *d) { return d->single_pass; }
+
+double *stats_data_stripes(elsa_context *ctx, elsa_stats_data *d)
+{
+    if (!d->stripes)
+        d->stripes = elsa_malloc_large(ctx, (size_t)(d->n * d->stripe_cols), sizeof *d->stripes);
+    return d->stripes;
+}
+
+const double *stats_data_shift(const elsa_stats_data *d) { return d->shift; }
+
+double *stats_data_take_gram(elsa_stats_data *d)
+{
+    double *G = d->gram;
+    d->gram = NULL;
+    return G;
+}
 
 int32_t stats_stripe_width(int64_t stripe_bytes, int64_t n, int32_t E)
 {
@@ -94,7 +115,8 @@ static int data_begin(elsa_context *ctx, int64_t n, int32_t E,
     d->rows = elsa_malloc(ctx, (size_t)n, sizeof *d->rows);
     d->mean = elsa_malloc(ctx, (size_t)E, sizeof *d->mean);
     d->scale = elsa_malloc(ctx, (size_t)n, sizeof *d->scale);
-    if (!d->rows || !d->mean || !d->scale) {
+    d->shift = elsa_malloc(ctx, (size_t)E, sizeof *d->shift);
+    if (!d->rows || !d->mean || !d->scale || !d->shift) {
         elsa_stats_data_free(&d);
         return ELSA_ENOMEM;
     }
@@ -169,54 +191,57 @@ static int data_put(elsa_context *ctx, elsa_stats_data *d, int64_t i0, int64_t c
     return ELSA_OK;
 }
 
-/* m[j0..j0+cnt-1] := the mean of those columns of a stripe (all n rows),
- * summed row after row as data_put sums: the same mean bit for bit. */
-static void stripe_mean(int64_t n, int32_t wc, int32_t j0, int32_t cnt, const double *S,
-                        double *m)
+int stats_data_read_shifted(elsa_context *ctx, const elsa_stats_data *d, int64_t i0,
+                            int64_t count, int32_t c0, int32_t wc, double *X)
 {
-    for (int32_t j = j0; j < j0 + cnt; j++)
-        m[j] = 0;
-    for (int64_t i = 0; i < n; i++)
-        for (int32_t j = j0; j < j0 + cnt; j++)
-            m[j] += S[i * wc + j];
-    for (int32_t j = j0; j < j0 + cnt; j++)
-        m[j] /= (double)n;
+    const double *c = d->shift + c0;
+    for (int64_t r = 0; r < count; r++) {
+        double *x = X + r * wc; /* row by row: shifted while in cache */
+        int rc = elsa_stats_data_read_block(ctx, d, i0 + r, 1, c0, wc, x);
+        if (rc)
+            return rc;
+        for (int32_t j = 0; j < wc; j++)
+            x[j] -= c[j];
+    }
+    return ELSA_OK;
 }
 
-void stats_stripe_centre(int64_t n, int32_t wc, int32_t j0, int32_t cnt, const double *m,
-                         double *S)
-{
-    for (int64_t i = 0; i < n; i++)
-        for (int32_t j = j0; j < j0 + cnt; j++)
-            S[i * wc + j] -= m[j];
-}
-
-/* The Gram matrix over stripes: read (and, in the single pass, verified,
- * checked and summed for the mean), centred, added; both triangles at the
- * end.  One code for both passes: the same sums in the same order. */
+/* The Gram matrix over stripes, both triangles.  The rows are shifted by
+ * d->shift as they arrive (no pass of its own over the stripe), and the
+ * Gram matrix of the shifted rows is double-centred at the end:
+ * (I - 11^T/n) G (I - 11^T/n) is the Gram matrix of the centred rows, for
+ * any shift.  The single pass shifts by the first row (the mean is not
+ * known until the end; the rows' spread, not their size, then sets the
+ * rounding), verifies, checks and sums each row for the mean; the other
+ * passes shift by the mean itself. */
 typedef struct gram_pass {
     const elsa_stats_data *d;
-    double *mean;      /* the single pass: the mean it forms (d->mean); else NULL */
+    double *sum[2];    /* the single pass: each worker's sums of shifted rows (E); else NULL */
     const char *where; /* the single pass: the store, for messages */
     double *G;
 } gram_pass;
 
-static int gram_fill(elsa_context *ctx, void *arg, int64_t i0, int64_t count, int32_t c0,
-                     int32_t wc, double *X)
+static int gram_fill(elsa_context *ctx, void *arg, int part, int64_t i0, int64_t count,
+                     int32_t c0, int32_t wc, double *X)
 {
     const gram_pass *g = arg;
-    if (!g->mean)
-        return elsa_stats_data_read_block(ctx, g->d, i0, count, c0, wc, X);
-    int rc = elsa_store_stripes_read_verified(ctx, g->d->direct, i0, count, c0, wc, X);
-    return rc ? rc : stripe_check(ctx, g->d, X, i0, count, c0, wc, g->where);
-}
-
-static void gram_columns(void *arg, int32_t c0, int32_t wc, int32_t j0, int32_t cnt, double *S)
-{
-    const gram_pass *g = arg;
-    if (g->mean)
-        stripe_mean(g->d->n, wc, j0, cnt, S, g->mean + c0);
-    stats_stripe_centre(g->d->n, wc, j0, cnt, (g->mean ? g->mean : g->d->mean) + c0, S);
+    if (!g->sum[0])
+        return stats_data_read_shifted(ctx, g->d, i0, count, c0, wc, X);
+    const double *c = g->d->shift + c0;
+    double *sum = g->sum[part] + c0;
+    for (int64_t r = 0; r < count; r++) {
+        double *x = X + r * wc;
+        int rc = elsa_store_stripes_read_verified(ctx, g->d->direct, i0 + r, 1, c0, wc, x);
+        if (!rc)
+            rc = stripe_check(ctx, g->d, x, i0 + r, 1, c0, wc, g->where);
+        if (rc)
+            return rc;
+        for (int32_t j = 0; j < wc; j++) {
+            x[j] -= c[j];
+            sum[j] += x[j];
+        }
+    }
+    return ELSA_OK;
 }
 
 static void gram_use(void *arg, int part, int32_t c0, int32_t wc, const double *S)
@@ -226,32 +251,69 @@ static void gram_use(void *arg, int part, int32_t c0, int32_t wc, const double *
     stats_gram_part(part, g->d->n, wc, S, g->G);
 }
 
-static int gram_run(elsa_context *ctx, const elsa_stats_data *d, double *mean, const char *where,
-                    double *G)
+/* G := (I - 11^T/n) G (I - 11^T/n) for G symmetric, its lower triangle
+ * given; both triangles on return, exactly symmetric. */
+static int double_centre(elsa_context *ctx, int64_t n, double *G)
+{
+    double *a = elsa_malloc(ctx, (size_t)n, sizeof *a), c = 0;
+    if (!a)
+        return ELSA_ENOMEM;
+    for (int64_t i = 0; i < n; i++)
+        for (int64_t j = i + 1; j < n; j++)
+            G[i * n + j] = G[j * n + i];
+    for (int64_t i = 0; i < n; i++) {
+        double t = 0;
+        for (int64_t j = 0; j < n; j++)
+            t += G[i * n + j];
+        a[i] = t / (double)n;
+        c += a[i];
+    }
+    c /= (double)n;
+    for (int64_t i = 0; i < n; i++)
+        for (int64_t j = 0; j <= i; j++)
+            G[i * n + j] = G[j * n + i] = G[i * n + j] - a[i] - a[j] + c;
+    elsa_free(a);
+    return ELSA_OK;
+}
+
+static int gram_run(elsa_context *ctx, const elsa_stats_data *d, double *sum[2],
+                    const char *where, double *G, double *S)
 {
     const int64_t n = d->n;
     memset(G, 0, sizeof(double) * (size_t)(n * n));
-    gram_pass g = {d, mean, where, G};
-    stats_stripe_job job = {n, d->E, d->stripe_cols, gram_fill, gram_columns, gram_use, &g};
+    gram_pass g = {d, {sum ? sum[0] : NULL, sum ? sum[1] : NULL}, where, G};
+    stats_stripe_job job = {n, d->E, d->stripe_cols, gram_fill, NULL, gram_use, &g, S};
     int rc = stats_stripe_pass(ctx, &job);
-    for (int64_t i = 0; i < n && !rc; i++)
-        for (int64_t j = i + 1; j < n; j++)
-            G[i * n + j] = G[j * n + i];
+    if (!rc)
+        rc = double_centre(ctx, n, G);
     return rc;
 }
 
-/* The single pass over stripes that verify their checksums. */
+/* The single pass over stripes that verify their checksums: the shift is
+ * the first row (verified with the rest in the pass), the mean the shift
+ * plus the mean of the shifted rows. */
 static int data_fused(elsa_context *ctx, elsa_stats_data *d, const char *where)
 {
     const int64_t n = d->n;
-    d->gram = elsa_malloc(ctx, (size_t)(n * n), sizeof *d->gram);
-    if (!d->gram)
-        return ELSA_ENOMEM;
-    for (int64_t i = 0; i < n; i++)
-        d->scale[i] = 1.0;
+    const int32_t E = d->E;
+    d->gram = elsa_malloc_large(ctx, (size_t)(n * n), sizeof *d->gram);
+    double *S = stats_data_stripes(ctx, d);
+    double *sum = elsa_malloc(ctx, 2 * (size_t)E, sizeof *sum);
+    int rc = d->gram && S && sum ? ELSA_OK : ELSA_ENOMEM;
+    if (!rc)
+        rc = elsa_store_stripes_read(ctx, d->direct, 0, 1, 0, E, d->shift);
     const double t = elsa_now();
-    int rc = gram_run(ctx, d, d->mean, where, d->gram);
+    if (!rc) {
+        for (int64_t i = 0; i < n; i++)
+            d->scale[i] = 1.0;
+        memset(sum, 0, sizeof *sum * 2 * (size_t)E);
+        double *sums[2] = {sum, sum + E};
+        rc = gram_run(ctx, d, sums, where, d->gram, S);
+    }
+    for (int32_t e = 0; e < E && !rc; e++)
+        d->mean[e] = d->shift[e] + (sum[e] + sum[E + e]) / (double)n;
     d->seconds_gram = elsa_now() - t;
+    elsa_free(sum);
     return rc;
 }
 
@@ -312,7 +374,7 @@ int elsa_stats_data_load(elsa_context *ctx, const elsa_store *s, const elsa_stat
     }
     if (!rc)
         for (int32_t e = 0; e < E; e++)
-            d->mean[e] = sum[e] / (double)d->n;
+            d->shift[e] = d->mean[e] = sum[e] / (double)d->n;
     elsa_free(X);
     elsa_free(sum);
     d->seconds_read = elsa_now() - t0;
@@ -348,7 +410,7 @@ int elsa_stats_data_from_matrix(elsa_context *ctx, int64_t n, int32_t E, const d
     }
     if (!rc)
         for (int32_t e = 0; e < E; e++)
-            d->mean[e] = sum[e] / (double)n;
+            d->shift[e] = d->mean[e] = sum[e] / (double)n;
     elsa_free(row);
     elsa_free(sum);
     if (rc) {
@@ -412,8 +474,9 @@ int elsa_stats_data_read_stripe(elsa_context *ctx, const elsa_stats_data *d, int
                                 int32_t w, double *out)
 {
     int rc = elsa_stats_data_read_block(ctx, d, 0, d->n, c0, w, out);
-    if (!rc)
-        stats_stripe_centre(d->n, w, 0, w, d->mean + c0, out);
+    for (int64_t i = 0; i < d->n && !rc; i++)
+        for (int32_t j = 0; j < w; j++)
+            out[i * w + j] -= d->mean[c0 + j];
     return rc;
 }
 
@@ -426,7 +489,7 @@ int elsa_stats_data_gram(elsa_context *ctx, const elsa_stats_data *d, double *G,
         memcpy(G, d->gram, sizeof(double) * (size_t)(n * n));
         return ELSA_OK;
     }
-    return gram_run(ctx, d, NULL, NULL, G);
+    return gram_run(ctx, d, NULL, NULL, G, NULL);
 }
 
 /* opts.gram after the first pass: the Gram matrix over the stripes, kept. */
@@ -435,8 +498,9 @@ static int data_keep_gram(elsa_context *ctx, elsa_stats_data *d)
     double *G = elsa_malloc(ctx, (size_t)(d->n * d->n), sizeof *G);
     if (!G)
         return ELSA_ENOMEM;
+    double *S = stats_data_stripes(ctx, d);
     const double t = elsa_now();
-    int rc = elsa_stats_data_gram(ctx, d, G, NULL);
+    int rc = S ? gram_run(ctx, d, NULL, NULL, G, S) : ELSA_ENOMEM;
     d->seconds_gram = elsa_now() - t;
     if (rc)
         elsa_free(G);

@@ -29,9 +29,10 @@ typedef struct bending_stripes {
     double *sum, *B;
 } bending_stripes;
 
-static int bending_fill(elsa_context *ctx, void *arg, int64_t i0, int64_t count, int32_t c0,
-                        int32_t wc, double *U)
+static int bending_fill(elsa_context *ctx, void *arg, int part, int64_t i0, int64_t count,
+                        int32_t c0, int32_t wc, double *U)
 {
+    (void)part;
     const bending_stripes *b = arg;
     int rc = elsa_store_stripes_read_verified(ctx, b->st, i0, count, c0, wc, U);
     for (int64_t i = 0; i < count && !rc; i++)
@@ -65,7 +66,7 @@ static int bending_by_stripes(elsa_context *ctx, elsa_store_stripes *st, int64_t
 {
     bending_stripes b = {st, n, ref, W, k, sum, B};
     stats_stripe_job job = {n,           E,   stats_stripe_width(stripe_bytes, n, E),
-                            bending_fill, sum ? bending_columns : NULL, bending_use, &b};
+                            bending_fill, sum ? bending_columns : NULL, bending_use, &b, NULL};
     return stats_stripe_pass(ctx, &job);
 }
 

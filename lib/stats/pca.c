@@ -58,7 +58,7 @@ static int pca_alloc(elsa_context *ctx, int64_t n, int32_t E, int32_t k, int gra
     size_t kk = (size_t)(k > 0 ? k : 1);
     p->rows = elsa_malloc(ctx, (size_t)n, sizeof *p->rows);
     p->mean = elsa_malloc(ctx, (size_t)E, sizeof(double));
-    p->modes = elsa_malloc(ctx, kk * (size_t)E, sizeof(double));
+    p->modes = elsa_malloc_large(ctx, kk * (size_t)E, sizeof(double));
     p->variances = elsa_malloc(ctx, kk, sizeof(double));
     p->explained = elsa_malloc(ctx, kk, sizeof(double));
     p->cumulative = elsa_malloc(ctx, kk, sizeof(double));
@@ -82,41 +82,51 @@ static int pca_alloc(elsa_context *ctx, int64_t n, int32_t E, int32_t k, int gra
     return ELSA_OK;
 }
 
-/* Top-k eigenpairs of the symmetric m x m matrix A (destroyed), in
- * decreasing order: values w (k), vectors Z (m x k, column j for w[j]). */
+/* Top-k eigenpairs of the symmetric m x m matrix A, in decreasing order:
+ * values w (k), vectors Z (m x k row-major, column j for w[j]).  A's lower
+ * triangle (row-major), its diagonal included, is destroyed; the strict
+ * upper triangle is left as it was (restore_lower puts A back).  LAPACK
+ * sees A column-major, its upper triangle: LAPACKE's row-major interface
+ * would transpose A into a fresh m x m buffer on every call (page faults
+ * on first touch cost more than the copy). */
 static int top_eigen(elsa_context *ctx, int64_t m, double *A, int32_t k, double *w, double *Z)
 {
     lapack_int found = 0;
     lapack_int *isuppz = elsa_malloc(ctx, 2 * (size_t)k, sizeof *isuppz);
     double *wa = elsa_malloc(ctx, (size_t)m, sizeof *wa);
-    if (!isuppz || !wa) {
-        elsa_free(isuppz);
-        elsa_free(wa);
-        return ELSA_ENOMEM;
-    }
-    lapack_int info = LAPACKE_dsyevr(LAPACK_ROW_MAJOR, 'V', 'I', 'L', (lapack_int)m, A,
-                                     (lapack_int)m, 0.0, 0.0, (lapack_int)(m - k + 1),
-                                     (lapack_int)m, 0.0, &found, wa, Z, (lapack_int)k, isuppz);
-    elsa_free(isuppz);
-    if (info != 0 || found != k) {
-        elsa_free(wa);
-        return elsa_error(ctx, ELSA_ENUMERIC, "the eigensolver (LAPACK dsyevr) failed on the "
-                          "%lld x %lld matrix (info %d, %d of %d eigenpairs)", (long long)m,
-                          (long long)m, (int)info, (int)found, k);
-    }
-    /* ascending -> descending: reverse values and the columns of Z */
-    for (int32_t j = 0; j < k; j++)
+    double *Zc = elsa_malloc(ctx, (size_t)m * (size_t)k, sizeof *Zc);
+    lapack_int info = -1;
+    if (isuppz && wa && Zc)
+        info = LAPACKE_dsyevr(LAPACK_COL_MAJOR, 'V', 'I', 'U', (lapack_int)m, A, (lapack_int)m,
+                              0.0, 0.0, (lapack_int)(m - k + 1), (lapack_int)m, 0.0, &found, wa,
+                              Zc, (lapack_int)m, isuppz);
+    int rc = !isuppz || !wa || !Zc ? ELSA_ENOMEM : ELSA_OK;
+    if (!rc && (info != 0 || found != k))
+        rc = elsa_error(ctx, ELSA_ENUMERIC, "the eigensolver (LAPACK dsyevr) failed on the "
+                        "%lld x %lld matrix (info %d, %d of %d eigenpairs)", (long long)m,
+                        (long long)m, (int)info, (int)found, k);
+    /* ascending -> descending, column-major -> row-major */
+    for (int32_t j = 0; j < k && !rc; j++) {
         w[j] = wa[k - 1 - j];
-    for (int64_t i = 0; i < m; i++) {
-        double *z = Z + i * k;
-        for (int32_t a = 0, b = k - 1; a < b; a++, b--) {
-            double t = z[a];
-            z[a] = z[b];
-            z[b] = t;
-        }
+        const double *z = Zc + (int64_t)(k - 1 - j) * m;
+        for (int64_t i = 0; i < m; i++)
+            Z[i * k + j] = z[i];
     }
+    elsa_free(isuppz);
     elsa_free(wa);
-    return ELSA_OK;
+    elsa_free(Zc);
+    return rc;
+}
+
+/* Undoes top_eigen on a symmetric A: the lower triangle from the upper,
+ * the diagonal from diag. */
+static void restore_lower(int64_t m, double *A, const double *diag)
+{
+    for (int64_t i = 0; i < m; i++) {
+        for (int64_t j = 0; j < i; j++)
+            A[i * m + j] = A[j * m + i];
+        A[i * m + i] = diag[i];
+    }
 }
 
 /* The number of modes with variance above the rank tolerance. */
@@ -137,16 +147,30 @@ typedef struct modes_pass {
     double *modes;   /* k x E */
 } modes_pass;
 
-static int modes_fill(elsa_context *ctx, void *arg, int64_t i0, int64_t count, int32_t c0,
-                      int32_t wc, double *X)
+/* The pass formed Y_s^T V with Y_s the rows less the shift c; the centred
+ * rows are Y = Y_s - 1 (mean - c)^T, so Y^T V = Y_s^T V - (mean - c)
+ * (1^T V) (nothing to do when the shift is the mean). */
+static void unshift_modes(const elsa_stats_data *d, const double *V, int32_t k, double *modes)
 {
-    return elsa_stats_data_read_block(ctx, ((const modes_pass *)arg)->d, i0, count, c0, wc, X);
+    const int64_t n = elsa_stats_data_n(d);
+    const int32_t E = elsa_stats_data_E(d);
+    const double *m = elsa_stats_data_mean(d), *c = stats_data_shift(d);
+    for (int32_t j = 0; j < k; j++) {
+        double s = 0;
+        for (int64_t i = 0; i < n; i++)
+            s += V[i * k + j];
+        double *phi = modes + (int64_t)j * E;
+        for (int32_t e = 0; e < E; e++)
+            if (m[e] != c[e])
+                phi[e] -= (m[e] - c[e]) * s;
+    }
 }
 
-static void modes_columns(void *arg, int32_t c0, int32_t wc, int32_t j0, int32_t cnt, double *S)
+static int modes_fill(elsa_context *ctx, void *arg, int part, int64_t i0, int64_t count,
+                      int32_t c0, int32_t wc, double *X)
 {
-    const elsa_stats_data *d = ((const modes_pass *)arg)->d;
-    stats_stripe_centre(elsa_stats_data_n(d), wc, j0, cnt, elsa_stats_data_mean(d) + c0, S);
+    (void)part;
+    return stats_data_read_shifted(ctx, ((const modes_pass *)arg)->d, i0, count, c0, wc, X);
 }
 
 static void modes_use(void *arg, int part, int32_t c0, int32_t wc, const double *S)
@@ -159,8 +183,12 @@ static void modes_use(void *arg, int part, int32_t c0, int32_t wc, const double 
                     m->modes + c0 + j0, elsa_stats_data_E(m->d));
 }
 
+/* The model of d.  gram (may be NULL): a Gram matrix of d the model may
+ * take over instead of a copy (*gram is then set to NULL; what is left is
+ * the caller's).  S (may be NULL): the buffer for the modes' pass over the
+ * stripes (n x elsa_stats_data_stripe_width(d) doubles). */
 static int pca_core(elsa_context *ctx, const elsa_stats_data *d, const elsa_stats_pca_options *o,
-                    int bending, elsa_stats_pca **out)
+                    int bending, double **gram, double *S, elsa_stats_pca **out)
 {
     const double t0 = elsa_now();
     const int64_t n = elsa_stats_data_n(d);
@@ -181,9 +209,15 @@ static int pca_core(elsa_context *ctx, const elsa_stats_data *d, const elsa_stat
     int keep_gram = o->keep_gram < 0 ? n <= 4096 : o->keep_gram != 0;
     int32_t k = o->modes ? o->modes : kmax;
     elsa_stats_pca *p = NULL;
-    int rc = pca_alloc(ctx, n, E, k, keep_gram || method == ELSA_STATS_PCA_GRAM, bending, &p);
+    const int want_gram = keep_gram || method == ELSA_STATS_PCA_GRAM;
+    const int given = want_gram && gram && *gram;
+    int rc = pca_alloc(ctx, n, E, k, want_gram && !given, bending, &p);
     if (rc)
         return rc;
+    if (given) {
+        p->gram = *gram;
+        *gram = NULL;
+    }
     p->method = method;
     p->scale_normalise = elsa_stats_data_scale_normalised(d);
     memcpy(p->rows, elsa_stats_data_rows(d), sizeof(int64_t) * (size_t)n);
@@ -195,12 +229,14 @@ static int pca_core(elsa_context *ctx, const elsa_stats_data *d, const elsa_stat
     p->seconds_read = elsa_stats_data_seconds_read(d);
 
     double *lambda = elsa_malloc(ctx, (size_t)k, sizeof *lambda);
-    double *A = NULL, *V = NULL, *S = NULL;
+    double *A = NULL, *V = NULL, *R = NULL;
     const int32_t w = elsa_stats_data_stripe_width(d);
     rc = lambda ? ELSA_OK : ELSA_ENOMEM;
     double t = elsa_now();
     if (!rc && p->gram) {
-        rc = elsa_stats_data_gram(ctx, d, p->gram, &p->gram_flops);
+        p->gram_flops = (double)n * (double)(n + 1) * (double)E;
+        if (!given)
+            rc = elsa_stats_data_gram(ctx, d, p->gram, NULL);
         p->seconds_gram = elsa_now() - t + elsa_stats_data_seconds_gram(d);
         double tr = 0;
         for (int64_t i = 0; i < n && !rc; i++) {
@@ -211,17 +247,14 @@ static int pca_core(elsa_context *ctx, const elsa_stats_data *d, const elsa_stat
     }
     if (!rc && method == ELSA_STATS_PCA_GRAM) {
         /* eigenpairs of G, then phi_j = Y^T v_j / sqrt(lambda_j) */
-        A = elsa_malloc(ctx, (size_t)(n * n), sizeof *A);
         V = elsa_malloc(ctx, (size_t)(n * k), sizeof *V);
-        rc = A && V ? ELSA_OK : ELSA_ENOMEM;
+        rc = V ? ELSA_OK : ELSA_ENOMEM;
         t = elsa_now();
-        if (!rc) {
-            memcpy(A, p->gram, sizeof(double) * (size_t)(n * n));
-            rc = top_eigen(ctx, n, A, k, lambda, V);
+        if (!rc) { /* on G itself, which comes back whole */
+            rc = top_eigen(ctx, n, p->gram, k, lambda, V);
+            restore_lower(n, p->gram, p->row_norms2);
         }
         p->seconds_eigen = elsa_now() - t;
-        elsa_free(A);
-        A = NULL;
         t = elsa_now();
         int32_t r = rc ? 0 : numerical_rank(lambda, k);
         if (!rc && r == 0)
@@ -242,9 +275,11 @@ static int pca_core(elsa_context *ctx, const elsa_stats_data *d, const elsa_stat
                 V[i * k + j] *= f; /* V Lambda^-1/2 */
         }
         modes_pass mp = {d, V, k, p->modes};
-        stats_stripe_job job = {n, E, w, modes_fill, modes_columns, modes_use, &mp};
+        stats_stripe_job job = {n, E, w, modes_fill, NULL, modes_use, &mp, S};
         if (!rc)
             rc = stats_stripe_pass(ctx, &job);
+        if (!rc)
+            unshift_modes(d, V, k, p->modes);
         for (int64_t i = 0; i < n && !rc; i++)
             for (int32_t j = 0; j < k; j++)
                 p->scores[i * k + j] = V[i * k + j] * lambda[j]; /* sqrt(l) v_ij */
@@ -255,17 +290,17 @@ static int pca_core(elsa_context *ctx, const elsa_stats_data *d, const elsa_stat
         b = b < 1 ? 1 : b > n ? n : b;
         A = elsa_malloc(ctx, (size_t)E * (size_t)E, sizeof *A);
         V = elsa_malloc(ctx, (size_t)E * (size_t)k, sizeof *V);
-        S = elsa_malloc(ctx, (size_t)(b * E), sizeof *S);
-        rc = A && V && S ? ELSA_OK : ELSA_ENOMEM;
+        R = elsa_malloc(ctx, (size_t)(b * E), sizeof *R);
+        rc = A && V && R ? ELSA_OK : ELSA_ENOMEM;
         t = elsa_now();
         const double *mu = elsa_stats_data_mean(d);
         for (int64_t i = 0; i < n && !rc; i += b) {
             int64_t cnt = n - i < b ? n - i : b;
-            rc = elsa_stats_data_read_rows(ctx, d, i, cnt, S);
+            rc = elsa_stats_data_read_rows(ctx, d, i, cnt, R);
             for (int64_t r = 0; r < cnt * E && !rc; r++)
-                S[r] -= mu[r % E];
+                R[r] -= mu[r % E];
             if (!rc)
-                cblas_dsyrk(CblasRowMajor, CblasLower, CblasTrans, E, (int)cnt, 1.0, S, E,
+                cblas_dsyrk(CblasRowMajor, CblasLower, CblasTrans, E, (int)cnt, 1.0, R, E,
                             i ? 1.0 : 0.0, A, E);
         }
         if (!rc && !p->gram) {
@@ -298,16 +333,16 @@ static int pca_core(elsa_context *ctx, const elsa_stats_data *d, const elsa_stat
         k = p->k;
         for (int64_t i = 0; i < n && !rc; i += b) {
             int64_t cnt = n - i < b ? n - i : b;
-            rc = elsa_stats_data_read_rows(ctx, d, i, cnt, S);
+            rc = elsa_stats_data_read_rows(ctx, d, i, cnt, R);
             for (int64_t q = 0; q < cnt * E && !rc; q++)
-                S[q] -= mu[q % E];
+                R[q] -= mu[q % E];
             if (!rc)
-                cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)cnt, k, E, 1.0, S, E,
+                cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)cnt, k, E, 1.0, R, E,
                             p->modes, E, 0.0, p->scores + i * k, k);
             for (int64_t q = 0; q < cnt && !rc && !p->gram; q++) {
                 double s2 = 0;
                 for (int32_t e = 0; e < E; e++)
-                    s2 += S[q * E + e] * S[q * E + e];
+                    s2 += R[q * E + e] * R[q * E + e];
                 p->row_norms2[i + q] = s2;
             }
         }
@@ -340,7 +375,7 @@ static int pca_core(elsa_context *ctx, const elsa_stats_data *d, const elsa_stat
     }
     elsa_free(A);
     elsa_free(V);
-    elsa_free(S);
+    elsa_free(R);
     elsa_free(lambda);
     if (!rc && !keep_gram) {
         elsa_free(p->gram);
@@ -359,7 +394,7 @@ int elsa_stats_pca_data(elsa_context *ctx, const elsa_stats_data *d,
                         const elsa_stats_pca_options *opts, elsa_stats_pca **out)
 {
     elsa_stats_pca_options dflt = elsa_stats_pca_options_default();
-    return pca_core(ctx, d, opts ? opts : &dflt, 0, out);
+    return pca_core(ctx, d, opts ? opts : &dflt, 0, NULL, NULL, out);
 }
 
 int elsa_stats_pca_run(elsa_context *ctx, const elsa_store *s, const elsa_stats_selection *sel,
@@ -398,8 +433,16 @@ int elsa_stats_pca_run(elsa_context *ctx, const elsa_store *s, const elsa_stats_
     elsa_stats_data *d = NULL;
     int rc = elsa_stats_data_load(ctx, s, sel, &dopt, &d);
     elsa_stats_pca *p = NULL;
-    if (!rc)
-        rc = pca_core(ctx, d, opts, opts->bending, &p);
+    /* the load's stripe buffer for the modes' pass too, and its Gram matrix
+     * handed over, not copied */
+    double *S = rc ? NULL : stats_data_stripes(ctx, d);
+    if (!rc && !S)
+        rc = ELSA_ENOMEM;
+    if (!rc) {
+        double *G = stats_data_take_gram(d);
+        rc = pca_core(ctx, d, opts, opts->bending, &G, S, &p);
+        elsa_free(G);
+    }
     elsa_stats_data_free(&d);
     if (!rc && opts->bending) {
         const double t = elsa_now();

@@ -29,31 +29,52 @@ int32_t stats_stripe_width(int64_t stripe_bytes, int64_t n, int32_t E);
  * one narrower), in column order, on two workers (the calling thread and
  * one more; BLAS single-threaded meanwhile).  For each stripe at column c0
  * of wc columns, in a buffer S (n x wc, row-major):
- *   fill    puts rows i0..i0+count-1 at S + i0 wc (each worker its half of
- *           the rows, always the same half; on a context of its own: the
- *           error is moved to the caller's), returns a status;
+ *   fill    worker part (0 or 1) puts rows i0..i0+count-1 at S + i0 wc
+ *           (always the same half of the rows; on a context of its own:
+ *           the error is moved to the caller's), returns a status;
  *   columns (may be NULL) then works on columns j0..j0+cnt-1 of all rows
- *           (each worker its half: sums, centring);
+ *           (each worker its half);
  *   use     then does its part (0 or 1) of the work on S (BLAS; the two
  *           parts must write disjoint memory).
+ * Work done on each row as it arrives belongs in fill (the row is still in
+ * cache; the columns stage is a pass over the stripe and a barrier more).
  * The first failing fill stops the pass (the first half's error first).
- * Without a second thread both workers' stages run on the calling thread. */
+ * Without a second thread both workers' stages run on the calling thread
+ * (fill as part 0 with all the rows). */
 typedef struct stats_stripe_job {
     int64_t n;
     int32_t E, w;
-    int (*fill)(elsa_context *ctx, void *arg, int64_t i0, int64_t count, int32_t c0, int32_t wc,
-                double *S);
+    int (*fill)(elsa_context *ctx, void *arg, int part, int64_t i0, int64_t count, int32_t c0,
+                int32_t wc, double *S);
     void (*columns)(void *arg, int32_t c0, int32_t wc, int32_t j0, int32_t cnt, double *S);
     void (*use)(void *arg, int part, int32_t c0, int32_t wc, const double *S);
     void *arg;
+    double *S; /* a buffer of at least n w doubles to use, or NULL: the pass
+                  allocates its own (elsa_malloc_large) */
 } stats_stripe_job;
 
 int stats_stripe_pass(elsa_context *ctx, const stats_stripe_job *job);
 
-/* Columns j0..j0+cnt-1 of a stripe S (n x wc, row-major) less m (the
- * stripe's part of the mean, indexed like the stripe's columns). */
-void stats_stripe_centre(int64_t n, int32_t wc, int32_t j0, int32_t cnt, const double *m,
-                         double *S);
+/* The stripe buffer of d (n x elsa_stats_data_stripe_width(d) doubles),
+ * owned by d and kept from pass to pass: on this kind of machine the
+ * first touch of fresh pages (a fault every 4 KiB) costs more than a
+ * pass's own work on them.  Allocated on the first call; NULL when out of
+ * memory (reported on ctx). */
+double *stats_data_stripes(elsa_context *ctx, elsa_stats_data *d);
+
+/* The vector d's passes subtract from every row before the Gram and modes
+ * products (E): the mean, or in the single pass (which knows the mean only
+ * at its end) the first row. */
+const double *stats_data_shift(const elsa_stats_data *d);
+
+/* Rows i0..i0+count-1, columns c0..c0+wc-1 of d less the shift, as
+ * elsa_stats_data_read_block reads them (X: count x wc). */
+int stats_data_read_shifted(elsa_context *ctx, const elsa_stats_data *d, int64_t i0,
+                            int64_t count, int32_t c0, int32_t wc, double *X);
+
+/* The Gram matrix formed at load (opts.gram), now the caller's (to free
+ * with elsa_free); NULL when there is none.  d keeps none afterwards. */
+double *stats_data_take_gram(elsa_stats_data *d);
 
 /* Part 0 or 1 of G += S S^T (S n x w row-major, G n x n, lower triangle),
  * split by rows so the parts cost the same and write disjoint blocks. */

@@ -8,13 +8,14 @@
 
 /* Both cores work on every stripe, each on its own part of every stage:
  * the rows of its half are read (copying out of the page cache: system
- * calls and memory traffic, a sixth of the work at 600 x 174k), then the
- * columns of its half are summed and centred, then its half of the BLAS
- * work runs, single-threaded.  The other arrangements measured worse: one
+ * calls and memory traffic, a sixth of the work at 600 x 174k; what is
+ * done to each row is done as it arrives), then, where a job needs it,
+ * the columns of its half are worked on, then its half of the BLAS work
+ * runs, single-threaded.  The other arrangements measured worse: one
  * reader thread ahead of two-threaded BLAS left OpenBLAS's idle workers
  * spinning in sched_yield against the reader (a quarter of the samples),
  * and two-threaded BLAS after a serial read leaves a core idle while
- * reading.  Three barriers per stripe separate the stages. */
+ * reading.  A barrier after each stage separates the stages. */
 typedef struct pass_state {
     const stats_stripe_job *job;
     double *S;
@@ -39,13 +40,14 @@ static void pass_worker(pass_state *p, int t)
         const int32_t wc = j->E - c0 < j->w ? j->E - c0 : j->w, hw = wc / 2;
         const int64_t r0 = t ? h : 0, r1 = t ? j->n : h;
         if (r1 > r0 && !p->rc[t])
-            p->rc[t] = j->fill(p->ctx[t], j->arg, r0, r1 - r0, c0, wc, p->S + r0 * wc);
+            p->rc[t] = j->fill(p->ctx[t], j->arg, t, r0, r1 - r0, c0, wc, p->S + r0 * wc);
         pass_wait(p);
         if (p->rc[0] || p->rc[1])
             return; /* both see both statuses after the barrier: both stop */
-        if (j->columns)
+        if (j->columns) {
             j->columns(j->arg, c0, wc, t ? hw : 0, t ? wc - hw : hw, p->S);
-        pass_wait(p);
+            pass_wait(p);
+        }
         j->use(j->arg, t, c0, wc, p->S);
         pass_wait(p);
     }
@@ -63,7 +65,7 @@ static void pass_serial(pass_state *p)
     const stats_stripe_job *j = p->job;
     for (int32_t c0 = 0; c0 < j->E && !p->rc[0]; c0 += j->w) {
         const int32_t wc = j->E - c0 < j->w ? j->E - c0 : j->w;
-        p->rc[0] = j->fill(p->ctx[0], j->arg, 0, j->n, c0, wc, p->S);
+        p->rc[0] = j->fill(p->ctx[0], j->arg, 0, 0, j->n, c0, wc, p->S);
         if (p->rc[0])
             break;
         if (j->columns)
@@ -76,7 +78,7 @@ static void pass_serial(pass_state *p)
 int stats_stripe_pass(elsa_context *ctx, const stats_stripe_job *job)
 {
     pass_state p = {.job = job};
-    p.S = elsa_malloc(ctx, (size_t)(job->n * job->w), sizeof(double));
+    p.S = job->S ? job->S : elsa_malloc_large(ctx, (size_t)(job->n * job->w), sizeof(double));
     if (!p.S)
         return ELSA_ENOMEM;
     p.ctx[0] = ctx;
@@ -102,7 +104,8 @@ int stats_stripe_pass(elsa_context *ctx, const stats_stripe_job *job)
     if (!p.rc[0] && p.rc[1])
         elsa_error(ctx, rc, "%s", elsa_context_message(p.ctx[1]));
     elsa_context_free(&p.ctx[1]);
-    elsa_free(p.S);
+    if (!job->S)
+        elsa_free(p.S);
     return rc;
 }
 

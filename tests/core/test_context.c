@@ -77,6 +77,37 @@ static void test_allocation_overflow_and_injection(void **state)
     elsa_context_free(&ctx);
 }
 
+/* Large allocations: zeroed like elsa_malloc, aligned to 2 MiB from 2 MiB
+ * on (huge pages), refused on overflow and under fault injection. */
+static void test_large_allocation(void **state)
+{
+    (void)state;
+    elsa_context *ctx = elsa_context_alloc();
+    const size_t sizes[] = {1, 1000, (size_t)2 << 20, ((size_t)8 << 20) - 3000, (size_t)5 << 20};
+    for (size_t i = 0; i < sizeof sizes / sizeof *sizes; i++) {
+        unsigned char *p = elsa_malloc_large(ctx, sizes[i], 1);
+        assert_non_null(p);
+        if (sizes[i] >= (size_t)2 << 20)
+            assert_int_equal((uintptr_t)p % ((uintptr_t)2 << 20), 0);
+        size_t nonzero = 0;
+        for (size_t q = 0; q < sizes[i]; q++)
+            nonzero += p[q] != 0;
+        assert_int_equal(nonzero, 0);
+        memset(p, 0xa5, sizes[i]); /* all of it is the caller's */
+        elsa_free(p);
+    }
+    assert_null(elsa_malloc_large(ctx, SIZE_MAX / 2, 4));
+    assert_int_equal(elsa_context_status(ctx), ELSA_ENOMEM);
+    elsa_context_clear(ctx);
+    for (int big = 0; big < 2; big++) {
+        elsa_context_fail_allocation(ctx, 1, 0);
+        assert_null(elsa_malloc_large(ctx, big ? (size_t)4 << 20 : 64, 1));
+        assert_int_equal(elsa_context_status(ctx), ELSA_ENOMEM);
+        elsa_context_clear(ctx);
+    }
+    elsa_context_free(&ctx);
+}
+
 static void test_exit_codes_and_names(void **state)
 {
     (void)state;
@@ -98,6 +129,7 @@ int main(void)
         cmocka_unit_test(test_null_context_is_tolerated),
         cmocka_unit_test(test_long_message_is_truncated),
         cmocka_unit_test(test_allocation_overflow_and_injection),
+        cmocka_unit_test(test_large_allocation),
         cmocka_unit_test(test_exit_codes_and_names),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -566,6 +566,24 @@ static void test_store_pca_and_mean(void **state)
  * across the three layouts. */
 static int same_or_nan(double a, double b) { return a == b || (isnan(a) && isnan(b)); }
 
+/* a and b (m values) equal to tol times the largest |b| (0: bit for bit). */
+static void assert_close_max(const double *a, const double *b, int64_t m, double tol)
+{
+    if (tol == 0) {
+        assert_memory_equal(a, b, sizeof(double) * (size_t)m);
+        return;
+    }
+    double big = 0;
+    for (int64_t q = 0; q < m; q++)
+        big = fmax(big, fabs(b[q]));
+    for (int64_t q = 0; q < m; q++)
+        if (!(fabs(a[q] - b[q]) <= tol * big)) {
+            print_error("value %lld: %.17g against %.17g (tolerance %g of %g)\n", (long long)q,
+                        a[q], b[q], tol, big);
+            fail();
+        }
+}
+
 static void load_data(elsa_context *ctx, const elsa_store *s, const elsa_stats_selection *sel,
                       int direct, int scale, int gram, elsa_stats_data **d)
 {
@@ -610,8 +628,11 @@ static void test_data_direct(void **state)
             assert_int_equal(elsa_stats_data_single_pass(a), gram && !scale && fallback < 4);
             assert_int_equal(elsa_stats_data_single_pass(b), 0);
             assert_true(elsa_stats_data_stripe_width(a) == 256 && E % 256 != 0);
-            assert_memory_equal(elsa_stats_data_mean(a), elsa_stats_data_mean(b),
-                                sizeof(double) * (size_t)E);
+            /* the single pass shifts by the first row and sums the rest: its mean
+             * is the same to rounding, not bit for bit */
+            const int single = elsa_stats_data_single_pass(a);
+            assert_close_max(elsa_stats_data_mean(a), elsa_stats_data_mean(b), E,
+                             single ? 4e-16 : 0);
             assert_memory_equal(elsa_stats_data_scale(a), elsa_stats_data_scale(b),
                                 sizeof(double) * (size_t)n);
             assert_int_equal(elsa_stats_data_read_rows(ctx, a, 1, n - 1, ra), ELSA_OK);
@@ -619,10 +640,10 @@ static void test_data_direct(void **state)
             assert_memory_equal(ra, rb, sizeof(double) * (size_t)((n - 1) * E));
             assert_int_equal(elsa_stats_data_read_stripe(ctx, a, 3, 9, ra), ELSA_OK);
             assert_int_equal(elsa_stats_data_read_stripe(ctx, b, 3, 9, rb), ELSA_OK);
-            assert_memory_equal(ra, rb, sizeof(double) * (size_t)(n * 9));
+            assert_close_max(ra, rb, n * 9, single ? 1e-13 : 0);
             assert_int_equal(elsa_stats_data_gram(ctx, a, ga, NULL), ELSA_OK);
             assert_int_equal(elsa_stats_data_gram(ctx, b, gb, NULL), ELSA_OK);
-            assert_memory_equal(ga, gb, sizeof(double) * (size_t)(n * n));
+            assert_close_max(ga, gb, n * n, single ? 1e-13 : 0);
             /* and the rows are the store's own, scaled */
             double *row = malloc(sizeof(double) * (size_t)E);
             assert_int_equal(elsa_store_row(ctx, s, ELSA_STORE_LENGTHS, sel->rows[2], row),
@@ -654,6 +675,21 @@ static void test_data_direct(void **state)
         elsa_stats_pca_free(&pb);
     }
     elsa_stats_pca_free(&pa);
+    /* the single pass's PCA (shifted by the first row, double-centred) and the
+     * spill's (centred by the mean) agree in every mode */
+    po = elsa_stats_pca_options_default();
+    po.bending = 0;
+    assert_int_equal(elsa_stats_pca_run(ctx, s, sel, &po, &pa), ELSA_OK);
+    po.data.direct = 0;
+    assert_int_equal(elsa_stats_pca_run(ctx, s, sel, &po, &pb), ELSA_OK);
+    assert_int_equal(pa->k, n - 1);
+    assert_int_equal(pb->k, n - 1);
+    assert_close_max(pa->mean, pb->mean, E, 4e-16);
+    assert_close_max(pa->variances, pb->variances, pa->k, 1e-13);
+    assert_close_max(pa->modes, pb->modes, (int64_t)pa->k * E, 1e-11);
+    assert_close_max(pa->scores, pb->scores, n * pa->k, 1e-12);
+    elsa_stats_pca_free(&pa);
+    elsa_stats_pca_free(&pb);
     free(ga);
     free(gb);
     free(ra);
@@ -662,6 +698,71 @@ static void test_data_direct(void **state)
     elsa_store_close(&s);
     elsa_store_close(&z);
     elsa_store_close(&c3);
+    elsa_context_free(&ctx);
+}
+
+/* The single pass shifts the rows by the first one, forms the Gram matrix
+ * of the shifted rows and double-centres it; the modes then need the
+ * shift's part taken out (an eigenvector's small spurious component along
+ * 1, at most about eps |G| / lambda, is multiplied by n (mean - shift)).
+ * Tested where it shows: the first row far from the others (lengths 1.4
+ * times) and a mode of variance 1e-9 of the largest (two rows 3e-5 apart),
+ * against the spill's PCA, which centres by the mean. */
+static void test_single_pass_shift(void **state)
+{
+    (void)state;
+    char path[600];
+    snprintf(path, sizeof path, "%s/shift.h5", dir);
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_mesh *m = tu_grid(9, 9);
+    elsa_topology *t = NULL;
+    assert_int_equal(elsa_topology_alloc(ctx, m->V, m->F, m->faces, &t), ELSA_OK);
+    elsa_store_options so = elsa_store_options_default();
+    so.overwrite = 1;
+    elsa_store *s = NULL;
+    assert_int_equal(elsa_store_create(ctx, path, t, &so, &s), ELSA_OK);
+    elsa_mesh *c = NULL;
+    for (int i = 0; i < 6; i++) {
+        if (i < 5) {
+            elsa_mesh_free(&c);
+            assert_int_equal(elsa_mesh_copy(ctx, m, &c), ELSA_OK);
+            tu_jitter(c, 0.08, 300 + (uint64_t)i);
+        } else {
+            tu_jitter(c, 1e-5, 399); /* row 5: row 4 a little moved */
+        }
+        for (int32_t q = 0; i == 0 && q < 3 * m->V; q++)
+            c->X[q] *= 1.4;
+        char name[32];
+        snprintf(name, sizeof name, "r%d", i);
+        assert_int_equal(elsa_store_append(ctx, s, name, c->X, NULL), ELSA_OK);
+    }
+    elsa_mesh_free(&c);
+    assert_int_equal(elsa_store_commit(ctx, &s), ELSA_OK);
+    assert_int_equal(elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s), ELSA_OK);
+    elsa_stats_selection *sel = NULL;
+    assert_int_equal(elsa_stats_selection_all(ctx, s, &sel), ELSA_OK);
+    const int32_t E = elsa_store_E(s);
+    elsa_stats_pca_options po = elsa_stats_pca_options_default();
+    po.bending = 0;
+    po.modes = 5;
+    elsa_stats_pca *pa = NULL, *pb = NULL;
+    assert_int_equal(elsa_stats_pca_run(ctx, s, sel, &po, &pa), ELSA_OK);
+    po.data.direct = 0;
+    assert_int_equal(elsa_stats_pca_run(ctx, s, sel, &po, &pb), ELSA_OK);
+    assert_true(pa->variances[4] < 1e-8 * pa->variances[0]);
+    assert_true(pa->variances[4] > 1e-10 * pa->variances[0]);
+    assert_close_max(pa->variances, pb->variances, 5, 1e-13);
+    assert_close_max(pa->mean, pb->mean, E, 4e-16);
+    assert_close_max(pa->modes, pb->modes, 4 * (int64_t)E, 1e-13);
+    /* the small mode to 1e-6 (without the shift's part taken out: 5e-4) */
+    assert_close_max(pa->modes + 4 * (int64_t)E, pb->modes + 4 * (int64_t)E, E, 1e-6);
+    assert_close_max(pa->scores, pb->scores, 6 * 5, 1e-11);
+    elsa_stats_pca_free(&pa);
+    elsa_stats_pca_free(&pb);
+    elsa_stats_selection_free(&sel);
+    elsa_store_close(&s);
+    elsa_topology_free(&t);
+    elsa_mesh_free(&m);
     elsa_context_free(&ctx);
 }
 
@@ -1044,6 +1145,7 @@ int main(void)
         cmocka_unit_test(test_store_pca_and_mean),
         cmocka_unit_test(test_data_direct),
         cmocka_unit_test(test_single_pass_errors),
+        cmocka_unit_test(test_single_pass_shift),
         cmocka_unit_test(test_validity),
         cmocka_unit_test(test_expression_faces),
         cmocka_unit_test(test_expression_reference),
