@@ -1,5 +1,6 @@
 /* elsa core: error context and allocator. */
 #include "core/context.h"
+#include "core/huge_alloc.h"
 
 #include <stdarg.h>
 #include <stdio.h>
@@ -109,30 +110,40 @@ void *elsa_malloc(elsa_context *ctx, size_t n, size_t size)
     return p;
 }
 
+void *elsa_huge_alloc(size_t bytes)
+{
+    const size_t huge = ELSA_HUGE_PAGE;
+    if (bytes < huge)
+        return malloc(bytes ? bytes : 1);
+    /* whole huge pages: one more at the end when it is nearly full, else the
+     * tail stays in small pages (a huge page resident for a few bytes of it
+     * would count against the memory the buffer may take) */
+    size_t marked = bytes / huge * huge;
+    if (bytes - marked > huge - bytes / 16 && marked <= SIZE_MAX - huge)
+        marked += huge;
+    void *p = NULL;
+    if (posix_memalign(&p, huge, marked > bytes ? marked : bytes) != 0)
+        return NULL;
+#ifdef MADV_HUGEPAGE
+    (void)madvise(p, marked, MADV_HUGEPAGE);
+#endif
+    return p;
+}
+
 void *elsa_malloc_large(elsa_context *ctx, size_t n, size_t size)
 {
-    const size_t huge = (size_t)2 << 20;
     if (size && n > SIZE_MAX / size) {
         elsa_error(ctx, ELSA_ENOMEM, "allocation of %zu x %zu bytes overflows", n, size);
         return NULL;
     }
     const size_t bytes = n * size;
-    if (bytes < huge)
+    if (bytes < ELSA_HUGE_PAGE)
         return elsa_malloc(ctx, n, size);
-    /* whole huge pages: one more at the end when it is nearly full, else the
-     * tail stays in small pages (a huge page resident for a few bytes of it
-     * would count against the memory the buffer may take) */
-    size_t marked = bytes / huge * huge;
-    if (bytes - marked > huge - bytes / 16)
-        marked += huge;
-    void *p = NULL;
-    if (injected_failure(ctx) || posix_memalign(&p, huge, marked > bytes ? marked : bytes) != 0) {
+    void *p = injected_failure(ctx) ? NULL : elsa_huge_alloc(bytes);
+    if (!p) {
         elsa_error(ctx, ELSA_ENOMEM, "out of memory allocating %zu bytes", bytes);
         return NULL;
     }
-#ifdef MADV_HUGEPAGE
-    (void)madvise(p, marked, MADV_HUGEPAGE);
-#endif
     memset(p, 0, bytes);
     return p;
 }

@@ -105,7 +105,10 @@ static int build_dual_system(elsa_context *ctx, elsa_reconstructor *r)
     int rc = elsa_spd_pattern(ctx, t->F, n, pairs, &cp, &ri);
     elsa_free(pairs);
     if (!rc)
-        rc = elsa_spd_alloc(ctx, t->F, cp, ri, &r->dual);
+        /* factored once per topology, solved a few dozen times per embedding:
+         * AMD's analysis costs a fifth of METIS's (0.4 s less at 58k
+         * vertices) and the frames stage measured no slower */
+        rc = elsa_spd_alloc_ordered(ctx, t->F, 1, cp, ri, ELSA_SPD_ORDER_AMD, &r->dual);
     elsa_free(cp);
     elsa_free(ri);
     if (rc)
@@ -138,7 +141,8 @@ static int build_position_system(elsa_context *ctx, elsa_reconstructor *r)
     int32_t *cp = NULL, *ri = NULL;
     int rc = elsa_spd_pattern(ctx, t->V, t->E, t->edges, &cp, &ri);
     if (!rc)
-        rc = elsa_spd_alloc(ctx, t->V, cp, ri, &r->positions);
+        rc = elsa_spd_alloc_ordered(ctx, t->V, 1, cp, ri, ELSA_SPD_ORDER_AMD,
+                                    &r->positions); /* as the dual system */
     elsa_free(cp);
     elsa_free(ri);
     if (rc)

@@ -9,12 +9,18 @@
 #include <omp.h>
 #endif
 #include "linalg/blas_threads.h"
+#include "core/huge_alloc.h"
+
+#include <pthread.h>
+#include <stdint.h>
+#include <SuiteSparse_config.h>
 
 /* Systems at least this large are ordered by METIS, smaller ones by AMD. */
 #define ELSA_SPD_METIS_SIZE 20000
 
 struct elsa_spd {
     cholmod_common cm;
+    int metis; /* the ordering: METIS (else AMD) */
     cholmod_sparse *A;
     cholmod_factor *L;
     cholmod_dense *B, *X, *Y, *E; /* solve workspaces (cholmod_solve2) */
@@ -34,8 +40,8 @@ static int cholmod_failure(elsa_context *ctx, const elsa_spd *s, const char *wha
 /* The fill-reducing order of a pattern made of b x b blocks, found on the
  * (n / b) x (n / b) graph of the blocks and expanded (each block's b
  * unknowns stay together, in order): METIS then orders a graph with b^2
- * fewer edges.  perm: n entries.  cm: the common whose settings pick AMD or
- * METIS as for the whole system. */
+ * fewer edges.  perm: n entries.  s->metis picks METIS or AMD as for the
+ * whole system. */
 static int block_order(elsa_context *ctx, elsa_spd *s, int32_t b, const int32_t *colptr,
                        const int32_t *rowind, int *perm)
 {
@@ -70,8 +76,8 @@ static int block_order(elsa_context *ctx, elsa_spd *s, int32_t b, const int32_t 
             Cp[j] = cp[j];
         for (int32_t q = 0; q < cp[m]; q++)
             Ci[q] = ri[q];
-        int ok = m >= ELSA_SPD_METIS_SIZE / b ? cholmod_metis(C, NULL, 0, 0, pm, &s->cm)
-                                               : cholmod_amd(C, NULL, 0, pm, &s->cm);
+        int ok = s->metis ? cholmod_metis(C, NULL, 0, 0, pm, &s->cm)
+                          : cholmod_amd(C, NULL, 0, pm, &s->cm);
         if (!ok)
             rc = cholmod_failure(ctx, s, "block ordering");
     }
@@ -85,6 +91,41 @@ static int block_order(elsa_context *ctx, elsa_spd *s, int32_t b, const int32_t 
     return rc;
 }
 
+/* CHOLMOD's factors and workspaces are the largest memory of an embedding
+ * (800 MB at 58k vertices), and every 4 KiB page of them faults on first
+ * touch (about 9 us each on this VM: 1.8 s of a 10-s embedding).  SuiteSparse
+ * 5 allocates through the process-wide SuiteSparse_config; while that is
+ * still the C library's malloc and calloc, elsa puts wrappers in their place
+ * that hand blocks of 2 MiB and more to elsa_huge_alloc (free() still
+ * releases everything, realloc is untouched).  A program that installed its
+ * own allocator keeps it. */
+static void *spd_malloc(size_t bytes)
+{
+    return elsa_huge_alloc(bytes);
+}
+
+static void *spd_calloc(size_t n, size_t size)
+{
+    if (size && n > SIZE_MAX / size)
+        return NULL;
+    if (n * size < ELSA_HUGE_PAGE)
+        return calloc(n, size);
+    void *p = elsa_huge_alloc(n * size);
+    if (p)
+        memset(p, 0, n * size);
+    return p;
+}
+
+static void spd_allocator_install(void)
+{
+#if SUITESPARSE_MAIN_VERSION < 7
+    if (SuiteSparse_config.malloc_func == malloc && SuiteSparse_config.calloc_func == calloc) {
+        SuiteSparse_config.malloc_func = spd_malloc;
+        SuiteSparse_config.calloc_func = spd_calloc;
+    }
+#endif
+}
+
 int elsa_spd_alloc(elsa_context *ctx, int32_t n, const int32_t *colptr, const int32_t *rowind,
                    elsa_spd **out)
 {
@@ -94,6 +135,15 @@ int elsa_spd_alloc(elsa_context *ctx, int32_t n, const int32_t *colptr, const in
 int elsa_spd_alloc_blocked(elsa_context *ctx, int32_t n, int32_t block, const int32_t *colptr,
                            const int32_t *rowind, elsa_spd **out)
 {
+    return elsa_spd_alloc_ordered(ctx, n, block, colptr, rowind, ELSA_SPD_ORDER_AUTO, out);
+}
+
+int elsa_spd_alloc_ordered(elsa_context *ctx, int32_t n, int32_t block, const int32_t *colptr,
+                           const int32_t *rowind, elsa_spd_ordering ordering, elsa_spd **out)
+{
+    if (ordering != ELSA_SPD_ORDER_AUTO && ordering != ELSA_SPD_ORDER_AMD &&
+        ordering != ELSA_SPD_ORDER_METIS)
+        return elsa_error(ctx, ELSA_EUSAGE, "spd: unknown ordering %d", (int)ordering);
     if (block < 1 || (n > 0 && n % block))
         return elsa_error(ctx, ELSA_EUSAGE, "spd: block size %d does not divide n = %d", block,
                           n);
@@ -110,6 +160,8 @@ int elsa_spd_alloc_blocked(elsa_context *ctx, int32_t n, int32_t block, const in
     elsa_spd *s = elsa_malloc(ctx, 1, sizeof *s);
     if (!s)
         return ELSA_ENOMEM;
+    static pthread_once_t allocator = PTHREAD_ONCE_INIT;
+    pthread_once(&allocator, spd_allocator_install);
     cholmod_start(&s->cm);
     s->cm.print = 0;           /* errors come back as elsa messages */
     s->cm.error_handler = NULL;
@@ -118,7 +170,9 @@ int elsa_spd_alloc_blocked(elsa_context *ctx, int32_t n, int32_t block, const in
      * factorization's flops on mesh graphs (measured: 2.3 vs 5.6 GFlop on
      * the dihedral system of a 41k-vertex sphere). */
     s->cm.nmethods = 1;
-    s->cm.method[0].ordering = n >= ELSA_SPD_METIS_SIZE ? CHOLMOD_METIS : CHOLMOD_AMD;
+    s->metis = ordering == ELSA_SPD_ORDER_METIS ||
+               (ordering == ELSA_SPD_ORDER_AUTO && n >= ELSA_SPD_METIS_SIZE);
+    s->cm.method[0].ordering = s->metis ? CHOLMOD_METIS : CHOLMOD_AMD;
     s->cm.postorder = 1;
     /* LL' also for simplicial factors: an LDL' of an indefinite matrix
      * "succeeds", and callers rely on ELSA_ENUMERIC to raise their shift */
@@ -230,21 +284,24 @@ int64_t elsa_spd_slot(const elsa_spd *s, int32_t row, int32_t col)
  * OpenBLAS runs its own threads beneath: on this 2-core machine the
  * handshakes (a million futex calls per 10 frames of a 10k sequence) cost
  * more than they bring -- 100 frames took 68 s threaded and 54 s serial.
- * So factorizations and solves run on the calling thread alone: dynamic
- * OpenMP teams capped at one thread (that caps a num_threads clause too),
- * OpenBLAS at one thread; the caller's settings are restored afterwards. */
+ * So factorizations and solves run on the calling thread alone: no active
+ * OpenMP level (max-active-levels 0 makes every region a team of one, a
+ * num_threads clause too, and, unlike capping dynamic teams, costs no
+ * getloadavg and sched_getaffinity calls per region: 220k system calls in
+ * a 58k-vertex embedding), OpenBLAS at one thread; the caller's settings
+ * (the calling thread's own) are restored afterwards.  Each region still
+ * wakes its barrier (a futex call, about 1 us here), which only fewer,
+ * larger supernodes reduce (nrelax above). */
 typedef struct serial_guard {
-    int omp_dynamic, omp_threads, blas_threads;
+    int omp_levels, blas_threads;
 } serial_guard;
 
 static serial_guard serial_begin(void)
 {
-    serial_guard g = {0, 0, 0};
+    serial_guard g = {0, 0};
 #ifdef ELSA_HAVE_OPENMP
-    g.omp_dynamic = omp_get_dynamic();
-    g.omp_threads = omp_get_max_threads();
-    omp_set_dynamic(1);
-    omp_set_num_threads(1);
+    g.omp_levels = omp_get_max_active_levels();
+    omp_set_max_active_levels(0);
 #endif
     g.blas_threads = elsa_blas_threads();
     elsa_blas_threads_set(1);
@@ -255,8 +312,7 @@ static void serial_end(const serial_guard *g)
 {
     (void)g;
 #ifdef ELSA_HAVE_OPENMP
-    omp_set_dynamic(g->omp_dynamic);
-    omp_set_num_threads(g->omp_threads);
+    omp_set_max_active_levels(g->omp_levels);
 #endif
     elsa_blas_threads_set(g->blas_threads);
 }
@@ -308,56 +364,69 @@ double elsa_spd_factor_flops(const elsa_spd *s)
     return s->flops;
 }
 
-static int pair_cmp(const void *pa, const void *pb)
+/* Sorts r[0..n-1] ascending (a column's rows: a few dozen). */
+static void rows_sort(int32_t *r, int32_t n)
 {
-    const int32_t *a = pa, *b = pb;
-    if (a[1] != b[1])
-        return a[1] < b[1] ? -1 : 1;
-    return (a[0] > b[0]) - (a[0] < b[0]);
+    for (int32_t i = 1; i < n; i++) {
+        int32_t v = r[i], j = i;
+        for (; j > 0 && r[j - 1] > v; j--)
+            r[j] = r[j - 1];
+        r[j] = v;
+    }
 }
 
 int elsa_spd_pattern(elsa_context *ctx, int32_t n, int64_t n_pairs, const int32_t *pairs,
                      int32_t **colptr, int32_t **rowind)
 {
-    int64_t m = n_pairs + n;
-    int32_t *rc = elsa_malloc(ctx, (size_t)m * 2, sizeof *rc);
+    /* a counting sort by column, then each column's rows sorted and made
+     * unique: linear in the pairs (a comparison sort of the pairs took a
+     * third of a second at 58k vertices) */
+    const int64_t m = n_pairs + n;
+    int64_t *start = elsa_malloc(ctx, (size_t)n + 1, sizeof *start);
+    int32_t *rows = elsa_malloc(ctx, (size_t)m, sizeof *rows);
     int32_t *cp = elsa_malloc(ctx, (size_t)n + 1, sizeof *cp);
-    if (!rc || !cp) {
-        elsa_free(rc);
+    if (!start || !rows || !cp) {
+        elsa_free(start);
+        elsa_free(rows);
         elsa_free(cp);
         return ELSA_ENOMEM;
     }
     for (int64_t k = 0; k < n_pairs; k++) {
         int32_t a = pairs[2 * k], b = pairs[2 * k + 1];
-        rc[2 * k] = a < b ? a : b;      /* row <= col */
-        rc[2 * k + 1] = a < b ? b : a;
+        start[(a < b ? b : a) + 1]++;
     }
+    for (int32_t j = 0; j < n; j++)
+        start[j + 1] += start[j] + 1; /* + the diagonal */
+    /* start[j] advances as column j fills: at the end it is where column j
+     * ends (and j + 1 begins) */
+    for (int32_t j = 0; j < n; j++)
+        rows[start[j]++] = j;
+    for (int64_t k = 0; k < n_pairs; k++) {
+        int32_t a = pairs[2 * k], b = pairs[2 * k + 1];
+        rows[start[a < b ? b : a]++] = a < b ? a : b; /* row <= col */
+    }
+    int64_t u = 0, begin = 0;
     for (int32_t j = 0; j < n; j++) {
-        rc[2 * (n_pairs + j)] = j;
-        rc[2 * (n_pairs + j) + 1] = j;
+        const int64_t end = start[j];
+        int32_t *r = rows + begin;
+        const int32_t c = (int32_t)(end - begin);
+        rows_sort(r, c);
+        cp[j] = (int32_t)u;
+        for (int32_t q = 0; q < c; q++)
+            if (q == 0 || r[q] != r[q - 1])
+                rows[u++] = r[q];
+        begin = end;
     }
-    qsort(rc, (size_t)m, 2 * sizeof(int32_t), pair_cmp);
-    int64_t u = 0;
-    for (int64_t k = 0; k < m; k++)
-        if (u == 0 || rc[2 * k] != rc[2 * (u - 1)] || rc[2 * k + 1] != rc[2 * (u - 1) + 1]) {
-            rc[2 * u] = rc[2 * k];
-            rc[2 * u + 1] = rc[2 * k + 1];
-            u++;
-        }
-    int32_t *ri = elsa_malloc(ctx, (size_t)u, sizeof *ri);
+    cp[n] = (int32_t)u;
+    elsa_free(start);
+    int32_t *ri = elsa_realloc(ctx, rows, (size_t)(u > 0 ? u : 1), sizeof *ri);
     if (!ri) {
-        elsa_free(rc);
+        elsa_free(rows);
         elsa_free(cp);
         return ELSA_ENOMEM;
     }
-    for (int64_t k = 0; k < u; k++) {
-        ri[k] = rc[2 * k];
-        cp[rc[2 * k + 1] + 1]++;
-    }
-    for (int32_t j = 0; j < n; j++)
-        cp[j + 1] += cp[j];
-    elsa_free(rc);
     *colptr = cp;
     *rowind = ri;
     return ELSA_OK;
 }
+

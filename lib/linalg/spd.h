@@ -36,6 +36,22 @@ ELSA_API int elsa_spd_alloc_blocked(elsa_context *ctx, int32_t n, int32_t block,
                                     const int32_t *colptr, const int32_t *rowind,
                                     elsa_spd **out);
 
+/* Fill-reducing orderings.  AUTO: METIS nested dissection from 20,000
+ * unknowns (blocks) on, AMD below -- METIS halves a factorization's flops
+ * on large mesh graphs; AMD analyses several times faster, which pays for a
+ * matrix factored once and solved a few times. */
+typedef enum elsa_spd_ordering {
+    ELSA_SPD_ORDER_AUTO = 0,
+    ELSA_SPD_ORDER_AMD,
+    ELSA_SPD_ORDER_METIS
+} elsa_spd_ordering;
+
+/* As elsa_spd_alloc_blocked with the given ordering.  Extra error:
+ * ELSA_EUSAGE for an unknown ordering. */
+ELSA_API int elsa_spd_alloc_ordered(elsa_context *ctx, int32_t n, int32_t block,
+                                    const int32_t *colptr, const int32_t *rowind,
+                                    elsa_spd_ordering ordering, elsa_spd **out);
+
 /* Frees *s and sets *s = NULL; NULL-safe. */
 ELSA_API void elsa_spd_free(elsa_spd **s);
 
