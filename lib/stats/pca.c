@@ -149,7 +149,7 @@ typedef struct modes_pass {
 
 /* The pass formed Y_s^T V with Y_s the rows less the shift c; the centred
  * rows are Y = Y_s - 1 (mean - c)^T, so Y^T V = Y_s^T V - (mean - c)
- * (1^T V) (nothing to do when the shift is the mean). */
+ * (1^T V) (zero when the shift is the mean). */
 static void unshift_modes(const elsa_stats_data *d, const double *V, int32_t k, double *modes)
 {
     const int64_t n = elsa_stats_data_n(d);
@@ -161,8 +161,7 @@ static void unshift_modes(const elsa_stats_data *d, const double *V, int32_t k, 
             s += V[i * k + j];
         double *phi = modes + (int64_t)j * E;
         for (int32_t e = 0; e < E; e++)
-            if (m[e] != c[e])
-                phi[e] -= (m[e] - c[e]) * s;
+            phi[e] -= (m[e] - c[e]) * s;
     }
 }
 
