@@ -12,7 +12,9 @@
  *   reembed   -- pose B's own lengths from its bending angles
  *                perturbed by 0.05 rad (uniform, seeded): exactly realisable;
  *                embedded without a reference mesh (pose B would be the
- *                answer), aligned to pose B afterwards.
+ *                answer), aligned to pose B afterwards; a third row, gn+repair,
+ *                with up to 6 local repairs of a stalled solve
+ *                (elsa_embed_options.repair_rounds, embed/repair.h).
  * Printed per case: stage times, iterations, closure energy, rms_rel,
  * max_rel, the time to reach closure energy 1e-6 and 1e-12, the speed-up of
  * Gauss-Newton over the L-BFGS baseline in the same run, and the peak memory
@@ -37,7 +39,8 @@ extern void openblas_set_num_threads(int) __attribute__((weak));
 
 typedef struct row {
     char mesh[64], task[16], solver[16];
-    int V, iterations, factorizations, converged, flipped;
+    int V, iterations, factorizations, converged, flipped, repairs;
+    double e_unrepaired;
     double e0, energy, energy_final, rms, mx, rms_floor, mx_floor;
     double t_analysis, t_dihedral, t_frames, t_positions, t_polish, t_total;
     double t1e6, t1e12, align;
@@ -52,6 +55,10 @@ static double urand(uint64_t *s)
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
     return (double)((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
 }
+
+/* The solver argument of run_case beyond the dihedral methods: Gauss-Newton
+ * with local repairs of a stalled solve. */
+enum { BENCH_GN_REPAIR = 100 };
 
 static void die(const elsa_context *ctx, const char *what)
 {
@@ -90,14 +97,18 @@ static void run_case(const elsa_topology *t, const double *XA, const double *XB,
         ref = NULL;
     }
     elsa_embed_options o = elsa_embed_options_default();
-    o.dihedral.method = solver;
+    o.dihedral.method = solver == BENCH_GN_REPAIR ? ELSA_DIHEDRAL_GAUSS_NEWTON : solver;
+    if (solver == BENCH_GN_REPAIR)
+        o.repair_rounds = 6;
     if (solver == ELSA_DIHEDRAL_LBFGS)
         o.dihedral.max_seconds = lbfgs_seconds;
     elsa_embed_result res;
     if (elsa_embed(ctx, t, L, beta, ref, &o, X, &res))
         die(ctx, "embed");
-    r->iterations = res.dihedral.iterations;
-    r->factorizations = res.dihedral.factorizations;
+    r->iterations = res.dihedral.iterations + res.repair_iterations;
+    r->repairs = res.repairs;
+    r->e_unrepaired = res.closure_energy_unrepaired;
+    r->factorizations = res.dihedral.factorizations + res.repair_factorizations;
     r->converged = res.converged;
     r->flipped = res.flipped;
     r->e0 = res.dihedral.energy_initial;
@@ -296,9 +307,24 @@ static void bench_set(const char *name, const elsa_synth_set *set, int open, dou
             fflush(stdout);
         }
         print_speedup(&rows[0], &rows[1]);
-        if (task == 1)
+        if (task == 1) {
             printf("  reembed %s: aligned RMS distance to the original %.3g (mesh size ~5)\n",
                    rows[0].mesh, rows[0].align);
+            row rr;
+            memset(&rr, 0, sizeof rr);
+            snprintf(rr.mesh, sizeof rr.mesh, "%s", rows[0].mesh);
+            snprintf(rr.task, sizeof rr.task, "reembed");
+            snprintf(rr.solver, sizeof rr.solver, "gn+repair");
+            rr.V = t->V;
+            run_isolated(t, XA, XB, task, BENCH_GN_REPAIR, lbfgs_s, &rr);
+            print_row(stdout, &rr, 0);
+            if (csv)
+                print_row(csv, &rr, 1);
+            printf("  reembed %s with repairs: closure %.3g -> %.3g (%d repairs kept), aligned RMS "
+                   "distance to the original %.3g\n", rr.mesh, rr.e_unrepaired, rr.energy,
+                   rr.repairs, rr.align);
+            fflush(stdout);
+        }
     }
     free(XA);
     free(XB);

@@ -33,6 +33,12 @@ static const char *embed_help =
     "      --energy-tol X   stop at closure energy X (default 1e-24)\n"
     "      --polish MODE    auto (default: when max_rel > 1e-3, until it is\n"
     "                       below 1e-4), on (always, to the end), off\n"
+    "      --repair N       up to N local repairs when the solve stalls above\n"
+    "                       --energy-tol (default 0): smooth the reconstruction\n"
+    "                       where the closure residual is and solve again; for\n"
+    "                       lengths known to be realisable (a mesh's own, from a\n"
+    "                       noisy guess), where a fine, nearly flat mesh can stall\n"
+    "                       in a local minimum\n"
     "output:\n"
     "  -o, --output FILE    the mesh (.obj, .off, .ply, .stl)\n"
     "      --angles-out FILE  the output mesh's bending angles, one per line\n"
@@ -49,7 +55,7 @@ static const char *embed_help =
 typedef struct embed_args {
     const char *lengths, *angles, *output, *angles_out, *solver;
     double *weights;
-    int n_weights, squared, json, strict, quiet, max_iterations, polish;
+    int n_weights, squared, json, strict, quiet, max_iterations, polish, repair;
     double energy_tol;
     elsa_read_options ro;
 } embed_args;
@@ -61,6 +67,7 @@ static int parse(int argc, char **argv, embed_args *a)
         {"squared", no_argument, NULL, 'S'},       {"angles", required_argument, NULL, 'a'},
         {"solver", required_argument, NULL, 's'},  {"max-iterations", required_argument, NULL, 'm'},
         {"energy-tol", required_argument, NULL, 'e'}, {"polish", required_argument, NULL, 'p'},
+        {"repair", required_argument, NULL, 'R'},
         {"output", required_argument, NULL, 'o'},  {"angles-out", required_argument, NULL, 'A'},
         {"json", no_argument, NULL, 'j'},          {"strict", no_argument, NULL, 'x'},
         {"triangulate", no_argument, NULL, 't'},   {"quiet", no_argument, NULL, 'q'},
@@ -105,6 +112,11 @@ static int parse(int argc, char **argv, embed_args *a)
             else
                 return cli_usage_error("embed", "--polish must be auto, on or off");
             break;
+        case 'R':
+            a->repair = (int)strtol(optarg, &end, 10);
+            if (*end || !*optarg || a->repair < 0 || a->repair > 100)
+                return cli_usage_error("embed", "--repair needs an integer from 0 to 100");
+            break;
         case 'o': a->output = optarg; break;
         case 'A': a->angles_out = optarg; break;
         case 'j': a->json = 1; break;
@@ -146,6 +158,7 @@ static void print_report(const embed_args *a, const elsa_topology *t, const elsa
                "\"rms_rel\": %.6g, \"max_rel\": %.6g, "
                "\"max_rel_edge\": %d, \"rms_rel_edge\": %.6g, \"flipped\": %d, \"polished\": %s, "
                "\"polish_from_reference\": %s, \"polish_iterations\": %d, "
+               "\"repairs\": %d, \"repair_iterations\": %d, \"closure_energy_unrepaired\": %.6g, "
                "\"seconds\": {\"analysis\": %.6f, \"dihedral\": %.6f, "
                "\"frames\": %.6f, \"positions\": %.6f, \"polish\": %.6f, \"total\": %.6f}, "
                "\"time_to_1e-6\": %.6f, \"time_to_1e-12\": %.6f}\n",
@@ -154,8 +167,8 @@ static void print_report(const embed_args *a, const elsa_topology *t, const elsa
                r->closure_energy, r->closure_energy_final, d->loops, d->holonomy, r->rms_rel,
                r->max_rel, r->max_rel_edge,
                r->rms_rel_edge, r->flipped, r->polished ? "true" : "false",
-               r->polish_from_reference ? "true" : "false", r->polish.iterations,
-               r->seconds_analysis, r->seconds_dihedral, r->seconds_frames, r->seconds_positions,
+               r->polish_from_reference ? "true" : "false", r->polish.iterations, r->repairs,
+               r->repair_iterations, r->closure_energy_unrepaired, r->seconds_analysis, r->seconds_dihedral, r->seconds_frames, r->seconds_positions,
                r->seconds_polish, r->seconds_total + r->seconds_analysis, d->time_to_1e6,
                d->time_to_1e12);
         return;
@@ -167,6 +180,9 @@ static void print_report(const embed_args *a, const elsa_topology *t, const elsa
            !r->converged ? ", NOT converged"
            : r->closure_energy > 1e-12 ? ", stationary: a least-squares compromise, the lengths "
                                          "are not met exactly" : ", converged");
+    if (a->repair > 0 && (r->repairs > 0 || r->repair_iterations > 0))
+        printf("  repairs: %d kept (%d more iterations), closure energy %.3g before them\n",
+               r->repairs, r->repair_iterations, r->closure_energy_unrepaired);
     if (d->loops > 0)
         printf("  holonomy of %d loops around holes and handles %.3g (included above)\n", d->loops,
                d->holonomy);
@@ -320,6 +336,7 @@ int elsa_cmd_embed(int argc, char **argv)
     if (a.energy_tol >= 0)
         o.dihedral.energy_tol = a.energy_tol;
     o.polish_mode = a.polish;
+    o.repair_rounds = a.repair;
     if (a.polish == ELSA_POLISH_ON)
         o.polish.max_rel_target = 0; /* asked for: polish to the end */
     elsa_embed_result r;

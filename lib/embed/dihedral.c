@@ -33,6 +33,8 @@ struct elsa_dihedral_solver {
     double *J, *r;      /* Jacobian blocks (k x 3 or k x 6) and residuals */
     double *g, *step, *x, *trial;  /* n-vectors; x, trial are full E-vectors */
     const double *L;    /* target lengths of the current solve (loops) */
+    double *anchor;     /* E: the prior's centre (elsa_dihedral_solver_set_anchor) */
+    double anchor_weight; /* its weight; 0: no prior */
     double h;           /* their mean: the loops' translation scale */
     elsa_spd *spd;
 };
@@ -114,6 +116,7 @@ void elsa_dihedral_solver_free(elsa_dihedral_solver **s)
     elsa_free(p->step);
     elsa_free(p->x);
     elsa_free(p->trial);
+    elsa_free(p->anchor);
     elsa_spd_free(&p->spd);
     elsa_free(p);
     *s = NULL;
@@ -268,7 +271,8 @@ int elsa_dihedral_solver_alloc(elsa_context *ctx, const elsa_topology *t,
         s->step = elsa_malloc(ctx, (size_t)s->n, sizeof(double));
         s->x = elsa_malloc(ctx, (size_t)t->E, sizeof(double));
         s->trial = elsa_malloc(ctx, (size_t)t->E, sizeof(double));
-        if (!s->J || !s->r || !s->g || !s->step || !s->x || !s->trial)
+        s->anchor = elsa_malloc(ctx, (size_t)t->E, sizeof(double));
+        if (!s->J || !s->r || !s->g || !s->step || !s->x || !s->trial || !s->anchor)
             rc = ELSA_ENOMEM;
     }
     if (rc) {
@@ -289,9 +293,22 @@ static double energy_range(const elsa_dihedral_solver *s, const double *theta, c
     return E;
 }
 
+/* The prior's part of the energy at x: w |x - anchor|^2 over the unknowns. */
+static double prior_energy(const elsa_dihedral_solver *s, const double *x)
+{
+    if (s->anchor_weight <= 0)
+        return 0;
+    double p = 0;
+    for (int32_t i = 0; i < s->n; i++) {
+        double d = x[s->edge_of[i]] - s->anchor[s->edge_of[i]];
+        p += d * d;
+    }
+    return s->anchor_weight * p;
+}
+
 static double energy_at(const elsa_dihedral_solver *s, const double *theta, const double *x)
 {
-    return energy_range(s, theta, x, 0, s->nblk);
+    return energy_range(s, theta, x, 0, s->nblk) + prior_energy(s, x);
 }
 
 /* Residuals, Jacobian blocks and the gradient g = J^T r at s->x. */
@@ -311,7 +328,10 @@ static double linearise(elsa_dihedral_solver *s, const double *theta)
             s->g[bv[i]] += gi;
         }
     }
-    return E;
+    if (s->anchor_weight > 0)
+        for (int32_t i = 0; i < s->n; i++)
+            s->g[i] += s->anchor_weight * (s->x[s->edge_of[i]] - s->anchor[s->edge_of[i]]);
+    return E + prior_energy(s, s->x);
 }
 
 /* Values of J^T J from the blocks. */
@@ -332,6 +352,9 @@ static void assemble(elsa_dihedral_solver *s)
                 A[sl[i * k + j]] += h; /* (i, j) and (j, i) share one upper slot */
             }
     }
+    if (s->anchor_weight > 0)
+        for (int32_t i = 0; i < s->n; i++)
+            A[s->diag[i]] += s->anchor_weight;
 }
 
 /* |J d|^2 for a step d in variables. */
@@ -349,6 +372,9 @@ static double model_curvature(const elsa_dihedral_solver *s, const double *d)
         for (int cc = 0; cc < nr; cc++)
             c += y[cc] * y[cc];
     }
+    if (s->anchor_weight > 0)
+        for (int32_t i = 0; i < s->n; i++)
+            c += s->anchor_weight * d[i] * d[i];
     return c;
 }
 
@@ -579,6 +605,14 @@ static int solve_lbfgs(elsa_context *ctx, elsa_dihedral_solver *s, const double 
     return ELSA_OK;
 }
 #endif
+
+void elsa_dihedral_solver_set_anchor(elsa_dihedral_solver *s, const double *anchor,
+                                     double weight)
+{
+    s->anchor_weight = anchor && weight > 0 ? weight : 0;
+    for (int32_t e = 0; e < s->t->E && s->anchor_weight > 0; e++)
+        s->anchor[e] = s->var[e] >= 0 && isfinite(anchor[e]) ? anchor[e] : 0.0;
+}
 
 int elsa_dihedral_solve(elsa_context *ctx, elsa_dihedral_solver *s, const double *L,
                         const double *theta, double *beta, elsa_dihedral_report *report)

@@ -121,6 +121,11 @@ ELSA_API void elsa_dihedral_solver_set_options(elsa_dihedral_solver *s,
 ELSA_API int elsa_dihedral_solve(elsa_context *ctx, elsa_dihedral_solver *s, const double *L,
                                  const double *theta, double *beta, elsa_dihedral_report *report);
 
+/* A prior for the next solves: the energy gains weight |beta - anchor|^2
+ * (anchor E, copied; NULL or weight 0: none). */
+ELSA_API void elsa_dihedral_solver_set_anchor(elsa_dihedral_solver *s, const double *anchor,
+                                              double weight);
+
 /* Number of unknowns (interior edges), of residuals (3 per interior vertex,
  * 6 per loop) and of holonomy loops. */
 ELSA_API int32_t elsa_dihedral_solver_unknowns(const elsa_dihedral_solver *s);

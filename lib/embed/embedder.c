@@ -16,6 +16,7 @@ struct elsa_embedder {
     elsa_polisher *polisher;
     double seconds_analysis;
     double *theta, *beta, *guess, *X; /* F x 3, E, E, V x 3 work */
+    double *trial;                    /* E: a repair's guess (allocated at the first) */
 };
 
 elsa_embed_options elsa_embed_options_default(void)
@@ -30,6 +31,7 @@ elsa_embed_options elsa_embed_options_default(void)
     o.polish_mode = ELSA_POLISH_AUTO;
     o.polish_threshold = 1e-3;
     o.retry_threshold = 0.01;
+    o.repair = elsa_repair_options_default();
     o.align = 1;
     o.check_lengths = 1;
     return o;
@@ -46,6 +48,7 @@ void elsa_embedder_free(elsa_embedder **emb)
     elsa_free(e->theta);
     elsa_free(e->beta);
     elsa_free(e->guess);
+    elsa_free(e->trial);
     elsa_free(e->X);
     elsa_free(e);
     *emb = NULL;
@@ -178,6 +181,53 @@ static int polish_reference(elsa_context *ctx, elsa_embedder *emb, const double 
     return ELSA_OK;
 }
 
+/* Up to repair_rounds local repairs of a stalled solve in emb->beta (closure
+ * energy r->closure_energy): each from the reconstruction of the current
+ * angles, solved again, kept when the energy falls tenfold. */
+static int repair_rounds(elsa_context *ctx, elsa_embedder *emb, const double *L, double t_solve,
+                         elsa_embed_result *r)
+{
+    const elsa_topology *t = emb->t;
+    const double t0 = elsa_now();
+    r->closure_energy_unrepaired = r->closure_energy;
+    if (!emb->trial && !(emb->trial = elsa_malloc(ctx, (size_t)t->E, sizeof(double))))
+        return ELSA_ENOMEM;
+    int rc = ELSA_OK;
+    for (int k = 0; k < emb->opts.repair_rounds && !rc; k++) {
+        if (r->closure_energy <= emb->opts.dihedral.energy_tol)
+            break;
+        int32_t patch = 0;
+        rc = elsa_reconstruct(ctx, emb->recon, L, emb->beta, emb->X, NULL);
+        if (!rc)
+            rc = elsa_repair_guess(ctx, t, emb->theta, emb->beta, emb->X, &emb->opts.repair,
+                                   emb->trial, &patch);
+        if (rc || patch == 0)
+            break;
+        elsa_dihedral_report d;
+        const double t_round = elsa_now() - t_solve;
+        rc = elsa_dihedral_solve(ctx, emb->dihedral, L, emb->theta, emb->trial, &d);
+        r->repair_iterations += d.iterations;
+        r->repair_factorizations += d.factorizations;
+        if (rc || !(d.energy < 0.1 * r->closure_energy))
+            break;
+        memcpy(emb->beta, emb->trial, sizeof(double) * (size_t)t->E);
+        /* thresholds first reached by a kept repair, timed from the first solve */
+        elsa_dihedral_report *f = &r->dihedral;
+        for (int j = 0; j < ELSA_DECADES; j++)
+            if (f->time_to[j] < 0 && d.time_to[j] >= 0)
+                f->time_to[j] = t_round + d.time_to[j];
+        if (f->time_to_1e6 < 0 && d.time_to_1e6 >= 0)
+            f->time_to_1e6 = t_round + d.time_to_1e6;
+        if (f->time_to_1e12 < 0 && d.time_to_1e12 >= 0)
+            f->time_to_1e12 = t_round + d.time_to_1e12;
+        r->closure_energy = d.energy;
+        r->converged = d.converged;
+        r->repairs++;
+    }
+    r->seconds_repair = elsa_now() - t0;
+    return rc;
+}
+
 int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L, double *beta,
                         const double *Xref, double *X, elsa_embed_result *res)
 {
@@ -204,11 +254,14 @@ int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L, 
         memset(emb->beta, 0, sizeof(double) * (size_t)t->E);
     memcpy(emb->guess, emb->beta, sizeof(double) * (size_t)t->E);
     elsa_mesh_corner_angles(t, L, emb->theta);
+    const double t_solve = elsa_now();
     rc = elsa_dihedral_solve(ctx, emb->dihedral, L, emb->theta, emb->beta, &r.dihedral);
+    r.closure_energy = r.closure_energy_unrepaired = r.dihedral.energy;
+    r.converged = r.dihedral.converged;
+    if (!rc && emb->opts.repair_rounds > 0)
+        rc = repair_rounds(ctx, emb, L, t_solve, &r);
     double t1 = elsa_now();
     r.seconds_dihedral = t1 - t0;
-    r.closure_energy = r.dihedral.energy;
-    r.converged = r.dihedral.converged;
     if (!rc)
         rc = elsa_reconstruct(ctx, emb->recon, L, emb->beta, X, &r.reconstruct);
     r.seconds_frames = r.reconstruct.seconds_frames;

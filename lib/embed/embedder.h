@@ -23,6 +23,7 @@
 
 #include "embed/dihedral.h"
 #include "embed/polish.h"
+#include "embed/repair.h"
 #include "embed/reconstruct.h"
 
 #ifdef __cplusplus
@@ -55,6 +56,16 @@ typedef struct elsa_embed_options {
                                        (averaged angles in a crumpled region)
                                        can fold what the reference does not;
                                        0 = never */
+    int repair_rounds;              /* after a dihedral solve that stopped above
+                                       dihedral.energy_tol, up to this many local
+                                       repairs (embed/repair.h), each solved
+                                       again and kept when it cuts the closure
+                                       energy tenfold (default 0: off -- for
+                                       targets known to be realisable, such as a
+                                       mesh's own lengths from a noisy guess; a
+                                       least-squares compromise only pays for
+                                       the extra solve) */
+    elsa_repair_options repair;     /* see embed/repair.h */
     int align;                      /* align rigidly to the reference (default 1) */
     int check_lengths;              /* refuse lengths violating triangle
                                        inequalities (default 1) */
@@ -63,7 +74,10 @@ typedef struct elsa_embed_options {
 ELSA_API elsa_embed_options elsa_embed_options_default(void);
 
 typedef struct elsa_embed_result {
-    elsa_dihedral_report dihedral;
+    elsa_dihedral_report dihedral; /* the first dihedral solve's report; its
+                                      time_to thresholds include those first
+                                      reached by a kept repair (timed from the
+                                      first solve's start) */
     elsa_reconstruct_report reconstruct;
     elsa_polish_report polish;
     double closure_energy;       /* closure energy after the dihedral solve */
@@ -85,8 +99,12 @@ typedef struct elsa_embed_result {
                                     (retry_threshold) */
     int polish_retried;          /* that second polish from the reference ran */
     int converged;               /* the dihedral solve converged (see dihedral.h) */
+    int repairs;                 /* repairs kept (repair_rounds) */
+    int repair_iterations, repair_factorizations; /* of their solves, kept or not */
+    double closure_energy_unrepaired; /* after the first dihedral solve */
     double seconds_analysis;     /* one-time analysis at elsa_embedder_alloc */
     double seconds_dihedral, seconds_frames, seconds_positions, seconds_polish, seconds_total;
+    double seconds_repair;       /* of the repairs (inside seconds_dihedral) */
 } elsa_embed_result;
 
 typedef struct elsa_embedder elsa_embedder;

@@ -1,3 +1,4 @@
-elsa_sources += files('closure.c', 'holonomy.c', 'dihedral.c', 'reconstruct.c', 'polish.c', 'embedder.c')
+elsa_sources += files('closure.c', 'holonomy.c', 'dihedral.c', 'reconstruct.c', 'polish.c', 'repair.c',
+                     'embedder.c')
 elsa_headers += {'embed' : files('closure.h', 'holonomy.h', 'dihedral.h', 'reconstruct.h', 'polish.h',
-                                 'embedder.h')}
+                                 'repair.h', 'embedder.h')}

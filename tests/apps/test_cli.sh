@@ -131,6 +131,13 @@ expect 1 "weights count" "$ELSA" embed "$B" "$C" --weights 1 -o "$T/bad.obj"
 expect 1 "no output" "$ELSA" embed "$B" "$C"
 expect 1 "unknown output format" "$ELSA" embed "$B" "$C" -o "$T/x.xyz"
 expect 1 "bad solver" "$ELSA" embed "$B" "$C" --solver magic -o "$T/bad.obj"
+expect 1 "negative repairs" "$ELSA" embed "$B" "$C" --repair -1 -o "$T/bad.obj"
+has "$T/err" "--repair needs an integer from 0 to 100" "repair count named"
+expect 1 "repairs not a number" "$ELSA" embed "$B" "$C" --repair two -o "$T/bad.obj"
+# a compromise: the repairs are tried and none is kept
+expect 0 "embed midpoint with repairs" "$ELSA" embed "$B" "$C" --repair 2 --json -o "$T/mid_r.obj"
+has "$T/out" '"repairs": 0' "json repairs"
+has "$T/out" '"closure_energy_unrepaired"' "json energy before the repairs"
 expect 1 "one mesh, no lengths" "$ELSA" embed "$B" -o "$T/bad.obj"
 # a solve stopped after one iteration has not converged: exit 3; written
 # unless --strict

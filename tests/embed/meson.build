@@ -1,3 +1,9 @@
 elsa_tests += [['embed_closure', files('test_closure.c'), ['unit', 'embed']],
                ['embed_embedder', files('test_embed.c'), ['unit', 'embed'], 300],
                ['embed_holonomy', files('test_holonomy.c'), ['unit', 'embed'], 300]]
+
+# The repair's tests use the benchmark's synthetic mesh: elsa_synth_dep.
+test_embed_repair_exe = executable('test_embed_repair', files('test_repair.c'),
+  dependencies : [testutil_dep, elsa_synth_dep])
+test('embed_repair', test_embed_repair_exe, suite : ['unit', 'embed'], env : test_env,
+  timeout : 300, workdir : meson.current_build_dir())
