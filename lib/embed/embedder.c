@@ -201,14 +201,18 @@ static int repair_rounds(elsa_context *ctx, elsa_embedder *emb, const double *L,
         if (!rc)
             rc = elsa_repair_guess(ctx, t, emb->theta, emb->beta, emb->X, &emb->opts.repair,
                                    emb->trial, &patch);
-        if (rc || patch == 0)
-            break;
-        elsa_dihedral_report d;
+        elsa_dihedral_report d = {0};
         const double t_round = elsa_now() - t_solve;
-        rc = elsa_dihedral_solve(ctx, emb->dihedral, L, emb->theta, emb->trial, &d);
+        if (!rc && patch > 0)
+            rc = elsa_dihedral_solve(ctx, emb->dihedral, L, emb->theta, emb->trial, &d);
         r->repair_iterations += d.iterations;
         r->repair_factorizations += d.factorizations;
-        if (rc || !(d.energy < 0.1 * r->closure_energy))
+        if (rc == ELSA_ENUMERIC) { /* a repair that breaks down is one not kept */
+            elsa_context_clear(ctx);
+            rc = ELSA_OK;
+            break;
+        }
+        if (rc || patch == 0 || !(d.energy < 0.1 * r->closure_energy))
             break;
         memcpy(emb->beta, emb->trial, sizeof(double) * (size_t)t->E);
         /* thresholds first reached by a kept repair, timed from the first solve */

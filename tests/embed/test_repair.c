@@ -220,6 +220,19 @@ static void test_guess_inside_patch(void **state)
             changed += guess[e] != g[e];
     }
     assert_true(changed > 0);
+    /* out of memory at each of its allocations: refused, nothing leaked */
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_context_fail_allocation(ctx, 0, 0);
+    assert_int_equal(elsa_repair_guess(ctx, b.t, theta, g, X, &ro, guess, &patch), ELSA_OK);
+    long n = elsa_context_fail_allocation(ctx, 0, 0);
+    assert_true(n >= 1);
+    for (long k = 1; k <= n; k++) {
+        elsa_context_fail_allocation(ctx, k, 0);
+        assert_int_equal(elsa_repair_guess(ctx, b.t, theta, g, X, &ro, guess, &patch),
+                         ELSA_ENOMEM);
+        elsa_context_clear(ctx);
+    }
+    elsa_context_free(&ctx);
     /* no residual to speak of: no patch, the guess is the angles */
     memcpy(g, b.beta, sizeof(double) * E);
     assert_int_equal(elsa_repair_guess(NULL, b.t, theta, g, b.X, NULL, guess, &patch), ELSA_OK);
