@@ -23,7 +23,11 @@ typedef struct elsa_spd elsa_spd;
 
 /* Analyses the n x n upper pattern (colptr n + 1, rowind colptr[n]); both are
  * copied.  Errors: ELSA_EUSAGE for an invalid pattern (unsorted, missing
- * diagonal), ELSA_ENOMEM, ELSA_ENUMERIC if CHOLMOD fails. */
+ * diagonal), ELSA_ENOMEM, ELSA_ENUMERIC if CHOLMOD fails.  The first call in
+ * a process sets SuiteSparse's process-wide malloc and calloc (SuiteSparse
+ * 5's SuiteSparse_config), if they are still the C library's, to wrappers
+ * that put blocks of 2 MiB and more on transparent huge pages; free() still
+ * releases them, and an allocator the program installed is left alone. */
 ELSA_API int elsa_spd_alloc(elsa_context *ctx, int32_t n, const int32_t *colptr,
                             const int32_t *rowind, elsa_spd **out);
 
