@@ -256,6 +256,23 @@ static int parse_sizes(const char *text, int *sizes, int max)
     return n;
 }
 
+/* One row: the case run in its own process, printed (and to csv). */
+static void bench_row(const elsa_topology *t, const double *XA, const double *XB,
+                      const char *mesh, int task, int solver, const char *solver_name,
+                      double lbfgs_s, FILE *csv, row *r)
+{
+    memset(r, 0, sizeof *r);
+    snprintf(r->mesh, sizeof r->mesh, "%s", mesh);
+    snprintf(r->task, sizeof r->task, "%s", task ? "reembed" : "midpoint");
+    snprintf(r->solver, sizeof r->solver, "%s", solver_name);
+    r->V = t->V;
+    run_isolated(t, XA, XB, task, solver, lbfgs_s, r);
+    print_row(stdout, r, 0);
+    if (csv)
+        print_row(csv, r, 1);
+    fflush(stdout);
+}
+
 static void bench_set(const char *name, const elsa_synth_set *set, int open, double lbfgs_s,
                       FILE *csv)
 {
@@ -290,38 +307,20 @@ static void bench_set(const char *name, const elsa_synth_set *set, int open, dou
         free(LA);
         free(LB);
     }
+    char mesh[64];
+    snprintf(mesh, sizeof mesh, "%s%s", name, open ? "-open" : "");
     for (int task = 0; task < 2; task++) {
         row rows[2];
-        for (int s = 0; s < 2; s++) {
-            row *r = &rows[s];
-            memset(r, 0, sizeof *r);
-            snprintf(r->mesh, sizeof r->mesh, "%s%s", name, open ? "-open" : "");
-            snprintf(r->task, sizeof r->task, "%s", task ? "reembed" : "midpoint");
-            snprintf(r->solver, sizeof r->solver, "%s", s ? "lbfgs" : "gn");
-            r->V = t->V;
-            run_isolated(t, XA, XB, task, s ? ELSA_DIHEDRAL_LBFGS : ELSA_DIHEDRAL_GAUSS_NEWTON,
-                         lbfgs_s, r);
-            print_row(stdout, r, 0);
-            if (csv)
-                print_row(csv, r, 1);
-            fflush(stdout);
-        }
+        bench_row(t, XA, XB, mesh, task, ELSA_DIHEDRAL_GAUSS_NEWTON, "gn", lbfgs_s, csv, &rows[0]);
+        bench_row(t, XA, XB, mesh, task, ELSA_DIHEDRAL_LBFGS, "lbfgs", lbfgs_s, csv, &rows[1]);
         print_speedup(&rows[0], &rows[1]);
         if (task == 1) {
             printf("  reembed %s: aligned RMS distance to the original %.3g (mesh size ~5)\n",
-                   rows[0].mesh, rows[0].align);
+                   mesh, rows[0].align);
             row rr;
-            memset(&rr, 0, sizeof rr);
-            snprintf(rr.mesh, sizeof rr.mesh, "%s", rows[0].mesh);
-            snprintf(rr.task, sizeof rr.task, "reembed");
-            snprintf(rr.solver, sizeof rr.solver, "gn+repair");
-            rr.V = t->V;
-            run_isolated(t, XA, XB, task, BENCH_GN_REPAIR, lbfgs_s, &rr);
-            print_row(stdout, &rr, 0);
-            if (csv)
-                print_row(csv, &rr, 1);
+            bench_row(t, XA, XB, mesh, task, BENCH_GN_REPAIR, "gn+repair", lbfgs_s, csv, &rr);
             printf("  reembed %s with repairs: closure %.3g -> %.3g (%d repairs kept), aligned RMS "
-                   "distance to the original %.3g\n", rr.mesh, rr.e_unrepaired, rr.energy,
+                   "distance to the original %.3g\n", mesh, rr.e_unrepaired, rr.energy,
                    rr.repairs, rr.align);
             fflush(stdout);
         }

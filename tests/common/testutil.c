@@ -180,6 +180,17 @@ elsa_mesh *tu_icosphere(int subdivisions)
     return m;
 }
 
+elsa_mesh *tu_ellipsoid(int subdivisions, double a, double b, double c)
+{
+    elsa_mesh *m = tu_icosphere(subdivisions);
+    for (int32_t i = 0; i < m->V; i++) {
+        m->X[3 * i] *= a;
+        m->X[3 * i + 1] *= b;
+        m->X[3 * i + 2] *= c;
+    }
+    return m;
+}
+
 elsa_mesh *tu_torus(int nu, int nv, double R, double r)
 {
     elsa_mesh *m = NULL;

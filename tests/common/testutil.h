@@ -60,6 +60,8 @@ elsa_mesh *tu_tetrahedron(void);
 elsa_mesh *tu_octahedron(void);
 elsa_mesh *tu_icosahedron(void);                 /* unit circumradius */
 elsa_mesh *tu_icosphere(int subdivisions);       /* on the unit sphere */
+elsa_mesh *tu_ellipsoid(int subdivisions, double a, double b, double c); /* tu_icosphere
+                                                      with semi-axes a, b, c along x, y, z */
 elsa_mesh *tu_torus(int nu, int nv, double R, double r); /* genus 1 */
 elsa_mesh *tu_grid(int nx, int ny);              /* open disk in z = bump */
 elsa_mesh *tu_grid_holes(int nx, int ny, int holes); /* tu_grid minus 2 x 2-cell holes

@@ -35,12 +35,7 @@ static void fixture_free(fixture *f)
 /* An ellipsoid from a subdivided icosahedron, jittered (no symmetry). */
 static elsa_mesh *ellipsoid(int sub, uint64_t seed)
 {
-    elsa_mesh *m = tu_icosphere(sub);
-    for (int32_t i = 0; i < m->V; i++) {
-        m->X[3 * i] *= 1.7;
-        m->X[3 * i + 1] *= 1.1;
-        m->X[3 * i + 2] *= 0.8;
-    }
+    elsa_mesh *m = tu_ellipsoid(sub, 1.7, 1.1, 0.8);
     tu_jitter(m, 0.02, seed);
     return m;
 }

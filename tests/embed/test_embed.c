@@ -34,11 +34,7 @@ static void fixture_free(fixture *f)
 
 static elsa_mesh *ellipsoid(int sub, double jitter)
 {
-    elsa_mesh *m = tu_icosphere(sub);
-    for (int32_t i = 0; i < m->V; i++) {
-        m->X[3 * i] *= 2.385;
-        m->X[3 * i + 2] *= 0.71;
-    }
+    elsa_mesh *m = tu_ellipsoid(sub, 2.385, 1, 0.71);
     if (jitter > 0)
         tu_jitter(m, jitter, 17);
     return m;

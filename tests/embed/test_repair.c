@@ -107,13 +107,10 @@ static void test_repairs_reach_closure(void **state)
     bend_free(&b);
 }
 
+/* test_embed.c's ellipsoid (2 subdivisions) */
 static elsa_mesh *ellipsoid(double jitter)
 {
-    elsa_mesh *m = tu_icosphere(2);
-    for (int32_t i = 0; i < m->V; i++) {
-        m->X[3 * i] *= 2.385;
-        m->X[3 * i + 2] *= 0.71;
-    }
+    elsa_mesh *m = tu_ellipsoid(2, 2.385, 1, 0.71);
     if (jitter > 0)
         tu_jitter(m, jitter, 17);
     return m;
