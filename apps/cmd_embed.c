@@ -152,7 +152,8 @@ static void print_report(const embed_args *a, const elsa_topology *t, const elsa
         printf("{\"output\": ");
         cli_json_string(stdout, a->output);
         printf(", \"V\": %d, \"E\": %d, \"F\": %d, \"solver\": \"%s\", \"iterations\": %d, "
-               "\"factorizations\": %d, \"evaluations\": %d, \"stop\": \"%s\", \"converged\": %s, "
+               "\"factorizations\": %d, \"halvings\": %d, \"evaluations\": %d, \"stop\": \"%s\", "
+               "\"converged\": %s, "
                "\"closure_energy_initial\": %.6g, \"closure_energy\": %.6g, "
                "\"closure_energy_final\": %.6g, \"loops\": %d, \"holonomy\": %.6g, "
                "\"rms_rel\": %.6g, \"max_rel\": %.6g, "
@@ -162,7 +163,8 @@ static void print_report(const embed_args *a, const elsa_topology *t, const elsa
                "\"seconds\": {\"analysis\": %.6f, \"dihedral\": %.6f, "
                "\"frames\": %.6f, \"positions\": %.6f, \"polish\": %.6f, \"total\": %.6f}, "
                "\"time_to_1e-6\": %.6f, \"time_to_1e-12\": %.6f}\n",
-               t->V, t->E, t->F, a->solver, d->iterations, d->factorizations, d->evaluations,
+               t->V, t->E, t->F, a->solver, d->iterations, d->factorizations, d->halvings,
+               d->evaluations,
                elsa_stop_reason_name(d->stop), r->converged ? "true" : "false", d->energy_initial,
                r->closure_energy, r->closure_energy_final, d->loops, d->holonomy, r->rms_rel,
                r->max_rel, r->max_rel_edge,
@@ -174,8 +176,9 @@ static void print_report(const embed_args *a, const elsa_topology *t, const elsa
         return;
     }
     printf("%s: V %d  E %d  F %d\n", a->output, t->V, t->E, t->F);
-    printf("  dihedral (%s): %d iterations, %d factorizations, closure energy %.3g -> %.3g "
-           "(stop: %s%s)\n", a->solver, d->iterations, d->factorizations, d->energy_initial,
+    printf("  dihedral (%s): %d iterations (%d halved), %d factorizations, closure energy %.3g "
+           "-> %.3g (stop: %s%s)\n", a->solver, d->iterations, d->halvings, d->factorizations,
+           d->energy_initial,
            r->closure_energy, elsa_stop_reason_name(d->stop),
            !r->converged ? ", NOT converged"
            : r->closure_energy > 1e-12 ? ", stationary: a least-squares compromise, the lengths "

@@ -33,8 +33,6 @@ struct elsa_dihedral_solver {
     double *J, *r;      /* Jacobian blocks (k x 3 or k x 6) and residuals */
     double *g, *step, *x, *trial;  /* n-vectors; x, trial are full E-vectors */
     const double *L;    /* target lengths of the current solve (loops) */
-    double *anchor;     /* E: the prior's centre (elsa_dihedral_solver_set_anchor) */
-    double anchor_weight; /* its weight; 0: no prior */
     double h;           /* their mean: the loops' translation scale */
     elsa_spd *spd;
 };
@@ -93,6 +91,7 @@ elsa_dihedral_options elsa_dihedral_options_default(void)
     o.initial_damping = 1e-3;
     o.max_chord = 3;
     o.chord_ratio = 0.5;
+    o.backtracks = 2;
     return o;
 }
 
@@ -116,7 +115,6 @@ void elsa_dihedral_solver_free(elsa_dihedral_solver **s)
     elsa_free(p->step);
     elsa_free(p->x);
     elsa_free(p->trial);
-    elsa_free(p->anchor);
     elsa_spd_free(&p->spd);
     elsa_free(p);
     *s = NULL;
@@ -271,8 +269,7 @@ int elsa_dihedral_solver_alloc(elsa_context *ctx, const elsa_topology *t,
         s->step = elsa_malloc(ctx, (size_t)s->n, sizeof(double));
         s->x = elsa_malloc(ctx, (size_t)t->E, sizeof(double));
         s->trial = elsa_malloc(ctx, (size_t)t->E, sizeof(double));
-        s->anchor = elsa_malloc(ctx, (size_t)t->E, sizeof(double));
-        if (!s->J || !s->r || !s->g || !s->step || !s->x || !s->trial || !s->anchor)
+        if (!s->J || !s->r || !s->g || !s->step || !s->x || !s->trial)
             rc = ELSA_ENOMEM;
     }
     if (rc) {
@@ -293,22 +290,9 @@ static double energy_range(const elsa_dihedral_solver *s, const double *theta, c
     return E;
 }
 
-/* The prior's part of the energy at x: w |x - anchor|^2 over the unknowns. */
-static double prior_energy(const elsa_dihedral_solver *s, const double *x)
-{
-    if (s->anchor_weight <= 0)
-        return 0;
-    double p = 0;
-    for (int32_t i = 0; i < s->n; i++) {
-        double d = x[s->edge_of[i]] - s->anchor[s->edge_of[i]];
-        p += d * d;
-    }
-    return s->anchor_weight * p;
-}
-
 static double energy_at(const elsa_dihedral_solver *s, const double *theta, const double *x)
 {
-    return energy_range(s, theta, x, 0, s->nblk) + prior_energy(s, x);
+    return energy_range(s, theta, x, 0, s->nblk);
 }
 
 /* Residuals, Jacobian blocks and the gradient g = J^T r at s->x. */
@@ -328,10 +312,7 @@ static double linearise(elsa_dihedral_solver *s, const double *theta)
             s->g[bv[i]] += gi;
         }
     }
-    if (s->anchor_weight > 0)
-        for (int32_t i = 0; i < s->n; i++)
-            s->g[i] += s->anchor_weight * (s->x[s->edge_of[i]] - s->anchor[s->edge_of[i]]);
-    return E + prior_energy(s, s->x);
+    return E;
 }
 
 /* Values of J^T J from the blocks. */
@@ -352,9 +333,6 @@ static void assemble(elsa_dihedral_solver *s)
                 A[sl[i * k + j]] += h; /* (i, j) and (j, i) share one upper slot */
             }
     }
-    if (s->anchor_weight > 0)
-        for (int32_t i = 0; i < s->n; i++)
-            A[s->diag[i]] += s->anchor_weight;
 }
 
 /* |J d|^2 for a step d in variables. */
@@ -372,9 +350,6 @@ static double model_curvature(const elsa_dihedral_solver *s, const double *d)
         for (int cc = 0; cc < nr; cc++)
             c += y[cc] * y[cc];
     }
-    if (s->anchor_weight > 0)
-        for (int32_t i = 0; i < s->n; i++)
-            c += s->anchor_weight * d[i] * d[i];
     return c;
 }
 
@@ -456,13 +431,34 @@ static int solve_gauss_newton(elsa_context *ctx, elsa_dihedral_solver *s, const 
         double pred = -(2 * gd + model_curvature(s, s->step));
         double rho = pred > 0 ? (E - En) / pred : -1;
         int accept = chord ? En < o->chord_ratio * E : En < E && rho > 0;
+        /* A rejected step is halved before the damping grows: an energy
+         * evaluation costs a twentieth of a factorization, and early on the
+         * damped direction is good while its length is not. */
+        int backtracked = 0;
+        for (int b = 1; !accept && !chord && b <= o->backtracks; b++) {
+            double a = ldexp(1.0, -b);
+            for (int32_t i = 0; i < s->n; i++)
+                s->trial[s->edge_of[i]] -= a * s->step[i]; /* x + a step */
+            En = energy_at(s, theta, s->trial);
+            rep->evaluations++;
+            accept = En < E + 1e-4 * a * gd; /* sufficient decrease (gd < 0) */
+            if (accept) {
+                backtracked = 1;
+                smax *= a;
+            }
+        }
         if (accept) {
             double decrease = E - En;
             memcpy(s->x, s->trial, sizeof(double) * (size_t)s->t->E);
             rep->iterations++;
             E = linearise(s, theta);
             note_thresholds(rep, E, elsa_now() - t0);
-            if (!chord) {
+            if (backtracked) { /* the model was too long: damp as after a rejection */
+                rep->halvings++;
+                mu *= nu;
+                nu *= 2;
+                rho = 0; /* and factor afresh at the new point */
+            } else if (!chord) {
                 double f = 1 - pow(2 * rho - 1, 3);
                 /* Nielsen's update, faster when the model is excellent */
                 mu = fmax(mu_min, mu * (rho > 0.9 ? 0.1 : fmax(1.0 / 3.0, f)));
@@ -605,14 +601,6 @@ static int solve_lbfgs(elsa_context *ctx, elsa_dihedral_solver *s, const double 
     return ELSA_OK;
 }
 #endif
-
-void elsa_dihedral_solver_set_anchor(elsa_dihedral_solver *s, const double *anchor,
-                                     double weight)
-{
-    s->anchor_weight = anchor && weight > 0 ? weight : 0;
-    for (int32_t e = 0; e < s->t->E && s->anchor_weight > 0; e++)
-        s->anchor[e] = s->var[e] >= 0 && isfinite(anchor[e]) ? anchor[e] : 0.0;
-}
 
 int elsa_dihedral_solve(elsa_context *ctx, elsa_dihedral_solver *s, const double *L,
                         const double *theta, double *beta, elsa_dihedral_report *report)

@@ -63,6 +63,10 @@ typedef struct elsa_dihedral_options {
                             fresh gradient (3; 0 = a factorization per step) */
     double chord_ratio;  /* such a step is kept when it cuts the energy to
                             below this fraction (0.5) */
+    int backtracks;      /* a rejected step is halved up to this many times
+                            (2; 0 = off), each try one energy evaluation, and
+                            kept on sufficient decrease; the damping then
+                            grows as after a rejection */
 } elsa_dihedral_options;
 
 ELSA_API elsa_dihedral_options elsa_dihedral_options_default(void);
@@ -78,6 +82,7 @@ typedef struct elsa_dihedral_report {
     int iterations;         /* accepted steps (L-BFGS: iterations) */
     int evaluations;        /* energy evaluations */
     int factorizations;     /* numeric Cholesky factorizations */
+    int halvings;           /* accepted steps that were halved first */
     int stop;               /* enum elsa_stop_reason */
     int converged;          /* a stationary point or the energy tolerance was
                                reached (stop ENERGY, STEP or STALL).  With
@@ -120,11 +125,6 @@ ELSA_API void elsa_dihedral_solver_set_options(elsa_dihedral_solver *s,
  * when the solve broke down (then beta holds the best iterate). */
 ELSA_API int elsa_dihedral_solve(elsa_context *ctx, elsa_dihedral_solver *s, const double *L,
                                  const double *theta, double *beta, elsa_dihedral_report *report);
-
-/* A prior for the next solves: the energy gains weight |beta - anchor|^2
- * (anchor E, copied; NULL or weight 0: none). */
-ELSA_API void elsa_dihedral_solver_set_anchor(elsa_dihedral_solver *s, const double *anchor,
-                                              double weight);
 
 /* Number of unknowns (interior edges), of residuals (3 per interior vertex,
  * 6 per loop) and of holonomy loops. */

@@ -91,6 +91,7 @@ has "$T/out" "share one connectivity" "output keeps the connectivity"
 expect 0 "embed --json with weights" "$ELSA" embed "$B" "$C" --weights 0.25,0.75 --json -o "$T/w.ply"
 has "$T/out" '"converged": true' "json converged"
 has "$T/out" '"max_rel"' "json max_rel"
+has "$T/out" '"halvings"' "json halved steps"
 # lengths from a file: a mesh's own lengths give the mesh back
 "$ELSA" embed "$C" "$C" --weights 0.5,0.5 --angles-out "$T/angles.txt" -q -o "$T/c2.obj" || bad "angles-out"
 [ "$(wc -l <"$T/angles.txt")" -gt 100 ] && ok "angles written" || bad "angles file"

@@ -107,6 +107,60 @@ static void test_repairs_reach_closure(void **state)
     bend_free(&b);
 }
 
+/* Step halving (elsa_dihedral_options.backtracks) on the same hard starts:
+ * a rejected Levenberg-Marquardt step is halved before the damping grows.
+ * With it the solves take fewer factorizations in all, every accepted
+ * halved step lowers the energy (the energy of each start ends at most
+ * where the plain solve's stall left it, within a decade), and from the
+ * true angles nothing changes. */
+static void test_step_halving(void **state)
+{
+    (void)state;
+    bend b = bend_alloc();
+    const int32_t E = b.t->E;
+    double *theta = malloc(sizeof(double) * 3 * b.t->F), *g = malloc(sizeof(double) * E);
+    elsa_mesh_corner_angles(b.t, b.L, theta);
+    elsa_dihedral_options off = elsa_dihedral_options_default(), on = off;
+    assert_int_equal(on.backtracks, 2);
+    off.backtracks = 0;
+    elsa_dihedral_solver *s_on = NULL, *s_off = NULL;
+    assert_int_equal(elsa_dihedral_solver_alloc(NULL, b.t, &on, &s_on), ELSA_OK);
+    assert_int_equal(elsa_dihedral_solver_alloc(NULL, b.t, &off, &s_off), ELSA_OK);
+    int f_on = 0, f_off = 0, halved = 0;
+    for (uint64_t seed = 1; seed <= 4; seed++) {
+        double *g0 = noisy(&b, 100 + seed);
+        elsa_dihedral_report r_on, r_off;
+        memcpy(g, g0, sizeof(double) * E);
+        assert_int_equal(elsa_dihedral_solve(NULL, s_off, b.L, theta, g, &r_off), ELSA_OK);
+        memcpy(g, g0, sizeof(double) * E);
+        assert_int_equal(elsa_dihedral_solve(NULL, s_on, b.L, theta, g, &r_on), ELSA_OK);
+        print_message("seed %d: factorizations %d -> %d (%d steps halved), energy %.3g -> "
+                      "%.3g\n", (int)seed, r_off.factorizations, r_on.factorizations,
+                      r_on.halvings, r_off.energy, r_on.energy);
+        f_on += r_on.factorizations;
+        f_off += r_off.factorizations;
+        halved += r_on.halvings;
+        assert_int_equal(r_off.halvings, 0);
+        assert_true(r_on.converged);
+        assert_true(r_on.energy <= 10 * r_off.energy);
+        assert_true(fabs(elsa_closure_energy(b.t, theta, g, NULL) - r_on.energy) <=
+                    1e-6 * r_on.energy + 1e-30);
+        free(g0);
+    }
+    assert_true(halved > 0);
+    assert_true(f_on < f_off);
+    memcpy(g, b.beta, sizeof(double) * E);
+    elsa_dihedral_report r;
+    assert_int_equal(elsa_dihedral_solve(NULL, s_on, b.L, theta, g, &r), ELSA_OK);
+    assert_true(r.energy < 1e-24);
+    assert_int_equal(r.iterations, 0);
+    elsa_dihedral_solver_free(&s_on);
+    elsa_dihedral_solver_free(&s_off);
+    free(theta);
+    free(g);
+    bend_free(&b);
+}
+
 /* test_embed.c's ellipsoid (2 subdivisions) */
 static elsa_mesh *ellipsoid(double jitter)
 {
@@ -251,6 +305,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_repairs_reach_closure),
+        cmocka_unit_test(test_step_halving),
         cmocka_unit_test(test_compromise_unchanged),
         cmocka_unit_test(test_guess_inside_patch),
     };

@@ -408,8 +408,8 @@ static void test_warm_and_key_agree(void **st)
 
 /* A poor frame also tries the vertex-interpolated mesh, polished, and polishes
  * the better of the two further (both forced here by a tiny retry
- * threshold): the first in-between fits at least as well, every report
- * matches its mesh, and the ends are still the inputs. */
+ * threshold, on the frames not already exact): the first in-between fits at
+ * least as well, every report matches its mesh, and the ends are still the inputs. */
 static void test_vertex_candidate(void **st)
 {
     (void)st;
@@ -432,7 +432,12 @@ static void test_vertex_candidate(void **st)
     for (int i = 0; i < n; i++) {
         int inner = i > 0 && i < n - 1;
         assert_true(r0[i].retried < 4);
-        assert_int_equal(r1[i].retried >= 4, inner);
+        /* every poor in-between frame tries the candidate; one whose dihedral
+         * solve is already exact needs none */
+        if (inner)
+            assert_true(r1[i].retried >= 4 || r1[i].max_rel <= 1e-9);
+        else
+            assert_true(r1[i].retried < 4);
         /* still above the (tiny) threshold after the choice: polished further,
          * kept only when that lowered max_rel */
         if (inner)
