@@ -21,8 +21,9 @@
  * (each case runs in its own process).  One BLAS thread ("one core").
  *
  * usage: bench_embed [--sizes 2500,10000,16000,58000] [--lbfgs-seconds S]
- *                    [--csv FILE] [--real DIR]
- * --real DIR adds the re-embedding task on the shared real meshes.
+ *                    [--csv FILE]
+ * Re-embedding from several noise levels, and on the shared real meshes:
+ * analysis/bench_reembed.c.
  */
 #include <math.h>
 #include <stdio.h>
@@ -348,8 +349,16 @@ int main(int argc, char **argv)
         } else if (!strcmp(argv[i], "--csv") && i + 1 < argc) {
             csv_path = argv[++i];
         } else {
-            fprintf(stderr, "usage: bench_embed [--sizes N,...] [--lbfgs-seconds S] [--csv FILE]\n");
-            return 1;
+            int help = !strcmp(argv[i], "--help") || !strcmp(argv[i], "-h");
+            fprintf(help ? stdout : stderr,
+                    "usage: bench_embed [--sizes N,...] [--lbfgs-seconds S] [--csv FILE]\n"
+                    "The embedder on synthetic meshes of the paper's sizes, closed and open:\n"
+                    "the midpoint of two poses and a re-embedding from 0.05-rad noise, by\n"
+                    "Gauss-Newton against the L-BFGS baseline (one process per case).\n"
+                    "  --sizes N,...       vertex counts (2500,10000,16000,58000)\n"
+                    "  --lbfgs-seconds S   time limit of each L-BFGS case (120)\n"
+                    "  --csv FILE          also write the rows as CSV\n");
+            return help ? 0 : 1;
         }
     }
     if (openblas_set_num_threads)

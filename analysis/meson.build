@@ -25,6 +25,14 @@ bench_embed_exe = executable('bench_embed', files('bench_embed.c'),
   dependencies : [elsa_dep, elsa_synth_dep])
 benchmark('embed_paper_sizes', bench_embed_exe, timeout : 3600)
 
+# bench_reembed: re-embedding from bending angles perturbed by 0 to 0.05 rad,
+# synthetic and real meshes: how many starts come back exact, against L-BFGS
+# and the position-space floor (issue 4)
+bench_reembed_exe = executable('bench_reembed', files('bench_reembed.c'),
+  dependencies : [elsa_dep, elsa_synth_dep])
+benchmark('embed_reembed_basins', bench_reembed_exe, timeout : 3600,
+  env : {'ELSA_DATA' : data_dir})
+
 # fig11_conformal: spot and a closed-off synthetic face morphing into spheres
 # (issue 10): frames as OBJ, CSV/Markdown per-frame quality, contact sheet.
 #   build/analysis/fig11_conformal OUTDIR [STEPS]
