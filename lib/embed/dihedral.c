@@ -376,7 +376,12 @@ static int solve_gauss_newton(elsa_context *ctx, elsa_dihedral_solver *s, const 
     double *A = elsa_spd_values(s->spd), dmax = 0;
     for (int32_t i = 0; i < s->n; i++)
         dmax = fmax(dmax, A[s->diag[i]]);
-    const double mu_min = 1e-12 * fmax(dmax, 1e-300);
+    /* The damping's floor, near the rounding level of J^T J: on nearly flexible
+     * meshes J has singular values of 1e-7 of its largest and more, and a floor
+     * of 1e-12 left steps truncated along them (the horse from 1e-3 rad: the
+     * model exact, 10% gained per step, stalled at 6e-19; with 1e-16, 1e-25
+     * in 28 steps).  A factorization that fails there damps more (below). */
+    const double mu_min = 1e-16 * fmax(dmax, 1e-300);
     /* Start well damped: on near-flexible meshes undamped Gauss-Newton steps
      * run far along the soft directions and end in another basin. */
     double mu = fmax(mu_min, o->initial_damping * dmax), nu = 2;

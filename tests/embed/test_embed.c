@@ -392,6 +392,38 @@ static void test_real_meshes(void **s)
     }
 }
 
+/* An open real mesh with slivers (the horse: edges from 2.8e-4 to 5.9e-2,
+ * two boundary loops): from 1e-3 rad the closure comes back below 1e-20
+ * (with a damping floor of 1e-12 of the largest diagonal entry the solves
+ * crawled, the model exact and 10% gained per step, and stalled at 1e-19 to
+ * 3e-18) and the lengths to 1e-7 (the reconstruction amplifies what is left
+ * of the residual on the slivers); the shape is the flex nearest the guess,
+ * a few 1e-7 of the size from the original. */
+static void test_open_real_mesh(void **s)
+{
+    (void)s;
+    char path[4096];
+    TU_REQUIRE_DATA("horse-poses/horse-reference.obj", path);
+    elsa_mesh *m = NULL;
+    assert_int_equal(elsa_mesh_read(NULL, path, NULL, &m, NULL), ELSA_OK);
+    fixture f = fixture_of(m);
+    for (uint64_t seed = 9; seed <= 10; seed++) {
+        double *b = perturbed(&f, 1e-3, seed);
+        elsa_embed_result r;
+        assert_int_equal(elsa_embed(NULL, f.t, f.L, b, f.m->X, NULL, f.X, &r), ELSA_OK);
+        print_message("horse, 1e-3 rad guess: closure %.3g after %d steps (stop %s), max_rel "
+                      "%.3g, aligned RMS %.3g of the size\n", r.closure_energy,
+                      r.dihedral.iterations, elsa_stop_reason_name(r.dihedral.stop), r.max_rel,
+                      r.align_rms / diameter(f.m));
+        assert_true(r.converged);
+        assert_true(r.closure_energy < 1e-20);
+        assert_true(r.max_rel < 1e-7);
+        assert_true(r.align_rms < 1e-5 * diameter(f.m));
+        free(b);
+    }
+    fixture_free(&f);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -406,6 +438,7 @@ int main(void)
         cmocka_unit_test(test_refusals),
         cmocka_unit_test(test_allocation_failures),
         cmocka_unit_test(test_real_meshes),
+        cmocka_unit_test(test_open_real_mesh),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
