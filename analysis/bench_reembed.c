@@ -53,6 +53,16 @@ static void die(const elsa_context *ctx, const char *what)
     exit(1);
 }
 
+static void *xmalloc(size_t n)
+{
+    void *p = malloc(n);
+    if (!p) {
+        fprintf(stderr, "bench_reembed: out of memory\n");
+        exit(1);
+    }
+    return p;
+}
+
 static double urand(uint64_t *s)
 {
     uint64_t z = (*s += 0x9e3779b97f4a7c15ULL);
@@ -79,12 +89,8 @@ static void subject_init(subject *s, const char *name, elsa_topology *t, double 
     snprintf(s->name, sizeof s->name, "%s", name);
     s->t = t;
     s->X = X;
-    s->L = malloc(sizeof(double) * t->E);
-    s->beta = malloc(sizeof(double) * t->E);
-    if (!s->L || !s->beta) {
-        fprintf(stderr, "bench_reembed: out of memory\n");
-        exit(1);
-    }
+    s->L = xmalloc(sizeof(double) * t->E);
+    s->beta = xmalloc(sizeof(double) * t->E);
     elsa_mesh_edge_lengths(t, X, s->L);
     elsa_mesh_bending_angles(t, X, s->beta);
     s->size = diagonal(t->V, X);
@@ -114,8 +120,8 @@ static int subject_synthetic(subject *s, int vertices, int open)
     if (elsa_synth_bend(ctx, &so, &set) ||
         elsa_topology_alloc(ctx, set->V, set->F, set->faces, &t))
         die(ctx, "synthetic bend");
-    double *X = malloc(sizeof(double) * 3 * set->V);
-    if (!X || elsa_synth_set_positions(ctx, set, set->n - 1, X))
+    double *X = xmalloc(sizeof(double) * 3 * set->V);
+    if (elsa_synth_set_positions(ctx, set, set->n - 1, X))
         die(ctx, "positions");
     /* bench_embed's pose B: bent, then deformed non-isometrically */
     for (int32_t i = 0; i < set->V; i++) {
@@ -149,11 +155,7 @@ static int subject_file(subject *s, const char *dir, const char *file, const cha
     if (elsa_mesh_read(ctx, path, &ro, &m, NULL) ||
         elsa_topology_alloc(ctx, m->V, m->F, m->faces, &t))
         die(ctx, path);
-    double *X = malloc(sizeof(double) * 3 * m->V);
-    if (!X) {
-        fprintf(stderr, "bench_reembed: out of memory\n");
-        exit(1);
-    }
+    double *X = xmalloc(sizeof(double) * 3 * m->V);
     memcpy(X, m->X, sizeof(double) * 3 * m->V);
     subject_init(s, name, t, X);
     elsa_mesh_free(&m);
@@ -184,7 +186,7 @@ static void run_start(const subject *s, elsa_embedder *emb, elsa_polisher *floor
         po.stall_window = 10;
         if (elsa_polish(ctx, floor_fit, s->L, X, &po, NULL))
             die(ctx, "floor");
-        double *b = malloc(sizeof(double) * t->E), *theta = malloc(sizeof(double) * 3 * t->F);
+        double *b = xmalloc(sizeof(double) * t->E), *theta = xmalloc(sizeof(double) * 3 * t->F);
         elsa_mesh_bending_angles(t, X, b);
         elsa_mesh_corner_angles(t, s->L, theta);
         o->energy = elsa_closure_energy(t, theta, b, NULL);
@@ -260,7 +262,7 @@ static void bench_subject(const subject *s, int seeds, double lbfgs_s)
     if (elsa_embedder_alloc(ctx, s->t, &go, &gn) || elsa_embedder_alloc(ctx, s->t, &lo, &lb) ||
         elsa_polisher_alloc(ctx, s->t, &floor_fit) || elsa_reconstructor_alloc(ctx, s->t, &rec))
         die(ctx, s->name);
-    double *beta = malloc(sizeof(double) * s->t->E), *X = malloc(sizeof(double) * 3 * s->t->V);
+    double *beta = xmalloc(sizeof(double) * s->t->E), *X = xmalloc(sizeof(double) * 3 * s->t->V);
     outcome o[MAX_SEEDS];
     for (int a = 0; a < namp; a++) {
         int n = amplitudes[a] == 0 ? 1 : seeds;
