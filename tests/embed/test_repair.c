@@ -109,10 +109,10 @@ static void test_repairs_reach_closure(void **state)
 
 /* Step halving (elsa_dihedral_options.backtracks) on the same hard starts:
  * a rejected Levenberg-Marquardt step is halved before the damping grows.
- * With it the solves take fewer factorizations in all, every accepted
- * halved step lowers the energy (the energy of each start ends at most
- * where the plain solve's stall left it, within a decade), and from the
- * true angles nothing changes. */
+ * With it the solves take fewer factorizations in all, halved steps are
+ * counted (and none without it), each start converges to no more than a
+ * decade above the plain solve's energy, the reported energy is the
+ * returned angles' own, and from the true angles nothing changes. */
 static void test_step_halving(void **state)
 {
     (void)state;
