@@ -183,7 +183,9 @@ static int polish_reference(elsa_context *ctx, elsa_embedder *emb, const double 
 
 /* Up to repair_rounds local repairs of a stalled solve in emb->beta (closure
  * energy r->closure_energy): each from the reconstruction of the current
- * angles, solved again, kept when the energy falls tenfold. */
+ * angles, solved again, kept when the energy falls tenfold; one not kept is
+ * followed by one round on a wider patch, and the repairs end at the second
+ * in a row not kept. */
 static int repair_rounds(elsa_context *ctx, elsa_embedder *emb, const double *L, double t_solve,
                          elsa_embed_result *r)
 {
@@ -192,15 +194,23 @@ static int repair_rounds(elsa_context *ctx, elsa_embedder *emb, const double *L,
     r->closure_energy_unrepaired = r->closure_energy;
     if (!emb->trial && !(emb->trial = elsa_malloc(ctx, (size_t)t->E, sizeof(double))))
         return ELSA_ENOMEM;
-    int rc = ELSA_OK;
+    int rc = ELSA_OK, widened = 0;
     for (int k = 0; k < emb->opts.repair_rounds && !rc; k++) {
         if (r->closure_energy <= emb->opts.dihedral.energy_tol)
             break;
+        /* a repair not kept is tried once more on a wider patch (2 rings + 1
+         * around the vertices above a hundredth of the fraction): the 16k
+         * re-embed of bench_embed stopped at 9e-17 on the default patch and
+         * went on to 1e-25 on a wider one */
+        elsa_repair_options ro = emb->opts.repair;
+        if (widened) {
+            ro.rings = 2 * ro.rings + 1;
+            ro.hot_fraction *= 0.01;
+        }
         int32_t patch = 0;
         rc = elsa_reconstruct(ctx, emb->recon, L, emb->beta, emb->X, NULL);
         if (!rc)
-            rc = elsa_repair_guess(ctx, t, emb->theta, emb->beta, emb->X, &emb->opts.repair,
-                                   emb->trial, &patch);
+            rc = elsa_repair_guess(ctx, t, emb->theta, emb->beta, emb->X, &ro, emb->trial, &patch);
         elsa_dihedral_report d = {0};
         const double t_round = elsa_now() - t_solve;
         if (!rc && patch > 0)
@@ -212,8 +222,15 @@ static int repair_rounds(elsa_context *ctx, elsa_embedder *emb, const double *L,
             rc = ELSA_OK;
             break;
         }
-        if (rc || patch == 0 || !(d.energy < 0.1 * r->closure_energy))
+        if (rc || patch == 0)
             break;
+        if (!(d.energy < 0.1 * r->closure_energy)) {
+            if (widened)
+                break;
+            widened = 1;
+            continue;
+        }
+        widened = 0;
         memcpy(emb->beta, emb->trial, sizeof(double) * (size_t)t->E);
         /* thresholds first reached by a kept repair, timed from the first solve */
         elsa_dihedral_report *f = &r->dihedral;

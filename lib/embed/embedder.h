@@ -60,7 +60,11 @@ typedef struct elsa_embed_options {
                                        dihedral.energy_tol, up to this many local
                                        repairs (embed/repair.h), each solved
                                        again and kept when it cuts the closure
-                                       energy tenfold (default 0: off -- for
+                                       energy tenfold; a repair not kept is
+                                       tried once more on a wider patch (2
+                                       rings + 1, a hundredth of hot_fraction;
+                                       a round too) before they end (default
+                                       0: off -- for
                                        targets known to be realisable, such as a
                                        mesh's own lengths from a noisy guess; a
                                        least-squares compromise only pays for

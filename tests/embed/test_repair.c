@@ -183,7 +183,7 @@ static void test_compromise_unchanged(void **state)
     double *La = malloc(sizeof(double) * E), *Lc = malloc(sizeof(double) * E);
     double *ba = malloc(sizeof(double) * E), *bc = malloc(sizeof(double) * E);
     double *L = malloc(sizeof(double) * E), *g = malloc(sizeof(double) * E);
-    double *g2 = malloc(sizeof(double) * E);
+    double *g2 = malloc(sizeof(double) * E), *g0 = malloc(sizeof(double) * E);
     double *X1 = malloc(sizeof(double) * 3 * V), *X2 = malloc(sizeof(double) * 3 * V);
     elsa_mesh_edge_lengths(t, a->X, La);
     elsa_mesh_edge_lengths(t, c->X, Lc);
@@ -193,6 +193,7 @@ static void test_compromise_unchanged(void **state)
     const double w[2] = {0.5, 0.5};
     assert_int_equal(elsa_interp_combine(NULL, E, 2, Ls, Bs, w, 0, L, g, NULL), ELSA_OK);
     memcpy(g2, g, sizeof(double) * E);
+    memcpy(g0, g, sizeof(double) * E);
     elsa_embed_options plain = elsa_embed_options_default(), rep = plain;
     plain.polish_mode = rep.polish_mode = ELSA_POLISH_OFF;
     rep.repair_rounds = 2;
@@ -206,6 +207,20 @@ static void test_compromise_unchanged(void **state)
     assert_true(r2.repair_iterations > 0); /* tried */
     assert_memory_equal(X1, X2, sizeof(double) * 3 * V);
     assert_true(r2.closure_energy == r1.closure_energy);
+    /* the second round is the same repair on a wider patch, and after two
+     * in a row not kept the repairs end: one round costs less, a third none */
+    elsa_embed_result r3;
+    for (int rounds = 1; rounds <= 3; rounds += 2) {
+        rep.repair_rounds = rounds;
+        memcpy(g2, g0, sizeof(double) * E);
+        assert_int_equal(elsa_embed(NULL, t, L, g2, a->X, &rep, X2, &r3), ELSA_OK);
+        assert_int_equal(r3.repairs, 0);
+        assert_memory_equal(X1, X2, sizeof(double) * 3 * V);
+        if (rounds == 1)
+            assert_true(r3.repair_iterations > 0 && r3.repair_iterations < r2.repair_iterations);
+        else
+            assert_int_equal(r3.repair_iterations, r2.repair_iterations);
+    }
     free(La);
     free(Lc);
     free(ba);
@@ -213,6 +228,7 @@ static void test_compromise_unchanged(void **state)
     free(L);
     free(g);
     free(g2);
+    free(g0);
     free(X1);
     free(X2);
     elsa_topology_free(&t);
