@@ -287,12 +287,7 @@ static void bench_set(const char *name, const elsa_synth_set *set, int open, dou
         die(ctx, "positions");
     /* The arc bend keeps the midpoint realisable; a smooth non-isometric
      * deformation of the bent pose makes it a real compromise. */
-    for (int32_t i = 0; i < set->V; i++) {
-        double *x = XB + 3 * i, x0 = x[0], y0 = x[1], z0 = x[2];
-        x[0] += 0.08 * sin(1.3 * y0 + 0.7 * z0);
-        x[1] += 0.08 * sin(0.9 * x0 + 1.1 * z0);
-        x[2] += 0.08 * sin(1.2 * x0 + 0.5 * y0);
-    }
+    elsa_synth_bend_deform(set->V, XB);
     {
         double *LA = malloc(sizeof(double) * t->E), *LB = malloc(sizeof(double) * t->E);
         elsa_mesh_edge_lengths(t, XA, LA);

@@ -124,12 +124,7 @@ static int subject_synthetic(subject *s, int vertices, int open)
     if (elsa_synth_set_positions(ctx, set, set->n - 1, X))
         die(ctx, "positions");
     /* bench_embed's pose B: bent, then deformed non-isometrically */
-    for (int32_t i = 0; i < set->V; i++) {
-        double *x = X + 3 * i, x0 = x[0], y0 = x[1], z0 = x[2];
-        x[0] += 0.08 * sin(1.3 * y0 + 0.7 * z0);
-        x[1] += 0.08 * sin(0.9 * x0 + 1.1 * z0);
-        x[2] += 0.08 * sin(1.2 * x0 + 0.5 * y0);
-    }
+    elsa_synth_bend_deform(set->V, X);
     char name[48];
     snprintf(name, sizeof name, "bend%d%s", set->V, open ? "-open" : "");
     subject_init(s, name, t, X);

@@ -104,3 +104,13 @@ done:
     elsa_free(T);
     return rc;
 }
+
+void elsa_synth_bend_deform(int32_t V, double *X)
+{
+    for (int32_t i = 0; i < V; i++) {
+        double *x = X + 3 * i, x0 = x[0], y0 = x[1], z0 = x[2];
+        x[0] += 0.08 * sin(1.3 * y0 + 0.7 * z0);
+        x[1] += 0.08 * sin(0.9 * x0 + 1.1 * z0);
+        x[2] += 0.08 * sin(1.2 * x0 + 0.5 * y0);
+    }
+}

@@ -233,6 +233,12 @@ double elsa_synth_arm_bound(const elsa_synth_set *s);
 int elsa_synth_bend(elsa_context *ctx, const elsa_synth_shape_options *opts,
                     elsa_synth_set **out);
 
+/* The embedding benchmarks' smooth non-isometric deformation of a pose, in
+ * place on X (V x 3): x += 0.08 sin(1.3 y + 0.7 z), y += 0.08 sin(0.9 x +
+ * 1.1 z), z += 0.08 sin(1.2 x + 0.5 y), each from the undeformed
+ * coordinates.  On a bent pose it makes a midpoint a real compromise. */
+void elsa_synth_bend_deform(int32_t V, double *X);
+
 /* Torus-barrel: a torus (R = 1, r = 0.4, nu x nv quads, nu ~ 2.5 nv, V = nu nv
  * near opts->vertices) with one diagonal per quad drawn at random (seeded),
  * and the same mesh with z scaled by opts->stretch (a tall barrel).  Names

@@ -33,12 +33,7 @@ static bend bend_alloc(void)
     b.L = malloc(sizeof(double) * E);
     b.beta = malloc(sizeof(double) * E);
     assert_int_equal(elsa_synth_set_positions(NULL, b.set, b.set->n - 1, b.X), ELSA_OK);
-    for (int32_t i = 0; i < V; i++) { /* as analysis/bench_embed.c */
-        double *x = b.X + 3 * i, x0 = x[0], y0 = x[1], z0 = x[2];
-        x[0] += 0.08 * sin(1.3 * y0 + 0.7 * z0);
-        x[1] += 0.08 * sin(0.9 * x0 + 1.1 * z0);
-        x[2] += 0.08 * sin(1.2 * x0 + 0.5 * y0);
-    }
+    elsa_synth_bend_deform(V, b.X);
     elsa_mesh_edge_lengths(b.t, b.X, b.L);
     elsa_mesh_bending_angles(b.t, b.X, b.beta);
     return b;
