@@ -70,7 +70,7 @@ static double blk_residual(const elsa_dihedral_solver *s, const double *theta, c
 
 #define STALL_WINDOW_MAX 64
 
-static const char *stop_names[] = {"energy", "step", "stall", "iterations", "time", "failed"};
+static const char *const stop_names[] = {"energy", "step", "stall", "iterations", "time", "failed"};
 
 const char *elsa_stop_reason_name(int stop)
 {
@@ -481,7 +481,7 @@ static int solve_gauss_newton(elsa_context *ctx, elsa_dihedral_solver *s, const 
              * stall_window accepted steps (a least-squares compromise
              * reached, or a crawl that no longer pays). */
             hist[rep->iterations % STALL_WINDOW_MAX] = E;
-            int w = o->stall_window;
+            int w = o->stall_window < STALL_WINDOW_MAX ? o->stall_window : STALL_WINDOW_MAX - 1;
             if (decrease <= 1e-15 * (E + decrease) ||
                 (w > 0 && rep->iterations >= w &&
                  E > (1 - o->stall_tol) * hist[(rep->iterations - w) % STALL_WINDOW_MAX])) {

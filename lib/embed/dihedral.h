@@ -52,7 +52,7 @@ typedef struct elsa_dihedral_options {
     double step_tol;     /* stop when max |step| <= this, radians (1e-13) */
     double stall_tol;    /* stop when the energy falls by less than this
                             fraction over stall_window accepted steps (0.2) */
-    int stall_window;    /* steps of that window (5; at most 64; 0 = off) */
+    int stall_window;    /* steps of that window (5; more than 63 counts as 63; 0 = off) */
     double max_seconds;  /* wall-clock limit, 0 = none (default 0) */
     int lbfgs_memory;    /* L-BFGS history length (10, as SciPy's default) */
     double initial_damping; /* mu at the start, relative to the largest

@@ -25,7 +25,7 @@ typedef struct elsa_polish_options {
     int max_iterations;  /* accepted steps at most (default 30) */
     double stall_tol;    /* stop when f falls by less than this fraction over
                             stall_window accepted steps (0.1) */
-    int stall_window;    /* 3 (at most 15; 0 = off) */
+    int stall_window;    /* 3 (more than 15 counts as 15; 0 = off) */
     double lambda;       /* proximal weight (default 0) */
     double max_rel_target; /* stop once max_e |l_e - L_e| / L_e is at most this
                               (default 0: never) */

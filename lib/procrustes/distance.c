@@ -32,7 +32,7 @@ int elsa_procrustes_type_parse(const char *name)
 
 const char *elsa_procrustes_type_name(int type)
 {
-    static const char *names[] = {"full", "partial", "riemannian", "size-and-shape", "rms"};
+    static const char *const names[] = {"full", "partial", "riemannian", "size-and-shape", "rms"};
     return type >= 0 && type <= ELSA_PROCRUSTES_RMS ? names[type] : "?";
 }
 

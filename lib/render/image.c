@@ -93,6 +93,7 @@ static int temp_beside(const char *path, char *name, size_t size)
 
 typedef struct png_failure {
     char message[256];
+    int oom; /* the failure was an allocation (ELSA_ENOMEM, not bad input) */
 } png_failure;
 
 static void png_on_error(png_structp png, png_const_charp msg)
@@ -153,7 +154,7 @@ int elsa_render_png_write(elsa_context *ctx, const char *path, const elsa_render
         unlink(tmp);
         return elsa_error(ctx, ELSA_EIO, "%s: %s", path, strerror(e));
     }
-    png_failure f = {{0}};
+    png_failure f = {{0}, 0};
     int bad = png_to_file(fp, img, &f);
     if (!bad && (fflush(fp) != 0 || fsync(fileno(fp)) != 0)) {
         snprintf(f.message, sizeof f.message, "%s", strerror(errno));
@@ -183,18 +184,24 @@ static int png_from_file(elsa_context *ctx, FILE *fp, elsa_render_image **out, p
                                              png_on_warning);
     if (!png) {
         snprintf(f->message, sizeof f->message, "out of memory");
+        f->oom = 1;
         return -1;
     }
     png_infop info = png_create_info_struct(png);
+    /* volatile: what is allocated before a longjmp must be freed after it */
     elsa_render_image *volatile img = NULL;
     uint8_t *volatile row = NULL;
+    png_bytep *volatile pointers = NULL;
     if (!info || setjmp(png_jmpbuf(png))) {
-        if (!info)
+        if (!info) {
             snprintf(f->message, sizeof f->message, "out of memory");
+            f->oom = 1;
+        }
         png_destroy_read_struct(&png, info ? &info : NULL, NULL);
         elsa_render_image *tmp = img;
         elsa_render_image_free(&tmp);
         elsa_free(row);
+        elsa_free(pointers);
         return -1;
     }
     png_init_io(png, fp);
@@ -207,21 +214,27 @@ static int png_from_file(elsa_context *ctx, FILE *fp, elsa_render_image **out, p
     png_read_update_info(png, info);
     png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
     elsa_render_image *im = NULL;
-    if (w > MAX_SIDE || h > MAX_SIDE || elsa_render_image_alloc(ctx, (int32_t)w, (int32_t)h, &im))
-        png_error(png, "image too large or out of memory");
+    if (w > MAX_SIDE || h > MAX_SIDE)
+        png_error(png, "image too large");
+    if (elsa_render_image_alloc(ctx, (int32_t)w, (int32_t)h, &im)) {
+        f->oom = 1;
+        png_error(png, "out of memory");
+    }
     img = im;
     size_t stride = png_get_rowbytes(png, info);
     uint8_t *rows = elsa_malloc(ctx, h, stride);
-    if (!rows)
-        png_error(png, "out of memory");
+    png_bytep *ptrs = elsa_malloc(ctx, h, sizeof *ptrs);
     row = rows;
-    png_bytep *pointers = elsa_malloc(ctx, h, sizeof *pointers);
-    if (!pointers)
+    pointers = ptrs;
+    if (!rows || !ptrs) {
+        f->oom = 1;
         png_error(png, "out of memory");
+    }
     for (png_uint_32 y = 0; y < h; y++)
-        pointers[y] = rows + y * stride;
-    png_read_image(png, pointers);
-    elsa_free(pointers);
+        ptrs[y] = rows + y * stride;
+    png_read_image(png, ptrs);
+    pointers = NULL;
+    elsa_free(ptrs);
     png_read_end(png, NULL);
     for (png_uint_32 y = 0; y < h; y++)
         for (png_uint_32 x = 0; x < w; x++) {
@@ -249,9 +262,11 @@ int elsa_render_png_read(elsa_context *ctx, const char *path, elsa_render_image 
         return elsa_error(ctx, ELSA_EINPUT, "%s: not a PNG file", path);
     }
     rewind(fp);
-    png_failure f = {{0}};
+    png_failure f = {{0}, 0};
     int bad = png_from_file(ctx, fp, out, &f);
     fclose(fp);
+    if (bad && f.oom)
+        return elsa_error(ctx, ELSA_ENOMEM, "%s: %s", path, f.message);
     if (bad)
         return elsa_error(ctx, ELSA_EINPUT, "%s: bad PNG: %s", path, f.message);
     return ELSA_OK;

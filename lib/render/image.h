@@ -55,8 +55,10 @@ ELSA_API int elsa_render_png_write(elsa_context *ctx, const char *path,
                                    const elsa_render_image *img);
 
 /* Reads a PNG (any bit depth or colour type; alpha is composited on white)
- * into a new RGB image.  Errors: ELSA_EIO (cannot open), ELSA_EINPUT (not a
- * PNG or corrupt), ELSA_ENOMEM. */
+ * into a new RGB image *out, freed by the caller with
+ * elsa_render_image_free.  Errors: ELSA_EIO (cannot open), ELSA_EINPUT (not
+ * a PNG, corrupt or truncated, or a side above 16384), ELSA_ENOMEM,
+ * ELSA_EUSAGE (NULL arguments). */
 ELSA_API int elsa_render_png_read(elsa_context *ctx, const char *path, elsa_render_image **out);
 
 #ifdef __cplusplus

@@ -271,7 +271,7 @@ static void gp_label(FILE *f, const char *axis, const char *text)
     fputc('\n', f);
 }
 
-static const char *viridis_palette =
+static const char *const viridis_palette =
     "set palette defined (0 '#440154', 1 '#472D7B', 2 '#3B528B', 3 '#2C728E', 4 '#21918C', "
     "5 '#28AE80', 6 '#5DC863', 7 '#AADC32', 8 '#FDE725')\n";
 
@@ -368,7 +368,7 @@ static int resolve(elsa_context *ctx, plot_kind kind, const char *csv, const tab
 static void write_script(FILE *f, plot_kind kind, const table *t, const plot_spec *sp,
                          const elsa_plot_options *o, const char *data, const char *out)
 {
-    static const char *names[] = {"scatter", "lines", "bars", "heatmap"};
+    static const char *const names[] = {"scatter", "lines", "bars", "heatmap"};
     gp_preamble(f, names[kind], data, out, o);
     const char *const *hdr = (const char *const *)t->rows[0];
     if (kind == PLOT_HEATMAP) {

@@ -234,6 +234,54 @@ static void test_unrealisable_midpoint(void **s)
     fixture_free(&f);
 }
 
+/* A stall window longer than the solver's history counts as the longest it
+ * keeps (63 steps): once a longer one read stale entries, or never stopped. */
+static void test_stall_window_clamped(void **s)
+{
+    (void)s;
+    fixture f = fixture_of(ellipsoid(2, 0.0));
+    elsa_mesh *g = ellipsoid(2, 0.08);
+    double *Lg = malloc(sizeof(double) * f.t->E), *bg = malloc(sizeof(double) * f.t->E);
+    elsa_mesh_edge_lengths(f.t, g->X, Lg);
+    elsa_mesh_bending_angles(f.t, g->X, bg);
+    double *Lm = malloc(sizeof(double) * f.t->E), *bm = malloc(sizeof(double) * f.t->E);
+    const double *L[2] = {f.L, Lg}, *B[2] = {f.beta, bg};
+    double w[2] = {0.5, 0.5};
+    assert_int_equal(elsa_interp_combine(NULL, f.t->E, 2, L, B, w, 0, Lm, bm, NULL), ELSA_OK);
+    double *theta = malloc(sizeof(double) * 3 * f.t->F), *b = malloc(sizeof(double) * f.t->E);
+    elsa_mesh_corner_angles(f.t, Lm, theta);
+    elsa_dihedral_report rep[3];
+    const int windows[3] = {63, 64, 1000};
+    for (int k = 0; k < 3; k++) {
+        elsa_dihedral_options o = elsa_dihedral_options_default();
+        o.stall_window = windows[k];
+        o.stall_tol = 1e-3;
+        o.max_iterations = 400;
+        elsa_dihedral_solver *ds = NULL;
+        assert_int_equal(elsa_dihedral_solver_alloc(NULL, f.t, &o, &ds), ELSA_OK);
+        memcpy(b, bm, sizeof(double) * f.t->E);
+        assert_int_equal(elsa_dihedral_solve(NULL, ds, Lm, theta, b, &rep[k]), ELSA_OK);
+        elsa_dihedral_solver_free(&ds);
+    }
+    print_message("stall window 63: %d steps, energy %.3g, stop %s\n", rep[0].iterations,
+                  rep[0].energy, elsa_stop_reason_name(rep[0].stop));
+    assert_int_equal(rep[0].stop, ELSA_STOP_STALL); /* a compromise: the window decides */
+    assert_true(rep[0].iterations > 63);
+    for (int k = 1; k < 3; k++) {
+        assert_int_equal(rep[k].stop, rep[0].stop);
+        assert_int_equal(rep[k].iterations, rep[0].iterations);
+        assert_true(rep[k].energy == rep[0].energy);
+    }
+    free(theta);
+    free(b);
+    free(Lg);
+    free(bg);
+    free(Lm);
+    free(bm);
+    elsa_mesh_free(&g);
+    fixture_free(&f);
+}
+
 /* The polish stops once max_rel reaches max_rel_target: fewer steps than
  * without, at a fit within the target. */
 static void test_polish_target(void **s)
@@ -433,6 +481,7 @@ int main(void)
         cmocka_unit_test(test_open_mesh),
         cmocka_unit_test(test_reusable_embedder),
         cmocka_unit_test(test_unrealisable_midpoint),
+        cmocka_unit_test(test_stall_window_clamped),
         cmocka_unit_test(test_polish_target),
         cmocka_unit_test(test_retry_from_reference),
         cmocka_unit_test(test_refusals),

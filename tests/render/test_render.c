@@ -425,6 +425,31 @@ static void test_errors(void **state)
     assert_int_equal(elsa_render_png_read(ctx, path, &img), ELSA_EINPUT);
     snprintf(path, sizeof path, "%s/missing.png", dir);
     assert_int_equal(elsa_render_png_read(ctx, path, &img), ELSA_EIO);
+    /* a PNG cut short inside its image data: refused, nothing leaked (the
+     * row pointers were once lost on libpng's longjmp; ASan checks) */
+    assert_int_equal(elsa_render_image_alloc(ctx, 200, 150, &img), 0);
+    uint32_t noise = 2463534242u;
+    for (size_t i = 0; i < (size_t)200 * 150 * 3; i++) { /* xorshift: incompressible */
+        noise ^= noise << 13, noise ^= noise >> 17, noise ^= noise << 5;
+        img->rgb[i] = (uint8_t)noise;
+    }
+    snprintf(path, sizeof path, "%s/whole.png", dir);
+    assert_int_equal(elsa_render_png_write(ctx, path, img), 0);
+    elsa_render_image_free(&img);
+    FILE *fp = fopen(path, "rb");
+    assert_non_null(fp);
+    static unsigned char buf[1 << 17];
+    size_t got = fread(buf, 1, sizeof buf, fp);
+    fclose(fp);
+    assert_true(got > 4000);
+    snprintf(path, sizeof path, "%s/cut.png", dir);
+    fp = fopen(path, "wb");
+    assert_non_null(fp);
+    assert_int_equal(fwrite(buf, 1, got / 2, fp), got / 2);
+    fclose(fp);
+    assert_int_equal(elsa_render_png_read(ctx, path, &img), ELSA_EINPUT);
+    assert_null(img);
+    assert_non_null(strstr(elsa_context_message(ctx), "cut.png: bad PNG"));
     tu_rmdir_all(dir);
     elsa_context_free(&ctx);
 }
