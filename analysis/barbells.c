@@ -16,6 +16,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "usage.h"
 #include "elsa.h"
 #include "synth.h"
 
@@ -40,8 +41,16 @@ static double edge_distance(int32_t E, const double *L1, const double *L2)
     return sqrt(d);
 }
 
+static const char usage[] =
+    "usage: barbells [OUTDIR (.)]\n"
+    "The paper's Fig. 7 experiment: four barbells of one connectivity; rigid-\n"
+    "alignment RMS, full Procrustes and scale-normalised edge-length distances\n"
+    "for every pair, and the two ratios. Writes barbells.csv and barbells.md.\n";
+
 int main(int argc, char **argv)
 {
+    if (analysis_help(argc, argv, usage))
+        return 0;
     const char *out = argc > 1 ? argv[1] : ".";
     elsa_context *ctx = elsa_context_alloc();
     elsa_synth_shape_options so = elsa_synth_shape_options_default();

@@ -21,6 +21,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "usage.h"
 #include "elsa.h"
 
 static uint64_t rng = 0x2385;
@@ -262,10 +263,23 @@ static void compare_with_r(const char *label, int n, int32_t k, const double *X)
     free(mean);
 }
 
+static const char usage[] =
+    "usage: bench_gpa [N_FACES (600)]\n"
+    "GPA at mesh scale: N_FACES shapes of 11,248 landmarks from the ICT face model\n"
+    "(a synthetic stand-in without ../shared/data): time and peak memory; then R's\n"
+    "procGPA against elsa on the hand gestures (skipped without Rscript + shapes).\n"
+    "ELSA_DATA: the data folder.\n";
+
 int main(int argc, char **argv)
 {
+    if (analysis_help(argc, argv, usage))
+        return 0;
     setvbuf(stdout, NULL, _IOLBF, 0);
     int n_faces = argc > 1 ? atoi(argv[1]) : 600;
+    if (argc > 2 || n_faces < 1) {
+        fputs(usage, stderr);
+        return 1;
+    }
     /* 1. mesh scale */
     int n_base = 0, real = 0;
     int32_t k = 0;

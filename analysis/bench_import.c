@@ -14,7 +14,7 @@
  * and the store's cost on top of parsing: import / parse - 1, wall and CPU.
  * Target: under 25%.
  *
- * usage: bench_import [count=600] [obj|ply] [repeat=3] [deflate=1]
+ * usage: bench_import [count=600] [obj|ply] [repeat=3] [deflate=0]
  * (ELSA_DATA: data folder)
  */
 #include <dirent.h>
@@ -27,6 +27,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "usage.h"
 #include "elsa.h"
 
 static double wall(void)
@@ -100,8 +101,17 @@ static elsa_mesh **load_basis(elsa_context *ctx, int *n_basis)
     return b;
 }
 
+static const char usage[] =
+    "usage: bench_import [COUNT (600)] [obj|ply] [REPEAT (3)] [DEFLATE (0)]\n"
+    "Writes COUNT meshes of 11,248 vertices (ICT faces, or a synthetic grid\n"
+    "without the data), then times parsing them alone against `elsa import` of\n"
+    "the same files, best of REPEAT: meshes/s, MB/s and the store's cost on top\n"
+    "of parsing (target under 25%). DEFLATE: the store's compression level.\n";
+
 int main(int argc, char **argv)
 {
+    if (analysis_help(argc, argv, usage))
+        return 0;
     int count = argc > 1 ? atoi(argv[1]) : 600;
     const char *fmt = argc > 2 ? argv[2] : "obj";
     int repeat = argc > 3 ? atoi(argv[3]) : 3;
@@ -109,7 +119,7 @@ int main(int argc, char **argv)
     if (argc > 4)
         so.deflate = atoi(argv[4]);
     if (count < 1 || repeat < 1 || (strcmp(fmt, "obj") && strcmp(fmt, "ply"))) {
-        fprintf(stderr, "usage: bench_import [count] [obj|ply] [repeat]\n");
+        fputs(usage, stderr);
         return 1;
     }
     elsa_context *ctx = elsa_context_alloc();

@@ -29,6 +29,7 @@
 #include <sys/stat.h>
 #include <time.h>
 
+#include "usage.h"
 #include "elsa.h"
 #include "synth.h"
 
@@ -344,8 +345,19 @@ static void split_pair(const char *text, char *a, char *b, size_t size)
     snprintf(b, size, "%s", comma + 1);
 }
 
+static const char usage[] =
+    "usage: bench_interp [--frames N (100)] [--key K (20)] [--csv PATH] [--sets LIST]\n"
+    "         [--floor-every M (5)] [--floor-iterations I (300)] [--horse A,B] [--hand A,B]\n"
+    "Sequences of N frames between two poses (sets horse, hand, arm, bend10k):\n"
+    "every frame embedded, key frames every K with reconstruction in between,\n"
+    "vertex interpolation, and every M frames the floor; max_rel, rms_rel, closure,\n"
+    "volume, flips and time per frame (CSV) and a summary. Real sets are skipped\n"
+    "when ELSA_DATA (or ../shared/data) lacks them.\n";
+
 int main(int argc, char **argv)
 {
+    if (analysis_help(argc, argv, usage))
+        return 0;
     static const struct option longopts[] = {
         {"frames", required_argument, NULL, 'n'}, {"key", required_argument, NULL, 'k'},
         {"csv", required_argument, NULL, 'c'},    {"sets", required_argument, NULL, 's'},
@@ -368,7 +380,7 @@ int main(int argc, char **argv)
         case 'i': bo.floor_iterations = atoi(optarg); break;
         case 'H': split_pair(optarg, horse_a, horse_b, sizeof horse_a); break;
         case 'G': split_pair(optarg, hand_a, hand_b, sizeof hand_a); break;
-        default: fprintf(stderr, "usage: see the comment at the top of bench_interp.c\n");
+        default: fputs(usage, stderr);
                  return 1;
         }
     }

@@ -26,6 +26,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "usage.h"
 #include "synth.h"
 
 static double peak_mib(void)
@@ -240,15 +241,25 @@ static int run_case(const char *kind, int rows, int modes, int vertices)
     return 0;
 }
 
+static const char usage[] =
+    "usage: bench_pca [ict|faces|both] [ROWS (600)] [MODES (10)] [VERTICES]\n"
+    "PCA of ROWS rows through the store against bare in-memory dsyrk + dsyevr on\n"
+    "the same matrix, in one run: times, GFLOP/s, their ratio (target within\n"
+    "1.5x) and the peak memory. ict: ICT faces (synthetic without the data);\n"
+    "faces: synthetic faces of 58k vertices. ELSA_DATA: the data folder.\n";
+
 int main(int argc, char **argv)
 {
+    if (analysis_help(argc, argv, usage))
+        return 0;
     const char *which = argc > 1 ? argv[1] : "both";
     int rows = argc > 2 ? atoi(argv[2]) : 600;
     int modes = argc > 3 ? atoi(argv[3]) : 10;
     int vertices = argc > 4 ? atoi(argv[4]) : 0;
-    if (rows < 3 || modes < 1 || modes > rows - 1) {
-        fprintf(stderr, "usage: bench_pca [ict|faces|both] [rows >= 3] [modes < rows] "
-                        "[vertices]\n");
+    if (rows < 3 || modes < 1 || modes > rows - 1 ||
+        (strcmp(which, "ict") && strcmp(which, "faces") && strcmp(which, "both"))) {
+        fputs(usage, stderr);
+        fputs("(ROWS >= 3, 1 <= MODES < ROWS)\n", stderr);
         return 1;
     }
     int rc = 0;

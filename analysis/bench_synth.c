@@ -9,6 +9,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "usage.h"
 #include "synth.h"
 
 static double now(void)
@@ -29,8 +30,17 @@ static void rm_files(const elsa_synth_set *s, const char *dir, const char *ext)
         unlink(path);
 }
 
+static const char usage[] =
+    "usage: bench_synth [SUBJECTS (200)] [VERTICES (10000)] [FORMATS (ply,obj,off)]\n"
+    "Generates SUBJECTS x 3 synthetic faces of about VERTICES vertices (elsa synth\n"
+    "faces) into a temporary folder in each format; prints the time to generate\n"
+    "the positions, to write them, meshes/s and the total (target: 600 faces of\n"
+    "10k vertices in under 30 s).\n";
+
 int main(int argc, char **argv)
 {
+    if (analysis_help(argc, argv, usage))
+        return 0;
     int subjects = argc > 1 ? atoi(argv[1]) : 200, vertices = argc > 2 ? atoi(argv[2]) : 10000;
     const char *formats = argc > 3 ? argv[3] : "ply,obj,off";
     elsa_context *ctx = elsa_context_alloc();

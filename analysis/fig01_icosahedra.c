@@ -20,10 +20,15 @@
 #include "figutil.h"
 #include "synth.h"
 
+static const char about[] =
+    "The paper's Fig. 1: the regular icosahedron and the same with one vertex\n"
+    "pushed in share their edge lengths; each is embedded back from its own\n"
+    "bending angles. Writes fig01_icosahedra.png/.csv and fig01_summary.md.\n";
+
 int main(int argc, char **argv)
 {
     fig f;
-    int code = fig_init(&f, "fig01_icosahedra", argc, argv);
+    int code = fig_init(&f, "fig01_icosahedra", about, argc, argv);
     if (code)
         return code;
     elsa_synth_set *set = NULL;

@@ -76,10 +76,15 @@ static void rel_error(const elsa_topology *t, const double *X, const double *L, 
         rel[e] = fabs(l[e] - L[e]) / L[e];
 }
 
+static const char about[] =
+    "The paper's Fig. 3: a synthetic arm bent by linear blend skinning and by a\n"
+    "length-preserving arc bend, and in-betweens by edge lengths against vertex\n"
+    "positions. Writes fig03_*.png, fig03_path.csv and fig03_summary.md.\n";
+
 int main(int argc, char **argv)
 {
     fig f;
-    int code = fig_init(&f, "fig03_arm", argc, argv);
+    int code = fig_init(&f, "fig03_arm", about, argc, argv);
     if (code)
         return code;
     elsa_synth_shape_options so = elsa_synth_shape_options_default();

@@ -29,10 +29,15 @@
 #define FRAMES 12
 #define COLS 6
 
+static const char about[] =
+    "The paper's Fig. 4: bilinear interpolation of four hand poses along a circle\n"
+    "(FIG_HANDS=a,b,c,d picks them; synthetic bends without the data). Writes\n"
+    "fig04_bilinear.png, its CSV and fig04_summary.md.\n";
+
 int main(int argc, char **argv)
 {
     fig f;
-    int code = fig_init(&f, "fig04_bilinear", argc, argv);
+    int code = fig_init(&f, "fig04_bilinear", about, argc, argv);
     if (code)
         return code;
     const char *pick[K] = {"6", "2", "13", "3"};

@@ -28,10 +28,15 @@
 #define FRAMES 9
 #define COLS 3
 
+static const char about[] =
+    "The paper's Fig. 5: barycentric interpolation of three poses (horse, else\n"
+    "hands, else synthetic) along a closed spline (FIG_WARM=predict: warm starts).\n"
+    "Writes fig05_barycentric.png, fig05_weights.png, fig05_frames.csv, summary.\n";
+
 int main(int argc, char **argv)
 {
     fig f;
-    int code = fig_init(&f, "fig05_barycentric", argc, argv);
+    int code = fig_init(&f, "fig05_barycentric", about, argc, argv);
     if (code)
         return code;
     const char *horse[K] = {"horse-poses/horse-01.obj", "horse-poses/horse-08.obj",

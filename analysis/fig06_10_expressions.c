@@ -306,10 +306,15 @@ static int run_faces(fig *fp, elsa_synth_set *set, const char *tag, const char *
     return 0;
 }
 
+static const char about[] =
+    "The paper's Figs. 6 and 10: mean neutral face and mean expression changes\n"
+    "in edge-length space, embedded (ICT faces when ../shared/data has them, and\n"
+    "synthetic faces). Writes fig06_10_*.png/.csv and fig06_10_summary.md.\n";
+
 int main(int argc, char **argv)
 {
     fig f;
-    int code = fig_init(&f, "fig06_10_expressions", argc, argv);
+    int code = fig_init(&f, "fig06_10_expressions", about, argc, argv);
     if (code)
         return code;
     FILE *md = fig_open(&f, "fig06_10_summary.md");

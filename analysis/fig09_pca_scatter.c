@@ -28,10 +28,15 @@
 #define SUBJECTS 20
 #define SHOWN_MODES 10
 
+static const char about[] =
+    "The paper's Fig. 9: PCA of faces with expressions in edge-length space;\n"
+    "scatter plots of the scores by expression and the explained variance.\n"
+    "Writes fig09_*.csv, fig09_*.png and fig09_summary.md.\n";
+
 int main(int argc, char **argv)
 {
     fig f;
-    int code = fig_init(&f, "fig09_pca_scatter", argc, argv);
+    int code = fig_init(&f, "fig09_pca_scatter", about, argc, argv);
     if (code)
         return code;
     elsa_synth_set *set = NULL;

@@ -21,6 +21,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "usage.h"
 #include "elsa.h"
 #include "synth.h"
 
@@ -159,8 +160,17 @@ static int synthetic_face(elsa_context *ctx, elsa_mesh **out)
     return rc;
 }
 
+static const char usage[] =
+    "usage: fig11_conformal OUTDIR [STEPS (5)]\n"
+    "The paper's Fig. 11: spot and a synthetic face (holes closed) mapped\n"
+    "conformally to the sphere and morphed through the embedder in STEPS frames.\n"
+    "Writes the frames (OBJ), fig11_frames.csv, fig11_summary.md and a contact\n"
+    "sheet into OUTDIR.\n";
+
 int main(int argc, char **argv)
 {
+    if (analysis_help(argc, argv, usage))
+        return 0;
     if (argc < 2 || argc > 3) {
         fprintf(stderr, "usage: fig11_conformal OUTDIR [STEPS]\n");
         return 1;

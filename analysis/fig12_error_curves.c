@@ -221,10 +221,16 @@ static int run_files(fig *f, const char *name, const char *a, const char *b, int
     return rc;
 }
 
+static const char about[] =
+    "The paper's Fig. 12: max_rel and rms_rel along a 100-frame sequence for\n"
+    "every frame embedded, key frames every 20, vertex interpolation and the\n"
+    "floor (hand and horse, else the synthetic arm; FIG_SETS=hand skips the\n"
+    "horse, ~15 min). Writes fig12_*.csv, fig12_*.png and fig12_summary.md.\n";
+
 int main(int argc, char **argv)
 {
     fig f;
-    int code = fig_init(&f, "fig12_error_curves", argc, argv);
+    int code = fig_init(&f, "fig12_error_curves", about, argc, argv);
     if (code)
         return code;
     static set_result res[3];

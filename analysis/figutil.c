@@ -11,13 +11,18 @@
 #define FIG_DATA_DIR "../shared/data"
 #endif
 
-int fig_init(fig *f, const char *prog, int argc, char **argv)
+int fig_init(fig *f, const char *prog, const char *about, int argc, char **argv)
 {
     memset(f, 0, sizeof *f);
     f->prog = prog;
     setvbuf(stdout, NULL, _IOLBF, 0); /* progress lines as they come, also into a log */
-    if (argc != 2 || !argv[1][0] || !strcmp(argv[1], "--help")) {
-        fprintf(stderr, "usage: %s OUTDIR\n", prog);
+    for (int i = 1; i < argc; i++)
+        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+            printf("usage: %s OUTDIR\n%s", prog, about);
+            exit(0);
+        }
+    if (argc != 2 || !argv[1][0] || argv[1][0] == '-') {
+        fprintf(stderr, "usage: %s OUTDIR  (--help: what it does)\n", prog);
         return 1;
     }
     f->dir = argv[1];

@@ -26,8 +26,9 @@ typedef struct fig {
 } fig;
 
 /* Parses `prog OUTDIR`, creates OUTDIR, allocates the context.  Returns 0,
- * or the exit status (1 usage, 4 I/O) after printing why. */
-int fig_init(fig *f, const char *prog, int argc, char **argv);
+ * or the exit status (1 usage, 4 I/O) after printing why.  -h or --help
+ * prints the usage and about (what the program does) and exits 0. */
+int fig_init(fig *f, const char *prog, const char *about, int argc, char **argv);
 
 /* Frees the context; returns code. */
 int fig_done(fig *f, int code);

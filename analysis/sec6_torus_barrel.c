@@ -32,10 +32,15 @@
 #define FRAMES 5
 #define SHOWN 5
 
+static const char about[] =
+    "The paper's section 6 failure case: a torus stretched 4x along z;\n"
+    "interpolating lengths is not realisable in between, squared lengths are.\n"
+    "Writes sec6_torus_barrel.png/.csv and sec6_summary.md.\n";
+
 int main(int argc, char **argv)
 {
     fig f;
-    int code = fig_init(&f, "sec6_torus_barrel", argc, argv);
+    int code = fig_init(&f, "sec6_torus_barrel", about, argc, argv);
     if (code)
         return code;
     elsa_synth_shape_options so = elsa_synth_shape_options_default();

@@ -158,10 +158,15 @@ static void paper(row *r, const char *name, double V, double minutes, double clo
     r->paper_closure = closure;
 }
 
+static const char about[] =
+    "The paper's Table 1: embedding time and closure energy of two-pose\n"
+    "midpoints at the paper's mesh sizes (synthetic, and the real hand and horse\n"
+    "when ../shared/data has them). Writes table1_sizes.csv and table1_summary.md.\n";
+
 int main(int argc, char **argv)
 {
     fig f;
-    int code = fig_init(&f, "table1_sizes", argc, argv);
+    int code = fig_init(&f, "table1_sizes", about, argc, argv);
     if (code)
         return code;
     static row rows[MAX_ROWS];

@@ -55,3 +55,11 @@ elsa_dep = declare_dependency(link_with : elsa_lib.get_static_lib(),
   include_directories : elsa_inc,
   dependencies : elsa_deps,
   compile_args : lbfgs_dep.found() ? ['-DELSA_HAVE_LBFGS=1'] : [])
+
+# elsa.pc: Cflags point into include/elsa, where the headers' own includes
+# ("core/context.h") resolve, so both <elsa.h> and <elsa/elsa.h> work.
+pkgconfig = import('pkgconfig')
+pkgconfig.generate(elsa_lib,
+  name : 'elsa',
+  description : 'Edge-Length Shape Analysis: statistics of triangle meshes in edge-length space',
+  subdirs : ['elsa', '.'])
