@@ -266,7 +266,7 @@ static int targets(elsa_context *ctx, const embed_args *a, char **files, int nm,
             rc = elsa_interp_combine(ctx, (*t)->E, nm, (const double *const *)Lk,
                                      (const double *const *)bk, w, a->squared, *L, *beta, NULL);
             if (rc == ELSA_EUSAGE)
-                rc = elsa_error(ctx, ELSA_EUSAGE, "--weights: %s", elsa_context_message(ctx));
+                rc = elsa_error_prefix(ctx, "--weights: ");
         }
     }
     if (!rc && a->angles) {

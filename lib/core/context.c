@@ -37,10 +37,13 @@ int elsa_error(elsa_context *ctx, int status, const char *fmt, ...)
     if (!ctx)
         return status;
     ctx->status = status;
+    /* through a copy: an argument may be the context's own message */
+    char text[ELSA_MESSAGE_SIZE];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(ctx->message, sizeof ctx->message, fmt, ap);
+    vsnprintf(text, sizeof text, fmt, ap);
     va_end(ap);
+    memcpy(ctx->message, text, sizeof text);
     return status;
 }
 

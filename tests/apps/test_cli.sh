@@ -127,7 +127,7 @@ expect 2 "connectivity mismatch" "$ELSA" embed "$B" "$T/ico/regular.obj" -o "$T/
 has "$T/err" "regular.obj" "mismatching file named"
 expect 4 "missing lengths file" "$ELSA" embed --lengths "$T/none.txt" "$C" -o "$T/bad.obj"
 expect 1 "weights do not sum to 1" "$ELSA" embed "$B" "$C" --weights 0.5,0.6 -o "$T/bad.obj"
-has "$T/err" "sum to" "weight sum reported"
+has "$T/err" "elsa embed: --weights: combine: weights sum to 1.1, not 1" "weight sum reported, once"
 expect 1 "weights count" "$ELSA" embed "$B" "$C" --weights 1 -o "$T/bad.obj"
 expect 1 "no output" "$ELSA" embed "$B" "$C"
 expect 1 "unknown output format" "$ELSA" embed "$B" "$C" -o "$T/x.xyz"

@@ -15,6 +15,10 @@ static void test_error_sets_message_and_status(void **state)
     assert_string_equal(elsa_context_message(ctx), "face 17: bad");
     assert_int_equal(elsa_error_prefix(ctx, "%s: ", "x.off"), ELSA_EINPUT);
     assert_string_equal(elsa_context_message(ctx), "x.off: face 17: bad");
+    /* the context's own message as an argument (it once came out garbled) */
+    assert_int_equal(elsa_error(ctx, ELSA_EUSAGE, "--weights: %s", elsa_context_message(ctx)),
+                     ELSA_EUSAGE);
+    assert_string_equal(elsa_context_message(ctx), "--weights: x.off: face 17: bad");
     elsa_context_clear(ctx);
     assert_int_equal(elsa_context_status(ctx), ELSA_OK);
     assert_string_equal(elsa_context_message(ctx), "");
