@@ -379,6 +379,11 @@ int elsa_cmd_mean(int argc, char **argv)
         code = cli_fail(cmd, ctx);
         goto done;
     }
+    char row_name[ELSA_STORE_STRING_MAX] = ""; /* of the nearest row, for the report */
+    if (elsa_store_row_name(ctx, s, m->nearest_row, row_name, sizeof row_name)) {
+        code = cli_fail(cmd, ctx);
+        goto done;
+    }
     const elsa_topology *t = elsa_store_topology(s);
     if (a.output) {
         beta = malloc(sizeof(double) * (size_t)t->E);
@@ -412,8 +417,10 @@ int elsa_cmd_mean(int argc, char **argv)
         cli_json_string(stdout, sel->where);
         printf(", \"rows\": %lld, \"E\": %d, \"result\": ", (long long)m->n, m->E);
         cli_json_string(stdout, a.no_store ? "" : name);
-        printf(", \"nearest_row\": %lld, \"nearest_distance\": %.9g, \"seconds\": %.4f",
-               (long long)m->nearest_row, m->nearest_distance, m->seconds);
+        printf(", \"nearest_row\": %lld, \"nearest_name\": ", (long long)m->nearest_row);
+        cli_json_string(stdout, row_name);
+        printf(", \"nearest_distance\": %.9g, \"seconds\": %.4f", m->nearest_distance,
+               m->seconds);
         if (a.output) {
             printf(", \"output\": ");
             cli_json_string(stdout, a.output);
@@ -427,8 +434,8 @@ int elsa_cmd_mean(int argc, char **argv)
                m->seconds);
         if (!a.no_store)
             printf("  stored: /results/%s (lengths, bending, rows)\n", name);
-        printf("  nearest row: %lld at distance %.6g\n", (long long)m->nearest_row,
-               m->nearest_distance);
+        printf("  nearest row: %s (row %lld) at distance %.6g\n", row_name,
+               (long long)m->nearest_row, m->nearest_distance);
         if (a.output && (r.converged || !a.strict))
             printf("  written: %s\n", a.output);
         if (a.output)
@@ -529,6 +536,8 @@ int elsa_cmd_pca(int argc, char **argv)
         if (c == 'o')
             return cli_usage_error(cmd, "pca writes into the store; use 'elsa project' or "
                                    "'elsa export' for files");
+        if (c == 'x')
+            return cli_usage_error(cmd, "--strict: pca embeds no mesh");
         int code = parse_common(cmd, c, &a);
         if (code)
             return code;
@@ -640,6 +649,7 @@ static const char *dist_help =
     "                         neighbour,distance (to stdout unless --nearest-output)\n"
     "      --nearest-output FILE  where to write it\n"
     "      --store            also store the matrix as /results/dist[-WHERE]/distances\n"
+    "      --name NAME        with --store: the result name (dist[-scaled][-WHERE])\n"
     "      --json             a summary as JSON on stdout\n"
     "  -q, --quiet            no summary\n"
     "  -h, --help             this text\n\n"
@@ -716,6 +726,10 @@ int elsa_cmd_dist(int argc, char **argv)
             store = 1;
             continue;
         }
+        if (c == 'x')
+            return cli_usage_error(cmd, "--strict: dist embeds no mesh");
+        if (c == 'n')
+            return cli_usage_error(cmd, "--no-store: dist stores nothing unless --store");
         int code = parse_common(cmd, c, &a);
         if (code)
             return code;

@@ -56,6 +56,7 @@ typedef struct elsa_conformal_options {
                             centre */
 } elsa_conformal_options;
 
+/* The documented defaults. */
 ELSA_API elsa_conformal_options elsa_conformal_options_default(void);
 
 typedef struct elsa_conformal_report {
@@ -81,10 +82,12 @@ typedef struct elsa_conformal_report {
  * Newton's method with CHOLMOD (pattern of the free vertices' adjacency,
  * analysed once) and an Armijo backtracking line search on the energy.
  * Returns ELSA_OK when converged; ELSA_ENUMERIC when the iteration stops
- * without reaching defect_tol (u holds the last iterate, report filled);
- * ELSA_EINPUT for lengths that are not positive and finite, or a
- * disconnected mesh without fixed vertices, or inconsistent Theta;
- * ELSA_EUSAGE for bad options.  A result with degenerate faces is still
+ * without reaching defect_tol, or a factorization or solve fails (u holds
+ * the last iterate, report filled); ELSA_EINPUT for lengths that are not
+ * positive and finite, a non-finite u or free Theta entry, a disconnected
+ * mesh without fixed vertices, or inconsistent Theta; ELSA_EUSAGE for a
+ * NULL t, L, Theta or u, or bad options; ELSA_ENOMEM.  A result with
+ * degenerate faces is still
  * ELSA_OK (report->degenerate_faces says so): the paper's extended energy
  * has its minimiser there, but no flip-free triangulation realises it. */
 ELSA_API int elsa_conformal_factors(elsa_context *ctx, const elsa_topology *t, const double *L,
@@ -188,7 +191,9 @@ typedef struct elsa_conformal_morph elsa_conformal_morph;
  * matches the sphere's lengths to 1e-12 but is a crumpled isometric sphere,
  * |r - 1| up to 0.25.)
  * One embedder is analysed here (opts may be NULL: defaults) and reused for
- * every frame; t, X0 and u are kept by reference.  Errors as
+ * every frame; t, X0 and u are kept by reference.  *out is freed with
+ * elsa_conformal_morph_free.  Errors: ELSA_EUSAGE (t, X0, u or out NULL),
+ * ELSA_EINPUT (a non-finite u), ELSA_ENOMEM, and those of
  * elsa_embedder_alloc. */
 ELSA_API int elsa_conformal_morph_alloc(elsa_context *ctx, const elsa_topology *t,
                                         const double *X0, const double *u, const double *X1,
@@ -206,7 +211,8 @@ ELSA_API void elsa_conformal_morph_free(elsa_conformal_morph **m);
  * ELSA_EINPUT naming the face and by how much; with ELSA_CONFORMAL_CLAMP the
  * longest side of each offending face is shortened to (1 - 1e-6) times the
  * sum of the other two (repeated until every face holds) and the frame
- * embedded, the change reported in frame.  Other errors as
+ * embedded, the change reported in frame.  ELSA_EUSAGE for m or X NULL,
+ * a non-finite k or an unknown violation mode.  Other errors as
  * elsa_embedder_embed; on error the morph state is unchanged. */
 ELSA_API int elsa_conformal_morph_frame(elsa_context *ctx, elsa_conformal_morph *m, double k,
                                         int violation, double *X, elsa_conformal_frame *frame);
@@ -220,6 +226,7 @@ typedef struct elsa_close_holes_options {
                         radius, along its outward normal (default 0: flat) */
 } elsa_close_holes_options;
 
+/* The documented defaults. */
 ELSA_API elsa_close_holes_options elsa_close_holes_options_default(void);
 
 typedef struct elsa_close_holes_report {
@@ -234,9 +241,11 @@ typedef struct elsa_close_holes_report {
  * interpolated vertices; new faces are oriented consistently with their
  * neighbours.  The first m->V vertices and m->F faces of *out are m's.
  * A closed mesh is copied unchanged (report->loops = 0).  report may be NULL.
+ * *out is freed by the caller with elsa_mesh_free.
  * Errors: ELSA_EINPUT when m is not a consistently oriented manifold
- * (elsa_topology_alloc's message), ELSA_EUSAGE for rings < 0 or a
- * non-finite bulge, ELSA_ENOMEM. */
+ * (elsa_topology_alloc's message) or the closed mesh is not one,
+ * ELSA_EUSAGE for m or out NULL, rings outside 0..1000, a non-finite bulge
+ * or a result too large for int32 counts, ELSA_ENOMEM. */
 ELSA_API int elsa_conformal_close_holes(elsa_context *ctx, const elsa_mesh *m,
                                         const elsa_close_holes_options *opts, elsa_mesh **out,
                                         elsa_close_holes_report *report);

@@ -69,6 +69,7 @@ typedef struct elsa_dihedral_options {
                             grows as after a rejection */
 } elsa_dihedral_options;
 
+/* The documented defaults. */
 ELSA_API elsa_dihedral_options elsa_dihedral_options_default(void);
 
 #define ELSA_DECADES 31
@@ -103,6 +104,7 @@ typedef struct elsa_dihedral_solver elsa_dihedral_solver;
 
 /* Analyses topology t (kept by reference: t must outlive the solver): the
  * variable map, the pattern of J^T J, and CHOLMOD's symbolic factorization.
+ * *out is freed by the caller with elsa_dihedral_solver_free.
  * opts may be NULL (defaults).  Errors: ELSA_EINPUT when t has no interior
  * edge, ELSA_ENOMEM, ELSA_ENUMERIC (CHOLMOD). */
 ELSA_API int elsa_dihedral_solver_alloc(elsa_context *ctx, const elsa_topology *t,
@@ -122,7 +124,9 @@ ELSA_API void elsa_dihedral_solver_set_options(elsa_dihedral_solver *s,
  * (NaN entries on interior edges are read as 0) and the result on return
  * (boundary edges NaN).  report may be NULL.  Returns ELSA_OK whenever a
  * result was produced -- check report->converged -- and ELSA_ENUMERIC only
- * when the solve broke down (then beta holds the best iterate). */
+ * when the solve broke down (then beta holds the best iterate).  Other
+ * errors: ELSA_EUSAGE when L is NULL on a topology with loops, or L-BFGS is
+ * asked of a build without liblbfgs; ELSA_ENOMEM (CHOLMOD, L-BFGS). */
 ELSA_API int elsa_dihedral_solve(elsa_context *ctx, elsa_dihedral_solver *s, const double *L,
                                  const double *theta, double *beta, elsa_dihedral_report *report);
 

@@ -75,6 +75,7 @@ typedef struct elsa_embed_options {
                                        inequalities (default 1) */
 } elsa_embed_options;
 
+/* The documented defaults. */
 ELSA_API elsa_embed_options elsa_embed_options_default(void);
 
 typedef struct elsa_embed_result {
@@ -113,8 +114,9 @@ typedef struct elsa_embed_result {
 
 typedef struct elsa_embedder elsa_embedder;
 
-/* Analyses topology t (kept by reference: it must outlive the embedder).
- * opts may be NULL.  Errors: ELSA_EINPUT (no interior edges), ELSA_ENOMEM,
+/* Analyses topology t (kept by reference: it must outlive the embedder)
+ * into *out, freed by the caller with elsa_embedder_free.  opts may be
+ * NULL.  Errors: ELSA_EINPUT (no interior edges), ELSA_ENOMEM,
  * ELSA_ENUMERIC. */
 ELSA_API int elsa_embedder_alloc(elsa_context *ctx, const elsa_topology *t,
                                  const elsa_embed_options *opts, elsa_embedder **out);
@@ -137,12 +139,15 @@ ELSA_API void elsa_embedder_set_options(elsa_embedder *emb, const elsa_embed_opt
  * Returns ELSA_OK when a mesh was produced (check res->converged and the
  * errors), ELSA_EINPUT for lengths that are not positive and finite or that
  * violate a triangle inequality (message names the edge or face; see
- * check_lengths), ELSA_ENUMERIC when a solve broke down. */
+ * check_lengths), ELSA_ENUMERIC when a solve broke down, ELSA_ENOMEM (the
+ * polisher is analysed at the first polish; repairs), ELSA_EUSAGE when
+ * L-BFGS is asked of a build without liblbfgs. */
 ELSA_API int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L,
                                  double *beta, const double *Xref, double *X,
                                  elsa_embed_result *res);
 
-/* One-shot: analyse t, embed once, free. */
+/* One-shot: analyse t, embed once, free.  Errors: those of
+ * elsa_embedder_alloc and elsa_embedder_embed. */
 ELSA_API int elsa_embed(elsa_context *ctx, const elsa_topology *t, const double *L,
                         double *beta, const double *Xref, const elsa_embed_options *opts,
                         double *X, elsa_embed_result *res);

@@ -31,6 +31,7 @@ typedef struct elsa_polish_options {
                               (default 0: never) */
 } elsa_polish_options;
 
+/* The documented defaults. */
 ELSA_API elsa_polish_options elsa_polish_options_default(void);
 
 typedef struct elsa_polish_report {
@@ -41,7 +42,9 @@ typedef struct elsa_polish_report {
 
 typedef struct elsa_polisher elsa_polisher;
 
-/* Analyses topology t (kept by reference, must outlive p). */
+/* Analyses topology t (kept by reference, must outlive p) into *out, freed
+ * by the caller with elsa_polisher_free.  Errors: ELSA_ENOMEM,
+ * ELSA_ENUMERIC (CHOLMOD's analysis). */
 ELSA_API int elsa_polisher_alloc(elsa_context *ctx, const elsa_topology *t, elsa_polisher **out);
 
 /* Frees *p, sets *p = NULL; NULL-safe. */

@@ -41,8 +41,9 @@ typedef struct elsa_reconstruct_report {
 } elsa_reconstruct_report;
 
 /* Analyses topology t (kept by reference, must outlive r): patterns of both
- * systems; the position Laplacian is factored here once.  Errors:
- * ELSA_ENOMEM, ELSA_ENUMERIC (CHOLMOD). */
+ * systems; the position Laplacian is factored here once.  *out is freed by
+ * the caller with elsa_reconstructor_free.  Errors: ELSA_ENOMEM,
+ * ELSA_ENUMERIC (CHOLMOD). */
 ELSA_API int elsa_reconstructor_alloc(elsa_context *ctx, const elsa_topology *t,
                                       elsa_reconstructor **out);
 

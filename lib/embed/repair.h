@@ -31,6 +31,7 @@ typedef struct elsa_repair_options {
                             (20); the rest of the mesh stays put */
 } elsa_repair_options;
 
+/* The documented defaults. */
 ELSA_API elsa_repair_options elsa_repair_options_default(void);
 
 /* The repaired guess (E) from the stalled angles beta (E) with corner

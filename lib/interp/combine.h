@@ -39,10 +39,12 @@ ELSA_API int elsa_interp_combine(elsa_context *ctx, int32_t E, int K, const doub
 ELSA_API double elsa_interp_unwrap(double a, double ref);
 
 /* The vertex-space counterpart of a combination: Xout = sum_k w_k X_k with
- * every X_k (V x 3; k > 0) first rigidly aligned to X_0 (mesh/rigid.h).  A
- * reference for embedding the combined lengths, and a start for their
- * polish (embed/embedder.h).  Xout: V x 3, may not alias an input.
- * Errors: ELSA_ENOMEM, ELSA_ENUMERIC (alignment). */
+ * every X_k (V x 3; k > 0) first rigidly aligned to X_0 (mesh/rigid.h;
+ * where no rotation can be fitted the alignment is a translation only).
+ * K >= 1 (not checked).  A reference for embedding the combined lengths,
+ * and a start for their polish (embed/embedder.h).  Xout: V x 3, may not
+ * alias an input.  Errors: ELSA_ENOMEM, ELSA_EINPUT (V < 1 with K > 1,
+ * from elsa_rigid_align). */
 ELSA_API int elsa_interp_blend_positions(elsa_context *ctx, int32_t V, int K,
                                          const double *const *X, const double *w, double *Xout);
 

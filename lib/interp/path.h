@@ -39,7 +39,10 @@ typedef struct elsa_interp_path {
     double *w;   /* n x K, row-major */
 } elsa_interp_path;
 
-/* An n x K path with every weight zero (fill w yourself).  n >= 1, K >= 1. */
+/* An n x K path with every weight zero (fill w yourself).  n >= 1, K >= 1.
+ * Every constructor here sets *out to a new path, freed by the caller with
+ * elsa_interp_path_free.  Errors: ELSA_EUSAGE (n or K < 1), ELSA_ENOMEM;
+ * the same for the constructors below, besides their own. */
 ELSA_API int elsa_interp_path_alloc(elsa_context *ctx, int32_t n, int32_t K,
                                     elsa_interp_path **out);
 
@@ -47,7 +50,8 @@ ELSA_API int elsa_interp_path_alloc(elsa_context *ctx, int32_t n, int32_t K,
 ELSA_API void elsa_interp_path_free(elsa_interp_path **p);
 
 /* Linear path between two meshes, t from t0 to t1 in n >= 2 frames (n = 1:
- * the single frame t0).  ELSA_EUSAGE for n < 1 or non-finite t0, t1. */
+ * the single frame t0).  ELSA_EUSAGE for n < 1 or non-finite t0, t1;
+ * ELSA_ENOMEM. */
 ELSA_API int elsa_interp_path_linear(elsa_context *ctx, int32_t n, double t0, double t1,
                                      elsa_interp_path **out);
 
@@ -55,13 +59,14 @@ ELSA_API int elsa_interp_path_linear(elsa_context *ctx, int32_t n, double t0, do
 ELSA_API void elsa_interp_bilinear_weights(double u, double v, double w[4]);
 
 /* Bilinear path on four meshes along the circle of centre (cu, cv) and
- * radius r (>= 0), n >= 1 frames from angle phase (radians) round the loop. */
+ * radius r (>= 0), n >= 1 frames from angle phase (radians) round the loop.
+ * ELSA_EUSAGE for n < 1, r < 0 or a non-finite argument; ELSA_ENOMEM. */
 ELSA_API int elsa_interp_path_bilinear(elsa_context *ctx, int32_t n, double cu, double cv,
                                        double r, double phase, elsa_interp_path **out);
 
 /* Closed Catmull-Rom spline through m >= 3 barycentric points P (m x 3,
  * row-major, each row summing to 1 to 1e-9), n >= 1 frames.  ELSA_EUSAGE
- * naming the point for a bad row, for m < 3 or n < 1. */
+ * naming the point for a bad row, for m < 3 or n < 1; ELSA_ENOMEM. */
 ELSA_API int elsa_interp_path_spline(elsa_context *ctx, int32_t n, int32_t m, const double *P,
                                      elsa_interp_path **out);
 
@@ -73,10 +78,11 @@ ELSA_API void elsa_interp_spline_point(int32_t m, const double *P, double s, dou
  * line that is not numeric is taken as a header; blank lines and lines
  * starting with '#' are skipped; CRLF accepted.  Every row must have K
  * fields, finite numbers, summing to 1 within 1e-6 (then renormalised
- * exactly).  Errors: ELSA_EIO (cannot open: "<path>: cannot open: ..."),
- * ELSA_EINPUT naming the file and line ("w.csv: line 4: 3 weights, expected
- * 2"; "... weights sum to 0.9, not 1"; "... 'x' is not a number"; "no
- * rows"). */
+ * exactly).  Errors: ELSA_EUSAGE (K < 1), ELSA_EIO (cannot open: "<path>:
+ * cannot open: ..."; a read error), ELSA_EINPUT naming the file and line
+ * ("w.csv: line 4: 3 weights, expected 2"; "... weights sum to 0.9, not 1";
+ * "... 'x' is not a number"; a weight not finite; "no rows"; too many rows),
+ * ELSA_ENOMEM. */
 ELSA_API int elsa_interp_path_csv(elsa_context *ctx, const char *path, int32_t K,
                                   elsa_interp_path **out);
 

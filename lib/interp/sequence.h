@@ -1,5 +1,7 @@
-/* elsa interp: sequences of in-between meshes -- K >= 2 input meshes of one
- * connectivity, a path of weights (interp/path.h), one mesh per frame.
+/* elsa interp: sequences of in-between meshes -- K >= 1 input meshes of one
+ * connectivity (usually 2 or more; with K = 1 every frame targets the
+ * input's own lengths), a path of weights (interp/path.h), one mesh per
+ * frame.
  *
  * Frame i's targets are the combination of the inputs' edge lengths with the
  * path's weights w_i (interp/combine.h; squared lengths with opts.squared),
@@ -88,6 +90,7 @@ typedef struct elsa_interp_options {
                                  are close: fewer damped steps) */
 } elsa_interp_options;
 
+/* The documented defaults. */
 ELSA_API elsa_interp_options elsa_interp_options_default(void);
 
 enum elsa_frame_kind {
@@ -170,8 +173,10 @@ ELSA_API int elsa_interp_next(elsa_context *ctx, elsa_interp *s, double *X, doub
 /* Seconds spent in the one-time analysis at elsa_interp_alloc. */
 ELSA_API double elsa_interp_seconds_analysis(const elsa_interp *s);
 
-/* The inputs' lengths (E) and bending angles (E) of input k, and its
- * positions aligned to input 0 (V x 3; input 0 itself as given). */
+/* The inputs' lengths (E) and bending angles (E) of input k (0 <= k < K,
+ * not checked), and its positions aligned to input 0 (V x 3; input 0 itself
+ * as given).  The arrays are owned by s (borrowed: valid until
+ * elsa_interp_free, not to be freed by the caller). */
 ELSA_API const double *elsa_interp_input_lengths(const elsa_interp *s, int32_t k);
 ELSA_API const double *elsa_interp_input_bending(const elsa_interp *s, int32_t k);
 ELSA_API const double *elsa_interp_input_aligned(const elsa_interp *s, int32_t k);

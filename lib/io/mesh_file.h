@@ -101,7 +101,7 @@ ELSA_API elsa_write_options elsa_write_options_default(void);
  * elsa_mesh_check and have faces.  opts may be NULL.  Errors: ELSA_EUSAGE
  * (unknown extension, precision < 1, invalid mesh, no faces, a mesh OpenMesh
  * cannot hold for STL), ELSA_EIO (cannot create, write or rename; e.g. the
- * folder does not exist). */
+ * folder does not exist), ELSA_ENOMEM. */
 ELSA_API int elsa_mesh_write(elsa_context *ctx, const char *path, const elsa_mesh *m,
                              const elsa_write_options *opts);
 

@@ -40,8 +40,10 @@ ELSA_API int elsa_spd_alloc_blocked(elsa_context *ctx, int32_t n, int32_t block,
                                     const int32_t *colptr, const int32_t *rowind,
                                     elsa_spd **out);
 
-/* Fill-reducing orderings.  AUTO: METIS nested dissection from 20,000
- * unknowns (blocks) on, AMD below -- METIS halves a factorization's flops
+/* Fill-reducing orderings.  AUTO: METIS nested dissection when the system
+ * has at least 20,000 scalar unknowns (n, whatever the block size; a blocked
+ * pattern is then ordered on its n / block blocks), AMD below -- METIS
+ * halves a factorization's flops
  * on large mesh graphs; AMD analyses several times faster, which pays for a
  * matrix factored once and solved a few times. */
 typedef enum elsa_spd_ordering {
@@ -50,8 +52,10 @@ typedef enum elsa_spd_ordering {
     ELSA_SPD_ORDER_METIS
 } elsa_spd_ordering;
 
-/* As elsa_spd_alloc_blocked with the given ordering.  Extra error:
- * ELSA_EUSAGE for an unknown ordering. */
+/* As elsa_spd_alloc_blocked with the given ordering.  *out (also of the
+ * two functions above) is freed with elsa_spd_free.  Errors: ELSA_EUSAGE
+ * for an unknown ordering, block < 1 or not dividing n, n < 1 or an
+ * invalid pattern; ELSA_ENOMEM; ELSA_ENUMERIC if CHOLMOD fails. */
 ELSA_API int elsa_spd_alloc_ordered(elsa_context *ctx, int32_t n, int32_t block,
                                     const int32_t *colptr, const int32_t *rowind,
                                     elsa_spd_ordering ordering, elsa_spd **out);
@@ -71,11 +75,13 @@ ELSA_API int64_t elsa_spd_nnz(const elsa_spd *s);
 ELSA_API int64_t elsa_spd_slot(const elsa_spd *s, int32_t row, int32_t col);
 
 /* Numeric factorization of A + shift * I.  Returns ELSA_ENUMERIC when the
- * matrix is not positive definite (the caller may raise the shift). */
+ * matrix is not positive definite (the caller may raise the shift) or
+ * CHOLMOD fails, ELSA_ENOMEM when CHOLMOD runs out of memory. */
 ELSA_API int elsa_spd_factor(elsa_context *ctx, elsa_spd *s, double shift);
 
 /* Solves (A + shift I) X = B for nrhs right-hand sides, B and X n x nrhs
- * column-major (X may equal B).  Requires a successful elsa_spd_factor. */
+ * column-major (X may equal B).  Requires a successful elsa_spd_factor
+ * (ELSA_EUSAGE otherwise).  Errors: ELSA_ENOMEM, ELSA_ENUMERIC (CHOLMOD). */
 ELSA_API int elsa_spd_solve(elsa_context *ctx, elsa_spd *s, int nrhs, const double *B, double *X);
 
 /* Nonzeros in the Cholesky factor and floating-point operations of one
@@ -86,7 +92,7 @@ ELSA_API double elsa_spd_factor_flops(const elsa_spd *s);
 /* Builds an upper pattern from n_pairs (row, col) pairs (any order, either
  * triangle, duplicates allowed; the diagonal is always added): *colptr
  * (n + 1) and *rowind, both from elsa_malloc, to be passed to
- * elsa_spd_alloc and then freed with elsa_free. */
+ * elsa_spd_alloc and then freed with elsa_free.  Errors: ELSA_ENOMEM. */
 ELSA_API int elsa_spd_pattern(elsa_context *ctx, int32_t n, int64_t n_pairs, const int32_t *pairs,
                               int32_t **colptr, int32_t **rowind);
 

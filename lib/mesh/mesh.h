@@ -21,11 +21,13 @@ typedef struct elsa_mesh {
     int32_t *faces;  /* F x 3 vertex ids, owned */
 } elsa_mesh;
 
-/* A mesh with V vertices and F faces, arrays zeroed.  V, F >= 0.
- * On error (*out untouched) returns ELSA_EUSAGE or ELSA_ENOMEM. */
+/* A mesh with V vertices and F faces, arrays zeroed, into *out, freed by
+ * the caller with elsa_mesh_free.  V, F >= 0.  On error (*out untouched)
+ * returns ELSA_EUSAGE (V or F negative) or ELSA_ENOMEM. */
 ELSA_API int elsa_mesh_alloc(elsa_context *ctx, int32_t V, int32_t F, elsa_mesh **out);
 
-/* A deep copy of m. */
+/* A deep copy of m into *out, freed by the caller with elsa_mesh_free.
+ * Errors: ELSA_ENOMEM (*out untouched). */
 ELSA_API int elsa_mesh_copy(elsa_context *ctx, const elsa_mesh *m, elsa_mesh **out);
 
 /* Frees *m and sets *m = NULL; NULL-safe. */

@@ -54,7 +54,8 @@ typedef struct elsa_topology {
  * index out of range, face repeating a vertex, duplicated faces, an edge with
  * more than two faces, two faces traversing an edge the same way
  * (inconsistent orientation), a pinched (non-manifold) vertex, a vertex used
- * by no face, no faces at all.  ELSA_ENOMEM when out of memory. */
+ * by no face, no faces at all.  ELSA_EUSAGE for V < 0, F < 0, F too large
+ * or faces NULL with F > 0.  ELSA_ENOMEM when out of memory. */
 ELSA_API int elsa_topology_alloc(elsa_context *ctx, int32_t V, int32_t F, const int32_t *faces,
                                  elsa_topology **out);
 

@@ -48,7 +48,8 @@ ELSA_API const char *elsa_procrustes_type_name(int type);
 ELSA_API double elsa_procrustes_centroid_size(int32_t k, int m, const double *X);
 
 /* The pre-shape of X in Z (both k x m): centred and divided by the centroid
- * size.  ELSA_EINPUT when X has zero size or a non-finite coordinate. */
+ * size.  Errors: ELSA_EUSAGE k < 2 or m not 2 or 3, ELSA_EINPUT when X has
+ * zero size or a non-finite coordinate. */
 ELSA_API int elsa_procrustes_preshape(elsa_context *ctx, int32_t k, int m, const double *X,
                                       double *Z);
 
@@ -61,8 +62,11 @@ ELSA_API int elsa_procrustes_distance(elsa_context *ctx, elsa_procrustes_type ty
 
 /* All pairwise distances of the set into D (n x n row-major, symmetric,
  * zero diagonal).  The cross products come from one (n m) x (n m) BLAS
- * product, so the cost is O(n^2 m^2 k) flops and O(n^2 m^2) extra memory.
- * Every row must have been put (ELSA_EUSAGE otherwise). */
+ * product, so the cost is O(n^2 m^2 k) flops and O(n^2 m^2) extra memory:
+ * that product is cached in s (filled on the first call, hence the
+ * non-const s; not thread-safe to share s, see procrustes/set.h).  Every row
+ * must have been put.  Errors: ELSA_EUSAGE (a row not put, unknown type),
+ * ELSA_ENUMERIC (SVD failure), ELSA_ENOMEM. */
 ELSA_API int elsa_procrustes_distance_matrix(elsa_context *ctx, elsa_procrustes_set *s,
                                              elsa_procrustes_type type, int reflect, double *D);
 

@@ -60,8 +60,8 @@ typedef struct elsa_procrustes_gpa_options {
     int max_sweeps;   /* cap on rotation sweeps in all (default 10000; R has none) */
 } elsa_procrustes_gpa_options;
 
-/* Defaults: scale 1, reflect 0, tol1 = tol2 = 1e-5, residual, 0 modes,
- * max_sweeps 10000. */
+/* The documented defaults: scale 1, reflect 0, tol1 = tol2 = 1e-5,
+ * residual, 0 modes, max_sweeps 10000. */
 ELSA_API elsa_procrustes_gpa_options elsa_procrustes_gpa_options_default(void);
 
 typedef struct elsa_procrustes_gpa {
@@ -92,11 +92,13 @@ typedef struct elsa_procrustes_gpa {
 } elsa_procrustes_gpa;
 
 /* GPA of the set (n >= 2; every row put).  opts may be NULL (defaults).
- * *out is allocated; free with elsa_procrustes_gpa_free.  Errors:
- * ELSA_EUSAGE (bad options, rows missing), ELSA_EINPUT (n < 2),
+ * *out is allocated; free with elsa_procrustes_gpa_free.  The set's
+ * cross-product cache is filled (non-const s; see procrustes/set.h).
+ * Errors: ELSA_EUSAGE (bad options, rows missing), ELSA_EINPUT (n < 2),
  * ELSA_ENUMERIC (an eigen- or singular-value solve failed, or the mean
- * collapsed to one point); when max_sweeps ran out *out is filled,
- * converged is 0 and ELSA_ENUMERIC is returned with a message. */
+ * collapsed to one point), ELSA_ENOMEM; when max_sweeps ran out *out is
+ * filled, converged is 0 and ELSA_ENUMERIC is returned with a message
+ * (otherwise *out is NULL on error). */
 ELSA_API int elsa_procrustes_gpa_run(elsa_context *ctx, elsa_procrustes_set *s,
                                      const elsa_procrustes_gpa_options *opts,
                                      elsa_procrustes_gpa **out);

@@ -16,7 +16,11 @@
  *
  * The set keeps its n configurations centred, coordinate-major, in memory:
  * n k m doubles, plus the (n m) x (n m) matrix of cross products X_i^T X_j
- * (one BLAS dsyrk) once distances or GPA need it.  Nothing is k x k.
+ * (one BLAS dsyrk) once distances or GPA need it.  Nothing is k x k.  That
+ * matrix is a cache inside the set, filled by the first
+ * elsa_procrustes_distance_matrix or elsa_procrustes_gpa_run (which take a
+ * non-const set for it) and dropped by elsa_procrustes_set_put: a set must
+ * not be shared between threads that call these at the same time.
  */
 #ifndef ELSA_PROCRUSTES_SET_H
 #define ELSA_PROCRUSTES_SET_H
@@ -30,8 +34,9 @@ extern "C" {
 typedef struct elsa_procrustes_set elsa_procrustes_set;
 
 /* A set for n configurations of k landmarks in m dimensions (n >= 1,
- * k >= 2, m = 2 or 3; ELSA_EUSAGE otherwise).  Rows are then given with
- * elsa_procrustes_set_put. */
+ * k >= 2, m = 2 or 3; ELSA_EUSAGE otherwise) into *out (NULL on error),
+ * freed by the caller with elsa_procrustes_set_free.  Rows are then given
+ * with elsa_procrustes_set_put.  Errors: ELSA_EUSAGE, ELSA_ENOMEM. */
 ELSA_API int elsa_procrustes_set_alloc(elsa_context *ctx, int64_t n, int32_t k, int m,
                                        elsa_procrustes_set **out);
 
@@ -44,6 +49,7 @@ ELSA_API void elsa_procrustes_set_free(elsa_procrustes_set **s);
 ELSA_API int elsa_procrustes_set_put(elsa_context *ctx, elsa_procrustes_set *s, int64_t i,
                                      const double *X);
 
+/* The set's n (configurations), k (landmarks) and m (dimensions). */
 ELSA_API int64_t elsa_procrustes_set_n(const elsa_procrustes_set *s);
 ELSA_API int32_t elsa_procrustes_set_k(const elsa_procrustes_set *s);
 ELSA_API int elsa_procrustes_set_m(const elsa_procrustes_set *s);

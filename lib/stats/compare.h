@@ -38,7 +38,8 @@ ELSA_API int elsa_stats_compare(elsa_context *ctx, int64_t n, const double *A, c
                                 int64_t permutations, uint64_t seed, int rank,
                                 elsa_stats_comparison *out);
 
-/* Ranks of x (m values) into r, 1-based, ties averaged. */
+/* Ranks of x (m values) into r, 1-based, ties averaged.  Errors:
+ * ELSA_ENOMEM. */
 ELSA_API int elsa_stats_ranks(elsa_context *ctx, int64_t m, const double *x, double *r);
 
 /* Pearson correlation of x and y (m values); NaN when either is constant. */

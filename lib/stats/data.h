@@ -62,30 +62,41 @@ typedef struct elsa_stats_data_options {
                               elsa_stats_data_gram (default 0) */
 } elsa_stats_data_options;
 
+/* The documented defaults. */
 ELSA_API elsa_stats_data_options elsa_stats_data_options_default(void);
 
 typedef struct elsa_stats_data elsa_stats_data;
 
-/* Reads the selected rows of the lengths matrix of s.  opts may be NULL.
- * Errors: ELSA_EINPUT a length that is not positive and finite (naming row
- * and edge), ELSA_EIO the spill file, the store's own read errors,
+/* Reads the selected rows of the lengths matrix of s into *out, freed by
+ * the caller with elsa_stats_data_free.  opts may be NULL.
+ * Errors: ELSA_EINPUT an empty selection, a length that is not positive and
+ * finite (naming row and edge), ELSA_EIO the spill file, the store's own
+ * read errors (elsa_store_rows, elsa_store_stripes_alloc/_read_verified),
  * ELSA_ENOMEM.  Direct mode (above) reads s later: keep s open while the
  * data object is used. */
 ELSA_API int elsa_stats_data_load(elsa_context *ctx, const elsa_store *s,
                                   const elsa_stats_selection *sel,
                                   const elsa_stats_data_options *opts, elsa_stats_data **out);
 
-/* Builds a data object from rows in memory (n x E row-major; rows is NULL
- * or n store row numbers).  For tests and for data that do not come from a
- * store. */
+/* Builds a data object from the n x E row-major matrix X in memory (copied
+ * to a spill file; X is not kept); its rows are numbered 0..n-1.  For tests
+ * and for data that do not come from a store.  *out is freed with
+ * elsa_stats_data_free.  opts may be NULL (only scale_normalise,
+ * stripe_bytes and spill_dir apply).  Errors: ELSA_EINPUT n < 1 or E < 1, a
+ * length that is not positive and finite; ELSA_EIO the spill file;
+ * ELSA_ENOMEM. */
 ELSA_API int elsa_stats_data_from_matrix(elsa_context *ctx, int64_t n, int32_t E,
                                          const double *X, const elsa_stats_data_options *opts,
                                          elsa_stats_data **out);
 
+/* Frees *d (closing its spill file) and sets *d = NULL; NULL-safe. */
 ELSA_API void elsa_stats_data_free(elsa_stats_data **d);
 
+/* Rows n (of the selection) and columns E (edges). */
 ELSA_API int64_t elsa_stats_data_n(const elsa_stats_data *d);
 ELSA_API int32_t elsa_stats_data_E(const elsa_stats_data *d);
+/* The arrays below are owned by d (borrowed: valid until
+ * elsa_stats_data_free, not to be freed by the caller). */
 /* The mean row (E), after scaling. */
 ELSA_API const double *elsa_stats_data_mean(const elsa_stats_data *d);
 /* The divisor of every row (n): its length sum with scale_normalise, else 1. */
@@ -95,7 +106,9 @@ ELSA_API const int64_t *elsa_stats_data_rows(const elsa_stats_data *d);
 ELSA_API int elsa_stats_data_scale_normalised(const elsa_stats_data *d);
 
 /* Rows i0..i0+count-1 (of the selection), scaled, not centred, into out
- * (count x E). */
+ * (count x E).  Errors (also of the two functions below): ELSA_EUSAGE rows
+ * or columns out of range, ELSA_EIO reading the spill or the store file
+ * (elsa_store_stripes_read). */
 ELSA_API int elsa_stats_data_read_rows(elsa_context *ctx, const elsa_stats_data *d, int64_t i0,
                                        int64_t count, double *out);
 
@@ -113,7 +126,8 @@ ELSA_API int32_t elsa_stats_data_stripe_width(const elsa_stats_data *d);
 
 /* The centred Gram matrix G (n x n, row-major, both triangles filled).
  * Cost n^2 E flops (dsyrk), reported in *flops (may be NULL); a copy when
- * it was formed at load (opts.gram). */
+ * it was formed at load (opts.gram).  Errors: ELSA_EIO (reading the rows,
+ * as above), ELSA_ENOMEM. */
 ELSA_API int elsa_stats_data_gram(elsa_context *ctx, const elsa_stats_data *d, double *G,
                                   double *flops);
 

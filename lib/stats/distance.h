@@ -20,7 +20,9 @@ extern "C" {
 
 /* D (n x n, symmetric, zero diagonal) for the data d.  G (n x n) may be
  * given (the centred Gram matrix of d) or NULL (then computed).  *refined
- * (may be NULL) counts the pairs recomputed directly. */
+ * (may be NULL) counts the pairs recomputed directly.  Errors: ELSA_EIO
+ * (reading d's rows back: elsa_stats_data_gram, elsa_stats_data_read_rows),
+ * ELSA_ENOMEM. */
 ELSA_API int elsa_stats_distance_matrix(elsa_context *ctx, const elsa_stats_data *d,
                                         const double *G, double *D, int64_t *refined);
 

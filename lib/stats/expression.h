@@ -30,6 +30,7 @@ typedef struct elsa_stats_expression_options {
     const char *to;      /* e.g. "happy" (required) */
 } elsa_stats_expression_options;
 
+/* The documented defaults (from and to NULL: the caller sets them). */
 ELSA_API elsa_stats_expression_options elsa_stats_expression_options_default(void);
 
 typedef struct elsa_stats_expression {
@@ -50,18 +51,25 @@ typedef struct elsa_stats_expression {
     int64_t unlabelled;       /* from/to rows with an empty pair_by label */
 } elsa_stats_expression;
 
-/* Computes the expression change.  Errors: ELSA_EUSAGE from/to missing or
- * equal; ELSA_EINPUT unknown label key or value (the message lists what
- * there is), no subject with both labels (the message lists the skipped). */
+/* Computes the expression change into *out, freed by the caller with
+ * elsa_stats_expression_free (pair_by and key NULL: their defaults).
+ * Errors: ELSA_EUSAGE opts NULL, from/to missing, equal or listing several
+ * values (a ','); ELSA_EINPUT unknown label key or value (the message lists
+ * what there is), no subject with both labels (the message lists the
+ * skipped), an empty store, the store's read errors; ELSA_ENOMEM. */
 ELSA_API int elsa_stats_expression_run(elsa_context *ctx, const elsa_store *s,
                                        const elsa_stats_expression_options *opts,
                                        elsa_stats_expression **out);
 
+/* Frees *x and sets *x = NULL; NULL-safe. */
 ELSA_API void elsa_stats_expression_free(elsa_stats_expression **x);
 
 /* One subject's `from` shape: the mean of its from rows' lengths into L
  * (E), the first from row's angles into beta (E, may be NULL), that row in
- * *row (may be NULL).  ELSA_EINPUT when the subject has no from row. */
+ * *row (may be NULL).  opts and opts->from must be given.  Errors:
+ * ELSA_EINPUT when the subject has no from row (or the store's read
+ * errors), ELSA_EUSAGE an empty subject (as elsa_stats_selection_alloc),
+ * ELSA_ENOMEM. */
 ELSA_API int elsa_stats_expression_subject(elsa_context *ctx, const elsa_store *s,
                                            const elsa_stats_expression_options *opts,
                                            const char *subject, double *L, double *beta,

@@ -138,8 +138,10 @@ int stats_bending_pass(elsa_context *ctx, const elsa_store *s, const int64_t *ro
                     B[(int64_t)e * k + j] = isnan(ref[e]) ? 0 : B[(int64_t)e * k + j] -
                                                                    mean[e] * wsum[j];
         }
-        for (int32_t e = 0; e < E; e++)
-            mean[e] = isnan(ref[e]) ? NAN : elsa_interp_unwrap(mean[e], 0.0);
+        for (int32_t e = 0; e < E; e++) { /* into (-pi, pi], DESIGN.md section 1 */
+            double a = elsa_interp_unwrap(mean[e], 0.0);
+            mean[e] = isnan(ref[e]) ? NAN : a <= -M_PI ? a + 2 * M_PI : a;
+        }
     }
     elsa_free(ref);
     elsa_free(wsum);

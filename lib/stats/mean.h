@@ -3,8 +3,9 @@
  * Lengths average linearly.  Bending angles (the embedder's initial guess)
  * average on the circle: every row's angle is unwrapped to the
  * representative nearest the first selected row's (elsa_interp_unwrap)
- * before the arithmetic mean, which is wrapped back into [-pi, pi], so two
- * shapes reading 3.1 and -3.1 average to pi, not 0.  Boundary edges are NaN.
+ * before the arithmetic mean, which is wrapped back into (-pi, pi] (DESIGN.md
+ * section 1), so two shapes reading 3.1 and -3.1 average to pi, not 0.
+ * Boundary edges are NaN.
  */
 #ifndef ELSA_STATS_MEAN_H
 #define ELSA_STATS_MEAN_H
@@ -26,14 +27,17 @@ typedef struct elsa_stats_mean {
     double seconds;
 } elsa_stats_mean;
 
-/* The mean of the selected rows of s.  opts (may be NULL) as for
- * elsa_stats_data_load; with scale_normalise the rows are scaled to sum 1,
- * averaged, and the mean is multiplied by the mean row sum, so it has the
- * average size.  Errors as elsa_stats_data_load. */
+/* The mean of the selected rows of s into *out, freed by the caller with
+ * elsa_stats_mean_free.  opts (may be NULL) as for elsa_stats_data_load;
+ * with scale_normalise the rows are scaled to sum 1, averaged, and the mean
+ * is multiplied by the mean row sum, so it has the average size.  Errors as
+ * elsa_stats_data_load (ELSA_EINPUT, ELSA_EIO, the store's read errors,
+ * ELSA_ENOMEM), also for the pass over the bending angles. */
 ELSA_API int elsa_stats_mean_run(elsa_context *ctx, const elsa_store *s,
                                  const elsa_stats_selection *sel,
                                  const elsa_stats_data_options *opts, elsa_stats_mean **out);
 
+/* Frees *m and sets *m = NULL; NULL-safe. */
 ELSA_API void elsa_stats_mean_free(elsa_stats_mean **m);
 
 #ifdef __cplusplus

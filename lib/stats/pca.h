@@ -48,10 +48,13 @@ typedef struct elsa_stats_pca_options {
     int method;                    /* elsa_stats_pca_method (AUTO) */
     int bending;                   /* fit the bending regression (default 1) */
     int keep_gram;                 /* keep the centred Gram matrix for
-                                      leave-one-out (default 1 when n <= 4096) */
+                                      leave-one-out (stats/quality.h): -1
+                                      (default) auto, kept when n <= 4096;
+                                      0 never; 1 always */
     elsa_stats_data_options data;  /* scale_normalise, block and stripe sizes */
 } elsa_stats_pca_options;
 
+/* The documented defaults. */
 ELSA_API elsa_stats_pca_options elsa_stats_pca_options_default(void);
 
 /* Zero variance: an eigenvalue below this times the largest is
@@ -83,11 +86,13 @@ typedef struct elsa_stats_pca {
         seconds_total, gram_flops;
 } elsa_stats_pca;
 
-/* PCA of the selected rows of s (sel->n >= 2).  opts may be NULL.  The
+/* PCA of the selected rows of s (sel->n >= 2) into *out, freed by the
+ * caller with elsa_stats_pca_free.  opts may be NULL.  The
  * passes over the data run on two threads of their own, and with the Gram
  * method OpenBLAS is set to one thread (process-wide, like its own
  * openblas_set_num_threads) for the call's duration and restored after.
- * Errors: ELSA_EUSAGE modes > min(n - 1, E) (the message says the bound);
+ * Errors: ELSA_EUSAGE modes < 0 or > min(n - 1, E) (the message says the
+ * bound), an unknown method;
  * ELSA_EINPUT fewer than 2 rows, bad lengths, a damaged store (checksum),
  * every row identical, an asked-for mode with zero variance (the message
  * gives the rank); ELSA_ENUMERIC the eigensolver failed; ELSA_EIO,
@@ -96,22 +101,30 @@ ELSA_API int elsa_stats_pca_run(elsa_context *ctx, const elsa_store *s,
                                 const elsa_stats_selection *sel,
                                 const elsa_stats_pca_options *opts, elsa_stats_pca **out);
 
-/* The same on data already loaded (no bending regression: s is not known). */
+/* The same on data already loaded (no bending regression: s is not known);
+ * *out is freed with elsa_stats_pca_free.  Errors: ELSA_EUSAGE (modes,
+ * method), ELSA_EINPUT (fewer than 2 rows, every row identical, an asked-for
+ * mode with zero variance), ELSA_ENUMERIC, ELSA_EIO (reading d's rows back),
+ * ELSA_ENOMEM. */
 ELSA_API int elsa_stats_pca_data(elsa_context *ctx, const elsa_stats_data *d,
                                  const elsa_stats_pca_options *opts, elsa_stats_pca **out);
 
+/* Frees *p and sets *p = NULL; NULL-safe. */
 ELSA_API void elsa_stats_pca_free(elsa_stats_pca **p);
 
 /* Writes the model under /results/<name>/: mean, modes, variances,
  * explained, cumulative, scores, rows, scale, row_norms2, gram (when kept),
  * bending_mean and bending_modes (when fitted), with attributes modes, n,
  * E, method, scale_normalise, where, total_variance on the group.  s must be
- * created or opened for update. */
+ * created or opened for update.  Errors (from elsa_store_result_write and
+ * elsa_store_attr_set): ELSA_EUSAGE (a read-only store, a bad name),
+ * ELSA_EINPUT (/results/<name> is a dataset), ELSA_EIO; ELSA_ENOMEM. */
 ELSA_API int elsa_stats_pca_write(elsa_context *ctx, elsa_store *s, const char *name,
                                   const elsa_stats_pca *p);
 
-/* Reads a model written by elsa_stats_pca_write.  Errors: ELSA_EINPUT when
- * /results/<name> is absent or is not a PCA of this store's edges. */
+/* Reads a model written by elsa_stats_pca_write into *out (freed with
+ * elsa_stats_pca_free).  Errors: ELSA_EINPUT when /results/<name> is absent,
+ * is not a PCA of this store's edges or is damaged; ELSA_ENOMEM. */
 ELSA_API int elsa_stats_pca_read(elsa_context *ctx, const elsa_store *s, const char *name,
                                  elsa_stats_pca **out);
 

@@ -33,13 +33,16 @@ extern "C" {
 /* G(k) for k = 1..kmax into mean[k-1] and sd[k-1] (sd may be NULL),
  * kmax <= min(p->k, n - 2).  Needs the model's Gram matrix.  Cost
  * O(n^4) in the worst case (n eigenproblems of size n - 1).  Errors:
- * ELSA_EUSAGE kmax out of range or no Gram matrix (n > 4096 at fit time);
- * ELSA_ENUMERIC. */
+ * ELSA_EUSAGE kmax out of range (or n < 3) or no Gram matrix (not kept at
+ * fit time: keep_gram, n > 4096 by default); ELSA_ENUMERIC (the
+ * eigensolver); ELSA_ENOMEM. */
 ELSA_API int elsa_stats_generalisation(elsa_context *ctx, const elsa_stats_pca *p, int32_t kmax,
                                        double *mean, double *sd);
 
 /* S(k) for k = 1..kmax (<= p->k) from `samples` seeded samples (the same
- * samples for every k: their first k coefficients). */
+ * samples for every k: their first k coefficients) into mean[k-1] and
+ * sd[k-1] (sd may be NULL).  Errors: ELSA_EUSAGE kmax out of range or
+ * samples < 1, ELSA_ENOMEM. */
 ELSA_API int elsa_stats_specificity(elsa_context *ctx, const elsa_stats_pca *p, int32_t kmax,
                                     int64_t samples, uint64_t seed, double *mean, double *sd);
 

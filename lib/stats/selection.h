@@ -24,15 +24,18 @@ typedef struct elsa_stats_selection {
 } elsa_stats_selection;
 
 /* Selects the rows of s meeting every condition where[0..n_where-1]
- * (n_where may be 0: all rows).  Errors: ELSA_EUSAGE a condition without
- * '=' or with an empty key or value; ELSA_EINPUT an unknown label key (the
- * message lists the keys), a value no row has (the message lists the
- * values with their counts), a combination that selects no row, an empty
- * store. */
+ * (n_where may be 0: all rows) into *out, freed by the caller with
+ * elsa_stats_selection_free.  Errors: ELSA_EUSAGE n_where < 0 or where
+ * NULL, a condition without '=', with an empty key or value or too long,
+ * conditions together longer than ELSA_STATS_WHERE_MAX; ELSA_EINPUT an
+ * unknown label key (the message lists the keys), a value no row has (the
+ * message lists the values with their counts), a combination that selects
+ * no row, an empty store, a damaged label; ELSA_ENOMEM. */
 ELSA_API int elsa_stats_selection_alloc(elsa_context *ctx, const elsa_store *s, int n_where,
                                         const char *const *where, elsa_stats_selection **out);
 
-/* Every row of s. */
+/* Every row of s (elsa_stats_selection_alloc with no condition).  Errors:
+ * ELSA_EINPUT an empty store, ELSA_ENOMEM. */
 ELSA_API int elsa_stats_selection_all(elsa_context *ctx, const elsa_store *s,
                                       elsa_stats_selection **out);
 

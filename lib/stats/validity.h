@@ -43,8 +43,8 @@ ELSA_API void elsa_stats_validity_text(const elsa_stats_validity *v, char *buf, 
 
 /* Shrinks the step from base to target (both E) until valid: writes
  * base + t (target - base) into L for the largest t = 2^-j, j = 0..max_halvings,
- * that passes; *t receives it.  Errors: ELSA_EINPUT base itself invalid, or
- * no t down to 2^-max_halvings works. */
+ * that passes; *step receives that t.  Errors: ELSA_EINPUT base itself
+ * invalid, or no t down to 2^-max_halvings works. */
 ELSA_API int elsa_stats_shrink(elsa_context *ctx, const elsa_topology *t, const double *base,
                                const double *target, int max_halvings, double *L,
                                double *step);

@@ -17,11 +17,16 @@
  *                       string [N] the source of every row; one group
  *                       /provenance/update_NNN per later update
  *   /results/<name>/    analysis results: float64 datasets + attrs
- * All matrices are row-major, one row per shape, chunked by rows, filtered
- * with shuffle + deflate + Fletcher-32 checksums; strings are fixed-length
- * (ELSA_STORE_STRING_MAX bytes, NUL-padded UTF-8) so that every byte of a
- * store sits under a checksum.  File-format objects are those of HDF5 1.10
- * ("latest" for 1.10: checksummed metadata).
+ * All matrices are row-major, one row per shape, chunked by rows, and every
+ * dataset carries Fletcher-32 checksums.  The shape matrices (lengths,
+ * bending, positions) and results are by default stored as plain bytes
+ * under the checksum; only with the deflate option > 0 are they also
+ * filtered with shuffle + deflate at that level.  The topology, names,
+ * sources and labels are always deflated (level max(deflate, 1)) and
+ * shuffled.  Strings are fixed-length (ELSA_STORE_STRING_MAX bytes,
+ * NUL-padded UTF-8) so that every byte of a store sits under a checksum.
+ * File-format objects are those of HDF5 1.10 ("latest" for 1.10:
+ * checksummed metadata).
  *
  * Atomicity: nothing is ever modified in place.
  *  - elsa_store_create builds the store under a temporary name in the
@@ -46,7 +51,14 @@
  * messages "<file>: <dataset>: <what>".
  *
  * Rows are numbered 0..N-1 as int64_t.  A store handle is not thread-safe
- * (HDF5 here is the serial build); use one handle per thread at most.
+ * (HDF5 here is the serial build); use one handle per thread at most.  Some
+ * functions taking a const elsa_store * still change the handle's hidden
+ * state (elsa_store_row_index fills a name cache, elsa_store_stripes_alloc
+ * flushes a writable file), so even read-only calls must not share a handle
+ * across threads.
+ *
+ * Store handles and output pointers must not be NULL (not checked) unless
+ * a function says otherwise.
  */
 #ifndef ELSA_STORE_STORE_H
 #define ELSA_STORE_STORE_H
@@ -91,7 +103,7 @@ typedef struct elsa_store_options {
                         refuse with ELSA_EUSAGE when path exists) */
 } elsa_store_options;
 
-/* Defaults: deflate 0, chunk_rows 1, overwrite 0. */
+/* The documented defaults: deflate 0, chunk_rows 1, overwrite 0. */
 ELSA_API elsa_store_options elsa_store_options_default(void);
 
 /* 1 when the file at path starts with the HDF5 signature (at offset 0 or at
@@ -102,20 +114,25 @@ ELSA_API int elsa_store_probe(const char *path);
 /* ---- creating, opening, committing ------------------------------------ */
 
 /* Starts a new store for topology t (copied) under a temporary name beside
- * path; nothing appears at path before elsa_store_commit.  opts may be NULL.
- * Errors: ELSA_EUSAGE (path exists and !opts->overwrite, bad options),
- * ELSA_EIO (cannot create the temporary file). */
+ * path; nothing appears at path before elsa_store_commit.  *out is freed by
+ * elsa_store_commit or elsa_store_close.  opts may be NULL.
+ * Errors: ELSA_EUSAGE (path exists and !opts->overwrite, path names a
+ * folder, bad options, t NULL or without faces), ELSA_EINPUT (copying t:
+ * elsa_topology_alloc), ELSA_EIO (cannot create the temporary file or the
+ * HDF5 layout), ELSA_ENOMEM. */
 ELSA_API int elsa_store_create(elsa_context *ctx, const char *path, const elsa_topology *t,
                                const elsa_store_options *opts, elsa_store **out);
 
-/* Opens the store at path.  ELSA_STORE_READ opens it read-only;
+/* Opens the store at path into *out (close with elsa_store_close, or
+ * elsa_store_commit after an update).  ELSA_STORE_READ opens it read-only;
  * ELSA_STORE_UPDATE copies it to a temporary file and opens the copy
  * read-write (see Atomicity above; opts->deflate/chunk_rows then only apply
- * to datasets created by this update, and may be NULL).  Errors, all naming
- * the file: ELSA_EIO cannot open or copy, another process is updating it;
- * ELSA_EINPUT not an HDF5 file, an HDF5 file that is not an elsa store, a
+ * to datasets created by this update; opts may be NULL).  Errors, all naming
+ * the file: ELSA_EUSAGE an unknown mode or bad options; ELSA_EIO cannot
+ * open or copy, another process is updating it; ELSA_EINPUT path is a
+ * folder, not an HDF5 file, an HDF5 file that is not an elsa store, a
  * newer format version, a truncated or corrupted store, inconsistent
- * datasets. */
+ * datasets; ELSA_ENOMEM. */
 ELSA_API int elsa_store_open(elsa_context *ctx, const char *path, elsa_store_mode mode,
                              const elsa_store_options *opts, elsa_store **out);
 
@@ -124,7 +141,13 @@ ELSA_API int elsa_store_open(elsa_context *ctx, const char *path, elsa_store_mod
  * rows before and after, plus what elsa_store_provenance_set gave), closes
  * the file, fsyncs it, renames it over path and fsyncs the folder.  *s is
  * freed and set to NULL whatever happens; on failure the temporary file is
- * removed and path is left as it was.  Read-only stores: ELSA_EUSAGE. */
+ * removed and path is left as it was (except when only the final fsync of
+ * the folder fails: the store is then already renamed into place).
+ * Errors: ELSA_EUSAGE (s or *s NULL, a read-only store, a new store with
+ * 0 rows, a file that appeared at path meanwhile when creating without
+ * overwrite), ELSA_EIO (an earlier write to this store failed, writing the
+ * labels or provenance, closing, fsync, rename), ELSA_EINPUT (the label
+ * group cannot be listed). */
 ELSA_API int elsa_store_commit(elsa_context *ctx, elsa_store **s);
 
 /* Closes *s and sets *s = NULL; NULL-safe.  An uncommitted create or update
@@ -133,6 +156,7 @@ ELSA_API void elsa_store_close(elsa_store **s);
 
 /* ---- sizes ------------------------------------------------------------- */
 
+/* Sizes of the store: N rows (shapes), V vertices, E edges, F faces. */
 ELSA_API int64_t elsa_store_N(const elsa_store *s); /* rows (shapes) */
 ELSA_API int32_t elsa_store_V(const elsa_store *s);
 ELSA_API int32_t elsa_store_E(const elsa_store *s);
@@ -151,8 +175,9 @@ ELSA_API int elsa_store_format_version(const elsa_store *s);
  * elsa_mesh_bending_angles) and the row is written at once (memory: one
  * row).  name must be non-empty, shorter than ELSA_STORE_STRING_MAX and new
  * in the store; source (may be NULL) is recorded in /provenance/inputs.
- * Errors: ELSA_EUSAGE (read-only store, bad name), ELSA_EINPUT (duplicate
- * name, non-finite position, zero-length edge), ELSA_EIO. */
+ * Errors: ELSA_EUSAGE (read-only store, an earlier write failed, bad name),
+ * ELSA_EINPUT (duplicate name, non-finite position, zero-length edge),
+ * ELSA_EIO, ELSA_ENOMEM. */
 ELSA_API int elsa_store_append(elsa_context *ctx, elsa_store *s, const char *name,
                                const double *X, const char *source);
 
@@ -185,11 +210,22 @@ ELSA_API int elsa_store_append_mesh(elsa_context *ctx, elsa_store *s, const char
  * thread-safe with one context per thread. */
 typedef struct elsa_store_reader elsa_store_reader;
 
+/* Starts the reader over the n files paths[0..n-1] (copied; n may be 0),
+ * read with opts (may be NULL: defaults); depth < 1 means 2.  *out is freed
+ * with elsa_store_reader_free.  Errors: ELSA_EUSAGE (n < 0, or paths NULL
+ * with n > 0), ELSA_ENOMEM (also when the thread cannot be started). */
 ELSA_API int elsa_store_reader_alloc(elsa_context *ctx, const char *const *paths, int64_t n,
                                      const elsa_read_options *opts, int depth,
                                      elsa_store_reader **out);
+/* The next mesh in *mesh (the caller's, freed with elsa_mesh_free; NULL
+ * after the last one, with ELSA_OK) and its elsa_read_info in *info (may be
+ * NULL).  Errors: those of elsa_mesh_read (ELSA_EUSAGE, ELSA_EIO,
+ * ELSA_EINPUT, ELSA_ENOMEM) for the first file that failed, with its
+ * message; the reader stops there (later calls give NULL). */
 ELSA_API int elsa_store_reader_next(elsa_context *ctx, elsa_store_reader *r, elsa_mesh **mesh,
                                     elsa_read_info *info);
+/* Stops the thread, frees the meshes not handed out and *r, sets *r = NULL;
+ * NULL-safe. */
 ELSA_API void elsa_store_reader_free(elsa_store_reader **r);
 
 /* ---- reading rows and columns ------------------------------------------ */
@@ -209,7 +245,8 @@ ELSA_API int elsa_store_row(elsa_context *ctx, const elsa_store *s, elsa_store_m
 
 /* Column col (an edge id for lengths/bending, 3v + c for positions) over all
  * N rows into out (N doubles).  Every row chunk is read once: for many
- * columns, read blocks of rows instead. */
+ * columns, read blocks of rows instead.  Errors: ELSA_EUSAGE (col out of
+ * range, unknown matrix), ELSA_EINPUT (corrupted data). */
 ELSA_API int elsa_store_column(elsa_context *ctx, const elsa_store *s, elsa_store_matrix which,
                                int64_t col, double *out);
 
@@ -233,11 +270,14 @@ ELSA_API int elsa_store_column(elsa_context *ctx, const elsa_store *s, elsa_stor
  * are not rewritten. */
 typedef struct elsa_store_stripes elsa_store_stripes;
 
-/* A reader of matrix which over the n store rows rows[0..n-1] (copied).
- * A writable store is flushed first.  Errors: ELSA_EUSAGE rows out of range
- * or the matrix is not stored as plain bytes (deflated, another driver or
- * byte order: the message says which; callers fall back to elsa_store_rows),
- * ELSA_EINPUT a selected row never written, ELSA_EIO, ELSA_ENOMEM. */
+/* A reader of matrix which over the n store rows rows[0..n-1] (copied) into
+ * *out, freed with elsa_store_stripes_free.  A writable store is flushed
+ * first (H5Fflush: s is const, but its file is written), so that rows
+ * appended or rewritten through s are in the file.  Errors: ELSA_EUSAGE
+ * rows out of range or the matrix is not stored as plain bytes (deflated,
+ * another driver or byte order: the message says which; callers fall back
+ * to elsa_store_rows), ELSA_EINPUT a selected row never written, ELSA_EIO,
+ * ELSA_ENOMEM. */
 ELSA_API int elsa_store_stripes_alloc(elsa_context *ctx, const elsa_store *s,
                                       elsa_store_matrix which, const int64_t *rows, int64_t n,
                                       elsa_store_stripes **out);
@@ -277,34 +317,43 @@ ELSA_API int64_t elsa_store_stripes_unverified(const elsa_store_stripes *r);
 /* NULL-safe; sets *r to NULL. */
 ELSA_API void elsa_store_stripes_free(elsa_store_stripes **r);
 
-/* The row named name in *row; ELSA_EINPUT "no row named ..." when absent.
- * The first call reads all names into a sorted index kept by s. */
+/* The row named name in *row; ELSA_EINPUT "no row named ..." when absent
+ * or /shapes/names is damaged, ELSA_ENOMEM.  The first call reads all names
+ * into an index (a hash table) cached in s: s is const, but that call fills
+ * the cache (see the thread note at the top). */
 ELSA_API int elsa_store_row_index(elsa_context *ctx, const elsa_store *s, const char *name,
                                   int64_t *row);
 
-/* The name of row into buf (size >= ELSA_STORE_STRING_MAX always fits). */
+/* The name of row into buf (size >= ELSA_STORE_STRING_MAX always fits;
+ * longer names are cut to size - 1 bytes).  Errors: ELSA_EUSAGE row out of
+ * range, ELSA_EINPUT (corrupted data).  The same for the next function. */
 ELSA_API int elsa_store_row_name(elsa_context *ctx, const elsa_store *s, int64_t row, char *buf,
                                  size_t size);
 
-/* The source recorded for row (/provenance/inputs; "" when none). */
+/* The source recorded for row (/provenance/inputs; "" when none; size >=
+ * ELSA_STORE_SOURCE_MAX always fits). */
 ELSA_API int elsa_store_row_source(elsa_context *ctx, const elsa_store *s, int64_t row,
                                    char *buf, size_t size);
 
-/* The mesh of row: template faces with the stored positions (*out, free with
- * elsa_mesh_free). */
+/* The mesh of row: template faces with the stored positions (*out, freed by
+ * the caller with elsa_mesh_free).  Errors: ELSA_EUSAGE row out of range,
+ * ELSA_EINPUT (corrupted data), ELSA_ENOMEM. */
 ELSA_API int elsa_store_row_mesh(elsa_context *ctx, const elsa_store *s, int64_t row,
                                  elsa_mesh **out);
 
 /* ---- labels (/shapes/labels/<key>) --------------------------------------- */
 
 /* Sets label key of row (row < N) to value, creating the key with "" for
- * every other row when new.  key: non-empty, no '/', shorter than
- * ELSA_STORE_STRING_MAX; value shorter than ELSA_STORE_STRING_MAX. */
+ * every other row when new.  key: non-empty, no '/', not "." or "..",
+ * shorter than ELSA_STORE_STRING_MAX; value shorter than
+ * ELSA_STORE_STRING_MAX.  Errors: ELSA_EUSAGE (read-only store, bad key or
+ * value, row out of range), ELSA_EIO. */
 ELSA_API int elsa_store_label_set(elsa_context *ctx, elsa_store *s, const char *key, int64_t row,
                                   const char *value);
 
-/* Label key of row into buf ("" when unset).  ELSA_EINPUT for an unknown
- * key. */
+/* Label key of row into buf ("" when unset).  Errors: ELSA_EUSAGE row out
+ * of range or a malformed key (as for elsa_store_label_set), ELSA_EINPUT an
+ * unknown key or corrupted data. */
 ELSA_API int elsa_store_label_get(elsa_context *ctx, const elsa_store *s, const char *key,
                                   int64_t row, char *buf, size_t size);
 
@@ -317,10 +366,14 @@ typedef struct elsa_store_label_values {
     int64_t *count;  /* rows with each value; they sum to N */
 } elsa_store_label_values;
 
-/* The distinct values of label key with their counts (reads the label in
- * blocks; memory grows with the number of distinct values only). */
+/* The distinct values of label key with their counts into *out, freed by
+ * the caller with elsa_store_label_values_free (reads the label in blocks;
+ * memory grows with the number of distinct values only).  Errors:
+ * ELSA_EUSAGE a malformed key, ELSA_EINPUT an unknown key or corrupted
+ * data, ELSA_ENOMEM. */
 ELSA_API int elsa_store_label_values_alloc(elsa_context *ctx, const elsa_store *s,
                                            const char *key, elsa_store_label_values **out);
+/* Frees *v (and its strings) and sets *v = NULL; NULL-safe. */
 ELSA_API void elsa_store_label_values_free(elsa_store_label_values **v);
 
 /* A labels CSV: a header "name,<key>,..." then one line per shape.  Fields
@@ -338,39 +391,55 @@ typedef struct elsa_store_label_table {
     int64_t *lines;   /* n_rows: the line number of each row in the file */
 } elsa_store_label_table;
 
+/* Reads the labels CSV at path into *out, freed by the caller with
+ * elsa_store_label_table_free.  Errors: ELSA_EINPUT as above, ELSA_EIO
+ * (cannot open or read the file), ELSA_ENOMEM. */
 ELSA_API int elsa_store_label_table_read(elsa_context *ctx, const char *path,
                                          elsa_store_label_table **out);
+/* Frees *t (and its strings) and sets *t = NULL; NULL-safe. */
 ELSA_API void elsa_store_label_table_free(elsa_store_label_table **t);
 
 /* ---- results (/results/<name>/<dataset>) ---------------------------------- */
 
 /* Writes a float64 dataset of the given rank (1..ELSA_STORE_MAX_RANK) and
- * dims at /results/<name>/<dataset> (row-major data), creating the group,
- * replacing an existing dataset.  Chunked by rows (about 64 KiB per chunk)
- * and compressed like the shape matrices.  name, dataset: non-empty, no '/'.
- * Needs a created or updated store. */
+ * dims (each >= 1) at /results/<name>/<dataset> (row-major data), creating
+ * the group, replacing an existing dataset.  Chunked by rows (about 64 KiB
+ * per chunk) and compressed like the shape matrices (only with deflate > 0).
+ * name, dataset: non-empty, no '/', not "." or "..", shorter than
+ * ELSA_STORE_STRING_MAX.  Needs a created or updated store.
+ * Errors, for this and the next two functions: ELSA_EUSAGE (read-only
+ * store, bad name or dataset, bad rank or dims, rows out of range or a
+ * negative count), ELSA_EINPUT (/results/<name> is a dataset; write_rows: no
+ * such dataset, or not a float64 one), ELSA_EIO. */
 ELSA_API int elsa_store_result_write(elsa_context *ctx, elsa_store *s, const char *name,
                                      const char *dataset, int rank, const int64_t *dims,
                                      const double *data);
 
-/* For results too big for memory: creates the dataset (filled with NaN)
- * then writes rows row0..row0+count-1 along the first dimension. */
+/* For results too big for memory: creates the dataset (filled with NaN),
+ * then write_rows writes rows row0..row0+count-1 along the first dimension
+ * (count x the other dims, row-major). */
 ELSA_API int elsa_store_result_create(elsa_context *ctx, elsa_store *s, const char *name,
                                       const char *dataset, int rank, const int64_t *dims);
 ELSA_API int elsa_store_result_write_rows(elsa_context *ctx, elsa_store *s, const char *name,
                                           const char *dataset, int64_t row0, int64_t count,
                                           const double *data);
 
-/* Rank and dims of a result dataset; ELSA_EINPUT when absent. */
+/* Rank and dims (ELSA_STORE_MAX_RANK entries suffice) of a result dataset.
+ * Errors: ELSA_EUSAGE bad name or dataset, ELSA_EINPUT absent, not
+ * floating point, or corrupted. */
 ELSA_API int elsa_store_result_dims(elsa_context *ctx, const elsa_store *s, const char *name,
                                     const char *dataset, int *rank, int64_t *dims);
 
-/* Reads a whole result dataset into data, which holds capacity doubles
- * (ELSA_EUSAGE when too small). */
+/* Reads a whole result dataset into data, which holds capacity doubles.
+ * Errors: those of elsa_store_result_dims, ELSA_EUSAGE when data is too
+ * small, ELSA_EINPUT corrupted data. */
 ELSA_API int elsa_store_result_read(elsa_context *ctx, const elsa_store *s, const char *name,
                                     const char *dataset, double *data, int64_t capacity);
 
-/* Reads rows row0..row0+count-1 (first dimension) of a result dataset. */
+/* Reads rows row0..row0+count-1 (first dimension) of a result dataset
+ * into data (count x the other dims).  Errors: ELSA_EUSAGE (bad name or
+ * dataset, a negative count, rows out of range), ELSA_EINPUT (absent, not
+ * floating point, corrupted data). */
 ELSA_API int elsa_store_result_read_rows(elsa_context *ctx, const elsa_store *s,
                                          const char *name, const char *dataset, int64_t row0,
                                          int64_t count, double *data);
@@ -383,30 +452,40 @@ ELSA_API int elsa_store_path_kind(const elsa_store *s, const char *path);
 
 /* Children of the group at path, in name order: results are the children of
  * "/results", label keys of "/shapes/labels", datasets of "/results/<name>".
- * An absent group has 0 children. */
+ * An absent group (or a dataset) has 0 children.  Errors: ELSA_EINPUT
+ * (child_count: a group that cannot be listed; child_name: no child i, path
+ * not a group), ELSA_EUSAGE (child_name: the name does not fit in size). */
 ELSA_API int elsa_store_child_count(elsa_context *ctx, const elsa_store *s, const char *path,
                                     int64_t *n);
 ELSA_API int elsa_store_child_name(elsa_context *ctx, const elsa_store *s, const char *path,
                                    int64_t i, char *buf, size_t size);
 
-/* Attributes of the object at path, in name order. */
+/* Attributes of the object at path, in name order.  Errors: ELSA_EINPUT
+ * (no object at path, no attribute i, unreadable), ELSA_EUSAGE (attr_name:
+ * the name does not fit in size). */
 ELSA_API int elsa_store_attr_count(elsa_context *ctx, const elsa_store *s, const char *path,
                                    int64_t *n);
 ELSA_API int elsa_store_attr_name(elsa_context *ctx, const elsa_store *s, const char *path,
                                   int64_t i, char *buf, size_t size);
 
 /* Reads attribute key of the object at path as text: strings as they are
- * (fixed or variable length), numbers formatted with %.17g (vectors joined
- * by ", ").  ELSA_EINPUT when absent. */
+ * (fixed or variable length), numbers formatted with %.17g (vectors of up
+ * to 64 joined by ", "), cut to size - 1 bytes.  Errors: ELSA_EINPUT when
+ * the object or the attribute is absent, unreadable, or neither text nor
+ * numbers. */
 ELSA_API int elsa_store_attr_get(elsa_context *ctx, const elsa_store *s, const char *path,
                                  const char *key, char *buf, size_t size);
-/* Reads a numeric scalar attribute. */
+/* Reads a numeric scalar attribute.  Errors: ELSA_EINPUT absent,
+ * unreadable or not one number. */
 ELSA_API int elsa_store_attr_get_double(elsa_context *ctx, const elsa_store *s, const char *path,
                                         const char *key, double *value);
 
 /* Writes (replaces) a string / float64 attribute on the object at path,
  * which must lie under /results or /provenance; a missing /results/<name>
- * group is created.  Values up to 60000 bytes. */
+ * group is created.  Values up to 60000 bytes (value NULL: "").  Errors:
+ * ELSA_EUSAGE (read-only store, path elsewhere, bad key or result name, a
+ * value too long), ELSA_EINPUT (no object at path, /results/<name> is a
+ * dataset), ELSA_EIO. */
 ELSA_API int elsa_store_attr_set(elsa_context *ctx, elsa_store *s, const char *path,
                                  const char *key, const char *value);
 ELSA_API int elsa_store_attr_set_double(elsa_context *ctx, elsa_store *s, const char *path,
@@ -414,12 +493,15 @@ ELSA_API int elsa_store_attr_set_double(elsa_context *ctx, elsa_store *s, const 
 
 /* ---- provenance ------------------------------------------------------------ */
 
-/* Records key = value (e.g. "command", "options") for this session: on the
- * /provenance group when the store is being created, on a new group
- * /provenance/update_NNN (NNN = 001, 002, ...) during an update.  The
- * session's group path is returned by elsa_store_provenance_path. */
+/* Records key = value (e.g. "command", "options"; value NULL: "") for this
+ * session: on the /provenance group when the store is being created, on a
+ * new group /provenance/update_NNN (NNN = 001, 002, ...) during an update.
+ * Errors: ELSA_EUSAGE (read-only store, bad key, a value over 60000 bytes),
+ * ELSA_EIO. */
 ELSA_API int elsa_store_provenance_set(elsa_context *ctx, elsa_store *s, const char *key,
                                        const char *value);
+/* The session's provenance group path (owned by s, valid while it is open;
+ * for a read-only store "", since it has no session). */
 ELSA_API const char *elsa_store_provenance_path(const elsa_store *s);
 
 #ifdef __cplusplus

@@ -5,7 +5,7 @@
  *   TRY(ctx, call)           every elsa call returns 0 or a negative status
  *                            with the reason in the context; print it, stop.
  *   tutorial_out_dir         the output folder: argv[1] or ".", created.
- *   tutorial_path            dir/name into a caller's buffer.
+ *   tutorial_path            dir/name into a caller's buffer (one '/').
  *   tutorial_faces_store     synthetic faces (datasets-synthetic/synth.h)
  *                            straight into a new store, with their labels.
  *   tutorial_picture         a contact sheet to PNG, or a note when elsa was
@@ -37,10 +37,13 @@ static inline void tutorial_fail(const elsa_context *ctx, const char *what)
     exit(elsa_exit_code(elsa_context_status(ctx)));
 }
 
+/* A trailing '/' on dir is not doubled: "out/" and "out" both give out/name. */
 static inline void tutorial_path(char *buf, size_t size, const char *dir, const char *name)
 {
-    if (snprintf(buf, size, "%s/%s", dir, name) >= (int)size) {
-        fprintf(stderr, "path too long: %s/%s\n", dir, name);
+    size_t n = strlen(dir);
+    const char *sep = n > 0 && dir[n - 1] == '/' ? "" : "/";
+    if (snprintf(buf, size, "%s%s%s", dir, sep, name) >= (int)size) {
+        fprintf(stderr, "path too long: %s%s%s\n", dir, sep, name);
         exit(1);
     }
 }

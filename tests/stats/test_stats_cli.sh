@@ -25,6 +25,7 @@ done
 expect 0 "mean of the neutral faces" "$ELSA" mean "$S" --where expression=neutral -o "$T/mean.obj"
 exists "$T/mean.obj" "mean mesh written"
 out_has "/results/mean-expression=neutral" "mean result name"
+out_has "nearest row: s[0-9]*_neutral (row [0-9]*)" "nearest row named"
 expect 0 "mean --json" "$ELSA" mean "$S" --json --no-store
 json_ok "mean --json"
 expect 0 "export the stored mean" "$ELSA" export "$S" --result mean-expression=neutral/lengths -o "$T/mean.txt"
@@ -76,6 +77,9 @@ expect 0 "dist" "$ELSA" dist "$S" --scale-normalise -o "$T/dist.csv" --nearest 2
 [ "$(wc -l < "$T/nn.csv")" -eq 29 ] && ok "nearest rows" || bad "nearest rows"
 expect 1 "dist --nearest too many" "$ELSA" dist "$S" --nearest 14 -o "$T/d.csv"
 expect 1 "dist without output" "$ELSA" dist "$S"
+expect 1 "dist --no-store (stores only with --store)" "$ELSA" dist "$S" --no-store -o "$T/d2.csv"
+expect 1 "dist --strict (no mesh)" "$ELSA" dist "$S" --strict -o "$T/d2.csv"
+expect 1 "pca --strict (no mesh)" "$ELSA" pca "$S" --strict --no-store
 
 # expr: s0004 lacks happy
 expect 0 "expr neutral -> happy" "$ELSA" expr "$S" --from neutral --to happy -o "$T/happy.obj"
