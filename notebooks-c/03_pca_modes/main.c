@@ -53,9 +53,13 @@ int main(int argc, char **argv)
             if (fabs(r) > fabs(rbest))
                 rbest = r, best = k;
         }
-        printf("  mode %d: %5.1f%% of the variance (cumulative %5.1f%%), sd %.4f, "
-               "follows %-6s (r = %+.2f)\n", j + 1, 100 * p->explained[j],
-               100 * p->cumulative[j], sqrt(p->variances[j]), keys[best], rbest);
+        /* a mode correlated weakly with every parameter follows none of them */
+        printf("  mode %d: %5.1f%% of the variance (cumulative %5.1f%%), sd %.4f, ", j + 1,
+               100 * p->explained[j], 100 * p->cumulative[j], sqrt(p->variances[j]));
+        if (fabs(rbest) >= 0.5)
+            printf("follows %-6s (r = %+.2f)\n", keys[best], rbest);
+        else
+            printf("follows none   (at most %s, r = %+.2f)\n", keys[best], rbest);
     }
 
     /* Walk mode 1 at -2, 0, +2 standard deviations: the shape point
