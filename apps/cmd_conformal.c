@@ -51,12 +51,21 @@ static const char *close_holes_help =
     "options:\n"
     "  -o, --output FILE   the closed mesh (OBJ, OFF, PLY)\n"
     "      --rings N       rings of new vertices per hole before the fan (default 0)\n"
-    "      --bulge H       dome height relative to the hole's radius (default 0)\n"
+    "      --bulge H       dome height in units of the hole's mean radius, along its\n"
+    "                      outward normal; -10..10 (default 0: flat; 1: a dome as\n"
+    "                      high as the hole's radius; at 10 the rim slope is 87\n"
+    "                      degrees and the new faces are slivers)\n"
     "  -t, --triangulate   split polygons of MESH into fans\n"
     "      --json          machine-readable report on stdout\n"
     "  -q, --quiet         no text report\n"
     "  -h, --help          this text\n\n"
-    "exit status: 0 ok, 1 usage, 2 MESH is not a manifold, 4 I/O failure.\n";
+    "The new geometry is checked: a new vertex with a non-finite coordinate or one\n"
+    "beyond the float range mesh files are read with (3.4e38), or a new face with a\n"
+    "zero-length edge or zero area (a flat hole whose centroid is one of its\n"
+    "vertices or lies on the line of a side: try --bulge), is refused and nothing\n"
+    "is written.\n\n"
+    "exit status: 0 ok, 1 usage, 2 MESH is not a manifold or its fill is\n"
+    "degenerate, 4 I/O failure.\n";
 
 /* Splits PATTERN at its single %d / %0Nd into prefix, width, suffix;
  * "%%" is a literal percent.  Returns 0 on success. */
@@ -423,8 +432,10 @@ int elsa_cmd_close_holes(int argc, char **argv)
             o.rings = (int32_t)rings;
             break;
         case O_BULGE:
-            if (parse_double(optarg, &o.bulge))
-                return cli_usage_error("close-holes", "--bulge '%s': need a number", optarg);
+            if (parse_double(optarg, &o.bulge) || fabs(o.bulge) > ELSA_CLOSE_HOLES_MAX_BULGE)
+                return cli_usage_error("close-holes", "--bulge '%s': need a number in -%g..%g",
+                                       optarg, ELSA_CLOSE_HOLES_MAX_BULGE,
+                                       ELSA_CLOSE_HOLES_MAX_BULGE);
             break;
         case 't': ro.triangulate = 1; break;
         case O_JSON: json = 1; break;

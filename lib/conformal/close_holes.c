@@ -1,9 +1,53 @@
 /* elsa conformal: closing the boundary loops of a mesh (a face scan's
  * openings) so that it becomes a closed surface. */
 #include "conformal/conformal.h"
+#include "mesh/geometry.h"
 
 #include <math.h>
 #include <string.h>
+
+static double dist3(const double *a, const double *b)
+{
+    double d[3] = {a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+    return sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+}
+
+/* The fill of one hole (new vertices [nv0, nv), new faces
+ * [nf0, nf)) must be geometry elsa can use and read back: finite
+ * coordinates, no zero-length edge, no face of zero area (by side lengths,
+ * as elsa_triangle_area sees it).  Rounding can break these for extreme
+ * inputs (coordinates near the double range, or hole sizes lost next to
+ * their position); bulge is bounded so a sane mesh never does. */
+static int check_fill(elsa_context *ctx, const elsa_mesh *r, int32_t hole, int32_t first,
+                      int32_t nv0, int32_t nv, int32_t nf0, int32_t nf)
+{
+    for (int32_t v = nv0; v < nv; v++)
+        for (int d = 0; d < 3; d++)
+            if (!isfinite(r->X[3 * v + d]))
+                return elsa_error(ctx, ELSA_EINPUT,
+                                  "close holes: hole %d (at vertex %d): new vertex %d has a "
+                                  "non-finite coordinate (%g)",
+                                  hole, first, v, r->X[3 * v + d]);
+    for (int32_t f = nf0; f < nf; f++) {
+        const int32_t *q = r->faces + 3 * f;
+        double L[3];
+        for (int k = 0; k < 3; k++) {
+            int32_t a = q[k], b = q[(k + 1) % 3];
+            L[k] = dist3(r->X + 3 * a, r->X + 3 * b);
+            if (!(L[k] > 0) || !isfinite(L[k]))
+                return elsa_error(ctx, ELSA_EINPUT,
+                                  "close holes: hole %d (at vertex %d): new face %d has a %s "
+                                  "edge between vertices %d and %d",
+                                  hole, first, f, L[k] > 0 ? "non-finite" : "zero-length", a, b);
+        }
+        if (!(elsa_triangle_area(L[0], L[1], L[2]) > 0))
+            return elsa_error(ctx, ELSA_EINPUT,
+                              "close holes: hole %d (at vertex %d): new face %d (vertices %d, "
+                              "%d, %d) is degenerate (zero area)",
+                              hole, first, f, q[0], q[1], q[2]);
+    }
+    return ELSA_OK;
+}
 
 elsa_close_holes_options elsa_close_holes_options_default(void)
 {
@@ -26,6 +70,9 @@ int elsa_conformal_close_holes(elsa_context *ctx, const elsa_mesh *m,
                           o.rings);
     if (!isfinite(o.bulge))
         return elsa_error(ctx, ELSA_EUSAGE, "close holes: bulge %g is not finite", o.bulge);
+    if (fabs(o.bulge) > ELSA_CLOSE_HOLES_MAX_BULGE)
+        return elsa_error(ctx, ELSA_EUSAGE, "close holes: bulge %g out of range -%g..%g", o.bulge,
+                          ELSA_CLOSE_HOLES_MAX_BULGE, ELSA_CLOSE_HOLES_MAX_BULGE);
     elsa_topology *t = NULL;
     int rc = elsa_topology_alloc(ctx, m->V, m->F, m->faces, &t);
     if (rc)
@@ -63,7 +110,7 @@ int elsa_conformal_close_holes(elsa_context *ctx, const elsa_mesh *m,
     for (int32_t v0 = 0; v0 < m->V; v0++) {
         if (next[v0] < 0)
             continue;
-        int32_t n = 0;
+        int32_t n = 0, nv0 = nv, nf0 = nf;
         for (int32_t v = v0; next[v] >= 0;) {
             int32_t w = next[v];
             loop[n++] = v;
@@ -119,6 +166,10 @@ int elsa_conformal_close_holes(elsa_context *ctx, const elsa_mesh *m,
             int32_t t1[3] = {b, a, cv};
             memcpy(r->faces + 3 * nf, t1, sizeof t1);
             nf++;
+        }
+        if ((rc = check_fill(ctx, r, rep.loops - 1, v0, nv0, nv, nf0, nf))) {
+            elsa_mesh_free(&r);
+            goto done;
         }
     }
     rep.vertices_added = nv - m->V;

@@ -219,11 +219,20 @@ ELSA_API int elsa_conformal_morph_frame(elsa_context *ctx, elsa_conformal_morph 
 
 /* ---- closing holes ---------------------------------------------------------- */
 
+/* The largest |bulge|.  The dome is the paraboloid h(s) = bulge rad (1 - s^2)
+ * over the hole (s the fraction of the way from the centre to the rim), so
+ * its slope at the rim is 2 bulge: at 10 that is 87 degrees, and the fan's
+ * faces are already slivers (height/base about bulge n / (2 pi) for n loop
+ * vertices); beyond, rounding starts to merge new vertices (at ~1e18 on a
+ * face scan) and then to overflow. */
+#define ELSA_CLOSE_HOLES_MAX_BULGE 10.0
+
 typedef struct elsa_close_holes_options {
     int32_t rings;   /* concentric rings of new vertices per hole before the
                         central fan (default 0: a plain fan from the centroid) */
     double bulge;    /* dome height of the fill relative to the hole's mean
-                        radius, along its outward normal (default 0: flat) */
+                        radius, along its outward normal (default 0: flat);
+                        |bulge| <= ELSA_CLOSE_HOLES_MAX_BULGE */
 } elsa_close_holes_options;
 
 /* The documented defaults. */
@@ -243,9 +252,13 @@ typedef struct elsa_close_holes_report {
  * A closed mesh is copied unchanged (report->loops = 0).  report may be NULL.
  * *out is freed by the caller with elsa_mesh_free.
  * Errors: ELSA_EINPUT when m is not a consistently oriented manifold
- * (elsa_topology_alloc's message) or the closed mesh is not one,
- * ELSA_EUSAGE for m or out NULL, rings outside 0..1000, a non-finite bulge
- * or a result too large for int32 counts, ELSA_ENOMEM. */
+ * (elsa_topology_alloc's message) or the closed mesh is not one, or when a
+ * hole's fill is unusable geometry: a new vertex with a non-finite
+ * coordinate, a new face with a zero-length edge or zero area (by its side
+ * lengths); the message names the hole (its index and first vertex) and the
+ * vertex or face.  ELSA_EUSAGE for m or out NULL, rings outside 0..1000, a
+ * non-finite bulge or |bulge| > ELSA_CLOSE_HOLES_MAX_BULGE, or a result too
+ * large for int32 counts; ELSA_ENOMEM.  On error *out is untouched. */
 ELSA_API int elsa_conformal_close_holes(elsa_context *ctx, const elsa_mesh *m,
                                         const elsa_close_holes_options *opts, elsa_mesh **out,
                                         elsa_close_holes_report *report);

@@ -8,8 +8,10 @@
  *   1. our own scan of the file (OBJ, OFF, PLY ascii and binary, STL): header
  *      counts, every vertex and face line, exact double coordinates
  *      (std::from_chars, locale-independent), face indices in file order.
- *      Syntax, truncation, index range and non-finite coordinates are found
- *      here and named precisely; then the polygon checks (repeated vertex,
+ *      Syntax, truncation, index range, non-finite coordinates and numbers
+ *      beyond the float range (which OpenMesh misreads, or spins on: see
+ *      beyond_float) are found here and named precisely, before OpenMesh
+ *      runs; then the polygon checks (repeated vertex,
  *      polygons without triangulate, zero-length edges, duplicated faces).
  *   2. OpenMesh::IO::read_mesh into a PolyMesh (polygons as they are) with
  *      omerr/omlog/omout redirected into string streams.  Its vertex and face
@@ -61,6 +63,7 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
+#include <cfloat>
 #include <charconv>
 #include <cmath>
 #include <cstdarg>
@@ -366,10 +369,56 @@ struct Ctx {
     const char *path;
 };
 
+/* A finite coordinate OpenMesh cannot hold: it reads every coordinate as a
+ * float (see the top of this file), and one beyond FLT_MAX sends its ASCII
+ * PLY reader into an endless loop (measured: OpenMesh 9) and its OBJ/OFF
+ * readers into complaints about the wrong element.  So the scan refuses it,
+ * before OpenMesh ever sees the file. */
+bool beyond_float(double x)
+{
+    return std::isfinite(x) && std::fabs(x) > (double)FLT_MAX;
+}
+
+#define BEYOND_FLOAT "beyond the float range OpenMesh reads (+-%.9g)"
+
+/* The other numbers of a vertex that OpenMesh parses as floats (OFF normals,
+ * colours and texture coordinates after x y z, PLY vertex properties, OBJ
+ * texture coordinates): a non-finite one or one beyond FLT_MAX makes its
+ * reader lose its place and then blame a later element, so they are refused
+ * here too.  tb == nullptr: binary, v as read (only the range is checked; a
+ * binary non-finite float is just bits to OpenMesh). */
+int check_float_value(const Ctx &c, const char *elem, long long i, const char *what,
+                      const char *tb, const char *te, double v, long line)
+{
+    if (tb && !std::isfinite(v))
+        return fail(c.ctx, c.path, ELSA_EINPUT, "%s %lld: non-finite %s '%s'%s", elem, i, what,
+                    Quote(tb, te).s, At(line).s);
+    if (!beyond_float(v))
+        return ELSA_OK;
+    if (tb)
+        return fail(c.ctx, c.path, ELSA_EINPUT, "%s %lld: %s '%s' " BEYOND_FLOAT "%s", elem, i,
+                    what, Quote(tb, te).s, (double)FLT_MAX, At(line).s);
+    return fail(c.ctx, c.path, ELSA_EINPUT, "%s %lld: %s %g " BEYOND_FLOAT, elem, i, what, v,
+                (double)FLT_MAX);
+}
+
+/* check_float_value on every remaining token of t that is a number (others
+ * are left alone, as before). */
+int check_rest(const Ctx &c, Tokens t, const char *elem, long long i, const char *what, long line)
+{
+    const char *tb = nullptr, *te = nullptr;
+    double v;
+    while (t.next(tb, te))
+        if (parse_double(tb, te, v))
+            if (int rc = check_float_value(c, elem, i, what, tb, te, v, line))
+                return rc;
+    return ELSA_OK;
+}
+
 int check_vertex(const Ctx &c, int32_t v, const double *x, const char *const *tok,
                  const char *const *tend, long line)
 {
-    for (int k = 0; k < 3; k++)
+    for (int k = 0; k < 3; k++) {
         if (!std::isfinite(x[k])) {
             if (tok)
                 return fail(c.ctx, c.path, ELSA_EINPUT, "vertex %d: non-finite coordinate '%s'%s",
@@ -377,6 +426,15 @@ int check_vertex(const Ctx &c, int32_t v, const double *x, const char *const *to
             return fail(c.ctx, c.path, ELSA_EINPUT, "vertex %d: non-finite coordinate (%g)", v,
                         x[k]);
         }
+        if (beyond_float(x[k])) {
+            if (tok)
+                return fail(c.ctx, c.path, ELSA_EINPUT,
+                            "vertex %d: coordinate '%s' " BEYOND_FLOAT "%s", v,
+                            Quote(tok[k], tend[k]).s, (double)FLT_MAX, At(line).s);
+            return fail(c.ctx, c.path, ELSA_EINPUT, "vertex %d: coordinate %g " BEYOND_FLOAT "%s",
+                        v, x[k], (double)FLT_MAX, At(line).s);
+        }
+    }
     return ELSA_OK;
 }
 
@@ -408,6 +466,7 @@ int scan_obj(const Ctx &c, const char *b0, const char *e0, Scan &s)
 {
     Lines L(b0, e0, true);
     const char *b = nullptr, *e = nullptr;
+    long long vt = 0; /* texture coordinates so far */
     while (L.next_nonempty(b, e)) {
         Tokens t(b, e);
         const char *kb = nullptr, *ke = nullptr;
@@ -420,6 +479,9 @@ int scan_obj(const Ctx &c, const char *b0, const char *e0, Scan &s)
             if (rc)
                 return rc;
             s.X.insert(s.X.end(), x, x + 3);
+        } else if (token_is(kb, ke, "vt")) {
+            if (int rc = check_rest(c, t, "texture coordinate", vt++, "value", L.line))
+                return rc;
         } else if (token_is(kb, ke, "f")) {
             int32_t f = s.F(), n = 0;
             const char *tb = nullptr, *te = nullptr;
@@ -564,6 +626,8 @@ int scan_off(const Ctx &c, const char *b0, const char *e0, Scan &s)
         Tokens vt(b, e);
         double x[3];
         int rc = vertex_tokens(c, vt, v, L.line, x);
+        if (!rc)
+            rc = check_rest(c, vt, "vertex", v, "value", L.line);
         if (rc)
             return rc;
         s.X.insert(s.X.end(), x, x + 3);
@@ -721,16 +785,30 @@ int ply_item(const Ctx &c, const PlyElem &el, bool is_vertex, bool is_face, long
         if (!pr.list) {
             if ((rc = next(pr.t, v, what, item)))
                 return rc;
+            if (is_vertex && p != el.x && p != el.y && p != el.z &&
+                (pr.t == PT::f32 || pr.t == PT::f64)) {
+                std::string tok = last();
+                std::string prop = "property " + pr.name + " value";
+                rc = check_float_value(c, "vertex", item, prop.c_str(),
+                                       tok.empty() ? nullptr : tok.c_str(),
+                                       tok.c_str() + tok.size(), v, line);
+                if (rc)
+                    return rc;
+            }
             if (is_vertex)
                 for (int k = 0; k < 3; k++)
                     if (p == (k == 0 ? el.x : k == 1 ? el.y : el.z)) {
                         x[k] = v;
-                        if (!std::isfinite(v)) {
+                        if (!std::isfinite(v) || beyond_float(v)) {
                             std::string tok = last();
-                            if (!tok.empty())
+                            if (!tok.empty() && !std::isfinite(v))
                                 return fail(c.ctx, c.path, ELSA_EINPUT,
                                             "vertex %lld: non-finite coordinate '%s'%s", item,
                                             tok.c_str(), At(line).s);
+                            if (!tok.empty())
+                                return fail(c.ctx, c.path, ELSA_EINPUT,
+                                            "vertex %lld: coordinate '%s' " BEYOND_FLOAT "%s",
+                                            item, tok.c_str(), (double)FLT_MAX, At(line).s);
                         }
                     }
             continue;
@@ -1767,6 +1845,13 @@ int write_impl(const Ctx &c, const elsa_mesh *m, const elsa_write_options &o)
     }
     if (m->F == 0)
         return fail(c.ctx, c.path, ELSA_EUSAGE, "cannot write a mesh with no faces");
+    /* the reader refuses these (beyond_float), STL cannot hold them */
+    for (int32_t v = 0; v < m->V; v++)
+        for (int k = 0; k < 3; k++)
+            if (beyond_float(m->X[3 * (size_t)v + k]))
+                return fail(c.ctx, c.path, ELSA_EINPUT,
+                            "vertex %d: coordinate %g " BEYOND_FLOAT "; nothing written", v,
+                            m->X[3 * (size_t)v + k], (double)FLT_MAX);
     TempFile tmp;
     int rc = tmp.create(c);
     if (rc)

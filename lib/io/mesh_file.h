@@ -63,7 +63,12 @@ typedef struct elsa_read_info {
  *               <strerror>");
  *  ELSA_EINPUT  bad content: empty file, header or syntax errors, counts that
  *               disagree with the header (truncation, extra content), face
- *               indices out of range, NaN/inf coordinates, no faces, polygons
+ *               indices out of range, NaN/inf coordinates, coordinates
+ *               beyond the float range (|x| > FLT_MAX, which OpenMesh reads
+ *               as float; refused before OpenMesh sees the file, as are such
+ *               values and NaN/inf among the other per-vertex numbers
+ *               OpenMesh parses: OFF normals/colours/texture coordinates,
+ *               PLY vertex float properties, OBJ vt), no faces, polygons
  *               without opts->triangulate, faces that repeat a vertex,
  *               duplicated faces (same vertex set in any order; both faces
  *               named), zero-length edges (face and both vertices named),
@@ -100,8 +105,10 @@ ELSA_API elsa_write_options elsa_write_options_default(void);
  * file at path intact (its permission bits are kept).  m must pass
  * elsa_mesh_check and have faces.  opts may be NULL.  Errors: ELSA_EUSAGE
  * (unknown extension, precision < 1, invalid mesh, no faces, a mesh OpenMesh
- * cannot hold for STL), ELSA_EIO (cannot create, write or rename; e.g. the
- * folder does not exist), ELSA_ENOMEM. */
+ * cannot hold for STL), ELSA_EINPUT (a coordinate beyond the float range,
+ * |x| > FLT_MAX, which elsa_mesh_read refuses; the vertex is named, no file
+ * is created), ELSA_EIO (cannot create, write or rename; e.g. the folder
+ * does not exist), ELSA_ENOMEM. */
 ELSA_API int elsa_mesh_write(elsa_context *ctx, const char *path, const elsa_mesh *m,
                              const elsa_write_options *opts);
 

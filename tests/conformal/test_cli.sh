@@ -52,6 +52,35 @@ expect 4 "unwritable factors" "$ELSA" conformal "$T/ico/pushed.obj" --factors "$
 expect 1 "close-holes without -o" "$ELSA" close-holes "$FACE"
 expect 1 "close-holes --rings -1" "$ELSA" close-holes "$FACE" -o "$T/c.obj" --rings -1
 expect 1 "close-holes --bulge x" "$ELSA" close-holes "$FACE" -o "$T/c.obj" --bulge x
+# --bulge is bounded (|H| <= 10: a rim slope of 87 degrees); 1e50 used to
+# write, with exit 0, coordinates near 1e307 that elsa then refused to read
+expect 1 "close-holes --bulge 1e50" "$ELSA" close-holes "$FACE" -o "$T/c.obj" --bulge 1e50
+err_has "need a number in -10..10" "--bulge range named"
+expect 1 "close-holes --bulge -10.5" "$ELSA" close-holes "$FACE" -o "$T/c.obj" --bulge -10.5
+expect 1 "close-holes --bulge inf" "$ELSA" close-holes "$FACE" -o "$T/c.obj" --bulge inf
+[ ! -e "$T/c.obj" ] && ok "no output on a bad --bulge" || bad "wrote $T/c.obj"
+expect 0 "close-holes --rings 3 --bulge 10" "$ELSA" close-holes "$FACE" -o "$T/c10.obj" --rings 3 --bulge 10 -q
+expect 0 "the bulge 10 fill reads back" "$ELSA" info "$T/c10.obj"
+expect 0 "close-holes --rings 3 --bulge -10" "$ELSA" close-holes "$FACE" -o "$T/c10.obj" --rings 3 --bulge -10 -q
+expect 0 "the bulge -10 fill reads back" "$ELSA" info "$T/c10.obj"
+# the new geometry is checked: a hole whose centroid is one of its vertices
+# (a zero-length edge to the fan's centre), or lies on the line of one of
+# its sides (a zero-area fan face), is refused and nothing is written
+printf 'v 0 0 0\nv 2 0 0\nv -1 1 0\nv -1 -1 0\nf 1 2 3\nf 1 3 4\n' >"$T/dart.obj"
+expect 2 "close-holes: centroid on a vertex" "$ELSA" close-holes "$T/dart.obj" -o "$T/d.obj"
+err_has "dart.obj: close holes: hole 0 (at vertex 0): new face 2 has a zero-length edge between vertices 0 and 4" "zero-length edge named"
+[ ! -e "$T/d.obj" ] && ok "no output on a zero-length edge" || bad "wrote $T/d.obj"
+printf 'v 0 0 0\nv 2 0 0\nv -1 1 0\nv -3 -1 0\nf 1 2 3\nf 1 3 4\n' >"$T/flat.obj"
+expect 2 "close-holes: centroid on a side's line" "$ELSA" close-holes "$T/flat.obj" -o "$T/d.obj"
+err_has "new face 2 (vertices 1, 0, 4) is degenerate (zero area)" "degenerate face named"
+[ ! -e "$T/d.obj" ] && ok "no output on a degenerate face" || bad "wrote $T/d.obj"
+expect 0 "close-holes: the same domed" "$ELSA" close-holes "$T/flat.obj" -o "$T/d.obj" --bulge 0.5 -q
+expect 0 "the domed fill reads back" "$ELSA" info "$T/d.obj"
+# a fill beyond the float range the reader accepts is not written
+printf 'v 3e38 0 0\nv 0 3e38 0\nv -3e38 0 0\nf 1 2 3\n' >"$T/huge.obj"
+expect 2 "close-holes: fill beyond float range" "$ELSA" close-holes "$T/huge.obj" -o "$T/h.obj" --bulge 10
+err_has "h.obj: vertex 3: coordinate .* beyond the float range OpenMesh reads" "beyond-float vertex named"
+[ ! -e "$T/h.obj" ] && ok "no output beyond float range" || bad "wrote $T/h.obj"
 expect 0 "conformal --help" "$ELSA" conformal --help
 expect 0 "close-holes --help" "$ELSA" close-holes --help
 expect 0 "elsa --help lists conformal" "$ELSA" --help

@@ -650,6 +650,46 @@ static void test_close_holes(void **st)
     o.rings = 0;
     o.bulge = INFINITY;
     assert_int_equal(elsa_conformal_close_holes(ctx, g, &o, &c, NULL), ELSA_EUSAGE);
+    o.bulge = ELSA_CLOSE_HOLES_MAX_BULGE * (1 + 1e-15);
+    assert_int_equal(elsa_conformal_close_holes(ctx, g, &o, &c, NULL), ELSA_EUSAGE);
+    assert_non_null(strstr(elsa_context_message(ctx), "out of range -10..10"));
+    o.bulge = -1e50;
+    assert_int_equal(elsa_conformal_close_holes(ctx, g, &o, &c, NULL), ELSA_EUSAGE);
+    o.rings = 3;
+    for (int sgn = -1; sgn <= 1; sgn += 2) { /* the bounds themselves are fine */
+        o.bulge = sgn * ELSA_CLOSE_HOLES_MAX_BULGE;
+        assert_int_equal(elsa_conformal_close_holes(ctx, g, &o, &c, NULL), ELSA_OK);
+        assert_int_equal(elsa_mesh_check(ctx, c), ELSA_OK);
+        elsa_mesh_free(&c);
+    }
+    /* the fill's geometry is checked: a hole whose centroid is one of its
+     * vertices (zero-length edge), one whose centroid lies on the line of a
+     * side (zero-area face), coordinates whose squares overflow (NaN) */
+    {
+        double dart[12] = {0, 0, 0, 2, 0, 0, -1, 1, 0, -1, -1, 0};
+        double flat[12] = {0, 0, 0, 2, 0, 0, -1, 1, 0, -3, -1, 0};
+        double huge[12] = {1e300, 0, 0, 2e300, 0, 0, -1e300, 1e300, 0, -1e300, -1e300, 0};
+        const double *X[3] = {dart, flat, huge};
+        const char *want[3] = {"hole 0 (at vertex 0): new face 2 has a zero-length edge "
+                               "between vertices 0 and 4",
+                               "hole 0 (at vertex 0): new face 2 (vertices 1, 0, 4) is "
+                               "degenerate (zero area)",
+                               "hole 0 (at vertex 0): new vertex 4 has a non-finite coordinate"};
+        for (int i = 0; i < 3; i++) {
+            elsa_mesh *q = NULL;
+            assert_int_equal(elsa_mesh_alloc(ctx, 4, 2, &q), ELSA_OK);
+            memcpy(q->X, X[i], sizeof dart);
+            int32_t faces[6] = {0, 1, 2, 0, 2, 3};
+            memcpy(q->faces, faces, sizeof faces);
+            assert_int_equal(elsa_conformal_close_holes(ctx, q, NULL, &c, NULL), ELSA_EINPUT);
+            assert_null(c);
+            const char *msg = elsa_context_message(ctx);
+            print_message("    %s\n", msg);
+            if (!strstr(msg, want[i]))
+                fail_msg("message \"%s\" lacks \"%s\"", msg, want[i]);
+            elsa_mesh_free(&q);
+        }
+    }
     g->faces[0] = g->faces[1]; /* a face repeating a vertex */
     assert_int_equal(elsa_conformal_close_holes(ctx, g, NULL, &c, NULL), ELSA_EINPUT);
     assert_null(c);

@@ -3,12 +3,15 @@
 #include "testutil.h"
 
 #include <dirent.h>
+#include <float.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <threads.h>
+#include <unistd.h>
 
 /* ------------------------------------------------------------ helpers */
 
@@ -404,6 +407,140 @@ static void test_non_finite(void **state)
     tu_rmdir_all(dir);
 }
 
+/* A binary little-endian PLY of 3 vertices ("property double x y z", and nx
+ * when with_nx) and one triangle; X holds 3 or 4 doubles per vertex. */
+static void write_bin_ply3(const char *path, const double *X, int with_nx)
+{
+    char hdr[512];
+    snprintf(hdr, sizeof hdr,
+             "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty double x\n"
+             "property double y\nproperty double z\n%selement face 1\n"
+             "property list uchar int vertex_indices\nend_header\n",
+             with_nx ? "property double nx\n" : "");
+    unsigned char buf[1024];
+    size_t n = strlen(hdr);
+    memcpy(buf, hdr, n);
+    for (int i = 0; i < 3 * (3 + !!with_nx); i++) {
+        uint64_t u;
+        memcpy(&u, &X[i], 8);
+        for (int b = 0; b < 8; b++)
+            buf[n++] = (unsigned char)(u >> (8 * b));
+    }
+    buf[n++] = 3;
+    for (int k = 0; k < 3; k++)
+        for (int b = 0; b < 4; b++)
+            buf[n++] = (unsigned char)(b == 0 ? k : 0);
+    write_bytes(path, buf, n);
+}
+
+/* A read that spins (OpenMesh's ASCII PLY reader loops forever on a value
+ * beyond float range) fails the test after 20 s instead of hanging it. */
+static void watchdog_fired(int sig)
+{
+    (void)sig;
+    static const char m[] = "watchdog: a read did not finish within 20 s (OpenMesh spinning?)\n";
+    ssize_t w = write(2, m, sizeof m - 1);
+    (void)w;
+    _exit(1);
+}
+
+/* Coordinates beyond FLT_MAX (finite as doubles) are refused by the scan,
+ * naming the vertex, before OpenMesh (which reads floats) sees the file:
+ * before, ASCII PLY spun forever in OpenMesh and OBJ/OFF blamed a later
+ * vertex.  Other per-vertex floats OpenMesh parses (OFF normals and colours,
+ * PLY vertex properties, OBJ texture coordinates) likewise. */
+static void test_beyond_float(void **state)
+{
+    (void)state;
+    char dir[4096], text[2048], path[4096];
+    tu_tmpdir(dir, sizeof dir);
+    signal(SIGALRM, watchdog_fired);
+    alarm(20);
+    const char *faces = "3 0 1 2\n3 0 3 1\n3 0 2 3\n3 1 3 2\n";
+    const char *objf = "f 1 2 3\nf 1 4 2\nf 1 3 4\nf 2 4 3\n";
+    const char *plyh = "ply\nformat ascii 1.0\nelement vertex 4\nproperty %s x\nproperty %s y\n"
+                       "property %s z\n%selement face 4\nproperty list uchar int vertex_indices\n"
+                       "end_header\n";
+    const char *vals[] = {"1e39", "4e38", "-4e38", "3.4028235e38"};
+    for (int i = 0; i < 4; i++) {
+        char want[256], name[64];
+        /* OFF: vertex 2, z */
+        snprintf(want, sizeof want,
+                 "vertex 2: coordinate '%s' beyond the float range OpenMesh reads "
+                 "(+-3.40282347e+38) (line 5)",
+                 vals[i]);
+        snprintf(text, sizeof text, "OFF\n4 4 0\n1 1 1\n1 -1 -1\n-1 1 %s\n-1 -1 1\n%s", vals[i],
+                 faces);
+        snprintf(name, sizeof name, "big%d.off", i);
+        bad_file(dir, name, text, NULL, ELSA_EINPUT, want);
+        /* OBJ: vertex 0 (the first), x */
+        snprintf(want, sizeof want, "vertex 0: coordinate '%s' beyond the float range", vals[i]);
+        snprintf(text, sizeof text, "v %s 1 1\nv 1 -1 -1\nv -1 1 -1\nv -1 -1 1\n%s", vals[i],
+                 objf);
+        snprintf(name, sizeof name, "big%d.obj", i);
+        bad_file(dir, name, text, NULL, ELSA_EINPUT, want);
+        /* ASCII PLY, float and double properties: vertex 1, y (line 12) */
+        for (int d = 0; d < 2; d++) {
+            const char *ty = d ? "double" : "float";
+            int n = snprintf(text, sizeof text, plyh, ty, ty, ty, "");
+            snprintf(text + n, sizeof text - (size_t)n, "1 1 1\n1 %s -1\n-1 1 -1\n-1 -1 1\n%s",
+                     vals[i], faces);
+            snprintf(want, sizeof want, "vertex 1: coordinate '%s' beyond the float range %s",
+                     vals[i], "OpenMesh reads (+-3.40282347e+38) (line 11)");
+            snprintf(name, sizeof name, "big%d%d.ply", i, d);
+            bad_file(dir, name, text, NULL, ELSA_EINPUT, want);
+        }
+    }
+    /* binary PLY of doubles: vertex 2 */
+    join(path, sizeof path, dir, "bigbin.ply");
+    double X[12] = {0, 0, 0, 1, 0, 0, 0, 1e39, 0};
+    write_bin_ply3(path, X, 0);
+    expect_read_error(path, NULL, ELSA_EINPUT,
+                      "vertex 2: coordinate 1e+39 beyond the float range OpenMesh reads");
+    X[7] = -4e38;
+    write_bin_ply3(path, X, 0);
+    expect_read_error(path, NULL, ELSA_EINPUT, "vertex 2: coordinate -4e+38 beyond");
+    /* the same outside the coordinates */
+    double Y[12] = {0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 4e38};
+    write_bin_ply3(path, Y, 1);
+    expect_read_error(path, NULL, ELSA_EINPUT,
+                      "vertex 2: property nx value 4e+38 beyond the float range");
+    int n = snprintf(text, sizeof text, plyh, "float", "float", "float", "property float nx\n");
+    snprintf(text + n, sizeof text - (size_t)n, "1 1 1 0\n1 -1 -1 1e39\n-1 1 -1 0\n-1 -1 1 0\n%s",
+             faces);
+    bad_file(dir, "nx.ply", text, NULL, ELSA_EINPUT,
+             "vertex 1: property nx value '1e39' beyond the float range OpenMesh reads "
+             "(+-3.40282347e+38) (line 12)");
+    n = snprintf(text, sizeof text, plyh, "float", "float", "float", "property float nx\n");
+    snprintf(text + n, sizeof text - (size_t)n, "1 1 1 0\n1 -1 -1 0\n-1 1 -1 nan\n-1 -1 1 0\n%s",
+             faces);
+    bad_file(dir, "nxnan.ply", text, NULL, ELSA_EINPUT,
+             "vertex 2: non-finite property nx value 'nan' (line 13)");
+    snprintf(text, sizeof text, "NOFF\n4 4 0\n1 1 1 0 0 1\n1 -1 -1 0 4e38 0\n-1 1 -1 0 0 1\n"
+             "-1 -1 1 0 0 1\n%s", faces);
+    bad_file(dir, "n.off", text, NULL, ELSA_EINPUT,
+             "vertex 1: value '4e38' beyond the float range OpenMesh reads (+-3.40282347e+38) "
+             "(line 4)");
+    snprintf(text, sizeof text, "NOFF\n4 4 0\n1 1 1 0 0 1\n1 -1 -1 0 0 1\n-1 1 -1 0 0 1\n"
+             "-1 -1 1 nan 0 1\n%s", faces);
+    bad_file(dir, "nan.off", text, NULL, ELSA_EINPUT, "vertex 3: non-finite value 'nan' (line 6)");
+    snprintf(text, sizeof text, "v 1 1 1\nv 1 -1 -1\nv -1 1 -1\nv -1 -1 1\nvt 0 0\nvt 0 1e39\n%s",
+             objf);
+    bad_file(dir, "vt.obj", text, NULL, ELSA_EINPUT,
+             "texture coordinate 1: value '1e39' beyond the float range OpenMesh reads "
+             "(+-3.40282347e+38) (line 6)");
+    /* FLT_MAX itself, and values that merely underflow, are read */
+    snprintf(text, sizeof text,
+             "OFF\n4 4 0\n1 1 3.4028234663852886e38\n1 -1 -1\n-1 1 -1\n-1 -1 1e-50\n%s", faces);
+    elsa_mesh *m = good_file(dir, "max.off", text, NULL, NULL);
+    assert_true(m->X[2] == (double)FLT_MAX);
+    assert_true(m->X[11] == 1e-50);
+    elsa_mesh_free(&m);
+    alarm(0);
+    signal(SIGALRM, SIG_DFL);
+    tu_rmdir_all(dir);
+}
+
 static void test_polygons(void **state)
 {
     (void)state;
@@ -644,6 +781,23 @@ static void test_write_failures(void **state)
     t->faces[5] = 7;
     assert_int_equal(elsa_mesh_write(ctx, path, t, NULL), ELSA_EUSAGE);
     t->faces[5] = 1;
+    /* a coordinate beyond float range (the reader would refuse the file),
+     * in every format */
+    t->X[7] = -4e38;
+    assert_int_equal(elsa_mesh_write(ctx, path, t, NULL), ELSA_EINPUT);
+    print_message("    %s\n", elsa_context_message(ctx));
+    assert_non_null(strstr(elsa_context_message(ctx),
+                           "vertex 2: coordinate -4e+38 beyond the float range OpenMesh reads "
+                           "(+-3.40282347e+38); nothing written"));
+    for (size_t i = 0; i < sizeof formats / sizeof formats[0]; i++) {
+        char other[4096], name[32];
+        snprintf(name, sizeof name, "fresh.%s", formats[i].ext);
+        join(other, sizeof other, dir, name);
+        elsa_write_options wo = elsa_write_options_default();
+        wo.binary = formats[i].binary;
+        assert_int_equal(elsa_mesh_write(ctx, other, t, &wo), ELSA_EINPUT);
+    }
+    t->X[7] = -1;
     size_t n;
     char *back = slurp(path, &n);
     assert_string_equal(back, "old content\n");
@@ -842,6 +996,7 @@ int main(void)
         cmocka_unit_test(test_round_trips),     cmocka_unit_test(test_precision_option),
         cmocka_unit_test(test_order_preserved), cmocka_unit_test(test_truncated),
         cmocka_unit_test(test_out_of_range),    cmocka_unit_test(test_non_finite),
+        cmocka_unit_test(test_beyond_float),
         cmocka_unit_test(test_polygons),        cmocka_unit_test(test_degenerate_faces),
         cmocka_unit_test(test_non_manifold),    cmocka_unit_test(test_openmesh_disagrees),
         cmocka_unit_test(test_files_and_names), cmocka_unit_test(test_stl),
