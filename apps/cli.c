@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -149,13 +150,17 @@ int cli_parse_range(const char *cmd, const char *text, double **out)
 {
     double a, b;
     int n, used = 0;
-    if (sscanf(text, "%lf:%lf:%d%n", &a, &b, &n, &used) != 3 || text[used] != '\0' || n < 1) {
-        cli_usage_error(cmd, "'%s' is not a range FROM:TO:COUNT", text);
+    if (sscanf(text, "%lf:%lf:%d%n", &a, &b, &n, &used) != 3 || text[used] != '\0' || n < 1 ||
+        n > CLI_RANGE_MAX) {
+        cli_usage_error(cmd, "'%s' is not a range FROM:TO:COUNT (COUNT 1..%d)", text,
+                        CLI_RANGE_MAX);
         return -1;
     }
     double *v = malloc(sizeof(double) * (size_t)n);
-    if (!v)
+    if (!v) {
+        cli_error(cmd, CLI_IO, "out of memory");
         return -1;
+    }
     for (int i = 0; i < n; i++)
         v[i] = n == 1 ? a : a + (b - a) * i / (n - 1);
     *out = v;
@@ -272,4 +277,139 @@ void cli_pattern_name(char *buf, size_t size, const char *pattern, int i)
 #pragma GCC diagnostic ignored "-Wformat-nonliteral"
     snprintf(buf, size, pattern, i);
 #pragma GCC diagnostic pop
+}
+
+int cli_out_open(elsa_context *ctx, const char *path, cli_out *o)
+{
+    o->path = path;
+    o->tmp[0] = '\0';
+    if (!strcmp(path, "-")) {
+        o->f = stdout;
+        return ELSA_OK;
+    }
+    if (snprintf(o->tmp, sizeof o->tmp, "%s.tmp-XXXXXX", path) >= (int)sizeof o->tmp)
+        return elsa_error(ctx, ELSA_EIO, "%s: path too long", path);
+    int fd = elsa_file_temp(o->tmp);
+    if (fd < 0) {
+        o->tmp[0] = '\0';
+        return elsa_error(ctx, ELSA_EIO, "%s: cannot create: %s", path, strerror(errno));
+    }
+    o->f = fdopen(fd, "w");
+    if (!o->f) {
+        close(fd);
+        unlink(o->tmp);
+        o->tmp[0] = '\0';
+        return elsa_error(ctx, ELSA_EIO, "%s: cannot write: %s", path, strerror(errno));
+    }
+    return ELSA_OK;
+}
+
+int cli_out_commit(elsa_context *ctx, cli_out *o)
+{
+    if (o->f == stdout) {
+        fflush(stdout);
+        o->f = NULL;
+        return ELSA_OK;
+    }
+    int bad = ferror(o->f);
+    bad |= fflush(o->f) != 0;
+    bad |= fsync(fileno(o->f)) != 0;
+    bad |= fclose(o->f) != 0;
+    o->f = NULL;
+    if (bad || rename(o->tmp, o->path) != 0) {
+        int err = errno;
+        unlink(o->tmp);
+        o->tmp[0] = '\0';
+        return elsa_error(ctx, ELSA_EIO, "%s: cannot write: %s", o->path, strerror(err));
+    }
+    o->tmp[0] = '\0';
+    return ELSA_OK;
+}
+
+void cli_out_abort(cli_out *o)
+{
+    if (o->f && o->f != stdout)
+        fclose(o->f);
+    o->f = NULL;
+    if (o->tmp[0])
+        unlink(o->tmp);
+    o->tmp[0] = '\0';
+}
+
+/* The folder part of path ("." when there is none) into buf. */
+static void folder_of(const char *path, char *buf, size_t size)
+{
+    size_t n = strlen(path);
+    while (n > 1 && path[n - 1] == '/') /* "out/" is the folder out itself */
+        n--;
+    const char *slash = NULL;
+    for (size_t i = 0; i < n; i++)
+        if (path[i] == '/')
+            slash = path + i;
+    if (!slash)
+        snprintf(buf, size, ".");
+    else if (slash == path)
+        snprintf(buf, size, "/");
+    else
+        snprintf(buf, size, "%.*s", (int)(slash - path), path);
+}
+
+/* Whether a and b name one existing file. */
+static int same_file(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    return stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev &&
+           sa.st_ino == sb.st_ino;
+}
+
+int cli_check_outputs(const char *cmd, const char *const *in, int n_in, const char *const *out,
+                      int n_out)
+{
+    for (int i = 0; i < n_out; i++) {
+        const char *o = out[i];
+        if (!o || !strcmp(o, "-"))
+            continue;
+        int pattern = strchr(o, '%') != NULL;
+        for (int j = 0; !pattern && j < n_in; j++)
+            if (in[j] && (!strcmp(o, in[j]) || same_file(o, in[j])))
+                return cli_usage_error(cmd, "%s: is also an input; it would be overwritten", o);
+        for (int j = 0; j < i; j++)
+            if (out[j] && strcmp(out[j], "-") &&
+                (!strcmp(o, out[j]) || (!pattern && same_file(o, out[j]))))
+                return cli_usage_error(cmd, "%s: given for two outputs", o);
+        char dir[4096];
+        folder_of(o, dir, sizeof dir);
+        if (strchr(dir, '%'))
+            continue; /* a folder per frame: made as they come */
+        struct stat st;
+        if (stat(dir, &st) != 0)
+            return cli_error(cmd, CLI_IO, "%s: cannot write: folder %s: %s", o, dir,
+                             strerror(errno));
+        if (!S_ISDIR(st.st_mode))
+            return cli_error(cmd, CLI_IO, "%s: cannot write: %s is not a folder", o, dir);
+        if (access(dir, W_OK | X_OK) != 0)
+            return cli_error(cmd, CLI_IO, "%s: cannot write: folder %s: %s", o, dir,
+                             strerror(errno));
+    }
+    return CLI_OK;
+}
+
+int cli_embed_failed(const elsa_embed_result *r)
+{
+    return !r->converged || r->flipped > 0 || !(r->max_rel <= CLI_MAX_REL_FAIL);
+}
+
+void cli_embed_failure(const elsa_embed_result *r, char *buf, size_t size)
+{
+    if (!r->converged)
+        snprintf(buf, size, "did not converge (stop: %s, closure energy %.3g)",
+                 elsa_stop_reason_name(r->dihedral.stop), r->closure_energy);
+    else if (r->flipped > 0)
+        snprintf(buf, size, "has %d folded face%s (max_rel %.3g)", r->flipped,
+                 r->flipped == 1 ? "" : "s", r->max_rel);
+    else if (!(r->max_rel <= CLI_MAX_REL_FAIL))
+        snprintf(buf, size, "misses edge %d by %.3g%%, no realisation of its targets",
+                 r->max_rel_edge, 100 * r->max_rel);
+    else
+        snprintf(buf, size, "is fine");
 }

@@ -49,8 +49,9 @@ void cli_json_string(FILE *f, const char *s);
  * returns the count, or -1 with a message on stderr on bad syntax. */
 int cli_parse_doubles(const char *cmd, const char *text, double **out);
 
-/* Parses "a:b:n" into n evenly spaced values from a to b (n >= 1); -1 on
- * bad syntax. */
+/* Parses "a:b:n" into n evenly spaced values from a to b (1 <= n <=
+ * CLI_RANGE_MAX); -1 on bad syntax, after printing why. */
+#define CLI_RANGE_MAX 100000
 int cli_parse_range(const char *cmd, const char *text, double **out);
 
 /* 1 when path ends with ext (case-insensitive, ext with the dot). */
@@ -75,6 +76,39 @@ int cli_pattern_kind(const char *p);
 void cli_pattern_name(char *buf, size_t size, const char *pattern, int i);
 
 /* The commands. */
+/* Writes to a temporary file beside path; cli_out_commit flushes, syncs and
+ * renames it over path (atomic), cli_out_abort removes it.  path "-" means
+ * stdout.  Errors (in ctx): ELSA_EIO naming path. */
+typedef struct cli_out {
+    FILE *f;
+    char tmp[4200];
+    const char *path;
+} cli_out;
+int cli_out_open(elsa_context *ctx, const char *path, cli_out *o);
+int cli_out_commit(elsa_context *ctx, cli_out *o);
+void cli_out_abort(cli_out *o);
+
+/* Above this max_rel an embedding realises no shape near its targets. */
+#define CLI_MAX_REL_FAIL 0.5
+
+/* Whether the command line reports an embedding as a numerical failure
+ * (exit 3; not written under --strict): the dihedral solve did not
+ * converge, a face is folded against the initial guess, or an edge misses
+ * its target by more than CLI_MAX_REL_FAIL -- whatever the solver's stop. */
+int cli_embed_failed(const elsa_embed_result *r);
+
+/* Why, as a phrase for a message ("did not converge (stop: iterations, closure
+ * energy 1e-3)", "has 12 folded faces", "misses edge 7 by 271%"), into buf. */
+void cli_embed_failure(const elsa_embed_result *r, char *buf, size_t size);
+
+/* Checks the n_out output paths (NULL and "-" skipped; a pattern with %
+ * only by its folder) before any work: none may be one of the n_in input
+ * files (same file by st_dev/st_ino, so links count) nor another output
+ * (exit 1), and each one's folder must exist and be writable (exit 4).
+ * Prints the error and returns its exit status, or CLI_OK. */
+int cli_check_outputs(const char *cmd, const char *const *in, int n_in, const char *const *out,
+                      int n_out);
+
 int elsa_cmd_info(int argc, char **argv);
 int elsa_cmd_import(int argc, char **argv);
 int elsa_cmd_export(int argc, char **argv);

@@ -142,7 +142,13 @@ static int parse(int argc, char **argv, embed_args *a)
         return cli_usage_error("embed", "--weights combines meshes; it does not go with --lengths");
     if (a->weights && a->n_weights != nm)
         return cli_usage_error("embed", "%d weights for %d meshes", a->n_weights, nm);
-    return CLI_OK;
+    const char *in[66], *out[2] = {a->output, a->angles_out};
+    int n_in = 0;
+    for (int k = optind; k < argc && n_in < 64; k++)
+        in[n_in++] = argv[k];
+    in[n_in++] = a->lengths;
+    in[n_in++] = a->angles;
+    return cli_check_outputs("embed", in, n_in, out, 2);
 }
 
 static void print_report(const embed_args *a, const elsa_topology *t, const elsa_embed_result *r)
@@ -181,8 +187,9 @@ static void print_report(const embed_args *a, const elsa_topology *t, const elsa
            d->energy_initial,
            r->closure_energy, elsa_stop_reason_name(d->stop),
            !r->converged ? ", NOT converged"
-           : r->closure_energy > 1e-12 ? ", stationary: a least-squares compromise, the lengths "
-                                         "are not met exactly" : ", converged");
+           : r->closure_energy > 1e-12 ? ", stationary: the lengths are not met exactly -- a "
+                                         "least-squares compromise if they are not realisable, "
+                                         "else a local minimum (try --repair N)" : ", converged");
     if (a->repair > 0 && (r->repairs > 0 || r->repair_iterations > 0))
         printf("  repairs: %d kept (%d more iterations), closure energy %.3g before them\n",
                r->repairs, r->repair_iterations, r->closure_energy_unrepaired);
@@ -353,8 +360,9 @@ int elsa_cmd_embed(int argc, char **argv)
     if (rc) {
         code = cli_fail("embed", ctx);
     } else {
-        code = r.converged ? CLI_OK : CLI_NUMERIC;
-        if (r.converged || !a.strict) {
+        const int failed = cli_embed_failed(&r);
+        code = failed ? CLI_NUMERIC : CLI_OK;
+        if (!failed || !a.strict) {
             if (elsa_mesh_write(ctx, a.output, out, NULL) ||
                 (a.angles_out && cli_write_vector(ctx, a.angles_out, beta, t->E)))
                 code = cli_fail("embed", ctx);
@@ -362,10 +370,12 @@ int elsa_cmd_embed(int argc, char **argv)
         if (!a.quiet && code != CLI_IO)
             print_report(&a, t, &r);
         fflush(stdout);
-        if (!r.converged)
-            fprintf(stderr, "elsa embed: the dihedral solve did not converge (stop: %s, closure "
-                    "energy %.3g)%s\n", elsa_stop_reason_name(r.dihedral.stop), r.closure_energy,
+        if (failed) {
+            char why[200];
+            cli_embed_failure(&r, why, sizeof why);
+            fprintf(stderr, "elsa embed: the embedding %s%s\n", why,
                     a.strict ? "; nothing written (--strict)" : "; the mesh was written anyway");
+        }
     }
     elsa_mesh_free(&ref);
     elsa_mesh_free(&out);

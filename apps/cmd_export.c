@@ -52,23 +52,6 @@ static int64_t resolve_row(elsa_context *ctx, const elsa_store *s, const char *t
     return -1;
 }
 
-static FILE *open_text(const char *out)
-{
-    if (!out || !strcmp(out, "-"))
-        return stdout;
-    return fopen(out, "w");
-}
-
-static int close_text(FILE *f, const char *out)
-{
-    if (f == stdout)
-        return fflush(f) == 0 ? CLI_OK : cli_error("export", CLI_IO, "cannot write stdout");
-    int bad = ferror(f);
-    if (fclose(f) != 0 || bad)
-        return cli_error("export", CLI_IO, "%s: cannot write: %s", out, strerror(errno));
-    return CLI_OK;
-}
-
 int elsa_cmd_export(int argc, char **argv)
 {
     static const struct option longopts[] = {
@@ -105,6 +88,8 @@ int elsa_cmd_export(int argc, char **argv)
     if (mesh_out && !elsa_mesh_file_supported(out))
         return cli_usage_error("export", "'%s': unknown mesh extension (.obj .off .ply .stl)",
                                out);
+    if (binary && !(mesh_out && (cli_has_extension(out, ".ply") || cli_has_extension(out, ".stl"))))
+        return cli_usage_error("export", "--binary: only a .ply or .stl mesh has a binary form");
     char rname[ELSA_STORE_STRING_MAX], dname[ELSA_STORE_STRING_MAX];
     if (result) {
         const char *slash = strchr(result, '/');
@@ -115,6 +100,10 @@ int elsa_cmd_export(int argc, char **argv)
         snprintf(dname, sizeof dname, "%s", slash + 1);
     }
     const char *path = argv[optind];
+    int checked = cli_check_outputs("export", &path, 1, &out, 1);
+    if (checked)
+        return checked;
+    cli_out o = {NULL, "", NULL};
     elsa_context *ctx = elsa_context_alloc();
     elsa_store *s = NULL;
     elsa_mesh *m = NULL;
@@ -150,10 +139,12 @@ int elsa_cmd_export(int argc, char **argv)
             nrows = 1;
         }
         buf = malloc(sizeof(double) * (size_t)width);
-        FILE *f = buf ? open_text(out) : NULL;
-        if (!buf || !f) {
-            code = cli_error("export", CLI_IO, "%s: cannot write: %s", out ? out : "stdout",
-                             strerror(errno));
+        if (!buf) {
+            code = cli_error("export", CLI_IO, "out of memory");
+            goto done;
+        }
+        if (cli_out_open(ctx, out ? out : "-", &o)) {
+            code = cli_fail("export", ctx);
             goto done;
         }
         int one_per_line = rank == 1 || row_text;
@@ -163,12 +154,11 @@ int elsa_cmd_export(int argc, char **argv)
                 break;
             }
             for (int64_t j = 0; j < width; j++)
-                fprintf(f, one_per_line ? "%.17g\n" : j + 1 < width ? "%.17g," : "%.17g\n",
+                fprintf(o.f, one_per_line ? "%.17g\n" : j + 1 < width ? "%.17g," : "%.17g\n",
                         buf[j]);
         }
-        int cc = close_text(f, out);
-        if (!code)
-            code = cc;
+        if (!code && cli_out_commit(ctx, &o))
+            code = cli_fail("export", ctx);
         goto done;
     }
     int64_t row = resolve_row(ctx, s, row_text);
@@ -195,16 +185,16 @@ int elsa_cmd_export(int argc, char **argv)
             code = cli_fail("export", ctx);
             goto done;
         }
-        FILE *f = open_text(out);
-        if (!f) {
-            code = cli_error("export", CLI_IO, "%s: cannot write: %s", out, strerror(errno));
+        if (cli_out_open(ctx, out ? out : "-", &o)) {
+            code = cli_fail("export", ctx);
             goto done;
         }
         for (int64_t e = 0; e < w; e++)
-            fprintf(f, "%.17g\n", buf[e]);
-        code = close_text(f, out);
-        if (code)
+            fprintf(o.f, "%.17g\n", buf[e]);
+        if (cli_out_commit(ctx, &o)) {
+            code = cli_fail("export", ctx);
             goto done;
+        }
     }
     if (!quiet && out && strcmp(out, "-") != 0) {
         char name[ELSA_STORE_STRING_MAX] = "";
@@ -212,6 +202,7 @@ int elsa_cmd_export(int argc, char **argv)
         fprintf(stderr, "elsa export: row %lld (%s) -> %s\n", (long long)row, name, out);
     }
 done:
+    cli_out_abort(&o);
     free(buf);
     elsa_mesh_free(&m);
     elsa_store_close(&s);

@@ -138,8 +138,8 @@ static int parse(int argc, char **argv, interp_args *a)
         switch (c) {
         case 'n':
             if (parse_int(optarg, 1, &a->frames))
-                return cli_usage_error("interp", "--frames '%s': need a whole number >= 1",
-                                       optarg);
+                return cli_usage_error("interp", "--frames '%s': need a whole number "
+                                       "in 1..100000000", optarg);
             frames_given = 1;
             break;
         case 'o': a->output = optarg; break;
@@ -151,7 +151,7 @@ static int parse(int argc, char **argv, interp_args *a)
         case 'k':
             if (parse_int(optarg, 1, &a->keyframe_every))
                 return cli_usage_error("interp", "--keyframe-every '%s': need a whole number "
-                                       ">= 1", optarg);
+                                       "in 1..100000000", optarg);
             break;
         case 'S': a->squared = 1; break;
         case 'V': a->vertex = 1; break;
@@ -229,7 +229,12 @@ static int parse(int argc, char **argv, interp_args *a)
         return cli_usage_error("interp", "--weights-csv gives the frames; drop --frames");
     if (!a->output)
         return cli_usage_error("interp", "no output given (-o OUT)");
-    return CLI_OK;
+    const char *in[68], *out[2] = {a->output, a->report};
+    int n_in = 0;
+    for (int k = optind; k < argc && n_in < 64; k++)
+        in[n_in++] = argv[k];
+    in[n_in++] = a->weights_csv;
+    return cli_check_outputs("interp", in, n_in, out, 2);
 }
 
 /* An input mesh: a file, or a store row "STORE.h5:NAME" / "STORE.h5:#ROW". */
@@ -263,6 +268,8 @@ static int read_input(elsa_context *ctx, const char *arg, const elsa_read_option
             return rc;
         }
     }
+    if (stat(arg, &st) != 0) /* before the extension is judged */
+        return elsa_error(ctx, ELSA_EIO, "%s: cannot open: %s", arg, strerror(errno));
     return elsa_mesh_read(ctx, arg, ro, out, NULL);
 }
 
@@ -295,7 +302,7 @@ static int parse_through(const char *text, double **P, int *m)
 
 typedef struct summary {
     double max_rel, rms_rel, rms_rel_edge, closure;
-    int max_rel_frame, flips, failed, not_converged, clamped_frames, clamped_faces, written;
+    int max_rel_frame, flips, failed, not_converged, poor, clamped_frames, clamped_faces, written;
     double seconds_frames, seconds_write;
     double vol_min, vol_max;
 } summary;
@@ -314,8 +321,8 @@ static void json_summary(const interp_args *a, const char *path_name, int K, cha
     printf("  \"path\": \"%s\", \"mode\": \"%s\", \"keyframe_every\": %d, \"squared\": %s,\n",
            path_name, a->vertex ? "vertex" : "embed", a->keyframe_every,
            a->squared ? "true" : "false");
-    printf("  \"frames\": %d, \"written\": %d, \"failed\": %d, \"not_converged\": %d,\n", n,
-           s->written, s->failed, s->not_converged);
+    printf("  \"frames\": %d, \"written\": %d, \"failed\": %d, \"not_converged\": %d, "
+           "\"poor\": %d,\n", n, s->written, s->failed, s->not_converged, s->poor);
     printf("  \"max_rel\": %.9g, \"max_rel_frame\": %d, \"max_rms_rel\": %.9g, "
            "\"max_rms_rel_edge\": %.9g, \"max_closure_energy\": %.9g, \"flips\": %d,\n",
            s->max_rel, s->max_rel_frame, s->rms_rel, s->rms_rel_edge, s->closure, s->flips);
@@ -467,7 +474,11 @@ int elsa_cmd_interp(int argc, char **argv)
         snprintf(pattern, plen, "%s", a.output);
     else if (n == 1 && elsa_mesh_file_supported(a.output))
         snprintf(pattern, plen, "%s", a.output); /* no conversion: printed as is */
-    else {
+    else if (elsa_mesh_file_supported(a.output)) {
+        code = cli_usage_error(cmd, "-o '%s' names one file, but there are %d frames: give a "
+                               "pattern such as out_%%04d.obj or a folder", a.output, n);
+        goto done;
+    } else {
         struct stat st;
         if (stat(a.output, &st) != 0) {
             if (mkdir(a.output, 0777) != 0) {
@@ -625,6 +636,17 @@ int elsa_cmd_interp(int argc, char **argv)
                 break;
             }
         }
+        /* converged or not, a folded or far-off embedding is no realisation */
+        if (!bad_solve && fr.kind != ELSA_FRAME_VERTEX &&
+            (fr.flipped > 0 || !(fr.max_rel <= CLI_MAX_REL_FAIL))) {
+            sm.poor++;
+            if (a.strict) {
+                fprintf(stderr, "elsa interp: frame %d: %d folded faces, max_rel %.3g; not "
+                        "written (--strict)\n", i, fr.flipped, fr.max_rel);
+                sm.failed++;
+                break;
+            }
+        }
         if (fr.max_rel > sm.max_rel) {
             sm.max_rel = fr.max_rel;
             sm.max_rel_frame = i;
@@ -701,14 +723,18 @@ int elsa_cmd_interp(int argc, char **argv)
         printf("\n");
         if (sm.clamped_frames)
             printf("  %d frames clamped (%d faces)\n", sm.clamped_frames, sm.clamped_faces);
-        if (sm.failed || sm.not_converged)
-            printf("  %d frames failed, %d solves stopped before a stationary point\n",
-                   sm.failed, sm.not_converged);
+        if (sm.failed || sm.not_converged || sm.poor)
+            printf("  %d frames failed, %d solves stopped before a stationary point, %d frames "
+                   "folded or off by more than %.0f%%\n", sm.failed, sm.not_converged, sm.poor,
+                   100 * CLI_MAX_REL_FAIL);
         printf("  time: analysis %.2f s, frames %.2f s (%.3f s/frame), writing %.2f s, total "
                "%.2f s\n", elsa_interp_seconds_analysis(s), sm.seconds_frames,
                sm.seconds_frames / (n > 0 ? n : 1), sm.seconds_write, total);
     }
-    code = sm.failed || sm.not_converged ? CLI_NUMERIC : CLI_OK;
+    if (sm.poor && !a.strict && !a.quiet)
+        fprintf(stderr, "elsa interp: %d frames have folded faces or miss an edge by more than "
+                "%.0f%%; written anyway\n", sm.poor, 100 * CLI_MAX_REL_FAIL);
+    code = sm.failed || sm.not_converged || sm.poor ? CLI_NUMERIC : CLI_OK;
 done:
     if (rep)
         fclose(rep);

@@ -66,11 +66,17 @@ static void csv_field(FILE *f, const char *s)
 
 static int write_matrix(const proc_opts *o, int64_t n, char **names, const double *D)
 {
-    int to_stdout = !strcmp(o->output, "-");
-    FILE *f = to_stdout ? stdout : fopen(o->output, "w");
-    if (!f)
-        return cli_error("procrustes", CLI_IO, "%s: cannot write: %s", o->output,
-                         strerror(errno));
+    elsa_context *ctx = elsa_context_alloc();
+    cli_out out;
+    if (!ctx)
+        return cli_error("procrustes", CLI_IO, "out of memory");
+    int code = CLI_OK;
+    if (cli_out_open(ctx, o->output, &out)) {
+        code = cli_fail("procrustes", ctx);
+        elsa_context_free(&ctx);
+        return code;
+    }
+    FILE *f = out.f;
     fputs("name", f);
     for (int64_t j = 0; j < n; j++) {
         fputc(',', f);
@@ -83,15 +89,11 @@ static int write_matrix(const proc_opts *o, int64_t n, char **names, const doubl
             fprintf(f, ",%.17g", D[i * n + j]);
         fputc('\n', f);
     }
-    int bad = ferror(f);
-    if (to_stdout)
-        bad |= fflush(f) != 0;
-    else
-        bad |= fclose(f) != 0;
-    if (bad)
-        return cli_error("procrustes", CLI_IO, "%s: write failed: %s", o->output,
-                         strerror(errno));
-    return CLI_OK;
+    if (cli_out_commit(ctx, &out))
+        code = cli_fail("procrustes", ctx);
+    cli_out_abort(&out);
+    elsa_context_free(&ctx);
+    return code;
 }
 
 static const char *tangent_name(elsa_procrustes_tangent t)
@@ -409,5 +411,8 @@ int elsa_cmd_procrustes(int argc, char **argv)
     if (o.json && o.output && !strcmp(o.output, "-"))
         return cli_usage_error("procrustes", "--json and -o - both want stdout");
     o.path = argv[optind];
+    int checked = cli_check_outputs("procrustes", &o.path, 1, &o.output, 1);
+    if (checked)
+        return checked;
     return run(&o);
 }

@@ -33,63 +33,6 @@ void sc_command_line(int argc, char **argv, char *buf, size_t size)
     }
 }
 
-int sc_out_open(elsa_context *ctx, const char *path, sc_out *o)
-{
-    o->path = path;
-    o->tmp[0] = '\0';
-    if (!strcmp(path, "-")) {
-        o->f = stdout;
-        return ELSA_OK;
-    }
-    if (snprintf(o->tmp, sizeof o->tmp, "%s.tmp-XXXXXX", path) >= (int)sizeof o->tmp)
-        return elsa_error(ctx, ELSA_EIO, "%s: path too long", path);
-    int fd = elsa_file_temp(o->tmp);
-    if (fd < 0) {
-        o->tmp[0] = '\0';
-        return elsa_error(ctx, ELSA_EIO, "%s: cannot create: %s", path, strerror(errno));
-    }
-    o->f = fdopen(fd, "w");
-    if (!o->f) {
-        close(fd);
-        unlink(o->tmp);
-        o->tmp[0] = '\0';
-        return elsa_error(ctx, ELSA_EIO, "%s: cannot write: %s", path, strerror(errno));
-    }
-    return ELSA_OK;
-}
-
-int sc_out_commit(elsa_context *ctx, sc_out *o)
-{
-    if (o->f == stdout) {
-        fflush(stdout);
-        o->f = NULL;
-        return ELSA_OK;
-    }
-    int bad = ferror(o->f);
-    bad |= fflush(o->f) != 0;
-    bad |= fsync(fileno(o->f)) != 0;
-    bad |= fclose(o->f) != 0;
-    o->f = NULL;
-    if (bad || rename(o->tmp, o->path) != 0) {
-        int err = errno;
-        unlink(o->tmp);
-        o->tmp[0] = '\0';
-        return elsa_error(ctx, ELSA_EIO, "%s: cannot write: %s", o->path, strerror(err));
-    }
-    o->tmp[0] = '\0';
-    return ELSA_OK;
-}
-
-void sc_out_abort(sc_out *o)
-{
-    if (o->f && o->f != stdout)
-        fclose(o->f);
-    o->f = NULL;
-    if (o->tmp[0])
-        unlink(o->tmp);
-    o->tmp[0] = '\0';
-}
-
 void sc_csv_field(FILE *f, const char *s)
 {
     if (!strpbrk(s, ",\"\n\r")) {
@@ -170,7 +113,7 @@ int sc_embed_write(elsa_context *ctx, elsa_embedder *emb, const elsa_topology *t
         return rc;
     memcpy(m->faces, t->faces, sizeof(int32_t) * 3 * (size_t)t->F);
     rc = elsa_embedder_embed(ctx, emb, L, beta, Xref, m->X, res);
-    if (!rc && (res->converged || !strict))
+    if (!rc && (!cli_embed_failed(res) || !strict))
         rc = elsa_mesh_write(ctx, path, m, NULL);
     elsa_mesh_free(&m);
     return rc;
@@ -354,6 +297,10 @@ int elsa_cmd_mean(int argc, char **argv)
         return cli_usage_error(cmd, "-o '%s': unknown mesh format (use .obj, .off, .ply or .stl)",
                                a.output);
     const char *path = argv[optind];
+    const char *outs[1] = {a.output};
+    int checked = cli_check_outputs(cmd, &path, 1, outs, 1);
+    if (checked)
+        return checked;
     elsa_context *ctx = elsa_context_alloc();
     elsa_store *s = NULL;
     elsa_stats_selection *sel = NULL;
@@ -409,7 +356,7 @@ int elsa_cmd_mean(int argc, char **argv)
             goto done;
         }
     }
-    code = a.output && !r.converged ? CLI_NUMERIC : CLI_OK;
+    code = a.output && cli_embed_failed(&r) ? CLI_NUMERIC : CLI_OK;
     if (a.json && !a.quiet) {
         printf("{\"store\": ");
         cli_json_string(stdout, path);
@@ -436,14 +383,17 @@ int elsa_cmd_mean(int argc, char **argv)
             printf("  stored: /results/%s (lengths, bending, rows)\n", name);
         printf("  nearest row: %s (row %lld) at distance %.6g\n", row_name,
                (long long)m->nearest_row, m->nearest_distance);
-        if (a.output && (r.converged || !a.strict))
+        if (a.output && (!cli_embed_failed(&r) || !a.strict))
             printf("  written: %s\n", a.output);
         if (a.output)
             sc_print_quality(stdout, "embedded", &r);
     }
-    if (a.output && !r.converged)
-        fprintf(stderr, "elsa mean: the embedding did not converge (closure energy %.3g)%s\n",
-                r.closure_energy, a.strict ? "; nothing written (--strict)" : "");
+    if (a.output && cli_embed_failed(&r)) {
+        char why[200];
+        cli_embed_failure(&r, why, sizeof why);
+        fprintf(stderr, "elsa mean: the embedding %s%s\n", why,
+                a.strict ? "; nothing written (--strict)" : "");
+    }
 done:
     elsa_embedder_free(&emb);
     elsa_mesh_free(&ref);
@@ -518,7 +468,8 @@ int elsa_cmd_pca(int argc, char **argv)
         }
         if (c == 'k') {
             if (sc_parse_int(optarg, 1, &v))
-                return cli_usage_error(cmd, "--modes '%s': need a whole number >= 1", optarg);
+                return cli_usage_error(cmd, "--modes '%s': need a whole number "
+                                       "in 1..1000000000", optarg);
             o.modes = (int32_t)v;
             continue;
         }
@@ -715,7 +666,8 @@ int elsa_cmd_dist(int argc, char **argv)
         }
         if (c == 'K') {
             if (sc_parse_int(optarg, 1, &nearest))
-                return cli_usage_error(cmd, "--nearest '%s': need a whole number >= 1", optarg);
+                return cli_usage_error(cmd, "--nearest '%s': need a whole number "
+                                       "in 1..1000000000", optarg);
             continue;
         }
         if (c == 'O') {
@@ -741,6 +693,10 @@ int elsa_cmd_dist(int argc, char **argv)
     if (nearest_out && !nearest)
         return cli_usage_error(cmd, "--nearest-output needs --nearest K");
     const char *path = argv[optind];
+    const char *outs[2] = {a.output, nearest_out};
+    int checked = cli_check_outputs(cmd, &path, 1, outs, 2);
+    if (checked)
+        return checked;
     elsa_context *ctx = elsa_context_alloc();
     elsa_store *s = NULL;
     elsa_stats_selection *sel = NULL;
@@ -749,7 +705,7 @@ int elsa_cmd_dist(int argc, char **argv)
     int64_t *ni = NULL;
     char **names = NULL;
     int64_t n = 0, refined = 0;
-    sc_out out = {0}, nout = {0};
+    cli_out out = {0}, nout = {0};
     char name[ELSA_STORE_STRING_MAX + ELSA_STATS_WHERE_MAX];
     double t0 = elsa_now();
     int code = open_selection(cmd, ctx, path, &a, &s, &sel);
@@ -783,7 +739,7 @@ int elsa_cmd_dist(int argc, char **argv)
     }
     elsa_store_close(&s);
     if (a.output) {
-        if (sc_out_open(ctx, a.output, &out)) {
+        if (cli_out_open(ctx, a.output, &out)) {
             code = cli_fail(cmd, ctx);
             goto done;
         }
@@ -799,7 +755,7 @@ int elsa_cmd_dist(int argc, char **argv)
                 fprintf(out.f, ",%.17g", D[i * n + j]);
             fputc('\n', out.f);
         }
-        if (sc_out_commit(ctx, &out)) {
+        if (cli_out_commit(ctx, &out)) {
             code = cli_fail(cmd, ctx);
             goto done;
         }
@@ -812,7 +768,7 @@ int elsa_cmd_dist(int argc, char **argv)
             goto done;
         }
         elsa_stats_nearest(ctx, n, D, (int32_t)nearest, ni, nd);
-        if (sc_out_open(ctx, nearest_out ? nearest_out : "-", &nout)) {
+        if (cli_out_open(ctx, nearest_out ? nearest_out : "-", &nout)) {
             code = cli_fail(cmd, ctx);
             goto done;
         }
@@ -824,7 +780,7 @@ int elsa_cmd_dist(int argc, char **argv)
                 sc_csv_field(nout.f, names[ni[i * nearest + k]]);
                 fprintf(nout.f, ",%.17g\n", nd[i * nearest + k]);
             }
-        if (sc_out_commit(ctx, &nout)) {
+        if (cli_out_commit(ctx, &nout)) {
             code = cli_fail(cmd, ctx);
             goto done;
         }
@@ -858,8 +814,8 @@ int elsa_cmd_dist(int argc, char **argv)
                    a.output ? a.output : "");
     }
 done:
-    sc_out_abort(&out);
-    sc_out_abort(&nout);
+    cli_out_abort(&out);
+    cli_out_abort(&nout);
     if (names)
         for (int64_t i = 0; i < n; i++)
             free(names[i]);

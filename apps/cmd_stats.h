@@ -23,17 +23,6 @@ int sc_add_where(const char *cmd, const char **where, int *n, const char *cond);
 /* "elsa <argv joined by spaces>" into buf (for the provenance). */
 void sc_command_line(int argc, char **argv, char *buf, size_t size);
 
-/* Writes to a temporary file beside path; sc_csv_commit renames it over
- * path (atomic), sc_csv_abort removes it.  path "-" means stdout. */
-typedef struct sc_out {
-    FILE *f;
-    char tmp[4200];
-    const char *path;
-} sc_out;
-int sc_out_open(elsa_context *ctx, const char *path, sc_out *o);
-int sc_out_commit(elsa_context *ctx, sc_out *o);
-void sc_out_abort(sc_out *o);
-
 /* Writes a CSV field (quoted when it holds a comma, quote or newline). */
 void sc_csv_field(FILE *f, const char *s);
 

@@ -111,7 +111,8 @@ int elsa_cmd_project(int argc, char **argv)
         switch (c) {
         case 'k':
             if (sc_parse_int(optarg, 1, &modes))
-                return cli_usage_error(cmd, "--modes '%s': need a whole number >= 1", optarg);
+                return cli_usage_error(cmd, "--modes '%s': need a whole number "
+                                       "in 1..1000000000", optarg);
             modes_given = 1;
             break;
         case 'o': output = optarg; break;
@@ -125,11 +126,13 @@ int elsa_cmd_project(int argc, char **argv)
         case 'R': qout = optarg; quality = 1; break;
         case 'n':
             if (sc_parse_int(optarg, 1, &samples))
-                return cli_usage_error(cmd, "--samples '%s': need a whole number >= 1", optarg);
+                return cli_usage_error(cmd, "--samples '%s': need a whole number "
+                                       "in 1..1000000000", optarg);
             break;
         case 'S':
             if (sc_parse_int(optarg, 0, &seed))
-                return cli_usage_error(cmd, "--seed '%s': need a whole number >= 0", optarg);
+                return cli_usage_error(cmd, "--seed '%s': need a whole number "
+                                       "in 0..1000000000", optarg);
             break;
         case 'j': json = 1; break;
         case 't': ro.triangulate = 1; break;
@@ -143,6 +146,13 @@ int elsa_cmd_project(int argc, char **argv)
     const char *path = argv[optind];
     char **meshes = argv + optind + 1;
     const int n_meshes = argc - optind - 1;
+    {
+        const char *outs[2] = {output, qout};
+        int checked = cli_check_outputs(cmd, (const char *const *)argv + optind, argc - optind,
+                                        outs, 2);
+        if (checked)
+            return checked;
+    }
     if (!output && quality && !n_meshes)
         output = NULL; /* quality only */
     else if (!output)
@@ -154,7 +164,7 @@ int elsa_cmd_project(int argc, char **argv)
     uint8_t *in_model = NULL;
     char **keys = NULL;
     int64_t n_keys = 0;
-    sc_out out = {0}, qo = {0};
+    cli_out out = {0}, qo = {0};
     char used[ELSA_STORE_STRING_MAX + ELSA_STATS_WHERE_MAX];
     int code = CLI_OK;
     if (elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s)) {
@@ -192,7 +202,7 @@ int elsa_cmd_project(int argc, char **argv)
         }
     }
     if (output) {
-        if (sc_out_open(ctx, output, &out)) {
+        if (cli_out_open(ctx, output, &out)) {
             code = cli_fail(cmd, ctx);
             goto done;
         }
@@ -258,7 +268,7 @@ int elsa_cmd_project(int argc, char **argv)
                 fprintf(out.f, ",%.17g", sc[j]);
             fprintf(out.f, ",%.17g\n", res);
         }
-        if (sc_out_commit(ctx, &out)) {
+        if (cli_out_commit(ctx, &out)) {
             code = cli_fail(cmd, ctx);
             goto done;
         }
@@ -289,7 +299,7 @@ int elsa_cmd_project(int argc, char **argv)
             goto done;
         }
         if (qout) {
-            if (sc_out_open(ctx, qout, &qo)) {
+            if (cli_out_open(ctx, qout, &qo)) {
                 code = cli_fail(cmd, ctx);
                 goto done;
             }
@@ -298,7 +308,7 @@ int elsa_cmd_project(int argc, char **argv)
             for (int32_t j = 0; j < k; j++)
                 fprintf(qo.f, "%d,%.17g,%.17g,%.17g,%.17g,%.17g\n", j + 1, p->cumulative[j],
                         gm[j], gs[j], sm[j], ss[j]);
-            if (sc_out_commit(ctx, &qo)) {
+            if (cli_out_commit(ctx, &qo)) {
                 code = cli_fail(cmd, ctx);
                 goto done;
             }
@@ -332,8 +342,8 @@ int elsa_cmd_project(int argc, char **argv)
         }
     }
 done:
-    sc_out_abort(&out);
-    sc_out_abort(&qo);
+    cli_out_abort(&out);
+    cli_out_abort(&qo);
     if (keys)
         for (int64_t j = 0; j < n_keys; j++)
             free(keys[j]);
@@ -510,6 +520,16 @@ int elsa_cmd_walk(int argc, char **argv)
                                output);
     }
     const char *path = argv[optind];
+    {
+        const char *outs[1] = {output};
+        int checked = cli_check_outputs(cmd, &path, 1, outs, 1);
+        if (checked) {
+            free(sig);
+            free(cmodes);
+            free(coef);
+            return checked;
+        }
+    }
     elsa_context *ctx = elsa_context_alloc();
     elsa_store *s = NULL;
     elsa_stats_pca *p = NULL;
@@ -518,7 +538,7 @@ int elsa_cmd_walk(int argc, char **argv)
     double *Ls = NULL, *betas = NULL, *c_all = NULL, *base = NULL, *beta = NULL, *steps = NULL;
     elsa_embed_result *res = NULL;
     char **notes = NULL;
-    sc_out rep = {0};
+    cli_out rep = {0};
     char used[ELSA_STORE_STRING_MAX + ELSA_STATS_WHERE_MAX];
     int code = CLI_OK;
     if (elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s)) {
@@ -615,8 +635,8 @@ int elsa_cmd_walk(int argc, char **argv)
             elsa_error_prefix(ctx, "%s: ", name);
             goto done;
         }
-        not_converged += !res[i].converged;
-        written += res[i].converged || !strict;
+        not_converged += cli_embed_failed(&res[i]);
+        written += !cli_embed_failed(&res[i]) || !strict;
         worst_max = res[i].max_rel > worst_max ? res[i].max_rel : worst_max;
         worst_closure = res[i].closure_energy_final > worst_closure ? res[i].closure_energy_final
                                                                     : worst_closure;
@@ -630,7 +650,7 @@ int elsa_cmd_walk(int argc, char **argv)
         }
     }
     if (report) {
-        if (sc_out_open(ctx, report, &rep)) {
+        if (cli_out_open(ctx, report, &rep)) {
             code = cli_fail(cmd, ctx);
             goto done;
         }
@@ -647,7 +667,7 @@ int elsa_cmd_walk(int argc, char **argv)
             sc_csv_field(rep.f, notes[i] ? notes[i] : "");
             fputc('\n', rep.f);
         }
-        if (sc_out_commit(ctx, &rep)) {
+        if (cli_out_commit(ctx, &rep)) {
             code = cli_fail(cmd, ctx);
             goto done;
         }
@@ -673,15 +693,20 @@ int elsa_cmd_walk(int argc, char **argv)
     } else if (!quiet) {
         printf("walk on /results/%s: %d meshes written, worst max_rel %.3g, worst closure "
                "energy %.3g%s\n", used, written, worst_max, worst_closure,
-               not_converged ? " (some solves did not converge)" : "");
+               not_converged ? " (some embeddings failed)" : "");
     }
     if (not_converged) {
-        fprintf(stderr, "elsa walk: %d of %d solves did not converge%s\n", not_converged,
-                n_frames, strict ? "; those meshes were not written (--strict)" : "");
+        char why[200] = "";
+        for (int i = 0; i < n_frames && !why[0]; i++)
+            if (cli_embed_failed(&res[i]))
+                cli_embed_failure(&res[i], why, sizeof why);
+        fprintf(stderr, "elsa walk: %d of %d embeddings failed (the first %s)%s\n",
+                not_converged, n_frames, why,
+                strict ? "; those meshes were not written (--strict)" : "");
         code = CLI_NUMERIC;
     }
 done:
-    sc_out_abort(&rep);
+    cli_out_abort(&rep);
     if (notes)
         for (int i = 0; i < n_frames; i++)
             free(notes[i]);

@@ -161,6 +161,12 @@ int elsa_cmd_expr(int argc, char **argv)
     if (subject && !output)
         return cli_usage_error(cmd, "--subject realises the change: give -o FILE");
     const char *path = argv[optind];
+    {
+        const char *outs[1] = {output};
+        int checked = cli_check_outputs(cmd, &path, 1, outs, 1);
+        if (checked)
+            return checked;
+    }
     elsa_context *ctx = elsa_context_alloc();
     elsa_store *s = NULL;
     elsa_stats_expression *x = NULL;
@@ -296,10 +302,13 @@ int elsa_cmd_expr(int argc, char **argv)
             sc_print_quality(stdout, "embedded", &r);
         }
     }
-    code = output && !r.converged ? CLI_NUMERIC : CLI_OK;
-    if (output && !r.converged)
-        fprintf(stderr, "elsa expr: the embedding did not converge (closure energy %.3g)%s\n",
-                r.closure_energy, strict ? "; nothing written (--strict)" : "");
+    code = output && cli_embed_failed(&r) ? CLI_NUMERIC : CLI_OK;
+    if (output && cli_embed_failed(&r)) {
+        char why[200];
+        cli_embed_failure(&r, why, sizeof why);
+        fprintf(stderr, "elsa expr: the embedding %s%s\n", why,
+                strict ? "; nothing written (--strict)" : "");
+    }
 done:
     elsa_embedder_free(&emb);
     elsa_mesh_free(&ref);
@@ -346,8 +355,8 @@ static const char *compare_help =
 static int write_matrix(elsa_context *ctx, const char *path, int64_t n, char **names,
                         const double *D)
 {
-    sc_out o = {0};
-    int rc = sc_out_open(ctx, path, &o);
+    cli_out o = {0};
+    int rc = cli_out_open(ctx, path, &o);
     if (rc)
         return rc;
     fputs("name", o.f);
@@ -362,8 +371,8 @@ static int write_matrix(elsa_context *ctx, const char *path, int64_t n, char **n
             fprintf(o.f, ",%.17g", D[i * n + j]);
         fputc('\n', o.f);
     }
-    rc = sc_out_commit(ctx, &o);
-    sc_out_abort(&o);
+    rc = cli_out_commit(ctx, &o);
+    cli_out_abort(&o);
     return rc;
 }
 
@@ -400,12 +409,13 @@ int elsa_cmd_compare(int argc, char **argv)
         case 'r': reflect = 1; break;
         case 'P':
             if (sc_parse_int(optarg, 0, &perms))
-                return cli_usage_error(cmd, "--permutations '%s': need a whole number >= 0",
-                                       optarg);
+                return cli_usage_error(cmd, "--permutations '%s': need a whole number in "
+                                       "0..1000000000", optarg);
             break;
         case 'S':
             if (sc_parse_int(optarg, 0, &seed))
-                return cli_usage_error(cmd, "--seed '%s': need a whole number >= 0", optarg);
+                return cli_usage_error(cmd, "--seed '%s': need a whole number "
+                                       "in 0..1000000000", optarg);
             break;
         case 'p': pearson = 1; break;
         case 'E': eout = optarg; break;
@@ -419,6 +429,12 @@ int elsa_cmd_compare(int argc, char **argv)
     if (argc - optind != 1)
         return cli_usage_error(cmd, argc - optind < 1 ? "no store given" : "one store only");
     const char *path = argv[optind];
+    {
+        const char *outs[2] = {eout, pout};
+        int checked = cli_check_outputs(cmd, &path, 1, outs, 2);
+        if (checked)
+            return checked;
+    }
     elsa_context *ctx = elsa_context_alloc();
     elsa_store *s = NULL;
     elsa_stats_selection *sel = NULL;

@@ -75,9 +75,18 @@ expect 2 "extrapolation refused" "$ELSA" interp "$A" "$L" --weights -0.1,1.1 -o 
 err_has "frame 0: face " "the refusal names the face"
 err_has "triangle inequality" "the refusal says why"
 [ -f "$T/ex.obj" ] && bad "refused frame written" || ok "nothing written"
-expect 0 "extrapolation clamped" "$ELSA" interp "$A" "$L" --weights -0.1,1.1 --clamp -o "$T/ex.obj"
+# clamped, the extrapolation embeds, but with folded faces: written, and exit 3
+# (two lines on stderr: the clamping warning, then the fold)
+one_line=${CLI_ONE_LINE:-0}; CLI_ONE_LINE=0
+expect 3 "extrapolation clamped, folded" "$ELSA" interp "$A" "$L" --weights -0.1,1.1 --clamp -o "$T/ex.obj"
+[ -f "$T/ex.obj" ] && ok "the folded frame written (no --strict)" || bad "clamped frame not written"
+err_has "folded faces or miss an edge by more than 50%; written anyway" "the fold reported"
+expect 3 "--strict withholds the folded frame" "$ELSA" interp "$A" "$L" --weights -0.1,1.1 --clamp --strict -o "$T/ex2.obj"
+[ -f "$T/ex2.obj" ] && bad "folded frame written under --strict" || ok "nothing written under --strict"
+expect 3 "extrapolation clamped, again" "$ELSA" interp "$A" "$L" --weights -0.1,1.1 --clamp -o "$T/ex.obj"
 err_has "warning: 1 frame with targets outside the triangle inequalities (first: frame 0: face " "the warning names the face"
 grep -q "clamped" "$T/out" && ok "the summary counts clamped faces" || bad "summary: $(cat "$T/out")"
+CLI_ONE_LINE=$one_line
 expect 2 "range extrapolation refused before any frame is written" "$ELSA" interp "$A" "$L" --range 0:3 --frames 4 -o "$T/rng" -q
 [ -d "$T/rng" ] && [ "$(ls "$T/rng" | wc -l)" -gt 0 ] && bad "frames written before the refusal" || ok "no frame written"
 
@@ -90,6 +99,10 @@ err_has "first at face 0" "names the first differing face"
 expect 2 "different vertex counts" "$ELSA" interp "$A" "$B0" --frames 3 -o "$T/mm" -q
 err_has "must share one connectivity" "says the inputs must share the connectivity"
 expect 1 "--frames 0" "$ELSA" interp "$A" "$B" --frames 0 -o "$T/x"
+expect 1 "-o a mesh file for several frames" "$ELSA" interp "$A" "$B" --frames 3 -o "$T/g.obj"
+[ -e "$T/g.obj" ] && bad "g.obj made for several frames" || ok "nothing made for -o g.obj"
+expect 4 "a store row of a missing store" "$ELSA" interp "$T/none.h5:0" "$T/none.h5:1" --frames 3 -o "$T/x"
+has "$T/err" "none.h5:0: cannot open: No such file" "missing store named"
 expect 1 "--frames abc" "$ELSA" interp "$A" "$B" --frames abc -o "$T/x"
 expect 1 "--frames 1 on a linear path" "$ELSA" interp "$A" "$B" --frames 1 -o "$T/x"
 expect 1 "one input" "$ELSA" interp "$A" --frames 3 -o "$T/x"

@@ -65,6 +65,15 @@ err_has "step shrunk" "shrink reported"
 "$ELSA" walk "$S" --mode 1 --sigmas 200:200:1 -o "$T/clp_%d.obj" --clamp >"$T/out" 2>"$T/err"
 rc=$?; [ $rc -eq 0 ] || [ $rc -eq 3 ] && ok "walk --clamp (exit $rc)" || { bad "walk --clamp exit $rc"; cat "$T/err"; }
 err_has "clamped" "clamp reported"
+# a walk far along a mode, clamped: the solves stop, but the meshes fold and
+# miss their lengths many times over -- numerical failures (exit 3), and
+# --strict writes only the good ones
+expect 3 "walk --clamp far out: exit 3" "$ELSA" walk "$S" --mode 1 --sigmas -40:40:3 -o "$T/wf_%d.obj" --clamp --strict -q
+err_has "embeddings failed (the first has .* folded faces" "the failure says why"
+[ ! -e "$T/wf_0.obj" ] && [ ! -e "$T/wf_2.obj" ] && ok "folded walk meshes withheld (--strict)" || bad "folded walk mesh written under --strict"
+[ -e "$T/wf_1.obj" ] && ok "the mean (0 sd) still written" || bad "the good walk mesh missing"
+expect 3 "expr scaled far out, clamped: exit 3" "$ELSA" expr "$S" --from neutral --to happy --scale -50 --clamp -o "$T/xf.obj" --no-store -q
+err_has "the embedding has .* folded faces" "expr failure says why"
 expect 1 "bad --sigmas" "$ELSA" walk "$S" --mode 1 --sigmas 1:2 -o "$T/w_%d.obj"
 expect 1 "bad --coeffs" "$ELSA" walk "$S" --coeffs "1=2" -o "$T/w.obj"
 expect 1 "mode out of range" "$ELSA" walk "$S" --mode 9 -o "$T/w_%d.obj"
@@ -80,6 +89,23 @@ expect 1 "dist without output" "$ELSA" dist "$S"
 expect 1 "dist --no-store (stores only with --store)" "$ELSA" dist "$S" --no-store -o "$T/d2.csv"
 expect 1 "dist --strict (no mesh)" "$ELSA" dist "$S" --strict -o "$T/d2.csv"
 expect 1 "pca --strict (no mesh)" "$ELSA" pca "$S" --strict --no-store
+# an output that is an input, or in a folder that is not there: refused before any work
+cp "$S" "$T/copy.h5"
+expect 1 "dist -o the store itself" "$ELSA" dist "$T/copy.h5" -o "$T/copy.h5"
+expect 0 "the store survives" "$ELSA" info "$T/copy.h5"
+ln -s "$T/copy.h5" "$T/link.h5"
+expect 1 "dist -o a link to the store" "$ELSA" dist "$T/copy.h5" -o "$T/link.h5"
+expect 1 "two outputs, one file" "$ELSA" dist "$S" -o "$T/same.csv" --nearest 2 --nearest-output "$T/same.csv"
+expect 4 "dist --nearest-output in a missing folder" "$ELSA" dist "$S" -o "$T/d_first.csv" --nearest 2 --nearest-output "$T/none/n.csv"
+[ -e "$T/d_first.csv" ] && bad "first output left by a failed run" || ok "no first output left"
+expect 1 "project -o the store" "$ELSA" project "$T/copy.h5" -o "$T/copy.h5"
+expect 4 "project --quality-output in a missing folder" "$ELSA" project "$S" -o "$T/p_first.csv" --quality --quality-output "$T/none/q.csv"
+[ -e "$T/p_first.csv" ] && bad "project output left by a failed run" || ok "no project output left"
+expect 1 "compare --edge-output the store" "$ELSA" compare "$T/copy.h5" --edge-output "$T/copy.h5"
+expect 1 "procrustes -o the store" "$ELSA" procrustes "$T/copy.h5" -o "$T/copy.h5" --no-gpa
+expect 1 "export --lengths -o the store" "$ELSA" export "$T/copy.h5" --row 0 --lengths -o "$T/copy.h5"
+expect 0 "the store survives them all" "$ELSA" info "$T/copy.h5"
+expect 1 "export --binary to OBJ" "$ELSA" export "$S" --row 0 -b -o "$T/x.obj"
 
 # expr: s0004 lacks happy
 expect 0 "expr neutral -> happy" "$ELSA" expr "$S" --from neutral --to happy -o "$T/happy.obj"
