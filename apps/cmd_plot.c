@@ -33,9 +33,13 @@ static const char *plot_help =
     "      --script FILE    where to write the gnuplot script (default FIG.gp)\n"
     "  -q, --quiet          print nothing on success\n"
     "  -h, --help           this text\n\n"
-    "exit status: 0 ok, 1 usage (unknown kind or column, bad option), 2 bad input\n"
-    "(no data rows, heat map not numeric), 4 I/O failure (cannot read or write,\n"
-    "gnuplot missing or failing).\n";
+    "Every row must have as many fields as the header.  The values plotted (x and\n"
+    "y of scatter and lines, y of bars, a heat map's cells but its names) must be\n"
+    "finite numbers or NaN (a missing value, left out).\n\n"
+    "exit status: 0 ok, 1 usage (unknown kind or column, bad option, -o or --script\n"
+    "the same file as the CSV or as each other), 2 bad input (no data rows, a row\n"
+    "with too few or too many fields, a plotted value empty, not a number or\n"
+    "infinite), 4 I/O failure (cannot read or write, gnuplot missing or failing).\n";
 
 enum { OPT_X = 256, OPT_Y, OPT_COLOR_BY, OPT_TITLE, OPT_XLABEL, OPT_YLABEL, OPT_SIZE,
        OPT_LOGY, OPT_NOPOINTS, OPT_SCRIPT };

@@ -33,7 +33,9 @@ static const char *render_help =
     "      --fov DEG         vertical field of view (default 20; 0 = orthographic)\n"
     "      --scalar FILE     values to colour by: one number per line (a header line\n"
     "                        and '#' comments are skipped), as many as the mesh has\n"
-    "                        vertices or faces; once for all meshes or once per mesh\n"
+    "                        vertices or faces; once for all meshes or once per mesh.\n"
+    "                        nan marks a missing value (drawn gray, left out of the\n"
+    "                        default range); inf is refused (exit 2)\n"
     "      --per vertex|face what the scalar values belong to (default: by count;\n"
     "                        vertices when V = F)\n"
     "      --range LO:HI     the colour map range (default: min and max of the values)\n"
@@ -45,8 +47,8 @@ static const char *render_help =
     "  -q, --quiet           print nothing on success\n"
     "  -h, --help            this text\n\n"
     "exit status: 0 ok, 1 usage (bad option, grid too small for the meshes), 2 bad\n"
-    "input (invalid mesh, scalar count or value), 4 I/O failure (cannot read or\n"
-    "write, or elsa built without rendering).\n";
+    "input (invalid mesh, scalar count, a scalar value not a number or infinite),\n"
+    "4 I/O failure (cannot read or write, or elsa built without rendering).\n";
 
 enum {
     OPT_VIEW = 256, OPT_SIZE, OPT_PANEL, OPT_GRID, OPT_CAPTIONS, OPT_FIT, OPT_COLOR,
@@ -127,6 +129,15 @@ static long read_scalars(const char *path, double **out, int *code)
             return -1;
         }
         first = 0;
+        if (isinf(x)) { /* inf, or a number too large for a double */
+            p[strcspn(p, "\r\n")] = '\0';
+            *code = cli_error("render", CLI_INPUT, "%s: line %ld (value %zu): '%s' is not finite "
+                              "(nan marks a missing value; inf is refused)", path, lineno, n + 1,
+                              p);
+            free(v);
+            fclose(f);
+            return -1;
+        }
         if (n == cap) {
             double *w = realloc(v, 2 * cap * sizeof *v);
             if (!w) {

@@ -32,6 +32,7 @@ typedef struct table {
     char *text;         /* the file, cut into fields in place */
     char ***rows;       /* rows[r][c]; row 0 the header */
     int32_t *ncols;     /* fields in each row */
+    int32_t *line;      /* the 1-based line of the file each row is on */
     int32_t nrows;
 } table;
 
@@ -42,6 +43,7 @@ static void table_free(table *t)
             elsa_free(t->rows[r]);
     elsa_free(t->rows);
     elsa_free(t->ncols);
+    elsa_free(t->line);
     elsa_free(t->text);
     memset(t, 0, sizeof *t);
 }
@@ -97,12 +99,15 @@ static int table_read(elsa_context *ctx, const char *path, table *t)
         lines += text[i] == '\n';
     t->rows = elsa_malloc(ctx, (size_t)lines, sizeof *t->rows);
     t->ncols = elsa_malloc(ctx, (size_t)lines, sizeof *t->ncols);
-    if (!t->rows || !t->ncols) {
+    t->line = elsa_malloc(ctx, (size_t)lines, sizeof *t->line);
+    if (!t->rows || !t->ncols || !t->line) {
         table_free(t);
         return ELSA_ENOMEM;
     }
     char *line = text;
+    int32_t lineno = 0;
     while (line && *line) {
+        lineno++;
         char *next = strchr(line, '\n');
         if (next)
             *next++ = '\0';
@@ -125,6 +130,7 @@ static int table_read(elsa_context *ctx, const char *path, table *t)
                 p = comma ? comma + 1 : p + strlen(p);
             }
             t->rows[t->nrows] = fields;
+            t->line[t->nrows] = lineno;
             t->ncols[t->nrows++] = n;
         }
         line = next;
@@ -144,6 +150,67 @@ static int is_number(const char *s)
     double v = strtod(s, &end);
     (void)v;
     return *end == '\0';
+}
+
+/* ---- checking the data ---------------------------------------------------- */
+
+/* Every row after r0 has as many fields as row r0 (what: "the header", or
+ * a heat map's first matrix row); named: row 0 is a header naming columns. */
+static int check_fields(elsa_context *ctx, const char *csv, const table *t, int32_t r0,
+                        const char *what, int named)
+{
+    for (int32_t r = r0 + 1; r < t->nrows; r++) {
+        int32_t n = t->ncols[r], want = t->ncols[r0];
+        if (n == want)
+            continue;
+        /* the first column missing or extra, named when there is a header */
+        int32_t c = n < want ? n : want;
+        char col[300];
+        if (n < want && named)
+            snprintf(col, sizeof col, "column %d (%s)", c + 1, t->rows[0][c]);
+        else
+            snprintf(col, sizeof col, "column %d", c + 1);
+        return elsa_error(ctx, ELSA_EINPUT, "%s: line %d, %s: %s (%d field%s, but line %d, %s, "
+                          "has %d)", csv, t->line[r], col, n < want ? "missing" : "extra", n,
+                          n == 1 ? "" : "s", t->line[r0], what, want);
+    }
+    return ELSA_OK;
+}
+
+/* Field (r, c) is a value gnuplot can plot: a finite number, or NaN (any
+ * spelling strtod takes: a missing value, left out).  Empty fields, words,
+ * inf and numbers that overflow are refused. */
+static int check_value(elsa_context *ctx, const char *csv, const table *t, int32_t r, int32_t c,
+                       int named)
+{
+    const char *s = t->rows[r][c];
+    char where[300];
+    if (named)
+        snprintf(where, sizeof where, "line %d, column %d (%s)", t->line[r], c + 1,
+                 t->rows[0][c]);
+    else
+        snprintf(where, sizeof where, "line %d, column %d", t->line[r], c + 1);
+    if (!*s)
+        return elsa_error(ctx, ELSA_EINPUT, "%s: %s: empty, not a number (write NaN for a "
+                          "missing value)", csv, where);
+    char *end;
+    double v = strtod(s, &end);
+    if (*end != '\0')
+        return elsa_error(ctx, ELSA_EINPUT, "%s: %s: '%s' is not a number", csv, where, s);
+    if (isinf(v))
+        return elsa_error(ctx, ELSA_EINPUT, "%s: %s: '%s' is not finite", csv, where, s);
+    return ELSA_OK;
+}
+
+/* The data rows of column c (under the header) hold values (check_value). */
+static int check_column(elsa_context *ctx, const char *csv, const table *t, int32_t c)
+{
+    for (int32_t r = 1; r < t->nrows; r++) {
+        int rc = check_value(ctx, csv, t, r, c, 1);
+        if (rc)
+            return rc;
+    }
+    return ELSA_OK;
 }
 
 /* The 0-based column named name (or a 1-based number), else -1. */
@@ -211,6 +278,22 @@ static int name_from(const char *sdir, const char *path, char *out, size_t size)
         return -1;
     }
     return 0;
+}
+
+/* 1 when paths a and b are one file: the same device and inode when both
+ * exist (so symbolic and hard links, ./ and ../ count), else, when neither
+ * exists, the same real folder and base name. */
+static int same_file(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    int ea = stat(a, &sa) == 0, eb = stat(b, &sb) == 0;
+    if (ea || eb)
+        return ea && eb && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+    char da[PATH_MAX], db[PATH_MAX], ra[PATH_MAX], rb[PATH_MAX];
+    dir_of(a, da, sizeof da);
+    dir_of(b, db, sizeof db);
+    return realpath(da, ra) && realpath(db, rb) && !strcmp(ra, rb) &&
+           !strcmp(base_of(a), base_of(b));
 }
 
 /* Writes s as a gnuplot single-quoted string ('' stands for '). */
@@ -317,24 +400,25 @@ static int resolve(elsa_context *ctx, plot_kind kind, const char *csv, const tab
         for (int32_t c = first; c < t->ncols[0]; c++)
             colhead |= !is_number(t->rows[0][c]);
         sp->heat_colhead = colhead;
-        int32_t r0 = colhead ? 1 : 0, width = t->ncols[r0] - first;
-        if (t->nrows - r0 < 1 || width < 1)
+        int32_t r0 = colhead ? 1 : 0;
+        if (t->nrows - r0 < 1 || t->ncols[r0] - first < 1)
             return elsa_error(ctx, ELSA_EINPUT, "%s: no matrix rows", csv);
-        for (int32_t r = r0; r < t->nrows; r++) {
-            if (t->ncols[r] != t->ncols[r0])
-                return elsa_error(ctx, ELSA_EINPUT, "%s: row %d has %d fields, row %d has %d",
-                                  csv, r + 1, t->ncols[r], r0 + 1, t->ncols[r0]);
-            for (int32_t c = first; c < t->ncols[r]; c++)
-                if (!is_number(t->rows[r][c]) && strcmp(t->rows[r][c], "NaN"))
-                    return elsa_error(ctx, ELSA_EINPUT,
-                                      "%s: row %d, column %d: '%s' is not a number", csv, r + 1,
-                                      c + 1, t->rows[r][c]);
-        }
+        int32_t width = t->ncols[r0] - first;
+        int rc = check_fields(ctx, csv, t, r0,
+                              colhead ? "the first row under the header" : "the first row", 0);
+        for (int32_t r = r0; r < t->nrows && !rc; r++)
+            for (int32_t c = first; c < t->ncols[r] && !rc; c++)
+                rc = check_value(ctx, csv, t, r, c, 0);
+        if (rc)
+            return rc;
         sp->heat_labels = (colhead || first) && width <= 40 && t->nrows - r0 <= 40;
         return ELSA_OK;
     }
     if (t->nrows < 2)
         return elsa_error(ctx, ELSA_EINPUT, "%s: no data rows under the header", csv);
+    int rc = check_fields(ctx, csv, t, 0, "the header", 1);
+    if (rc)
+        return rc;
     if (kind != PLOT_BARS && !o->x)
         return elsa_error(ctx, ELSA_EUSAGE, "%s plot needs an x column (--x)",
                           kind == PLOT_SCATTER ? "a scatter" : "a lines");
@@ -362,6 +446,12 @@ static int resolve(elsa_context *ctx, plot_kind kind, const char *csv, const tab
         if ((sp->color_by = column_of(t, o->color_by)) < 0)
             return column_error(ctx, csv, t, "colour-by", o->color_by);
     }
+    /* the columns gnuplot reads as numbers: x (not the labels of bars), y */
+    if (kind != PLOT_BARS && (rc = check_column(ctx, csv, t, sp->x)))
+        return rc;
+    for (int32_t k = 0; k < sp->ny; k++)
+        if ((rc = check_column(ctx, csv, t, sp->y[k])))
+            return rc;
     return ELSA_OK;
 }
 
@@ -569,6 +659,25 @@ static int plot(elsa_context *ctx, plot_kind kind, const char *csv, const char *
     if (o.width < 16 || o.height < 16 || o.width > 16384 || o.height > 16384)
         return elsa_error(ctx, ELSA_EUSAGE, "plot size %dx%d outside 16x16 .. 16384x16384",
                           o.width, o.height);
+    /* the script's path; no output may replace the data or the other output */
+    char script[PATH_MAX];
+    if (o.script)
+        snprintf(script, sizeof script, "%s", o.script);
+    else {
+        size_t n = strlen(png);
+        if (n > 4 && !strcasecmp(png + n - 4, ".png"))
+            n -= 4;
+        snprintf(script, sizeof script, "%.*s.gp", (int)n, png);
+    }
+    if (same_file(png, csv))
+        return elsa_error(ctx, ELSA_EUSAGE, "%s: the figure would overwrite the data file %s "
+                          "(choose another -o)", png, csv);
+    if (same_file(script, csv))
+        return elsa_error(ctx, ELSA_EUSAGE, "%s: the gnuplot script would overwrite the data "
+                          "file %s (choose another --script)", script, csv);
+    if (same_file(script, png))
+        return elsa_error(ctx, ELSA_EUSAGE, "%s: the gnuplot script and the figure are the same "
+                          "file (choose another --script)", script);
     table t;
     int rc = table_read(ctx, csv, &t);
     if (rc)
@@ -585,32 +694,49 @@ static int plot(elsa_context *ctx, plot_kind kind, const char *csv, const char *
                           "ELSA_GNUPLOT)", png, gnuplot_program());
     }
     /* the script's folder and how it names the data and the picture */
-    char script[PATH_MAX], sdir_rel[PATH_MAX], sdir[PATH_MAX], data[PATH_MAX], out[PATH_MAX];
-    if (o.script)
-        snprintf(script, sizeof script, "%s", o.script);
-    else {
-        size_t n = strlen(png);
-        if (n > 4 && !strcasecmp(png + n - 4, ".png"))
-            n -= 4;
-        snprintf(script, sizeof script, "%.*s.gp", (int)n, png);
-    }
+    char sdir_rel[PATH_MAX], sdir[PATH_MAX], data[PATH_MAX], out[PATH_MAX];
+    const char *bad = NULL;
     dir_of(script, sdir_rel, sizeof sdir_rel);
-    if (!realpath(sdir_rel, sdir) || name_from(sdir, png, out, sizeof out) ||
-        name_from(sdir, csv, data, sizeof data)) {
+    if (!realpath(sdir_rel, sdir))
+        bad = o.script ? script : png; /* the default script goes beside the PNG */
+    else if (name_from(sdir, png, out, sizeof out))
+        bad = png;
+    else if (name_from(sdir, csv, data, sizeof data))
+        bad = csv;
+    if (bad) {
         int e = errno;
         table_free(&t);
-        return elsa_error(ctx, ELSA_EIO, "%s: cannot write: its folder: %s", png, strerror(e));
+        return elsa_error(ctx, ELSA_EIO, "%s: cannot write: its folder: %s", bad, strerror(e));
     }
-    FILE *f = fopen(script, "w");
+    /* the script, through a temporary file beside it */
+    char stmp[PATH_MAX];
+    if ((size_t)snprintf(stmp, sizeof stmp, "%s/.%s.XXXXXX", sdir, base_of(script)) >=
+        sizeof stmp) {
+        table_free(&t);
+        return elsa_error(ctx, ELSA_EIO, "%s: unusable file name", script);
+    }
+    int sfd = elsa_file_temp(stmp);
+    FILE *f = sfd < 0 ? NULL : fdopen(sfd, "w");
     if (!f) {
         int e = errno;
+        if (sfd >= 0) {
+            close(sfd);
+            unlink(stmp);
+        }
         table_free(&t);
         return elsa_error(ctx, ELSA_EIO, "%s: cannot write: %s", script, strerror(e));
     }
     write_script(f, kind, &t, &sp, &o, data, out);
     table_free(&t);
-    if (fclose(f) != 0)
-        return elsa_error(ctx, ELSA_EIO, "%s: cannot write: %s", script, strerror(errno));
+    int werr = ferror(f) ? (errno ? errno : EIO) : 0;
+    if (fclose(f) != 0 && !werr)
+        werr = errno;
+    if (!werr && rename(stmp, script) != 0)
+        werr = errno;
+    if (werr) {
+        unlink(stmp);
+        return elsa_error(ctx, ELSA_EIO, "%s: cannot write: %s", script, strerror(werr));
+    }
     /* gnuplot writes a temporary file beside the PNG, renamed when done */
     char pdir[PATH_MAX], preal[PATH_MAX], tmp[PATH_MAX];
     dir_of(png, pdir, sizeof pdir);

@@ -12,11 +12,21 @@
  * The program is $ELSA_GNUPLOT if set, else `gnuplot` found in PATH
  * (Debian: gnuplot-nox).
  *
+ * Every row must have as many fields as the header (a heat map: as its
+ * first matrix row).  The values gnuplot reads as numbers -- x and y of
+ * scatter and lines, y of bars, every cell of a heat map but its names --
+ * must be finite numbers or NaN (any case: a missing value, left out).  The
+ * script is written to a temporary file and renamed.
+ *
  * Errors: ELSA_EUSAGE (a column that is not in the file, with the list of
- * those that are; a missing required option), ELSA_EINPUT (no header, no data
- * rows, a heat map that is not a numeric matrix), ELSA_EIO (cannot read the
- * CSV or write the script; gnuplot missing -- "gnuplot not found ... install
- * gnuplot-nox" -- or failing, with its first error line).
+ * those that are; a missing required option; the PNG or the script the same
+ * file as the CSV -- same device and inode, so links count -- or as each
+ * other, refused before anything is written), ELSA_EINPUT (no header, no data
+ * rows, a heat map that is not a numeric matrix, a row with too few or too
+ * many fields, a plotted value empty, not a number or infinite: the message
+ * names the file, line and column), ELSA_EIO (cannot read the CSV or write
+ * the script; gnuplot missing -- "gnuplot not found ... install gnuplot-nox"
+ * -- or failing, with its first error line).
  */
 #ifndef ELSA_RENDER_PLOT_H
 #define ELSA_RENDER_PLOT_H

@@ -693,6 +693,13 @@ static void test_plots(void **state)
     snprintf(png, sizeof png, "%s/nodir/x.png", dir);
     assert_int_equal(elsa_plot_lines(ctx, csv, png, &o), ELSA_EIO);
     assert_int_equal(elsa_plot_lines(ctx, "/nonexistent.csv", png, &o), ELSA_EIO);
+    /* the script's folder missing: the message names the script */
+    snprintf(png, sizeof png, "%s/b2.png", dir);
+    o.script = "/nonexistent/b2.gp";
+    assert_int_equal(elsa_plot_lines(ctx, csv, png, &o), ELSA_EIO);
+    assert_non_null(strstr(elsa_context_message(ctx), "/nonexistent/b2.gp: cannot write"));
+    assert_int_equal(stat(png, &st), -1);
+    o.script = NULL;
     /* gnuplot missing */
     setenv("ELSA_GNUPLOT", "/nonexistent/gnuplot", 1);
     assert_int_equal(elsa_plot_available(), 0);
@@ -705,6 +712,94 @@ static void test_plots(void **state)
     elsa_context_free(&ctx);
 }
 
+/* The data checks and the refusal to overwrite the input run before gnuplot
+ * is looked for, so they are tested with or without it. */
+static void expect_plot_error(int (*fn)(elsa_context *, const char *, const char *,
+                                        const elsa_plot_options *),
+                              const char *csv, const char *png, const elsa_plot_options *o,
+                              int code, const char *message)
+{
+    elsa_context *ctx = elsa_context_alloc();
+    assert_int_equal(fn(ctx, csv, png, o), code);
+    print_message("%s\n", elsa_context_message(ctx));
+    assert_non_null(strstr(elsa_context_message(ctx), message));
+    elsa_context_free(&ctx);
+}
+
+static void test_plot_input(void **state)
+{
+    (void)state;
+    char dir[512], ok[600], png[600], path[600], other[600];
+    struct stat st;
+    tu_tmpdir(dir, sizeof dir);
+    snprintf(ok, sizeof ok, "%s/ok.csv", dir);
+    tu_write_file(ok, "a,b\n1,2\n3,4\n");
+    snprintf(png, sizeof png, "%s/o.png", dir);
+    elsa_plot_options o = elsa_plot_options_default();
+    o.x = "a";
+    o.y = "b";
+    /* an output that is the input, or both outputs one file */
+    o.script = ok;
+    expect_plot_error(elsa_plot_scatter, ok, png, &o, ELSA_EUSAGE, "would overwrite the data file");
+    snprintf(path, sizeof path, "%s/./ok.csv", dir);
+    o.script = path;
+    expect_plot_error(elsa_plot_lines, ok, png, &o, ELSA_EUSAGE, "would overwrite the data file");
+    o.script = NULL;
+    snprintf(path, sizeof path, "%s/link.png", dir);
+    assert_int_equal(symlink("ok.csv", path), 0);
+    expect_plot_error(elsa_plot_bars, ok, path, &o, ELSA_EUSAGE, "the figure would overwrite");
+    snprintf(other, sizeof other, "%s/../%s/o.png", dir, strrchr(dir, '/') + 1);
+    o.script = other;
+    expect_plot_error(elsa_plot_scatter, ok, png, &o, ELSA_EUSAGE,
+                      "the gnuplot script and the figure are the same file");
+    o.script = NULL;
+    FILE *f = fopen(ok, "r");
+    char text[64] = "";
+    assert_non_null(f);
+    assert_int_equal(fread(text, 1, sizeof text - 1, f), 12);
+    fclose(f);
+    assert_string_equal(text, "a,b\n1,2\n3,4\n");
+    assert_int_equal(stat(png, &st), -1);
+    /* ragged rows and values gnuplot cannot plot, every kind */
+    struct {
+        const char *text, *message;
+    } bad[] = {
+        {"a,b\n1,2\n3\n", "line 3, column 2 (b): missing (1 field, but line 1, the header, has 2)"},
+        {"a,b\n1,2,3\n", "line 2, column 3: extra (3 fields"},
+        {"a,b\n1,2\n\n# c\n3,abc\n", "line 5, column 2 (b): 'abc' is not a number"},
+        {"a,b\n1,inf\n", "line 2, column 2 (b): 'inf' is not finite"},
+        {"a,b\n1,-1e999\n", "line 2, column 2 (b): '-1e999' is not finite"},
+        {"a,b\n1,\n", "line 2, column 2 (b): empty, not a number"},
+    };
+    int (*const kinds[3])(elsa_context *, const char *, const char *,
+                          const elsa_plot_options *) = {elsa_plot_scatter, elsa_plot_lines,
+                                                        elsa_plot_bars};
+    snprintf(path, sizeof path, "%s/bad.csv", dir);
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        tu_write_file(path, bad[i].text);
+        for (int k = 0; k < 3; k++)
+            expect_plot_error(kinds[k], path, png, &o, ELSA_EINPUT, bad[i].message);
+    }
+    tu_write_file(path, "a,b\nx,2\n");
+    expect_plot_error(elsa_plot_lines, path, png, &o, ELSA_EINPUT,
+                      "line 2, column 1 (a): 'x' is not a number");
+    tu_write_file(path, ",a,b\na,0,1\nb,1\n");
+    expect_plot_error(elsa_plot_heatmap, path, png, NULL, ELSA_EINPUT,
+                      "line 3, column 3: missing");
+    tu_write_file(path, "0,1.5\n1\n"); /* no header: the columns have no names */
+    expect_plot_error(elsa_plot_heatmap, path, png, NULL, ELSA_EINPUT,
+                      "line 2, column 2: missing (1 field, but line 1, the first row, has 2)");
+    tu_write_file(path, "0,1\n1,inf\n");
+    expect_plot_error(elsa_plot_heatmap, path, png, NULL, ELSA_EINPUT,
+                      "line 2, column 2: 'inf' is not finite");
+    tu_write_file(path, "a,b"); /* a header alone, no newline */
+    expect_plot_error(elsa_plot_heatmap, path, png, NULL, ELSA_EINPUT, "no matrix rows");
+    assert_int_equal(stat(png, &st), -1);
+    snprintf(path, sizeof path, "%s/o.gp", dir);
+    assert_int_equal(stat(path, &st), -1);
+    tu_rmdir_all(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -713,7 +808,7 @@ int main(void)
         cmocka_unit_test(test_caption),         cmocka_unit_test(test_wireframe_and_views),
         cmocka_unit_test(test_errors),          cmocka_unit_test(test_fault_injection),
         cmocka_unit_test(test_font),            cmocka_unit_test(test_colormap),
-        cmocka_unit_test(test_plots),
+        cmocka_unit_test(test_plots),           cmocka_unit_test(test_plot_input),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
