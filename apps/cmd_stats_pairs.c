@@ -197,15 +197,16 @@ int elsa_cmd_expr(int argc, char **argv)
     if (x->unlabelled)
         fprintf(stderr, "elsa expr: skipped %lld %s/%s rows without a %s label\n",
                 (long long)x->unlabelled, o.from, o.to, o.pair_by);
-    if (rname)
+    if (rname) {
         snprintf(name, sizeof name, "%s", rname);
-    else
+    } else { /* labels may hold '/', a result name may not */
         snprintf(name, sizeof name, "expr-%s-%s", o.from, o.to);
-    for (char *q = name; *q; q++)
-        if (*q == '/')
-            *q = '_';
-    if (strlen(name) >= ELSA_STORE_STRING_MAX || !name[0]) {
-        code = cli_usage_error(cmd, "result name '%s': 1 to 255 bytes", name);
+        for (char *q = name; *q; q++)
+            if (*q == '/')
+                *q = '_';
+    }
+    if (strlen(name) >= ELSA_STORE_STRING_MAX || !name[0] || strchr(name, '/')) {
+        code = cli_usage_error(cmd, "result name '%s': 1 to 255 bytes without '/'", name);
         goto done;
     }
     const elsa_topology *t = elsa_store_topology(s);

@@ -141,7 +141,7 @@ int elsa_synth_ict(elsa_context *ctx, const elsa_synth_ict_options *opts, elsa_s
             break;
     }
     if (o.identities && n_id < o.identities)
-        return elsa_error(ctx, ELSA_EIO, "%s: only %d identity files, %d asked for", o.model,
+        return elsa_error(ctx, ELSA_EUSAGE, "%s: only %d identity files, %d asked for", o.model,
                           n_id, o.identities);
     elsa_mesh *neutral = NULL, *m = NULL;
     int rc = read_model(ctx, o.model, "neutral", NULL, &neutral);

@@ -170,7 +170,8 @@ elsa_synth_ict_options elsa_synth_ict_options_default(void);
  * triangulated as fans (the same for all).  Labels: subject, expression,
  * intensity, w00, w01, ...  Errors: ELSA_EIO when the folder or a file is
  * missing (message names it), ELSA_EINPUT when a file is unreadable or does
- * not share neutral.obj's connectivity. */
+ * not share neutral.obj's connectivity, ELSA_EUSAGE when more identities are
+ * asked for than the folder has. */
 int elsa_synth_ict(elsa_context *ctx, const elsa_synth_ict_options *opts, elsa_synth_set **out);
 
 /* Composes a subject from weights w (s's identity count of them; NULL = all

@@ -90,6 +90,11 @@ ls "$T" | grep -q 'old-\|tmp-' && bad "old or temporary folder left" || ok "noth
 expect 4 "missing ICT model" "$ELSA" synth ict --model "$T/no-such-model" -o "$T/ict"
 grep -q "no-such-model" "$T/err" && ok "ict message names the folder" || bad "ict message"
 [ -e "$T/ict" ] && bad "ict created output" || ok "ict created nothing"
+# more identities asked for than the model has: a usage error (exit 1)
+mkdir -p "$T/tiny-model" && : >"$T/tiny-model/identity000.obj" && : >"$T/tiny-model/identity001.obj"
+expect 1 "ict --identities beyond the model" "$ELSA" synth ict --model "$T/tiny-model" --identities 5 -o "$T/ict5"
+err_has "only 2 identity files, 5 asked for" "the bound named"
+[ -e "$T/ict5" ] && bad "ict created output" || ok "nothing created"
 # an unwritable location: exit 4
 expect 4 "unwritable parent" "$ELSA" synth icosahedron -o "$T/no/such/parent/dir"
 # with the shared data, ict works
