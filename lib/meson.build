@@ -36,12 +36,15 @@ if blas_dep.name() == 'openblas'
   elsa_build_args += '-DELSA_HAVE_OPENBLAS=1'
 endif
 
+elsa_map = meson.current_source_dir() / 'elsa.map'
 elsa_lib = both_libraries('elsa', elsa_sources,
   include_directories : elsa_inc,
   c_args : elsa_build_args,
   cpp_args : elsa_build_args + ['-fvisibility-inlines-hidden'],
   dependencies : elsa_deps,
   version : meson.project_version(),
+  link_args : ['-Wl,--version-script=' + elsa_map],
+  link_depends : elsa_map,
   install : true)
 
 install_headers('elsa.h', subdir : 'elsa')
