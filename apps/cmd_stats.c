@@ -513,6 +513,14 @@ int elsa_cmd_pca(int argc, char **argv)
         code = cli_usage_error(cmd, "result name '%s': 1 to 255 bytes without '/'", name);
         goto done;
     }
+    {
+        /* the E x E covariance is rarely what one wants on meshes: say what it costs */
+        const double E = elsa_store_topology(s)->E, gib = E * E * 8 / 1073741824.0;
+        if (o.method == ELSA_STATS_PCA_COVARIANCE && gib > 1 && !a.quiet)
+            fprintf(stderr, "elsa pca: warning: --method covariance builds the %.0f x %.0f "
+                    "covariance (%.1f GiB, O(E^3) to decompose); gram needs %lld x %lld\n", E,
+                    E, gib, (long long)sel->n, (long long)sel->n);
+    }
     if (elsa_stats_pca_run(ctx, s, sel, &o, &p)) {
         code = elsa_context_status(ctx) == ELSA_EUSAGE
                    ? cli_usage_error(cmd, "%s", elsa_context_message(ctx))

@@ -340,7 +340,7 @@ static const char *compare_help =
     "      --type T              full (default), partial, riemannian,\n"
     "                            size-and-shape or rms\n"
     "      --reflect             allow reflections in the Procrustes fits\n"
-    "      --permutations N      Mantel permutations (default 999)\n"
+    "      --permutations N      Mantel permutations (default 999; 0: no test, p = 1)\n"
     "      --seed S              permutation seed (default 1)\n"
     "      --pearson             Mantel on the values (default: on the ranks)\n"
     "      --edge-output FILE    the edge-length distance matrix (CSV)\n"
