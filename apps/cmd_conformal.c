@@ -230,6 +230,10 @@ int elsa_cmd_conformal(int argc, char **argv)
     if (sphere_path && !elsa_mesh_file_supported(sphere_path))
         return cli_usage_error("conformal", "--sphere '%s': not a mesh file name", sphere_path);
     const char *path = argv[optind];
+    const char *outs[3] = {out, factors, sphere_path};
+    int checked = cli_check_outputs("conformal", &path, 1, outs, 3);
+    if (checked)
+        return checked;
     FILE *txt = json ? stderr : stdout;
     if (quiet)
         txt = NULL;
@@ -452,6 +456,9 @@ int elsa_cmd_close_holes(int argc, char **argv)
     if (!elsa_mesh_file_supported(out))
         return cli_usage_error("close-holes", "-o '%s': not a mesh file name", out);
     const char *path = argv[optind];
+    int checked = cli_check_outputs("close-holes", &path, 1, &out, 1);
+    if (checked)
+        return checked;
     elsa_context *ctx = elsa_context_alloc();
     if (!ctx)
         return cli_error("close-holes", CLI_IO, "out of memory");

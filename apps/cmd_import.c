@@ -502,6 +502,9 @@ int elsa_cmd_import(int argc, char **argv)
         code = add_path(&in, argv[i]);
     if (!code && in.n == 0 && !(o.append && o.labels))
         code = cli_usage_error("import", "no mesh files given");
+    for (size_t i = 0; i < in.n && !code; i++) /* --force must not replace an input */
+        code = cli_check_outputs("import", (const char *const *)&in.v[i].path, 1, &o.output,
+                                 1);
     if (!code)
         code = run_import(&o, &in, argc, argv);
     free_inputs(&in);

@@ -135,6 +135,8 @@ expect 4 "--angles-out in a missing folder" "$ELSA" embed "$B" "$C" -o "$T/e_fir
 cp "$B" "$T/b_copy.obj"
 expect 1 "embed -o an input mesh" "$ELSA" embed "$T/b_copy.obj" "$C" -o "$T/b_copy.obj"
 cmp -s "$B" "$T/b_copy.obj" && ok "input mesh untouched" || bad "input mesh overwritten"
+expect 1 "import --force -o an input mesh" "$ELSA" import --force -o "$T/b_copy.obj" "$T/b_copy.obj" "$C"
+cmp -s "$B" "$T/b_copy.obj" && ok "input mesh not replaced by a store" || bad "input mesh replaced"
 expect 1 "unknown output format" "$ELSA" embed "$B" "$C" -o "$T/x.xyz"
 expect 1 "bad solver" "$ELSA" embed "$B" "$C" --solver magic -o "$T/bad.obj"
 expect 1 "negative repairs" "$ELSA" embed "$B" "$C" --repair -1 -o "$T/bad.obj"

@@ -24,6 +24,11 @@ expect 0 "conformal --json" "$ELSA" conformal "$T/ico/pushed.obj" --json -o "$T/
 grep -q '"frames": \[' "$T/out" && grep -q '"max_rel"' "$T/out" && ok "json frames" || bad "json: $(cat "$T/out")"
 expect 0 "close-holes" "$ELSA" close-holes "$FACE" -o "$T/closed.obj" --rings 2 --bulge 0.5
 grep -q "closed 1 boundary loop" "$T/out" && ok "close-holes report" || bad "report: $(cat "$T/out")"
+FC=$T/face_copy.obj
+cp "$FACE" "$FC"
+expect 1 "close-holes -o its input" "$ELSA" close-holes "$FC" -o "$FC"
+cmp -s "$FACE" "$FC" && ok "close-holes input untouched" || bad "close-holes input overwritten"
+expect 1 "conformal --factors its input" "$ELSA" conformal "$FC" --factors "$FC"
 expect 0 "close-holes --json" "$ELSA" close-holes "$FACE" -o "$T/closed2.obj" --json
 grep -q '"loops": 1' "$T/out" && ok "close-holes json" || bad "json: $(cat "$T/out")"
 expect 0 "closed face to sphere" "$ELSA" conformal "$T/closed.obj" --sphere "$T/fs.obj" -q
