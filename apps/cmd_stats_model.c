@@ -419,6 +419,9 @@ static int parse_coeffs(const char *text, int *n, int32_t **modes, double **coef
         double v = strtod(q, &end);
         if (end == q || (*end != ',' && *end) || !isfinite(v))
             return -1;
+        for (int j = 0; j < i; j++)
+            if ((*modes)[j] == (int32_t)m)
+                return -1; /* a mode given twice: which value was meant? */
         (*modes)[i] = (int32_t)m;
         (*coef)[i] = v;
         q = end + (*end == ',');
@@ -487,8 +490,8 @@ int elsa_cmd_walk(int argc, char **argv)
         if (parse_coeffs(coeffs_text, &n_coef, &cmodes, &coef)) {
             free(cmodes);
             free(coef);
-            return cli_usage_error(cmd, "--coeffs '%s': need I:C pairs such as \"1:2.0,3:-1.5\"",
-                                   coeffs_text);
+            return cli_usage_error(cmd, "--coeffs '%s': need I:C pairs such as \"1:2.0,3:-1.5\", "
+                                   "each mode once", coeffs_text);
         }
         n_frames = 1;
     } else {

@@ -76,6 +76,7 @@ expect 3 "expr scaled far out, clamped: exit 3" "$ELSA" expr "$S" --from neutral
 err_has "the embedding has .* folded faces" "expr failure says why"
 expect 1 "bad --sigmas" "$ELSA" walk "$S" --mode 1 --sigmas 1:2 -o "$T/w_%d.obj"
 expect 1 "bad --coeffs" "$ELSA" walk "$S" --coeffs "1=2" -o "$T/w.obj"
+expect 1 "--coeffs with a mode twice" "$ELSA" walk "$S" --coeffs "1:1,1:2" -o "$T/w.obj"
 expect 1 "mode out of range" "$ELSA" walk "$S" --mode 9 -o "$T/w_%d.obj"
 expect 1 "several shapes need a pattern" "$ELSA" walk "$S" --mode 1 -o "$T/w.obj"
 expect 1 "--clamp with --shrink" "$ELSA" walk "$S" --mode 1 --clamp --shrink -o "$T/w_%d.obj"
