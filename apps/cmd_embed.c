@@ -26,7 +26,7 @@ static const char *embed_help =
     "      --squared        combine squared lengths instead\n"
     "initial guess:\n"
     "  -a, --angles FILE    initial bending angles, one per line in edge order\n"
-    "                       (nan on boundary edges)\n"
+    "                       (nan on boundary edges only; radians, at most 1000)\n"
     "solver:\n"
     "      --solver NAME    gauss-newton (default) or lbfgs (the paper's method)\n"
     "      --max-iterations N  Gauss-Newton iterations (default 100; L-BFGS 50x)\n"
@@ -283,6 +283,15 @@ static int targets(elsa_context *ctx, const embed_args *a, char **files, int nm,
         if (!rc && n != (*t)->E)
             rc = elsa_error(ctx, ELSA_EINPUT, "%s: %lld angles, but %s has %d edges", a->angles,
                             (long long)n, files[0], (*t)->E);
+        /* NaN marks a boundary edge (as `elsa export --bending` writes it); an
+         * interior edge needs an angle, and one beyond 1000 rad has no
+         * precision left to wrap */
+        for (int32_t e = 0; !rc && e < (*t)->E; e++)
+            if (elsa_topology_edge_interior(*t, e) && !(fabs(v[e]) <= 1000))
+                rc = elsa_error(ctx, ELSA_EINPUT, "%s: value %d (interior edge %d): angle %g %s",
+                                a->angles, e + 1, e, v[e],
+                                isnan(v[e]) ? "missing (NaN marks boundary edges only)"
+                                            : "beyond +-1000 rad");
         if (!rc)
             memcpy(*beta, v, sizeof(double) * (size_t)(*t)->E);
         free(v);
