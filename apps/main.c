@@ -1,6 +1,7 @@
 /* elsa: the command-line dispatcher, in the manner of git:
  * `elsa <command> [options] [files]`. */
 #include <getopt.h>
+#include <hdf5.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -47,6 +48,10 @@ static void usage(FILE *f)
 
 int main(int argc, char **argv)
 {
+    /* No HDF5 clean-up at exit: after a store's close has failed (a full
+     * disk), HDF5 1.10's own atexit pass over the leftover file crashes in
+     * H5F__close_cb.  The program has closed, or removed, what it wrote. */
+    H5dont_atexit();
     if (argc < 2) {
         usage(stderr);
         return CLI_USAGE;

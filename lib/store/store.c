@@ -30,7 +30,20 @@ static herr_t h5_walk_cb(unsigned n, const H5E_error2_t *err, void *data)
 {
     h5_walk *w = data;
     if (!w->found && err->desc && *err->desc) {
-        snprintf(w->desc, sizeof w->desc, "%s", err->desc);
+        /* a failed system call comes as "file write failed: time = ...\n,
+         * filename = ..., errno = 28, error message = '...', ...": keep its
+         * head and the system's message, on one line */
+        const char *d = err->desc, *em = strstr(d, "error message = '");
+        const char *end = em ? strchr(em + 17, '\'') : NULL;
+        const char *head = em ? strpbrk(d, ":,") : NULL; /* "file write failed:", "... properly," */
+        if (em && end && head && head < em)
+            snprintf(w->desc, sizeof w->desc, "%.*s: %.*s", (int)(head - d), d,
+                     (int)(end - em - 17), em + 17);
+        else
+            snprintf(w->desc, sizeof w->desc, "%s", d);
+        for (char *c = w->desc; *c; c++)
+            if (*c == '\n' || *c == '\r')
+                *c = ' ';
         w->found = 1;
     }
     (void)n;

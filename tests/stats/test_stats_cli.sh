@@ -15,6 +15,15 @@ rm "$T/faces/s0004_happy.ply"
 grep -v '^s0004_happy,' "$T/faces/labels.csv" > "$T/labels.csv"
 "$ELSA" import -q -o "$T/space.h5" --labels "$T/labels.csv" "$T/faces" || { echo "FAIL: import"; exit 1; }
 S=$T/space.h5
+# a write failing mid-import (a file size limit: EFBIG, as a full disk gives ENOSPC): exit 4, one
+# line naming the system's reason (HDF5's report spans lines), nothing left behind
+mkdir "$T/small"
+( trap '' XFSZ; ulimit -f 64; exec "$ELSA" import -o "$T/small/s.h5" "$T/faces" ) >"$T/out" 2>"$T/err"
+rc=$?
+[ $rc -eq 4 ] && ok "import over a size limit: exit 4" || bad "import over a size limit: exit $rc"
+[ "$(wc -l <"$T/err")" -eq 1 ] && grep -q "File too large)$" "$T/err" && ok "one line with the reason" \
+    || { bad "size-limit message"; cat "$T/err"; }
+[ -z "$(ls -A "$T/small")" ] && ok "nothing left after the failed import" || bad "left: $(ls -A "$T/small")"
 
 for c in mean pca project walk dist expr compare; do
     expect 0 "$c --help" "$ELSA" $c --help
