@@ -279,16 +279,45 @@ void cli_pattern_name(char *buf, size_t size, const char *pattern, int i)
 #pragma GCC diagnostic pop
 }
 
+static void folder_of(const char *path, char *buf, size_t size);
+
 int cli_out_open(elsa_context *ctx, const char *path, cli_out *o)
 {
     o->path = path;
     o->tmp[0] = '\0';
+    o->direct = 0;
     if (!strcmp(path, "-")) {
         o->f = stdout;
         return ELSA_OK;
     }
-    if (snprintf(o->tmp, sizeof o->tmp, "%s.tmp-XXXXXX", path) >= (int)sizeof o->tmp)
+    /* a link is written through (its target replaced, not the link); a
+     * FIFO, a device or a terminal is written in place, never renamed over */
+    struct stat st;
+    snprintf(o->dest, sizeof o->dest, "%s", path);
+    if (lstat(path, &st) == 0 && S_ISLNK(st.st_mode) && !realpath(path, o->dest)) {
+        /* a dangling link: its target, relative to the link's folder */
+        char target[4096];
+        ssize_t n = readlink(path, target, sizeof target - 1);
+        target[n > 0 ? n : 0] = '\0';
+        char dir[4096];
+        folder_of(path, dir, sizeof dir);
+        if (n <= 0)
+            snprintf(o->dest, sizeof o->dest, "%s", path);
+        else if (target[0] == '/')
+            snprintf(o->dest, sizeof o->dest, "%s", target);
+        else
+            snprintf(o->dest, sizeof o->dest, "%.2000s/%.2000s", dir, target);
+    }
+    if (stat(o->dest, &st) == 0 && !S_ISREG(st.st_mode)) {
+        o->direct = 1;
+        o->f = fopen(o->dest, "w");
+        return o->f ? ELSA_OK
+                    : elsa_error(ctx, ELSA_EIO, "%s: cannot write: %s", path, strerror(errno));
+    }
+    if (snprintf(o->tmp, sizeof o->tmp, "%s.tmp-XXXXXX", o->dest) >= (int)sizeof o->tmp) {
+        o->tmp[0] = '\0';
         return elsa_error(ctx, ELSA_EIO, "%s: path too long", path);
+    }
     int fd = elsa_file_temp(o->tmp);
     if (fd < 0) {
         o->tmp[0] = '\0';
@@ -306,17 +335,22 @@ int cli_out_open(elsa_context *ctx, const char *path, cli_out *o)
 
 int cli_out_commit(elsa_context *ctx, cli_out *o)
 {
-    if (o->f == stdout) {
-        fflush(stdout);
+    if (o->f == stdout || o->direct) {
+        int bad = fflush(o->f) != 0 || ferror(o->f);
+        int err = errno;
+        if (o->direct)
+            bad |= fclose(o->f) != 0;
         o->f = NULL;
-        return ELSA_OK;
+        return bad ? elsa_error(ctx, ELSA_EIO, "%s: cannot write: %s", o->direct ? o->path
+                                : "stdout", strerror(err ? err : EIO))
+                   : ELSA_OK;
     }
     int bad = ferror(o->f);
     bad |= fflush(o->f) != 0;
     bad |= fsync(fileno(o->f)) != 0;
     bad |= fclose(o->f) != 0;
     o->f = NULL;
-    if (bad || rename(o->tmp, o->path) != 0) {
+    if (bad || rename(o->tmp, o->dest) != 0) {
         int err = errno;
         unlink(o->tmp);
         o->tmp[0] = '\0';
@@ -354,12 +388,85 @@ static void folder_of(const char *path, char *buf, size_t size)
         snprintf(buf, size, "%.*s", (int)(slash - path), path);
 }
 
-/* Whether a and b name one existing file. */
-static int same_file(const char *a, const char *b)
+/* The base name of path (after the last '/', trailing slashes ignored). */
+static const char *base_of(const char *path, char *buf, size_t size)
+{
+    size_t n = strlen(path);
+    while (n > 1 && path[n - 1] == '/')
+        n--;
+    size_t k = n;
+    while (k > 0 && path[k - 1] != '/')
+        k--;
+    snprintf(buf, size, "%.*s", (int)(n - k), path + k);
+    return buf;
+}
+
+/* Whether two folder names are one folder (by inode when they exist). */
+static int same_folder(const char *a, const char *b)
 {
     struct stat sa, sb;
-    return stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev &&
-           sa.st_ino == sb.st_ino;
+    if (stat(a, &sa) == 0 && stat(b, &sb) == 0)
+        return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+    return !strcmp(a, b);
+}
+
+/* Whether a and b name one file: by inode when both exist, else the same
+ * name in the same folder ("a.csv" and "./a.csv"). */
+static int same_target(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    int ea = stat(a, &sa) == 0, eb = stat(b, &sb) == 0;
+    if (ea && eb)
+        return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+    if (ea != eb)
+        return 0;
+    char da[4096], db[4096], na[1024], nb[1024];
+    folder_of(a, da, sizeof da);
+    folder_of(b, db, sizeof db);
+    return !strcmp(base_of(a, na, sizeof na), base_of(b, nb, sizeof nb)) && same_folder(da, db);
+}
+
+/* Whether the frame-name pattern p (one %d, %0Nd or %Nd; %% a literal %)
+ * names path for some frame: same folder, and the base name read as the
+ * pattern's text around a run of digits. */
+static int pattern_names(const char *p, const char *path)
+{
+    char dp[4096], di[4096], bp[1024], bi[1024];
+    folder_of(p, dp, sizeof dp);
+    folder_of(path, di, sizeof di);
+    if (strchr(dp, '%') || !same_folder(dp, di))
+        return 0;
+    const char *q = base_of(p, bp, sizeof bp), *t = base_of(path, bi, sizeof bi);
+    while (*q) {
+        if (q[0] == '%' && q[1] == '%') {
+            if (*t++ != '%')
+                return 0;
+            q += 2;
+        } else if (*q == '%') {
+            q++;
+            while (*q == '0' || *q == '-' || (*q >= '1' && *q <= '9'))
+                q++;
+            if (*q++ != 'd' || !isdigit((unsigned char)*t))
+                return 0;
+            while (isdigit((unsigned char)*t))
+                t++;
+        } else if (*q++ != *t++) {
+            return 0;
+        }
+    }
+    return *t == '\0';
+}
+
+/* An input as a file name: a store row "STORE.h5:NAME" or "STORE.h5:#ROW"
+ * names STORE.h5. */
+static const char *input_file(const char *in, char *buf, size_t size)
+{
+    struct stat st;
+    const char *colon = strrchr(in, ':');
+    if (!colon || colon == in || stat(in, &st) == 0)
+        return in;
+    snprintf(buf, size, "%.*s", (int)(colon - in), in);
+    return buf;
 }
 
 int cli_check_outputs(const char *cmd, const char *const *in, int n_in, const char *const *out,
@@ -370,18 +477,29 @@ int cli_check_outputs(const char *cmd, const char *const *in, int n_in, const ch
         if (!o || !strcmp(o, "-"))
             continue;
         int pattern = strchr(o, '%') != NULL;
-        for (int j = 0; !pattern && j < n_in; j++)
-            if (in[j] && (!strcmp(o, in[j]) || same_file(o, in[j])))
-                return cli_usage_error(cmd, "%s: is also an input; it would be overwritten", o);
+        for (int j = 0; j < n_in; j++) {
+            char buf[4096];
+            const char *f = in[j] ? input_file(in[j], buf, sizeof buf) : NULL;
+            if (f && (pattern ? pattern_names(o, f) : !strcmp(o, f) || same_target(o, f)))
+                return cli_usage_error(cmd, "%s: would overwrite the input %s", o, in[j]);
+        }
         for (int j = 0; j < i; j++)
             if (out[j] && strcmp(out[j], "-") &&
-                (!strcmp(o, out[j]) || (!pattern && same_file(o, out[j]))))
+                (!strcmp(o, out[j]) || (!pattern && same_target(o, out[j])) ||
+                 (pattern && pattern_names(o, out[j]))))
                 return cli_usage_error(cmd, "%s: given for two outputs", o);
+        /* an existing FIFO or device is written in place (cli_out): it
+         * needs to be writable, not its folder */
+        struct stat st;
+        if (!pattern && stat(o, &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode)) {
+            if (access(o, W_OK) != 0)
+                return cli_error(cmd, CLI_IO, "%s: cannot write: %s", o, strerror(errno));
+            continue;
+        }
         char dir[4096];
         folder_of(o, dir, sizeof dir);
         if (strchr(dir, '%'))
-            continue; /* a folder per frame: made as they come */
-        struct stat st;
+            continue; /* a folder per frame: checked as each frame is written */
         if (stat(dir, &st) != 0)
             return cli_error(cmd, CLI_IO, "%s: cannot write: folder %s: %s", o, dir,
                              strerror(errno));
@@ -396,7 +514,7 @@ int cli_check_outputs(const char *cmd, const char *const *in, int n_in, const ch
 
 int cli_embed_failed(const elsa_embed_result *r)
 {
-    return !r->converged || r->flipped > 0 || !(r->max_rel <= CLI_MAX_REL_FAIL);
+    return !r->converged || !(r->max_rel <= CLI_MAX_REL_FAIL);
 }
 
 void cli_embed_failure(const elsa_embed_result *r, char *buf, size_t size)
@@ -404,12 +522,9 @@ void cli_embed_failure(const elsa_embed_result *r, char *buf, size_t size)
     if (!r->converged)
         snprintf(buf, size, "did not converge (stop: %s, closure energy %.3g)",
                  elsa_stop_reason_name(r->dihedral.stop), r->closure_energy);
-    else if (r->flipped > 0)
-        snprintf(buf, size, "has %d folded face%s (max_rel %.3g)", r->flipped,
-                 r->flipped == 1 ? "" : "s", r->max_rel);
     else if (!(r->max_rel <= CLI_MAX_REL_FAIL))
-        snprintf(buf, size, "misses edge %d by %.3g%%, no realisation of its targets",
-                 r->max_rel_edge, 100 * r->max_rel);
+        snprintf(buf, size, "misses edge %d by %.3g%% (%d folded faces): no realisation of "
+                 "its targets", r->max_rel_edge, 100 * r->max_rel, r->flipped);
     else
         snprintf(buf, size, "is fine");
 }

@@ -78,11 +78,14 @@ void cli_pattern_name(char *buf, size_t size, const char *pattern, int i);
 /* The commands. */
 /* Writes to a temporary file beside path; cli_out_commit flushes, syncs and
  * renames it over path (atomic), cli_out_abort removes it.  path "-" means
- * stdout.  Errors (in ctx): ELSA_EIO naming path. */
+ * stdout; a symbolic link is written through to its target; a FIFO or device
+ * is written in place.  Errors (in ctx): ELSA_EIO naming path.  Zero it
+ * before cli_out_open when cli_out_abort may run without it. */
 typedef struct cli_out {
     FILE *f;
-    char tmp[4200];
+    char tmp[4200], dest[4200]; /* the temporary file; the file it replaces */
     const char *path;
+    int direct;                 /* written in place (not a regular file) */
 } cli_out;
 int cli_out_open(elsa_context *ctx, const char *path, cli_out *o);
 int cli_out_commit(elsa_context *ctx, cli_out *o);
@@ -93,18 +96,21 @@ void cli_out_abort(cli_out *o);
 
 /* Whether the command line reports an embedding as a numerical failure
  * (exit 3; not written under --strict): the dihedral solve did not
- * converge, a face is folded against the initial guess, or an edge misses
- * its target by more than CLI_MAX_REL_FAIL -- whatever the solver's stop. */
+ * converge, or an edge misses its target by more than CLI_MAX_REL_FAIL --
+ * whatever the solver's stop.  Folded faces alone are not: they are counted
+ * against the initial guess, and a folded target (a skinning artefact)
+ * realised faithfully folds too. */
 int cli_embed_failed(const elsa_embed_result *r);
 
 /* Why, as a phrase for a message ("did not converge (stop: iterations, closure
- * energy 1e-3)", "has 12 folded faces", "misses edge 7 by 271%"), into buf. */
+ * energy 1e-3)", "misses edge 7 by 271% (12 folded faces): ..."), into buf. */
 void cli_embed_failure(const elsa_embed_result *r, char *buf, size_t size);
 
-/* Checks the n_out output paths (NULL and "-" skipped; a pattern with %
- * only by its folder) before any work: none may be one of the n_in input
- * files (same file by st_dev/st_ino, so links count) nor another output
- * (exit 1), and each one's folder must exist and be writable (exit 4).
+/* Checks the n_out output paths (NULL and "-" skipped) before any work: none
+ * may be one of the n_in input files (by st_dev/st_ino, so links count; a
+ * store row STORE:NAME as STORE; a frame pattern with %d by every name it
+ * makes) nor another output (exit 1), and each one's folder must exist and
+ * be writable, or an existing FIFO or device be writable (exit 4).
  * Prints the error and returns its exit status, or CLI_OK. */
 int cli_check_outputs(const char *cmd, const char *const *in, int n_in, const char *const *out,
                       int n_out);

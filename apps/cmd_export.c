@@ -103,7 +103,8 @@ int elsa_cmd_export(int argc, char **argv)
     int checked = cli_check_outputs("export", &path, 1, &out, 1);
     if (checked)
         return checked;
-    cli_out o = {NULL, "", NULL};
+    cli_out o;
+    memset(&o, 0, sizeof o);
     elsa_context *ctx = elsa_context_alloc();
     elsa_store *s = NULL;
     elsa_mesh *m = NULL;

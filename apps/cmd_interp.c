@@ -636,13 +636,13 @@ int elsa_cmd_interp(int argc, char **argv)
                 break;
             }
         }
-        /* converged or not, a folded or far-off embedding is no realisation */
-        if (!bad_solve && fr.kind != ELSA_FRAME_VERTEX &&
-            (fr.flipped > 0 || !(fr.max_rel <= CLI_MAX_REL_FAIL))) {
+        /* converged or not, a far-off embedding is no realisation (flips here
+         * count against the previous frame: a real motion may make them) */
+        if (!bad_solve && fr.kind != ELSA_FRAME_VERTEX && !(fr.max_rel <= CLI_MAX_REL_FAIL)) {
             sm.poor++;
             if (a.strict) {
-                fprintf(stderr, "elsa interp: frame %d: %d folded faces, max_rel %.3g; not "
-                        "written (--strict)\n", i, fr.flipped, fr.max_rel);
+                fprintf(stderr, "elsa interp: frame %d: max_rel %.3g, no realisation of its "
+                        "targets; not written (--strict)\n", i, fr.max_rel);
                 sm.failed++;
                 break;
             }
@@ -725,15 +725,15 @@ int elsa_cmd_interp(int argc, char **argv)
             printf("  %d frames clamped (%d faces)\n", sm.clamped_frames, sm.clamped_faces);
         if (sm.failed || sm.not_converged || sm.poor)
             printf("  %d frames failed, %d solves stopped before a stationary point, %d frames "
-                   "folded or off by more than %.0f%%\n", sm.failed, sm.not_converged, sm.poor,
+                   "off by more than %.0f%%\n", sm.failed, sm.not_converged, sm.poor,
                    100 * CLI_MAX_REL_FAIL);
         printf("  time: analysis %.2f s, frames %.2f s (%.3f s/frame), writing %.2f s, total "
                "%.2f s\n", elsa_interp_seconds_analysis(s), sm.seconds_frames,
                sm.seconds_frames / (n > 0 ? n : 1), sm.seconds_write, total);
     }
-    if (sm.poor && !a.strict && !a.quiet)
-        fprintf(stderr, "elsa interp: %d frames have folded faces or miss an edge by more than "
-                "%.0f%%; written anyway\n", sm.poor, 100 * CLI_MAX_REL_FAIL);
+    if (sm.poor && !a.strict)
+        fprintf(stderr, "elsa interp: %d frames miss an edge by more than %.0f%%; written "
+                "anyway\n", sm.poor, 100 * CLI_MAX_REL_FAIL);
     code = sm.failed || sm.not_converged || sm.poor ? CLI_NUMERIC : CLI_OK;
 done:
     if (rep)

@@ -524,8 +524,8 @@ int elsa_cmd_walk(int argc, char **argv)
     }
     const char *path = argv[optind];
     {
-        const char *outs[1] = {output};
-        int checked = cli_check_outputs(cmd, &path, 1, outs, 1);
+        const char *outs[2] = {output, report};
+        int checked = cli_check_outputs(cmd, &path, 1, outs, 2);
         if (checked) {
             free(sig);
             free(cmodes);
@@ -627,7 +627,7 @@ int elsa_cmd_walk(int argc, char **argv)
     if (!p->bending_mean && !quiet)
         fprintf(stderr, "elsa walk: the model has no bending regression; the reference's angles "
                 "are the initial guess\n");
-    int not_converged = 0, written = 0;
+    int not_converged = 0, poor = 0, written = 0;
     double worst_max = 0, worst_closure = 0;
     for (int i = 0; i < n_frames; i++) {
         char name[4200];
@@ -638,7 +638,8 @@ int elsa_cmd_walk(int argc, char **argv)
             elsa_error_prefix(ctx, "%s: ", name);
             goto done;
         }
-        not_converged += cli_embed_failed(&res[i]);
+        not_converged += !res[i].converged;
+        poor += res[i].converged && cli_embed_failed(&res[i]);
         written += !cli_embed_failed(&res[i]) || !strict;
         worst_max = res[i].max_rel > worst_max ? res[i].max_rel : worst_max;
         worst_closure = res[i].closure_energy_final > worst_closure ? res[i].closure_energy_final
@@ -690,21 +691,21 @@ int elsa_cmd_walk(int argc, char **argv)
             sc_json_quality(stdout, &res[i]);
             printf("}");
         }
-        printf("],\n \"written\": %d, \"not_converged\": %d, \"worst_max_rel\": %.6g, "
-               "\"worst_closure_energy\": %.6g}\n", written, not_converged, worst_max,
+        printf("],\n \"written\": %d, \"not_converged\": %d, \"poor\": %d, \"worst_max_rel\": "
+               "%.6g, \"worst_closure_energy\": %.6g}\n", written, not_converged, poor, worst_max,
                worst_closure);
     } else if (!quiet) {
         printf("walk on /results/%s: %d meshes written, worst max_rel %.3g, worst closure "
                "energy %.3g%s\n", used, written, worst_max, worst_closure,
-               not_converged ? " (some embeddings failed)" : "");
+               not_converged + poor ? " (some embeddings failed)" : "");
     }
-    if (not_converged) {
+    if (not_converged + poor) {
         char why[200] = "";
         for (int i = 0; i < n_frames && !why[0]; i++)
             if (cli_embed_failed(&res[i]))
                 cli_embed_failure(&res[i], why, sizeof why);
         fprintf(stderr, "elsa walk: %d of %d embeddings failed (the first %s)%s\n",
-                not_converged, n_frames, why,
+                not_converged + poor, n_frames, why,
                 strict ? "; those meshes were not written (--strict)" : "");
         code = CLI_NUMERIC;
     }

@@ -75,15 +75,18 @@ expect 2 "extrapolation refused" "$ELSA" interp "$A" "$L" --weights -0.1,1.1 -o 
 err_has "frame 0: face " "the refusal names the face"
 err_has "triangle inequality" "the refusal says why"
 [ -f "$T/ex.obj" ] && bad "refused frame written" || ok "nothing written"
-# clamped, the extrapolation embeds, but with folded faces: written, and exit 3
-# (two lines on stderr: the clamping warning, then the fold)
-one_line=${CLI_ONE_LINE:-0}; CLI_ONE_LINE=0
-expect 3 "extrapolation clamped, folded" "$ELSA" interp "$A" "$L" --weights -0.1,1.1 --clamp -o "$T/ex.obj"
-[ -f "$T/ex.obj" ] && ok "the folded frame written (no --strict)" || bad "clamped frame not written"
-err_has "folded faces or miss an edge by more than 50%; written anyway" "the fold reported"
-expect 3 "--strict withholds the folded frame" "$ELSA" interp "$A" "$L" --weights -0.1,1.1 --clamp --strict -o "$T/ex2.obj"
-[ -f "$T/ex2.obj" ] && bad "folded frame written under --strict" || ok "nothing written under --strict"
-expect 3 "extrapolation clamped, again" "$ELSA" interp "$A" "$L" --weights -0.1,1.1 --clamp -o "$T/ex.obj"
+# clamped, the extrapolation embeds (its faces fold against the previous
+# frame, as the skinning target does: that is no failure)
+expect 0 "extrapolation clamped" "$ELSA" interp "$A" "$L" --weights -0.1,1.1 --clamp -o "$T/ex.obj"
+[ -f "$T/ex.obj" ] && ok "the clamped frame written" || bad "clamped frame not written"
+# far out, a frame misses its lengths by over 50%: written, exit 3; --strict withholds it
+one_line=${CLI_ONE_LINE:-0}; CLI_ONE_LINE=0 # two lines: the clamping warning, the failure
+expect 3 "far extrapolation, clamped" "$ELSA" interp "$A" "$L" --range -1:6 --frames 5 --clamp -o "$T/far" -q
+err_has "frames miss an edge by more than 50%; written anyway" "the failure reported"
+[ "$(ls "$T/far" | wc -l)" -eq 5 ] && ok "all five frames written" || bad "far frames: $(ls "$T/far")"
+expect 3 "--strict withholds it" "$ELSA" interp "$A" "$L" --range -1:6 --frames 5 --clamp --strict -o "$T/far2" -q
+err_has "no realisation of its targets; not written (--strict)" "the withheld frame named"
+expect 0 "extrapolation clamped, again" "$ELSA" interp "$A" "$L" --weights -0.1,1.1 --clamp -o "$T/ex.obj"
 err_has "warning: 1 frame with targets outside the triangle inequalities (first: frame 0: face " "the warning names the face"
 grep -q "clamped" "$T/out" && ok "the summary counts clamped faces" || bad "summary: $(cat "$T/out")"
 CLI_ONE_LINE=$one_line
@@ -103,6 +106,11 @@ expect 1 "-o a mesh file for several frames" "$ELSA" interp "$A" "$B" --frames 3
 [ -e "$T/g.obj" ] && bad "g.obj made for several frames" || ok "nothing made for -o g.obj"
 expect 4 "a store row of a missing store" "$ELSA" interp "$T/none.h5:0" "$T/none.h5:1" --frames 3 -o "$T/x"
 has "$T/err" "none.h5:0: cannot open: No such file" "missing store named"
+mkdir -p "$T/pat" && cp "$A" "$T/pat/f_1.ply" && cp "$B" "$T/pat/f_2.ply"
+expect 1 "a pattern naming an input" "$ELSA" interp "$T/pat/f_1.ply" "$T/pat/f_2.ply" --frames 3 -o "$T/pat/f_%d.ply"
+cmp -s "$A" "$T/pat/f_1.ply" && ok "pattern input untouched" || bad "pattern input overwritten"
+"$ELSA" import -q -o "$T/rows.h5" "$A" "$B" || bad "import for the row test"
+expect 1 "--report over the store its rows come from" "$ELSA" interp "$T/rows.h5:#0" "$T/rows.h5:#1" --frames 2 -o "$T/rowsout" --report "$T/rows.h5"
 expect 1 "--frames abc" "$ELSA" interp "$A" "$B" --frames abc -o "$T/x"
 expect 1 "--frames 1 on a linear path" "$ELSA" interp "$A" "$B" --frames 1 -o "$T/x"
 expect 1 "one input" "$ELSA" interp "$A" --frames 3 -o "$T/x"

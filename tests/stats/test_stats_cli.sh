@@ -78,11 +78,11 @@ err_has "clamped" "clamp reported"
 # miss their lengths many times over -- numerical failures (exit 3), and
 # --strict writes only the good ones
 expect 3 "walk --clamp far out: exit 3" "$ELSA" walk "$S" --mode 1 --sigmas -40:40:3 -o "$T/wf_%d.obj" --clamp --strict -q
-err_has "embeddings failed (the first has .* folded faces" "the failure says why"
-[ ! -e "$T/wf_0.obj" ] && [ ! -e "$T/wf_2.obj" ] && ok "folded walk meshes withheld (--strict)" || bad "folded walk mesh written under --strict"
+err_has "embeddings failed (the first misses edge [0-9]* by" "the failure says why"
+[ ! -e "$T/wf_0.obj" ] && ok "a failed walk mesh withheld (--strict)" || bad "failed walk mesh written under --strict"
 [ -e "$T/wf_1.obj" ] && ok "the mean (0 sd) still written" || bad "the good walk mesh missing"
-expect 3 "expr scaled far out, clamped: exit 3" "$ELSA" expr "$S" --from neutral --to happy --scale -50 --clamp -o "$T/xf.obj" --no-store -q
-err_has "the embedding has .* folded faces" "expr failure says why"
+expect 3 "expr scaled far out, clamped: exit 3" "$ELSA" expr "$S" --from neutral --to happy --scale -100 --clamp -o "$T/xf.obj" --no-store -q
+err_has "the embedding misses edge [0-9]* by" "expr failure says why"
 expect 1 "bad --sigmas" "$ELSA" walk "$S" --mode 1 --sigmas 1:2 -o "$T/w_%d.obj"
 expect 1 "bad --coeffs" "$ELSA" walk "$S" --coeffs "1=2" -o "$T/w.obj"
 expect 1 "--coeffs with a mode twice" "$ELSA" walk "$S" --coeffs "1:1,1:2" -o "$T/w.obj"
@@ -105,6 +105,13 @@ expect 1 "dist -o the store itself" "$ELSA" dist "$T/copy.h5" -o "$T/copy.h5"
 expect 0 "the store survives" "$ELSA" info "$T/copy.h5"
 ln -s "$T/copy.h5" "$T/link.h5"
 expect 1 "dist -o a link to the store" "$ELSA" dist "$T/copy.h5" -o "$T/link.h5"
+expect 1 "walk --report the store" "$ELSA" walk "$T/copy.h5" --mode 1 --sigmas -1:1:3 -o "$T/wr_%d.obj" --report "$T/copy.h5" -q
+expect 1 "two outputs, one file by two names" "$ELSA" dist "$S" -o "$T/twice.csv" --nearest 2 --nearest-output "$T/./twice.csv"
+"$ELSA" export "$S" --row 0 --lengths -o - >/dev/full 2>"$T/err"
+[ $? -eq 4 ] && ok "export to a full stdout: exit 4" || bad "export to /dev/full: not exit 4"
+ln -s "$T/target.txt" "$T/lnk.txt"
+expect 0 "export through a link" "$ELSA" export "$S" --row 0 --lengths -o "$T/lnk.txt"
+[ -L "$T/lnk.txt" ] && [ -s "$T/target.txt" ] && ok "the link kept, its target written" || bad "link replaced"
 expect 1 "two outputs, one file" "$ELSA" dist "$S" -o "$T/same.csv" --nearest 2 --nearest-output "$T/same.csv"
 expect 4 "dist --nearest-output in a missing folder" "$ELSA" dist "$S" -o "$T/d_first.csv" --nearest 2 --nearest-output "$T/none/n.csv"
 [ -e "$T/d_first.csv" ] && bad "first output left by a failed run" || ok "no first output left"
