@@ -286,6 +286,9 @@ int cli_out_open(elsa_context *ctx, const char *path, cli_out *o)
     o->path = path;
     o->tmp[0] = '\0';
     o->direct = 0;
+    o->f = NULL;
+    if (!path)
+        return elsa_error(ctx, ELSA_EUSAGE, "cli_out_open: no path");
     if (!strcmp(path, "-")) {
         o->f = stdout;
         return ELSA_OK;
