@@ -562,6 +562,17 @@ int off_face(const Ctx &c, Tokens &t, int32_t f, long line, int32_t V, Scan &s)
                         "face %d: vertex index %lld out of range 0..%d%s", f, i, V - 1, At(line).s);
         s.idx.push_back((int32_t)i);
     }
+    /* OFF allows a face colour after the indices, but OpenMesh 9's reader
+     * takes those numbers for the next face and blames a later one: say so
+     * here, on the right face */
+    int extra = 0;
+    while (t.next(tb, te))
+        extra++;
+    if (extra)
+        return fail(c.ctx, c.path, ELSA_EINPUT,
+                    "face %d: %d value%s after the %lld vertex indices (a face colour?) that "
+                    "OpenMesh, elsa's cross-check, misreads; remove them%s", f, extra,
+                    extra == 1 ? "" : "s", n, At(line).s);
     s.start.push_back((int32_t)s.idx.size());
     s.fline.push_back(line);
     return ELSA_OK;

@@ -305,6 +305,11 @@ static void test_truncated(void **state)
     bad_file(dir, "tf.off", text, NULL, ELSA_EINPUT, "face 2: file ends after 2 of 4 faces");
     snprintf(text, sizeof text, "OFF\n4 3 0\n%s3 0 1 2\n3 0 3 1\n3 0 2 3\n3 1 3 2\n", tet_vertices);
     bad_file(dir, "extra.off", text, NULL, ELSA_EINPUT, "face 3: content after the 3 faces");
+    /* a face colour (OFF allows it; OpenMesh misreads it and blamed face 1) */
+    snprintf(text, sizeof text, "OFF\n4 4 0\n%s3 0 1 2\n3 0 3 1 255 0 0\n3 0 2 3\n3 1 3 2\n",
+             tet_vertices);
+    bad_file(dir, "colour.off", text, NULL, ELSA_EINPUT,
+             "face 1: 3 values after the 3 vertex indices (a face colour?)");
     bad_file(
         dir, "tp.ply",
         "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
