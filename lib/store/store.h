@@ -41,6 +41,11 @@
  * Concurrent updaters are excluded by an OFD lock on the original (a second
  * one is refused, not queued).  Temporary files left by a killed process
  * are removed by the next create/update of the same store.
+ * A write that fails for lack of space leaves the temporary file removed
+ * and an ELSA_EIO naming the system's reason; HDF5 1.10 itself may then
+ * crash in its atexit clean-up of the file whose close failed, so a
+ * program that must survive a full disk calls H5dont_atexit() before any
+ * HDF5 call, as the elsa program does.
  *
  * Reading never loads the N x E matrix: rows, blocks of rows and single
  * columns are read through HDF5 hyperslabs.  Opening validates the format,
