@@ -404,31 +404,6 @@ static const char *base_of(const char *path, char *buf, size_t size)
     return buf;
 }
 
-/* Whether two folder names are one folder (by inode when they exist). */
-static int same_folder(const char *a, const char *b)
-{
-    struct stat sa, sb;
-    if (stat(a, &sa) == 0 && stat(b, &sb) == 0)
-        return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
-    return !strcmp(a, b);
-}
-
-/* Whether a and b name one file: by inode when both exist, else the same
- * name in the same folder ("a.csv" and "./a.csv"). */
-static int same_target(const char *a, const char *b)
-{
-    struct stat sa, sb;
-    int ea = stat(a, &sa) == 0, eb = stat(b, &sb) == 0;
-    if (ea && eb)
-        return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
-    if (ea != eb)
-        return 0;
-    char da[4096], db[4096], na[1024], nb[1024];
-    folder_of(a, da, sizeof da);
-    folder_of(b, db, sizeof db);
-    return !strcmp(base_of(a, na, sizeof na), base_of(b, nb, sizeof nb)) && same_folder(da, db);
-}
-
 /* Whether the frame-name pattern p (one %d, %0Nd or %Nd; %% a literal %)
  * names path for some frame: same folder, and the base name read as the
  * pattern's text around a run of digits. */
@@ -437,7 +412,7 @@ static int pattern_names(const char *p, const char *path)
     char dp[4096], di[4096], bp[1024], bi[1024];
     folder_of(p, dp, sizeof dp);
     folder_of(path, di, sizeof di);
-    if (strchr(dp, '%') || !same_folder(dp, di))
+    if (strchr(dp, '%') || !elsa_file_same(dp, di))
         return 0;
     const char *q = base_of(p, bp, sizeof bp), *t = base_of(path, bi, sizeof bi);
     while (*q) {
@@ -483,12 +458,12 @@ int cli_check_outputs(const char *cmd, const char *const *in, int n_in, const ch
         for (int j = 0; j < n_in; j++) {
             char buf[4096];
             const char *f = in[j] ? input_file(in[j], buf, sizeof buf) : NULL;
-            if (f && (pattern ? pattern_names(o, f) : !strcmp(o, f) || same_target(o, f)))
+            if (f && (pattern ? pattern_names(o, f) : !strcmp(o, f) || elsa_file_same(o, f)))
                 return cli_usage_error(cmd, "%s: would overwrite the input %s", o, in[j]);
         }
         for (int j = 0; j < i; j++)
             if (out[j] && strcmp(out[j], "-") &&
-                (!strcmp(o, out[j]) || (!pattern && same_target(o, out[j])) ||
+                (!strcmp(o, out[j]) || (!pattern && elsa_file_same(o, out[j])) ||
                  (pattern && pattern_names(o, out[j]))))
                 return cli_usage_error(cmd, "%s: given for two outputs", o);
         /* an existing FIFO or device is written in place (cli_out): it

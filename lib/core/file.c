@@ -2,7 +2,10 @@
 #include "core/file.h"
 
 #include <errno.h>
+#include <limits.h>
+#include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -53,4 +56,36 @@ int elsa_file_pwrite_full(int fd, const void *buf, size_t len, int64_t off)
         off += w;
     }
     return 0;
+}
+
+/* The folder part of path ("." when there is none) and its base name,
+ * trailing slashes ignored. */
+static void split_path(const char *path, char *dir, size_t dsize, char *base, size_t bsize)
+{
+    size_t n = strlen(path);
+    while (n > 1 && path[n - 1] == '/')
+        n--;
+    size_t k = n;
+    while (k > 0 && path[k - 1] != '/')
+        k--;
+    snprintf(base, bsize, "%.*s", (int)(n - k), path + k);
+    if (k == 0)
+        snprintf(dir, dsize, ".");
+    else if (k == 1)
+        snprintf(dir, dsize, "/");
+    else
+        snprintf(dir, dsize, "%.*s", (int)(k - 1), path);
+}
+
+int elsa_file_same(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    int ea = stat(a, &sa) == 0, eb = stat(b, &sb) == 0;
+    if (ea || eb)
+        return ea && eb && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+    char da[PATH_MAX], db[PATH_MAX], ba[NAME_MAX + 1], bb[NAME_MAX + 1];
+    char ra[PATH_MAX], rb[PATH_MAX];
+    split_path(a, da, sizeof da, ba, sizeof ba);
+    split_path(b, db, sizeof db, bb, sizeof bb);
+    return !strcmp(ba, bb) && realpath(da, ra) && realpath(db, rb) && !strcmp(ra, rb);
 }

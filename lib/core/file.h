@@ -1,5 +1,5 @@
-/* elsa core: temporary files for atomic output (write, then rename), and
- * whole positioned reads and writes. */
+/* elsa core: temporary files for atomic output (write, then rename), whole
+ * positioned reads and writes, and whether two paths name one file. */
 #ifndef ELSA_CORE_FILE_H
 #define ELSA_CORE_FILE_H
 
@@ -14,6 +14,13 @@ extern "C" {
  * mkstemp's 0600, so that renaming it over the target gives an ordinary
  * file.  Returns the descriptor, or -1 with errno set. */
 ELSA_API int elsa_file_temp(char *name);
+
+/* 1 when paths a and b name one file: the same device and inode when both
+ * exist (so symbolic and hard links, ./ and ../ count), else, when neither
+ * exists, the same base name in the same real folder ("a.csv" and
+ * "./a.csv"); 0 otherwise, and when one exists and the other does not.
+ * Trailing slashes are ignored ("out/" is out). */
+ELSA_API int elsa_file_same(const char *a, const char *b);
 
 /* pread / pwrite of all len bytes at offset off, retrying short transfers
  * and EINTR.  Returns 0, or -1 with errno set (0 for end of file). */

@@ -280,22 +280,6 @@ static int name_from(const char *sdir, const char *path, char *out, size_t size)
     return 0;
 }
 
-/* 1 when paths a and b are one file: the same device and inode when both
- * exist (so symbolic and hard links, ./ and ../ count), else, when neither
- * exists, the same real folder and base name. */
-static int same_file(const char *a, const char *b)
-{
-    struct stat sa, sb;
-    int ea = stat(a, &sa) == 0, eb = stat(b, &sb) == 0;
-    if (ea || eb)
-        return ea && eb && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
-    char da[PATH_MAX], db[PATH_MAX], ra[PATH_MAX], rb[PATH_MAX];
-    dir_of(a, da, sizeof da);
-    dir_of(b, db, sizeof db);
-    return realpath(da, ra) && realpath(db, rb) && !strcmp(ra, rb) &&
-           !strcmp(base_of(a), base_of(b));
-}
-
 /* Writes s as a gnuplot single-quoted string ('' stands for '). */
 static void gp_string(FILE *f, const char *s)
 {
@@ -669,13 +653,13 @@ static int plot(elsa_context *ctx, plot_kind kind, const char *csv, const char *
             n -= 4;
         snprintf(script, sizeof script, "%.*s.gp", (int)n, png);
     }
-    if (same_file(png, csv))
+    if (elsa_file_same(png, csv))
         return elsa_error(ctx, ELSA_EUSAGE, "%s: the figure would overwrite the data file %s "
                           "(choose another -o)", png, csv);
-    if (same_file(script, csv))
+    if (elsa_file_same(script, csv))
         return elsa_error(ctx, ELSA_EUSAGE, "%s: the gnuplot script would overwrite the data "
                           "file %s (choose another --script)", script, csv);
-    if (same_file(script, png))
+    if (elsa_file_same(script, png))
         return elsa_error(ctx, ELSA_EUSAGE, "%s: the gnuplot script and the figure are the same "
                           "file (choose another --script)", script);
     table t;
