@@ -363,6 +363,32 @@ static void test_out_of_range(void **state)
     tu_rmdir_all(dir);
 }
 
+/* A binary little-endian PLY of 3 vertices ("property double x y z", and nx
+ * when with_nx) and one triangle; X holds 3 or 4 doubles per vertex. */
+static void write_bin_ply3(const char *path, const double *X, int with_nx)
+{
+    char hdr[512];
+    snprintf(hdr, sizeof hdr,
+             "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty double x\n"
+             "property double y\nproperty double z\n%selement face 1\n"
+             "property list uchar int vertex_indices\nend_header\n",
+             with_nx ? "property double nx\n" : "");
+    unsigned char buf[1024];
+    size_t n = strlen(hdr);
+    memcpy(buf, hdr, n);
+    for (int i = 0; i < 3 * (3 + !!with_nx); i++) {
+        uint64_t u;
+        memcpy(&u, &X[i], 8);
+        for (int b = 0; b < 8; b++)
+            buf[n++] = (unsigned char)(u >> (8 * b));
+    }
+    buf[n++] = 3;
+    for (int k = 0; k < 3; k++)
+        for (int b = 0; b < 4; b++)
+            buf[n++] = (unsigned char)(b == 0 ? k : 0);
+    write_bytes(path, buf, n);
+}
+
 static void test_non_finite(void **state)
 {
     (void)state;
@@ -390,52 +416,10 @@ static void test_non_finite(void **state)
     /* binary PLY with a NaN double: built by hand, little endian */
     char path[4096];
     join(path, sizeof path, dir, "nanbin.ply");
-    const char *hdr = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty double x\n"
-                      "property double y\nproperty double z\nelement face 1\n"
-                      "property list uchar int vertex_indices\nend_header\n";
-    unsigned char buf[512];
-    size_t n = strlen(hdr);
-    memcpy(buf, hdr, n);
-    double X[9] = {0, 0, 0, 1, 0, 0, 0, NAN, 0};
-    for (int i = 0; i < 9; i++) {
-        uint64_t u;
-        memcpy(&u, &X[i], 8);
-        for (int b = 0; b < 8; b++)
-            buf[n++] = (unsigned char)(u >> (8 * b));
-    }
-    buf[n++] = 3;
-    for (int k = 0; k < 3; k++)
-        for (int b = 0; b < 4; b++)
-            buf[n++] = (unsigned char)(b == 0 ? k : 0);
-    write_bytes(path, buf, n);
+    const double X[9] = {0, 0, 0, 1, 0, 0, 0, NAN, 0};
+    write_bin_ply3(path, X, 0);
     expect_read_error(path, NULL, ELSA_EINPUT, "vertex 2: non-finite coordinate (nan)");
     tu_rmdir_all(dir);
-}
-
-/* A binary little-endian PLY of 3 vertices ("property double x y z", and nx
- * when with_nx) and one triangle; X holds 3 or 4 doubles per vertex. */
-static void write_bin_ply3(const char *path, const double *X, int with_nx)
-{
-    char hdr[512];
-    snprintf(hdr, sizeof hdr,
-             "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty double x\n"
-             "property double y\nproperty double z\n%selement face 1\n"
-             "property list uchar int vertex_indices\nend_header\n",
-             with_nx ? "property double nx\n" : "");
-    unsigned char buf[1024];
-    size_t n = strlen(hdr);
-    memcpy(buf, hdr, n);
-    for (int i = 0; i < 3 * (3 + !!with_nx); i++) {
-        uint64_t u;
-        memcpy(&u, &X[i], 8);
-        for (int b = 0; b < 8; b++)
-            buf[n++] = (unsigned char)(u >> (8 * b));
-    }
-    buf[n++] = 3;
-    for (int k = 0; k < 3; k++)
-        for (int b = 0; b < 4; b++)
-            buf[n++] = (unsigned char)(b == 0 ? k : 0);
-    write_bytes(path, buf, n);
 }
 
 /* A read that spins (OpenMesh's ASCII PLY reader loops forever on a value
