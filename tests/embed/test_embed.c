@@ -202,20 +202,33 @@ static void test_reusable_embedder(void **s)
     fixture_free(&f);
 }
 
+/* An unrealisable target: the midpoint (lengths and angles, weights 0.5,
+ * 0.5) of f's ellipsoid and the same ellipsoid jittered by 0.08.  *Lm, *bm:
+ * E each, freed by the caller. */
+static void ellipsoid_midpoint(const fixture *f, double **Lm, double **bm)
+{
+    elsa_mesh *g = ellipsoid(2, 0.08);
+    double *Lg = malloc(sizeof(double) * f->t->E), *bg = malloc(sizeof(double) * f->t->E);
+    elsa_mesh_edge_lengths(f->t, g->X, Lg);
+    elsa_mesh_bending_angles(f->t, g->X, bg);
+    *Lm = malloc(sizeof(double) * f->t->E);
+    *bm = malloc(sizeof(double) * f->t->E);
+    const double *L[2] = {f->L, Lg}, *B[2] = {f->beta, bg};
+    double w[2] = {0.5, 0.5};
+    assert_int_equal(elsa_interp_combine(NULL, f->t->E, 2, L, B, w, 0, *Lm, *bm, NULL), ELSA_OK);
+    free(Lg);
+    free(bg);
+    elsa_mesh_free(&g);
+}
+
 /* The midpoint of two different shapes is not exactly realisable: the
  * embedder still produces a mesh, polishes it and reports the errors. */
 static void test_unrealisable_midpoint(void **s)
 {
     (void)s;
     fixture f = fixture_of(ellipsoid(2, 0.0));
-    elsa_mesh *g = ellipsoid(2, 0.08);
-    double *Lg = malloc(sizeof(double) * f.t->E), *bg = malloc(sizeof(double) * f.t->E);
-    elsa_mesh_edge_lengths(f.t, g->X, Lg);
-    elsa_mesh_bending_angles(f.t, g->X, bg);
-    double *Lm = malloc(sizeof(double) * f.t->E), *bm = malloc(sizeof(double) * f.t->E);
-    const double *L[2] = {f.L, Lg}, *B[2] = {f.beta, bg};
-    double w[2] = {0.5, 0.5};
-    assert_int_equal(elsa_interp_combine(NULL, f.t->E, 2, L, B, w, 0, Lm, bm, NULL), ELSA_OK);
+    double *Lm = NULL, *bm = NULL;
+    ellipsoid_midpoint(&f, &Lm, &bm);
     elsa_embed_result r;
     assert_int_equal(elsa_embed(NULL, f.t, Lm, bm, f.m->X, NULL, f.X, &r), ELSA_OK);
     double rms, mx;
@@ -226,11 +239,8 @@ static void test_unrealisable_midpoint(void **s)
     assert_true(r.rms_rel < 0.005);
     if (r.polished) /* the polish never makes the fit worse */
         assert_true(r.polish.objective <= r.polish.objective_initial);
-    free(Lg);
-    free(bg);
     free(Lm);
     free(bm);
-    elsa_mesh_free(&g);
     fixture_free(&f);
 }
 
@@ -240,14 +250,8 @@ static void test_stall_window_clamped(void **s)
 {
     (void)s;
     fixture f = fixture_of(ellipsoid(2, 0.0));
-    elsa_mesh *g = ellipsoid(2, 0.08);
-    double *Lg = malloc(sizeof(double) * f.t->E), *bg = malloc(sizeof(double) * f.t->E);
-    elsa_mesh_edge_lengths(f.t, g->X, Lg);
-    elsa_mesh_bending_angles(f.t, g->X, bg);
-    double *Lm = malloc(sizeof(double) * f.t->E), *bm = malloc(sizeof(double) * f.t->E);
-    const double *L[2] = {f.L, Lg}, *B[2] = {f.beta, bg};
-    double w[2] = {0.5, 0.5};
-    assert_int_equal(elsa_interp_combine(NULL, f.t->E, 2, L, B, w, 0, Lm, bm, NULL), ELSA_OK);
+    double *Lm = NULL, *bm = NULL;
+    ellipsoid_midpoint(&f, &Lm, &bm);
     double *theta = malloc(sizeof(double) * 3 * f.t->F), *b = malloc(sizeof(double) * f.t->E);
     elsa_mesh_corner_angles(f.t, Lm, theta);
     elsa_dihedral_report rep[3];
@@ -274,11 +278,8 @@ static void test_stall_window_clamped(void **s)
     }
     free(theta);
     free(b);
-    free(Lg);
-    free(bg);
     free(Lm);
     free(bm);
-    elsa_mesh_free(&g);
     fixture_free(&f);
 }
 
