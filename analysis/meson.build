@@ -70,3 +70,10 @@ endforeach
 # barbells: the paper's Fig. 7 table (aligned RMS vs scaled edge lengths)
 barbells_exe = executable('barbells', files('barbells.c'),
   dependencies : [elsa_dep, elsa_synth_dep])
+
+# bench_intersect: self-intersection counts on 2k..120k synthetic faces and
+# the real meshes, one-shot and reused, against brute force up to 8k faces
+bench_intersect_exe = executable('bench_intersect', files('bench_intersect.c'),
+  dependencies : elsa_synth_dep)
+benchmark('mesh_intersect', bench_intersect_exe, timeout : 1800,
+  env : {'ELSA_DATA' : data_dir})

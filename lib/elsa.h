@@ -12,6 +12,8 @@
 #include "mesh/topology.h"
 #include "mesh/geometry.h"
 #include "mesh/rigid.h"
+#include "mesh/predicates.h"
+#include "mesh/intersect.h"
 #include "io/mesh_file.h"
 #include "store/store.h"
 #include "stats/stats.h"

@@ -1,5 +1,6 @@
-# Tests: each module folder appends [name, sources, suites, timeout] to
-# elsa_tests; this file builds and registers them all the same way.
+# Tests: each module folder appends [name, sources, suites, timeout, extra
+# dependencies] (the last two optional) to elsa_tests; this file builds and
+# registers them all the same way.
 elsa_tests = []
 test_env = environment()
 test_env.set('ELSA_DATA', data_dir)
@@ -39,7 +40,8 @@ subdir('render')
 subdir('analysis')
 
 foreach t : elsa_tests
-  exe = executable('test_' + t[0], t[1], dependencies : testutil_dep)
+  exe = executable('test_' + t[0], t[1],
+    dependencies : [testutil_dep] + (t.length() > 4 ? t[4] : []))
   test(t[0], exe, suite : t[2], env : test_env, timeout : t.length() > 3 ? t[3] : 120,
        workdir : meson.current_build_dir())
 endforeach

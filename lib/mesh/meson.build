@@ -1,2 +1,4 @@
-elsa_sources += files('mesh.c', 'topology.c', 'geometry.c', 'rigid.c')
-elsa_headers += {'mesh' : files('mesh.h', 'topology.h', 'geometry.h', 'rigid.h')}
+elsa_sources += files('mesh.c', 'topology.c', 'geometry.c', 'rigid.c', 'predicates.c',
+                      'triangle_pair.c', 'intersect.c')
+elsa_headers += {'mesh' : files('mesh.h', 'topology.h', 'geometry.h', 'rigid.h', 'predicates.h',
+                                'intersect.h')}
