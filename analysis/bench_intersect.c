@@ -8,7 +8,9 @@
  * intersecting pairs).  Per mesh: pairs, faces in them, candidates (box
  * overlaps tested exactly), the best of REPEATS one-shot calls
  * (elsa_mesh_self_intersections: buffers allocated per call) and of calls
- * through one elsa_intersector (buffers kept).  Up to 8k faces the
+ * through one elsa_intersector (buffers kept), in wall-clock time and in
+ * the thread's CPU time (which other processes on a busy machine disturb
+ * less).  Up to 8k faces the
  * brute-force baseline tests every pair of faces whose double boxes overlap
  * (all F (F - 1) / 2 box tests) with the same exact predicate, must find
  * the same pairs and prints its time and the ratio.
@@ -24,6 +26,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "elsa.h"
 #include "synth.h"
@@ -54,24 +57,39 @@ static void *xmalloc(size_t n)
     return p;
 }
 
-/* Best-of-repeats times of the one-shot call and of the reused intersector;
- * the report of the last call. */
-static void time_calls(elsa_context *ctx, const elsa_topology *t, const double *X, int repeats,
-                       elsa_intersect_report *r, double *one_shot, double *reused)
+static double cpu_now(void)
 {
-    *one_shot = *reused = INFINITY;
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+typedef struct timing {
+    double wall, cpu; /* best of the repeats, seconds */
+} timing;
+
+/* Best-of-repeats times of the one-shot call and of the reused intersector
+ * (whose allocation is not timed); the report of the last call. */
+static void time_calls(elsa_context *ctx, const elsa_topology *t, const double *X, int repeats,
+                       elsa_intersect_report *r, timing *one_shot, timing *reused)
+{
+    one_shot->wall = one_shot->cpu = reused->wall = reused->cpu = INFINITY;
     for (int i = 0; i < repeats; i++) {
+        double c0 = cpu_now();
         if (elsa_mesh_self_intersections(ctx, t, X, NULL, r))
             die(ctx, "self-intersections");
-        *one_shot = fmin(*one_shot, r->seconds);
+        one_shot->cpu = fmin(one_shot->cpu, cpu_now() - c0);
+        one_shot->wall = fmin(one_shot->wall, r->seconds);
     }
     elsa_intersector *it = NULL;
     if (elsa_intersector_alloc(ctx, t, &it))
         die(ctx, "intersector");
     for (int i = 0; i < repeats; i++) {
+        double c0 = cpu_now();
         if (elsa_intersector_self_intersections(ctx, it, X, NULL, r))
             die(ctx, "self-intersections");
-        *reused = fmin(*reused, r->seconds);
+        reused->cpu = fmin(reused->cpu, cpu_now() - c0);
+        reused->wall = fmin(reused->wall, r->seconds);
     }
     elsa_intersector_free(&it);
 }
@@ -114,8 +132,8 @@ static void push_through(int32_t V, double *X)
 
 static void bench_synthetic(elsa_context *ctx, int repeats)
 {
-    printf("synthetic bend ellipsoids, best of %d (ms)\n", repeats);
-    printf("%-10s %7s %8s %7s %6s %10s %9s %8s %9s %7s\n", "pose", "V", "F", "pairs", "faces",
+    printf("synthetic bend ellipsoids, best of %d, ms: wall-clock (thread CPU)\n", repeats);
+    printf("%-10s %6s %7s %6s %6s %10s %17s %17s %9s %6s\n", "pose", "V", "F", "pairs", "faces",
            "candidates", "one-shot", "reused", "brute", "ratio");
     const int32_t sizes[4] = {1000, 4000, 16000, 60000};
     for (int s = 0; s < 4; s++) {
@@ -133,21 +151,22 @@ static void bench_synthetic(elsa_context *ctx, int repeats)
             if (pose == 2)
                 push_through(set->V, X);
             elsa_intersect_report r;
-            double one_shot, reused;
-            time_calls(ctx, t, X, repeats, &r, &one_shot, &reused);
+            timing one, re;
+            time_calls(ctx, t, X, repeats, &r, &one, &re);
             const char *name = pose == 0 ? "straight" : pose == 1 ? "bent" : "bent+push";
-            printf("%-10s %7d %8d %7lld %6d %10lld %9.2f %8.2f", name, (int)set->V, (int)set->F,
-                   (long long)r.pairs, (int)r.faces, (long long)r.candidates, 1e3 * one_shot,
-                   1e3 * reused);
+            printf("%-10s %6d %7d %6lld %6d %10lld %8.2f (%6.2f) %8.2f (%6.2f)", name,
+                   (int)set->V, (int)set->F, (long long)r.pairs, (int)r.faces,
+                   (long long)r.candidates, 1e3 * one.wall, 1e3 * one.cpu, 1e3 * re.wall,
+                   1e3 * re.cpu);
             if (set->F <= 8200) {
                 double bt;
                 int64_t bp = brute_force(t, X, &bt);
-                printf(" %9.1f %7.0f%s\n", 1e3 * bt, bt / one_shot,
+                printf(" %9.1f %6.0f%s\n", 1e3 * bt, bt / one.wall,
                        bp == r.pairs ? "" : "  MISMATCH with brute force");
                 if (bp != r.pairs)
                     exit(1);
             } else {
-                printf(" %9s %7s\n", "-", "-");
+                printf(" %9s %6s\n", "-", "-");
             }
         }
         free(X);

@@ -6,9 +6,10 @@
  * the middle of the cell they share along one axis (a spatial median
  * split; runs of equal codes split by count), down to leaves of at most
  * LEAF_SIZE faces.  The sort is three linear passes and every split a
- * binary search, so the build costs about as much as reading the faces
- * twice; median splits by selection along the longest axis cost six times
- * as much here for trees that saved a sixth of the traversal.
+ * binary search, so the build costs little more than reading the faces;
+ * object median splits along the longest axis make a somewhat better tree
+ * but need passes over all faces at every level, more than the traversal
+ * gains back.
  *
  * The tree lives in arrays: nodes in depth-first order (the left child of
  * node i is i + 1, the right one node_right[i], -1 for a leaf), each node
@@ -32,21 +33,24 @@
 /* Faces per leaf: a leaf tests its faces against each other directly, 8 at
  * a time (two SSE registers of 4 floats, one bit per face in a mask). */
 #define LEAF_SIZE 8
-/* Node pairs pending in the traversal: at most 4 per tree level. */
-#define STACK_SIZE 512
+/* Node pairs pending in the traversal: each step goes down a level in one
+ * of the pair and leaves at most 2 siblings behind, so at most 4 per tree
+ * level; the tree has fewer than 30 + 31 + 1 levels. */
+#define STACK_SIZE 256
 
-/* A face and its box centre, sorted into tree order by the build. */
+/* A non-degenerate face, its corners and its box (floats rounded
+ * outwards), made in face order. */
 struct face_item {
-    float c[3];
-    int32_t face;
+    float lo[3], hi[3];
+    int32_t face, corner[3];
 };
 
 struct elsa_intersector {
     const elsa_topology *t;
     int32_t n;            /* faces in the tree (the non-degenerate ones) */
     int32_t n_nodes, max_nodes;
-    struct face_item *items, *items2; /* F each (first n used; items2 for sorting) */
-    uint32_t *code, *code2; /* F each: Morton codes of items, items2 */
+    struct face_item *items; /* F (first n used) */
+    uint64_t *key, *key2; /* F each: Morton code << 32 | item, sorted (key2 for sorting) */
     int32_t *slot_face;   /* F: the faces in tree order (first n used) */
     int32_t *corner;      /* 3 F: the corners of the face in each slot */
     float *lo[3], *hi[3]; /* F each: face boxes, by slot */
@@ -105,9 +109,8 @@ void elsa_intersector_free(elsa_intersector **it)
         return;
     elsa_intersector *s = *it;
     elsa_free(s->items);
-    elsa_free(s->items2);
-    elsa_free(s->code);
-    elsa_free(s->code2);
+    elsa_free(s->key);
+    elsa_free(s->key2);
     elsa_free(s->slot_face);
     elsa_free(s->corner);
     for (int k = 0; k < 3; k++) {
@@ -125,11 +128,31 @@ void elsa_intersector_free(elsa_intersector **it)
     *it = NULL;
 }
 
-/* Nodes of a tree over n faces: at most n leaves (a topology has fewer
- * than INT32_MAX / 3 faces, so this fits). */
-static int32_t max_nodes(int32_t n)
+/* Makes room for n nodes (keeping those there); ELSA_ENOMEM leaves the
+ * room as it was. */
+static int grow_nodes(elsa_context *ctx, elsa_intersector *s, int32_t n)
 {
-    return 2 * n + 1;
+    if (n <= s->max_nodes)
+        return ELSA_OK;
+    int32_t **ints[3] = {&s->node_first, &s->node_count, &s->node_right};
+    for (int i = 0; i < 3; i++) {
+        int32_t *p = elsa_realloc(ctx, *ints[i], (size_t)n, sizeof(int32_t));
+        if (!p)
+            return ELSA_ENOMEM;
+        *ints[i] = p;
+    }
+    for (int k = 0; k < 3; k++) {
+        float *p = elsa_realloc(ctx, s->node_lo[k], (size_t)n, sizeof(float));
+        if (!p)
+            return ELSA_ENOMEM;
+        s->node_lo[k] = p;
+        p = elsa_realloc(ctx, s->node_hi[k], (size_t)n, sizeof(float));
+        if (!p)
+            return ELSA_ENOMEM;
+        s->node_hi[k] = p;
+    }
+    s->max_nodes = n;
+    return ELSA_OK;
 }
 
 int elsa_intersector_alloc(elsa_context *ctx, const elsa_topology *t, elsa_intersector **out)
@@ -141,22 +164,24 @@ int elsa_intersector_alloc(elsa_context *ctx, const elsa_topology *t, elsa_inter
         return ELSA_ENOMEM;
     size_t F = (size_t)t->F;
     s->t = t;
-    s->max_nodes = max_nodes(t->F);
+    /* room for the nodes of a tree whose leaves hold 4 faces on average
+     * (meshes give about 5); a call that needs more makes it (at most
+     * 2 F - 1 nodes: one leaf per face) */
+    s->max_nodes = t->F / 2 + 1;
     size_t N = (size_t)s->max_nodes;
     int ok = (s->items = elsa_malloc_large(ctx, F, sizeof(struct face_item))) &&
-             (s->code = elsa_malloc_large(ctx, F, sizeof(uint32_t))) &&
-             (s->code2 = elsa_malloc_large(ctx, F, sizeof(uint32_t))) &&
-             (s->items2 = elsa_malloc_large(ctx, F, sizeof(struct face_item))) &&
+             (s->key = elsa_malloc_large(ctx, F, sizeof(uint64_t))) &&
+             (s->key2 = elsa_malloc_large(ctx, F, sizeof(uint64_t))) &&
              (s->slot_face = elsa_malloc_large(ctx, F, sizeof(int32_t))) &&
              (s->corner = elsa_malloc_large(ctx, 3 * F, sizeof(int32_t)));
     for (int k = 0; k < 3 && ok; k++)
         ok = (s->lo[k] = elsa_malloc_large(ctx, F + LEAF_SIZE, sizeof(float))) &&
              (s->hi[k] = elsa_malloc_large(ctx, F + LEAF_SIZE, sizeof(float))) &&
-             (s->node_lo[k] = elsa_malloc_large(ctx, N, sizeof(float))) &&
-             (s->node_hi[k] = elsa_malloc_large(ctx, N, sizeof(float)));
-    ok = ok && (s->node_first = elsa_malloc_large(ctx, N, sizeof(int32_t))) &&
-         (s->node_count = elsa_malloc_large(ctx, N, sizeof(int32_t))) &&
-         (s->node_right = elsa_malloc_large(ctx, N, sizeof(int32_t))) &&
+             (s->node_lo[k] = elsa_malloc(ctx, N, sizeof(float))) &&
+             (s->node_hi[k] = elsa_malloc(ctx, N, sizeof(float)));
+    ok = ok && (s->node_first = elsa_malloc(ctx, N, sizeof(int32_t))) &&
+         (s->node_count = elsa_malloc(ctx, N, sizeof(int32_t))) &&
+         (s->node_right = elsa_malloc(ctx, N, sizeof(int32_t))) &&
          (s->flags = elsa_malloc_large(ctx, F, 1)) &&
          (s->pairs = elsa_malloc(ctx, 2 * 64, sizeof(int32_t)));
     if (!ok) {
@@ -238,8 +263,8 @@ static inline double max3(double a, double b, double c)
     return m > c ? m : c;
 }
 
-/* Flags every degenerate face and lists the others (by face id) with their
- * box centres as build items. */
+/* Flags every degenerate face and lists the others as items, in face
+ * order (so X is read in the mesh's own order, once). */
 static void prepare_faces(elsa_intersector *s, const double *X)
 {
     const elsa_topology *t = s->t;
@@ -255,8 +280,11 @@ static void prepare_faces(elsa_intersector *s, const double *X)
                      *c = X + 3 * (size_t)A[2];
         struct face_item *item = s->items + n++;
         item->face = f;
-        for (int k = 0; k < 3; k++)
-            item->c[k] = (float)(0.5 * min3(a[k], b[k], c[k]) + 0.5 * max3(a[k], b[k], c[k]));
+        for (int k = 0; k < 3; k++) {
+            item->corner[k] = A[k];
+            item->lo[k] = float_down(min3(a[k], b[k], c[k]));
+            item->hi[k] = float_up(max3(a[k], b[k], c[k]));
+        }
     }
     s->n = n;
 }
@@ -274,81 +302,76 @@ static inline uint32_t spread_bits(uint32_t x)
     return x;
 }
 
-/* Morton codes of the items' box centres: 10 bits per axis of the cube
- * around them (one scale for all axes, so that a long axis gets more of
- * the leading bits). */
-static void morton_codes(elsa_intersector *s)
+/* The keys of the items: the Morton code of the box centre, 10 bits per
+ * axis of the cube around the centres (one scale for all axes, so that a
+ * long axis gets more of the leading bits), above the item's index. */
+static void morton_keys(elsa_intersector *s)
 {
     const int32_t n = s->n;
-    double mn[3], extent = 0;
+    double mn[3], mx[3];
     for (int k = 0; k < 3; k++) {
-        float a = s->items[0].c[k], b = a;
-        for (int32_t i = 1; i < n; i++) {
-            float c = s->items[i].c[k];
-            a = c < a ? c : a;
-            b = c > b ? c : b;
-        }
-        mn[k] = a;
-        extent = (double)b - a > extent ? (double)b - a : extent;
+        mn[k] = INFINITY;
+        mx[k] = -INFINITY;
     }
+    for (int32_t i = 0; i < n; i++)
+        for (int k = 0; k < 3; k++) {
+            double c = 0.5 * s->items[i].lo[k] + 0.5 * s->items[i].hi[k];
+            mn[k] = c < mn[k] ? c : mn[k];
+            mx[k] = c > mx[k] ? c : mx[k];
+        }
+    double extent = 0;
+    for (int k = 0; k < 3; k++)
+        extent = mx[k] - mn[k] > extent ? mx[k] - mn[k] : extent;
     const double scale = extent > 0 ? 1023.0 / extent : 0.0; /* 0 also for an infinite box */
     for (int32_t i = 0; i < n; i++) {
         uint32_t code = 0;
         for (int k = 0; k < 3; k++) {
-            double q = ((double)s->items[i].c[k] - mn[k]) * scale;
+            double c = 0.5 * s->items[i].lo[k] + 0.5 * s->items[i].hi[k];
+            double q = (c - mn[k]) * scale;
             q = q >= 0 ? (q <= 1023 ? q : 1023) : 0; /* NaN from inf - inf too */
             code |= spread_bits((uint32_t)q) << (2 - k);
         }
-        s->code[i] = code;
+        s->key[i] = (uint64_t)code << 32 | (uint32_t)i;
     }
 }
 
-/* Sorts the items by code: least significant digit first, three stable
+/* Sorts the keys by code: least significant digit first, three stable
  * passes of 10 bits between the two buffers. */
-static void sort_by_code(elsa_intersector *s)
+static void sort_keys(elsa_intersector *s)
 {
     for (int pass = 0; pass < 3; pass++) {
         int32_t start[1025] = {0};
-        const int shift = 10 * pass;
+        const int shift = 32 + 10 * pass;
         for (int32_t i = 0; i < s->n; i++)
-            start[((s->code[i] >> shift) & 0x3ff) + 1]++;
+            start[((s->key[i] >> shift) & 0x3ff) + 1]++;
         for (int d = 0; d < 1024; d++)
             start[d + 1] += start[d];
-        for (int32_t i = 0; i < s->n; i++) {
-            int32_t at = start[(s->code[i] >> shift) & 0x3ff]++;
-            s->code2[at] = s->code[i];
-            s->items2[at] = s->items[i];
-        }
-        uint32_t *code = s->code;
-        s->code = s->code2;
-        s->code2 = code;
-        struct face_item *items = s->items;
-        s->items = s->items2;
-        s->items2 = items;
+        for (int32_t i = 0; i < s->n; i++)
+            s->key2[start[(s->key[i] >> shift) & 0x3ff]++] = s->key[i];
+        uint64_t *key = s->key;
+        s->key = s->key2;
+        s->key2 = key;
     }
 }
 
-/* Slot i takes the face of item i: its id, corners and box. */
-static void fill_slot(elsa_intersector *s, const double *X, int32_t i)
+/* Slot i takes the item of key i: its face, corners and box. */
+static void fill_slot(elsa_intersector *s, int32_t i)
 {
-    const int32_t f = s->items[i].face, *A = s->t->faces + 3 * (size_t)f;
+    const struct face_item *item = s->items + (uint32_t)s->key[i];
     int32_t *corner = s->corner + 3 * (size_t)i;
-    s->slot_face[i] = f;
-    corner[0] = A[0];
-    corner[1] = A[1];
-    corner[2] = A[2];
-    const double *a = X + 3 * (size_t)A[0], *b = X + 3 * (size_t)A[1], *c = X + 3 * (size_t)A[2];
+    s->slot_face[i] = item->face;
     for (int k = 0; k < 3; k++) {
-        s->lo[k][i] = float_down(min3(a[k], b[k], c[k]));
-        s->hi[k][i] = float_up(max3(a[k], b[k], c[k]));
+        corner[k] = item->corner[k];
+        s->lo[k][i] = item->lo[k];
+        s->hi[k][i] = item->hi[k];
     }
 }
 
-static void leaf_box(elsa_intersector *s, const double *X, int32_t node)
+static void leaf_box(elsa_intersector *s, int32_t node)
 {
     int32_t lo = s->node_first[node], hi = lo + s->node_count[node];
     for (int32_t i = lo; i < hi; i++)
-        fill_slot(s, X, i);
+        fill_slot(s, i);
     for (int k = 0; k < 3; k++) {
         float a = s->lo[k][lo], b = s->hi[k][lo];
         for (int32_t i = lo + 1; i < hi; i++) {
@@ -360,19 +383,19 @@ static void leaf_box(elsa_intersector *s, const double *X, int32_t node)
     }
 }
 
-/* Where items lo .. hi - 1 (sorted by code) split: at the first code with
- * the highest bit in which the first and last codes differ, the middle of
- * the cell they share; by count when all their codes are equal. */
-static int32_t split_point(const uint32_t *code, int32_t lo, int32_t hi)
+/* Where keys lo .. hi - 1 (sorted) split: at the first code with the
+ * highest bit in which the first and last codes differ, the middle of the
+ * cell they share; by count when all their codes are equal. */
+static int32_t split_point(const uint64_t *key, int32_t lo, int32_t hi)
 {
-    uint32_t differ = code[lo] ^ code[hi - 1];
+    uint32_t differ = (uint32_t)((key[lo] ^ key[hi - 1]) >> 32);
     if (!differ)
         return lo + (hi - lo) / 2;
-    uint32_t bit = 1u << (31 - __builtin_clz(differ));
-    int32_t a = lo, b = hi - 1; /* code[a] lacks the bit, code[b] has it */
+    uint64_t bit = (uint64_t)1 << (63 - __builtin_clz(differ));
+    int32_t a = lo, b = hi - 1; /* key[a] lacks the bit, key[b] has it */
     while (b - a > 1) {
         int32_t m = a + (b - a) / 2;
-        if (code[m] & bit)
+        if (key[m] & bit)
             b = m;
         else
             a = m;
@@ -380,21 +403,30 @@ static int32_t split_point(const uint32_t *code, int32_t lo, int32_t hi)
     return b;
 }
 
+/* The number of nodes build makes over keys lo .. hi - 1. */
+static int32_t count_nodes(const uint64_t *key, int32_t lo, int32_t hi)
+{
+    if (hi - lo <= LEAF_SIZE)
+        return 1;
+    int32_t mid = split_point(key, lo, hi);
+    return 1 + count_nodes(key, lo, mid) + count_nodes(key, mid, hi);
+}
+
 /* Builds the subtree over items lo .. hi - 1 (hi > lo); returns its root.
  * Each split takes one of the 30 code bits or halves a run of equal codes,
  * so the depth stays below 30 + log2(n) + 1. */
-static int32_t build(elsa_intersector *s, const double *X, int32_t lo, int32_t hi)
+static int32_t build(elsa_intersector *s, int32_t lo, int32_t hi)
 {
     int32_t node = s->n_nodes++;
     s->node_first[node] = lo;
     s->node_count[node] = hi - lo;
     if (hi - lo <= LEAF_SIZE) {
         s->node_right[node] = -1;
-        leaf_box(s, X, node);
+        leaf_box(s, node);
         return node;
     }
-    int32_t mid = split_point(s->code, lo, hi);
-    int32_t left = build(s, X, lo, mid), right = build(s, X, mid, hi);
+    int32_t mid = split_point(s->key, lo, hi);
+    int32_t left = build(s, lo, mid), right = build(s, mid, hi);
     s->node_right[node] = right;
     for (int k = 0; k < 3; k++) {
         float a = s->node_lo[k][left], b = s->node_lo[k][right];
@@ -592,9 +624,11 @@ int elsa_intersector_self_intersections(elsa_context *ctx, elsa_intersector *it,
     struct scan sc = {it, ctx, X, 0, ELSA_OK};
     it->n_nodes = 0;
     if (it->n > 0) {
-        morton_codes(it);
-        sort_by_code(it);
-        build(it, X, 0, it->n);
+        morton_keys(it);
+        sort_keys(it);
+        if ((rc = grow_nodes(ctx, it, count_nodes(it->key, 0, it->n))))
+            return rc;
+        build(it, 0, it->n);
         traverse(&sc);
     }
     if (sc.status) {

@@ -67,7 +67,7 @@ typedef struct elsa_intersect_report {
 /* Counts the intersecting pairs of faces of X (V x 3, topology t) as the
  * header comment defines them.  face_flags (F, may be NULL) receives per
  * face ELSA_INTERSECT_PAIR, ELSA_INTERSECT_DEGENERATE or 0; report (may be
- * NULL) the counts.  Allocates its buffers for the call (about 100 bytes
+ * NULL) the counts.  Allocates its buffers for the call (about 120 bytes
  * per face); elsa_intersector keeps them for repeated calls.
  * Errors: ELSA_EUSAGE for NULL t or X; ELSA_EINPUT for a coordinate that is
  * not finite or outside the predicates' range (message names the vertex and
