@@ -6,6 +6,11 @@
  * under round-to-nearest-even), so the sign of the value is the sign of the
  * last (largest) component.  Zero components are dropped as they arise; the
  * zero expansion is {0} with length 1.
+ *
+ * The filters' bounds and two_sum assume every operation rounds once, in
+ * double: no x87 extended precision and no contraction of a * b + c into
+ * an fma (GCC's default in ISO C mode, the mode elsa builds in); the one
+ * fma here is explicit.
  */
 #include "mesh/predicates.h"
 
