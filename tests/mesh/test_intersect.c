@@ -44,16 +44,41 @@ static int64_t pairs_of(const elsa_topology *t, const double *X)
     return count(t, X, NULL).pairs;
 }
 
+/* The exact bounding boxes of the faces, 6 per face (malloc'd). */
+static double *face_boxes(const elsa_topology *t, const double *X)
+{
+    double *box = malloc(sizeof(double) * 6 * (size_t)t->F);
+    for (int32_t f = 0; f < t->F; f++)
+        for (int k = 0; k < 3; k++) {
+            const int32_t *A = t->faces + 3 * f;
+            double a = X[3 * A[0] + k], b = X[3 * A[1] + k], c = X[3 * A[2] + k];
+            box[6 * f + k] = fmin(a, fmin(b, c));
+            box[6 * f + 3 + k] = fmax(a, fmax(b, c));
+        }
+    return box;
+}
+
+static int boxes_meet(const double *box, int32_t f, int32_t g)
+{
+    const double *p = box + 6 * f, *q = box + 6 * g;
+    int overlap = 1;
+    for (int k = 0; k < 3; k++)
+        overlap &= p[k] <= q[3 + k] && q[k] <= p[3 + k];
+    return overlap;
+}
+
 /* All pairs f < g through the one-pair test, as 2 x n ids sorted by (f, g)
- * (malloc'd; *n of them). */
+ * (malloc'd; *n of them).  Pairs whose exact boxes miss each other cannot
+ * meet and skip the test. */
 static int32_t *brute_force(const elsa_topology *t, const double *X, int64_t *n)
 {
     int64_t cap = 64;
     int32_t *p = malloc(sizeof(int32_t) * 2 * (size_t)cap);
+    double *box = face_boxes(t, X);
     *n = 0;
     for (int32_t f = 0; f < t->F; f++)
         for (int32_t g = f + 1; g < t->F; g++)
-            if (elsa_mesh_face_pair_intersect(t, X, f, g)) {
+            if (boxes_meet(box, f, g) && elsa_mesh_face_pair_intersect(t, X, f, g)) {
                 if (*n == cap) {
                     cap *= 2;
                     p = realloc(p, sizeof(int32_t) * 2 * (size_t)cap);
@@ -62,6 +87,7 @@ static int32_t *brute_force(const elsa_topology *t, const double *X, int64_t *n)
                 p[2 * *n + 1] = g;
                 (*n)++;
             }
+    free(box);
     return p;
 }
 
@@ -413,26 +439,14 @@ static void check_pair(const elsa_topology *t, const double *X, int32_t f, int32
  * nothing); returns how many. */
 static int64_t check_candidates(const elsa_topology *t, const double *X)
 {
-    double *box = malloc(sizeof(double) * 6 * (size_t)t->F);
-    for (int32_t f = 0; f < t->F; f++)
-        for (int k = 0; k < 3; k++) {
-            const int32_t *A = t->faces + 3 * f;
-            double a = X[3 * A[0] + k], b = X[3 * A[1] + k], c = X[3 * A[2] + k];
-            box[6 * f + k] = fmin(a, fmin(b, c));
-            box[6 * f + 3 + k] = fmax(a, fmax(b, c));
-        }
+    double *box = face_boxes(t, X);
     int64_t checked = 0;
     for (int32_t f = 0; f < t->F; f++)
-        for (int32_t g = f + 1; g < t->F; g++) {
-            const double *p = box + 6 * f, *q = box + 6 * g;
-            int overlap = 1;
-            for (int k = 0; k < 3; k++)
-                overlap &= p[k] <= q[3 + k] && q[k] <= p[3 + k];
-            if (overlap) {
+        for (int32_t g = f + 1; g < t->F; g++)
+            if (boxes_meet(box, f, g)) {
                 check_pair(t, X, f, g);
                 checked++;
             }
-        }
     free(box);
     return checked;
 }
