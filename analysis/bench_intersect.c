@@ -13,7 +13,10 @@
  * less).  Up to 8k faces the
  * brute-force baseline tests every pair of faces whose double boxes overlap
  * (all F (F - 1) / 2 box tests) with the same exact predicate, must find
- * the same pairs and prints its time and the ratio.
+ * the same pairs and prints its time and the ratio.  Then two flat grids of
+ * 120k faces, in the plane z = 0 and exactly in the tilted plane z = x + y:
+ * every pair of neighbours there is coplanar, which no filter decides (the
+ * exact arithmetic's cost).
  *
  * Real (when ELSA_DATA, or ../shared/data, holds them): every mesh of
  * hand-gestures, horse-poses, cactus, spacetime-faces, spot, camel-poses and
@@ -38,8 +41,9 @@ static const char usage[] =
     "buffers), best of REPEATS, on synthetic bend ellipsoids of 2k..120k faces\n"
     "(straight, bent 90 degrees, and bent with four vertices pushed through the\n"
     "opposite wall), with a brute-force baseline (all box pairs, the same exact\n"
-    "test) up to 8k faces; then counts the self-intersections of every real mesh\n"
-    "under DIR (default $ELSA_DATA or ../shared/data).\n";
+    "test) up to 8k faces, and on flat grids of 120k faces (coplanar neighbours:\n"
+    "the exact arithmetic's cost); then counts the self-intersections of every\n"
+    "real mesh under DIR (default $ELSA_DATA or ../shared/data).\n";
 
 static void die(const elsa_context *ctx, const char *what)
 {
@@ -175,6 +179,47 @@ static void bench_synthetic(elsa_context *ctx, int repeats)
     }
 }
 
+/* A grid of n x n squares split in two, spacing 2^-8 (exact coordinates),
+ * in z = 0 or in z = x + y. */
+static void bench_flat(elsa_context *ctx, int repeats)
+{
+    const int n = 245;
+    int32_t V = (n + 1) * (n + 1), F = 2 * n * n;
+    double *X = xmalloc(sizeof(double) * 3 * (size_t)V);
+    int32_t *faces = xmalloc(sizeof(int32_t) * 3 * (size_t)F);
+    for (int j = 0, f = 0; j < n; j++)
+        for (int i = 0; i < n; i++, f += 2) {
+            int32_t a = j * (n + 1) + i, b = a + 1, c = a + n + 2, d = a + n + 1;
+            const int32_t q[6] = {a, b, c, a, c, d};
+            memcpy(faces + 3 * f, q, sizeof q);
+        }
+    elsa_topology *t = NULL;
+    if (elsa_topology_alloc(ctx, V, F, faces, &t))
+        die(ctx, "grid");
+    printf("\nflat grids, every pair of neighbours coplanar, best of %d, ms: wall-clock (thread "
+           "CPU)\n",
+           repeats);
+    for (int tilted = 0; tilted < 2; tilted++) {
+        for (int j = 0; j <= n; j++)
+            for (int i = 0; i <= n; i++) {
+                double *x = X + 3 * (j * (n + 1) + i);
+                x[0] = i * 0x1p-8;
+                x[1] = j * 0x1p-8;
+                x[2] = tilted ? x[0] + x[1] : 0;
+            }
+        elsa_intersect_report r;
+        timing one, re;
+        time_calls(ctx, t, X, repeats, &r, &one, &re);
+        printf("%-10s %6d %7d %6lld %6d %10lld %8.2f (%6.2f) %8.2f (%6.2f)\n",
+               tilted ? "z = x + y" : "z = 0", (int)V, (int)F, (long long)r.pairs, (int)r.faces,
+               (long long)r.candidates, 1e3 * one.wall, 1e3 * one.cpu, 1e3 * re.wall,
+               1e3 * re.cpu);
+    }
+    elsa_topology_free(&t);
+    free(faces);
+    free(X);
+}
+
 static int compare_names(const void *a, const void *b)
 {
     return strcmp(*(char *const *)a, *(char *const *)b);
@@ -295,6 +340,7 @@ int main(int argc, char **argv)
     if (!ctx)
         return 1;
     bench_synthetic(ctx, repeats);
+    bench_flat(ctx, repeats);
     bench_real(ctx, data);
     elsa_context_free(&ctx);
     return 0;

@@ -33,6 +33,13 @@ static inline void two_sum(double a, double b, double *s, double *e)
     *e = (a - av) + (b - bv);
 }
 
+/* The rounding error of x = fl(a - b): a - b = x + e exactly. */
+static inline double diff_tail(double a, double b, double x)
+{
+    double bv = a - x, av = x + bv;
+    return (a - av) + (bv - b);
+}
+
 /* a b = p + e exactly, p = fl(a b); exact while a b does not underflow. */
 static inline void two_product(double a, double b, double *p, double *e)
 {
@@ -129,6 +136,15 @@ static void cross_expansion(const double p[3], const double q[3], double m[3][4]
     mn[2] = product_difference(p[0], q[1], p[1], q[0], m[2]);
 }
 
+/* det[u, v, w] = u . (v x w) exactly, for doubles u, v, w. */
+static int det3_exact(const double u[3], const double v[3], const double w[3])
+{
+    double m[3][4], h[24];
+    int mn[3];
+    cross_expansion(v, w, m, mn);
+    return expansion_sign(h, dot_expansion(u, m, mn, 1.0, h));
+}
+
 /* det[b - a, c - a, d - a] exactly, from the raw coordinates:
  * b.(c x d) - a.(c x d) + d.(a x b) - c.(a x b). */
 static int orient3d_exact(const double a[3], const double b[3], const double c[3],
@@ -166,6 +182,17 @@ int elsa_orient3d(const double a[3], const double b[3], const double c[3], const
      * when it is 0: every term of the determinant is exactly 0 */
     if (perm == 0)
         return 0;
+    /* differences of nearby coordinates are exact (Sterbenz), and then the
+     * determinant of the rounded ones is the determinant */
+    double tail = fabs(diff_tail(b[0], a[0], ux)) + fabs(diff_tail(b[1], a[1], uy)) +
+                  fabs(diff_tail(b[2], a[2], uz)) + fabs(diff_tail(c[0], a[0], vx)) +
+                  fabs(diff_tail(c[1], a[1], vy)) + fabs(diff_tail(c[2], a[2], vz)) +
+                  fabs(diff_tail(d[0], a[0], wx)) + fabs(diff_tail(d[1], a[1], wy)) +
+                  fabs(diff_tail(d[2], a[2], wz));
+    if (tail == 0) {
+        const double u[3] = {ux, uy, uz}, v[3] = {vx, vy, vz}, w[3] = {wx, wy, wz};
+        return det3_exact(u, v, w);
+    }
     return orient3d_exact(a, b, c, d);
 }
 

@@ -82,18 +82,46 @@ static int segment2_holds(const double p[2], const double q[2], const double x[2
 /* Closed triangles a and b meet.  Their intersection, if any, is a convex
  * polygon whose corners are corners of a or b lying in the other, or
  * crossings of two sides; a crossing that is not proper puts a corner on
- * the other's side, so corners and proper crossings decide. */
+ * the other's side, so corners and proper crossings decide.  All of it
+ * from the 18 sides of corners against the other's sides. */
 static int triangles2_meet(const double a[3][2], const double b[3][2])
 {
     int sa = elsa_orient2d(a[0], a[1], a[2]), sb = elsa_orient2d(b[0], b[1], b[2]);
+    int oa[3][3], ob[3][3]; /* oa[i][j]: corner j of b against side i of a, inside >= 0 */
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++) {
+            oa[i][j] = sa * elsa_orient2d(a[i], a[(i + 1) % 3], b[j]);
+            ob[i][j] = sb * elsa_orient2d(b[i], b[(i + 1) % 3], a[j]);
+        }
     for (int j = 0; j < 3; j++)
-        if (triangle2_holds(a, sa, b[j]) || triangle2_holds(b, sb, a[j]))
+        if ((oa[0][j] >= 0 && oa[1][j] >= 0 && oa[2][j] >= 0) ||
+            (ob[0][j] >= 0 && ob[1][j] >= 0 && ob[2][j] >= 0))
             return 1;
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++)
-            if (segments2_cross(a[i], a[(i + 1) % 3], b[j], b[(j + 1) % 3]))
+            if (oa[i][j] * oa[i][(j + 1) % 3] < 0 && ob[j][i] * ob[j][(i + 1) % 3] < 0)
                 return 1;
     return 0;
+}
+
+/* The ray from v through r lies in the wedge from v between the rays
+ * through p and q (less than a half-plane; s the orientation of v, p, q). */
+static int wedge2_holds(const double v[2], const double p[2], const double q[2], int s,
+                        const double r[2])
+{
+    return s * elsa_orient2d(v, p, r) >= 0 && s * elsa_orient2d(v, r, q) >= 0;
+}
+
+/* Triangles (v, a, b) and (v, c, d), non-degenerate, in one plane, meet
+ * beyond v: near v they are the wedges between their sides from v, and
+ * two such wedges share more than v exactly when a side of one lies in
+ * the other (the sides of their intersection are sides of theirs). */
+static int wedges2_meet(const double v[2], const double a[2], const double b[2],
+                        const double c[2], const double d[2])
+{
+    int s1 = elsa_orient2d(v, a, b), s2 = elsa_orient2d(v, c, d);
+    return wedge2_holds(v, a, b, s1, c) || wedge2_holds(v, a, b, s1, d) ||
+           wedge2_holds(v, c, d, s2, a) || wedge2_holds(v, c, d, s2, b);
 }
 
 /* The closed segment pq meets the closed triangle t: an end inside, a
@@ -213,13 +241,13 @@ int elsa_triangles_meet(const double *p1, const double *q1, const double *r1, co
         s2[k] = elsa_plane_side(&plane, t2[k]);
     if (one_side(s2[0], s2[1], s2[2]))
         return 0;
+    if (s2[0] == 0 && s2[1] == 0 && s2[2] == 0) /* T2 in T1's plane, so one plane */
+        return coplanar_meet(t1, t2);
     elsa_plane_of(&plane, p2, q2, r2);
     for (int k = 0; k < 3; k++)
         s1[k] = elsa_plane_side(&plane, t1[k]);
     if (one_side(s1[0], s1[1], s1[2]))
         return 0;
-    if (s1[0] == 0 && s1[1] == 0 && s1[2] == 0)
-        return coplanar_meet(t1, t2);
     return crossing_meet(t1, s1, t2, s2);
 }
 
@@ -233,6 +261,14 @@ int elsa_triangles_meet_beyond_vertex(const double *v, const double *a, const do
     int sc = elsa_plane_side(&plane, c), sd = elsa_plane_side(&plane, d);
     if (sc == sd && sc != 0)
         return 0;
+    if (sc == 0 && sd == 0) {
+        int axis = projection_axis(v, a, b);
+        double p[5][2];
+        const double *q[5] = {v, a, b, c, d};
+        for (int k = 0; k < 5; k++)
+            project(q[k], axis, p[k]);
+        return wedges2_meet(p[0], p[1], p[2], p[3], p[4]);
+    }
     if (segment_triangle_meet(c, d, sc, sd, v, a, b))
         return 1;
     elsa_plane_of(&plane, v, c, d);
