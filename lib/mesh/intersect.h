@@ -37,7 +37,9 @@
  * that hands every pair of overlapping face boxes to the exact test for
  * the corners they share.  Cost O(F log F + candidates); candidates are
  * about 6 F on a mesh that does not intersect (the faces around each
- * vertex overlap each other's boxes).
+ * vertex overlap each other's boxes).  Exactly coplanar neighbours (flat
+ * regions) are the one case no filter decides: there each pair takes the
+ * exact arithmetic, several times the cost of a pair on a curved surface.
  *
  * Sizes: X is V x 3 row-major; per-face arrays are F.
  */
