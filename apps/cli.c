@@ -506,3 +506,24 @@ void cli_embed_failure(const elsa_embed_result *r, char *buf, size_t size)
     else
         snprintf(buf, size, "is fine");
 }
+
+/* "dropped 28 faces (14 duplicated), removed 2 vertices only they used,
+ * split 5 pinched vertices into 10: V 21887 -> 21890, F 43814 -> 43786". */
+void cli_describe_repair(const elsa_manifold *r, char *buf, size_t size)
+{
+    size_t n = 0;
+    buf[0] = '\0';
+    if (r->dropped)
+        n += (size_t)snprintf(buf + n, size - n, "dropped %d face%s (%d duplicated)%s", r->dropped,
+                              r->dropped == 1 ? "" : "s", r->duplicated,
+                              r->removed || r->pinched ? ", " : "");
+    if (r->removed && n < size)
+        n += (size_t)snprintf(buf + n, size - n, "removed %d vert%s only they used%s", r->removed,
+                              r->removed == 1 ? "ex" : "ices", r->pinched ? ", " : "");
+    if (r->pinched && n < size)
+        n += (size_t)snprintf(buf + n, size - n, "split %d pinched vert%s into %d", r->pinched,
+                              r->pinched == 1 ? "ex" : "ices", r->pinched + r->added);
+    if (n < size)
+        snprintf(buf + n, size - n, ": V %d -> %d, F %d -> %d", r->source_V, r->V, r->source_F,
+                 r->F);
+}

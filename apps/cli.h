@@ -91,6 +91,11 @@ int cli_out_open(elsa_context *ctx, const char *path, cli_out *o);
 int cli_out_commit(elsa_context *ctx, cli_out *o);
 void cli_out_abort(cli_out *o);
 
+/* The repair a store records (elsa_store_source) as a phrase: "dropped 28
+ * faces (14 duplicated), removed 2 vertices only they used, split 5 pinched
+ * vertices into 10: V 21887 -> 21890, F 43814 -> 43786", into buf. */
+void cli_describe_repair(const elsa_manifold *r, char *buf, size_t size);
+
 /* Above this max_rel an embedding realises no shape near its targets. */
 #define CLI_MAX_REL_FAIL 0.5
 

@@ -29,8 +29,29 @@ static const char *import_help =
     "  -t, --triangulate     split polygons into fans (v0 v1 v2), (v0 v2 v3), ...\n"
     "                        (the same split in every mesh)\n"
     "  -r, --reorder         accept meshes listing the template's triangles in\n"
-    "                        another order, rotation or winding (stored with the\n"
-    "                        template's faces)\n"
+    "                        another order, rotation or winding, even where that\n"
+    "                        winding disagrees with their neighbours' (faces are\n"
+    "                        matched by their vertex sets and stored with the\n"
+    "                        template's faces and orientation; the counts of faces\n"
+    "                        moved, rotated and rewound are reported)\n"
+    "      --drop-duplicates repair the template's duplicated faces (faces with\n"
+    "                        the vertex set of another): where the surface is\n"
+    "                        complete without them (an edge of theirs has two\n"
+    "                        other faces) all faces of the set are dropped, else\n"
+    "                        one is kept, wound like its neighbours; vertices only\n"
+    "                        dropped faces used are removed\n"
+    "      --split-pinched   split each pinched vertex (its faces, joined across\n"
+    "                        edges of two faces, form more than one fan) into one\n"
+    "                        vertex per fan; an edge where two sheets cross is\n"
+    "                        split at its lower vertex\n"
+    "                        The repairs are decided on the first mesh and made\n"
+    "                        identically in every mesh (which must list the same\n"
+    "                        triangles); the store records them in\n"
+    "                        /topology/source (the file's triangles, and for each\n"
+    "                        store vertex and face the file's one), so the store's\n"
+    "                        V, F and vertex ids are the repaired mesh's: exported\n"
+    "                        and computed meshes have them.  --append to such a\n"
+    "                        store repairs the new meshes the same way.\n"
     "  -L, --labels CSV      labels: header 'name,<key>,...', one line per mesh;\n"
     "                        name is the file name with or without extension (with\n"
     "                        --append also a name already in the store); every\n"
@@ -41,7 +62,9 @@ static const char *import_help =
     "  -q, --quiet           no progress or summary\n"
     "  -h, --help            this text\n\n"
     "exit status: 0 ok, 1 usage (also: STORE exists without --append/--force),\n"
-    "2 bad input (a mesh, its connectivity, the labels CSV, an existing store),\n"
+    "2 bad input (a mesh, its connectivity, the labels CSV, an existing store;\n"
+    "duplicated faces or pinched vertices of the first mesh without the option\n"
+    "that repairs them: the message counts them and names it),\n"
     "4 I/O failure.  On any error the store is left as it was.\n";
 
 typedef struct input {
@@ -213,6 +236,7 @@ typedef struct import_opts {
     const char *output, *labels;
     int append, force, reorder, json, quiet;
     elsa_read_options ro;
+    elsa_manifold_options mo;
     elsa_store_options so;
 } import_opts;
 
@@ -239,6 +263,36 @@ static char *join_args(int argc, char **argv)
     return s;
 }
 
+/* Starts the store with the manifold of the template mesh m (repaired as
+ * the options allow; the repair recorded in the store). */
+static int start_store(elsa_context *ctx, const import_opts *o, const char *path,
+                       const elsa_mesh *m, elsa_store **s, elsa_manifold **man)
+{
+    elsa_topology *t = NULL;
+    elsa_manifold_defects found = {0, 0};
+    if (elsa_manifold_alloc(ctx, m->V, m->F, m->faces, &o->mo, man, &t, &found)) {
+        const int dups = found.duplicated > 0 && !o->mo.drop_duplicates;
+        const int pins = found.pinched > 0 && !o->mo.split_pinched;
+        if (elsa_context_status(ctx) == ELSA_EINPUT && (dups || pins)) {
+            const int many = dups ? found.duplicated > 1 : found.pinched > 1;
+            return cli_error("import", CLI_INPUT, "%s: %s; %s%s%s, identically in every mesh",
+                             path, elsa_context_message(ctx),
+                             dups && pins ? "--drop-duplicates --split-pinched repair them"
+                             : dups       ? "--drop-duplicates drops "
+                                          : "--split-pinched splits ",
+                             dups && pins ? "" : many ? "them" : "it",
+                             pins && !dups ? " into one vertex per fan" : "");
+        }
+        elsa_error_prefix(ctx, "%s: not usable as the template: ", path);
+        return cli_fail("import", ctx);
+    }
+    int rc = elsa_store_create(ctx, o->output, t, &o->so, s);
+    elsa_topology_free(&t);
+    if (!rc && !elsa_manifold_is_identity(*man))
+        rc = elsa_store_source_set(ctx, *s, *man);
+    return rc ? cli_fail("import", ctx) : CLI_OK;
+}
+
 static int run_import(const import_opts *o, input_list *in, int argc, char **argv)
 {
     elsa_context *ctx = elsa_context_alloc();
@@ -248,6 +302,7 @@ static int run_import(const import_opts *o, input_list *in, int argc, char **arg
     elsa_store_label_table *lt = NULL;
     elsa_mesh *m = NULL;
     elsa_store_reader *reader = NULL;
+    elsa_manifold *man = NULL;
     char **paths = NULL;
     int64_t *csv_row = NULL;
     int code = CLI_OK;
@@ -334,21 +389,9 @@ static int run_import(const import_opts *o, input_list *in, int argc, char **arg
             goto done;
         }
         triangulated += ri.triangulated;
-        if (!s) { /* the first mesh is the template */
-            elsa_topology *t = NULL;
-            if (elsa_topology_alloc(ctx, m->V, m->F, m->faces, &t)) {
-                elsa_error_prefix(ctx, "%s: not usable as the template: ", in->v[i].path);
-                cli_progress_end(&prog);
-                code = cli_fail("import", ctx);
-                goto done;
-            }
-            int rc = elsa_store_create(ctx, o->output, t, &o->so, &s);
-            elsa_topology_free(&t);
-            if (rc) {
-                cli_progress_end(&prog);
-                code = cli_fail("import", ctx);
-                goto done;
-            }
+        if (!s && (code = start_store(ctx, o, in->v[i].path, m, &s, &man))) {
+            cli_progress_end(&prog); /* the first mesh is the template */
+            goto done;
         }
         elsa_store_match mt = {0, 0, 0};
         if (elsa_store_append_mesh(ctx, s, in->v[i].name, m, in->v[i].path, o->reorder, &mt)) {
@@ -389,9 +432,11 @@ static int run_import(const import_opts *o, input_list *in, int argc, char **arg
     elsa_store_reader_free(&reader);
     char *cmdline = join_args(argc, argv);
     char options[512];
-    snprintf(options, sizeof options, "triangulate=%d reorder=%d append=%d deflate=%d%s%s",
-             o->ro.triangulate, o->reorder, o->append, o->so.deflate, o->labels ? " labels=" : "",
-             o->labels ? o->labels : "");
+    snprintf(options, sizeof options,
+             "triangulate=%d reorder=%d drop_duplicates=%d split_pinched=%d append=%d "
+             "deflate=%d%s%s",
+             o->ro.triangulate, o->reorder, o->mo.drop_duplicates, o->mo.split_pinched,
+             o->append, o->so.deflate, o->labels ? " labels=" : "", o->labels ? o->labels : "");
     char count[64];
     snprintf(count, sizeof count, "%zu", in->n);
     int rc = elsa_store_provenance_set(ctx, s, "command", cmdline ? cmdline : "elsa import");
@@ -402,6 +447,15 @@ static int run_import(const import_opts *o, input_list *in, int argc, char **arg
     free(cmdline);
     int64_t N = elsa_store_N(s), added = (int64_t)in->n;
     int32_t V = elsa_store_V(s), E = elsa_store_E(s), F = elsa_store_F(s);
+    elsa_manifold none = {0};
+    const elsa_manifold *rep = elsa_store_source(s) ? elsa_store_source(s) : &none;
+    none.source_V = V;
+    none.source_F = F;
+    char repair[256] = "";
+    if (elsa_store_source(s))
+        cli_describe_repair(rep, repair, sizeof repair);
+    int32_t rd = rep->dropped, rr = rep->removed, rp = rep->pinched, ra = rep->added,
+            rdup = rep->duplicated, sV = rep->source_V, sF = rep->source_F;
     if (!rc)
         rc = elsa_store_commit(ctx, &s);
     if (rc) {
@@ -414,10 +468,13 @@ static int run_import(const import_opts *o, input_list *in, int argc, char **arg
         cli_json_string(stdout, o->output);
         printf(", \"added\": %lld, \"N\": %lld, \"V\": %d, \"E\": %d, \"F\": %d, \"appended\": %s, "
                "\"triangulated_polygons\": %d, \"faces_moved\": %d, \"faces_rotated\": %d, "
-               "\"faces_reversed\": %d, \"labels\": %lld, \"seconds\": %.3f}\n",
+               "\"faces_reversed\": %d, \"source_V\": %d, \"source_F\": %d, "
+               "\"duplicated_faces\": %d, \"dropped_faces\": %d, \"removed_vertices\": %d, "
+               "\"pinched_vertices\": %d, \"added_vertices\": %d, \"labels\": %lld, "
+               "\"seconds\": %.3f}\n",
                (long long)added, (long long)N, V, E, F, o->append ? "true" : "false",
-               triangulated, total.moved, total.rotated, total.reversed,
-               lt ? (long long)lt->n_rows : 0LL, secs);
+               triangulated, total.moved, total.rotated, total.reversed, sV, sF, rdup, rd, rr,
+               rp, ra, lt ? (long long)lt->n_rows : 0LL, secs);
     } else if (!o->quiet) {
         printf("%s: %s %lld shape%s (N %lld, V %d, E %d, F %d)", o->output,
                o->append ? "appended" : "imported", (long long)added, added == 1 ? "" : "s",
@@ -425,9 +482,12 @@ static int run_import(const import_opts *o, input_list *in, int argc, char **arg
         if (lt)
             printf(", labels for %lld", (long long)lt->n_rows);
         printf(" in %.2f s\n", secs);
+        if (repair[0])
+            printf("  repaired as the template file: %s\n", repair);
     }
 done:
     elsa_store_reader_free(&reader);
+    elsa_manifold_free(&man);
     free(paths);
     elsa_mesh_free(&m);
     elsa_store_close(&s); /* discards an uncommitted store */
@@ -445,11 +505,14 @@ int elsa_cmd_import(int argc, char **argv)
         {"triangulate", no_argument, NULL, 't'},  {"reorder", no_argument, NULL, 'r'},
         {"labels", required_argument, NULL, 'L'}, {"deflate", required_argument, NULL, 'z'},
         {"json", no_argument, NULL, 'j'},         {"quiet", no_argument, NULL, 'q'},
+        {"drop-duplicates", no_argument, NULL, 'D'}, {"split-pinched", no_argument, NULL, 'P'},
         {"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0}};
     import_opts o;
     memset(&o, 0, sizeof o);
     o.ro = elsa_read_options_default();
+    o.ro.keep_defects = 1; /* the template's topology is checked (and repaired) here */
     o.so = elsa_store_options_default();
+    o.mo = elsa_manifold_options_default();
     const char *lists[64];
     int nlists = 0, c;
     optind = 1;
@@ -465,6 +528,8 @@ int elsa_cmd_import(int argc, char **argv)
             break;
         case 't': o.ro.triangulate = 1; break;
         case 'r': o.reorder = 1; break;
+        case 'D': o.mo.drop_duplicates = 1; break;
+        case 'P': o.mo.split_pinched = 1; break;
         case 'L': o.labels = optarg; break;
         case 'z': {
             char *end;

@@ -57,9 +57,17 @@ static int describe(elsa_context *ctx, const char *path, int json, int first)
         cli_json_string(stdout, path);
         printf(", \"format_version\": %d, \"N\": %lld, \"V\": %d, \"E\": %d, \"F\": %d, "
                "\"boundary_edges\": %d, \"boundary_loops\": %d, \"components\": %d, \"genus\": %d,"
-               "\n      \"labels\": {",
+               "\n",
                elsa_store_format_version(s), (long long)N, t->V, t->E, t->F, t->n_boundary_edges,
                t->n_boundary_loops, t->n_components, t->genus);
+        const elsa_manifold *r = elsa_store_source(s);
+        if (r)
+            printf("      \"repair\": {\"source_V\": %d, \"source_F\": %d, \"duplicated_faces\": "
+                   "%d, \"dropped_faces\": %d, \"removed_vertices\": %d, \"pinched_vertices\": "
+                   "%d, \"added_vertices\": %d},\n",
+                   r->source_V, r->source_F, r->duplicated, r->dropped, r->removed, r->pinched,
+                   r->added);
+        printf("      \"labels\": {");
     } else {
         printf("%s: elsa shape-space store, format version %d\n", path,
                elsa_store_format_version(s));
@@ -67,6 +75,11 @@ static int describe(elsa_context *ctx, const char *path, int json, int first)
                "genus %d\n",
                (long long)N, t->V, t->E, t->F, t->n_boundary_edges, t->n_boundary_loops,
                t->n_components, t->genus);
+        if (elsa_store_source(s)) {
+            char what[256];
+            cli_describe_repair(elsa_store_source(s), what, sizeof what);
+            printf("  repaired on import (/topology/source): %s\n", what);
+        }
         if (N > 0) {
             char a[ELSA_STORE_STRING_MAX], b[ELSA_STORE_STRING_MAX];
             if (!elsa_store_row_name(ctx, s, 0, a, sizeof a) &&

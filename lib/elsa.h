@@ -10,6 +10,7 @@
 #include "linalg/spd.h"
 #include "mesh/mesh.h"
 #include "mesh/topology.h"
+#include "mesh/manifold.h"
 #include "mesh/geometry.h"
 #include "mesh/rigid.h"
 #include "io/mesh_file.h"

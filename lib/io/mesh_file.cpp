@@ -19,7 +19,10 @@
  *      must equal the scan; any complaint it prints is an error.  When it
  *      duplicated vertices (non-manifold edge or vertex, inconsistent
  *      orientation) the file's faces are handed to elsa_topology_alloc for a
- *      message naming the edge or vertex.
+ *      message naming the edge or vertex.  A read with keep_defects expects
+ *      such faces instead: each must come back on fresh copies of its
+ *      vertices at the file's positions, and OpenMesh's complaints about
+ *      them are not errors.
  *
  * The mesh returned is the scan's (exact doubles, file order); OpenMesh is
  * the cross-check.  STL is the exception: it has no shared vertices, so the
@@ -210,14 +213,25 @@ class Capture
      * complaints about the geometry and are ignored. */
     std::string first(bool with_log) const
     {
-        std::string s = first_of(err_.str());
+        std::string s = first_of(err_.str(), false);
         if (s.empty() && with_log)
-            s = first_of(log_.str());
+            s = first_of(log_.str(), false);
+        return s;
+    }
+
+    /* The same, skipping OpenMesh's complaints about a face it could not
+     * link into the mesh (add_face: complex vertex, complex edge, patch
+     * re-linking failed), which a read with keep_defects expects. */
+    std::string first_besides_add_face(bool with_log) const
+    {
+        std::string s = first_of(err_.str(), true);
+        if (s.empty() && with_log)
+            s = first_of(log_.str(), true);
         return s;
     }
 
   private:
-    static std::string first_of(const std::string &text)
+    static std::string first_of(const std::string &text, bool skip_add_face)
     {
         std::istringstream in(text);
         std::string line;
@@ -228,6 +242,10 @@ class Capture
             size_t e = line.find_last_not_of(" \t\r");
             line = line.substr(b, e - b + 1);
             if (line.compare(0, 17, "Warning! Material") == 0)
+                continue;
+            if (skip_add_face && (line == "PolyMeshT::add_face: complex vertex" ||
+                                  line == "PolyMeshT::add_face: complex edge" ||
+                                  line == "PolyMeshT::add_face: patch re-linking failed"))
                 continue;
             return line;
         }
@@ -1259,9 +1277,10 @@ std::array<int32_t, 2> duplicated_faces(const std::vector<int32_t> &start,
 }
 
 /* Per-face checks of the file's polygons and the fan triangulation; tris
- * receives 3 file vertex ids per triangle, tri_face its file face. */
-int polygon_checks(const Ctx &c, const Scan &s, bool triangulate, std::vector<int32_t> &tris,
-                   std::vector<int32_t> &tri_face, int32_t &n_split)
+ * receives 3 file vertex ids per triangle, tri_face its file face.
+ * Duplicated faces are refused unless keep_defects. */
+int polygon_checks(const Ctx &c, const Scan &s, bool triangulate, bool keep_defects,
+                   std::vector<int32_t> &tris, std::vector<int32_t> &tri_face, int32_t &n_split)
 {
     const int32_t F = s.F();
     n_split = 0;
@@ -1312,6 +1331,8 @@ int polygon_checks(const Ctx &c, const Scan &s, bool triangulate, std::vector<in
         if (n > 3)
             n_split++;
     }
+    if (keep_defects)
+        return ELSA_OK;
     std::array<int32_t, 2> d = duplicated_faces(s.start, s.idx);
     if (d[0] >= 0)
         return fail(c.ctx, c.path, ELSA_EINPUT,
@@ -1344,14 +1365,16 @@ struct OmResult {
     std::string complaint;
 };
 
-void om_read(const char *path, OmResult &r)
+/* OpenMesh's reading of path; with keep_defects its complaints about faces
+ * it could not link are not counted. */
+void om_read(const char *path, bool keep_defects, OmResult &r)
 {
     std::lock_guard<std::mutex> lock(om_mutex());
     Capture cap;
     OpenMesh::IO::Options opt;
     r.ok = OpenMesh::IO::read_mesh(r.mesh, std::string(path), opt);
     cap.release();
-    r.complaint = cap.first(true);
+    r.complaint = keep_defects ? cap.first_besides_add_face(true) : cap.first(true);
 }
 
 std::string om_suffix(const std::string &complaint)
@@ -1392,8 +1415,33 @@ bool close_to_float(double om, double file)
     return std::fabs(om - file) <= 2.4e-7 * std::fabs(file) + 1e-37;
 }
 
-/* OBJ/OFF/PLY: OpenMesh's reading must be the scan's. */
-int om_compare(const Ctx &c, const Scan &s, const OmResult &r, const std::vector<int32_t> &tris)
+/* Whether OpenMesh's face got (vertex ids) is the file's face want[0..n-1]
+ * added on fresh copies of its vertices, as OpenMesh's importer adds a face
+ * it cannot link: every id a vertex beyond the file's V, at the position of
+ * the file's vertex (to float precision), used by no other face (copies
+ * counts the uses of each extra vertex). */
+bool om_face_on_copies(const OMesh &m, const Scan &s, const std::vector<int32_t> &got,
+                       const int32_t *want, int32_t n, std::vector<int32_t> &copies)
+{
+    const int32_t V = s.V();
+    if ((int32_t)got.size() != n)
+        return false;
+    for (int32_t i = 0; i < n; i++) {
+        if (got[(size_t)i] < V || copies[(size_t)(got[(size_t)i] - V)]++ > 0)
+            return false;
+        auto p = m.point(OMesh::VertexHandle(got[(size_t)i]));
+        const double *x = &s.X[3 * (size_t)want[i]];
+        for (int k = 0; k < 3; k++)
+            if (!close_to_float(p[k], x[k]))
+                return false;
+    }
+    return true;
+}
+
+/* OBJ/OFF/PLY: OpenMesh's reading must be the scan's.  With keep_defects,
+ * a face may come back on copies of its vertices (om_face_on_copies). */
+int om_compare(const Ctx &c, const Scan &s, const OmResult &r, const std::vector<int32_t> &tris,
+               bool keep_defects)
 {
     const OMesh &m = r.mesh;
     const int32_t V = s.V(), F = s.F();
@@ -1401,7 +1449,7 @@ int om_compare(const Ctx &c, const Scan &s, const OmResult &r, const std::vector
     if (!r.ok)
         return fail(c.ctx, c.path, ELSA_EINPUT, "OpenMesh cannot read the file: %s",
                     r.complaint.empty() ? "no reason given" : r.complaint.c_str());
-    if (Vo > (size_t)V) {
+    if (Vo > (size_t)V && !keep_defects) {
         /* Map OpenMesh's extra vertices back to the file vertex at the same
          * position (the first V are the file's, in order). */
         std::unordered_map<Key3, int32_t, Key3Hash> first;
@@ -1421,10 +1469,11 @@ int om_compare(const Ctx &c, const Scan &s, const OmResult &r, const std::vector
         std::sort(dup_of.begin(), dup_of.end());
         return duplication_error(c, V, tris, dup_of, Vo - (size_t)V, r.complaint);
     }
-    if (Vo != (size_t)V)
+    if (Vo < (size_t)V)
         return fail(c.ctx, c.path, ELSA_EINPUT,
                     "vertex %zu: OpenMesh read %zu vertices, the file has %d%s", Vo, Vo, V,
                     om_suffix(r.complaint).c_str());
+    std::vector<int32_t> copies(Vo - (size_t)V, 0);
     for (int32_t v = 0; v < V; v++) {
         auto p = m.point(OMesh::VertexHandle(v));
         const double *x = &s.X[3 * (size_t)v];
@@ -1443,8 +1492,9 @@ int om_compare(const Ctx &c, const Scan &s, const OmResult &r, const std::vector
         for (auto vh : m.fv_range(fh))
             got.push_back(vh.idx());
         const int32_t n = s.start[f + 1] - s.start[f];
-        if ((int32_t)got.size() != n ||
-            !std::equal(got.begin(), got.end(), s.idx.begin() + s.start[f]))
+        if (((int32_t)got.size() != n ||
+             !std::equal(got.begin(), got.end(), s.idx.begin() + s.start[f])) &&
+            !(keep_defects && om_face_on_copies(m, s, got, s.idx.data() + s.start[f], n, copies)))
             return fail(c.ctx, c.path, ELSA_EINPUT,
                         "face %d: OpenMesh read it differently (dropped or reordered)%s%s", f,
                         At(s.fline[(size_t)f]).s, om_suffix(r.complaint).c_str());
@@ -1454,6 +1504,11 @@ int om_compare(const Ctx &c, const Scan &s, const OmResult &r, const std::vector
         return fail(c.ctx, c.path, ELSA_EINPUT,
                     "face %d: OpenMesh read %zu faces, the file has %d%s",
                     (int32_t)std::min(Fo, (size_t)F), Fo, F, om_suffix(r.complaint).c_str());
+    for (size_t v = 0; v < copies.size(); v++)
+        if (copies[v] != 1)
+            return fail(c.ctx, c.path, ELSA_EINPUT,
+                        "vertex %zu: OpenMesh added it, but no face it could not link uses it%s",
+                        (size_t)V + v, om_suffix(r.complaint).c_str());
     if (!r.complaint.empty())
         return fail(c.ctx, c.path, ELSA_EINPUT, "OpenMesh: %s", r.complaint.c_str());
     return ELSA_OK;
@@ -1486,11 +1541,12 @@ int read_polygonal(const Ctx &c, Format fmt, const std::string &buf, const elsa_
         return rc;
     std::vector<int32_t> tris, tri_face;
     int32_t n_split = 0;
-    if ((rc = polygon_checks(c, s, o.triangulate != 0, tris, tri_face, n_split)))
+    const bool keep = o.keep_defects != 0;
+    if ((rc = polygon_checks(c, s, o.triangulate != 0, keep, tris, tri_face, n_split)))
         return rc;
     OmResult r;
-    om_read(c.path, r);
-    if ((rc = om_compare(c, s, r, tris)))
+    om_read(c.path, keep, r);
+    if ((rc = om_compare(c, s, r, tris, keep)))
         return rc;
     if ((rc = build_mesh(c.ctx, s.V(), s.X.data(), tris, out)))
         return rc;
@@ -1501,7 +1557,11 @@ int read_polygonal(const Ctx &c, Format fmt, const std::string &buf, const elsa_
     return ELSA_OK;
 }
 
-int read_stl(const Ctx &c, const std::string &buf, elsa_mesh **out, elsa_read_info *info)
+/* STL: with keep_defects, duplicated faces are kept and the vertices
+ * OpenMesh copied for faces it could not link are merged back by position
+ * like every other corner. */
+int read_stl(const Ctx &c, const std::string &buf, bool keep_defects, elsa_mesh **out,
+             elsa_read_info *info)
 {
     StlScan s;
     int rc = scan_stl(c, buf.data(), buf.data() + buf.size(), s);
@@ -1511,7 +1571,7 @@ int read_stl(const Ctx &c, const std::string &buf, elsa_mesh **out, elsa_read_in
     if (F == 0)
         return fail(c.ctx, c.path, ELSA_EINPUT, "no faces");
     OmResult r;
-    om_read(c.path, r);
+    om_read(c.path, keep_defects, r);
     const OMesh &m = r.mesh;
     if (!r.ok)
         return fail(c.ctx, c.path, ELSA_EINPUT, "OpenMesh cannot read the file: %s",
@@ -1566,11 +1626,11 @@ int read_stl(const Ctx &c, const std::string &buf, elsa_mesh **out, elsa_read_in
     for (int32_t t = 0; t <= F; t++)
         ts[(size_t)t] = 3 * t;
     std::array<int32_t, 2> d = duplicated_faces(ts, tris);
-    if (d[0] >= 0)
+    if (d[0] >= 0 && !keep_defects)
         return fail(c.ctx, c.path, ELSA_EINPUT,
                     "face %d: same vertices as face %d (duplicated face)%s", d[1], d[0],
                     At(s.fline[(size_t)d[1]]).s);
-    if (V < Vo) {
+    if (V < Vo && !keep_defects) {
         /* merged vertex ids that OpenMesh split */
         std::vector<int32_t> dup_of;
         std::vector<char> seen((size_t)V, 0), split((size_t)V, 0);
@@ -1895,7 +1955,7 @@ int read_impl(const Ctx &c, const elsa_read_options &o, elsa_mesh **out, elsa_re
     if (buf.find_first_not_of(" \t\r\n") == std::string::npos)
         return fail(c.ctx, c.path, ELSA_EINPUT, "file is empty");
     if (fmt == Format::stl)
-        return read_stl(c, buf, out, info);
+        return read_stl(c, buf, o.keep_defects != 0, out, info);
     return read_polygonal(c, fmt, buf, o, out, info);
 }
 
@@ -1922,6 +1982,7 @@ elsa_read_options elsa_read_options_default(void)
 {
     elsa_read_options o;
     o.triangulate = 0;
+    o.keep_defects = 0;
     return o;
 }
 

@@ -45,9 +45,15 @@ extern "C" {
 
 typedef struct elsa_read_options {
     int triangulate;     /* split polygons into fans (default 0: refuse them) */
+    int keep_defects;    /* return the file's triangles even where they do not
+                          * form an oriented manifold -- duplicated faces,
+                          * non-manifold edges and vertices, faces wound
+                          * against their neighbours -- for the caller to
+                          * match or repair (elsa_manifold_alloc); every
+                          * other check stays (default 0: refuse them) */
 } elsa_read_options;
 
-/* Defaults: triangulate = 0. */
+/* Defaults: triangulate = 0, keep_defects = 0. */
 ELSA_API elsa_read_options elsa_read_options_default(void);
 
 typedef struct elsa_read_info {
@@ -76,7 +82,11 @@ typedef struct elsa_read_info {
  *               (its first line is quoted), and vertices OpenMesh duplicated
  *               at a non-manifold edge or vertex or an orientation flip
  *               (then the message is elsa_topology_alloc's, naming the edge
- *               or vertex);
+ *               or vertex) -- these last three only without
+ *               opts->keep_defects: with it, OpenMesh's copies of the
+ *               vertices of a face it could not add must sit where the
+ *               file's vertices of that face are, and its complaints about
+ *               such faces are expected;
  *  ELSA_ENOMEM  out of memory.
  * Vertices used by no face are kept (the topology check is the caller's).
  * OBJ: only v and f statements are read (f a, a/t, a//n, a/t/n; negative =

@@ -138,14 +138,26 @@ static int cmp_key(const void *pa, const void *pb)
     return 0;
 }
 
+/* The template's triangles that meshes are matched against: the template
+ * file's (F0 of them, before any repair) in a store with a source, else the
+ * store's own. */
+static const int32_t *template_faces(const elsa_store *s, int32_t *F0, int32_t *V0)
+{
+    const elsa_manifold *src = s->source;
+    *F0 = src ? src->source_F : s->topo->F;
+    *V0 = src ? src->source_V : s->V;
+    return src ? src->source_faces : s->topo->faces;
+}
+
 static int face_index_build(elsa_context *ctx, const elsa_store *s)
 {
     store_face_index *fi = &s->cache->faces;
     if (fi->key)
         return ELSA_OK;
-    const elsa_topology *t = s->topo;
-    fi->key = elsa_malloc(ctx, 4 * (size_t)t->F, sizeof(int32_t));
-    fi->used = elsa_malloc(ctx, (size_t)t->F, 1);
+    int32_t F, V;
+    const int32_t *tf = template_faces(s, &F, &V);
+    fi->key = elsa_malloc(ctx, 4 * (size_t)F, sizeof(int32_t));
+    fi->used = elsa_malloc(ctx, (size_t)F, 1);
     if (!fi->key || !fi->used) {
         elsa_free(fi->key);
         elsa_free(fi->used);
@@ -153,22 +165,36 @@ static int face_index_build(elsa_context *ctx, const elsa_store *s)
         fi->used = NULL;
         return ELSA_ENOMEM;
     }
-    for (int32_t f = 0; f < t->F; f++) {
-        sort3(t->faces + 3 * f, fi->key + 4 * f);
+    for (int32_t f = 0; f < F; f++) {
+        sort3(tf + 3 * f, fi->key + 4 * f);
         fi->key[4 * f + 3] = f;
     }
-    qsort(fi->key, (size_t)t->F, 4 * sizeof(int32_t), cmp_key);
+    qsort(fi->key, (size_t)F, 4 * sizeof(int32_t), cmp_key); /* equal sets by face id */
     return ELSA_OK;
 }
 
-/* The template face with the vertex set of face q, or -1. */
-static int32_t face_find(const elsa_store *s, const int32_t *q)
+/* The first template face with the vertex set of face q that is not marked
+ * used (used NULL: the first at all), or -1; *any is set to whether a face
+ * with that vertex set exists at all. */
+static int32_t face_find(const elsa_store *s, const int32_t *q, const uint8_t *used, int *any)
 {
-    int32_t k[4];
+    int32_t k[3], F, V;
+    template_faces(s, &F, &V);
     sort3(q, k);
-    const int32_t *hit =
-        bsearch(k, s->cache->faces.key, (size_t)s->topo->F, 4 * sizeof(int32_t), cmp_key);
-    return hit ? hit[3] : -1;
+    const int32_t *key = s->cache->faces.key;
+    size_t lo = 0, hi = (size_t)F;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (cmp_key(key + 4 * mid, k) < 0)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    *any = lo < (size_t)F && cmp_key(key + 4 * lo, k) == 0;
+    for (; lo < (size_t)F && cmp_key(key + 4 * lo, k) == 0; lo++)
+        if (!used || !used[key[4 * lo + 3]])
+            return key[4 * lo + 3];
+    return -1;
 }
 
 /* 0 same, 1 rotated (same winding), 2 reversed, 3 other vertices. */
@@ -185,66 +211,94 @@ static int face_relation(const int32_t *p, const int32_t *q)
     return 3;
 }
 
+/* Without reorder: why face first of m differs from the template's. */
+static int refuse_difference(elsa_context *ctx, const elsa_store *s, const int32_t *tf,
+                             const int32_t *q, int32_t first)
+{
+    const int32_t *p = tf + 3 * first;
+    int rel = face_relation(p, q), any;
+    int32_t at = face_find(s, q, NULL, &any);
+    const char *why =
+        rel == 1 ? "the same triangle from another corner; --reorder matches it"
+        : rel == 2 ? "the same triangle with the opposite winding; --reorder matches it"
+        : at >= 0 ? "a template triangle listed at another index (faces in another "
+                    "order); --reorder matches it"
+                  : "no template face has these vertices: another connectivity";
+    if (rel == 3 && at >= 0)
+        return elsa_error(ctx, ELSA_EINPUT,
+                          "face %d is (%d %d %d), the template has (%d %d %d) there: %s "
+                          "(template face %d)",
+                          first, q[0], q[1], q[2], p[0], p[1], p[2], why, at);
+    return elsa_error(ctx, ELSA_EINPUT,
+                      "face %d is (%d %d %d), the template has (%d %d %d) there: %s", first,
+                      q[0], q[1], q[2], p[0], p[1], p[2], why);
+}
+
+/* With reorder: every face of m is a template triangle, each as often as
+ * the template lists it; counts what moved, rotated and reversed. */
+static int match_reordered(elsa_context *ctx, const elsa_store *s, const int32_t *tf, int32_t F,
+                           const elsa_mesh *m, elsa_store_match *mt)
+{
+    uint8_t *used = s->cache->faces.used;
+    memset(used, 0, (size_t)F);
+    for (int32_t f = 0; f < F; f++) {
+        const int32_t *q = m->faces + 3 * f;
+        int any;
+        int32_t at = face_find(s, q, used, &any);
+        if (!any)
+            return elsa_error(ctx, ELSA_EINPUT,
+                              "face %d (%d %d %d) is not a triangle of the template: another "
+                              "connectivity",
+                              f, q[0], q[1], q[2]);
+        if (at < 0)
+            return elsa_error(ctx, ELSA_EINPUT,
+                              "face %d (%d %d %d) repeats a template face matched earlier "
+                              "(the template lists it fewer times)",
+                              f, q[0], q[1], q[2]);
+        used[at] = 1;
+        int rel = face_relation(tf + 3 * at, q);
+        mt->moved += at != f;
+        mt->rotated += rel == 1;
+        mt->reversed += rel == 2;
+    }
+    return ELSA_OK;
+}
+
 static int store_append_mesh(elsa_context *ctx, elsa_store *s, const char *name,
                              const elsa_mesh *m, const char *source, int reorder,
                              elsa_store_match *match)
 {
-    const elsa_topology *t = s->topo;
+    int32_t F, V;
+    const int32_t *tf = template_faces(s, &F, &V);
     elsa_store_match mt = {0, 0, 0};
-    if (m->V != s->V || m->F != t->F)
+    if (m->V != V || m->F != F)
         return elsa_error(ctx, ELSA_EINPUT,
-                          "has V %d and F %d, the store's template has V %d and F %d: another "
+                          "has V %d and F %d, the store's template %shas V %d and F %d: another "
                           "connectivity",
-                          m->V, m->F, s->V, t->F);
+                          m->V, m->F, s->source ? "file (before its repair) " : "", V, F);
     int32_t first = -1;
-    for (int32_t f = 0; f < t->F && first < 0; f++)
-        if (memcmp(m->faces + 3 * f, t->faces + 3 * f, 3 * sizeof(int32_t)) != 0)
+    for (int32_t f = 0; f < F && first < 0; f++)
+        if (memcmp(m->faces + 3 * f, tf + 3 * f, 3 * sizeof(int32_t)) != 0)
             first = f;
     if (first >= 0) {
         int rc = face_index_build(ctx, s);
+        if (!rc)
+            rc = reorder ? match_reordered(ctx, s, tf, F, m, &mt)
+                         : refuse_difference(ctx, s, tf, m->faces + 3 * first, first);
         if (rc)
             return rc;
-        if (!reorder) {
-            const int32_t *q = m->faces + 3 * first, *p = t->faces + 3 * first;
-            int rel = face_relation(p, q);
-            int32_t at = face_find(s, q);
-            const char *why =
-                rel == 1 ? "the same triangle from another corner; --reorder matches it"
-                : rel == 2 ? "the same triangle with the opposite winding; --reorder matches it"
-                : at >= 0 ? "a template triangle listed at another index (faces in another "
-                            "order); --reorder matches it"
-                          : "no template face has these vertices: another connectivity";
-            if (rel == 3 && at >= 0)
-                return elsa_error(ctx, ELSA_EINPUT,
-                                  "face %d is (%d %d %d), the template has (%d %d %d) there: %s "
-                                  "(template face %d)",
-                                  first, q[0], q[1], q[2], p[0], p[1], p[2], why, at);
-            return elsa_error(ctx, ELSA_EINPUT,
-                              "face %d is (%d %d %d), the template has (%d %d %d) there: %s",
-                              first, q[0], q[1], q[2], p[0], p[1], p[2], why);
-        }
-        uint8_t *used = s->cache->faces.used;
-        memset(used, 0, (size_t)t->F);
-        for (int32_t f = 0; f < t->F; f++) {
-            const int32_t *q = m->faces + 3 * f;
-            int32_t at = face_find(s, q);
-            if (at < 0)
-                return elsa_error(ctx, ELSA_EINPUT,
-                                  "face %d (%d %d %d) is not a triangle of the template: "
-                                  "another connectivity",
-                                  f, q[0], q[1], q[2]);
-            if (used[at])
-                return elsa_error(ctx, ELSA_EINPUT,
-                                  "face %d (%d %d %d) repeats template face %d, listed earlier",
-                                  f, q[0], q[1], q[2], at);
-            used[at] = 1;
-            int rel = face_relation(t->faces + 3 * at, q);
-            mt.moved += at != f;
-            mt.rotated += rel == 1;
-            mt.reversed += rel == 2;
-        }
     }
-    int rc = store_append(ctx, s, name, m->X, source);
+    int rc;
+    if (s->source) {
+        double *X = elsa_malloc(ctx, 3 * (size_t)s->V, sizeof *X);
+        if (!X)
+            return ELSA_ENOMEM;
+        elsa_manifold_positions(s->source, m->X, X);
+        rc = store_append(ctx, s, name, X, source);
+        elsa_free(X);
+    } else {
+        rc = store_append(ctx, s, name, m->X, source);
+    }
     if (!rc && match)
         *match = mt;
     return rc;

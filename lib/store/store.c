@@ -503,6 +503,7 @@ static void store_destroy(elsa_store *s, int remove_tmp)
         elsa_free(s->cache);
     }
     elsa_topology_free(&s->topo);
+    elsa_manifold_free(&s->source);
     elsa_free(s->work);
     elsa_free(s->tmp_path);
     elsa_free(s->path);
@@ -537,18 +538,21 @@ static hid_t make_group(elsa_context *ctx, const elsa_store *s, const char *name
     return g;
 }
 
-static int write_int_matrix(elsa_context *ctx, const elsa_store *s, const char *name,
-                            const int32_t *data, hsize_t rows, hsize_t cols, const char *desc)
+/* An int32 dataset [rows, cols], or [rows] when cols is 0. */
+int store_write_ints(elsa_context *ctx, const elsa_store *s, const char *name,
+                     const int32_t *data, hsize_t rows, hsize_t cols, const char *desc)
 {
+    const int rank = cols ? 2 : 1;
+    const hsize_t width = cols ? cols : 1;
     hsize_t dims[2] = {rows, cols};
     hsize_t chunk[2] = {rows, cols};
-    if (chunk[0] * cols * 4 > 65536)
-        chunk[0] = 65536 / (cols * 4);
+    if (chunk[0] * width * 4 > 65536)
+        chunk[0] = 65536 / (width * 4);
     if (chunk[0] < 1)
         chunk[0] = 1;
-    hid_t sp = H5Screate_simple(2, dims, NULL);
-    hid_t p = store_dcpl(s, 2, chunk, s->opts.deflate > 0 ? s->opts.deflate : 1, H5T_STD_I32LE,
-                         NULL);
+    hid_t sp = H5Screate_simple(rank, dims, NULL);
+    hid_t p = store_dcpl(s, rank, chunk, s->opts.deflate > 0 ? s->opts.deflate : 1,
+                         H5T_STD_I32LE, NULL);
     hid_t d = sp < 0 || p < 0 ? -1
                               : H5Dcreate2(s->file, name, H5T_STD_I32LE, sp, H5P_DEFAULT, p,
                                            H5P_DEFAULT);
@@ -618,10 +622,10 @@ static int create_layout(elsa_context *ctx, elsa_store *s)
             H5Gclose(g);
     }
     if (!rc)
-        rc = write_int_matrix(ctx, s, "/topology/faces", t->faces, (hsize_t)t->F, 3,
+        rc = store_write_ints(ctx, s, "/topology/faces", t->faces, (hsize_t)t->F, 3,
                               "F x 3 vertex ids of each triangle, counter-clockwise from outside");
     if (!rc)
-        rc = write_int_matrix(ctx, s, "/topology/edges", t->edges, (hsize_t)t->E, 2,
+        rc = store_write_ints(ctx, s, "/topology/edges", t->edges, (hsize_t)t->E, 2,
                               "E x 2: edge k = (a, b), a < b, sorted by (a, b); the column "
                               "order of /shapes/lengths and /shapes/bending");
     if (rc)
@@ -770,8 +774,7 @@ int store_read_string_attr(hid_t obj, const char *key, char *buf, size_t size)
     return rc;
 }
 
-/* Opens dataset name, checks its class and rank and returns its dims. */
-static hid_t open_checked(elsa_context *ctx, const elsa_store *s, const char *name,
+hid_t store_open_checked(elsa_context *ctx, const elsa_store *s, const char *name,
                           H5T_class_t cls, int rank, hsize_t *dims, size_t row_bytes)
 {
     htri_t ex = H5Lexists(s->file, name, H5P_DEFAULT);
@@ -826,10 +829,10 @@ static hid_t open_checked(elsa_context *ctx, const elsa_store *s, const char *na
 static int read_topology(elsa_context *ctx, elsa_store *s, int32_t V)
 {
     hsize_t fd[2], ed[2];
-    hid_t df = open_checked(ctx, s, "/topology/faces", H5T_INTEGER, 2, fd, 12);
+    hid_t df = store_open_checked(ctx, s, "/topology/faces", H5T_INTEGER, 2, fd, 12);
     if (df < 0)
         return elsa_context_status(ctx);
-    hid_t de = open_checked(ctx, s, "/topology/edges", H5T_INTEGER, 2, ed, 8);
+    hid_t de = store_open_checked(ctx, s, "/topology/edges", H5T_INTEGER, 2, ed, 8);
     if (de < 0) {
         H5Dclose(df);
         return elsa_context_status(ctx);
@@ -924,7 +927,7 @@ static int validate(elsa_context *ctx, elsa_store *s)
     s->version = (int)version;
 
     hsize_t dn[1], dl[2], db[2], dp[3], di[1];
-    s->d_positions = open_checked(ctx, s, "/shapes/positions", H5T_FLOAT, 3, dp, 0);
+    s->d_positions = store_open_checked(ctx, s, "/shapes/positions", H5T_FLOAT, 3, dp, 0);
     if (s->d_positions < 0)
         return elsa_context_status(ctx);
     if (dp[2] != 3 || dp[1] < 3 || dp[1] > INT32_MAX / 3)
@@ -938,16 +941,16 @@ static int validate(elsa_context *ctx, elsa_store *s)
     size_t rowb = 8 * (size_t)s->topo->E;
     /* reopen positions with a cache sized for its rows */
     H5Dclose(s->d_positions);
-    s->d_positions = open_checked(ctx, s, "/shapes/positions", H5T_FLOAT, 3, dp, 24 * dp[1]);
-    s->d_lengths = open_checked(ctx, s, "/shapes/lengths", H5T_FLOAT, 2, dl, rowb);
+    s->d_positions = store_open_checked(ctx, s, "/shapes/positions", H5T_FLOAT, 3, dp, 24 * dp[1]);
+    s->d_lengths = store_open_checked(ctx, s, "/shapes/lengths", H5T_FLOAT, 2, dl, rowb);
     s->d_bending = s->d_lengths < 0 ? -1
-                                    : open_checked(ctx, s, "/shapes/bending", H5T_FLOAT, 2, db,
+                                    : store_open_checked(ctx, s, "/shapes/bending", H5T_FLOAT, 2, db,
                                                    rowb);
     s->d_names = s->d_bending < 0 ? -1
-                                  : open_checked(ctx, s, "/shapes/names", H5T_STRING, 1, dn,
+                                  : store_open_checked(ctx, s, "/shapes/names", H5T_STRING, 1, dn,
                                                  ELSA_STORE_STRING_MAX * 64);
     s->d_inputs = s->d_names < 0 ? -1
-                                 : open_checked(ctx, s, "/provenance/inputs", H5T_STRING, 1, di,
+                                 : store_open_checked(ctx, s, "/provenance/inputs", H5T_STRING, 1, di,
                                                 ELSA_STORE_SOURCE_MAX * 16);
     if (s->d_positions < 0 || s->d_inputs < 0)
         return elsa_context_status(ctx);
@@ -975,7 +978,7 @@ static int validate(elsa_context *ctx, elsa_store *s)
             break;
         snprintf(path, sizeof path, "/shapes/labels/%s", key);
         hsize_t dk[1];
-        hid_t d = open_checked(ctx, s, path, H5T_STRING, 1, dk, 0);
+        hid_t d = store_open_checked(ctx, s, path, H5T_STRING, 1, dk, 0);
         if (d < 0)
             return elsa_context_status(ctx);
         H5Dclose(d);
@@ -1034,6 +1037,8 @@ static int store_open(elsa_context *ctx, const char *path, elsa_store_mode mode,
     }
     if (!rc)
         rc = validate(ctx, s);
+    if (!rc)
+        rc = store_source_read(ctx, s);
     if (!rc && s->writable) {
         s->work = elsa_malloc(ctx, 2 * (size_t)s->topo->E, sizeof(double));
         if (!s->work)

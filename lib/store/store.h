@@ -7,6 +7,13 @@
  *   /topology/faces     int32 [F,3]   the template's triangles
  *   /topology/edges     int32 [E,2]   edge k = (a, b), a < b, sorted: the
  *                                      column order of every [N,E] dataset
+ *   /topology/source/   only in a store whose topology was repaired on
+ *                       import (mesh/manifold.h): attrs V (the file's
+ *                       vertex count), dropped_faces, removed_vertices,
+ *                       pinched_vertices, added_vertices;
+ *     faces             int32 [F0,3]  the template file's triangles
+ *     vertex            int32 [V]     the file vertex of each store vertex
+ *     face              int32 [F]     the source face of each store face
  *   /shapes/names       string [N]    unique row names (file name without
  *                                      extension on import)
  *   /shapes/lengths     float64 [N,E] edge lengths
@@ -70,6 +77,7 @@
 
 #include "mesh/mesh.h"
 #include "mesh/topology.h"
+#include "mesh/manifold.h"
 #include "io/mesh_file.h"
 
 #ifdef __cplusplus
@@ -192,15 +200,32 @@ typedef struct elsa_store_match {
     int32_t reversed;  /* faces with the opposite winding */
 } elsa_store_match;
 
+/* Records that the store's topology is the manifold m made of the template
+ * file's triangles (mesh/manifold.h), in /topology/source; from then on
+ * elsa_store_append_mesh takes meshes with the file's triangles and
+ * repairs them the same way.  Only on a new store before its first row, and
+ * m's faces must be the store's (m is copied).  Errors: ELSA_EUSAGE
+ * (otherwise), ELSA_EIO, ELSA_ENOMEM. */
+ELSA_API int elsa_store_source_set(elsa_context *ctx, elsa_store *s, const elsa_manifold *m);
+
+/* The repair recorded in /topology/source (owned by s), or NULL when the
+ * store's topology is the template file's own triangles. */
+ELSA_API const elsa_manifold *elsa_store_source(const elsa_store *s);
+
 /* Appends mesh m after checking that it has the store's connectivity: the
- * same V and F and, face by face, the template's triangles.  With reorder
+ * same V and F and, face by face, the template's triangles (in a store with
+ * a source, elsa_store_source: the template file's V, F and triangles, and
+ * the row gets the positions of the repaired vertices,
+ * elsa_manifold_positions).  With reorder
  * == 0 any difference is refused (ELSA_EINPUT) with a message naming the
  * first differing face and what differs ("face 12 is (4 9 7), the template
  * has (9 7 4): the same triangle from another corner; reorder matches it").
  * With reorder != 0 the faces may come in any order, rotation or winding as
- * long as they are exactly the template's triangles (as vertex sets); the
- * row is stored with the template's faces and orientation, and match (may be
- * NULL) counts what was reordered.  The caller prefixes the file name. */
+ * long as they are exactly the template's triangles (as vertex sets, each
+ * as often as the template lists it); the row is stored with the template's
+ * faces and orientation, and match (may be NULL) counts what was reordered.
+ * m's faces need not form a manifold (elsa_read_options.keep_defects): only
+ * the match counts.  The caller prefixes the file name. */
 ELSA_API int elsa_store_append_mesh(elsa_context *ctx, elsa_store *s, const char *name,
                                     const elsa_mesh *m, const char *source, int reorder,
                                     elsa_store_match *match);

@@ -6,6 +6,7 @@
 #include <hdf5.h>
 
 #include "store/store.h"
+#include "mesh/manifold.h"
 
 /* Row names of a store: an open-addressing hash from name to row, filled
  * lazily (first lookup or append). */
@@ -39,6 +40,8 @@ struct elsa_store {
     hid_t file;
     hid_t d_names, d_inputs, d_lengths, d_bending, d_positions;
     elsa_topology *topo;
+    elsa_manifold *source; /* /topology/source: the template file's triangles
+                            * and the repair made of them; NULL when none */
     int32_t V;
     int64_t N, N0;       /* rows now, rows when opened */
     double *work;        /* 2E doubles: lengths and bending of one row */
@@ -117,6 +120,21 @@ int store_read_string_attr(hid_t obj, const char *key, char *buf, size_t size);
 
 /* The dataset of matrix which and its path (-1 and "?" for an unknown one). */
 hid_t store_matrix_dataset(const elsa_store *s, elsa_store_matrix which, const char **name);
+
+/* An int32 dataset [rows, cols] (or [rows] when cols is 0) with a
+ * description attribute, deflated like the topology. */
+int store_write_ints(elsa_context *ctx, const elsa_store *s, const char *name,
+                     const int32_t *data, hsize_t rows, hsize_t cols, const char *desc);
+
+/* Opens dataset name, checks its class (H5T_INTEGER, H5T_FLOAT, H5T_STRING)
+ * and rank, returns it and its dims; row_bytes sizes the chunk cache (0:
+ * default).  Errors (ELSA_EINPUT, -1 returned): missing, unreadable, wrong
+ * class or rank. */
+hid_t store_open_checked(elsa_context *ctx, const elsa_store *s, const char *name,
+                         H5T_class_t cls, int rank, hsize_t *dims, size_t row_bytes);
+
+/* Reads /topology/source into s->source when the store has it (open). */
+int store_source_read(elsa_context *ctx, elsa_store *s);
 
 /* Extends every label dataset to s->N rows (commit). */
 int store_labels_extend(elsa_context *ctx, elsa_store *s);

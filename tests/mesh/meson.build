@@ -1,1 +1,2 @@
-elsa_tests += [['mesh_topology', files('test_topology.c'), ['unit']], ['mesh_geometry', files('test_geometry.c'), ['unit']]]
+elsa_tests += [['mesh_topology', files('test_topology.c'), ['unit']], ['mesh_geometry', files('test_geometry.c'), ['unit']],
+               ['mesh_manifold', files('test_manifold.c'), ['unit']]]
