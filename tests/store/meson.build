@@ -11,3 +11,7 @@ store_kill_exe = executable('test_store_kill', files('test_store_kill.c'),
   dependencies : testutil_dep)
 test('store_kill', store_kill_exe, args : [elsa_exe], suite : ['store', 'slow'],
   env : test_env, timeout : 300, workdir : meson.current_build_dir())
+import_repair_exe = executable('test_import_repair', files('test_import_repair.c'),
+  dependencies : testutil_dep)
+test('import_repair', import_repair_exe, args : [elsa_exe], suite : ['store', 'integration'],
+  env : test_env, timeout : 300, workdir : meson.current_build_dir())
