@@ -91,6 +91,15 @@ int cli_out_open(elsa_context *ctx, const char *path, cli_out *o);
 int cli_out_commit(elsa_context *ctx, cli_out *o);
 void cli_out_abort(cli_out *o);
 
+/* An input mesh into *out (elsa_mesh_free): a mesh file read with ro, or a
+ * store row "STORE.h5:NAME" or "STORE.h5:#ROW" (0-based index) when arg is
+ * no file and the part before its last ':' is a store (the row's mesh:
+ * the store's faces, the row's positions).  Errors in ctx: ELSA_EIO (cannot
+ * open), ELSA_EINPUT (no such row, a bad mesh or store), those of
+ * elsa_mesh_read and elsa_store_open. */
+int cli_read_mesh(elsa_context *ctx, const char *arg, const elsa_read_options *ro,
+                  elsa_mesh **out);
+
 /* The repair a store records (elsa_store_source) as a phrase: "dropped 28
  * faces (14 duplicated), removed 2 vertices only they used, split 5 pinched
  * vertices into 10: V 21887 -> 21890, F 43814 -> 43786", into buf. */

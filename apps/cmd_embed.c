@@ -8,6 +8,8 @@
 
 static const char *embed_help =
     "usage: elsa embed [options] MESH [MESH...] -o OUT\n\n"
+    "A MESH is a mesh file (OBJ, OFF, PLY, STL) or a row of a store, STORE.h5:NAME\n"
+    "or STORE.h5:#ROW (0-based), as for elsa interp.\n\n"
     "Realises target edge lengths as a mesh: a Gauss-Newton solve for the bending\n"
     "angles that close every vertex figure (and, on meshes with holes or handles,\n"
     "every loop around them), two sparse linear solves for frames and positions,\n"
@@ -221,7 +223,7 @@ static int targets(elsa_context *ctx, const embed_args *a, char **files, int nm,
     int rc = (m && Lk && bk) ? ELSA_OK : elsa_error(ctx, ELSA_ENOMEM, "out of memory");
     int use = a->lengths ? 1 : nm;
     for (int k = 0; k < use && !rc; k++) {
-        rc = elsa_mesh_read(ctx, files[k], &a->ro, &m[k], NULL);
+        rc = cli_read_mesh(ctx, files[k], &a->ro, &m[k]);
         if (!rc && k == 0) {
             rc = elsa_topology_alloc(ctx, m[0]->V, m[0]->F, m[0]->faces, t);
             if (rc)

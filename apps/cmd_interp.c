@@ -237,42 +237,6 @@ static int parse(int argc, char **argv, interp_args *a)
     return cli_check_outputs("interp", in, n_in, out, 2);
 }
 
-/* An input mesh: a file, or a store row "STORE.h5:NAME" / "STORE.h5:#ROW". */
-static int read_input(elsa_context *ctx, const char *arg, const elsa_read_options *ro,
-                      elsa_mesh **out)
-{
-    const char *colon = strrchr(arg, ':');
-    struct stat st;
-    if (colon && colon != arg && stat(arg, &st) != 0) {
-        char store_path[4096];
-        snprintf(store_path, sizeof store_path, "%.*s", (int)(colon - arg), arg);
-        if (stat(store_path, &st) == 0 && cli_is_store(store_path)) {
-            elsa_store *s = NULL;
-            int rc = elsa_store_open(ctx, store_path, ELSA_STORE_READ, NULL, &s);
-            if (rc)
-                return rc;
-            const char *name = colon + 1;
-            int64_t row = -1;
-            if (name[0] == '#') {
-                char *end;
-                long long r = strtoll(name + 1, &end, 10);
-                if (end == name + 1 || *end || r < 0 || r >= elsa_store_N(s))
-                    rc = elsa_error(ctx, ELSA_EINPUT, "%s: no row %s (the store has %lld rows)",
-                                    store_path, name, (long long)elsa_store_N(s));
-                row = (int64_t)r;
-            } else
-                rc = elsa_store_row_index(ctx, s, name, &row);
-            if (!rc)
-                rc = elsa_store_row_mesh(ctx, s, row, out);
-            elsa_store_close(&s);
-            return rc;
-        }
-    }
-    if (stat(arg, &st) != 0) /* before the extension is judged */
-        return elsa_error(ctx, ELSA_EIO, "%s: cannot open: %s", arg, strerror(errno));
-    return elsa_mesh_read(ctx, arg, ro, out, NULL);
-}
-
 /* Parses "a,b,c;a,b,c;..." into m x 3 points. */
 static int parse_through(const char *text, double **P, int *m)
 {
@@ -503,7 +467,7 @@ int elsa_cmd_interp(int argc, char **argv)
     }
     /* the inputs, one connectivity */
     for (int k = 0; k < K; k++) {
-        if (read_input(ctx, inputs[k], &a.ro, &meshes[k])) {
+        if (cli_read_mesh(ctx, inputs[k], &a.ro, &meshes[k])) {
             code = cli_fail(cmd, ctx);
             goto done;
         }

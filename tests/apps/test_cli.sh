@@ -155,6 +155,20 @@ expect 0 "embed midpoint with repairs" "$ELSA" embed "$B" "$C" --repair 2 --json
 has "$T/out" '"repairs": 0' "json repairs"
 has "$T/out" '"closure_energy_unrepaired"' "json energy before the repairs"
 expect 1 "one mesh, no lengths" "$ELSA" embed "$B" -o "$T/bad.obj"
+# store rows as inputs, as interp takes them: the same midpoint as from the files
+"$ELSA" import -q -o "$T/bc.h5" "$B" "$C" || bad "import B C"
+expect 0 "embed store rows by name" "$ELSA" embed "$T/bc.h5:bend000" "$T/bc.h5:bend002" --json -o "$T/mid_rows.obj"
+has "$T/out" '"converged": true' "rows: converged"
+expect 0 "embed store rows by #index" "$ELSA" embed "$T/bc.h5:#0" "$T/bc.h5:#1" -q -o "$T/mid_idx.obj"
+cmp -s "$T/mid_rows.obj" "$T/mid_idx.obj" && ok "rows by name and by index agree" || bad "rows by name and index differ"
+expect 0 "embed file and row" "$ELSA" embed "$B" "$T/bc.h5:#1" -q -o "$T/mid_mix.obj"
+expect 0 "embed --lengths with a store row" "$ELSA" embed --lengths "$T/len.txt" "$T/c.h5:#0" -q -o "$T/own_row.obj"
+expect 2 "embed: no such row" "$ELSA" embed "$T/bc.h5:nope" "$C" -o "$T/bad.obj"
+err_has "no row named 'nope'" "missing row named"
+expect 2 "embed: row index out of range" "$ELSA" embed "$T/bc.h5:#2" "$C" -o "$T/bad.obj"
+err_has "no row #2 (the store has 2 rows)" "row range named"
+expect 1 "embed -o a store (not a mesh format)" "$ELSA" embed "$T/bc.h5:#0" "$C" -o "$T/bc.h5"
+[ -f "$T/bad.obj" ] && bad "output written for a bad row" || ok "nothing written for a bad row"
 # a solve stopped after one iteration has not converged: exit 3; written
 # unless --strict
 expect 3 "not converged" "$ELSA" embed "$B" "$C" --max-iterations 1 --polish off -o "$T/nc.obj"
