@@ -30,6 +30,7 @@
 #include <time.h>
 
 #include "usage.h"
+#include "cli.h"
 #include "elsa.h"
 #include "synth.h"
 
@@ -370,7 +371,8 @@ int main(int argc, char **argv)
     char horse_a[256] = "horse-01.obj", horse_b[256] = "horse-06.obj";
     char hand_a[256] = "0.off", hand_b[256] = "5.off";
     int c;
-    while ((c = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
+    opterr = 0; /* cli_getopt_error says what was wrong */
+    while ((c = cli_getopt(argc, argv, "", longopts)) != -1) {
         switch (c) {
         case 'n': bo.frames = atoi(optarg); break;
         case 'k': bo.key = atoi(optarg); break;
@@ -380,8 +382,11 @@ int main(int argc, char **argv)
         case 'i': bo.floor_iterations = atoi(optarg); break;
         case 'H': split_pair(optarg, horse_a, horse_b, sizeof horse_a); break;
         case 'G': split_pair(optarg, hand_a, hand_b, sizeof hand_a); break;
-        default: fputs(usage, stderr);
-                 return 1;
+        default:
+            if (cli_getopt_error())
+                fprintf(stderr, "bench_interp: %s\n", cli_getopt_error());
+            fputs(usage, stderr);
+            return 1;
         }
     }
     if (bo.frames < 2 || bo.key < 1 || bo.floor_every < 1 || bo.floor_iterations < 1) {

@@ -15,7 +15,7 @@ benchmark('store_import_600', bench_import_exe, timeout : 1800,
 # bench_interp: 100-frame sequences, full / key frames / vertex / the floor
 # (issue 6: max_rel < 5 %, rms_rel < 0.5 %, 100 frames of 10k vertices < 60 s)
 bench_interp_exe = executable('bench_interp', files('bench_interp.c'),
-  dependencies : elsa_synth_dep, c_args : ['-DBENCH_DATA_DIR="' + data_dir + '"'])
+  dependencies : [elsa_synth_dep, elsa_cli_dep], c_args : ['-DBENCH_DATA_DIR="' + data_dir + '"'])
 benchmark('interp_sequences', bench_interp_exe, timeout : 1800,
   env : {'ELSA_DATA' : data_dir})
 

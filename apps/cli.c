@@ -40,28 +40,80 @@ int cli_usage_error(const char *cmd, const char *fmt, ...)
     return CLI_USAGE;
 }
 
-/* The program's arguments, kept once by main for cli_unknown_option: getopt
- * leaves the offending element at argv[optind - 1] but the parsers that see
- * it do not all have argv. */
-static char *const *cli_args;
-static int cli_nargs;
+/* What cli_getopt refused last, as a phrase for cli_unknown_option ("unknown
+ * option '--mode' (...)"), and the option as written (without "=value");
+ * empty when nothing. */
+static char cli_refusal[512];
+static char cli_refused[256];
 
-void cli_keep_args(int argc, char *const *argv)
+/* Why getopt_long returned '?' or ':' for element el (the long options are
+ * longopts): unknown, abbreviated (ambiguous), lacking or refusing an
+ * argument. */
+static void explain_long(const char *el, const struct option *longopts)
 {
-    cli_nargs = argc;
-    cli_args = argv;
+    size_t n = strcspn(el + 2, "=");
+    char cands[200] = "";
+    size_t used = 0;
+    snprintf(cli_refused, sizeof cli_refused, "%.*s", (int)(n + 2), el);
+    for (const struct option *o = longopts; o && o->name; o++) {
+        if (strlen(o->name) == n && !strncmp(o->name, el + 2, n)) {
+            snprintf(cli_refusal, sizeof cli_refusal, "option '--%s' %s", o->name,
+                     o->has_arg == no_argument && el[2 + n] == '=' ? "takes no argument"
+                                                                   : "lacks its argument");
+            return;
+        }
+        if (n > 0 && !strncmp(o->name, el + 2, n) && used + strlen(o->name) + 6 < sizeof cands)
+            used += (size_t)snprintf(cands + used, sizeof cands - used, "%s--%s",
+                                     used ? ", " : "", o->name);
+    }
+    if (used)
+        snprintf(cli_refusal, sizeof cli_refusal,
+                 "unknown option '%s' (long options are not abbreviated: %s?)", cli_refused,
+                 cands);
+    else
+        snprintf(cli_refusal, sizeof cli_refusal, "unknown option '%s'", cli_refused);
+}
+
+int cli_getopt(int argc, char **argv, const char *shortopts, const struct option *longopts)
+{
+    int li = -1;
+    cli_refusal[0] = cli_refused[0] = '\0';
+    int c = getopt_long(argc, argv, shortopts, longopts, &li);
+    if (c == '?' || c == ':') {
+        const char *el = optind >= 2 && optind - 1 < argc ? argv[optind - 1] : "";
+        const char *sc = optopt > ' ' && optopt < 127 ? strchr(shortopts, optopt) : NULL;
+        if (!strncmp(el, "--", 2) && el[2])
+            explain_long(el, longopts);
+        else if (sc && sc[1] == ':')
+            snprintf(cli_refusal, sizeof cli_refusal, "option '-%c' lacks its argument", optopt);
+        else if (optopt > ' ' && optopt < 127)
+            snprintf(cli_refusal, sizeof cli_refusal, "unknown option '-%c'", optopt);
+        else
+            snprintf(cli_refusal, sizeof cli_refusal, "unknown option");
+        return c;
+    }
+    if (c == -1 || li < 0 || optind < 2)
+        return c;
+    /* the element just read: before its separate argument, if it had one */
+    const char *el = optarg && optind >= 3 && optarg == argv[optind - 1] ? argv[optind - 2]
+                                                                          : argv[optind - 1];
+    const char *name = longopts[li].name;
+    size_t n = strcspn(el + 2, "=");
+    if (strncmp(el, "--", 2) != 0 || n != strlen(name) || strncmp(el + 2, name, n) != 0) {
+        explain_long(el, longopts);
+        return '?';
+    }
+    return c;
+}
+
+const char *cli_getopt_error(void)
+{
+    return cli_refusal[0] ? cli_refusal : NULL;
 }
 
 int cli_unknown_option(const char *cmd)
 {
-    /* main hands each command argv + 1 */
-    int i = optind; /* the command's own index: one less than the program's */
-    const char *what = cli_args && i >= 1 && i < cli_nargs ? cli_args[i] : NULL;
-    if (what && what[0] == '-')
-        return cli_usage_error(cmd, "option '%s' is unknown or lacks its argument", what);
-    if (optopt > ' ' && optopt < 127)
-        return cli_usage_error(cmd, "option '-%c' is unknown or lacks its argument", optopt);
-    return cli_usage_error(cmd, "unknown option");
+    return cli_usage_error(cmd, "%s", cli_refusal[0] ? cli_refusal : "unknown option");
 }
 
 double cli_now(void)
@@ -526,6 +578,12 @@ void cli_describe_repair(const elsa_manifold *r, char *buf, size_t size)
     if (n < size)
         snprintf(buf + n, size - n, ": V %d -> %d, F %d -> %d", r->source_V, r->V, r->source_F,
                  r->F);
+}
+
+int cli_is_store(const char *path)
+{
+    return elsa_store_probe(path) || cli_has_extension(path, ".h5") ||
+           cli_has_extension(path, ".hdf5");
 }
 
 int cli_read_mesh(elsa_context *ctx, const char *arg, const elsa_read_options *ro,

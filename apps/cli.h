@@ -21,10 +21,20 @@ int cli_error(const char *cmd, int code, const char *fmt, ...) ELSA_PRINTF(3, 4)
 /* Prints a usage error plus "try 'elsa <cmd> --help'" and returns CLI_USAGE. */
 int cli_usage_error(const char *cmd, const char *fmt, ...) ELSA_PRINTF(2, 3);
 
-/* main keeps the program's arguments here once (getopt's own messages are
- * off: opterr = 0), so that a command's getopt '?' becomes one line naming
- * the option: cli_unknown_option(cmd) returns CLI_USAGE. */
-void cli_keep_args(int argc, char *const *argv);
+/* getopt_long with long options matched exactly, for every command and the
+ * analysis programs (main sets opterr = 0): getopt_long takes any
+ * unambiguous prefix of a long option as that option ("--mode 3" runs as
+ * "--modes 3"); cli_getopt returns '?' for it instead.  After a '?' (or ':'
+ * with a leading ':' in shortopts), cli_unknown_option(cmd) prints one line
+ * saying what was wrong and returns CLI_USAGE: "unknown option '--mode'
+ * (long options are not abbreviated: --modes?)", "unknown option
+ * '--frob'", "option '--output' lacks its argument", "option '--json' takes
+ * no argument", "unknown option '-z'"; cli_getopt_error gives that phrase
+ * (NULL when the last call refused nothing).
+ * Otherwise as getopt_long(argc, argv, shortopts, longopts, NULL). */
+struct option;
+int cli_getopt(int argc, char **argv, const char *shortopts, const struct option *longopts);
+const char *cli_getopt_error(void);
 int cli_unknown_option(const char *cmd);
 
 /* Progress on stderr, only when stderr is a terminal and not quiet. */
@@ -133,8 +143,9 @@ int elsa_cmd_info(int argc, char **argv);
 int elsa_cmd_import(int argc, char **argv);
 int elsa_cmd_export(int argc, char **argv);
 
-/* elsa info on stores (cmd_info_store.c): 1 when path looks like an HDF5
- * store (signature or .h5/.hdf5); describes n stores, returns the exit code. */
+/* 1 when path looks like an HDF5 store (signature or .h5/.hdf5).
+ * cli_info_store (cmd_info_store.c), elsa info on stores: describes n
+ * stores, returns the exit code. */
 int cli_is_store(const char *path);
 int cli_info_store(int n, char **paths, int json);
 int elsa_cmd_synth(int argc, char **argv);

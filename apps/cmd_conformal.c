@@ -175,7 +175,7 @@ int elsa_cmd_conformal(int argc, char **argv)
     double tol = 1e-10;
     elsa_read_options ro = elsa_read_options_default();
     optind = 1;
-    while ((c = getopt_long(argc, argv, "o:tqh", longopts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "o:tqh", longopts)) != -1) {
         switch (c) {
         case 'o': out = optarg; break;
         case O_STEPS:
@@ -426,7 +426,7 @@ int elsa_cmd_close_holes(int argc, char **argv)
     elsa_close_holes_options o = elsa_close_holes_options_default();
     elsa_read_options ro = elsa_read_options_default();
     optind = 1;
-    while ((c = getopt_long(argc, argv, "o:tqh", longopts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "o:tqh", longopts)) != -1) {
         switch (c) {
         case 'o': out = optarg; break;
         case O_RINGS:

@@ -77,7 +77,7 @@ static int parse(int argc, char **argv, embed_args *a)
     int c;
     char *end;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "l:w:a:o:tqh", longopts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "l:w:a:o:tqh", longopts)) != -1) {
         switch (c) {
         case 'l': a->lengths = optarg; break;
         case 'w':

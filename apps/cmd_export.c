@@ -67,7 +67,7 @@ int elsa_cmd_export(int argc, char **argv)
     const char *row_text = NULL, *result = NULL, *out = NULL;
     int lengths = 0, bending = 0, binary = 0, quiet = 0, c;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "r:o:bqh", longopts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "r:o:bqh", longopts)) != -1) {
         switch (c) {
         case 'r': row_text = optarg; break;
         case 'L': lengths = 1; break;

@@ -516,7 +516,7 @@ int elsa_cmd_import(int argc, char **argv)
     const char *lists[64];
     int nlists = 0, c;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "o:afl:trL:qh", longopts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "o:afl:trL:qh", longopts)) != -1) {
         switch (c) {
         case 'o': o.output = optarg; break;
         case 'a': o.append = 1; break;

@@ -111,7 +111,7 @@ int elsa_cmd_info(int argc, char **argv)
     int json = 0, quiet = 0, c;
     elsa_read_options ro = elsa_read_options_default();
     optind = 1;
-    while ((c = getopt_long(argc, argv, "tqh", longopts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "tqh", longopts)) != -1) {
         switch (c) {
         case 't': ro.triangulate = 1; break;
         case 'j': json = 1; break;

@@ -5,12 +5,6 @@
 
 #include "cli.h"
 
-int cli_is_store(const char *path)
-{
-    return elsa_store_probe(path) || cli_has_extension(path, ".h5") ||
-           cli_has_extension(path, ".hdf5");
-}
-
 /* Prints the attributes of path as "key: value" lines (text) or a JSON
  * object. */
 static int print_attrs(elsa_context *ctx, const elsa_store *s, const char *path, int json,

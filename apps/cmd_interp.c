@@ -134,7 +134,7 @@ static int parse(int argc, char **argv, interp_args *a)
         {NULL, 0, NULL, 0}};
     int c, frames_given = 0;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "n:o:k:tqh", longopts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "n:o:k:tqh", longopts)) != -1) {
         switch (c) {
         case 'n':
             if (parse_int(optarg, 1, &a->frames))

@@ -62,7 +62,7 @@ int elsa_cmd_plot(int argc, char **argv)
     const char *output = NULL;
     int quiet = 0, c;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "o:qh", longopts)) != -1) {
         switch (c) {
         case 'o': output = optarg; break;
         case OPT_X: o.x = optarg; break;

@@ -337,7 +337,7 @@ int elsa_cmd_procrustes(int argc, char **argv)
     int c;
     char *end;
     optind = 1;
-    while ((c = getopt_long(argc, argv, ":t:o:qh", longopts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, ":t:o:qh", longopts)) != -1) {
         switch (c) {
         case 't':
             o.type = elsa_procrustes_type_parse(optarg);

@@ -293,7 +293,7 @@ int elsa_cmd_render(int argc, char **argv)
     int c;
     char *end;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "o:tqh", longopts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "o:tqh", longopts)) != -1) {
         switch (c) {
         case 'o': a.output = optarg; break;
         case OPT_VIEW:

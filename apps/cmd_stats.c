@@ -282,7 +282,7 @@ int elsa_cmd_mean(int argc, char **argv)
     char cmdline[4096]; /* before getopt_long permutes argv */
     sc_command_line(argc, argv, cmdline, sizeof cmdline);
     optind = 1;
-    while ((c = getopt_long(argc, argv, "w:o:qh", longopts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "w:o:qh", longopts)) != -1) {
         if (c == 'h') {
             fputs(mean_help, stdout);
             return CLI_OK;
@@ -461,7 +461,7 @@ int elsa_cmd_pca(int argc, char **argv)
     char cmdline[4096]; /* before getopt_long permutes argv */
     sc_command_line(argc, argv, cmdline, sizeof cmdline);
     optind = 1;
-    while ((c = getopt_long(argc, argv, "w:k:sqh", longopts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "w:k:sqh", longopts)) != -1) {
         if (c == 'h') {
             fputs(pca_help, stdout);
             return CLI_OK;
@@ -667,7 +667,7 @@ int elsa_cmd_dist(int argc, char **argv)
     char cmdline[4096]; /* before getopt_long permutes argv */
     sc_command_line(argc, argv, cmdline, sizeof cmdline);
     optind = 1;
-    while ((c = getopt_long(argc, argv, "w:o:sqh", longopts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "w:o:sqh", longopts)) != -1) {
         if (c == 'h') {
             fputs(dist_help, stdout);
             return CLI_OK;

@@ -107,7 +107,7 @@ int elsa_cmd_project(int argc, char **argv)
     int modes_given = 0;
     elsa_read_options ro = elsa_read_options_default();
     optind = 1;
-    while ((c = getopt_long(argc, argv, "k:o:w:stqh", longopts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "k:o:w:stqh", longopts)) != -1) {
         switch (c) {
         case 'k':
             if (sc_parse_int(optarg, 1, &modes))
@@ -447,7 +447,7 @@ int elsa_cmd_walk(int argc, char **argv)
     int n_where = 0, sn = 0, fix = SC_FIX_FAIL, strict = 0, json = 0, quiet = 0, c;
     long mode = 0;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "m:o:w:sqh", longopts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "m:o:w:sqh", longopts)) != -1) {
         switch (c) {
         case 'm':
             if (sc_parse_int(optarg, 1, &mode))

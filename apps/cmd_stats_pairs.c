@@ -121,7 +121,7 @@ int elsa_cmd_expr(int argc, char **argv)
     char cmdline[4096]; /* before getopt_long permutes argv */
     sc_command_line(argc, argv, cmdline, sizeof cmdline);
     optind = 1;
-    while ((c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "o:qh", longopts)) != -1) {
         switch (c) {
         case 'F': o.from = optarg; break;
         case 'T': o.to = optarg; break;
@@ -394,7 +394,7 @@ int elsa_cmd_compare(int argc, char **argv)
     int type = ELSA_PROCRUSTES_FULL;
     long perms = 999, seed = 1;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "w:qh", longopts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "w:qh", longopts)) != -1) {
         switch (c) {
         case 'w':
             if (sc_add_where(cmd, where, &n_where, optarg))

@@ -308,7 +308,7 @@ int elsa_cmd_synth(int argc, char **argv)
     unsigned expr = 7u, used = 0;
     optind = 1;
     argc--, argv++; /* argv[0] is now the kind */
-    while ((c = getopt_long(argc, argv, "o:qh", longopts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "o:qh", longopts)) != -1) {
         rc = CLI_OK;
         switch (c) {
         case 'o': out = optarg; break;

@@ -72,7 +72,6 @@ int main(int argc, char **argv)
         return CLI_OK;
     }
     opterr = 0; /* one message per error, elsa's own (cli_unknown_option) */
-    cli_keep_args(argc, argv);
     for (size_t i = 0; i < sizeof commands / sizeof *commands; i++)
         if (!strcmp(commands[i].name, argv[1]))
             return commands[i].run(argc - 1, argv + 1);

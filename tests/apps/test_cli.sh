@@ -180,5 +180,47 @@ expect 0 "embed with lbfgs" "$ELSA" embed "$B" "$C" --solver lbfgs -q -o "$T/lb.
 expect 4 "unwritable output" "$ELSA" embed "$B" "$C" -q -o "$T/no/such/dir/out.obj"
 ls "$T" | grep -q 'tmp' && bad "temporary file left behind" || ok "no temporary files left"
 
+# --- options: long options match exactly, in every command ------------------
+# For each command, every long option its --help lists: the option without
+# its last letter (unless that is an option too) is refused as a usage
+# error naming it, before any work; so is an unknown option.
+cmds=$("$ELSA" --help | awk '/^commands:/ {c = 1; next} c && /^  [a-z]/ {print $1}')
+[ "$(echo "$cmds" | wc -w)" -ge 18 ] && ok "command list from elsa --help" || bad "command list: $cmds"
+n_prefix=0
+for cmd in $cmds; do
+    "$ELSA" "$cmd" --help >"$T/help.txt" 2>&1 || { bad "$cmd --help"; continue; }
+    opts=$(grep -o -- '--[a-z][a-z0-9-]*' "$T/help.txt" | sort -u)
+    for o in $opts; do
+        p=${o%?}
+        [ ${#p} -le 3 ] && continue
+        echo "$opts" | grep -qx -- "$p" && continue
+        pre=; [ "$cmd" = synth ] && pre=faces # synth takes its kind first
+        "$ELSA" "$cmd" $pre "$p" x >"$T/out" 2>"$T/err"
+        rc=$?
+        n_prefix=$((n_prefix + 1))
+        if [ "$rc" -ne 1 ] || ! grep -q -- "unknown option '$p'" "$T/err"; then
+            bad "elsa $cmd $p: exit $rc, wanted 1 naming '$p'"; cat "$T/err"
+        fi
+    done
+    expect 1 "elsa $cmd --no-such-option" "$ELSA" "$cmd" $pre --no-such-option
+    err_has "'--no-such-option'" "$cmd: the unknown option named"
+done
+[ "$n_prefix" -gt 150 ] && ok "$n_prefix abbreviated options refused" || bad "only $n_prefix abbreviations tried"
+# the case of the issue: pca --mode 3 does not replace a model as --modes 3
+expect 1 "pca --mode 3 (an abbreviation)" "$ELSA" pca "$T/c.h5" --mode 3
+err_has "unknown option '--mode' (long options are not abbreviated: --modes?)" "the full name suggested"
+expect 1 "--modes=3 in full is fine, --mod=3 is not" "$ELSA" pca "$T/c.h5" --mod=3
+err_has "unknown option '--mod'" "abbreviation with = named without its value"
+expect 1 "a missing argument" "$ELSA" pca "$T/c.h5" --modes
+err_has "option '--modes' lacks its argument" "missing argument named"
+expect 1 "an argument to a flag" "$ELSA" info --json=yes "$T/tet.off"
+err_has "option '--json' takes no argument" "extra argument named"
+expect 1 "an unknown short option" "$ELSA" info -Z "$T/tet.off"
+err_has "unknown option '-Z'" "short option named"
+expect 1 "a short option without its argument" "$ELSA" embed "$B" -o
+err_has "option '-o' lacks its argument" "short option's argument missing"
+expect 1 "an ambiguous abbreviation" "$ELSA" embed "$B" "$C" --angle x -o "$T/bad.obj"
+err_has "unknown option '--angle' (long options are not abbreviated: --angles, --angles-out?)" "both candidates named"
+
 echo "$fails failed"
 [ "$fails" -eq 0 ]

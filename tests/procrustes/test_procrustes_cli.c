@@ -159,7 +159,7 @@ static void test_errors(void **state)
     /* usage: 1 */
     expect(run(NULL), 1, "no store given");
     expect(run(at("ok.h5"), at("one.h5"), NULL), 1, "one store at a time");
-    expect(run(at("ok.h5"), "--bogus", NULL), 1, "option '--bogus' is unknown");
+    expect(run(at("ok.h5"), "--bogus", NULL), 1, "unknown option '--bogus'");
     expect(run(at("ok.h5"), "-t", "euclid", NULL), 1, "unknown --type 'euclid'");
     expect(run(at("ok.h5"), "--tangent", "x", NULL), 1, "unknown --tangent");
     expect(run(at("ok.h5"), "--tol", "-1", NULL), 1, "--tol wants");
