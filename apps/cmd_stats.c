@@ -11,14 +11,21 @@
 
 /* ---- shared plumbing ------------------------------------------------------ */
 
-int sc_add_where(const char *cmd, const char **where, int *n, const char *cond)
+int sc_add_where(const char *cmd, sc_where *w, const char *cond, int except)
 {
-    if (*n >= SC_MAX_WHERE)
-        return cli_usage_error(cmd, "at most %d --where conditions", SC_MAX_WHERE);
-    if (!strchr(cond, '=') || cond[0] == '=' || !strchr(cond, '=')[1])
-        return cli_usage_error(cmd, "--where '%s': need KEY=VALUE (VALUE may list "
-                               "alternatives: KEY=A,B)", cond);
-    where[(*n)++] = cond;
+    const char *opt = except ? "--except" : "--where";
+    if (w->n >= SC_MAX_WHERE)
+        return cli_usage_error(cmd, "at most %d --where and --except conditions", SC_MAX_WHERE);
+    const char *eq = strchr(cond, '=');
+    if (!eq || eq == cond || !eq[1] || eq[-1] == '!')
+        return cli_usage_error(cmd, "%s '%s': need KEY=VALUE (VALUE may list "
+                               "alternatives: KEY=A,B)", opt, cond);
+    if (strlen(cond) + 2 > sizeof w->text[0])
+        return cli_usage_error(cmd, "%s '%.40s...': too long", opt, cond);
+    snprintf(w->text[w->n], sizeof w->text[0], "%.*s%s%s", (int)(eq - cond), cond,
+             except ? "!=" : "=", eq + 1);
+    w->cond[w->n] = w->text[w->n];
+    w->n++;
     return CLI_OK;
 }
 
@@ -167,8 +174,8 @@ int sc_parse_int(const char *text, long lo, long *out)
 
 /* Options every store command shares. */
 typedef struct common_args {
-    const char *where[SC_MAX_WHERE];
-    int n_where, quiet, json, scale_normalise, no_store, strict;
+    sc_where where;
+    int quiet, json, scale_normalise, no_store, strict;
     const char *name, *output;
 } common_args;
 
@@ -178,7 +185,7 @@ static int open_selection(const char *cmd, elsa_context *ctx, const char *path,
 {
     if (elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, s))
         return cli_fail(cmd, ctx);
-    if (elsa_stats_selection_alloc(ctx, *s, a->n_where, a->where, sel)) {
+    if (elsa_stats_selection_alloc(ctx, *s, a->where.n, a->where.cond, sel)) {
         int code = elsa_context_status(ctx) == ELSA_EUSAGE
                        ? cli_usage_error(cmd, "%s", elsa_context_message(ctx))
                        : cli_fail(cmd, ctx);
@@ -191,7 +198,8 @@ static int open_selection(const char *cmd, elsa_context *ctx, const char *path,
 /* ---- elsa mean --------------------------------------------------------------- */
 
 static const char *mean_help =
-    "usage: elsa mean STORE [--where KEY=VALUE]... [-o MEAN.obj] [options]\n\n"
+    "usage: elsa mean STORE [--where KEY=VALUE]... [--except KEY=VALUE]... [-o MEAN.obj]\n"
+    "                 [options]\n\n"
     "The mean shape point of the selected rows: the mean length vector and, as\n"
     "the embedder's initial guess, the circular mean of the bending angles (each\n"
     "row unwrapped to the first row's representative, so angles near +-pi\n"
@@ -202,6 +210,8 @@ static const char *mean_help =
     "options:\n"
     "  -w, --where KEY=VALUE  use the rows whose label KEY is VALUE (VALUE may list\n"
     "                         alternatives A,B); repeat to require several\n"
+    "      --except KEY=VALUE leave out the rows whose label KEY is VALUE (or one of\n"
+    "                         A,B); repeatable, combines with --where (all hold)\n"
     "  -o, --output FILE      the mean mesh (.obj, .off, .ply, .stl)\n"
     "      --name NAME        the result name (default mean or mean-WHERE)\n"
     "      --no-store         do not write the result into the store\n"
@@ -254,7 +264,8 @@ static int write_mean(elsa_context *ctx, elsa_store *s, const void *data)
 static int parse_common(const char *cmd, int c, common_args *a)
 {
     switch (c) {
-    case 'w': return sc_add_where(cmd, a->where, &a->n_where, optarg);
+    case 'w': return sc_add_where(cmd, &a->where, optarg, 0);
+    case SC_OPT_EXCEPT: return sc_add_where(cmd, &a->where, optarg, 1);
     case 'o': a->output = optarg; return CLI_OK;
     case 'N': a->name = optarg; return CLI_OK;
     case 'n': a->no_store = 1; return CLI_OK;
@@ -267,8 +278,8 @@ static int parse_common(const char *cmd, int c, common_args *a)
 }
 
 #define COMMON_LONGOPTS                                                                      \
-    {"where", required_argument, NULL, 'w'}, {"output", required_argument, NULL, 'o'},       \
-        {"name", required_argument, NULL, 'N'}, {"no-store", no_argument, NULL, 'n'},        \
+    {"where", required_argument, NULL, 'w'}, {"except", required_argument, NULL, SC_OPT_EXCEPT}, \
+        {"output", required_argument, NULL, 'o'}, {"name", required_argument, NULL, 'N'}, {"no-store", no_argument, NULL, 'n'},        \
         {"strict", no_argument, NULL, 'x'}, {"json", no_argument, NULL, 'j'},                \
         {"quiet", no_argument, NULL, 'q'}, {"help", no_argument, NULL, 'h'}
 
@@ -408,7 +419,8 @@ done:
 /* ---- elsa pca -------------------------------------------------------------------- */
 
 static const char *pca_help =
-    "usage: elsa pca STORE [--modes K] [--where KEY=VALUE]... [--scale-normalise]\n\n"
+    "usage: elsa pca STORE [--modes K] [--where KEY=VALUE]... [--except KEY=VALUE]...\n"
+    "                [--scale-normalise]\n\n"
     "Principal component analysis of the selected rows' length vectors: the mean,\n"
     "orthonormal modes in edge space (sign: the largest-magnitude entry\n"
     "positive), variances (n - 1 denominator), explained and cumulative\n"
@@ -424,6 +436,8 @@ static const char *pca_help =
     "  -k, --modes K          modes to keep (default: all of non-zero variance,\n"
     "                         at most min(n - 1, E))\n"
     "  -w, --where KEY=VALUE  select rows by label (repeatable)\n"
+    "      --except KEY=VALUE leave out the rows whose label KEY is VALUE (or one of\n"
+    "                         A,B); repeatable, combines with --where (all hold)\n"
     "  -s, --scale-normalise  divide every row by its sum first (the paper's Eq. 12)\n"
     "      --method M         auto (default), gram or covariance\n"
     "      --name NAME        the result name (default pca or pca-WHERE)\n"
@@ -603,6 +617,8 @@ static const char *dist_help =
     "  -o, --output FILE      the matrix as CSV: header name,<row names>; one line\n"
     "                         per row (\"-\" for stdout)\n"
     "  -w, --where KEY=VALUE  select rows by label (repeatable)\n"
+    "      --except KEY=VALUE leave out the rows whose label KEY is VALUE (or one of\n"
+    "                         A,B); repeatable, combines with --where (all hold)\n"
     "  -s, --scale-normalise  scale every row to sum 1 first\n"
     "      --nearest K        the K nearest rows of every row: CSV name,rank,\n"
     "                         neighbour,distance (to stdout unless --nearest-output)\n"

@@ -16,9 +16,21 @@ enum { SC_FIX_FAIL = 0, SC_FIX_CLAMP = 1, SC_FIX_SHRINK = 2 };
  * returns nonzero after a usage message when *fix already holds the other. */
 int sc_set_fix(const char *cmd, int *fix, int want);
 
-/* Appends a --where condition; returns CLI_USAGE (with a message) when
- * there are too many. */
-int sc_add_where(const char *cmd, const char **where, int *n, const char *cond);
+/* The --where and --except conditions of a command, in the order given,
+ * as stats/selection.h takes them: "KEY=VALUE" and "KEY!=VALUE". */
+typedef struct sc_where {
+    int n;
+    const char *cond[SC_MAX_WHERE];
+    char text[SC_MAX_WHERE][2 * ELSA_STORE_STRING_MAX + 4];
+} sc_where;
+
+/* The option code of --except (--where is 'w'). */
+#define SC_OPT_EXCEPT 0x1001
+
+/* Appends --where KEY=VALUE (except 0) or --except KEY=VALUE (except 1,
+ * stored as KEY!=VALUE); returns CLI_USAGE (with a message) when malformed
+ * or too many. */
+int sc_add_where(const char *cmd, sc_where *w, const char *cond, int except);
 
 /* "elsa <argv joined by spaces>" into buf (for the provenance). */
 void sc_command_line(int argc, char **argv, char *buf, size_t size);

@@ -9,11 +9,11 @@
 /* The model named name (or the default for the selection) from the store;
  * computed in memory (not stored) when absent, with a note on stderr. */
 static int load_model(const char *cmd, elsa_context *ctx, const elsa_store *s, const char *name,
-                      int n_where, const char **where, int scale_normalise, int32_t modes,
+                      const sc_where *where, int scale_normalise, int32_t modes,
                       int quiet, elsa_stats_pca **p, char *used, size_t used_size)
 {
     elsa_stats_selection *sel = NULL;
-    int rc = elsa_stats_selection_alloc(ctx, s, n_where, where, &sel);
+    int rc = elsa_stats_selection_alloc(ctx, s, where->n, where->cond, &sel);
     if (rc)
         return elsa_context_status(ctx) == ELSA_EUSAGE
                    ? cli_usage_error(cmd, "%s", elsa_context_message(ctx))
@@ -67,15 +67,21 @@ static const char *project_help =
     "(1 when the row was used to fit the model), s1..sK, residual (what the K\n"
     "modes leave out).\n"
     "--quality reports the model-quality measures for k = 1..K: compactness\n"
-    "(cumulative variance), generalisation (mean leave-one-out reconstruction\n"
-    "error, by the Gram trick), specificity (mean distance of seeded random\n"
-    "model samples to the nearest training row).  Distances are Euclidean in\n"
-    "the model's space.\n\n"
+    "(cumulative variance); generalisation, by leave-one-out: each of the\n"
+    "model's n rows in turn left out, a k-mode model fitted to the other n - 1,\n"
+    "the row projected on it and reconstructed; the mean (and sd) over the n\n"
+    "rows of the distance to its reconstruction, computed from the Gram matrix\n"
+    "without refitting; specificity (mean distance of seeded random model\n"
+    "samples to the nearest training row).  Distances are Euclidean in the\n"
+    "model's space.  Only the model's rows take part: to test on rows held out\n"
+    "by label, fit the model with --except (elsa pca STORE --except subject=S)\n"
+    "and read their scores and residual here (in_model 0).\n\n"
     "options:\n"
     "  -k, --modes K          modes (default 3, at most the model's)\n"
     "  -o, --output FILE      the scores CSV (default stdout; \"-\" stdout)\n"
     "      --pca NAME         the model /results/NAME\n"
     "  -w, --where KEY=VALUE  the default model's selection (repeatable)\n"
+    "      --except KEY=VALUE the default model leaves these rows out (repeatable)\n"
     "  -s, --scale-normalise  the scale-normalised model (pca-scaled...)\n"
     "      --quality          compactness, generalisation, specificity\n"
     "      --quality-output FILE  them as CSV: k,compactness,generalisation,\n"
@@ -95,14 +101,16 @@ int elsa_cmd_project(int argc, char **argv)
     static const struct option longopts[] = {
         {"modes", required_argument, NULL, 'k'}, {"output", required_argument, NULL, 'o'},
         {"pca", required_argument, NULL, 'P'}, {"where", required_argument, NULL, 'w'},
+        {"except", required_argument, NULL, SC_OPT_EXCEPT},
         {"scale-normalise", no_argument, NULL, 's'}, {"scale-normalize", no_argument, NULL, 's'},
         {"quality", no_argument, NULL, 'Q'}, {"quality-output", required_argument, NULL, 'R'},
         {"samples", required_argument, NULL, 'n'}, {"seed", required_argument, NULL, 'S'},
         {"json", no_argument, NULL, 'j'}, {"triangulate", no_argument, NULL, 't'},
         {"quiet", no_argument, NULL, 'q'}, {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
-    const char *where[SC_MAX_WHERE], *output = NULL, *pca_name = NULL, *qout = NULL;
-    int n_where = 0, sn = 0, quality = 0, json = 0, quiet = 0, c;
+    sc_where where = {0};
+    const char *output = NULL, *pca_name = NULL, *qout = NULL;
+    int sn = 0, quality = 0, json = 0, quiet = 0, c;
     long modes = 3, samples = 1000, seed = 1;
     int modes_given = 0;
     elsa_read_options ro = elsa_read_options_default();
@@ -118,7 +126,8 @@ int elsa_cmd_project(int argc, char **argv)
         case 'o': output = optarg; break;
         case 'P': pca_name = optarg; break;
         case 'w':
-            if (sc_add_where(cmd, where, &n_where, optarg))
+        case SC_OPT_EXCEPT:
+            if (sc_add_where(cmd, &where, optarg, c == SC_OPT_EXCEPT))
                 return CLI_USAGE;
             break;
         case 's': sn = 1; break;
@@ -171,7 +180,7 @@ int elsa_cmd_project(int argc, char **argv)
         code = cli_fail(cmd, ctx);
         goto done;
     }
-    code = load_model(cmd, ctx, s, pca_name, n_where, where, sn,
+    code = load_model(cmd, ctx, s, pca_name, &where, sn,
                       modes_given ? (int32_t)modes : 0, quiet, &p, used, sizeof used);
     if (code)
         goto done;
@@ -387,6 +396,7 @@ static const char *walk_help =
     "                         (walk_%d.obj: 0, 1, ...) or, for --coeffs, a file\n"
     "      --pca NAME         the model /results/NAME\n"
     "  -w, --where KEY=VALUE  the default model's selection (repeatable)\n"
+    "      --except KEY=VALUE the default model leaves these rows out (repeatable)\n"
     "  -s, --scale-normalise  the scale-normalised model\n"
     "      --clamp            shorten the longest sides of bad faces to just inside\n"
     "      --shrink           halve the step from the mean until valid\n"
@@ -437,14 +447,16 @@ int elsa_cmd_walk(int argc, char **argv)
         {"mode", required_argument, NULL, 'm'}, {"sigmas", required_argument, NULL, 'S'},
         {"coeffs", required_argument, NULL, 'C'}, {"output", required_argument, NULL, 'o'},
         {"pca", required_argument, NULL, 'P'}, {"where", required_argument, NULL, 'w'},
+        {"except", required_argument, NULL, SC_OPT_EXCEPT},
         {"scale-normalise", no_argument, NULL, 's'}, {"scale-normalize", no_argument, NULL, 's'},
         {"clamp", no_argument, NULL, 'c'}, {"shrink", no_argument, NULL, 'r'},
         {"report", required_argument, NULL, 'R'}, {"strict", no_argument, NULL, 'x'},
         {"json", no_argument, NULL, 'j'}, {"quiet", no_argument, NULL, 'q'},
         {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
-    const char *where[SC_MAX_WHERE], *output = NULL, *pca_name = NULL, *report = NULL;
+    sc_where where = {0};
+    const char *output = NULL, *pca_name = NULL, *report = NULL;
     const char *sigmas_text = NULL, *coeffs_text = NULL;
-    int n_where = 0, sn = 0, fix = SC_FIX_FAIL, strict = 0, json = 0, quiet = 0, c;
+    int sn = 0, fix = SC_FIX_FAIL, strict = 0, json = 0, quiet = 0, c;
     long mode = 0;
     optind = 1;
     while ((c = cli_getopt(argc, argv, "m:o:w:sqh", longopts)) != -1) {
@@ -458,7 +470,8 @@ int elsa_cmd_walk(int argc, char **argv)
         case 'o': output = optarg; break;
         case 'P': pca_name = optarg; break;
         case 'w':
-            if (sc_add_where(cmd, where, &n_where, optarg))
+        case SC_OPT_EXCEPT:
+            if (sc_add_where(cmd, &where, optarg, c == SC_OPT_EXCEPT))
                 return CLI_USAGE;
             break;
         case 's': sn = 1; break;
@@ -551,7 +564,7 @@ int elsa_cmd_walk(int argc, char **argv)
     int32_t need = (int32_t)mode;
     for (int i = 0; i < n_coef; i++)
         need = cmodes[i] > need ? cmodes[i] : need;
-    code = load_model(cmd, ctx, s, pca_name, n_where, where, sn, 0, quiet, &p, used, sizeof used);
+    code = load_model(cmd, ctx, s, pca_name, &where, sn, 0, quiet, &p, used, sizeof used);
     if (code)
         goto done;
     if (need > p->k) {

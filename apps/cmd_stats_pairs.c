@@ -11,14 +11,17 @@
 
 static const char *expr_help =
     "usage: elsa expr STORE --from A --to B [--pair-by subject] [--key expression]\n"
+    "                 [--where KEY=VALUE]... [--except KEY=VALUE]...\n"
     "                 [-o OUT.obj] [--subject S]\n\n"
     "The average expression change (the paper's Fig. 10): for every subject\n"
     "(rows sharing the --pair-by label) with both a --from and a --to row (by the\n"
     "--key label), the difference of their length vectors (several rows of one\n"
     "kind are averaged); the mean over subjects is stored as\n"
-    "/results/expr-A-B (delta, delta_sd, bending_delta, from_mean, from_bending;\n"
-    "attributes kind, pair_by, key, from, to, subjects, skipped).  Subjects\n"
-    "lacking either label are listed on stderr and skipped.  With -o the change is\n"
+    "/results/expr-A-B[-WHERE] (delta, delta_sd, bending_delta, from_mean,\n"
+    "from_bending; attributes kind, pair_by, key, from, to, where, subjects,\n"
+    "skipped).  Subjects lacking either label are listed on stderr and skipped.\n"
+    "--where and --except choose the rows (a subject held out by --except\n"
+    "subject=S can still be the base of --subject S).  With -o the change is\n"
     "realised: added to the mean of the subjects' A shapes, or with --subject S\n"
     "to S's A shape (S need not have a B row: that gives S the expression), and\n"
     "embedded (initial angles: the A angles plus the mean angle change).  Lengths\n"
@@ -29,12 +32,19 @@ static const char *expr_help =
     "      --to B             the target label value (e.g. happy)\n"
     "      --pair-by KEY      the label naming the subject (default subject)\n"
     "      --key KEY          the label naming the expression (default expression)\n"
-    "      --subject S        realise on subject S instead of the mean\n"
+    "  -w, --where KEY=VALUE  use only the rows whose label KEY is VALUE (or one of\n"
+    "                         A,B; repeatable): the change of those subjects\n"
+    "      --except KEY=VALUE leave these rows out (repeatable, combines with\n"
+    "                         --where): e.g. --except subject=s3 --subject s3\n"
+    "                         gives s3 the change learnt from the others\n"
+    "      --subject S        realise on subject S instead of the mean (S may be\n"
+    "                         left out by --where/--except)\n"
     "      --scale F          add F times the change (default 1)\n"
     "  -o, --output FILE      the realised mesh (.obj, .off, .ply, .stl)\n"
     "      --clamp            shorten the longest sides of bad faces to just inside\n"
     "      --shrink           halve the step from the base shape until valid\n"
-    "      --name NAME        the result name (default expr-A-B)\n"
+    "      --name NAME        the result name (default expr-A-B, with the\n"
+    "                         --where/--except conditions: expr-A-B-subject!=s3)\n"
     "      --no-store         do not write the result into the store\n"
     "      --strict           do not write the mesh when the solve did not converge\n"
     "      --json             the summary as JSON on stdout\n"
@@ -76,6 +86,12 @@ static int write_expr(elsa_context *ctx, elsa_store *s, const void *data)
         rc = elsa_store_attr_set(ctx, s, path, "from", w->o->from);
     if (!rc)
         rc = elsa_store_attr_set(ctx, s, path, "to", w->o->to);
+    char where[ELSA_STATS_WHERE_MAX] = "";
+    for (int i = 0; i < w->o->n_where; i++)
+        snprintf(where + strlen(where), sizeof where - strlen(where), "%s%s", i ? ";" : "",
+                 w->o->where[i]);
+    if (!rc)
+        rc = elsa_store_attr_set(ctx, s, path, "where", where);
     if (!rc)
         rc = elsa_store_attr_set_double(ctx, s, path, "subjects", (double)x->n_pairs);
     /* the skipped subjects, as text */
@@ -113,16 +129,23 @@ int elsa_cmd_expr(int argc, char **argv)
         {"shrink", no_argument, NULL, 'r'}, {"name", required_argument, NULL, 'N'},
         {"no-store", no_argument, NULL, 'n'}, {"strict", no_argument, NULL, 'x'},
         {"json", no_argument, NULL, 'j'}, {"quiet", no_argument, NULL, 'q'},
+        {"where", required_argument, NULL, 'w'}, {"except", required_argument, NULL, SC_OPT_EXCEPT},
         {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
     elsa_stats_expression_options o = elsa_stats_expression_options_default();
+    sc_where where = {0};
     const char *subject = NULL, *output = NULL, *rname = NULL;
     int fix = SC_FIX_FAIL, no_store = 0, strict = 0, json = 0, quiet = 0, c;
     double factor = 1;
     char cmdline[4096]; /* before getopt_long permutes argv */
     sc_command_line(argc, argv, cmdline, sizeof cmdline);
     optind = 1;
-    while ((c = cli_getopt(argc, argv, "o:qh", longopts)) != -1) {
+    while ((c = cli_getopt(argc, argv, "w:o:qh", longopts)) != -1) {
         switch (c) {
+        case 'w':
+        case SC_OPT_EXCEPT:
+            if (sc_add_where(cmd, &where, optarg, c == SC_OPT_EXCEPT))
+                return CLI_USAGE;
+            break;
         case 'F': o.from = optarg; break;
         case 'T': o.to = optarg; break;
         case 'p': o.pair_by = optarg; break;
@@ -152,6 +175,8 @@ int elsa_cmd_expr(int argc, char **argv)
     }
     if (argc - optind != 1)
         return cli_usage_error(cmd, argc - optind < 1 ? "no store given" : "one store only");
+    o.n_where = where.n;
+    o.where = where.cond;
     if (!o.from || !o.to)
         return cli_usage_error(cmd, "give --from and --to (label values, e.g. --from neutral "
                                "--to happy)");
@@ -201,6 +226,9 @@ int elsa_cmd_expr(int argc, char **argv)
         snprintf(name, sizeof name, "%s", rname);
     } else { /* labels may hold '/', a result name may not */
         snprintf(name, sizeof name, "expr-%s-%s", o.from, o.to);
+        for (int i = 0; i < where.n; i++) /* as elsa_stats_result_name joins them */
+            snprintf(name + strlen(name), sizeof name - strlen(name), "%s%s", i ? ";" : "-",
+                     where.cond[i]);
         for (char *q = name; *q; q++)
             if (*q == '/')
                 *q = '_';
@@ -274,6 +302,12 @@ int elsa_cmd_expr(int argc, char **argv)
         cli_json_string(stdout, o.to);
         printf(", \"pair_by\": ");
         cli_json_string(stdout, o.pair_by);
+        printf(", \"where\": [");
+        for (int i = 0; i < where.n; i++) {
+            printf("%s", i ? ", " : "");
+            cli_json_string(stdout, where.cond[i]);
+        }
+        printf("]");
         printf(", \"subjects\": %lld, \"skipped\": %lld, \"averaged_groups\": %lld, "
                "\"delta_norm\": %.9g, \"delta_sd_norm\": %.9g, \"result\": ",
                (long long)x->n_pairs, (long long)x->n_skipped, (long long)x->multiple, sqrt(dn),
@@ -336,6 +370,8 @@ static const char *compare_help =
     "both).\n\n"
     "options:\n"
     "  -w, --where KEY=VALUE     select rows by label (repeatable)\n"
+    "      --except KEY=VALUE    leave out the rows whose label KEY is VALUE (or one\n"
+    "                            of A,B); repeatable, combines with --where\n"
     "      --no-scale-normalise  raw lengths (then compare with size-and-shape)\n"
     "      --type T              full (default), partial, riemannian,\n"
     "                            size-and-shape or rms\n"
@@ -381,7 +417,8 @@ int elsa_cmd_compare(int argc, char **argv)
 {
     const char *cmd = "compare";
     static const struct option longopts[] = {
-        {"where", required_argument, NULL, 'w'}, {"no-scale-normalise", no_argument, NULL, 'U'},
+        {"where", required_argument, NULL, 'w'}, {"except", required_argument, NULL, SC_OPT_EXCEPT},
+        {"no-scale-normalise", no_argument, NULL, 'U'},
         {"no-scale-normalize", no_argument, NULL, 'U'}, {"type", required_argument, NULL, 'T'},
         {"reflect", no_argument, NULL, 'r'}, {"permutations", required_argument, NULL, 'P'},
         {"seed", required_argument, NULL, 'S'}, {"pearson", no_argument, NULL, 'p'},
@@ -389,15 +426,17 @@ int elsa_cmd_compare(int argc, char **argv)
         {"procrustes-output", required_argument, NULL, 'R'}, {"json", no_argument, NULL, 'j'},
         {"quiet", no_argument, NULL, 'q'}, {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
-    const char *where[SC_MAX_WHERE], *eout = NULL, *pout = NULL;
-    int n_where = 0, scale = 1, reflect = 0, pearson = 0, json = 0, quiet = 0, c;
+    sc_where where = {0};
+    const char *eout = NULL, *pout = NULL;
+    int scale = 1, reflect = 0, pearson = 0, json = 0, quiet = 0, c;
     int type = ELSA_PROCRUSTES_FULL;
     long perms = 999, seed = 1;
     optind = 1;
     while ((c = cli_getopt(argc, argv, "w:qh", longopts)) != -1) {
         switch (c) {
         case 'w':
-            if (sc_add_where(cmd, where, &n_where, optarg))
+        case SC_OPT_EXCEPT:
+            if (sc_add_where(cmd, &where, optarg, c == SC_OPT_EXCEPT))
                 return CLI_USAGE;
             break;
         case 'U': scale = 0; break;
@@ -450,7 +489,7 @@ int elsa_cmd_compare(int argc, char **argv)
         code = cli_fail(cmd, ctx);
         goto done;
     }
-    if (elsa_stats_selection_alloc(ctx, s, n_where, where, &sel)) {
+    if (elsa_stats_selection_alloc(ctx, s, where.n, where.cond, &sel)) {
         code = elsa_context_status(ctx) == ELSA_EUSAGE
                    ? cli_usage_error(cmd, "%s", elsa_context_message(ctx))
                    : cli_fail(cmd, ctx);

@@ -17,6 +17,8 @@ elsa_stats_expression_options elsa_stats_expression_options_default(void)
     o.key = "expression";
     o.from = NULL;
     o.to = NULL;
+    o.n_where = 0;
+    o.where = NULL;
     return o;
 }
 
@@ -91,14 +93,22 @@ static int check_key(elsa_context *ctx, const elsa_store *s, const char *key)
     return ELSA_OK;
 }
 
-/* The rows with key == value (EINPUT with the values listed when none). */
-static int rows_with(elsa_context *ctx, const elsa_store *s, const char *key, const char *value,
-                     elsa_stats_selection **sel)
+/* The rows with key == value among those meeting opts' where conditions
+ * (EINPUT with the values listed when none). */
+static int rows_with(elsa_context *ctx, const elsa_store *s,
+                     const elsa_stats_expression_options *opts, const char *key,
+                     const char *value, elsa_stats_selection **sel)
 {
+    enum { MAX_WHERE = 63 };
+    if (opts->n_where < 0 || opts->n_where > MAX_WHERE || (opts->n_where > 0 && !opts->where))
+        return elsa_error(ctx, ELSA_EUSAGE, "expression: at most %d where conditions",
+                          MAX_WHERE);
     char cond[2 * ELSA_STORE_STRING_MAX + 2];
     snprintf(cond, sizeof cond, "%s=%s", key, value);
-    const char *w[1] = {cond};
-    return elsa_stats_selection_alloc(ctx, s, 1, w, sel);
+    const char *w[MAX_WHERE + 1] = {cond};
+    for (int i = 0; i < opts->n_where; i++)
+        w[i + 1] = opts->where[i];
+    return elsa_stats_selection_alloc(ctx, s, opts->n_where + 1, w, sel);
 }
 
 int elsa_stats_expression_run(elsa_context *ctx, const elsa_store *s,
@@ -120,9 +130,9 @@ int elsa_stats_expression_run(elsa_context *ctx, const elsa_store *s,
     if (rc)
         return rc;
     elsa_stats_selection *sf = NULL, *st = NULL;
-    rc = rows_with(ctx, s, key, opts->from, &sf);
+    rc = rows_with(ctx, s, opts, key, opts->from, &sf);
     if (!rc)
-        rc = rows_with(ctx, s, key, opts->to, &st);
+        rc = rows_with(ctx, s, opts, key, opts->to, &st);
     if (rc) {
         elsa_stats_selection_free(&sf);
         return rc;

@@ -28,9 +28,13 @@ typedef struct elsa_stats_expression_options {
     const char *key;     /* label naming the expression (default "expression") */
     const char *from;    /* e.g. "neutral" (required) */
     const char *to;      /* e.g. "happy" (required) */
+    int n_where;         /* the rows used: those meeting where[0..n_where-1] */
+    const char *const *where; /* (stats/selection.h: "key=value", "key!=value";
+                               * default 0, NULL: every row) */
 } elsa_stats_expression_options;
 
-/* The documented defaults (from and to NULL: the caller sets them). */
+/* The documented defaults (from and to NULL: the caller sets them; no
+ * where conditions). */
 ELSA_API elsa_stats_expression_options elsa_stats_expression_options_default(void);
 
 typedef struct elsa_stats_expression {
@@ -52,9 +56,12 @@ typedef struct elsa_stats_expression {
 } elsa_stats_expression;
 
 /* Computes the expression change into *out, freed by the caller with
- * elsa_stats_expression_free (pair_by and key NULL: their defaults).
- * Errors: ELSA_EUSAGE opts NULL, from/to missing, equal or listing several
- * values (a ','); ELSA_EINPUT unknown label key or value (the message lists
+ * elsa_stats_expression_free (pair_by and key NULL: their defaults), over
+ * the rows meeting opts->where.  Errors: ELSA_EUSAGE opts NULL, from/to
+ * missing, equal or listing several values (a ','), a malformed or too many
+ * where conditions (at most 63); ELSA_EINPUT unknown label key or value,
+ * also of a where condition, or a selection leaving no from or to row
+ * (the message lists
  * what there is), no subject with both labels (the message lists the
  * skipped), an empty store, the store's read errors; ELSA_ENOMEM. */
 ELSA_API int elsa_stats_expression_run(elsa_context *ctx, const elsa_store *s,
@@ -66,7 +73,8 @@ ELSA_API void elsa_stats_expression_free(elsa_stats_expression **x);
 
 /* One subject's `from` shape: the mean of its from rows' lengths into L
  * (E), the first from row's angles into beta (E, may be NULL), that row in
- * *row (may be NULL).  opts and opts->from must be given.  Errors:
+ * *row (may be NULL).  opts and opts->from must be given; opts->where is
+ * not applied (a subject left out of the change can take it).  Errors:
  * ELSA_EINPUT when the subject has no from row (or the store's read
  * errors), ELSA_EUSAGE an empty subject (as elsa_stats_selection_alloc),
  * ELSA_ENOMEM. */

@@ -34,15 +34,18 @@ static void list_keys(elsa_context *ctx, const elsa_store *s, char *buf, size_t 
         snprintf(buf, size, "none");
 }
 
-/* Splits "key=value" into key and value buffers; EUSAGE when malformed. */
-static int split(elsa_context *ctx, const char *cond, char *key, char *value)
+/* Splits "key=value" or "key!=value" into key and value buffers, *negate
+ * telling which; EUSAGE when malformed. */
+static int split(elsa_context *ctx, const char *cond, char *key, char *value, int *negate)
 {
     const char *eq = strchr(cond, '=');
-    if (!eq || eq == cond || !eq[1])
-        return elsa_error(ctx, ELSA_EUSAGE, "--where '%s': need KEY=VALUE", cond);
-    size_t kl = (size_t)(eq - cond), vl = strlen(eq + 1);
+    *negate = eq && eq > cond && eq[-1] == '!';
+    if (!eq || eq - *negate == cond || !eq[1])
+        return elsa_error(ctx, ELSA_EUSAGE, "selection '%s': need KEY=VALUE or KEY!=VALUE",
+                          cond);
+    size_t kl = (size_t)(eq - cond) - (size_t)*negate, vl = strlen(eq + 1);
     if (kl >= ELSA_STORE_STRING_MAX || vl >= ELSA_STORE_STRING_MAX * 4)
-        return elsa_error(ctx, ELSA_EUSAGE, "--where '%s': too long", cond);
+        return elsa_error(ctx, ELSA_EUSAGE, "selection '%s': too long", cond);
     memcpy(key, cond, kl);
     key[kl] = '\0';
     memcpy(value, eq + 1, vl + 1);
@@ -126,7 +129,8 @@ int elsa_stats_selection_alloc(elsa_context *ctx, const elsa_store *s, int n_whe
         memset(keep, 1, (size_t)N);
     size_t used = 0;
     for (int c = 0; c < n_where && !rc; c++) {
-        rc = split(ctx, where[c], key, value);
+        int negate = 0;
+        rc = split(ctx, where[c], key, value, &negate);
         if (rc)
             break;
         char path[ELSA_STORE_STRING_MAX + 32];
@@ -143,13 +147,13 @@ int elsa_stats_selection_alloc(elsa_context *ctx, const elsa_store *s, int n_whe
             if (!keep[i])
                 continue;
             rc = elsa_store_label_get(ctx, s, key, i, label, ELSA_STORE_STRING_MAX);
-            if (!rc && !matches(label, value))
+            if (!rc && matches(label, value) == negate)
                 keep[i] = 0;
         }
         int w = snprintf(sel->where + used, sizeof sel->where - used, "%s%s", c ? ";" : "",
                          where[c]);
         if (!rc && (w < 0 || (size_t)w >= sizeof sel->where - used))
-            rc = elsa_error(ctx, ELSA_EUSAGE, "--where: the conditions are too long");
+            rc = elsa_error(ctx, ELSA_EUSAGE, "selection: the conditions are too long");
         else if (!rc)
             used += (size_t)w;
     }

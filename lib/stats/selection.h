@@ -1,8 +1,11 @@
-/* elsa stats: which rows of a store an analysis uses (`--where key=value`).
+/* elsa stats: which rows of a store an analysis uses (`--where key=value`,
+ * `--except key=value`).
  *
- * A condition is "key=value" on a label (/shapes/labels/<key>); the value
- * may list alternatives separated by commas ("expression=happy,angry").
- * Several conditions must all hold.  No condition selects every row.
+ * A condition is "key=value" on a label (/shapes/labels/<key>): the rows
+ * whose label is value; or "key!=value": the rows whose label is not.  The
+ * value may list alternatives separated by commas ("expression=happy,angry"
+ * keeps either, "subject!=s3,s7" leaves both out).  Several conditions must
+ * all hold.  No condition selects every row.
  */
 #ifndef ELSA_STATS_SELECTION_H
 #define ELSA_STATS_SELECTION_H
@@ -25,8 +28,10 @@ typedef struct elsa_stats_selection {
 
 /* Selects the rows of s meeting every condition where[0..n_where-1]
  * (n_where may be 0: all rows) into *out, freed by the caller with
- * elsa_stats_selection_free.  Errors: ELSA_EUSAGE n_where < 0 or where
- * NULL, a condition without '=', with an empty key or value or too long,
+ * elsa_stats_selection_free.  Every value named must occur (also in a
+ * "!=" condition: a misspelt value would leave nothing out).  Errors:
+ * ELSA_EUSAGE n_where < 0 or where NULL, a condition without '=', with an
+ * empty key or value or too long,
  * conditions together longer than ELSA_STATS_WHERE_MAX; ELSA_EINPUT an
  * unknown label key (the message lists the keys), a value no row has (the
  * message lists the values with their counts), a combination that selects

@@ -456,6 +456,25 @@ static void test_store_pca_and_mean(void **state)
     assert_int_equal(elsa_stats_selection_alloc(ctx, s, 1, w2, &sel), ELSA_OK);
     assert_int_equal(sel->n, 10);
     elsa_stats_selection_free(&sel);
+    /* the complement, alone and with a condition */
+    const char *w3[] = {"group!=a"}, *w4[] = {"group=a,b", "group!=b"};
+    assert_int_equal(elsa_stats_selection_alloc(ctx, s, 1, w3, &sel), ELSA_OK);
+    assert_int_equal(sel->n, 5);
+    assert_int_equal(sel->rows[0], 1);
+    assert_string_equal(sel->where, "group!=a");
+    elsa_stats_selection_free(&sel);
+    assert_int_equal(elsa_stats_selection_alloc(ctx, s, 2, w4, &sel), ELSA_OK);
+    assert_int_equal(sel->n, 5);
+    assert_int_equal(sel->rows[0], 0);
+    elsa_stats_result_name("pca", sel, rn, sizeof rn);
+    assert_string_equal(rn, "pca-group=a,b;group!=b");
+    elsa_stats_selection_free(&sel);
+    const char *bad5[] = {"group!=c"}, *bad6[] = {"group!=a,b"}, *bad7[] = {"!=a"};
+    assert_int_equal(elsa_stats_selection_alloc(ctx, s, 1, bad5, &sel), ELSA_EINPUT);
+    assert_non_null(strstr(elsa_context_message(ctx), "no row has group = 'c'"));
+    assert_int_equal(elsa_stats_selection_alloc(ctx, s, 1, bad6, &sel), ELSA_EINPUT);
+    assert_non_null(strstr(elsa_context_message(ctx), "no row meets group!=a,b"));
+    assert_int_equal(elsa_stats_selection_alloc(ctx, s, 1, bad7, &sel), ELSA_EUSAGE);
     const char *bad1[] = {"colour=red"}, *bad2[] = {"group=c"}, *bad3[] = {"group"},
                *bad4[] = {"group=a", "group=b"};
     assert_int_equal(elsa_stats_selection_alloc(ctx, s, 1, bad1, &sel), ELSA_EINPUT);

@@ -147,6 +147,38 @@ json_ok "compare --json"
 expect 1 "compare bad type" "$ELSA" compare "$S" --type wobbly
 expect 2 "compare too few rows" "$ELSA" compare "$S" --where subject=s0004
 
+# leave-out workflows: --except, alone and with --where, in every command that selects rows
+expect 0 "mean --except a subject" "$ELSA" mean "$S" --except subject=s0004 --json --no-store
+out_has '"where": "subject!=s0004", "rows": 12' "12 of the 14 rows without s0004"
+expect 0 "mean --where and --except" "$ELSA" mean "$S" --where expression=neutral --except subject=s0000,s0001 -q
+expect 0 "the stored name" "$ELSA" info "$S"
+out_has "mean-expression=neutral;subject!=s0000,s0001: bending \[[0-9]*\], lengths \[[0-9]*\], rows \[3\]" "3 rows, the selection in the name"
+expect 0 "pca holding a subject out" "$ELSA" pca "$S" --except subject=s0000 --modes 3
+out_has "stored: /results/pca-subject!=s0000" "pca stored under the selection"
+expect 0 "project with the held-out model" "$ELSA" project "$S" --except subject=s0000 --modes 2 -o "$T/held.csv"
+[ "$(grep -c '^s0000_.*,0,[^,]*,[^,]*,[^,]*$' "$T/held.csv")" -eq 3 ] && ok "s0000's rows not in the model" \
+    || { bad "in_model of held-out rows"; cat "$T/held.csv"; }
+[ "$(grep -c ',1,[^,]*,[^,]*,[^,]*$' "$T/held.csv")" -eq 11 ] && ok "the other 11 rows in the model" || bad "in_model of the others"
+expect 0 "walk the held-out model" "$ELSA" walk "$S" --except subject=s0000 --coeffs 1:0.5 -q -o "$T/held_w.obj"
+expect 0 "dist --except" "$ELSA" dist "$S" --except expression=angry -o "$T/d_noangry.csv" -q
+[ "$(wc -l < "$T/d_noangry.csv")" -eq 10 ] && ok "9 rows and a header without the angry faces" || bad "dist --except rows"
+expect 0 "compare --except" "$ELSA" compare "$S" --except subject=s0004 --permutations 9 -q
+expect 0 "expr learnt without s0001, given to s0001" "$ELSA" expr "$S" --from neutral --to happy --except subject=s0001 --subject s0001 -o "$T/e_held.obj" --json
+out_has '"where": \["subject!=s0001"\], "subjects": 3' "3 subjects (s0004 lacks happy, s0001 held out)"
+out_has '"result": "expr-neutral-happy-subject!=s0001"' "the selection in the expr result name"
+exists "$T/e_held.obj" "the held-out subject's expression written"
+expect 0 "expr --where" "$ELSA" expr "$S" --from neutral --to happy --where subject=s0002,s0003 --json --no-store
+out_has '"subjects": 2' "two subjects kept"
+expect 2 "--except a value no row has" "$ELSA" mean "$S" --except subject=s9
+err_has "no row has subject = 's9'" "a misspelt held-out value is refused"
+expect 2 "--except every row" "$ELSA" pca "$S" --except expression=neutral,happy,angry
+err_has "no row meets expression!=neutral,happy,angry" "empty selection named"
+expect 1 "--except without =" "$ELSA" mean "$S" --except subject
+err_has "--except 'subject': need KEY=VALUE" "malformed --except named"
+expect 1 "--except KEY!=VALUE" "$ELSA" expr "$S" --from neutral --to happy --except 'subject!=s0001'
+expect 2 "expr --where of an unknown label" "$ELSA" expr "$S" --from neutral --to happy --where colour=red
+err_has "no label 'colour'" "unknown key named"
+
 # bad inputs shared by the store commands
 expect 2 "unknown label key" "$ELSA" pca "$S" --where colour=red
 err_has "no label 'colour'" "names the key"
