@@ -95,6 +95,240 @@ static const char *project_help =
     "exit status: 0 ok, 1 usage (K larger than the model), 2 bad input (not a\n"
     "store, a mesh of another connectivity, no such model), 4 I/O failure.\n";
 
+/* The scores CSV of elsa project, held in memory until every input is read:
+ * one line per store row, then one per mesh file. */
+typedef struct score_table {
+    int64_t n, cap;      /* lines */
+    int32_t k;           /* score columns */
+    int64_t n_keys;      /* label columns */
+    char **keys;         /* n_keys label keys */
+    char **name;         /* n */
+    char **label;        /* n x n_keys ("" for mesh files) */
+    uint8_t *in_model;   /* n */
+    double *score;       /* n x k */
+    double *residual;    /* n */
+} score_table;
+
+static void score_table_free(score_table *t)
+{
+    for (int64_t i = 0; i < t->n; i++) {
+        free(t->name[i]);
+        for (int64_t j = 0; j < t->n_keys; j++)
+            free(t->label[i * t->n_keys + j]);
+    }
+    for (int64_t j = 0; j < t->n_keys; j++)
+        free(t->keys ? t->keys[j] : NULL);
+    free(t->keys);
+    free(t->name);
+    free(t->label);
+    free(t->in_model);
+    free(t->score);
+    free(t->residual);
+    memset(t, 0, sizeof *t);
+}
+
+/* Room for cap lines; -1 when out of memory. */
+static int score_table_reserve(score_table *t, int64_t cap)
+{
+    t->cap = cap;
+    t->name = calloc((size_t)cap, sizeof *t->name);
+    t->label = calloc((size_t)(cap * t->n_keys + 1), sizeof *t->label);
+    t->in_model = calloc((size_t)cap, 1);
+    t->score = calloc((size_t)(cap * t->k + 1), sizeof *t->score);
+    t->residual = calloc((size_t)cap, sizeof *t->residual);
+    return t->name && t->label && t->in_model && t->score && t->residual ? 0 : -1;
+}
+
+static char *copy_text(const char *text)
+{
+    char *c = malloc(strlen(text) + 1);
+    if (c)
+        strcpy(c, text);
+    return c;
+}
+
+/* Adds a line for the length vector L named name (labels NULL: empty). */
+static int score_table_add(score_table *t, const elsa_stats_pca *p, const double *L,
+                           const char *name, char *const *labels, int in_model)
+{
+    int64_t i = t->n;
+    t->name[i] = copy_text(name);
+    if (!t->name[i])
+        return -1;
+    t->n++;
+    for (int64_t j = 0; j < t->n_keys; j++)
+        if (!(t->label[i * t->n_keys + j] = copy_text(labels ? labels[j] : "")))
+            return -1;
+    t->in_model[i] = (uint8_t)in_model;
+    elsa_stats_pca_project(p, L, t->k, t->score + i * t->k, &t->residual[i]);
+    return 0;
+}
+
+static void score_table_write(FILE *f, const score_table *t)
+{
+    fputs("name", f);
+    for (int64_t j = 0; j < t->n_keys; j++) {
+        fputc(',', f);
+        sc_csv_field(f, t->keys[j]);
+    }
+    fputs(",in_model", f);
+    for (int32_t j = 0; j < t->k; j++)
+        fprintf(f, ",s%d", j + 1);
+    fputs(",residual\n", f);
+    for (int64_t i = 0; i < t->n; i++) {
+        sc_csv_field(f, t->name[i]);
+        for (int64_t j = 0; j < t->n_keys; j++) {
+            fputc(',', f);
+            sc_csv_field(f, t->label[i * t->n_keys + j]);
+        }
+        fprintf(f, ",%d", t->in_model[i]);
+        for (int32_t j = 0; j < t->k; j++)
+            fprintf(f, ",%.17g", t->score[i * t->k + j]);
+        fprintf(f, ",%.17g\n", t->residual[i]);
+    }
+}
+
+/* The scores of every store row and of every mesh file on the first k modes
+ * of p, into t; the meshes must have the store's connectivity.  Returns the
+ * exit code (CLI_OK). */
+static int score_rows(const char *cmd, elsa_context *ctx, const elsa_store *s,
+                      const elsa_stats_pca *p, int32_t k, char **meshes, int n_meshes,
+                      const elsa_read_options *ro, score_table *t)
+{
+    const int64_t N = elsa_store_N(s);
+    const elsa_topology *topo = elsa_store_topology(s);
+    t->k = k;
+    if (elsa_store_child_count(ctx, s, "/shapes/labels", &t->n_keys))
+        return cli_fail(cmd, ctx);
+    t->keys = calloc((size_t)t->n_keys + 1, sizeof *t->keys);
+    uint8_t *in_model = calloc((size_t)N, 1);
+    double *L = malloc(sizeof(double) * (size_t)p->E);
+    char **labels = calloc((size_t)t->n_keys + 1, sizeof *labels);
+    int code = t->keys && in_model && L && labels &&
+                       !score_table_reserve(t, N + n_meshes)
+                   ? CLI_OK
+                   : cli_error(cmd, CLI_IO, "out of memory");
+    for (int64_t j = 0; j < t->n_keys && !code; j++) {
+        t->keys[j] = malloc(ELSA_STORE_STRING_MAX);
+        labels[j] = malloc(ELSA_STORE_STRING_MAX);
+        if (!t->keys[j] || !labels[j])
+            code = cli_error(cmd, CLI_IO, "out of memory");
+        else if (elsa_store_child_name(ctx, s, "/shapes/labels", j, t->keys[j],
+                                       ELSA_STORE_STRING_MAX))
+            code = cli_fail(cmd, ctx);
+    }
+    for (int64_t i = 0; i < p->n && !code; i++)
+        in_model[p->rows[i]] = 1;
+    char name[ELSA_STORE_STRING_MAX];
+    for (int64_t i = 0; i < N && !code; i++) {
+        int rc = elsa_store_row(ctx, s, ELSA_STORE_LENGTHS, i, L);
+        if (!rc)
+            rc = elsa_store_row_name(ctx, s, i, name, sizeof name);
+        for (int64_t j = 0; j < t->n_keys && !rc; j++)
+            rc = elsa_store_label_get(ctx, s, t->keys[j], i, labels[j], ELSA_STORE_STRING_MAX);
+        if (rc)
+            code = cli_fail(cmd, ctx);
+        else if (score_table_add(t, p, L, name, labels, in_model[i]))
+            code = cli_error(cmd, CLI_IO, "out of memory");
+    }
+    for (int f = 0; f < n_meshes && !code; f++) {
+        elsa_mesh *m = NULL;
+        int32_t bad = -1;
+        if (elsa_mesh_read(ctx, meshes[f], ro, &m, NULL)) {
+            code = cli_fail(cmd, ctx);
+            break;
+        }
+        elsa_mesh tm = {topo->V, topo->F, NULL, topo->faces};
+        int same = elsa_mesh_same_connectivity(&tm, m, &bad);
+        if (same)
+            code = cli_error(cmd, CLI_INPUT,
+                             same == 1 ? "%s: V %d F %d, but the store has V %d F %d"
+                                       : "%s: face %d differs from the store's (another "
+                                         "connectivity)",
+                             meshes[f], same == 1 ? m->V : bad, m->F, topo->V, topo->F);
+        else
+            elsa_mesh_edge_lengths(topo, m->X, L);
+        elsa_mesh_free(&m);
+        if (!code && score_table_add(t, p, L, meshes[f], NULL, 0))
+            code = cli_error(cmd, CLI_IO, "out of memory");
+    }
+    for (int64_t j = 0; labels && j < t->n_keys; j++)
+        free(labels[j]);
+    free(labels);
+    free(L);
+    free(in_model);
+    return code;
+}
+
+/* The model-quality measures for k = 1..K (stats/quality.h). */
+typedef struct model_quality {
+    double *gm, *gs, *sm, *ss; /* K each: generalisation and specificity, mean and sd */
+    double seconds_generalisation;
+} model_quality;
+
+static void model_quality_free(model_quality *q)
+{
+    free(q->gm);
+    free(q->gs);
+    free(q->sm);
+    free(q->ss);
+    memset(q, 0, sizeof *q);
+}
+
+/* Generalisation (NaN for k > n - 2 or without a Gram matrix) and
+ * specificity; returns the exit code. */
+static int quality_compute(const char *cmd, elsa_context *ctx, const elsa_stats_pca *p,
+                           int32_t k, long samples, uint64_t seed, model_quality *q)
+{
+    int32_t kg = k < p->n - 2 ? k : (int32_t)(p->n - 2);
+    q->gm = calloc((size_t)k, sizeof *q->gm);
+    q->gs = calloc((size_t)k, sizeof *q->gs);
+    q->sm = calloc((size_t)k, sizeof *q->sm);
+    q->ss = calloc((size_t)k, sizeof *q->ss);
+    if (!q->gm || !q->gs || !q->sm || !q->ss)
+        return cli_error(cmd, CLI_IO, "out of memory");
+    double t0 = elsa_now();
+    if (kg >= 1 && p->gram && elsa_stats_generalisation(ctx, p, kg, q->gm, q->gs))
+        return cli_fail(cmd, ctx);
+    for (int32_t j = p->gram && kg > 0 ? kg : 0; j < k; j++)
+        q->gm[j] = q->gs[j] = NAN;
+    q->seconds_generalisation = elsa_now() - t0;
+    if (elsa_stats_specificity(ctx, p, k, samples, seed, q->sm, q->ss))
+        return cli_fail(cmd, ctx);
+    return CLI_OK;
+}
+
+static void quality_print(FILE *f, int json, const char *used, const elsa_stats_pca *p,
+                          int32_t k, const model_quality *q, long samples, long seed)
+{
+    if (json) {
+        fprintf(f, "{\"model\": ");
+        cli_json_string(f, used);
+        fprintf(f, ", \"rows\": %lld, \"modes\": %d, \"samples\": %ld, \"seed\": %ld, "
+                "\"quality\": [", (long long)p->n, k, samples, seed);
+        for (int32_t j = 0; j < k; j++) {
+            fprintf(f, "%s{\"k\": %d, \"compactness\": %.9g, ", j ? ", " : "", j + 1,
+                    p->cumulative[j]);
+            if (isnan(q->gm[j]))
+                fprintf(f, "\"generalisation\": null, ");
+            else
+                fprintf(f, "\"generalisation\": %.9g, \"generalisation_sd\": %.9g, ", q->gm[j],
+                        q->gs[j]);
+            fprintf(f, "\"specificity\": %.9g, \"specificity_sd\": %.9g}", q->sm[j], q->ss[j]);
+        }
+        fprintf(f, "], \"seconds_generalisation\": %.4f}\n", q->seconds_generalisation);
+        return;
+    }
+    fprintf(f, "model /results/%s: %lld rows, %d modes%s\n", used, (long long)p->n, p->k,
+            p->scale_normalise ? " (scale-normalised)" : "");
+    fprintf(f, "     k  compactness  generalisation (sd)        specificity (sd)\n");
+    for (int32_t j = 0; j < k; j++)
+        fprintf(f, "  %4d  %10.4f%%  %-12.6g (%-10.4g)  %-12.6g (%.4g)\n", j + 1,
+                100 * p->cumulative[j], q->gm[j], q->gs[j], q->sm[j], q->ss[j]);
+    fprintf(f, "  (leave-one-out over %lld rows in %.2fs; specificity from %ld samples, "
+            "seed %ld)\n", (long long)p->n, q->seconds_generalisation, samples, seed);
+}
+
 int elsa_cmd_project(int argc, char **argv)
 {
     const char *cmd = "project";
@@ -169,10 +403,10 @@ int elsa_cmd_project(int argc, char **argv)
     elsa_context *ctx = elsa_context_alloc();
     elsa_store *s = NULL;
     elsa_stats_pca *p = NULL;
-    double *L = NULL, *sc = NULL, *gm = NULL, *gs = NULL, *sm = NULL, *ss = NULL;
-    uint8_t *in_model = NULL;
-    char **keys = NULL;
-    int64_t n_keys = 0;
+    score_table tab;
+    memset(&tab, 0, sizeof tab);
+    model_quality q;
+    memset(&q, 0, sizeof q);
     cli_out out = {0}, qo = {0};
     char used[ELSA_STORE_STRING_MAX + ELSA_STATS_WHERE_MAX];
     int code = CLI_OK;
@@ -186,184 +420,45 @@ int elsa_cmd_project(int argc, char **argv)
         goto done;
     if (!modes_given && modes > p->k)
         modes = p->k;
-    const int32_t k = (int32_t)modes, E = p->E;
-    const int64_t N = elsa_store_N(s);
-    L = malloc(sizeof(double) * (size_t)E);
-    sc = malloc(sizeof(double) * (size_t)(k > 0 ? k : 1));
-    in_model = calloc((size_t)N, 1);
-    if (!L || !sc || !in_model) {
-        code = cli_error(cmd, CLI_IO, "out of memory");
+    const int32_t k = (int32_t)modes;
+    /* every input read and every number computed before the first output */
+    if (output && (code = score_rows(cmd, ctx, s, p, k, meshes, n_meshes, &ro, &tab)))
         goto done;
-    }
-    for (int64_t i = 0; i < p->n; i++)
-        in_model[p->rows[i]] = 1;
-    if (elsa_store_child_count(ctx, s, "/shapes/labels", &n_keys)) {
-        code = cli_fail(cmd, ctx);
+    if (quality && (code = quality_compute(cmd, ctx, p, k, samples, (uint64_t)seed, &q)))
         goto done;
-    }
-    keys = calloc((size_t)(n_keys + 1), sizeof *keys);
-    for (int64_t j = 0; keys && j < n_keys; j++) {
-        keys[j] = malloc(ELSA_STORE_STRING_MAX);
-        if (!keys[j] || elsa_store_child_name(ctx, s, "/shapes/labels", j, keys[j],
-                                               ELSA_STORE_STRING_MAX)) {
-            code = keys[j] ? cli_fail(cmd, ctx) : cli_error(cmd, CLI_IO, "out of memory");
-            goto done;
-        }
-    }
     if (output) {
         if (cli_out_open(ctx, output, &out)) {
             code = cli_fail(cmd, ctx);
             goto done;
         }
-        fputs("name", out.f);
-        for (int64_t j = 0; j < n_keys; j++) {
-            fputc(',', out.f);
-            sc_csv_field(out.f, keys[j]);
-        }
-        fputs(",in_model", out.f);
-        for (int32_t j = 0; j < k; j++)
-            fprintf(out.f, ",s%d", j + 1);
-        fputs(",residual\n", out.f);
-        char buf[ELSA_STORE_STRING_MAX];
-        for (int64_t i = 0; i < N; i++) {
-            double res;
-            if (elsa_store_row(ctx, s, ELSA_STORE_LENGTHS, i, L) ||
-                elsa_store_row_name(ctx, s, i, buf, sizeof buf)) {
-                code = cli_fail(cmd, ctx);
-                goto done;
-            }
-            elsa_stats_pca_project(p, L, k, sc, &res);
-            sc_csv_field(out.f, buf);
-            for (int64_t j = 0; j < n_keys; j++) {
-                if (elsa_store_label_get(ctx, s, keys[j], i, buf, sizeof buf)) {
-                    code = cli_fail(cmd, ctx);
-                    goto done;
-                }
-                fputc(',', out.f);
-                sc_csv_field(out.f, buf);
-            }
-            fprintf(out.f, ",%d", in_model[i]);
-            for (int32_t j = 0; j < k; j++)
-                fprintf(out.f, ",%.17g", sc[j]);
-            fprintf(out.f, ",%.17g\n", res);
-        }
-        const elsa_topology *t = elsa_store_topology(s);
-        for (int f = 0; f < n_meshes; f++) {
-            elsa_mesh *m = NULL;
-            int32_t bad = -1;
-            if (elsa_mesh_read(ctx, meshes[f], &ro, &m, NULL)) {
-                code = cli_fail(cmd, ctx);
-                goto done;
-            }
-            elsa_mesh tm = {t->V, t->F, NULL, t->faces};
-            int same = elsa_mesh_same_connectivity(&tm, m, &bad);
-            if (same) {
-                code = cli_error(cmd, CLI_INPUT, same == 1
-                                 ? "%s: V %d F %d, but the store has V %d F %d"
-                                 : "%s: face %d differs from the store's (another connectivity)",
-                                 meshes[f], same == 1 ? m->V : bad, m->F, t->V, t->F);
-                elsa_mesh_free(&m);
-                goto done;
-            }
-            elsa_mesh_edge_lengths(t, m->X, L);
-            elsa_mesh_free(&m);
-            double res;
-            elsa_stats_pca_project(p, L, k, sc, &res);
-            sc_csv_field(out.f, meshes[f]);
-            for (int64_t j = 0; j < n_keys; j++)
-                fputc(',', out.f);
-            fputs(",0", out.f);
-            for (int32_t j = 0; j < k; j++)
-                fprintf(out.f, ",%.17g", sc[j]);
-            fprintf(out.f, ",%.17g\n", res);
-        }
+        score_table_write(out.f, &tab);
         if (cli_out_commit(ctx, &out)) {
             code = cli_fail(cmd, ctx);
             goto done;
         }
     }
-    if (quality) {
-        int32_t kg = k < p->n - 2 ? k : (int32_t)(p->n - 2);
-        gm = calloc((size_t)k, sizeof *gm);
-        gs = calloc((size_t)k, sizeof *gs);
-        sm = calloc((size_t)k, sizeof *sm);
-        ss = calloc((size_t)k, sizeof *ss);
-        if (!gm || !gs || !sm || !ss) {
-            code = cli_error(cmd, CLI_IO, "out of memory");
-            goto done;
-        }
-        double t0 = elsa_now();
-        if (kg >= 1 && p->gram && elsa_stats_generalisation(ctx, p, kg, gm, gs)) {
+    if (quality && qout) {
+        if (cli_out_open(ctx, qout, &qo)) {
             code = cli_fail(cmd, ctx);
             goto done;
         }
-        for (int32_t j = kg > 0 ? kg : 0; j < k; j++)
-            gm[j] = gs[j] = NAN;
-        if (!p->gram)
-            for (int32_t j = 0; j < k; j++)
-                gm[j] = gs[j] = NAN;
-        double t_gen = elsa_now() - t0;
-        if (elsa_stats_specificity(ctx, p, k, samples, (uint64_t)seed, sm, ss)) {
+        fputs("k,compactness,generalisation,generalisation_sd,specificity,specificity_sd\n", qo.f);
+        for (int32_t j = 0; j < k; j++)
+            fprintf(qo.f, "%d,%.17g,%.17g,%.17g,%.17g,%.17g\n", j + 1, p->cumulative[j], q.gm[j],
+                    q.gs[j], q.sm[j], q.ss[j]);
+        if (cli_out_commit(ctx, &qo)) {
             code = cli_fail(cmd, ctx);
             goto done;
-        }
-        if (qout) {
-            if (cli_out_open(ctx, qout, &qo)) {
-                code = cli_fail(cmd, ctx);
-                goto done;
-            }
-            fputs("k,compactness,generalisation,generalisation_sd,specificity,specificity_sd\n",
-                  qo.f);
-            for (int32_t j = 0; j < k; j++)
-                fprintf(qo.f, "%d,%.17g,%.17g,%.17g,%.17g,%.17g\n", j + 1, p->cumulative[j],
-                        gm[j], gs[j], sm[j], ss[j]);
-            if (cli_out_commit(ctx, &qo)) {
-                code = cli_fail(cmd, ctx);
-                goto done;
-            }
-        }
-        FILE *f = output && !strcmp(output, "-") ? stderr : stdout;
-        if (json && !quiet) {
-            fprintf(f, "{\"model\": ");
-            cli_json_string(f, used);
-            fprintf(f, ", \"rows\": %lld, \"modes\": %d, \"samples\": %ld, \"seed\": %ld, "
-                    "\"quality\": [", (long long)p->n, k, samples, seed);
-            for (int32_t j = 0; j < k; j++) {
-                fprintf(f, "%s{\"k\": %d, \"compactness\": %.9g, ", j ? ", " : "", j + 1,
-                        p->cumulative[j]);
-                if (isnan(gm[j]))
-                    fprintf(f, "\"generalisation\": null, ");
-                else
-                    fprintf(f, "\"generalisation\": %.9g, \"generalisation_sd\": %.9g, ", gm[j],
-                            gs[j]);
-                fprintf(f, "\"specificity\": %.9g, \"specificity_sd\": %.9g}", sm[j], ss[j]);
-            }
-            fprintf(f, "], \"seconds_generalisation\": %.4f}\n", t_gen);
-        } else if (!quiet) {
-            fprintf(f, "model /results/%s: %lld rows, %d modes%s\n", used, (long long)p->n, p->k,
-                    p->scale_normalise ? " (scale-normalised)" : "");
-            fprintf(f, "     k  compactness  generalisation (sd)        specificity (sd)\n");
-            for (int32_t j = 0; j < k; j++)
-                fprintf(f, "  %4d  %10.4f%%  %-12.6g (%-10.4g)  %-12.6g (%.4g)\n", j + 1,
-                        100 * p->cumulative[j], gm[j], gs[j], sm[j], ss[j]);
-            fprintf(f, "  (leave-one-out over %lld rows in %.2fs; specificity from %ld samples, "
-                    "seed %ld)\n", (long long)p->n, t_gen, samples, seed);
         }
     }
+    if (quality && !quiet)
+        quality_print(output && !strcmp(output, "-") ? stderr : stdout, json, used, p, k, &q,
+                      samples, seed);
 done:
     cli_out_abort(&out);
     cli_out_abort(&qo);
-    if (keys)
-        for (int64_t j = 0; j < n_keys; j++)
-            free(keys[j]);
-    free(keys);
-    free(L);
-    free(sc);
-    free(gm);
-    free(gs);
-    free(sm);
-    free(ss);
-    free(in_model);
+    score_table_free(&tab);
+    model_quality_free(&q);
     elsa_stats_pca_free(&p);
     elsa_store_close(&s);
     elsa_context_free(&ctx);

@@ -52,6 +52,15 @@ head -1 "$T/scores.csv" | grep -q '^name,.*expression.*,in_model,s1,s2,s3,residu
 [ "$(wc -l < "$T/scores.csv")" -eq 15 ] && ok "14 rows of scores" || bad "score row count"
 expect 0 "project a new mesh" "$ELSA" project "$S" --modes 2 -o "$T/s2.csv" "$T/faces/s0004_angry.ply"
 grep -q "s0004_angry.ply" "$T/s2.csv" && ok "new mesh projected" || bad "new mesh missing"
+# every input is checked before the first line of output, stdout included
+"$ELSA" synth icosahedron --format obj -q -o "$T/ico" || bad "synth icosahedron"
+expect 2 "project a mesh of another connectivity (stdout)" "$ELSA" project "$S" --modes 2 "$T/faces/s0004_angry.ply" "$T/ico/regular.obj"
+err_has "regular.obj: V 12 F 20, but the store has V" "the mesh and both counts named"
+[ ! -s "$T/out" ] && ok "nothing on stdout before the refusal" || { bad "stdout written: $(wc -l < "$T/out") lines"; }
+expect 2 "project a mesh of another connectivity (-o)" "$ELSA" project "$S" --modes 2 -o "$T/s3.csv" "$T/ico/regular.obj"
+[ ! -e "$T/s3.csv" ] && ok "no scores file" || bad "scores file written"
+expect 4 "project a missing mesh" "$ELSA" project "$S" --modes 2 "$T/none.obj"
+[ ! -s "$T/out" ] && ok "nothing on stdout for a missing mesh" || bad "stdout written for a missing mesh"
 expect 0 "project --quality --json" "$ELSA" project "$S" --modes 3 --quality --json --quality-output "$T/q.csv"
 json_ok "quality --json"
 exists "$T/q.csv" "quality CSV"
