@@ -60,9 +60,14 @@ elsa_dep = declare_dependency(link_with : elsa_lib.get_static_lib(),
   compile_args : lbfgs_dep.found() ? ['-DELSA_HAVE_LBFGS=1'] : [])
 
 # elsa.pc: Cflags point into include/elsa, where the headers' own includes
-# ("core/context.h") resolve, so both <elsa.h> and <elsa/elsa.h> work.
+# ("core/context.h") resolve, so both <elsa.h> and <elsa/elsa.h> work (in
+# the build tree, elsa-uninstalled.pc points at lib/, where lib/elsa/elsa.h
+# forwards).  Libs.private carries what libelsa.a needs beyond its
+# dependencies: -lm and, for the C++ mesh reader, -lstdc++
+# (pkg-config --static).
 pkgconfig = import('pkgconfig')
 pkgconfig.generate(elsa_lib,
   name : 'elsa',
   description : 'Edge-Length Shape Analysis: statistics of triangle meshes in edge-length space',
-  subdirs : ['elsa', '.'])
+  subdirs : ['elsa', '.'],
+  libraries_private : ['-lstdc++'])
