@@ -605,8 +605,9 @@ int cli_read_mesh(elsa_context *ctx, const char *arg, const elsa_read_options *r
                 char *end;
                 long long r = strtoll(name + 1, &end, 10);
                 if (end == name + 1 || *end || r < 0 || r >= elsa_store_N(s))
-                    rc = elsa_error(ctx, ELSA_EINPUT, "%s: no row %s (the store has %lld rows)",
-                                    store_path, name, (long long)elsa_store_N(s));
+                    rc = elsa_error(ctx, ELSA_EINPUT, "%s: no row %s (the store has %lld row%s)",
+                                    store_path, name, (long long)elsa_store_N(s),
+                                    elsa_store_N(s) == 1 ? "" : "s");
                 row = (int64_t)r;
             } else
                 rc = elsa_store_row_index(ctx, s, name, &row);

@@ -280,12 +280,12 @@ int elsa_cmd_conformal(int argc, char **argv)
     if (txt) {
         fprintf(txt, "%s: V %d  E %d  F %d, pole %d (degree %d)\n", path, t->V, t->E, t->F,
                 sph->pole, elsa_topology_degree(t, sph->pole));
-        fprintf(txt, "flatten: %d free vertices, %d Newton steps (%d halvings), largest angle "
+        fprintf(txt, "flatten: %d free vertices, %d Newton step%s (%d halving%s), largest angle "
                 "defect %.3g -> %.3g, %.3f s\n", fr->free_vertices, fr->iterations,
-                fr->halvings, fr->defect_initial, fr->defect, sph->seconds_flatten);
-        fprintf(txt, "sphere: centring %d iterations |centroid| %.2g, radius error %.2g, "
+                fr->iterations == 1 ? "" : "s", fr->halvings, fr->halvings == 1 ? "" : "s", fr->defect_initial, fr->defect, sph->seconds_flatten);
+        fprintf(txt, "sphere: centring %d iteration%s |centroid| %.2g, radius error %.2g, "
                 "conformal residual %.2g, spherical area / 4pi %.15f, inverted faces %d, "
-                "%.3f s\n", sph->centring_iterations, sph->centroid_norm, sph->radius_error,
+                "%.3f s\n", sph->centring_iterations, sph->centring_iterations == 1 ? "" : "s", sph->centroid_norm, sph->radius_error,
                 sph->conformal_residual, sph->spherical_area / (4 * M_PI), sph->inverted_faces,
                 sph->seconds_total);
         double umin = INFINITY, umax = -INFINITY;
@@ -360,8 +360,9 @@ int elsa_cmd_conformal(int argc, char **argv)
                         r->flips, r->seconds, r->converged ? "" : " (dihedral not converged)",
                         fpath);
                 if (r->clamped)
-                    fprintf(txt, "  clamped: %d faces violated a triangle inequality; %d edges "
-                            "shortened, by up to %.3g%%\n", r->bad_faces, r->clamped,
+                    fprintf(txt, "  clamped: %d face%s violated a triangle inequality; %d edge%s "
+                            "shortened, by up to %.3g%%\n", r->bad_faces,
+                            r->bad_faces == 1 ? "" : "s", r->clamped, r->clamped == 1 ? "" : "s",
                             100 * r->clamp_max_rel);
             }
         }
@@ -484,10 +485,10 @@ int elsa_cmd_close_holes(int argc, char **argv)
         if (rep.loops == 0)
             printf("%s: already closed; copied unchanged to %s\n", path, out);
         else
-            printf("%s: closed %d boundary loop%s (longest %d vertices): added %d vertices "
+            printf("%s: closed %d boundary loop%s (longest %d vertices): added %d vert%s "
                    "and %d faces; %s has V %d F %d\n", path, rep.loops,
                    rep.loops == 1 ? "" : "s", rep.longest_loop, rep.vertices_added,
-                   rep.faces_added, out, r->V, r->F);
+                   rep.vertices_added == 1 ? "ex" : "ices", rep.faces_added, out, r->V, r->F);
     }
     elsa_mesh_free(&m);
     elsa_mesh_free(&r);

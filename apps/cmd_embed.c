@@ -143,7 +143,8 @@ static int parse(int argc, char **argv, embed_args *a)
     if (a->lengths && a->weights)
         return cli_usage_error("embed", "--weights combines meshes; it does not go with --lengths");
     if (a->weights && a->n_weights != nm)
-        return cli_usage_error("embed", "%d weights for %d meshes", a->n_weights, nm);
+        return cli_usage_error("embed", "%d weight%s for %d meshes", a->n_weights,
+                               a->n_weights == 1 ? "" : "s", nm);
     const char *in[66], *out[2] = {a->output, a->angles_out};
     int n_in = 0;
     for (int k = optind; k < argc && n_in < 64; k++)
@@ -260,8 +261,8 @@ static int targets(elsa_context *ctx, const embed_args *a, char **files, int nm,
         int64_t n = 0;
         rc = cli_read_vector(ctx, a->lengths, &v, &n);
         if (!rc && n != (*t)->E)
-            rc = elsa_error(ctx, ELSA_EINPUT, "%s: %lld lengths, but %s has %d edges", a->lengths,
-                            (long long)n, files[0], (*t)->E);
+            rc = elsa_error(ctx, ELSA_EINPUT, "%s: %lld length%s, but %s has %d edges",
+                            a->lengths, (long long)n, n == 1 ? "" : "s", files[0], (*t)->E);
         if (!rc)
             memcpy(*L, v, sizeof(double) * (size_t)(*t)->E);
         free(v);
@@ -283,8 +284,8 @@ static int targets(elsa_context *ctx, const embed_args *a, char **files, int nm,
         int64_t n = 0;
         rc = cli_read_vector(ctx, a->angles, &v, &n);
         if (!rc && n != (*t)->E)
-            rc = elsa_error(ctx, ELSA_EINPUT, "%s: %lld angles, but %s has %d edges", a->angles,
-                            (long long)n, files[0], (*t)->E);
+            rc = elsa_error(ctx, ELSA_EINPUT, "%s: %lld angle%s, but %s has %d edges",
+                            a->angles, (long long)n, n == 1 ? "" : "s", files[0], (*t)->E);
         /* NaN marks a boundary edge (as `elsa export --bending` writes it); an
          * interior edge needs an angle, and one beyond 1000 rad has no
          * precision left to wrap */

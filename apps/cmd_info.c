@@ -69,7 +69,7 @@ static void print_text(const mesh_summary *s)
            s->path, t->V, t->E, t->F, t->n_components, t->n_boundary_loops, t->genus, t->euler);
     printf("  edge length min %.6g  mean %.6g  max %.6g", s->lmin, s->lmean, s->lmax);
     if (s->triangulated)
-        printf("  (%d polygons triangulated)", s->triangulated);
+        printf("  (%d polygon%s triangulated)", s->triangulated, s->triangulated == 1 ? "" : "s");
     printf("\n");
 }
 

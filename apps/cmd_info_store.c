@@ -65,9 +65,9 @@ static int describe(elsa_context *ctx, const char *path, int json, int first)
     } else {
         printf("%s: elsa shape-space store, format version %d\n", path,
                elsa_store_format_version(s));
-        printf("  N %lld shapes  V %d  E %d  F %d  boundary edges %d  loops %d  components %d  "
+        printf("  N %lld shape%s  V %d  E %d  F %d  boundary edges %d  loops %d  components %d  "
                "genus %d\n",
-               (long long)N, t->V, t->E, t->F, t->n_boundary_edges, t->n_boundary_loops,
+               (long long)N, N == 1 ? "" : "s", t->V, t->E, t->F, t->n_boundary_edges, t->n_boundary_loops,
                t->n_components, t->genus);
         if (elsa_store_source(s)) {
             char what[256];

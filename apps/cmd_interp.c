@@ -349,8 +349,8 @@ int elsa_cmd_interp(int argc, char **argv)
     }
     if (path == PATH_SINGLE && a.n_weights != K) {
         free(a.weights);
-        return cli_usage_error(cmd, "--weights has %d values for %d input meshes", a.n_weights,
-                               K);
+        return cli_usage_error(cmd, "--weights has %d value%s for %d input meshes",
+                               a.n_weights, a.n_weights == 1 ? "" : "s", K);
     }
     int pk = cli_pattern_kind(a.output);
     if (pk < 0) {

@@ -187,10 +187,11 @@ static void print_summary(const proc_opts *o, int64_t n, int32_t V, const elsa_p
         printf("distances: %s (%s%s) in %.2f s\n", !strcmp(o->output, "-") ? "stdout" : o->output,
                elsa_procrustes_type_name(o->type), o->reflect ? ", reflections" : "", t_dist);
     if (g) {
-        printf("GPA (%s, %s tangent): rmsrho %.10g, rmsd1 %.10g, %d rotation sweeps, %d "
-               "scaling rounds, %.2f s%s\n",
+        printf("GPA (%s, %s tangent): rmsrho %.10g, rmsd1 %.10g, %d rotation sweep%s, %d "
+               "scaling round%s, %.2f s%s\n",
                o->g.scale ? "scaled" : "no scaling", tangent_name(o->g.tangent), g->rmsrho,
-               g->rmsd1, g->sweeps, g->rounds, t_gpa, g->converged ? "" : ", NOT converged");
+               g->rmsd1, g->sweeps, g->sweeps == 1 ? "" : "s", g->rounds, g->rounds == 1 ? "" : "s",
+               t_gpa, g->converged ? "" : ", NOT converged");
         printf("  percent variance:");
         for (int32_t c = 0; c < g->n_pc && c < 6; c++)
             printf(" %.2f", g->percent[c]);

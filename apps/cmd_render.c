@@ -230,8 +230,8 @@ static int render_run(render_args *a, elsa_render_options *o, char **files, int 
             per = c == V ? 1 : c == F ? 2 : 0;
         if (!per || (per == 1 && c != V) || (per == 2 && c != F)) {
             code = cli_error("render", CLI_INPUT,
-                             "%s: %ld values, but %s has %d vertices and %d faces%s",
-                             a->scalars[k], c, files[i], V, F,
+                             "%s: %ld value%s, but %s has %d vertices and %d faces%s",
+                             a->scalars[k], c, c == 1 ? "" : "s", files[i], V, F,
                              a->per == 1 ? " (--per vertex)" : a->per == 2 ? " (--per face)" : "");
             goto done;
         }
@@ -242,8 +242,8 @@ static int render_run(render_args *a, elsa_render_options *o, char **files, int 
         o->n_captions = split_list(a->captions, caps, MAX_ARGS);
         o->captions = (const char *const *)caps;
         if (o->n_captions > o->cols * o->rows) {
-            code = cli_usage_error("render", "%d captions for %d panels (grid %dx%d)",
-                                   o->n_captions, o->cols * o->rows, o->cols, o->rows);
+            code = cli_usage_error("render", "%d captions for %d panel%s (grid %dx%d)",
+                                   o->n_captions, o->cols * o->rows, o->cols * o->rows == 1 ? "" : "s", o->cols, o->rows);
             goto done;
         }
     }
@@ -391,8 +391,9 @@ int elsa_cmd_render(int argc, char **argv)
         return cli_error("render", CLI_IO, "elsa was built without rendering (meson option "
                          "render: install libosmesa6-dev and libpng-dev, then reconfigure)");
     if (a.grid && n > o.cols * o.rows)
-        return cli_usage_error("render", "grid %dx%d has %d panels for %d meshes", o.cols,
-                               o.rows, o.cols * o.rows, n);
+        return cli_usage_error("render", "grid %dx%d has %d panel%s for %d meshes",
+                               o.cols, o.rows, o.cols * o.rows, o.cols * o.rows == 1 ? "" : "s",
+                               n);
     if (a.ncolors > 1 && a.ncolors != n)
         return cli_usage_error("render", "%d --color options for %d meshes (give 1 or %d)",
                                a.ncolors, n, n);

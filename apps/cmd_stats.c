@@ -93,8 +93,9 @@ int sc_fix_lengths(elsa_context *ctx, const elsa_topology *t, const double *base
         int rc = elsa_interp_clamp(ctx, t, L, 1e-3, &cr);
         if (rc)
             return elsa_error_prefix(ctx, "%s: ", what);
-        snprintf(note, note_size, "%s; clamped %d faces (%d edges shortened, %d lengths raised)",
-                 text, cr.clamped_faces, cr.clamped_edges, cr.nonpositive);
+        snprintf(note, note_size, "%s; clamped %d face%s (%d edge%s shortened, %d length%s raised)",
+                 text, cr.clamped_faces, cr.clamped_faces == 1 ? "" : "s", cr.clamped_edges,
+                 cr.clamped_edges == 1 ? "" : "s", cr.nonpositive, cr.nonpositive == 1 ? "" : "s");
         return ELSA_OK;
     }
     double *target = elsa_malloc(ctx, (size_t)t->E, sizeof *target);
@@ -387,7 +388,8 @@ int elsa_cmd_mean(int argc, char **argv)
         }
         printf("}\n");
     } else if (!a.quiet) {
-        printf("mean of %lld rows%s%s%s of %s (E %d) in %.2fs\n", (long long)m->n,
+        printf("mean of %lld row%s%s%s%s of %s (E %d) in %.2fs\n", (long long)m->n,
+               m->n == 1 ? "" : "s",
                sel->where[0] ? " (" : "", sel->where, sel->where[0] ? ")" : "", path, m->E,
                m->seconds);
         if (!a.no_store)
@@ -577,9 +579,9 @@ int elsa_cmd_pca(int argc, char **argv)
                p->seconds_modes, p->seconds_bending, t_store, p->seconds_total + t_store,
                p->seconds_gram > 0 ? p->gram_flops / p->seconds_gram * 1e-9 : 0);
     } else if (!a.quiet) {
-        printf("PCA of %lld rows%s%s%s x %d edges (%s%s): %d modes, total variance %.6g\n",
+        printf("PCA of %lld rows%s%s%s x %d edges (%s%s): %d mode%s, total variance %.6g\n",
                (long long)p->n, sel->where[0] ? " (" : "", sel->where, sel->where[0] ? ")" : "",
-               p->E, method, p->scale_normalise ? ", scale-normalised" : "", p->k,
+               p->E, method, p->scale_normalise ? ", scale-normalised" : "", p->k, p->k == 1 ? "" : "s",
                p->total_variance);
         printf("  mode   variance       sd             explained  cumulative\n");
         for (int32_t j = 0; j < p->k && j < 12; j++)
@@ -737,8 +739,9 @@ int elsa_cmd_dist(int argc, char **argv)
         goto done;
     n = sel->n;
     if (nearest && nearest > n - 1) {
-        code = cli_usage_error(cmd, "--nearest %ld: the selection has %lld rows (at most %lld "
-                               "neighbours)", nearest, (long long)n, (long long)(n - 1));
+        code = cli_usage_error(cmd, "--nearest %ld: the selection has %lld row%s (at most %lld "
+                               "neighbour%s)", nearest, (long long)n, n == 1 ? "" : "s",
+                               (long long)(n - 1), n - 1 == 1 ? "" : "s");
         goto done;
     }
     elsa_stats_data_options dopt = elsa_stats_data_options_default();

@@ -31,7 +31,8 @@ static int load_model(const char *cmd, elsa_context *ctx, const elsa_store *s, c
         if (modes > (*p)->k) {
             int32_t k = (*p)->k;
             elsa_stats_pca_free(p);
-            return cli_usage_error(cmd, "--modes %d: /results/%s has %d modes", modes, used, k);
+            return cli_usage_error(cmd, "--modes %d: /results/%s has %d mode%s", modes, used, k,
+                                   k == 1 ? "" : "s");
         }
         return CLI_OK;
     }
@@ -49,8 +50,8 @@ static int load_model(const char *cmd, elsa_context *ctx, const elsa_store *s, c
     if (modes > (*p)->k) {
         int32_t k = (*p)->k;
         elsa_stats_pca_free(p);
-        return cli_usage_error(cmd, "--modes %d: the data have %d modes of non-zero variance",
-                               modes, k);
+        return cli_usage_error(cmd, "--modes %d: the data have %d mode%s of non-zero variance",
+                               modes, k, k == 1 ? "" : "s");
     }
     return CLI_OK;
 }
@@ -319,14 +320,16 @@ static void quality_print(FILE *f, int json, const char *used, const elsa_stats_
         fprintf(f, "], \"seconds_generalisation\": %.4f}\n", q->seconds_generalisation);
         return;
     }
-    fprintf(f, "model /results/%s: %lld rows, %d modes%s\n", used, (long long)p->n, p->k,
+    fprintf(f, "model /results/%s: %lld rows, %d mode%s%s\n", used, (long long)p->n, p->k,
+            p->k == 1 ? "" : "s",
             p->scale_normalise ? " (scale-normalised)" : "");
     fprintf(f, "     k  compactness  generalisation (sd)        specificity (sd)\n");
     for (int32_t j = 0; j < k; j++)
         fprintf(f, "  %4d  %10.4f%%  %-12.6g (%-10.4g)  %-12.6g (%.4g)\n", j + 1,
                 100 * p->cumulative[j], q->gm[j], q->gs[j], q->sm[j], q->ss[j]);
-    fprintf(f, "  (leave-one-out over %lld rows in %.2fs; specificity from %ld samples, "
-            "seed %ld)\n", (long long)p->n, q->seconds_generalisation, samples, seed);
+    fprintf(f, "  (leave-one-out over %lld rows in %.2fs; specificity from %ld sample%s, "
+            "seed %ld)\n", (long long)p->n, q->seconds_generalisation, samples,
+            samples == 1 ? "" : "s", seed);
 }
 
 int elsa_cmd_project(int argc, char **argv)
@@ -663,7 +666,8 @@ int elsa_cmd_walk(int argc, char **argv)
     if (code)
         goto done;
     if (need > p->k) {
-        code = cli_usage_error(cmd, "mode %d: /results/%s has %d modes", need, used, p->k);
+        code = cli_usage_error(cmd, "mode %d: /results/%s has %d mode%s", need, used, p->k,
+                               p->k == 1 ? "" : "s");
         goto done;
     }
     const elsa_topology *t = elsa_store_topology(s);

@@ -327,8 +327,8 @@ int elsa_cmd_expr(int argc, char **argv)
                o.from, o.to, (long long)x->n_pairs, o.pair_by, (long long)x->n_skipped,
                sqrt(dn), sqrt(dsd));
         if (x->multiple)
-            printf("  %lld subjects had several rows of one kind: averaged\n",
-                   (long long)x->multiple);
+            printf("  %lld subject%s had several rows of one kind: averaged\n",
+                   (long long)x->multiple, x->multiple == 1 ? "" : "s");
         if (!no_store)
             printf("  stored: /results/%s\n", name);
         if (output) {
@@ -497,8 +497,8 @@ int elsa_cmd_compare(int argc, char **argv)
     }
     n = sel->n;
     if (n < 3) {
-        code = cli_error(cmd, CLI_INPUT, "%s: the selection has %lld rows; comparing needs 3 or "
-                         "more", path, (long long)n);
+        code = cli_error(cmd, CLI_INPUT, "%s: the selection has %lld row%s; comparing needs 3 or "
+                         "more", path, (long long)n, n == 1 ? "" : "s");
         goto done;
     }
     const int32_t V = elsa_store_V(s);

@@ -252,8 +252,8 @@ int elsa_synth_faces(elsa_context *ctx, const elsa_synth_faces_options *opts,
     s->genus = 0;
     s->boundary_loops = 1;
     snprintf(s->note, sizeof s->note,
-             "%d faces (%d subjects x %d expressions), hexagonal lattice k %d: V %d F %d",
-             s->n, o.subjects, ne, k, V, F);
+             "%d faces (%d subject%s x %d expression%s), hexagonal lattice k %d: V %d F %d",
+             s->n, o.subjects, o.subjects == 1 ? "" : "s", ne, ne == 1 ? "" : "s", k, V, F);
     *out = s;
     return ELSA_OK;
 }

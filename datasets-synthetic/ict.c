@@ -141,8 +141,8 @@ int elsa_synth_ict(elsa_context *ctx, const elsa_synth_ict_options *opts, elsa_s
             break;
     }
     if (o.identities && n_id < o.identities)
-        return elsa_error(ctx, ELSA_EUSAGE, "%s: only %d identity files, %d asked for", o.model,
-                          n_id, o.identities);
+        return elsa_error(ctx, ELSA_EUSAGE, "%s: only %d identity file%s, %d asked for", o.model,
+                          n_id, n_id == 1 ? "" : "s", o.identities);
     elsa_mesh *neutral = NULL, *m = NULL;
     int rc = read_model(ctx, o.model, "neutral", NULL, &neutral);
     if (rc)
@@ -238,8 +238,9 @@ int elsa_synth_ict(elsa_context *ctx, const elsa_synth_ict_options *opts, elsa_s
     s->genus = -1; /* as the model: not checked */
     s->boundary_loops = -1;
     snprintf(s->note, sizeof s->note,
-             "%d ICT faces (%d subjects x %d expressions, %d identity modes): V %d F %d",
-             s->n, o.subjects, ne, n_id, V, F);
+             "%d ICT faces (%d subject%s x %d expression%s, %d identity mode%s): V %d F %d",
+             s->n, o.subjects, o.subjects == 1 ? "" : "s", ne, ne == 1 ? "" : "s", n_id,
+             n_id == 1 ? "" : "s", V, F);
     elsa_mesh_free(&neutral);
     *out = s;
     return ELSA_OK;

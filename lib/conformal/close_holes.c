@@ -178,8 +178,9 @@ int elsa_conformal_close_holes(elsa_context *ctx, const elsa_mesh *m,
     elsa_topology *tc = NULL;
     rc = elsa_topology_alloc(ctx, r->V, r->F, r->faces, &tc);
     if (!rc && tc->n_boundary_loops != 0)
-        rc = elsa_error(ctx, ELSA_EINPUT, "close holes: %d boundary loops remain",
-                        tc->n_boundary_loops);
+        rc = elsa_error(ctx, ELSA_EINPUT, "close holes: %d boundary loop%s remain%s",
+                        tc->n_boundary_loops, tc->n_boundary_loops == 1 ? "" : "s",
+                        tc->n_boundary_loops == 1 ? "s" : "");
     elsa_topology_free(&tc);
     if (rc) {
         elsa_error_prefix(ctx, "close holes: the closed mesh is not a manifold: ");

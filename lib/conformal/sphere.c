@@ -428,8 +428,8 @@ static int sphere_at(elsa_context *ctx, const elsa_topology *t, const double *L,
         }
         if (r->centroid_norm > 1e-8) {
             rc = elsa_error(ctx, ELSA_ENUMERIC, "conformal sphere: Moebius centring stopped "
-                            "at |centroid| %.3g after %d iterations", r->centroid_norm,
-                            r->centring_iterations);
+                            "at |centroid| %.3g after %d iteration%s", r->centroid_norm,
+                            r->centring_iterations, r->centring_iterations == 1 ? "" : "s");
             goto fail;
         }
     } else {

@@ -80,7 +80,9 @@ int elsa_interp_clamp(elsa_context *ctx, const elsa_topology *t, double *L, doub
         *report = r;
     if (still)
         return elsa_error(ctx, ELSA_EINPUT,
-                          "clamp: %d faces still violate the triangle inequality after %d passes",
-                          still, r.passes);
+                          "clamp: %d face%s still violate%s the triangle inequality after %d "
+                          "pass%s",
+                          still, still == 1 ? "" : "s", still == 1 ? "s" : "", r.passes,
+                          r.passes == 1 ? "" : "es");
     return ELSA_OK;
 }

@@ -214,8 +214,8 @@ int elsa_interp_targets(elsa_context *ctx, elsa_interp *s, const double *w, doub
 int elsa_interp_start(elsa_context *ctx, elsa_interp *s, const elsa_interp_path *p)
 {
     if (p->K != s->K)
-        return elsa_error(ctx, ELSA_EUSAGE, "interp: the path has %d weights per frame for %d "
-                          "input meshes", p->K, s->K);
+        return elsa_error(ctx, ELSA_EUSAGE, "interp: the path has %d weight%s per frame for %d "
+                          "input meshes", p->K, p->K == 1 ? "" : "s", s->K);
     int rc = elsa_interp_path_check(ctx, p, 1e-9);
     if (rc)
         return rc;
@@ -543,7 +543,8 @@ int elsa_interp_next(elsa_context *ctx, elsa_interp *s, double *X, double *L,
     if (!s->path)
         return elsa_error(ctx, ELSA_EUSAGE, "interp: no sequence started");
     if (s->next >= s->path->n)
-        return elsa_error(ctx, ELSA_EUSAGE, "interp: all %d frames produced", s->path->n);
+        return elsa_error(ctx, ELSA_EUSAGE, "interp: all %d frame%s produced", s->path->n,
+                          s->path->n == 1 ? "" : "s");
     const elsa_topology *t = s->t;
     const size_t E = (size_t)t->E, V3 = 3 * (size_t)t->V;
     int32_t i = s->next++;

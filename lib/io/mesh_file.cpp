@@ -532,8 +532,8 @@ int scan_obj(const Ctx &c, const char *b0, const char *e0, Scan &s)
                 n++;
             }
             if (n < 3)
-                return fail(c.ctx, c.path, ELSA_EINPUT, "face %d: %d vertices, fewer than 3%s", f,
-                            n, At(L.line).s);
+                return fail(c.ctx, c.path, ELSA_EINPUT, "face %d: %d vert%s, fewer than 3%s", f,
+                            n, n == 1 ? "ex" : "ices", At(L.line).s);
             if (s.start.size() > (size_t)INT32_MAX)
                 return too_many(c, "faces", (long long)s.start.size());
             s.start.push_back((int32_t)s.idx.size());
@@ -571,7 +571,8 @@ int off_face(const Ctx &c, Tokens &t, int32_t f, long line, int32_t V, Scan &s)
         long long i;
         if (!t.next(tb, te))
             return fail(c.ctx, c.path, ELSA_EINPUT,
-                        "face %d: expected %lld vertex indices, found %lld%s", f, n, k, At(line).s);
+                        "face %d: expected %lld vertex ind%s, found %lld%s", f, n,
+                        n == 1 ? "ex" : "ices", k, At(line).s);
         if (!parse_int(tb, te, i))
             return fail(c.ctx, c.path, ELSA_EINPUT, "face %d: bad vertex index '%s'%s", f,
                         Quote(tb, te).s, At(line).s);
@@ -673,8 +674,8 @@ int scan_off(const Ctx &c, const char *b0, const char *e0, Scan &s)
     }
     if (L.next_nonempty(b, e))
         return fail(c.ctx, c.path, ELSA_EINPUT,
-                    "face %d: content after the %d faces the header declares%s", F, F,
-                    At(L.line).s);
+                    "face %d: content after the %d face%s the header declares%s", F, F,
+                    F == 1 ? "" : "s", At(L.line).s);
     return ELSA_OK;
 }
 
@@ -1128,8 +1129,8 @@ int scan_stl(const Ctx &c, const char *b0, const char *e0, StlScan &s)
                 "header: neither ASCII STL ('solid ...') nor binary STL (%zu bytes, fewer than 84)",
                 size);
         return fail(c.ctx, c.path, ELSA_EINPUT,
-                    "header: binary STL declares %u faces (%llu bytes) but the file has %zu bytes",
-                    n, 84 + 50 * (unsigned long long)n, size);
+                    "header: binary STL declares %u face%s (%llu bytes) but the file has %zu bytes",
+                    n, n == 1 ? "" : "s", 84 + 50 * (unsigned long long)n, size);
     }
     if (binary_fits) {
         const bool swap = !host_little_endian();
@@ -1175,8 +1176,8 @@ int scan_stl(const Ctx &c, const char *b0, const char *e0, StlScan &s)
             corners++;
         } else if (token_is(tb, te, "endfacet")) {
             if (corners != 3)
-                return fail(c.ctx, c.path, ELSA_EINPUT, "face %d: %d corners, expected 3%s", f,
-                            corners < 0 ? 0 : corners, At(L.line).s);
+                return fail(c.ctx, c.path, ELSA_EINPUT, "face %d: %d corner%s, expected 3%s", f,
+                            corners < 0 ? 0 : corners, corners == 1 ? "" : "s", At(L.line).s);
             int rc = stl_facet_checks(c, x, f, fl);
             if (rc)
                 return rc;
@@ -1190,9 +1191,9 @@ int scan_stl(const Ctx &c, const char *b0, const char *e0, StlScan &s)
                     At(fl).s);
     if (s.F() == 0 && size >= 84)
         return fail(c.ctx, c.path, ELSA_EINPUT,
-                    "no faces (read as ASCII STL; as binary STL it would declare %u faces in %llu "
+                    "no faces (read as ASCII STL; as binary STL it would declare %u face%s in %llu "
                     "bytes, the file has %zu)",
-                    n, 84 + 50 * (unsigned long long)n, size);
+                    n, n == 1 ? "" : "s", 84 + 50 * (unsigned long long)n, size);
     return ELSA_OK;
 }
 

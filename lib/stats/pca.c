@@ -198,8 +198,9 @@ static int pca_core(elsa_context *ctx, const elsa_stats_data *d, const elsa_stat
     const int64_t kmax64 = n - 1 < E ? n - 1 : E;
     const int32_t kmax = (int32_t)kmax64;
     if (o->modes < 0 || o->modes > kmax)
-        return elsa_error(ctx, ELSA_EUSAGE, "--modes %d: %lld rows of %d edges have at most "
-                          "%d modes (min(n - 1, E))", o->modes, (long long)n, E, kmax);
+        return elsa_error(ctx, ELSA_EUSAGE, "--modes %d: %lld row%s of %d edges %s at most "
+                          "%d mode%s (min(n - 1, E))", o->modes, (long long)n, n == 1 ? "" : "s",
+                          E, n == 1 ? "has" : "have", kmax, kmax == 1 ? "" : "s");
     int method = o->method;
     if (method == ELSA_STATS_PCA_AUTO)
         method = n < E ? ELSA_STATS_PCA_GRAM : ELSA_STATS_PCA_COVARIANCE;
@@ -408,9 +409,10 @@ int elsa_stats_pca_run(elsa_context *ctx, const elsa_store *s, const elsa_stats_
                           (long long)sel->n);
     int64_t kmax = sel->n - 1 < elsa_store_E(s) ? sel->n - 1 : elsa_store_E(s);
     if (opts->modes < 0 || opts->modes > kmax)
-        return elsa_error(ctx, ELSA_EUSAGE, "--modes %d: %lld rows of %d edges have at most "
-                          "%lld modes (min(n - 1, E))", opts->modes, (long long)sel->n,
-                          elsa_store_E(s), (long long)kmax);
+        return elsa_error(ctx, ELSA_EUSAGE, "--modes %d: %lld row%s of %d edges %s at most "
+                          "%lld mode%s (min(n - 1, E))", opts->modes, (long long)sel->n,
+                          sel->n == 1 ? "" : "s", elsa_store_E(s), sel->n == 1 ? "has" : "have",
+                          (long long)kmax, kmax == 1 ? "" : "s");
     /* the Gram matrix in the load's own pass when PCA will use it */
     elsa_stats_data_options dopt = opts->data;
     if (dopt.stripe_bytes <= 0) {

@@ -56,8 +56,8 @@ int elsa_stats_generalisation(elsa_context *ctx, const elsa_stats_pca *p, int32_
         return elsa_error(ctx, ELSA_EUSAGE, "generalisation: the model keeps no Gram matrix "
                           "(%lld rows; kept up to 4096)", (long long)n);
     if (n < 3 || kmax < 1 || kmax > p->k || kmax > n - 2)
-        return elsa_error(ctx, ELSA_EUSAGE, "generalisation: %d modes of a %lld-row model "
-                          "(1 .. min(%d, n - 2))", kmax, (long long)n, p->k);
+        return elsa_error(ctx, ELSA_EUSAGE, "generalisation: %d mode%s of a %lld-row model "
+                          "(1 .. min(%d, n - 2))", kmax, kmax == 1 ? "" : "s", (long long)n, p->k);
     const int64_t m = n - 1;
     const double *G = p->gram, f = 1.0 / (double)(n - 1);
     double *H = elsa_malloc(ctx, (size_t)(m * m), sizeof *H);
@@ -131,8 +131,8 @@ int elsa_stats_specificity(elsa_context *ctx, const elsa_stats_pca *p, int32_t k
                            int64_t samples, uint64_t seed, double *mean, double *sd)
 {
     if (kmax < 1 || kmax > p->k)
-        return elsa_error(ctx, ELSA_EUSAGE, "specificity: %d modes of a %d-mode model", kmax,
-                          p->k);
+        return elsa_error(ctx, ELSA_EUSAGE, "specificity: %d mode%s of a %d-mode model", kmax,
+                          kmax == 1 ? "" : "s", p->k);
     if (samples < 1)
         return elsa_error(ctx, ELSA_EUSAGE, "specificity: need at least one sample");
     const int64_t n = p->n;

@@ -58,14 +58,15 @@ void elsa_stats_validity_text(const elsa_stats_validity *v, char *buf, size_t si
         return;
     if (v->bad_faces) {
         if (isfinite(v->worst_excess))
-            snprintf(buf + w, size - (size_t)w, "%d face%s violate the triangle inequality, "
+            snprintf(buf + w, size - (size_t)w, "%d face%s violate%s the triangle inequality, "
                      "worst face %d: its longest side exceeds the sum of the other two by "
-                     "%.3g%%", v->bad_faces, v->bad_faces == 1 ? "" : "s", v->worst_face,
+                     "%.3g%%", v->bad_faces, v->bad_faces == 1 ? "" : "s",
+                     v->bad_faces == 1 ? "s" : "", v->worst_face,
                      100 * v->worst_excess);
         else
-            snprintf(buf + w, size - (size_t)w, "%d face%s violate the triangle inequality "
+            snprintf(buf + w, size - (size_t)w, "%d face%s violate%s the triangle inequality "
                      "(face %d has a side <= 0)", v->bad_faces, v->bad_faces == 1 ? "" : "s",
-                     v->worst_face);
+                     v->bad_faces == 1 ? "s" : "", v->worst_face);
     }
 }
 

@@ -47,8 +47,8 @@ static int label_extend(elsa_context *ctx, elsa_store *s, hid_t d, const char *p
     if (n < (hsize_t)s->N) {
         hsize_t dims = (hsize_t)s->N;
         if (H5Dset_extent(d, &dims) < 0)
-            return store_h5_error(ctx, s, ELSA_EIO, path, "cannot extend to %lld rows",
-                                  (long long)s->N);
+            return store_h5_error(ctx, s, ELSA_EIO, path, "cannot extend to %lld row%s",
+                                  (long long)s->N, s->N == 1 ? "" : "s");
     }
     return ELSA_OK;
 }

@@ -105,6 +105,8 @@ err_has "beyond +-1000 rad" "the huge angle named"
 [ -e "$T/c4.obj" ] && bad "refused angles wrote a mesh" || ok "nothing written on refused angles"
 # a mesh's own lengths (exported from a store) give the mesh back
 "$ELSA" import -q -o "$T/c.h5" "$C" || bad "import"
+expect 0 "info on a one-row store" "$ELSA" info "$T/c.h5"
+has "$T/out" "N 1 shape  V" "one shape, singular"
 "$ELSA" export "$T/c.h5" --lengths --row 0 -o "$T/len.txt" || bad "export lengths"
 expect 0 "embed --lengths (own lengths)" "$ELSA" embed --lengths "$T/len.txt" "$C" -o "$T/own.obj"
 has "$T/out" "converged" "own lengths converge"

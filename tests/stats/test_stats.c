@@ -895,7 +895,13 @@ static void test_validity(void **state)
     char text[400];
     elsa_stats_validity_text(&v, text, sizeof text);
     assert_non_null(strstr(text, "1 length <= 0"));
-    assert_non_null(strstr(text, "violate the triangle inequality"));
+    assert_non_null(strstr(text, "faces violate the triangle inequality"));
+    /* one face: the verb agrees */
+    elsa_stats_validity one = v;
+    one.nonpositive = 0;
+    one.bad_faces = 1;
+    elsa_stats_validity_text(&one, text, sizeof text);
+    assert_non_null(strstr(text, "1 face violates the triangle inequality"));
     double step = 0;
     assert_int_equal(elsa_stats_shrink(ctx, t, L, T, 30, O, &step), ELSA_OK);
     assert_true(step < 1 && step >= 0.125);
