@@ -93,6 +93,8 @@ static const char *project_help =
     "  -t, --triangulate      split polygons of the MESH files into fans\n"
     "  -q, --quiet            no summary\n"
     "  -h, --help             this text\n\n"
+    "Every row and MESH is read and checked before the first line is written\n"
+    "(stdout included): a bad MESH leaves no partial table.\n\n"
     "exit status: 0 ok, 1 usage (K larger than the model), 2 bad input (not a\n"
     "store, a mesh of another connectivity, no such model), 4 I/O failure.\n";
 

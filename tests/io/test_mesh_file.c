@@ -625,6 +625,72 @@ static void test_non_manifold(void **state)
     tu_rmdir_all(dir);
 }
 
+/* keep_defects: the same files are read as they are (for the import's
+ * repair or matching), in every format, and the other checks stay. */
+static void test_keep_defects(void **state)
+{
+    (void)state;
+    char dir[4096], text[1024], path[4096];
+    tu_tmpdir(dir, sizeof dir);
+    elsa_read_options o = elsa_read_options_default();
+    o.keep_defects = 1;
+    /* a pinched vertex: OpenMesh adds a face on copies of its vertices */
+    const char *pinch = "OFF\n7 8 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n-1 0 0\n0 -1 0\n0 0 -1\n"
+                        "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n3 0 5 4\n3 0 4 6\n3 0 6 5\n3 4 5 6\n";
+    elsa_mesh *m = good_file(dir, "pinch.off", pinch, &o, NULL);
+    const int32_t want[] = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3, 0, 5, 4, 0, 4, 6, 0, 6, 5, 4, 5, 6};
+    assert_int_equal(m->V, 7);
+    assert_faces(m, want, 8);
+    elsa_mesh_free(&m);
+    /* a duplicated face (the opposite winding), and a repeated one */
+    snprintf(text, sizeof text, "OFF\n4 6 0\n%s3 0 1 2\n3 0 3 1\n3 0 2 3\n3 1 3 2\n3 2 1 0\n"
+             "3 0 3 1\n", tet_vertices);
+    m = good_file(dir, "dup.off", text, &o, NULL);
+    assert_int_equal(m->F, 6);
+    assert_int_equal(m->faces[12], 2);
+    elsa_mesh_free(&m);
+    /* faces wound against their neighbours, as OBJ and as binary PLY */
+    m = good_file(dir, "flip.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 3 4\n", &o,
+                  NULL);
+    assert_int_equal(m->F, 2);
+    assert_int_equal(m->faces[3], 1);
+    elsa_mesh *w = NULL;
+    join(path, sizeof path, dir, "flip.ply");
+    elsa_write_options wo = elsa_write_options_default();
+    wo.binary = 1;
+    assert_int_equal(elsa_mesh_write(NULL, path, m, &wo), ELSA_OK);
+    w = read_ok(path, &o, NULL);
+    assert_memory_equal(w->faces, m->faces, sizeof(int32_t) * 6);
+    assert_memory_equal(w->X, m->X, sizeof(double) * 12);
+    elsa_mesh_free(&w);
+    expect_read_error(path, NULL, ELSA_EINPUT, "inconsistent orientation");
+    elsa_mesh_free(&m);
+    /* an edge of three faces; a flipped face in ASCII STL (merged corners) */
+    m = good_file(dir, "edge3.off",
+                  "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n3 0 1 2\n3 1 0 3\n3 0 1 4\n",
+                  &o, NULL);
+    assert_int_equal(m->F, 3);
+    elsa_mesh_free(&m);
+    const char *stl = "solid flip\n"
+                      "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\n"
+                      "endloop\nendfacet\n"
+                      "facet normal 0 0 1\nouter loop\nvertex 1 0 0\nvertex 0 1 0\nvertex 1 1 0\n"
+                      "endloop\nendfacet\nendsolid flip\n";
+    bad_file(dir, "flip.stl", stl, NULL, ELSA_EINPUT, "inconsistent orientation");
+    m = good_file(dir, "flip.stl", stl, &o, NULL);
+    assert_int_equal(m->V, 4);
+    assert_int_equal(m->F, 2);
+    elsa_mesh_free(&m);
+    /* everything else is still refused */
+    snprintf(text, sizeof text, "OFF\n4 4 0\n%s3 0 1 2\n3 0 3 1\n3 0 2 2\n3 1 3 2\n", tet_vertices);
+    bad_file(dir, "rep.off", text, &o, ELSA_EINPUT, "face 2: vertex 2 appears twice");
+    bad_file(dir, "range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", &o, ELSA_EINPUT,
+             "out of range");
+    bad_file(dir, "oneline.off", "OFF 3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", &o, ELSA_EINPUT,
+             "OpenMesh read 0 vertices, the file has 3");
+    tu_rmdir_all(dir);
+}
+
 /* Files our scan accepts but OpenMesh reads differently: the cross-check. */
 static void test_openmesh_disagrees(void **state)
 {
@@ -987,7 +1053,8 @@ int main(void)
         cmocka_unit_test(test_out_of_range),    cmocka_unit_test(test_non_finite),
         cmocka_unit_test(test_beyond_float),
         cmocka_unit_test(test_polygons),        cmocka_unit_test(test_degenerate_faces),
-        cmocka_unit_test(test_non_manifold),    cmocka_unit_test(test_openmesh_disagrees),
+        cmocka_unit_test(test_non_manifold),    cmocka_unit_test(test_keep_defects),
+        cmocka_unit_test(test_openmesh_disagrees),
         cmocka_unit_test(test_files_and_names), cmocka_unit_test(test_stl),
         cmocka_unit_test(test_write_failures),  cmocka_unit_test(test_allocation_failures),
         cmocka_unit_test(test_threads),         cmocka_unit_test(test_real_spot),
