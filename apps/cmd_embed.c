@@ -8,6 +8,8 @@
 
 static const char *embed_help =
     "usage: elsa embed [options] MESH [MESH...] -o OUT\n\n"
+    "A MESH is a mesh file (OBJ, OFF, PLY, STL) or a row of a store, STORE.h5:NAME\n"
+    "or STORE.h5:#ROW (0-based), as for elsa interp.\n\n"
     "Realises target edge lengths as a mesh: a Gauss-Newton solve for the bending\n"
     "angles that close every vertex figure (and, on meshes with holes or handles,\n"
     "every loop around them), two sparse linear solves for frames and positions,\n"
@@ -75,7 +77,7 @@ static int parse(int argc, char **argv, embed_args *a)
     int c;
     char *end;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "l:w:a:o:tqh", longopts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "l:w:a:o:tqh", longopts)) != -1) {
         switch (c) {
         case 'l': a->lengths = optarg; break;
         case 'w':
@@ -141,7 +143,8 @@ static int parse(int argc, char **argv, embed_args *a)
     if (a->lengths && a->weights)
         return cli_usage_error("embed", "--weights combines meshes; it does not go with --lengths");
     if (a->weights && a->n_weights != nm)
-        return cli_usage_error("embed", "%d weights for %d meshes", a->n_weights, nm);
+        return cli_usage_error("embed", "%d weight%s for %d meshes", a->n_weights,
+                               a->n_weights == 1 ? "" : "s", nm);
     const char *in[66], *out[2] = {a->output, a->angles_out};
     int n_in = 0;
     for (int k = optind; k < argc && n_in < 64; k++)
@@ -221,7 +224,7 @@ static int targets(elsa_context *ctx, const embed_args *a, char **files, int nm,
     int rc = (m && Lk && bk) ? ELSA_OK : elsa_error(ctx, ELSA_ENOMEM, "out of memory");
     int use = a->lengths ? 1 : nm;
     for (int k = 0; k < use && !rc; k++) {
-        rc = elsa_mesh_read(ctx, files[k], &a->ro, &m[k], NULL);
+        rc = cli_read_mesh(ctx, files[k], &a->ro, &m[k]);
         if (!rc && k == 0) {
             rc = elsa_topology_alloc(ctx, m[0]->V, m[0]->F, m[0]->faces, t);
             if (rc)
@@ -258,8 +261,8 @@ static int targets(elsa_context *ctx, const embed_args *a, char **files, int nm,
         int64_t n = 0;
         rc = cli_read_vector(ctx, a->lengths, &v, &n);
         if (!rc && n != (*t)->E)
-            rc = elsa_error(ctx, ELSA_EINPUT, "%s: %lld lengths, but %s has %d edges", a->lengths,
-                            (long long)n, files[0], (*t)->E);
+            rc = elsa_error(ctx, ELSA_EINPUT, "%s: %lld length%s, but %s has %d edges",
+                            a->lengths, (long long)n, n == 1 ? "" : "s", files[0], (*t)->E);
         if (!rc)
             memcpy(*L, v, sizeof(double) * (size_t)(*t)->E);
         free(v);
@@ -281,8 +284,8 @@ static int targets(elsa_context *ctx, const embed_args *a, char **files, int nm,
         int64_t n = 0;
         rc = cli_read_vector(ctx, a->angles, &v, &n);
         if (!rc && n != (*t)->E)
-            rc = elsa_error(ctx, ELSA_EINPUT, "%s: %lld angles, but %s has %d edges", a->angles,
-                            (long long)n, files[0], (*t)->E);
+            rc = elsa_error(ctx, ELSA_EINPUT, "%s: %lld angle%s, but %s has %d edges",
+                            a->angles, (long long)n, n == 1 ? "" : "s", files[0], (*t)->E);
         /* NaN marks a boundary edge (as `elsa export --bending` writes it); an
          * interior edge needs an angle, and one beyond 1000 rad has no
          * precision left to wrap */

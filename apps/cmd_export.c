@@ -20,6 +20,10 @@ static const char *export_help =
     "with --row only that row, one value per line.\n\n"
     "A row is found by name first; a whole number that is not a name is a row\n"
     "index (0-based).\n\n"
+    "In a store repaired on import (--drop-duplicates, --split-pinched; elsa info\n"
+    "says so) meshes have the repaired vertices and faces, not the files':\n"
+    "/topology/source/vertex and /topology/source/face give each vertex's and\n"
+    "face's number in the imported files.\n\n"
     "options:\n"
     "  -r, --row NAME|INDEX   the shape (or result row)\n"
     "      --lengths          write the row's edge lengths\n"
@@ -63,7 +67,7 @@ int elsa_cmd_export(int argc, char **argv)
     const char *row_text = NULL, *result = NULL, *out = NULL;
     int lengths = 0, bending = 0, binary = 0, quiet = 0, c;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "r:o:bqh", longopts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "r:o:bqh", longopts)) != -1) {
         switch (c) {
         case 'r': row_text = optarg; break;
         case 'L': lengths = 1; break;

@@ -69,7 +69,7 @@ static void print_text(const mesh_summary *s)
            s->path, t->V, t->E, t->F, t->n_components, t->n_boundary_loops, t->genus, t->euler);
     printf("  edge length min %.6g  mean %.6g  max %.6g", s->lmin, s->lmean, s->lmax);
     if (s->triangulated)
-        printf("  (%d polygons triangulated)", s->triangulated);
+        printf("  (%d polygon%s triangulated)", s->triangulated, s->triangulated == 1 ? "" : "s");
     printf("\n");
 }
 
@@ -111,7 +111,7 @@ int elsa_cmd_info(int argc, char **argv)
     int json = 0, quiet = 0, c;
     elsa_read_options ro = elsa_read_options_default();
     optind = 1;
-    while ((c = getopt_long(argc, argv, "tqh", longopts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "tqh", longopts)) != -1) {
         switch (c) {
         case 't': ro.triangulate = 1; break;
         case 'j': json = 1; break;

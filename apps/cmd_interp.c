@@ -134,7 +134,7 @@ static int parse(int argc, char **argv, interp_args *a)
         {NULL, 0, NULL, 0}};
     int c, frames_given = 0;
     optind = 1;
-    while ((c = getopt_long(argc, argv, "n:o:k:tqh", longopts, NULL)) != -1) {
+    while ((c = cli_getopt(argc, argv, "n:o:k:tqh", longopts)) != -1) {
         switch (c) {
         case 'n':
             if (parse_int(optarg, 1, &a->frames))
@@ -235,42 +235,6 @@ static int parse(int argc, char **argv, interp_args *a)
         in[n_in++] = argv[k];
     in[n_in++] = a->weights_csv;
     return cli_check_outputs("interp", in, n_in, out, 2);
-}
-
-/* An input mesh: a file, or a store row "STORE.h5:NAME" / "STORE.h5:#ROW". */
-static int read_input(elsa_context *ctx, const char *arg, const elsa_read_options *ro,
-                      elsa_mesh **out)
-{
-    const char *colon = strrchr(arg, ':');
-    struct stat st;
-    if (colon && colon != arg && stat(arg, &st) != 0) {
-        char store_path[4096];
-        snprintf(store_path, sizeof store_path, "%.*s", (int)(colon - arg), arg);
-        if (stat(store_path, &st) == 0 && cli_is_store(store_path)) {
-            elsa_store *s = NULL;
-            int rc = elsa_store_open(ctx, store_path, ELSA_STORE_READ, NULL, &s);
-            if (rc)
-                return rc;
-            const char *name = colon + 1;
-            int64_t row = -1;
-            if (name[0] == '#') {
-                char *end;
-                long long r = strtoll(name + 1, &end, 10);
-                if (end == name + 1 || *end || r < 0 || r >= elsa_store_N(s))
-                    rc = elsa_error(ctx, ELSA_EINPUT, "%s: no row %s (the store has %lld rows)",
-                                    store_path, name, (long long)elsa_store_N(s));
-                row = (int64_t)r;
-            } else
-                rc = elsa_store_row_index(ctx, s, name, &row);
-            if (!rc)
-                rc = elsa_store_row_mesh(ctx, s, row, out);
-            elsa_store_close(&s);
-            return rc;
-        }
-    }
-    if (stat(arg, &st) != 0) /* before the extension is judged */
-        return elsa_error(ctx, ELSA_EIO, "%s: cannot open: %s", arg, strerror(errno));
-    return elsa_mesh_read(ctx, arg, ro, out, NULL);
 }
 
 /* Parses "a,b,c;a,b,c;..." into m x 3 points. */
@@ -385,8 +349,8 @@ int elsa_cmd_interp(int argc, char **argv)
     }
     if (path == PATH_SINGLE && a.n_weights != K) {
         free(a.weights);
-        return cli_usage_error(cmd, "--weights has %d values for %d input meshes", a.n_weights,
-                               K);
+        return cli_usage_error(cmd, "--weights has %d value%s for %d input meshes",
+                               a.n_weights, a.n_weights == 1 ? "" : "s", K);
     }
     int pk = cli_pattern_kind(a.output);
     if (pk < 0) {
@@ -503,7 +467,7 @@ int elsa_cmd_interp(int argc, char **argv)
     }
     /* the inputs, one connectivity */
     for (int k = 0; k < K; k++) {
-        if (read_input(ctx, inputs[k], &a.ro, &meshes[k])) {
+        if (cli_read_mesh(ctx, inputs[k], &a.ro, &meshes[k])) {
             code = cli_fail(cmd, ctx);
             goto done;
         }

@@ -105,6 +105,8 @@ err_has "beyond +-1000 rad" "the huge angle named"
 [ -e "$T/c4.obj" ] && bad "refused angles wrote a mesh" || ok "nothing written on refused angles"
 # a mesh's own lengths (exported from a store) give the mesh back
 "$ELSA" import -q -o "$T/c.h5" "$C" || bad "import"
+expect 0 "info on a one-row store" "$ELSA" info "$T/c.h5"
+has "$T/out" "N 1 shape  V" "one shape, singular"
 "$ELSA" export "$T/c.h5" --lengths --row 0 -o "$T/len.txt" || bad "export lengths"
 expect 0 "embed --lengths (own lengths)" "$ELSA" embed --lengths "$T/len.txt" "$C" -o "$T/own.obj"
 has "$T/out" "converged" "own lengths converge"
@@ -155,6 +157,20 @@ expect 0 "embed midpoint with repairs" "$ELSA" embed "$B" "$C" --repair 2 --json
 has "$T/out" '"repairs": 0' "json repairs"
 has "$T/out" '"closure_energy_unrepaired"' "json energy before the repairs"
 expect 1 "one mesh, no lengths" "$ELSA" embed "$B" -o "$T/bad.obj"
+# store rows as inputs, as interp takes them: the same midpoint as from the files
+"$ELSA" import -q -o "$T/bc.h5" "$B" "$C" || bad "import B C"
+expect 0 "embed store rows by name" "$ELSA" embed "$T/bc.h5:bend000" "$T/bc.h5:bend002" --json -o "$T/mid_rows.obj"
+has "$T/out" '"converged": true' "rows: converged"
+expect 0 "embed store rows by #index" "$ELSA" embed "$T/bc.h5:#0" "$T/bc.h5:#1" -q -o "$T/mid_idx.obj"
+cmp -s "$T/mid_rows.obj" "$T/mid_idx.obj" && ok "rows by name and by index agree" || bad "rows by name and index differ"
+expect 0 "embed file and row" "$ELSA" embed "$B" "$T/bc.h5:#1" -q -o "$T/mid_mix.obj"
+expect 0 "embed --lengths with a store row" "$ELSA" embed --lengths "$T/len.txt" "$T/c.h5:#0" -q -o "$T/own_row.obj"
+expect 2 "embed: no such row" "$ELSA" embed "$T/bc.h5:nope" "$C" -o "$T/bad.obj"
+err_has "no row named 'nope'" "missing row named"
+expect 2 "embed: row index out of range" "$ELSA" embed "$T/bc.h5:#2" "$C" -o "$T/bad.obj"
+err_has "no row #2 (the store has 2 rows)" "row range named"
+expect 1 "embed -o a store (not a mesh format)" "$ELSA" embed "$T/bc.h5:#0" "$C" -o "$T/bc.h5"
+[ -f "$T/bad.obj" ] && bad "output written for a bad row" || ok "nothing written for a bad row"
 # a solve stopped after one iteration has not converged: exit 3; written
 # unless --strict
 expect 3 "not converged" "$ELSA" embed "$B" "$C" --max-iterations 1 --polish off -o "$T/nc.obj"
@@ -165,6 +181,48 @@ expect 3 "not converged, strict" "$ELSA" embed "$B" "$C" --max-iterations 1 --st
 expect 0 "embed with lbfgs" "$ELSA" embed "$B" "$C" --solver lbfgs -q -o "$T/lb.obj"
 expect 4 "unwritable output" "$ELSA" embed "$B" "$C" -q -o "$T/no/such/dir/out.obj"
 ls "$T" | grep -q 'tmp' && bad "temporary file left behind" || ok "no temporary files left"
+
+# --- options: long options match exactly, in every command ------------------
+# For each command, every long option its --help lists: the option without
+# its last letter (unless that is an option too) is refused as a usage
+# error naming it, before any work; so is an unknown option.
+cmds=$("$ELSA" --help | awk '/^commands:/ {c = 1; next} c && /^  [a-z]/ {print $1}')
+[ "$(echo "$cmds" | wc -w)" -ge 18 ] && ok "command list from elsa --help" || bad "command list: $cmds"
+n_prefix=0
+for cmd in $cmds; do
+    "$ELSA" "$cmd" --help >"$T/help.txt" 2>&1 || { bad "$cmd --help"; continue; }
+    opts=$(grep -o -- '--[a-z][a-z0-9-]*' "$T/help.txt" | sort -u)
+    for o in $opts; do
+        p=${o%?}
+        [ ${#p} -le 3 ] && continue
+        echo "$opts" | grep -qx -- "$p" && continue
+        pre=; [ "$cmd" = synth ] && pre=faces # synth takes its kind first
+        "$ELSA" "$cmd" $pre "$p" x >"$T/out" 2>"$T/err"
+        rc=$?
+        n_prefix=$((n_prefix + 1))
+        if [ "$rc" -ne 1 ] || ! grep -q -- "unknown option '$p'" "$T/err"; then
+            bad "elsa $cmd $p: exit $rc, wanted 1 naming '$p'"; cat "$T/err"
+        fi
+    done
+    expect 1 "elsa $cmd --no-such-option" "$ELSA" "$cmd" $pre --no-such-option
+    err_has "'--no-such-option'" "$cmd: the unknown option named"
+done
+[ "$n_prefix" -gt 150 ] && ok "$n_prefix abbreviated options refused" || bad "only $n_prefix abbreviations tried"
+# the case of the issue: pca --mode 3 does not replace a model as --modes 3
+expect 1 "pca --mode 3 (an abbreviation)" "$ELSA" pca "$T/c.h5" --mode 3
+err_has "unknown option '--mode' (long options are not abbreviated: --modes?)" "the full name suggested"
+expect 1 "--modes=3 in full is fine, --mod=3 is not" "$ELSA" pca "$T/c.h5" --mod=3
+err_has "unknown option '--mod'" "abbreviation with = named without its value"
+expect 1 "a missing argument" "$ELSA" pca "$T/c.h5" --modes
+err_has "option '--modes' lacks its argument" "missing argument named"
+expect 1 "an argument to a flag" "$ELSA" info --json=yes "$T/tet.off"
+err_has "option '--json' takes no argument" "extra argument named"
+expect 1 "an unknown short option" "$ELSA" info -Z "$T/tet.off"
+err_has "unknown option '-Z'" "short option named"
+expect 1 "a short option without its argument" "$ELSA" embed "$B" -o
+err_has "option '-o' lacks its argument" "short option's argument missing"
+expect 1 "an ambiguous abbreviation" "$ELSA" embed "$B" "$C" --angle x -o "$T/bad.obj"
+err_has "unknown option '--angle' (long options are not abbreviated: --angles, --angles-out?)" "both candidates named"
 
 echo "$fails failed"
 [ "$fails" -eq 0 ]

@@ -7,4 +7,5 @@ if gmp_lib.found() and cc.has_header('gmp.h')
 endif
 elsa_tests += [['mesh_topology', files('test_topology.c'), ['unit']],
   ['mesh_geometry', files('test_geometry.c'), ['unit']],
+  ['mesh_manifold', files('test_manifold.c'), ['unit']],
   ['mesh_intersect', files('test_intersect.c'), ['unit'], 120, gmp_test_dep]]
