@@ -544,19 +544,12 @@ int cli_check_outputs(const char *cmd, const char *const *in, int n_in, const ch
 
 int cli_embed_failed(const elsa_embed_result *r)
 {
-    return !r->converged || !(r->max_rel <= CLI_MAX_REL_FAIL);
+    return !elsa_embed_result_usable(r, NULL, 0);
 }
 
 void cli_embed_failure(const elsa_embed_result *r, char *buf, size_t size)
 {
-    if (!r->converged)
-        snprintf(buf, size, "did not converge (stop: %s, closure energy %.3g)",
-                 elsa_stop_reason_name(r->dihedral.stop), r->closure_energy);
-    else if (!(r->max_rel <= CLI_MAX_REL_FAIL))
-        snprintf(buf, size, "misses edge %d by %.3g%% (%d folded faces): no realisation of "
-                 "its targets", r->max_rel_edge, 100 * r->max_rel, r->flipped);
-    else
-        snprintf(buf, size, "is fine");
+    elsa_embed_result_usable(r, buf, size);
 }
 
 /* "dropped 28 faces (14 duplicated), removed 2 vertices only they used,

@@ -115,19 +115,16 @@ int cli_read_mesh(elsa_context *ctx, const char *arg, const elsa_read_options *r
  * vertices into 10: V 21887 -> 21890, F 43814 -> 43786", into buf. */
 void cli_describe_repair(const elsa_manifold *r, char *buf, size_t size);
 
-/* Above this max_rel an embedding realises no shape near its targets. */
-#define CLI_MAX_REL_FAIL 0.5
-
 /* Whether the command line reports an embedding as a numerical failure
- * (exit 3; not written under --strict): the dihedral solve did not
- * converge, or an edge misses its target by more than CLI_MAX_REL_FAIL --
- * whatever the solver's stop.  Folded faces alone are not: they are counted
- * against the initial guess, and a folded target (a skinning artefact)
- * realised faithfully folds too. */
+ * (exit 3; not written under --strict): not usable by
+ * elsa_embed_result_usable (the solve did not converge, an edge misses its
+ * target by more than ELSA_EMBED_MAX_REL_USABLE, or the result bends
+ * outside its examples' range or intersects itself more than they do). */
 int cli_embed_failed(const elsa_embed_result *r);
 
-/* Why, as a phrase for a message ("did not converge (stop: iterations, closure
- * energy 1e-3)", "misses edge 7 by 271% (12 folded faces): ..."), into buf. */
+/* Why, as a phrase for a message ("did not converge (stop: iterations,
+ * closure energy 1e-3)", "bends 3.1% of its interior edges outside ..."),
+ * into buf. */
 void cli_embed_failure(const elsa_embed_result *r, char *buf, size_t size);
 
 /* Checks the n_out output paths (NULL and "-" skipped) before any work: none

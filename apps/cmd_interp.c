@@ -602,7 +602,7 @@ int elsa_cmd_interp(int argc, char **argv)
         }
         /* converged or not, a far-off embedding is no realisation (flips here
          * count against the previous frame: a real motion may make them) */
-        if (!bad_solve && fr.kind != ELSA_FRAME_VERTEX && !(fr.max_rel <= CLI_MAX_REL_FAIL)) {
+        if (!bad_solve && fr.kind != ELSA_FRAME_VERTEX && !(fr.max_rel <= ELSA_EMBED_MAX_REL_USABLE)) {
             sm.poor++;
             if (a.strict) {
                 fprintf(stderr, "elsa interp: frame %d: max_rel %.3g, no realisation of its "
@@ -690,14 +690,14 @@ int elsa_cmd_interp(int argc, char **argv)
         if (sm.failed || sm.not_converged || sm.poor)
             printf("  %d frames failed, %d solves stopped before a stationary point, %d frames "
                    "off by more than %.0f%%\n", sm.failed, sm.not_converged, sm.poor,
-                   100 * CLI_MAX_REL_FAIL);
+                   100 * ELSA_EMBED_MAX_REL_USABLE);
         printf("  time: analysis %.2f s, frames %.2f s (%.3f s/frame), writing %.2f s, total "
                "%.2f s\n", elsa_interp_seconds_analysis(s), sm.seconds_frames,
                sm.seconds_frames / (n > 0 ? n : 1), sm.seconds_write, total);
     }
     if (sm.poor && !a.strict)
         fprintf(stderr, "elsa interp: %d frames miss an edge by more than %.0f%%; written "
-                "anyway\n", sm.poor, 100 * CLI_MAX_REL_FAIL);
+                "anyway\n", sm.poor, 100 * ELSA_EMBED_MAX_REL_USABLE);
     code = sm.failed || sm.not_converged || sm.poor ? CLI_NUMERIC : CLI_OK;
 done:
     if (rep)

@@ -75,81 +75,137 @@ const char *sc_fix_name(int fix)
     return fix == SC_FIX_CLAMP ? "clamp" : fix == SC_FIX_SHRINK ? "shrink" : "fail";
 }
 
-int sc_fix_lengths(elsa_context *ctx, const elsa_topology *t, const double *base, double *L,
-                   int fix, const char *what, char *note, size_t note_size)
+int sc_fix_lengths(elsa_context *ctx, const elsa_topology *t, const double *base,
+                   const elsa_stats_examples *ex, double *L, int fix, const char *what,
+                   char *note, size_t note_size)
 {
-    elsa_stats_validity v;
-    elsa_stats_validity_check(t, L, &v);
-    note[0] = '\0';
-    if (v.valid)
-        return ELSA_OK;
-    char text[600];
-    elsa_stats_validity_text(&v, text, sizeof text);
-    if (fix == SC_FIX_FAIL)
-        return elsa_error(ctx, ELSA_EINPUT, "%s: the lengths leave the valid set: %s (use "
-                          "--clamp or --shrink)", what, text);
-    if (fix == SC_FIX_CLAMP) {
-        elsa_clamp_report cr;
-        int rc = elsa_interp_clamp(ctx, t, L, 1e-3, &cr);
-        if (rc)
-            return elsa_error_prefix(ctx, "%s: ", what);
-        snprintf(note, note_size, "%s; clamped %d face%s (%d edge%s shortened, %d length%s raised)",
-                 text, cr.clamped_faces, cr.clamped_faces == 1 ? "" : "s", cr.clamped_edges,
-                 cr.clamped_edges == 1 ? "" : "s", cr.nonpositive, cr.nonpositive == 1 ? "" : "s");
-        return ELSA_OK;
-    }
-    double *target = elsa_malloc(ctx, (size_t)t->E, sizeof *target);
-    if (!target)
-        return ELSA_ENOMEM;
-    memcpy(target, L, sizeof(double) * (size_t)t->E);
-    double step = 0;
-    int rc = elsa_stats_shrink(ctx, t, base, target, 40, L, &step);
-    elsa_free(target);
-    if (rc)
-        return elsa_error_prefix(ctx, "%s: %s; ", what, text);
-    snprintf(note, note_size, "%s; step shrunk to %.6g of the way", text, step);
-    return ELSA_OK;
+    int rc = elsa_stats_fix_lengths(ctx, t, base, ex ? ex->length_min : NULL, L, fix, note,
+                                    note_size);
+    if (rc == ELSA_EINPUT && fix == SC_FIX_FAIL)
+        return elsa_error(ctx, rc, "%s: %s (use --clamp or --shrink)", what,
+                          elsa_context_message(ctx));
+    return rc ? elsa_error_prefix(ctx, "%s: ", what) : ELSA_OK;
 }
 
-int sc_embed_write(elsa_context *ctx, elsa_embedder *emb, const elsa_topology *t,
-                   const double *L, double *beta, const double *Xref, const char *path,
-                   int strict, elsa_embed_result *res)
+void sc_embedding_init(sc_embedding *em)
+{
+    memset(em, 0, sizeof *em);
+    em->target = elsa_target_options_default();
+}
+
+int sc_embedding_option(const char *cmd, int c, const char *arg, sc_embedding *em)
+{
+    char *end;
+    double v;
+    switch (c) {
+    case SC_OPT_FACES:
+        em->faces = arg;
+        return CLI_OK;
+    case SC_OPT_MARGIN:
+        v = strtod(arg, &end);
+        if (end == arg || *end || !(v >= 0 && v <= 3.15))
+            return cli_usage_error(cmd, "--outside-margin '%s': need radians in 0..3.15", arg);
+        em->target.outside_margin = v;
+        return CLI_OK;
+    case SC_OPT_OUTSIDE_MAX:
+        v = strtod(arg, &end);
+        if (end == arg || *end || !(v >= 0 && v <= 1))
+            return cli_usage_error(cmd, "--outside-max '%s': need a fraction in 0..1", arg);
+        em->target.outside_max = v;
+        return CLI_OK;
+    default:
+        return -1;
+    }
+}
+
+int sc_faces_write(elsa_context *ctx, const char *path, const elsa_topology *t, const double *X,
+                   const double *L, const elsa_bending_range *range, double margin)
+{
+    double *v = elsa_malloc(ctx, 3 * (size_t)t->F, sizeof *v);
+    if (!v)
+        return ELSA_ENOMEM;
+    cli_out o;
+    int rc = elsa_embed_face_values(ctx, t, X, L, range, margin, v);
+    if (!rc)
+        rc = cli_out_open(ctx, path, &o);
+    if (!rc) {
+        fprintf(o.f, "face,length_error,outside,intersecting\n");
+        for (int32_t f = 0; f < t->F; f++)
+            fprintf(o.f, "%d,%.9g,%d,%d\n", f, v[3 * f], (int)v[3 * f + 1], (int)v[3 * f + 2]);
+        rc = cli_out_commit(ctx, &o);
+    }
+    elsa_free(v);
+    return rc;
+}
+
+int sc_embed_write(elsa_context *ctx, const sc_embedding *em, const elsa_topology *t,
+                   const double *L, const double *beta, const double *Xref, const char *path,
+                   elsa_embed_result *res)
 {
     elsa_mesh *m = NULL;
+    elsa_embed_target T;
     int rc = elsa_mesh_alloc(ctx, t->V, t->F, &m);
-    if (rc)
-        return rc;
-    memcpy(m->faces, t->faces, sizeof(int32_t) * 3 * (size_t)t->F);
-    rc = elsa_embedder_embed(ctx, emb, L, beta, Xref, m->X, res);
-    if (!rc && (!cli_embed_failed(res) || !strict))
+    if (!rc)
+        rc = elsa_stats_examples_target(ctx, em->examples, em->store, L, beta, Xref, &T);
+    if (!rc) {
+        memcpy(m->faces, t->faces, sizeof(int32_t) * 3 * (size_t)t->F);
+        rc = elsa_embedder_embed_target(ctx, em->emb, &T, &em->target, m->X, res);
+    }
+    const int write = !rc && (!cli_embed_failed(res) || !em->strict);
+    if (write)
         rc = elsa_mesh_write(ctx, path, m, NULL);
+    if (write && !rc && em->faces)
+        rc = sc_faces_write(ctx, em->faces, t, m->X, L, T.range, em->target.outside_margin);
     elsa_mesh_free(&m);
     return rc;
 }
 
+/* ", outside 1.2% (45 edges), 3 self-intersections (examples 40)" or "". */
+static void plausibility_text(const elsa_embed_result *r, char *buf, size_t size)
+{
+    buf[0] = '\0';
+    if (r->outside < 0)
+        return;
+    int n = snprintf(buf, size, ", outside %.3g%% (%d edge%s)", 100 * r->outside,
+                     r->outside_edges, r->outside_edges == 1 ? "" : "s");
+    if (r->self_intersections >= 0 && n > 0 && (size_t)n < size)
+        snprintf(buf + n, size - (size_t)n, ", %lld self-intersecting face pair%s (examples "
+                 "at most %lld)", (long long)r->self_intersections,
+                 r->self_intersections == 1 ? "" : "s", (long long)r->example_intersections);
+}
+
 void sc_print_quality(FILE *f, const char *label, const elsa_embed_result *r)
 {
+    char plaus[200];
+    plausibility_text(r, plaus, sizeof plaus);
     fprintf(f, "  %s: closure energy %.3g, rms_rel %.3g, max_rel %.3g (edge %d), per-edge rms "
-            "%.3g, folded faces %d%s%s%s%s\n", label, r->closure_energy_final, r->rms_rel,
-            r->max_rel, r->max_rel_edge, r->rms_rel_edge, r->flipped,
+            "%.3g%s%s%s%s%s%s\n", label, r->closure_energy_final, r->rms_rel, r->max_rel,
+            r->max_rel_edge, r->rms_rel_edge, plaus,
             r->converged ? "" : ", NOT converged (stop: ",
             r->converged ? "" : elsa_stop_reason_name(r->dihedral.stop),
             r->converged ? "" : ")",
-            r->polish_from_reference ? ", polished from the reference mesh"
+            r->compromise ? ", elastic-shell compromise" : "",
+            r->compromise ? "" : r->polish_from_reference ? ", polished from the reference mesh"
             : r->polished ? ", polished" : "");
 }
 
 void sc_json_quality(FILE *f, const elsa_embed_result *r)
 {
-    fprintf(f, "{\"converged\": %s, \"stop\": \"%s\", \"closure_energy\": %.6g, \"closure_energy_final\": %.6g, "
-            "\"rms_rel\": %.6g, \"max_rel\": %.6g, \"max_rel_edge\": %d, \"rms_rel_edge\": "
-            "%.6g, \"flipped\": %d, \"polished\": %s, \"polish_from_reference\": %s, "
-            "\"seconds\": %.4f}",
-            r->converged ? "true" : "false", elsa_stop_reason_name(r->dihedral.stop),
-            r->closure_energy, r->closure_energy_final,
-            r->rms_rel, r->max_rel, r->max_rel_edge, r->rms_rel_edge, r->flipped,
-            r->polished ? "true" : "false", r->polish_from_reference ? "true" : "false",
-            r->seconds_total);
+    fprintf(f, "{\"converged\": %s, \"usable\": %s, \"stop\": \"%s\", \"closure_energy\": %.6g, "
+            "\"closure_energy_final\": %.6g, \"rms_rel\": %.6g, \"max_rel\": %.6g, "
+            "\"max_rel_edge\": %d, \"rms_rel_edge\": %.6g, \"outside\": %.6g, "
+            "\"outside_edges\": %d, \"self_intersections\": %lld, "
+            "\"example_intersections\": %lld, \"plausible\": %s, \"start\": %d, "
+            "\"compromise\": %s, \"bending_weight\": %.3g, \"polished\": %s, "
+            "\"polish_from_reference\": %s, \"seconds\": %.4f}",
+            r->converged ? "true" : "false",
+            elsa_embed_result_usable(r, NULL, 0) ? "true" : "false",
+            elsa_stop_reason_name(r->dihedral.stop), r->closure_energy, r->closure_energy_final,
+            r->rms_rel, r->max_rel, r->max_rel_edge, r->rms_rel_edge, r->outside,
+            r->outside_edges, (long long)r->self_intersections,
+            (long long)r->example_intersections, r->plausible ? "true" : "false", r->start,
+            r->compromise ? "true" : "false", r->bending_weight, r->polished ? "true" : "false",
+            r->polish_from_reference ? "true" : "false", r->seconds_total);
 }
 
 int sc_set_fix(const char *cmd, int *fix, int want)
@@ -206,8 +262,13 @@ static const char *mean_help =
     "row unwrapped to the first row's representative, so angles near +-pi\n"
     "average correctly).  Stored in the store under /results/mean[-WHERE]\n"
     "(datasets lengths, bending, rows; attributes kind, where, n, nearest_row,\n"
-    "command), and with -o realised as a mesh by the embedder (reference: the\n"
-    "selected row nearest the mean), with its quality report.\n\n"
+    "command), and with -o realised as a mesh by the embedder as a statistical\n"
+    "target of the selected rows (embed/target.h: started from the rows nearest\n"
+    "in length space, an elastic-shell compromise where the lengths cannot be\n"
+    "met; reference: the row nearest the mean), with its quality report: the\n"
+    "edge-length errors, 'outside' (the fraction of interior edges bent outside\n"
+    "the rows' range of bending angles, widened by --outside-margin) and the\n"
+    "self-intersecting face pairs (against the most any row has).\n\n"
     "options:\n"
     "  -w, --where KEY=VALUE  use the rows whose label KEY is VALUE (VALUE may list\n"
     "                         alternatives A,B); repeat to require several\n"
@@ -216,13 +277,16 @@ static const char *mean_help =
     "  -o, --output FILE      the mean mesh (.obj, .off, .ply, .stl)\n"
     "      --name NAME        the result name (default mean or mean-WHERE)\n"
     "      --no-store         do not write the result into the store\n"
-    "      --strict           do not write the mesh when the solve did not converge\n"
+    "      --strict           do not write the mesh when it is not usable\n"
+    SC_EMBEDDING_HELP
     "      --json             the summary as JSON on stdout\n"
     "  -q, --quiet            no report on stdout\n"
     "  -h, --help             this text\n\n"
     "exit status: 0 ok, 1 usage, 2 bad input (not a store, unknown label or\n"
-    "value, empty selection), 3 the embedding did not converge (mesh written\n"
-    "unless --strict), 4 I/O failure.\n";
+    "value, empty selection), 3 the embedding is not usable (did not converge,\n"
+    "misses an edge by more than 50%, bends more than --outside-max of its\n"
+    "edges outside the rows' range, or intersects itself more than any row;\n"
+    "the mesh is written unless --strict), 4 I/O failure.\n";
 
 typedef struct mean_write {
     const char *name;
@@ -287,9 +351,12 @@ static int parse_common(const char *cmd, int c, common_args *a)
 int elsa_cmd_mean(int argc, char **argv)
 {
     const char *cmd = "mean";
-    static const struct option longopts[] = {COMMON_LONGOPTS, {NULL, 0, NULL, 0}};
+    static const struct option longopts[] = {COMMON_LONGOPTS, SC_EMBEDDING_LONGOPTS,
+                                             {NULL, 0, NULL, 0}};
     common_args a;
     memset(&a, 0, sizeof a);
+    sc_embedding em;
+    sc_embedding_init(&em);
     int c;
     char cmdline[4096]; /* before getopt_long permutes argv */
     sc_command_line(argc, argv, cmdline, sizeof cmdline);
@@ -299,25 +366,29 @@ int elsa_cmd_mean(int argc, char **argv)
             fputs(mean_help, stdout);
             return CLI_OK;
         }
-        int code = parse_common(cmd, c, &a);
+        int code = sc_embedding_option(cmd, c, optarg, &em);
+        if (code < 0)
+            code = parse_common(cmd, c, &a);
         if (code)
             return code;
     }
+    if (em.faces && !a.output)
+        return cli_usage_error(cmd, "--report-faces needs -o (the mesh it describes)");
     if (argc - optind != 1)
         return cli_usage_error(cmd, argc - optind < 1 ? "no store given" : "one store only");
     if (a.output && !elsa_mesh_file_supported(a.output))
         return cli_usage_error(cmd, "-o '%s': unknown mesh format (use .obj, .off, .ply or .stl)",
                                a.output);
     const char *path = argv[optind];
-    const char *outs[1] = {a.output};
-    int checked = cli_check_outputs(cmd, &path, 1, outs, 1);
+    const char *outs[2] = {a.output, em.faces};
+    int checked = cli_check_outputs(cmd, &path, 1, outs, 2);
     if (checked)
         return checked;
     elsa_context *ctx = elsa_context_alloc();
     elsa_store *s = NULL;
     elsa_stats_selection *sel = NULL;
     elsa_stats_mean *m = NULL;
-    elsa_embedder *emb = NULL;
+    elsa_stats_examples *ex = NULL;
     elsa_mesh *ref = NULL;
     double *beta = NULL;
     elsa_embed_result r;
@@ -352,10 +423,18 @@ int elsa_cmd_mean(int argc, char **argv)
         }
         memcpy(beta, m->bending, sizeof(double) * (size_t)t->E);
         char note[800];
-        if (sc_fix_lengths(ctx, t, NULL, m->lengths, SC_FIX_FAIL, "the mean", note, sizeof note) ||
+        em.strict = a.strict;
+        em.store = s;
+        if (sc_fix_lengths(ctx, t, NULL, NULL, m->lengths, SC_FIX_FAIL, "the mean", note,
+                           sizeof note) ||
             elsa_store_row_mesh(ctx, s, m->nearest_row, &ref) ||
-            elsa_embedder_alloc(ctx, t, NULL, &emb) ||
-            sc_embed_write(ctx, emb, t, m->lengths, beta, ref->X, a.output, a.strict, &r)) {
+            elsa_stats_examples_alloc(ctx, s, sel, 0, 1, &ex) ||
+            elsa_embedder_alloc(ctx, t, NULL, &em.emb)) {
+            code = cli_fail(cmd, ctx);
+            goto done;
+        }
+        em.examples = ex;
+        if (sc_embed_write(ctx, &em, t, m->lengths, beta, ref->X, a.output, &r)) {
             code = cli_fail(cmd, ctx);
             goto done;
         }
@@ -408,7 +487,8 @@ int elsa_cmd_mean(int argc, char **argv)
                 a.strict ? "; nothing written (--strict)" : "");
     }
 done:
-    elsa_embedder_free(&emb);
+    elsa_embedder_free(&em.emb);
+    elsa_stats_examples_free(&ex);
     elsa_mesh_free(&ref);
     free(beta);
     elsa_stats_mean_free(&m);

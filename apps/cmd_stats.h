@@ -10,7 +10,8 @@
 #define SC_MAX_WHERE 32
 
 /* What to do with lengths outside the valid set (stats/validity.h). */
-enum { SC_FIX_FAIL = 0, SC_FIX_CLAMP = 1, SC_FIX_SHRINK = 2 };
+enum { SC_FIX_FAIL = ELSA_STATS_FIX_FAIL, SC_FIX_CLAMP = ELSA_STATS_FIX_CLAMP,
+       SC_FIX_SHRINK = ELSA_STATS_FIX_SHRINK };
 
 /* Sets *fix to want (--clamp or --shrink); the two exclude each other:
  * returns nonzero after a usage message when *fix already holds the other. */
@@ -44,19 +45,60 @@ typedef int (*sc_writer)(elsa_context *ctx, elsa_store *s, const void *data);
 int sc_store_results(elsa_context *ctx, const char *path, const char *cmdline, sc_writer write,
                      const void *data);
 
-/* Brings L (E) into the valid set as fix says, from base (E, valid, may be
- * NULL when fix != SHRINK).  what names the shape in messages.  Returns
- * ELSA_OK (*note describes what was done, "" when L was valid) or
- * ELSA_EINPUT with the validity report in ctx. */
-int sc_fix_lengths(elsa_context *ctx, const elsa_topology *t, const double *base, double *L,
-                   int fix, const char *what, char *note, size_t note_size);
+/* elsa_stats_fix_lengths with the examples' shortest lengths as the floor
+ * (ex may be NULL); what names the shape in messages, and a refusal says
+ * which options help. */
+int sc_fix_lengths(elsa_context *ctx, const elsa_topology *t, const double *base,
+                   const elsa_stats_examples *ex, double *L, int fix, const char *what,
+                   char *note, size_t note_size);
 
-/* Embeds L with initial angles beta (in/out, may be NULL) and reference
- * Xref (V x 3) and writes the mesh to path (faces of t); *res receives the
- * report.  Returns ELSA_OK when written; the caller checks res->converged. */
-int sc_embed_write(elsa_context *ctx, elsa_embedder *emb, const elsa_topology *t,
-                   const double *L, double *beta, const double *Xref, const char *path,
-                   int strict, elsa_embed_result *res);
+/* The options of the commands that embed statistical shapes. */
+#define SC_EMBEDDING_HELP                                                                   \
+    "      --report-faces FILE  per-face values as CSV (face, length_error, outside,\n"      \
+    "                         intersecting) for 'elsa render --scalar FILE --column'\n"      \
+    "      --outside-margin RAD  widening of the rows' bending range (default 0.3)\n"        \
+    "      --outside-max F    a result with more than this fraction of its edges\n"          \
+    "                         outside is not usable (default 0.02)\n"
+
+enum { SC_OPT_FACES = 1000, SC_OPT_MARGIN, SC_OPT_OUTSIDE_MAX };
+
+#define SC_EMBEDDING_LONGOPTS                                                                \
+    {"report-faces", required_argument, NULL, SC_OPT_FACES},                                  \
+        {"outside-margin", required_argument, NULL, SC_OPT_MARGIN},                           \
+        {"outside-max", required_argument, NULL, SC_OPT_OUTSIDE_MAX}
+
+/* What an embedding of a statistical shape needs besides its lengths. */
+typedef struct sc_embedding {
+    elsa_embedder *emb;
+    elsa_stats_examples *examples; /* the rows the shape comes from */
+    const elsa_store *store;
+    elsa_target_options target;    /* embed/target.h */
+    const char *faces;             /* --report-faces file or NULL */
+    int strict;
+} sc_embedding;
+
+/* Embeds the statistical shape L (E) with bending targets beta (E, may be
+ * NULL) and reference Xref (V x 3) as a target of the examples
+ * (embed/target.h) and writes the mesh to path (faces of t) unless it is
+ * not usable under --strict, and the per-face report when asked; *res
+ * receives the quality.  Returns an elsa status. */
+int sc_embed_write(elsa_context *ctx, const sc_embedding *em, const elsa_topology *t,
+                   const double *L, const double *beta, const double *Xref, const char *path,
+                   elsa_embed_result *res);
+
+/* Defaults of the embedding options. */
+void sc_embedding_init(sc_embedding *em);
+
+/* Parses one of SC_EMBEDDING_LONGOPTS (c, optarg) into em: CLI_OK, a usage
+ * error (printed), or -1 when c is not one of them. */
+int sc_embedding_option(const char *cmd, int c, const char *arg, sc_embedding *em);
+
+/* The per-face report of X against targets L: CSV face, length_error (the
+ * largest relative error of its edges), outside (1 when an edge bends
+ * outside the range), intersecting (1 when in an intersecting pair), for
+ * 'elsa render --scalar FILE --column NAME'.  range may be NULL. */
+int sc_faces_write(elsa_context *ctx, const char *path, const elsa_topology *t, const double *X,
+                   const double *L, const elsa_bending_range *range, double margin);
 
 /* One line of quality for a mesh: "closure 1.2e-20  rms_rel ...". */
 void sc_print_quality(FILE *f, const char *label, const elsa_embed_result *r);

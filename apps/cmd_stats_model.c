@@ -552,7 +552,9 @@ int elsa_cmd_walk(int argc, char **argv)
         {"clamp", no_argument, NULL, 'c'}, {"shrink", no_argument, NULL, 'r'},
         {"report", required_argument, NULL, 'R'}, {"strict", no_argument, NULL, 'x'},
         {"json", no_argument, NULL, 'j'}, {"quiet", no_argument, NULL, 'q'},
-        {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
+        {"help", no_argument, NULL, 'h'}, SC_EMBEDDING_LONGOPTS, {NULL, 0, NULL, 0}};
+    sc_embedding em;
+    sc_embedding_init(&em);
     sc_where where = {0};
     const char *output = NULL, *pca_name = NULL, *report = NULL;
     const char *sigmas_text = NULL, *coeffs_text = NULL;
@@ -585,7 +587,11 @@ int elsa_cmd_walk(int argc, char **argv)
         case 'j': json = 1; break;
         case 'q': quiet = 1; break;
         case 'h': fputs(walk_help, stdout); return CLI_OK;
-        default: return cli_unknown_option(cmd);
+        default: {
+            int code = sc_embedding_option(cmd, c, optarg, &em);
+            if (code)
+                return code < 0 ? cli_unknown_option(cmd) : code;
+        }
         }
     }
     if (argc - optind != 1)
@@ -628,6 +634,16 @@ int elsa_cmd_walk(int argc, char **argv)
                                "such as walk_%%d.obj", output, n_frames);
     }
     cli_pattern_name(first, sizeof first, output, 0);
+    const char *faces = em.faces;
+    int fk = faces ? cli_pattern_kind(faces) : 0;
+    if (faces && (fk < 0 || (fk == 0) != (pk == 0))) {
+        free(sig);
+        free(cmodes);
+        free(coef);
+        return cli_usage_error(cmd, "--report-faces '%s': %s", faces, pk == 0
+                               ? "one shape, one file (no pattern)"
+                               : "a pattern with one integer conversion, as -o has");
+    }
     if (!elsa_mesh_file_supported(first)) {
         free(sig);
         free(cmodes);
@@ -637,8 +653,8 @@ int elsa_cmd_walk(int argc, char **argv)
     }
     const char *path = argv[optind];
     {
-        const char *outs[2] = {output, report};
-        int checked = cli_check_outputs(cmd, &path, 1, outs, 2);
+        const char *outs[3] = {output, report, faces};
+        int checked = cli_check_outputs(cmd, &path, 1, outs, 3);
         if (checked) {
             free(sig);
             free(cmodes);
@@ -649,7 +665,7 @@ int elsa_cmd_walk(int argc, char **argv)
     elsa_context *ctx = elsa_context_alloc();
     elsa_store *s = NULL;
     elsa_stats_pca *p = NULL;
-    elsa_embedder *emb = NULL;
+    elsa_stats_examples *ex = NULL;
     elsa_mesh *ref = NULL;
     double *Ls = NULL, *betas = NULL, *c_all = NULL, *base = NULL, *beta = NULL, *steps = NULL;
     elsa_embed_result *res = NULL;
@@ -674,6 +690,13 @@ int elsa_cmd_walk(int argc, char **argv)
     }
     const elsa_topology *t = elsa_store_topology(s);
     const int32_t E = t->E, K = p->k;
+    {
+        elsa_stats_selection rows = {.n = p->n, .rows = p->rows};
+        if (elsa_stats_examples_alloc(ctx, s, &rows, 0, 1, &ex)) {
+            code = cli_fail(cmd, ctx);
+            goto done;
+        }
+    }
     Ls = malloc(sizeof(double) * (size_t)E * (size_t)n_frames);
     betas = malloc(sizeof(double) * (size_t)E * (size_t)n_frames);
     c_all = calloc((size_t)K * (size_t)n_frames, sizeof(double));
@@ -710,7 +733,7 @@ int elsa_cmd_walk(int argc, char **argv)
             snprintf(what, sizeof what, "--coeffs %s", coeffs_text);
         else
             snprintf(what, sizeof what, "mode %ld at %g sd", mode, sig[i]);
-        if (sc_fix_lengths(ctx, t, base, L, fix, what, note, sizeof note)) {
+        if (sc_fix_lengths(ctx, t, base, ex, L, fix, what, note, sizeof note)) {
             code = cli_fail(cmd, ctx);
             goto done;
         }
@@ -733,8 +756,11 @@ int elsa_cmd_walk(int argc, char **argv)
             best = i;
         }
     }
+    em.strict = strict;
+    em.store = s;
+    em.examples = ex;
     if (elsa_store_row_mesh(ctx, s, p->rows[best], &ref) ||
-        elsa_embedder_alloc(ctx, t, NULL, &emb)) {
+        elsa_embedder_alloc(ctx, t, NULL, &em.emb)) {
         code = cli_fail(cmd, ctx);
         goto done;
     }
@@ -747,7 +773,12 @@ int elsa_cmd_walk(int argc, char **argv)
         char name[4200];
         cli_pattern_name(name, sizeof name, output, i);
         double *bi = p->bending_mean ? betas + (size_t)i * E : NULL;
-        if (sc_embed_write(ctx, emb, t, Ls + (size_t)i * E, bi, ref->X, name, strict, &res[i])) {
+        char face_name[4200];
+        if (faces) {
+            cli_pattern_name(face_name, sizeof face_name, faces, i);
+            em.faces = face_name;
+        }
+        if (sc_embed_write(ctx, &em, t, Ls + (size_t)i * E, bi, ref->X, name, &res[i])) {
             code = cli_fail(cmd, ctx);
             elsa_error_prefix(ctx, "%s: ", name);
             goto done;
@@ -772,16 +803,18 @@ int elsa_cmd_walk(int argc, char **argv)
             code = cli_fail(cmd, ctx);
             goto done;
         }
-        fputs("index,sigma,file,converged,closure_energy,rms_rel,max_rel,rms_rel_edge,flipped,"
-              "fixed\n", rep.f);
+        fputs("index,sigma,file,usable,converged,closure_energy,rms_rel,max_rel,rms_rel_edge,"
+              "outside,self_intersections,example_intersections,compromise,fixed\n", rep.f);
         for (int i = 0; i < n_frames; i++) {
             char name[4200];
             cli_pattern_name(name, sizeof name, output, i);
             fprintf(rep.f, "%d,%.17g,", i, coeffs_text ? NAN : sig[i]);
             sc_csv_field(rep.f, name);
-            fprintf(rep.f, ",%d,%.9g,%.9g,%.9g,%.9g,%d,", res[i].converged,
-                    res[i].closure_energy_final, res[i].rms_rel, res[i].max_rel,
-                    res[i].rms_rel_edge, res[i].flipped);
+            fprintf(rep.f, ",%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%lld,%lld,%d,",
+                    !cli_embed_failed(&res[i]), res[i].converged, res[i].closure_energy_final,
+                    res[i].rms_rel, res[i].max_rel, res[i].rms_rel_edge, res[i].outside,
+                    (long long)res[i].self_intersections,
+                    (long long)res[i].example_intersections, res[i].compromise);
             sc_csv_field(rep.f, notes[i] ? notes[i] : "");
             fputc('\n', rep.f);
         }
@@ -839,7 +872,8 @@ done:
     free(sig);
     free(cmodes);
     free(coef);
-    elsa_embedder_free(&emb);
+    elsa_embedder_free(&em.emb);
+    elsa_stats_examples_free(&ex);
     elsa_mesh_free(&ref);
     elsa_stats_pca_free(&p);
     elsa_store_close(&s);

@@ -130,9 +130,11 @@ int elsa_cmd_expr(int argc, char **argv)
         {"no-store", no_argument, NULL, 'n'}, {"strict", no_argument, NULL, 'x'},
         {"json", no_argument, NULL, 'j'}, {"quiet", no_argument, NULL, 'q'},
         {"where", required_argument, NULL, 'w'}, {"except", required_argument, NULL, SC_OPT_EXCEPT},
-        {"help", no_argument, NULL, 'h'}, {NULL, 0, NULL, 0}};
+        {"help", no_argument, NULL, 'h'}, SC_EMBEDDING_LONGOPTS, {NULL, 0, NULL, 0}};
     elsa_stats_expression_options o = elsa_stats_expression_options_default();
     sc_where where = {0};
+    sc_embedding em;
+    sc_embedding_init(&em);
     const char *subject = NULL, *output = NULL, *rname = NULL;
     int fix = SC_FIX_FAIL, no_store = 0, strict = 0, json = 0, quiet = 0, c;
     double factor = 1;
@@ -170,7 +172,11 @@ int elsa_cmd_expr(int argc, char **argv)
         case 'j': json = 1; break;
         case 'q': quiet = 1; break;
         case 'h': fputs(expr_help, stdout); return CLI_OK;
-        default: return cli_unknown_option(cmd);
+        default: {
+            int code = sc_embedding_option(cmd, c, optarg, &em);
+            if (code)
+                return code < 0 ? cli_unknown_option(cmd) : code;
+        }
         }
     }
     if (argc - optind != 1)
@@ -185,17 +191,20 @@ int elsa_cmd_expr(int argc, char **argv)
                                output);
     if (subject && !output)
         return cli_usage_error(cmd, "--subject realises the change: give -o FILE");
+    if (em.faces && !output)
+        return cli_usage_error(cmd, "--report-faces needs -o (the mesh it describes)");
     const char *path = argv[optind];
     {
-        const char *outs[1] = {output};
-        int checked = cli_check_outputs(cmd, &path, 1, outs, 1);
+        const char *outs[2] = {output, em.faces};
+        int checked = cli_check_outputs(cmd, &path, 1, outs, 2);
         if (checked)
             return checked;
     }
     elsa_context *ctx = elsa_context_alloc();
     elsa_store *s = NULL;
     elsa_stats_expression *x = NULL;
-    elsa_embedder *emb = NULL;
+    elsa_stats_examples *ex = NULL;
+    elsa_stats_selection *used = NULL;
     elsa_mesh *ref = NULL;
     double *L = NULL, *base = NULL, *beta = NULL;
     elsa_embed_result r;
@@ -262,20 +271,31 @@ int elsa_cmd_expr(int argc, char **argv)
             if (!isnan(beta[e]))
                 beta[e] = elsa_interp_unwrap(beta[e] + factor * x->bending_delta[e], 0.0);
         }
-        char what[600];
+        char what[600], cond[2 * ELSA_STORE_STRING_MAX + 8];
         snprintf(what, sizeof what, "%s + (%s - %s)", subject ? subject : "the mean", o.to,
                  o.from);
-        if (sc_fix_lengths(ctx, t, base, L, fix, what, note, sizeof note)) {
+        /* the examples: every from and to row */
+        snprintf(cond, sizeof cond, "%s=%s,%s", o.key, o.from, o.to);
+        const char *conds[1] = {cond};
+        if (elsa_stats_selection_alloc(ctx, s, 1, conds, &used) ||
+            elsa_stats_examples_alloc(ctx, s, used, 0, 1, &ex)) {
+            code = cli_fail(cmd, ctx);
+            goto done;
+        }
+        if (sc_fix_lengths(ctx, t, base, ex, L, fix, what, note, sizeof note)) {
             code = cli_fail(cmd, ctx);
             goto done;
         }
         if (note[0])
             fprintf(stderr, "elsa expr: %s: %s\n", what, note);
         /* the reference: the same change made in vertex space */
+        em.strict = strict;
+        em.store = s;
+        em.examples = ex;
         if (elsa_store_row_mesh(ctx, s, ref_row, &ref) ||
             elsa_stats_expression_reference(ctx, s, x, subject ? ref_row : -1, factor, ref->X) ||
-            elsa_embedder_alloc(ctx, t, NULL, &emb) ||
-            sc_embed_write(ctx, emb, t, L, beta, ref->X, output, strict, &r)) {
+            elsa_embedder_alloc(ctx, t, NULL, &em.emb) ||
+            sc_embed_write(ctx, &em, t, L, beta, ref->X, output, &r)) {
             code = cli_fail(cmd, ctx);
             goto done;
         }
@@ -345,7 +365,9 @@ int elsa_cmd_expr(int argc, char **argv)
                 strict ? "; nothing written (--strict)" : "");
     }
 done:
-    elsa_embedder_free(&emb);
+    elsa_embedder_free(&em.emb);
+    elsa_stats_examples_free(&ex);
+    elsa_stats_selection_free(&used);
     elsa_mesh_free(&ref);
     free(L);
     free(base);

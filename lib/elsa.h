@@ -33,6 +33,8 @@
 #include "embed/polish.h"
 #include "embed/repair.h"
 #include "embed/embedder.h"
+#include "embed/plausibility.h"
+#include "embed/target.h"
 #include "conformal/conformal.h"
 #include "interp/combine.h"
 #include "interp/path.h"

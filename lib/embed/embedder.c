@@ -2,22 +2,13 @@
 #include "embed/embedder.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "embed/closure.h"
+#include "embed/embedder_internal.h"
 #include "mesh/geometry.h"
 #include "mesh/rigid.h"
-
-struct elsa_embedder {
-    const elsa_topology *t;
-    elsa_embed_options opts;
-    elsa_dihedral_solver *dihedral;
-    elsa_reconstructor *recon;
-    elsa_polisher *polisher;
-    double seconds_analysis;
-    double *theta, *beta, *guess, *X; /* F x 3, E, E, V x 3 work */
-    double *trial;                    /* E: a repair's guess (allocated at the first) */
-};
 
 elsa_embed_options elsa_embed_options_default(void)
 {
@@ -50,6 +41,10 @@ void elsa_embedder_free(elsa_embedder **emb)
     elsa_free(e->guess);
     elsa_free(e->trial);
     elsa_free(e->X);
+    elsa_free(e->X2);
+    elsa_free(e->X3);
+    elsa_free(e->beta2);
+    elsa_intersector_free(&e->intersector);
     elsa_free(e);
     *emb = NULL;
 }
@@ -115,6 +110,33 @@ void elsa_embed_length_errors(const elsa_topology *t, const double *X, const dou
         *rms_rel_edge = sqrt(rel2 / t->E);
     if (max_rel_edge)
         *max_rel_edge = arg;
+}
+
+int elsa_embed_result_usable(const elsa_embed_result *r, char *why, size_t size)
+{
+    char buf[256];
+    int ok = 0;
+    if (!r->converged)
+        snprintf(buf, sizeof buf, "did not converge (stop: %s, closure energy %.3g)",
+                 elsa_stop_reason_name(r->dihedral.stop), r->closure_energy);
+    else if (!(r->max_rel <= ELSA_EMBED_MAX_REL_USABLE))
+        snprintf(buf, sizeof buf, "misses edge %d by %.3g%% (max_rel %.3g > %g): no realisation "
+                 "of its targets", r->max_rel_edge, 100 * r->max_rel, r->max_rel,
+                 ELSA_EMBED_MAX_REL_USABLE);
+    else if (r->outside > r->outside_max && r->outside >= 0)
+        snprintf(buf, sizeof buf, "bends %.3g%% of its interior edges outside the examples' "
+                 "range (outside %.4g > %g): crumpled", 100 * r->outside, r->outside,
+                 r->outside_max);
+    else if (r->example_intersections >= 0 && r->self_intersections > r->example_intersections)
+        snprintf(buf, sizeof buf, "intersects itself (%lld face pairs, the examples at most "
+                 "%lld)", (long long)r->self_intersections, (long long)r->example_intersections);
+    else {
+        snprintf(buf, sizeof buf, "usable");
+        ok = 1;
+    }
+    if (why && size)
+        snprintf(why, size, "%s", buf);
+    return ok;
 }
 
 int32_t elsa_embed_flipped_faces(const elsa_topology *t, const double *X, const double *Xref)
@@ -257,6 +279,10 @@ int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L, 
     memset(&r, 0, sizeof r);
     r.flipped = -1;
     r.align_rms = -1;
+    r.outside = -1;
+    r.self_intersections = r.example_intersections = -1;
+    r.plausible = 1;
+    r.start = -1;
     r.seconds_analysis = emb->seconds_analysis;
     double t0 = elsa_now();
     int rc = emb->opts.check_lengths ? elsa_mesh_lengths_check(ctx, t, L, NULL) : ELSA_OK;

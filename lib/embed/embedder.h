@@ -110,7 +110,28 @@ typedef struct elsa_embed_result {
     double seconds_analysis;     /* one-time analysis at elsa_embedder_alloc */
     double seconds_dihedral, seconds_frames, seconds_positions, seconds_polish, seconds_total;
     double seconds_repair;       /* of the repairs (inside seconds_dihedral) */
+    /* Plausibility (embed/target.h; elsewhere not measured: outside and
+     * self_intersections -1, plausible 1) */
+    double outside;              /* fraction of interior edges bent outside the
+                                    examples' range (embed/plausibility.h) */
+    int32_t outside_edges;       /* how many */
+    double outside_max;          /* the bound it was judged by */
+    int64_t self_intersections;  /* intersecting face pairs (mesh/intersect.h) */
+    int64_t example_intersections; /* the most any example has (-1: not known) */
+    int plausible;               /* outside and self-intersections within bounds */
+    int start;                   /* the candidate start used; -1: the target's
+                                    own angles */
+    double start_energy;         /* its closure energy at the target corners */
+    int compromise;              /* the elastic-shell compromise made the result */
+    double bending_weight;       /* its last bending weight kept (0: lengths
+                                    alone) */
+    int shell_iterations;        /* its Gauss-Newton steps, all levels */
+    double seconds_compromise;   /* of the compromise */
 } elsa_embed_result;
+
+/* Edge-length misses above this fraction mean no realisation of the
+ * targets: a result that misses an edge by more is not usable. */
+#define ELSA_EMBED_MAX_REL_USABLE 0.5
 
 typedef struct elsa_embedder elsa_embedder;
 
@@ -151,6 +172,13 @@ ELSA_API int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const do
 ELSA_API int elsa_embed(elsa_context *ctx, const elsa_topology *t, const double *L,
                         double *beta, const double *Xref, const elsa_embed_options *opts,
                         double *X, elsa_embed_result *res);
+
+/* Whether an embedding is usable: the dihedral solve converged, no edge
+ * misses its target by more than ELSA_EMBED_MAX_REL_USABLE, and the result
+ * is plausible (when measured).  why (size bytes, may be NULL) receives the
+ * first reason it is not, one line naming the measure and its value, or
+ * "usable". */
+ELSA_API int elsa_embed_result_usable(const elsa_embed_result *r, char *why, size_t size);
 
 /* Length errors of positions X against targets L (section 4 measures);
  * any output pointer may be NULL. */

@@ -29,6 +29,7 @@ typedef struct elsa_polish_options {
     double lambda;       /* proximal weight (default 0) */
     double max_rel_target; /* stop once max_e |l_e - L_e| / L_e is at most this
                               (default 0: never) */
+    double bending;      /* w of the bending term of elsa_polish_shell (0) */
 } elsa_polish_options;
 
 /* The documented defaults. */
@@ -55,6 +56,24 @@ ELSA_API void elsa_polisher_free(elsa_polisher **p);
  * error from CHOLMOD / memory. */
 ELSA_API int elsa_polish(elsa_context *ctx, elsa_polisher *p, const double *L, double *X,
                          const elsa_polish_options *opts, elsa_polish_report *report);
+
+/* As elsa_polish with a bending term toward target angles beta (E, NaN on
+ * boundary edges and where no target is wanted), the discrete shells'
+ * energy:
+ *   f(x) += sum_e w c_e (beta_e(x) - beta_e)^2,  c_e = L_e^2 / (A1 + A2)
+ * (w = opts->bending, A1, A2 the areas of e's faces at the target lengths,
+ * the difference taken on the circle).  Where the lengths cannot all be
+ * met, it keeps the surface bent as the targets say instead of letting it
+ * crumple into whatever fits the lengths best.  Errors as elsa_polish. */
+ELSA_API int elsa_polish_shell(elsa_context *ctx, elsa_polisher *p, const double *L,
+                               const double *beta, double *X, const elsa_polish_options *opts,
+                               elsa_polish_report *report);
+
+/* The objective f of elsa_polish_shell (beta and opts->bending; without
+ * them, of elsa_polish) at X, without the proximal term and without
+ * changing X.  A cheap score for choosing among starts. */
+ELSA_API double elsa_polish_objective(elsa_polisher *p, const double *L, const double *beta,
+                                      const double *X, const elsa_polish_options *opts);
 
 #ifdef __cplusplus
 }

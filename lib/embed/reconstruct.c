@@ -12,6 +12,7 @@ struct elsa_reconstructor {
     const elsa_topology *t;
     elsa_spd *dual;        /* F x F dual-graph Laplacian (preconditioner), factored */
     elsa_spd *positions;   /* V x V graph Laplacian, factored */
+    elsa_spd *frames;      /* 3F x 3F frame system, analysed at its first use */
     uint8_t *face_fixed;   /* F: the face fixed to I in its component */
     uint8_t *vertex_fixed; /* V: the vertex fixed at the origin */
     int32_t *order;        /* F: faces in breadth-first order from the fixed faces */
@@ -32,6 +33,7 @@ void elsa_reconstructor_free(elsa_reconstructor **r)
     elsa_reconstructor *p = *r;
     elsa_spd_free(&p->dual);
     elsa_spd_free(&p->positions);
+    elsa_spd_free(&p->frames);
     elsa_free(p->face_fixed);
     elsa_free(p->vertex_fixed);
     elsa_free(p->order);
@@ -296,6 +298,76 @@ static double dot(const double *a, const double *b, int64_t n)
     return s;
 }
 
+/* Conjugate-gradient iterations before the frame system is solved directly:
+ * closing angles need a few, angles far from closing hundreds. */
+#define FRAME_CG_ITERATIONS 25
+
+/* The frame system's pattern: 3 x 3 blocks of faces joined by an interior
+ * edge (one row of the frames at a time: the rows share the matrix). */
+static int frame_system_alloc(elsa_context *ctx, elsa_reconstructor *r)
+{
+    const elsa_topology *t = r->t;
+    int32_t *pairs = elsa_malloc(ctx, (size_t)t->E * 18 + 2, sizeof *pairs);
+    if (!pairs)
+        return ELSA_ENOMEM;
+    int64_t n = 0;
+    for (int32_t e = 0; e < t->E; e++)
+        if (elsa_topology_edge_interior(t, e))
+            for (int i = 0; i < 3; i++)
+                for (int j = 0; j < 3; j++) {
+                    pairs[2 * n] = 3 * t->edge_faces[2 * e] + i;
+                    pairs[2 * n + 1] = 3 * t->edge_faces[2 * e + 1] + j;
+                    n++;
+                }
+    int32_t *cp = NULL, *ri = NULL;
+    int rc = elsa_spd_pattern(ctx, 3 * t->F, n, pairs, &cp, &ri);
+    elsa_free(pairs);
+    if (!rc)
+        rc = elsa_spd_alloc_blocked(ctx, 3 * t->F, 3, cp, ri, &r->frames);
+    elsa_free(cp);
+    elsa_free(ri);
+    return rc;
+}
+
+/* The frame system A d = -A y0 of solve_frames by a Cholesky factorization,
+ * into x (3 rows of 3F): for angles far from closing, where conjugate
+ * gradients crawl. */
+static int frames_direct(elsa_context *ctx, elsa_reconstructor *r, const double *b, double *x)
+{
+    const elsa_topology *t = r->t;
+    int rc = r->frames ? ELSA_OK : frame_system_alloc(ctx, r);
+    if (rc)
+        return rc;
+    double *A = elsa_spd_values(r->frames);
+    memset(A, 0, sizeof(double) * (size_t)elsa_spd_nnz(r->frames));
+    for (int32_t e = 0; e < t->E; e++) {
+        if (!elsa_topology_edge_interior(t, e))
+            continue;
+        int32_t f1 = t->edge_faces[2 * e], f2 = t->edge_faces[2 * e + 1];
+        const double *D = r->D + 9 * e;
+        for (int c = 0; c < 3; c++) {
+            if (!r->face_fixed[f1])
+                A[elsa_spd_slot(r->frames, 3 * f1 + c, 3 * f1 + c)] += 1;
+            if (!r->face_fixed[f2])
+                A[elsa_spd_slot(r->frames, 3 * f2 + c, 3 * f2 + c)] += 1;
+            if (r->face_fixed[f1] || r->face_fixed[f2])
+                continue;
+            for (int k = 0; k < 3; k++)
+                A[elsa_spd_slot(r->frames, 3 * f1 + c, 3 * f2 + k)] -= D[3 * c + k];
+        }
+    }
+    for (int32_t f = 0; f < t->F; f++)
+        for (int c = 0; c < 3; c++) {
+            int64_t d = elsa_spd_slot(r->frames, 3 * f + c, 3 * f + c);
+            if (r->face_fixed[f] || A[d] == 0)
+                A[d] = 1.0;
+        }
+    rc = elsa_spd_factor(ctx, r->frames, 0.0);
+    if (!rc)
+        rc = elsa_spd_solve(ctx, r->frames, 3, b, x);
+    return rc;
+}
+
 /* Frames by least squares: tree-propagated frames T fix the gauge, then
  * preconditioned conjugate gradients on H (G = H T) from H = I. */
 static int solve_frames(elsa_context *ctx, elsa_reconstructor *r, const double *beta,
@@ -348,7 +420,7 @@ static int solve_frames(elsa_context *ctx, elsa_reconstructor *r, const double *
     memcpy(p, z, sizeof(double) * (size_t)N);
     double rz = dot(res, z, N);
     const double tol = 1e-13 * sqrt((double)t->F);
-    while (!rc && rnorm > tol && it < 500) {
+    while (!rc && rnorm > tol && it < FRAME_CG_ITERATIONS) {
         frame_apply(r, p, q);
         double pq = dot(p, q, N);
         if (!(pq > 0))
@@ -365,6 +437,19 @@ static int solve_frames(elsa_context *ctx, elsa_reconstructor *r, const double *
             p[i] = z[i] + (rz1 / rz) * p[i];
         rz = rz1;
         it++;
+    }
+    if (!rc && rnorm > tol) {
+        /* angles far from closing: the preconditioner no longer resembles
+         * the system, so solve it directly (the right-hand side again) */
+        for (int rr = 0; rr < 3; rr++)
+            for (int32_t f = 0; f < t->F; f++)
+                for (int c = 0; c < 3; c++)
+                    p[rr * n + 3 * f + c] = rr == c;
+        frame_apply(r, p, res);
+        for (int64_t i = 0; i < N; i++)
+            res[i] = -res[i];
+        rc = frames_direct(ctx, r, res, x);
+        rep->frame_direct = 1;
     }
     if (rc)
         return elsa_error_prefix(ctx, "frame solve: ");

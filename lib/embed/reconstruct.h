@@ -13,7 +13,10 @@
  *      Solved in the gauge of frames propagated along a breadth-first tree
  *      (exact when the angles close) by conjugate gradients preconditioned
  *      with the dual-graph Laplacian, which the system equals for closing
- *      angles: factored once per topology, a few iterations per solve;
+ *      angles: factored once per topology, a few iterations per solve.
+ *      Angles far from closing (a least-squares compromise) make the
+ *      preconditioner a poor match; after 25 iterations the system (3F x 3F,
+ *      analysed at its first such use) is factorized and solved directly;
  *   2. positions: min sum over face sides |x_b - x_a - R_f d_side|^2, one
  *      vertex per component fixed at the origin (a graph Laplacian, factored
  *      once per topology).
@@ -34,6 +37,8 @@ typedef struct elsa_reconstructor elsa_reconstructor;
 typedef struct elsa_reconstruct_report {
     double frame_residual;    /* RMS over interior edges of ||G_f2 - G_f1 M||_F */
     int frame_iterations;     /* conjugate-gradient iterations of the frame solve */
+    int frame_direct;         /* 1 when they did not suffice and the frame
+                                 system was factorized instead */
     double frame_orthogonality; /* max over faces of ||G_f - R_f||_F */
     double position_residual; /* RMS over face sides of the position equations */
     double seconds_frames;

@@ -14,5 +14,6 @@
 #include "stats/expression.h"
 #include "stats/validity.h"
 #include "stats/compare.h"
+#include "stats/examples.h"
 
 #endif

@@ -4,6 +4,9 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
+
+#include "interp/clamp.h"
 
 void elsa_stats_validity_check(const elsa_topology *t, const double *L, elsa_stats_validity *v)
 {
@@ -93,4 +96,64 @@ int elsa_stats_shrink(elsa_context *ctx, const elsa_topology *t, const double *b
     }
     return elsa_error(ctx, ELSA_EINPUT, "shrink: still invalid after %d halvings of the step",
                       max_halvings);
+}
+
+/* Clamps L: lengths that are not positive raised to their floor, then the
+ * faces (interp/clamp.h). */
+static int fix_clamp(elsa_context *ctx, const elsa_topology *t, const double *floor, double *L,
+                     const char *text, char *note, size_t note_size)
+{
+    int32_t raised = 0;
+    for (int32_t e = 0; floor && e < t->E; e++)
+        if (!(L[e] > 0) && floor[e] > 0 && isfinite(floor[e])) {
+            L[e] = floor[e];
+            raised++;
+        }
+    elsa_clamp_report cr;
+    int rc = elsa_interp_clamp(ctx, t, L, 1e-3, &cr);
+    if (rc)
+        return rc;
+    raised += cr.nonpositive;
+    snprintf(note, note_size, "%s; clamped %d face%s (%d edge%s shortened, %d length%s raised)",
+             text, cr.clamped_faces, cr.clamped_faces == 1 ? "" : "s", cr.clamped_edges,
+             cr.clamped_edges == 1 ? "" : "s", raised, raised == 1 ? "" : "s");
+    return ELSA_OK;
+}
+
+static int fix_shrink(elsa_context *ctx, const elsa_topology *t, const double *base, double *L,
+                      const char *text, char *note, size_t note_size)
+{
+    double *target = elsa_malloc(ctx, (size_t)t->E, sizeof *target);
+    if (!target)
+        return ELSA_ENOMEM;
+    memcpy(target, L, sizeof(double) * (size_t)t->E);
+    double step = 0;
+    int rc = elsa_stats_shrink(ctx, t, base, target, 40, L, &step);
+    elsa_free(target);
+    if (rc)
+        return elsa_error_prefix(ctx, "%s; ", text);
+    snprintf(note, note_size, "%s; step shrunk to %.6g of the way", text, step);
+    return ELSA_OK;
+}
+
+int elsa_stats_fix_lengths(elsa_context *ctx, const elsa_topology *t, const double *base,
+                           const double *floor, double *L, int fix, char *note, size_t note_size)
+{
+    if (fix != ELSA_STATS_FIX_FAIL && fix != ELSA_STATS_FIX_CLAMP && fix != ELSA_STATS_FIX_SHRINK)
+        return elsa_error(ctx, ELSA_EUSAGE, "fix lengths: unknown remedy %d", fix);
+    if (fix == ELSA_STATS_FIX_SHRINK && !base)
+        return elsa_error(ctx, ELSA_EUSAGE, "fix lengths: shrinking needs a base shape");
+    elsa_stats_validity v;
+    elsa_stats_validity_check(t, L, &v);
+    if (note_size)
+        note[0] = '\0';
+    if (v.valid)
+        return ELSA_OK;
+    char text[600];
+    elsa_stats_validity_text(&v, text, sizeof text);
+    if (fix == ELSA_STATS_FIX_FAIL)
+        return elsa_error(ctx, ELSA_EINPUT, "the lengths leave the valid set: %s", text);
+    if (fix == ELSA_STATS_FIX_CLAMP)
+        return fix_clamp(ctx, t, floor, L, text, note, note_size);
+    return fix_shrink(ctx, t, base, L, text, note, note_size);
 }

@@ -49,6 +49,27 @@ ELSA_API int elsa_stats_shrink(elsa_context *ctx, const elsa_topology *t, const 
                                const double *target, int max_halvings, double *L,
                                double *step);
 
+/* What to do with lengths outside the valid set. */
+enum elsa_stats_fix {
+    ELSA_STATS_FIX_FAIL = 0,   /* refuse (the default) */
+    ELSA_STATS_FIX_CLAMP = 1,  /* elsa_interp_clamp, after raising lengths that
+                                  are not positive to the floor */
+    ELSA_STATS_FIX_SHRINK = 2  /* elsa_stats_shrink from base */
+};
+
+/* Brings L (E, in/out) into the valid set as fix (enum elsa_stats_fix)
+ * says: base (E, valid; needed for SHRINK, else may be NULL), floor (E, may
+ * be NULL; CLAMP raises a length that is not positive to floor[e], e.g. the
+ * shortest length the examples have there, before the faces are clamped; a
+ * length with no positive floor becomes the clamp's margin times the mean).
+ * note (note_size bytes) receives what was done, "" when L was valid.
+ * Errors: ELSA_EINPUT "the lengths leave the valid set: <report>" under
+ * FAIL, or when clamping or shrinking cannot help (the reason); ELSA_EUSAGE
+ * an unknown fix or SHRINK without base; ELSA_ENOMEM. */
+ELSA_API int elsa_stats_fix_lengths(elsa_context *ctx, const elsa_topology *t, const double *base,
+                                    const double *floor, double *L, int fix, char *note,
+                                    size_t note_size);
+
 #ifdef __cplusplus
 }
 #endif

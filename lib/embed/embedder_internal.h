@@ -1,0 +1,22 @@
+/* elsa embed: the embedder's state, shared by embedder.c and target.c. */
+#ifndef ELSA_EMBED_EMBEDDER_INTERNAL_H
+#define ELSA_EMBED_EMBEDDER_INTERNAL_H
+
+#include "embed/embedder.h"
+#include "mesh/intersect.h"
+
+struct elsa_embedder {
+    const elsa_topology *t;
+    elsa_embed_options opts;
+    elsa_dihedral_solver *dihedral;
+    elsa_reconstructor *recon;
+    elsa_polisher *polisher;
+    double seconds_analysis;
+    double *theta, *beta, *guess, *X; /* F x 3, E, E, V x 3 work */
+    double *trial;                    /* E: a repair's guess (allocated at the first) */
+    /* for embedding targets (embed/target.c), allocated at the first */
+    double *X2, *X3, *beta2;          /* V x 3, V x 3, E */
+    elsa_intersector *intersector;
+};
+
+#endif

@@ -1,0 +1,121 @@
+/* elsa embed: embedding a statistical shape -- a mean, a walk along a mode,
+ * an in-between, a projection -- made from example meshes.
+ *
+ * Such targets are rarely realisable: no mesh has exactly those lengths.
+ * The plain embedder (embed/embedder.h) then stops at a least-squares
+ * compromise of the closure equations and fits the positions to the
+ * lengths alone, and on articulated sets both crumple the surface while
+ * every number looks fine.  Here the examples decide what is plausible:
+ *
+ *  1. start: among the candidate starts (the examples nearest in length
+ *     space with their own angles -- real meshes, so realisable -- and the
+ *     target's own angles, e.g. the circular mean) the one whose angles come
+ *     nearest to closing at the target's corner angles (closure energy);
+ *  2. solve: the dihedral solve from it, for at most probe_iterations steps
+ *     and on while it converges fast (tenfold per step); a solve that
+ *     closes (max_rel of the reconstruction <= polish_threshold) is the
+ *     realisable branch and is polished and kept when it is plausible;
+ *  3. compromise (otherwise): an elastic-shell energy in positions
+ *     (embed/polish.h, elsa_polish_shell), the lengths plus bending toward
+ *     the target angles, from the better start by that energy of the
+ *     reconstruction of the target angles (Lipman et al.'s least squares,
+ *     angles that need not close) and the solve's reconstruction; the
+ *     first bending weight (shell_weight) is raised tenfold until its
+ *     result is plausible (at most to shell_weight_max), then lowered
+ *     tenfold per level to shell_weight_min and then 0 (lengths alone),
+ *     each level a few steps; the last level whose result is still
+ *     plausible is kept;
+ *  4. the result with the better score is returned.
+ *
+ * Score (stated, in this order): plausible beats implausible; among
+ * implausible results fewer new self-intersections, then a smaller
+ * `outside`; among plausible ones the smaller per-edge relative RMS length
+ * error.  Plausible: outside <= outside_max and no more self-intersecting
+ * face pairs than the examples have (mesh/intersect.h).
+ * DESIGN.md section 4 gives the measurements behind these choices.
+ */
+#ifndef ELSA_EMBED_TARGET_H
+#define ELSA_EMBED_TARGET_H
+
+#include "embed/embedder.h"
+#include "embed/plausibility.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* One candidate start: angles, positions, or both. */
+typedef struct elsa_embed_start {
+    const double *beta; /* E bending angles (NaN on boundary edges); NULL:
+                           the positions' own */
+    const double *X;    /* V x 3 positions (may be NULL); aligned to the
+                           reference when used as a shell start */
+    const char *name;   /* for reports ("nearest row s03_p2", "mean angles") */
+} elsa_embed_start;
+
+typedef struct elsa_embed_target {
+    const double *L;       /* E target lengths */
+    const double *beta;    /* E target bending angles, NaN on boundary edges:
+                              the statistic's own (circular mean, regression
+                              on the scores, blend), the shell's bending
+                              target; NULL: the chosen start's */
+    const double *Xref;    /* V x 3 reference: the result is aligned to it
+                              (may be NULL) */
+    int32_t n_starts;      /* candidate starts (may be 0) */
+    const elsa_embed_start *starts;
+    const elsa_bending_range *range; /* the examples' bending range, for
+                                        `outside` (NULL: not measured, 0) */
+    int64_t example_intersections;   /* the most self-intersecting face pairs
+                                        any example has (-1: not measured:
+                                        intersections are then not judged) */
+} elsa_embed_target;
+
+typedef struct elsa_target_options {
+    double outside_margin;   /* radians the range is widened by (0.3) */
+    double outside_max;      /* a result bending more than this fraction of
+                                its interior edges outside the range is
+                                implausible (0.02) */
+    int probe_iterations;    /* dihedral steps before the solve must be
+                                converging fast to go on (8) */
+    double shell_weight;     /* the first bending weight of the compromise
+                                (1e-3) */
+    double shell_weight_min; /* the last positive one (1e-4); then 0 */
+    double shell_weight_max; /* when the first weight's result is not
+                                plausible, the weight is raised tenfold up
+                                to this (0.1) before it is lowered */
+    int shell_iterations;    /* Gauss-Newton steps per level (8) */
+    int intersections;       /* count self-intersections (default 1) */
+} elsa_target_options;
+
+/* The documented defaults. */
+ELSA_API elsa_target_options elsa_target_options_default(void);
+
+/* Embeds target T with embedder emb (its options: the dihedral solve, the
+ * polish threshold and alignment) into X (V x 3); res (may be NULL) gets
+ * the quality report with the plausibility fields filled (outside,
+ * self_intersections, start, compromise, ...).  opts may be NULL.
+ * Returns ELSA_OK when a mesh was produced (judge it with
+ * elsa_embed_result_usable), ELSA_EUSAGE (T or its lengths missing, a start
+ * with neither angles nor positions), ELSA_EINPUT (lengths as
+ * elsa_embedder_embed refuses them), ELSA_ENUMERIC (a solve broke down),
+ * ELSA_ENOMEM. */
+ELSA_API int elsa_embedder_embed_target(elsa_context *ctx, elsa_embedder *emb,
+                                        const elsa_embed_target *T,
+                                        const elsa_target_options *opts, double *X,
+                                        elsa_embed_result *res);
+
+/* Where an embedding went wrong, per face: for face f of positions X (V x
+ * 3) against target lengths L (E), values[3f] the largest relative length
+ * error |l - L| / L of its edges, values[3f + 1] 1 when one of its edges
+ * bends outside range widened by margin (0 without a range), values[3f + 2]
+ * 1 when f is in an intersecting face pair (mesh/intersect.h).  values: F x
+ * 3.  Errors: ELSA_EINPUT (a coordinate out of the intersection test's
+ * range), ELSA_ENOMEM. */
+ELSA_API int elsa_embed_face_values(elsa_context *ctx, const elsa_topology *t, const double *X,
+                                    const double *L, const elsa_bending_range *range,
+                                    double margin, double *values);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
