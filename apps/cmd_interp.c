@@ -264,9 +264,29 @@ static int parse_through(const char *text, double **P, int *m)
     return 0;
 }
 
+/* Why a key frame is not usable, as elsa_embed_result_usable words it. */
+static void frame_failure(const elsa_interp_frame *fr, char *buf, size_t size)
+{
+    elsa_embed_result r;
+    memset(&r, 0, sizeof r);
+    r.converged = fr->converged;
+    r.dihedral.stop = fr->stop;
+    r.closure_energy = fr->closure_energy;
+    r.max_rel = fr->max_rel;
+    r.max_rel_edge = fr->max_rel_edge;
+    r.outside = fr->outside;
+    r.outside_max = fr->outside_max;
+    r.self_intersections = fr->self_intersections;
+    r.example_intersections = fr->input_intersections;
+    elsa_embed_result_usable(&r, buf, size);
+}
+
 typedef struct summary {
-    double max_rel, rms_rel, rms_rel_edge, closure;
-    int max_rel_frame, flips, failed, not_converged, poor, clamped_frames, clamped_faces, written;
+    double max_rel, rms_rel, rms_rel_edge, closure, outside;
+    int64_t intersections, input_intersections;
+    int max_rel_frame, outside_frame, flips, failed, not_converged, poor, clamped_frames,
+        clamped_faces, written, compromises;
+    char first_poor[320];       /* why the first poor frame is not usable */
     double seconds_frames, seconds_write;
     double vol_min, vol_max;
 } summary;
@@ -292,6 +312,10 @@ static void json_summary(const interp_args *a, const char *path_name, int K, cha
            s->max_rel, s->max_rel_frame, s->rms_rel, s->rms_rel_edge, s->closure, s->flips);
     printf("  \"clamped_frames\": %d, \"clamped_faces\": %d,\n", s->clamped_frames,
            s->clamped_faces);
+    printf("  \"max_outside\": %.6g, \"max_outside_frame\": %d, \"max_self_intersections\": "
+           "%lld, \"input_intersections\": %lld, \"compromises\": %d,\n", s->outside,
+           s->outside_frame, (long long)s->intersections, (long long)s->input_intersections,
+           s->compromises);
     if (isfinite(s->vol_min))
         printf("  \"volume\": {\"min\": %.12g, \"max\": %.12g},\n", s->vol_min, s->vol_max);
     printf("  \"seconds\": {\"analysis\": %.6f, \"frames\": %.6f, \"write\": %.6f, "
@@ -378,6 +402,9 @@ int elsa_cmd_interp(int argc, char **argv)
     sm.vol_min = INFINITY;
     sm.vol_max = -INFINITY;
     sm.max_rel_frame = -1;
+    sm.outside = -1;
+    sm.outside_frame = -1;
+    sm.intersections = sm.input_intersections = -1;
     char first_out[4200] = "", last_out[4200] = "";
     if (!meshes || !X) {
         code = cli_error(cmd, CLI_IO, "out of memory");
@@ -563,7 +590,8 @@ int elsa_cmd_interp(int argc, char **argv)
         for (int k = 0; k < K; k++)
             fprintf(rep, ",w%d", k + 1);
         fprintf(rep, ",kind,closure_energy,rms_rel,max_rel,rms_rel_edge,max_rel_edge,flips,"
-                     "volume,bad_faces,clamped_faces,converged,iterations,retried,seconds,file\n");
+                     "volume,bad_faces,clamped_faces,converged,iterations,retried,outside,"
+                     "self_intersections,compromise,usable,seconds,file\n");
     }
     elsa_mesh out = {topo->V, topo->F, Xf, meshes[0]->faces};
     cli_progress prog;
@@ -574,9 +602,7 @@ int elsa_cmd_interp(int argc, char **argv)
         char name[4200];
         cli_pattern_name(name, sizeof name, pattern, i);
         rc = elsa_interp_next(ctx, s, Xf, NULL, &fr);
-        int bad_solve = rc == ELSA_OK && fr.kind == ELSA_FRAME_KEY &&
-                        (fr.stop == ELSA_STOP_ITERATIONS || fr.stop == ELSA_STOP_TIME ||
-                         fr.stop == ELSA_STOP_FAILED);
+        int bad_solve = rc == ELSA_OK && fr.kind == ELSA_FRAME_KEY && !fr.converged;
         if (rc) {
             if (rc != ELSA_ENUMERIC) {
                 cli_progress_end(&prog);
@@ -600,17 +626,30 @@ int elsa_cmd_interp(int argc, char **argv)
                 break;
             }
         }
-        /* converged or not, a far-off embedding is no realisation (flips here
-         * count against the previous frame: a real motion may make them) */
-        if (!bad_solve && fr.kind != ELSA_FRAME_VERTEX && !(fr.max_rel <= ELSA_EMBED_MAX_REL_USABLE)) {
+        /* converged, but no realisation: far off its lengths, crumpled or
+         * self-intersecting (flips count against the previous frame: a real
+         * motion may make them, so they are no verdict) */
+        if (!bad_solve && fr.kind == ELSA_FRAME_KEY && !fr.usable) {
+            char why[256];
+            frame_failure(&fr, why, sizeof why);
+            if (!sm.poor)
+                snprintf(sm.first_poor, sizeof sm.first_poor, "frame %d %s", i, why);
             sm.poor++;
             if (a.strict) {
-                fprintf(stderr, "elsa interp: frame %d: max_rel %.3g, no realisation of its "
-                        "targets; not written (--strict)\n", i, fr.max_rel);
+                fprintf(stderr, "elsa interp: frame %d %s; not written (--strict)\n", i, why);
                 sm.failed++;
                 break;
             }
         }
+        if (fr.outside > sm.outside) {
+            sm.outside = fr.outside;
+            sm.outside_frame = i;
+        }
+        if (fr.self_intersections > sm.intersections)
+            sm.intersections = fr.self_intersections;
+        if (fr.input_intersections > sm.input_intersections)
+            sm.input_intersections = fr.input_intersections;
+        sm.compromises += fr.compromise;
         if (fr.max_rel > sm.max_rel) {
             sm.max_rel = fr.max_rel;
             sm.max_rel_frame = i;
@@ -638,10 +677,11 @@ int elsa_cmd_interp(int argc, char **argv)
             fprintf(rep, "%d", i);
             for (int k = 0; k < K; k++)
                 fprintf(rep, ",%.17g", P->w[(size_t)i * K + k]);
-            fprintf(rep, ",%s,%.9g,%.9g,%.9g,%.9g,%d,%d,%.12g,%d,%d,%d,%d,%d,%.6f,",
-                    kinds[fr.kind], fr.closure_energy, fr.rms_rel, fr.max_rel, fr.rms_rel_edge,
-                    fr.max_rel_edge, fr.flipped, fr.volume, fr.bad_faces, fr.clamped_faces,
-                    fr.converged, fr.iterations, fr.retried, fr.seconds);
+            fprintf(rep, ",%s,%.9g,%.9g,%.9g,%.9g,%d,%d,%.12g,%d,%d,%d,%d,%d,%.9g,%lld,%d,%d,"
+                    "%.6f,", kinds[fr.kind], fr.closure_energy, fr.rms_rel, fr.max_rel,
+                    fr.rms_rel_edge, fr.max_rel_edge, fr.flipped, fr.volume, fr.bad_faces,
+                    fr.clamped_faces, fr.converged, fr.iterations, fr.retried, fr.outside,
+                    (long long)fr.self_intersections, fr.compromise, fr.usable, fr.seconds);
             if (strchr(name, ',') || strchr(name, '"')) {
                 fputc('"', rep);
                 for (const char *c = name; *c; c++) {
@@ -685,19 +725,25 @@ int elsa_cmd_interp(int argc, char **argv)
         if (isfinite(sm.vol_min))
             printf("; volume %.6g .. %.6g", sm.vol_min, sm.vol_max);
         printf("\n");
+        if (sm.outside >= 0)
+            printf("  outside the inputs' bending range: max %.3g%% (frame %d); self-intersecting "
+                   "face pairs max %lld (inputs at most %lld); %d frame%s an elastic-shell "
+                   "compromise\n", 100 * sm.outside, sm.outside_frame,
+                   (long long)sm.intersections, (long long)sm.input_intersections,
+                   sm.compromises, sm.compromises == 1 ? "" : "s");
         if (sm.clamped_frames)
             printf("  %d frames clamped (%d faces)\n", sm.clamped_frames, sm.clamped_faces);
         if (sm.failed || sm.not_converged || sm.poor)
-            printf("  %d frames failed, %d solves stopped before a stationary point, %d frames "
-                   "off by more than %.0f%%\n", sm.failed, sm.not_converged, sm.poor,
-                   100 * ELSA_EMBED_MAX_REL_USABLE);
+            printf("  %d frame%s failed, %d solve%s stopped before a stationary point, %d frame%s "
+                   "not usable\n", sm.failed, sm.failed == 1 ? "" : "s", sm.not_converged,
+                   sm.not_converged == 1 ? "" : "s", sm.poor, sm.poor == 1 ? "" : "s");
         printf("  time: analysis %.2f s, frames %.2f s (%.3f s/frame), writing %.2f s, total "
                "%.2f s\n", elsa_interp_seconds_analysis(s), sm.seconds_frames,
                sm.seconds_frames / (n > 0 ? n : 1), sm.seconds_write, total);
     }
     if (sm.poor && !a.strict)
-        fprintf(stderr, "elsa interp: %d frames miss an edge by more than %.0f%%; written "
-                "anyway\n", sm.poor, 100 * ELSA_EMBED_MAX_REL_USABLE);
+        fprintf(stderr, "elsa interp: %d frame%s not usable (the first: %s); written anyway\n",
+                sm.poor, sm.poor == 1 ? "" : "s", sm.first_poor);
     code = sm.failed || sm.not_converged || sm.poor ? CLI_NUMERIC : CLI_OK;
 done:
     if (rep)

@@ -143,8 +143,13 @@ static int choose_start(elsa_embedder *emb, const elsa_embed_target *T, double *
     return best;
 }
 
-/* The dihedral solve from beta: probe_iterations steps, then on while the
- * energy falls at least tenfold per step, within the embedder's budget. */
+/* Energies at or below this after the probe are taken for closing: the solve
+ * goes on to its own end (a compromise stalls orders of magnitude higher). */
+#define PROBE_CLOSING_ENERGY 1e-6
+
+/* The dihedral solve from beta: probe_iterations steps; then, when the
+ * energy is below PROBE_CLOSING_ENERGY or still falls tenfold per step, on
+ * to the embedder's own budget and stopping rules. */
 static int probe_solve(elsa_context *ctx, elsa_embedder *emb, const elsa_embed_target *T,
                        const elsa_target_options *o, double *beta, elsa_dihedral_report *rep)
 {
@@ -154,23 +159,26 @@ static int probe_solve(elsa_context *ctx, elsa_embedder *emb, const elsa_embed_t
     elsa_dihedral_solver_set_options(emb->dihedral, &d);
     int rc = elsa_dihedral_solve(ctx, emb->dihedral, T->L, emb->theta, beta, rep);
     int used = rep->iterations;
-    while (!rc && rep->stop == ELSA_STOP_ITERATIONS && used < budget) {
-        double before = rep->energy;
-        elsa_dihedral_report next;
+    elsa_dihedral_report next;
+    if (!rc && rep->stop == ELSA_STOP_ITERATIONS && used < budget &&
+        !(rep->energy <= PROBE_CLOSING_ENERGY)) {
+        /* one more step tells whether it converges fast */
         d.max_iterations = 1;
         elsa_dihedral_solver_set_options(emb->dihedral, &d);
         memcpy(emb->beta2, beta, sizeof(double) * (size_t)emb->t->E);
         rc = elsa_dihedral_solve(ctx, emb->dihedral, T->L, emb->theta, emb->beta2, &next);
-        if (rc || !(next.energy < 0.1 * before))
-            break;
-        memcpy(beta, emb->beta2, sizeof(double) * (size_t)emb->t->E);
-        used += next.iterations;
-        next.energy_initial = rep->energy_initial;
-        next.iterations = used;
-        next.factorizations += rep->factorizations;
-        next.evaluations += rep->evaluations;
-        *rep = next;
-        /* fast convergence: let the solver finish on its own */
+        if (!rc && next.energy < 0.1 * rep->energy) {
+            memcpy(beta, emb->beta2, sizeof(double) * (size_t)emb->t->E);
+            next.energy_initial = rep->energy_initial;
+            next.iterations += used;
+            next.factorizations += rep->factorizations;
+            next.evaluations += rep->evaluations;
+            *rep = next;
+            used = rep->iterations;
+        }
+    }
+    if (!rc && rep->stop == ELSA_STOP_ITERATIONS && used < budget &&
+        (rep->energy <= PROBE_CLOSING_ENERGY || used > o->probe_iterations)) {
         d.max_iterations = budget - used;
         elsa_dihedral_solver_set_options(emb->dihedral, &d);
         rc = elsa_dihedral_solve(ctx, emb->dihedral, T->L, emb->theta, beta, &next);
@@ -179,7 +187,6 @@ static int probe_solve(elsa_context *ctx, elsa_embedder *emb, const elsa_embed_t
         next.factorizations += rep->factorizations;
         next.evaluations += rep->evaluations;
         *rep = next;
-        break;
     }
     elsa_dihedral_solver_set_options(emb->dihedral, &emb->opts.dihedral);
     return rc;
@@ -222,21 +229,38 @@ static void keep_candidate(const candidate *c, candidate *keep, size_t n3)
     memcpy(keep->X, c->X, sizeof(double) * n3);
 }
 
-/* The shell's start into emb->X: the better, by the shell energy at the
- * first weight, of the reconstruction of the bending targets and the
- * solve's reconstruction (solved->X). */
+/* The shell's start into emb->X: the best, by the shell energy at the
+ * first weight, of the reconstruction of the bending targets, the solve's
+ * reconstruction (solved->X) and the positions of the starts marked shell
+ * (aligned to the reference); scratch (V x 3) is work. */
 static int shell_start(elsa_context *ctx, elsa_embedder *emb, const elsa_embed_target *T,
-                       const elsa_target_options *o, const double *bend, const candidate *solved)
+                       const elsa_target_options *o, const double *bend, const candidate *solved,
+                       double *scratch)
 {
+    const size_t n3 = 3 * (size_t)emb->t->V;
     int rc = reconstruct_aligned(ctx, emb, T, bend, emb->X, NULL);
     if (rc)
         return rc;
     elsa_polish_options po = emb->opts.polish;
     po.bending = o->shell_weight;
-    double f_bend = elsa_polish_objective(emb->polisher, T->L, bend, emb->X, &po);
-    double f_solved = elsa_polish_objective(emb->polisher, T->L, bend, solved->X, &po);
-    if (f_solved < f_bend)
-        memcpy(emb->X, solved->X, sizeof(double) * 3 * (size_t)emb->t->V);
+    double best = elsa_polish_objective(emb->polisher, T->L, bend, emb->X, &po);
+    double f = elsa_polish_objective(emb->polisher, T->L, bend, solved->X, &po);
+    if (f < best) {
+        best = f;
+        memcpy(emb->X, solved->X, sizeof(double) * n3);
+    }
+    for (int32_t k = 0; k < T->n_starts; k++) {
+        if (!T->starts[k].X || !T->starts[k].shell)
+            continue;
+        memcpy(scratch, T->starts[k].X, sizeof(double) * n3);
+        if (T->Xref && emb->opts.align)
+            elsa_rigid_align(NULL, emb->t->V, scratch, T->Xref, NULL);
+        f = elsa_polish_objective(emb->polisher, T->L, bend, scratch, &po);
+        if (f < best) {
+            best = f;
+            memcpy(emb->X, scratch, sizeof(double) * n3);
+        }
+    }
     return ELSA_OK;
 }
 
@@ -250,7 +274,7 @@ static int compromise(elsa_context *ctx, elsa_embedder *emb, const elsa_embed_ta
 {
     const size_t n3 = 3 * (size_t)emb->t->V;
     const double t0 = elsa_now();
-    int rc = shell_start(ctx, emb, T, o, bend, solved);
+    int rc = shell_start(ctx, emb, T, o, bend, solved, out->X);
     double w = o->shell_weight;
     for (;; w *= 10) {
         memcpy(out->X, emb->X, sizeof(double) * n3);

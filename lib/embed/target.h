@@ -17,9 +17,10 @@
  *     realisable branch and is polished and kept when it is plausible;
  *  3. compromise (otherwise): an elastic-shell energy in positions
  *     (embed/polish.h, elsa_polish_shell), the lengths plus bending toward
- *     the target angles, from the better start by that energy of the
+ *     the target angles, from the best start by that energy among the
  *     reconstruction of the target angles (Lipman et al.'s least squares,
- *     angles that need not close) and the solve's reconstruction; the
+ *     angles that need not close), the solve's reconstruction and the
+ *     positions of starts marked shell (a sequence's previous frame); the
  *     first bending weight (shell_weight) is raised tenfold until its
  *     result is plausible (at most to shell_weight_max), then lowered
  *     tenfold per level to shell_weight_min and then 0 (lengths alone),
@@ -51,6 +52,9 @@ typedef struct elsa_embed_start {
     const double *X;    /* V x 3 positions (may be NULL); aligned to the
                            reference when used as a shell start */
     const char *name;   /* for reports ("nearest row s03_p2", "mean angles") */
+    int shell;          /* 1: its positions are also a candidate start of the
+                           compromise (the previous frame of a sequence);
+                           0: its angles only start the solve */
 } elsa_embed_start;
 
 typedef struct elsa_embed_target {

@@ -6,7 +6,9 @@
 #include <string.h>
 
 #include "embed/closure.h"
+#include "embed/target.h"
 #include "interp/combine.h"
+#include "mesh/intersect.h"
 #include "mesh/geometry.h"
 #include "mesh/rigid.h"
 
@@ -32,6 +34,10 @@ struct elsa_interp {
     int32_t key_b;                  /* an embedded frame not yet output (-1: none) */
     double *X_b, *beta_b, *bc_b;
     elsa_interp_frame rep_b;
+    /* plausibility (o.plausible): the inputs' bending range and intersections */
+    elsa_bending_range *range;
+    int64_t input_intersections;
+    elsa_embed_start *starts;       /* K + 1: the warm guess, then the inputs */
     /* work */
     double *L, *bc, *beta, *theta, *scratch, *X_alt;
 };
@@ -49,6 +55,8 @@ elsa_interp_options elsa_interp_options_default(void)
     o.align = 1;
     o.retry_cold = 1;
     o.polish_fill = 1;
+    o.plausible = 1;
+    o.target = elsa_target_options_default();
     o.embed = elsa_embed_options_default();
     /* warm starts are close: little initial damping (measured on the arm, 20
      * frames: 1e-3 -> 0.67 s/frame, 1e-6 -> 0.36 s/frame, same results) */
@@ -65,6 +73,8 @@ void elsa_interp_free(elsa_interp **sp)
     elsa_reconstructor_free(&s->recon);
     elsa_polisher_free(&s->polisher);
     elsa_interp_path_free(&s->path);
+    elsa_bending_range_free(&s->range);
+    elsa_free(s->starts);
     double *arrays[] = {s->L_in, s->beta_in, s->X_in, s->X_prev, s->beta_a, s->bc_a, s->X_b,
                         s->beta_b, s->bc_b, s->L, s->bc, s->beta, s->theta, s->scratch,
                         s->X_alt};
@@ -74,6 +84,32 @@ void elsa_interp_free(elsa_interp **sp)
     elsa_free(s->bp);
     elsa_free(s);
     *sp = NULL;
+}
+
+/* The inputs' bending range, their self-intersections and the start list. */
+static int plausibility_alloc(elsa_context *ctx, elsa_interp *s, const double *const *X)
+{
+    const elsa_topology *t = s->t;
+    int rc = elsa_bending_range_alloc(ctx, t->E, &s->range);
+    s->starts = rc ? NULL : elsa_malloc(ctx, (size_t)s->K + 1, sizeof *s->starts);
+    if (!rc && !s->starts)
+        rc = ELSA_ENOMEM;
+    elsa_intersector *it = NULL;
+    if (!rc && s->o.target.intersections)
+        rc = elsa_intersector_alloc(ctx, t, &it);
+    s->input_intersections = it ? 0 : -1;
+    for (int32_t k = 0; !rc && k < s->K; k++) {
+        elsa_bending_range_add(s->range, s->bp[k]);
+        s->starts[k + 1].beta = s->bp[k];
+        s->starts[k + 1].X = s->X_in + (size_t)k * 3 * (size_t)t->V;
+        s->starts[k + 1].name = "input";
+        elsa_intersect_report ir;
+        if (it && !(rc = elsa_intersector_self_intersections(ctx, it, X[k], NULL, &ir)) &&
+            ir.pairs > s->input_intersections)
+            s->input_intersections = ir.pairs;
+    }
+    elsa_intersector_free(&it);
+    return rc;
 }
 
 int elsa_interp_alloc(elsa_context *ctx, const elsa_topology *t, int32_t K,
@@ -141,6 +177,8 @@ int elsa_interp_alloc(elsa_context *ctx, const elsa_topology *t, int32_t K,
     }
     if (!rc && o.mode == ELSA_INTERP_EMBED)
         rc = elsa_embedder_alloc(ctx, t, &s->o.embed, &s->emb);
+    if (!rc && o.mode == ELSA_INTERP_EMBED && o.plausible)
+        rc = plausibility_alloc(ctx, s, X);
     if (!rc && o.mode == ELSA_INTERP_EMBED && o.keyframe_every > 1)
         rc = elsa_reconstructor_alloc(ctx, t, &s->recon);
     if (rc) {
@@ -358,6 +396,53 @@ static int vertex_candidate(elsa_context *ctx, elsa_interp *s, int32_t j, const 
     return ELSA_OK;
 }
 
+/* A frame as a target of the inputs (embed/target.h): the bending targets
+ * are the combined input angles (s->bc), the starts the warm guess in
+ * beta_out (with the previous frame's positions Xref) and the inputs; the
+ * output angles go to beta_out. */
+static int target_frame(elsa_context *ctx, elsa_interp *s, const double *Xref, double *beta_out,
+                        double *X, elsa_embed_result *res)
+{
+    memcpy(s->beta, beta_out, sizeof(double) * (size_t)s->t->E);
+    s->starts[0].beta = s->beta;
+    s->starts[0].X = Xref;
+    s->starts[0].name = s->has_prev ? "previous frame" : "first input";
+    s->starts[0].shell = s->has_prev;
+    elsa_embed_target T = {.L = s->L, .beta = s->bc, .Xref = Xref, .n_starts = s->K + 1,
+                           .starts = s->starts, .range = s->range,
+                           .example_intersections = s->input_intersections};
+    int rc = elsa_embedder_embed_target(ctx, s->emb, &T, &s->o.target, X, res);
+    if (!rc)
+        elsa_mesh_bending_angles(s->t, X, beta_out);
+    return rc;
+}
+
+/* The frame report of a target frame j. */
+static void frame_report(const elsa_interp *s, int32_t j, const double *X, const double *Xref,
+                         const elsa_embed_result *res, elsa_interp_frame *r)
+{
+    r->index = j;
+    r->kind = ELSA_FRAME_KEY;
+    r->closure_energy = res->closure_energy;
+    r->rms_rel = res->rms_rel;
+    r->max_rel = res->max_rel;
+    r->rms_rel_edge = res->rms_rel_edge;
+    r->max_rel_edge = res->max_rel_edge;
+    r->flipped = elsa_embed_flipped_faces(s->t, X, Xref);
+    r->align_rms = res->align_rms;
+    r->volume = frame_volume(s, X);
+    r->converged = res->converged;
+    r->stop = res->dihedral.stop;
+    r->iterations = res->dihedral.iterations;
+    r->polished = res->polished;
+    r->outside = res->outside;
+    r->outside_max = res->outside_max;
+    r->self_intersections = res->self_intersections;
+    r->input_intersections = res->example_intersections;
+    r->compromise = res->compromise;
+    r->usable = elsa_embed_result_usable(res, NULL, 0);
+}
+
 /* Embeds frame j into X (aligned to Xref), its output angles into beta_out
  * and its combined input angles into bc_out; warm start from the last
  * embedded frame (beta_a, bc_a) when there is one. */
@@ -397,6 +482,14 @@ static int embed_frame(elsa_context *ctx, elsa_interp *s, int32_t j, const doubl
         bc_out[e] = s->bc[e];
     }
     elsa_embed_result res;
+    if (s->o.plausible && unit < 0) {
+        rc = target_frame(ctx, s, Xref, beta_out, X, &res);
+        if (rc)
+            return elsa_error_prefix(ctx, "frame %d: ", j);
+        frame_report(s, j, X, Xref, &res, r);
+        r->seconds = elsa_now() - t0;
+        return ELSA_OK;
+    }
     rc = elsa_embedder_embed(ctx, s->emb, s->L, beta_out, Xref, X, &res);
     if (rc)
         return elsa_error_prefix(ctx, "frame %d: ", j);
@@ -446,6 +539,10 @@ static int embed_frame(elsa_context *ctx, elsa_interp *s, int32_t j, const doubl
     r->stop = res.dihedral.stop;
     r->iterations = res.dihedral.iterations;
     r->polished = res.polished;
+    r->outside = -1;
+    r->self_intersections = r->input_intersections = -1;
+    r->compromise = 0;
+    r->usable = res.converged && res.max_rel <= ELSA_EMBED_MAX_REL_USABLE;
     r->seconds = elsa_now() - t0;
     return ELSA_OK;
 }
@@ -555,6 +652,9 @@ int elsa_interp_next(elsa_context *ctx, elsa_interp *s, double *X, double *L,
     r.align_rms = -1;
     r.volume = NAN;
     r.stop = -1;
+    r.outside = -1;
+    r.self_intersections = r.input_intersections = -1;
+    r.usable = 1;
     const double *Xref = s->has_prev ? s->X_prev : s->X_in;
     int rc = ELSA_OK;
     if (s->o.mode == ELSA_INTERP_VERTEX) {

@@ -42,6 +42,7 @@
 #define ELSA_INTERP_SEQUENCE_H
 
 #include "embed/embedder.h"
+#include "embed/target.h"
 #include "interp/clamp.h"
 #include "interp/path.h"
 
@@ -84,6 +85,15 @@ typedef struct elsa_interp_options {
                                frames to their own lengths (embed/polish.h)
                                when max_rel exceeds embed.polish_threshold
                                (default 1) */
+    int plausible;          /* embed mode: every frame that is not an input is a
+                               target of the inputs (embed/target.h): started
+                               from the better of the warm guess and the
+                               inputs' own angles, an elastic-shell compromise
+                               where its lengths cannot be met, judged by the
+                               inputs' bending range and self-intersections
+                               (default 1; 0: the plain embedder with the
+                               retries below) */
+    elsa_target_options target; /* its options (embed/target.h) */
     elsa_embed_options embed; /* the embedder's options (embed/embedder.h);
                                  the default differs from the embedder's in
                                  dihedral.initial_damping = 1e-6 (warm starts
@@ -114,7 +124,8 @@ typedef struct elsa_interp_frame {
     double align_rms;       /* RMS distance to the previous frame after alignment */
     int32_t bad_faces;      /* target faces outside the triangle inequalities */
     int32_t clamped_faces;  /* of them, faces clamped (opts.clamp) */
-    int converged;          /* key: the dihedral solve converged; else 1 */
+    int converged;          /* key: the embedding converged (embed/embedder.h,
+                               embed/target.h); else 1 */
     int stop;               /* key: enum elsa_stop_reason; else -1 */
     int iterations;         /* key: dihedral steps; else 0 */
     int polished;           /* key or fill: the polish ran */
@@ -128,6 +139,14 @@ typedef struct elsa_interp_frame {
                                was polished further (rounds of twice the steps,
                                up to 3, while a round lowers max_rel by a
                                tenth), +32 when a round was kept */
+    double outside;         /* key frames of a plausible sequence: the fraction of
+                               interior edges bent outside the inputs' range
+                               (embed/plausibility.h); else -1 */
+    int64_t self_intersections;  /* its intersecting face pairs (-1: not measured) */
+    int64_t input_intersections; /* the most any input has (-1: not measured) */
+    double outside_max;     /* the bound outside was judged by */
+    int compromise;         /* the elastic-shell compromise made it */
+    int usable;             /* elsa_embed_result_usable of a key frame (else 1) */
     double seconds;         /* wall time spent on this frame */
     char warning[320];      /* "" or the first triangle-inequality violation */
 } elsa_interp_frame;

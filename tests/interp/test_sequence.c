@@ -424,6 +424,7 @@ static void test_vertex_candidate(void **st)
     assert_int_equal(elsa_interp_path_linear(NULL, n, 0, 1, &path), ELSA_OK);
     const double *X[2] = {p.A->X, p.B->X};
     elsa_interp_options o = elsa_interp_options_default();
+    o.plausible = 0; /* the plain embedder's retries are what is tested */
     o.embed.retry_threshold = 0;
     run(p.t, 2, X, &o, path, X0, NULL, r0);
     o.embed.retry_threshold = 1e-9;
