@@ -614,3 +614,23 @@ int cli_read_mesh(elsa_context *ctx, const char *arg, const elsa_read_options *r
         return elsa_error(ctx, ELSA_EIO, "%s: cannot open: %s", arg, strerror(errno));
     return elsa_mesh_read(ctx, arg, ro, out, NULL);
 }
+
+int cli_faces_write(elsa_context *ctx, const char *path, const elsa_topology *t, const double *X,
+                    const double *L, const elsa_bending_range *range, double margin)
+{
+    double *v = elsa_malloc(ctx, 3 * (size_t)t->F, sizeof *v);
+    if (!v)
+        return ELSA_ENOMEM;
+    cli_out o;
+    int rc = elsa_embed_face_values(ctx, t, X, L, range, margin, v);
+    if (!rc)
+        rc = cli_out_open(ctx, path, &o);
+    if (!rc) {
+        fprintf(o.f, "face,length_error,outside,intersecting\n");
+        for (int32_t f = 0; f < t->F; f++)
+            fprintf(o.f, "%d,%.9g,%d,%d\n", f, v[3 * f], (int)v[3 * f + 1], (int)v[3 * f + 2]);
+        rc = cli_out_commit(ctx, &o);
+    }
+    elsa_free(v);
+    return rc;
+}

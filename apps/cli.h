@@ -127,6 +127,15 @@ int cli_embed_failed(const elsa_embed_result *r);
  * into buf. */
 void cli_embed_failure(const elsa_embed_result *r, char *buf, size_t size);
 
+/* The per-face report of an embedding X against its target lengths L
+ * (elsa_embed_face_values; range may be NULL) as CSV: face, length_error
+ * (the largest relative error of its edges), outside (1 when an edge bends
+ * outside the range widened by margin), intersecting (1 when in an
+ * intersecting pair) -- for 'elsa render --scalar FILE --column NAME'.
+ * Written through cli_out.  Returns an elsa status. */
+int cli_faces_write(elsa_context *ctx, const char *path, const elsa_topology *t, const double *X,
+                    const double *L, const elsa_bending_range *range, double margin);
+
 /* Checks the n_out output paths (NULL and "-" skipped) before any work: none
  * may be one of the n_in input files (by st_dev/st_ino, so links count; a
  * store row STORE:NAME as STORE; a frame pattern with %d by every name it

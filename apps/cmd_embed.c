@@ -15,9 +15,15 @@ static const char *embed_help =
     "every loop around them), two sparse linear solves for frames and positions,\n"
     "a rigid alignment to the reference (the first mesh, or with --weights the\n"
     "same combination of the aligned meshes' positions), and (when the lengths\n"
-    "are not met to 1e-3) a polish of the positions.  Prints the quality:\n"
-    "closure energy, edge-length errors, flipped faces, iterations and the time\n"
-    "of each stage.\n\n"
+    "are not met to 1e-3) a polish of the positions.\n"
+    "A combination of several MESHes is embedded as a statistical target of them\n"
+    "(embed/target.h): the solve starts from the angles that come nearest to\n"
+    "closing (the combined ones, or one mesh's own), and where the lengths cannot\n"
+    "be met an elastic-shell compromise (lengths plus bending toward the combined\n"
+    "angles) keeps the surface from crumpling; the result is judged by the MESHes'\n"
+    "range of bending angles ('outside') and their self-intersections.  Prints\n"
+    "the quality: closure energy, edge-length errors, outside, self-intersections,\n"
+    "iterations and the time of each stage.\n\n"
     "targets:\n"
     "  -l, --lengths FILE   one length per line, in edge order (edge k = (a, b),\n"
     "                       a < b, sorted); the first MESH gives the connectivity,\n"
@@ -26,6 +32,13 @@ static const char *embed_help =
     "                       MESHes' lengths and bending angles (default: equal\n"
     "                       weights; they must sum to 1)\n"
     "      --squared        combine squared lengths instead\n"
+    "      --plain          embed a combination with the plain embedder (no starts\n"
+    "                       from the MESHes, no compromise, not judged by them)\n"
+    "      --report-faces FILE  per-face CSV (face, length_error, outside,\n"
+    "                       intersecting) for 'elsa render --scalar FILE --column'\n"
+    "      --outside-margin RAD  widening of the MESHes' bending range (0.3)\n"
+    "      --outside-max F  more than this fraction of edges outside is not usable\n"
+    "                       (default 0.02)\n"
     "initial guess:\n"
     "  -a, --angles FILE    initial bending angles, one per line in edge order\n"
     "                       (nan on boundary edges only; radians, at most 1000)\n"
@@ -45,22 +58,71 @@ static const char *embed_help =
     "  -o, --output FILE    the mesh (.obj, .off, .ply, .stl)\n"
     "      --angles-out FILE  the output mesh's bending angles, one per line\n"
     "      --json           the report as JSON on stdout\n"
-    "      --strict         do not write the mesh when the solve did not converge\n"
+    "      --strict         do not write the mesh when it is not usable\n"
     "  -t, --triangulate    split polygons of the input meshes into fans\n"
     "  -q, --quiet          no report on stdout (errors still go to stderr)\n"
     "  -h, --help           this text\n\n"
     "exit status: 0 ok, 1 usage, 2 bad input (wrong length count, non-positive or\n"
     "NaN lengths, violated triangle inequality, meshes of different\n"
-    "connectivity), 3 the solve did not converge (the mesh is still written with\n"
-    "its errors reported, unless --strict), 4 I/O failure.\n";
+    "connectivity), 3 the embedding is not usable: the solve did not converge, an\n"
+    "edge is off by more than 50%, or (a combination) it bends more than\n"
+    "--outside-max of its edges outside the MESHes' range or intersects itself\n"
+    "more than any of them (the mesh is still written with its errors reported,\n"
+    "unless --strict), 4 I/O failure.\n";
 
 typedef struct embed_args {
-    const char *lengths, *angles, *output, *angles_out, *solver;
+    const char *lengths, *angles, *output, *angles_out, *solver, *faces;
     double *weights;
-    int n_weights, squared, json, strict, quiet, max_iterations, polish, repair;
+    int n_weights, squared, json, strict, quiet, max_iterations, polish, repair, plain;
     double energy_tol;
     elsa_read_options ro;
+    elsa_target_options target;
 } embed_args;
+
+/* The MESHes of a combination, kept for the target: their angles and
+ * positions (aligned to the first) as starts, their range, their
+ * self-intersections. */
+typedef struct embed_inputs {
+    int n;
+    double *beta;                /* n x E */
+    elsa_embed_start *starts;    /* n */
+    elsa_bending_range *range;
+    int64_t intersections;
+} embed_inputs;
+
+static void inputs_free(embed_inputs *in)
+{
+    free(in->beta);
+    free(in->starts);
+    elsa_bending_range_free(&in->range);
+    memset(in, 0, sizeof *in);
+}
+
+/* Input k of a combination: its angles bk (E) and positions X into in. */
+static int inputs_add(elsa_context *ctx, embed_inputs *in, const elsa_topology *t, int nm, int k,
+                      const double *bk, const double *X)
+{
+    if (k == 0) {
+        in->n = nm;
+        in->beta = malloc(sizeof(double) * (size_t)nm * (size_t)t->E);
+        in->starts = calloc((size_t)nm, sizeof *in->starts);
+        if (!in->beta || !in->starts)
+            return elsa_error(ctx, ELSA_ENOMEM, "out of memory");
+        int rc = elsa_bending_range_alloc(ctx, t->E, &in->range);
+        if (rc)
+            return rc;
+    }
+    double *b = in->beta + (size_t)k * (size_t)t->E;
+    memcpy(b, bk, sizeof(double) * (size_t)t->E);
+    in->starts[k].beta = b;
+    in->starts[k].name = "input";
+    elsa_bending_range_add(in->range, b);
+    elsa_intersect_report ir;
+    int rc = elsa_mesh_self_intersections(ctx, t, X, NULL, &ir);
+    if (!rc && ir.pairs > in->intersections)
+        in->intersections = ir.pairs;
+    return rc;
+}
 
 static int parse(int argc, char **argv, embed_args *a)
 {
@@ -73,9 +135,13 @@ static int parse(int argc, char **argv, embed_args *a)
         {"output", required_argument, NULL, 'o'},  {"angles-out", required_argument, NULL, 'A'},
         {"json", no_argument, NULL, 'j'},          {"strict", no_argument, NULL, 'x'},
         {"triangulate", no_argument, NULL, 't'},   {"quiet", no_argument, NULL, 'q'},
-        {"help", no_argument, NULL, 'h'},          {NULL, 0, NULL, 0}};
+        {"help", no_argument, NULL, 'h'},          {"plain", no_argument, NULL, 'P'},
+        {"report-faces", required_argument, NULL, 'F'},
+        {"outside-margin", required_argument, NULL, 'M'},
+        {"outside-max", required_argument, NULL, 'X'}, {NULL, 0, NULL, 0}};
     int c;
     char *end;
+    double v;
     optind = 1;
     while ((c = cli_getopt(argc, argv, "l:w:a:o:tqh", longopts)) != -1) {
         switch (c) {
@@ -126,6 +192,22 @@ static int parse(int argc, char **argv, embed_args *a)
         case 't': a->ro.triangulate = 1; break;
         case 'q': a->quiet = 1; break;
         case 'h': fputs(embed_help, stdout); return -1;
+        case 'P': a->plain = 1; break;
+        case 'F': a->faces = optarg; break;
+        case 'M':
+            v = strtod(optarg, &end);
+            if (end == optarg || *end || !(v >= 0 && v <= 3.15))
+                return cli_usage_error("embed", "--outside-margin '%s': need radians in 0..3.15",
+                                       optarg);
+            a->target.outside_margin = v;
+            break;
+        case 'X':
+            v = strtod(optarg, &end);
+            if (end == optarg || *end || !(v >= 0 && v <= 1))
+                return cli_usage_error("embed", "--outside-max '%s': need a fraction in 0..1",
+                                       optarg);
+            a->target.outside_max = v;
+            break;
         default: return cli_unknown_option("embed");
         }
     }
@@ -145,13 +227,16 @@ static int parse(int argc, char **argv, embed_args *a)
     if (a->weights && a->n_weights != nm)
         return cli_usage_error("embed", "%d weight%s for %d meshes", a->n_weights,
                                a->n_weights == 1 ? "" : "s", nm);
-    const char *in[66], *out[2] = {a->output, a->angles_out};
+    if (a->faces && (a->lengths || a->plain))
+        return cli_usage_error("embed", "--report-faces describes a combination of MESHes "
+                               "(without --lengths or --plain)");
+    const char *in[66], *out[3] = {a->output, a->angles_out, a->faces};
     int n_in = 0;
     for (int k = optind; k < argc && n_in < 64; k++)
         in[n_in++] = argv[k];
     in[n_in++] = a->lengths;
     in[n_in++] = a->angles;
-    return cli_check_outputs("embed", in, n_in, out, 2);
+    return cli_check_outputs("embed", in, n_in, out, 3);
 }
 
 static void print_report(const embed_args *a, const elsa_topology *t, const elsa_embed_result *r)
@@ -166,7 +251,9 @@ static void print_report(const embed_args *a, const elsa_topology *t, const elsa
                "\"closure_energy_initial\": %.6g, \"closure_energy\": %.6g, "
                "\"closure_energy_final\": %.6g, \"loops\": %d, \"holonomy\": %.6g, "
                "\"rms_rel\": %.6g, \"max_rel\": %.6g, "
-               "\"max_rel_edge\": %d, \"rms_rel_edge\": %.6g, \"flipped\": %d, \"polished\": %s, "
+               "\"max_rel_edge\": %d, \"rms_rel_edge\": %.6g, \"flipped\": %d, \"outside\": %.6g, "
+               "\"outside_edges\": %d, \"self_intersections\": %lld, \"input_intersections\": %lld, "
+               "\"plausible\": %s, \"usable\": %s, \"compromise\": %s, \"polished\": %s, "
                "\"polish_from_reference\": %s, \"polish_iterations\": %d, "
                "\"repairs\": %d, \"repair_iterations\": %d, \"closure_energy_unrepaired\": %.6g, "
                "\"seconds\": {\"analysis\": %.6f, \"dihedral\": %.6f, "
@@ -177,7 +264,11 @@ static void print_report(const embed_args *a, const elsa_topology *t, const elsa
                elsa_stop_reason_name(d->stop), r->converged ? "true" : "false", d->energy_initial,
                r->closure_energy, r->closure_energy_final, d->loops, d->holonomy, r->rms_rel,
                r->max_rel, r->max_rel_edge,
-               r->rms_rel_edge, r->flipped, r->polished ? "true" : "false",
+               r->rms_rel_edge, r->flipped, r->outside, r->outside_edges,
+               (long long)r->self_intersections, (long long)r->example_intersections,
+               r->plausible ? "true" : "false",
+               elsa_embed_result_usable(r, NULL, 0) ? "true" : "false",
+               r->compromise ? "true" : "false", r->polished ? "true" : "false",
                r->polish_from_reference ? "true" : "false", r->polish.iterations, r->repairs,
                r->repair_iterations, r->closure_energy_unrepaired, r->seconds_analysis, r->seconds_dihedral, r->seconds_frames, r->seconds_positions,
                r->seconds_polish, r->seconds_total + r->seconds_analysis, d->time_to_1e6,
@@ -185,38 +276,56 @@ static void print_report(const embed_args *a, const elsa_topology *t, const elsa
         return;
     }
     printf("%s: V %d  E %d  F %d\n", a->output, t->V, t->E, t->F);
-    printf("  dihedral (%s): %d iterations (%d halved), %d factorizations, closure energy %.3g "
-           "-> %.3g (stop: %s%s)\n", a->solver, d->iterations, d->halvings, d->factorizations,
-           d->energy_initial,
-           r->closure_energy, elsa_stop_reason_name(d->stop),
-           !r->converged ? ", NOT converged"
-           : r->closure_energy > 1e-12 ? ", stationary: the lengths are not met exactly -- a "
-                                         "least-squares compromise if they are not realisable, "
-                                         "else a local minimum (try --repair N)" : ", converged");
+    const char *verdict = !r->converged ? ", NOT converged"
+                          : r->compromise ? ", not closing: the lengths of the combination are "
+                                            "not realisable there"
+                          : r->closure_energy > 1e-12
+                              ? ", stationary: the lengths are not met exactly -- a "
+                                "least-squares compromise if they are not realisable, else a "
+                                "local minimum (try --repair N)"
+                              : ", converged";
+    printf("  dihedral (%s): %d iteration%s (%d halved), %d factorization%s, closure energy %.3g "
+           "-> %.3g (stop: %s%s)\n", a->solver, d->iterations, d->iterations == 1 ? "" : "s",
+           d->halvings, d->factorizations, d->factorizations == 1 ? "" : "s", d->energy_initial,
+           r->closure_energy, elsa_stop_reason_name(d->stop), verdict);
     if (a->repair > 0 && (r->repairs > 0 || r->repair_iterations > 0))
         printf("  repairs: %d kept (%d more iterations), closure energy %.3g before them\n",
                r->repairs, r->repair_iterations, r->closure_energy_unrepaired);
     if (d->loops > 0)
         printf("  holonomy of %d loops around holes and handles %.3g (included above)\n", d->loops,
                d->holonomy);
-    printf("  lengths: rms_rel %.3g  max_rel %.3g (edge %d)  per-edge rms %.3g  folded faces %d\n",
-           r->rms_rel, r->max_rel, r->max_rel_edge, r->rms_rel_edge, r->flipped);
-    if (r->polished)
-        printf("  polish: %d steps%s, max_rel %.3g -> %.3g\n", r->polish.iterations,
+    printf("  lengths: rms_rel %.3g  max_rel %.3g (edge %d)  per-edge rms %.3g\n", r->rms_rel,
+           r->max_rel, r->max_rel_edge, r->rms_rel_edge);
+    if (r->outside >= 0)
+        printf("  plausibility: outside %.3g%% (%d edge%s bent beyond the inputs' range + %g rad), "
+               "%lld self-intersecting face pair%s (inputs at most %lld)%s\n", 100 * r->outside,
+               r->outside_edges, r->outside_edges == 1 ? "" : "s", a->target.outside_margin,
+               (long long)r->self_intersections, r->self_intersections == 1 ? "" : "s",
+               (long long)r->example_intersections,
+               r->compromise ? "; an elastic-shell compromise" : "");
+    if (r->compromise)
+        printf("  compromise: elastic shell, %d step%s, last bending weight %g, max_rel %.3g -> "
+               "%.3g\n", r->shell_iterations, r->shell_iterations == 1 ? "" : "s",
+               r->bending_weight, r->max_rel_unpolished, r->max_rel);
+    else if (r->polished)
+        printf("  polish: %d step%s%s, max_rel %.3g -> %.3g\n", r->polish.iterations,
+               r->polish.iterations == 1 ? "" : "s",
                r->polish_from_reference ? " from the reference mesh (it fit the lengths better "
                                           "than the reconstruction)" : "",
                r->max_rel_unpolished, r->max_rel);
     printf("  closure energy of the output mesh %.3g\n", r->closure_energy_final);
-    printf("  time: analysis %.3fs  dihedral %.3fs  frames %.3fs  positions %.3fs  polish %.3fs  "
+    printf("  time: analysis %.3fs  dihedral %.3fs  frames %.3fs  positions %.3fs  %s %.3fs  "
            "total %.3fs\n", r->seconds_analysis, r->seconds_dihedral, r->seconds_frames,
-           r->seconds_positions, r->seconds_polish, r->seconds_total + r->seconds_analysis);
+           r->seconds_positions, r->compromise ? "compromise" : "polish", r->seconds_polish,
+           r->seconds_total + r->seconds_analysis);
 }
 
 /* Reads the meshes and forms the target lengths, initial angles and the
  * reference positions (the first mesh; with weights, the blend of the
  * aligned meshes). */
 static int targets(elsa_context *ctx, const embed_args *a, char **files, int nm,
-                   elsa_mesh **ref, elsa_topology **t, double **L, double **beta)
+                   elsa_mesh **ref, elsa_topology **t, double **L, double **beta,
+                   embed_inputs *in)
 {
     elsa_mesh **m = calloc((size_t)nm, sizeof *m);
     double **Lk = calloc((size_t)nm, sizeof *Lk), **bk = calloc((size_t)nm, sizeof *bk);
@@ -248,6 +357,8 @@ static int targets(elsa_context *ctx, const embed_args *a, char **files, int nm,
             elsa_mesh_edge_lengths(*t, m[k]->X, Lk[k]);
             elsa_mesh_bending_angles(*t, m[k]->X, bk[k]);
         }
+        if (!rc && !a->lengths && !a->plain)
+            rc = inputs_add(ctx, in, *t, nm, k, bk[k], m[k]->X);
     }
     if (!rc) {
         *L = malloc(sizeof(double) * (size_t)(*t)->E);
@@ -333,10 +444,31 @@ static int targets(elsa_context *ctx, const embed_args *a, char **files, int nm,
     return rc;
 }
 
+/* A combination of the inputs in, embedded as their target (embed/target.h)
+ * with bending targets beta (in/out: the output's angles on return). */
+static int embed_combination(elsa_context *ctx, const embed_args *a, const elsa_topology *t,
+                             const double *L, double *beta, const double *Xref,
+                             const elsa_embed_options *o, const embed_inputs *in, double *X,
+                             elsa_embed_result *r)
+{
+    elsa_embedder *emb = NULL;
+    elsa_embed_target T = {.L = L, .beta = beta, .Xref = Xref, .n_starts = in->n,
+                           .starts = in->starts, .range = in->range,
+                           .example_intersections = in->intersections};
+    int rc = elsa_embedder_alloc(ctx, t, o, &emb);
+    if (!rc)
+        rc = elsa_embedder_embed_target(ctx, emb, &T, &a->target, X, r);
+    if (!rc)
+        elsa_mesh_bending_angles(t, X, beta);
+    elsa_embedder_free(&emb);
+    return rc;
+}
+
 int elsa_cmd_embed(int argc, char **argv)
 {
     embed_args a;
     memset(&a, 0, sizeof a);
+    a.target = elsa_target_options_default();
     a.solver = "gauss-newton";
     a.energy_tol = -1;
     a.polish = ELSA_POLISH_AUTO;
@@ -350,7 +482,8 @@ int elsa_cmd_embed(int argc, char **argv)
     elsa_mesh *ref = NULL, *out = NULL;
     elsa_topology *t = NULL;
     double *L = NULL, *beta = NULL;
-    int rc = targets(ctx, &a, argv + optind, argc - optind, &ref, &t, &L, &beta);
+    embed_inputs in = {0};
+    int rc = targets(ctx, &a, argv + optind, argc - optind, &ref, &t, &L, &beta, &in);
     elsa_embed_options o = elsa_embed_options_default();
     o.dihedral.method = strcmp(a.solver, "lbfgs") ? ELSA_DIHEDRAL_GAUSS_NEWTON : ELSA_DIHEDRAL_LBFGS;
     if (a.max_iterations)
@@ -365,7 +498,8 @@ int elsa_cmd_embed(int argc, char **argv)
     if (!rc)
         rc = elsa_mesh_copy(ctx, ref, &out);
     if (!rc) {
-        rc = elsa_embed(ctx, t, L, beta, ref->X, &o, out->X, &r);
+        rc = in.n ? embed_combination(ctx, &a, t, L, beta, ref->X, &o, &in, out->X, &r)
+                  : elsa_embed(ctx, t, L, beta, ref->X, &o, out->X, &r);
         if (rc == ELSA_EINPUT)
             elsa_error_prefix(ctx, "%s: ", a.lengths ? a.lengths : "the combined lengths");
     }
@@ -376,7 +510,9 @@ int elsa_cmd_embed(int argc, char **argv)
         code = failed ? CLI_NUMERIC : CLI_OK;
         if (!failed || !a.strict) {
             if (elsa_mesh_write(ctx, a.output, out, NULL) ||
-                (a.angles_out && cli_write_vector(ctx, a.angles_out, beta, t->E)))
+                (a.angles_out && cli_write_vector(ctx, a.angles_out, beta, t->E)) ||
+                (a.faces && cli_faces_write(ctx, a.faces, t, out->X, L, in.range,
+                                            a.target.outside_margin)))
                 code = cli_fail("embed", ctx);
         }
         if (!a.quiet && code != CLI_IO)
@@ -392,6 +528,7 @@ int elsa_cmd_embed(int argc, char **argv)
     elsa_mesh_free(&ref);
     elsa_mesh_free(&out);
     elsa_topology_free(&t);
+    inputs_free(&in);
     free(L);
     free(beta);
     free(a.weights);

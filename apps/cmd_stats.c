@@ -118,26 +118,6 @@ int sc_embedding_option(const char *cmd, int c, const char *arg, sc_embedding *e
     }
 }
 
-int sc_faces_write(elsa_context *ctx, const char *path, const elsa_topology *t, const double *X,
-                   const double *L, const elsa_bending_range *range, double margin)
-{
-    double *v = elsa_malloc(ctx, 3 * (size_t)t->F, sizeof *v);
-    if (!v)
-        return ELSA_ENOMEM;
-    cli_out o;
-    int rc = elsa_embed_face_values(ctx, t, X, L, range, margin, v);
-    if (!rc)
-        rc = cli_out_open(ctx, path, &o);
-    if (!rc) {
-        fprintf(o.f, "face,length_error,outside,intersecting\n");
-        for (int32_t f = 0; f < t->F; f++)
-            fprintf(o.f, "%d,%.9g,%d,%d\n", f, v[3 * f], (int)v[3 * f + 1], (int)v[3 * f + 2]);
-        rc = cli_out_commit(ctx, &o);
-    }
-    elsa_free(v);
-    return rc;
-}
-
 int sc_embed_write(elsa_context *ctx, const sc_embedding *em, const elsa_topology *t,
                    const double *L, const double *beta, const double *Xref, const char *path,
                    elsa_embed_result *res)
@@ -155,7 +135,7 @@ int sc_embed_write(elsa_context *ctx, const sc_embedding *em, const elsa_topolog
     if (write)
         rc = elsa_mesh_write(ctx, path, m, NULL);
     if (write && !rc && em->faces)
-        rc = sc_faces_write(ctx, em->faces, t, m->X, L, T.range, em->target.outside_margin);
+        rc = cli_faces_write(ctx, em->faces, t, m->X, L, T.range, em->target.outside_margin);
     elsa_mesh_free(&m);
     return rc;
 }

@@ -93,13 +93,6 @@ void sc_embedding_init(sc_embedding *em);
  * error (printed), or -1 when c is not one of them. */
 int sc_embedding_option(const char *cmd, int c, const char *arg, sc_embedding *em);
 
-/* The per-face report of X against targets L: CSV face, length_error (the
- * largest relative error of its edges), outside (1 when an edge bends
- * outside the range), intersecting (1 when in an intersecting pair), for
- * 'elsa render --scalar FILE --column NAME'.  range may be NULL. */
-int sc_faces_write(elsa_context *ctx, const char *path, const elsa_topology *t, const double *X,
-                   const double *L, const elsa_bending_range *range, double margin);
-
 /* One line of quality for a mesh: "closure 1.2e-20  rms_rel ...". */
 void sc_print_quality(FILE *f, const char *label, const elsa_embed_result *r);
 /* The same as a JSON object (no trailing newline). */

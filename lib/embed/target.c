@@ -155,6 +155,8 @@ static int probe_solve(elsa_context *ctx, elsa_embedder *emb, const elsa_embed_t
 {
     elsa_dihedral_options d = emb->opts.dihedral;
     const int budget = d.max_iterations;
+    if (d.method != ELSA_DIHEDRAL_GAUSS_NEWTON) /* L-BFGS: its own budget, no probe */
+        return elsa_dihedral_solve(ctx, emb->dihedral, T->L, emb->theta, beta, rep);
     d.max_iterations = o->probe_iterations < budget ? o->probe_iterations : budget;
     elsa_dihedral_solver_set_options(emb->dihedral, &d);
     int rc = elsa_dihedral_solve(ctx, emb->dihedral, T->L, emb->theta, beta, rep);
@@ -380,8 +382,10 @@ int elsa_embedder_embed_target(elsa_context *ctx, elsa_embedder *emb, const elsa
     r.max_rel_unpolished = solved.max_rel;
     const candidate *kept = &solved;
     candidate shell = {.X = emb->X2};
-    /* a solve that closes and stays plausible is the realisable branch */
-    if (!(solved.max_rel <= emb->opts.polish_threshold && solved.plausible)) {
+    /* a solve that closes and stays plausible is the realisable branch; with
+     * the polish off there is no stage in positions */
+    if (!(solved.max_rel <= emb->opts.polish_threshold && solved.plausible) &&
+        emb->opts.polish_mode != ELSA_POLISH_OFF) {
         /* bending targets: the statistic's own, else the start's */
         const double *bend = T->beta ? T->beta : emb->guess;
         rc = compromise(ctx, emb, T, &o, bend, &solved, &shell, &r);
@@ -394,10 +398,12 @@ int elsa_embedder_embed_target(elsa_context *ctx, elsa_embedder *emb, const elsa
         }
     }
     /* converged: the compromise is a minimiser of its own energy; the solve
-     * converged, or it was cut after the probe but closes to the polish
-     * threshold */
+     * converged, or the probe (not the iteration budget) cut it where it
+     * closes to the polish threshold */
+    const int probe_cut = r.dihedral.stop == ELSA_STOP_ITERATIONS &&
+                          r.dihedral.iterations < emb->opts.dihedral.max_iterations;
     r.converged = r.compromise || r.dihedral.converged ||
-                  solved.max_rel <= emb->opts.polish_threshold;
+                  (probe_cut && solved.max_rel <= emb->opts.polish_threshold);
     r.seconds_polish = r.seconds_compromise;
     finish(emb, T, &o, kept, X, &r);
     for (int32_t i = 0; i < 3 * t->V; i++)

@@ -15,7 +15,8 @@
  *     and on while it converges fast (tenfold per step); a solve that
  *     closes (max_rel of the reconstruction <= polish_threshold) is the
  *     realisable branch and is polished and kept when it is plausible;
- *  3. compromise (otherwise): an elastic-shell energy in positions
+ *  3. compromise (otherwise, unless the embedder's polish_mode is OFF): an
+ *     elastic-shell energy in positions
  *     (embed/polish.h, elsa_polish_shell), the lengths plus bending toward
  *     the target angles, from the best start by that energy among the
  *     reconstruction of the target angles (Lipman et al.'s least squares,
