@@ -248,14 +248,6 @@ static double objective(const elsa_polisher *p, const double *L, const double *X
     return f;
 }
 
-/* Index of entry (3 u + i, 3 v + j), u < v two vertices of the bending quad
- * of edge e other than its two apexes: an edge of the mesh. */
-static int64_t quad_slot(const elsa_polisher *p, const polish_system *s, int32_t u, int32_t v,
-                         int i, int j)
-{
-    return s->eslot[9 * elsa_topology_edge(p->t, u, v) + 3 * i + j];
-}
-
 /* Adds edge e's bending term (residual rb, gradient g over quad q, scaled
  * here by sqrt(wb_e)) to the gradient and, when A is given, to the matrix of
  * system s.  The matrix keeps the pattern of the vertex adjacency: the block
@@ -281,10 +273,12 @@ static void add_bending(elsa_polisher *p, const polish_system *s, double *A, con
         for (int v = u + 1; v < 4; v++) {
             if (u == 2 && v == 3)
                 continue;
+            /* u < v other than the two apexes: an edge of the mesh */
             int lo = q[u] < q[v] ? u : v, hi = q[u] < q[v] ? v : u;
+            const int64_t *slot = s->eslot + 9 * (int64_t)elsa_topology_edge(p->t, q[lo], q[hi]);
             for (int i = 0; i < 3; i++)
                 for (int j = 0; j < 3; j++)
-                    A[quad_slot(p, s, q[lo], q[hi], i, j)] += g[lo][i] * g[hi][j];
+                    A[slot[3 * i + j]] += g[lo][i] * g[hi][j];
         }
     }
 }

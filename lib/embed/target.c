@@ -15,7 +15,7 @@ elsa_target_options elsa_target_options_default(void)
     memset(&o, 0, sizeof o);
     o.outside_margin = ELSA_OUTSIDE_MARGIN;
     o.outside_max = 0.02;
-    o.probe_iterations = 8;
+    o.probe_iterations = 5;
     o.shell_weight = 1e-3;
     o.shell_weight_min = 1e-4;
     o.shell_weight_max = 1e-1;
@@ -220,7 +220,8 @@ static int shell_level(elsa_context *ctx, elsa_embedder *emb, const elsa_embed_t
     if (rc)
         return rc;
     r->shell_iterations += pr.iterations;
-    return measure(ctx, emb, T, o, c);
+    rc = measure(ctx, emb, T, o, c);
+    return rc;
 }
 
 static void keep_candidate(const candidate *c, candidate *keep, size_t n3)

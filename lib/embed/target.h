@@ -81,7 +81,7 @@ typedef struct elsa_target_options {
                                 its interior edges outside the range is
                                 implausible (0.02) */
     int probe_iterations;    /* dihedral steps before the solve must be
-                                converging fast to go on (8) */
+                                converging fast to go on (5) */
     double shell_weight;     /* the first bending weight of the compromise
                                 (1e-3) */
     double shell_weight_min; /* the last positive one (1e-4); then 0 */
