@@ -383,10 +383,12 @@ int elsa_embedder_embed_target(elsa_context *ctx, elsa_embedder *emb, const elsa
     r.max_rel_unpolished = solved.max_rel;
     const candidate *kept = &solved;
     candidate shell = {.X = emb->X2};
+    int compromised = 0;
     /* a solve that closes and stays plausible is the realisable branch; with
      * the polish off there is no stage in positions */
     if (!(solved.max_rel <= emb->opts.polish_threshold && solved.plausible) &&
         emb->opts.polish_mode != ELSA_POLISH_OFF) {
+        compromised = 1;
         /* bending targets: the statistic's own, else the start's */
         const double *bend = T->beta ? T->beta : emb->guess;
         rc = compromise(ctx, emb, T, &o, bend, &solved, &shell, &r);
@@ -398,12 +400,13 @@ int elsa_embedder_embed_target(elsa_context *ctx, elsa_embedder *emb, const elsa
             r.polished = 1;
         }
     }
-    /* converged: the compromise is a minimiser of its own energy; the solve
-     * converged, or the probe (not the iteration budget) cut it where it
-     * closes to the polish threshold */
+    /* converged: the compromise ran (a minimiser of its own energy; when the
+     * cut solve is kept instead, the compromise was worse and plausibility
+     * says why); the solve converged; or the probe (not the iteration
+     * budget) cut it where it closes to the polish threshold */
     const int probe_cut = r.dihedral.stop == ELSA_STOP_ITERATIONS &&
                           r.dihedral.iterations < emb->opts.dihedral.max_iterations;
-    r.converged = r.compromise || r.dihedral.converged ||
+    r.converged = compromised || r.dihedral.converged ||
                   (probe_cut && solved.max_rel <= emb->opts.polish_threshold);
     r.seconds_polish = r.seconds_compromise;
     finish(emb, T, &o, kept, X, &r);

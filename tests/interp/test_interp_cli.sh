@@ -83,11 +83,11 @@ expect 0 "extrapolation clamped" "$ELSA" interp "$A" "$L" --weights -0.1,1.1 --c
 # --strict withholds them
 one_line=${CLI_ONE_LINE:-0}; CLI_ONE_LINE=0 # two lines: the clamping warning, the failure
 expect 3 "far extrapolation, clamped" "$ELSA" interp "$A" "$L" --range -1:6 --frames 5 --clamp -o "$T/far" -q
-err_has "frames not usable (the first: frame 0 bends " "the failure reported"
-err_has "outside the examples' range" "the failure names the measure"
+err_has "frames not usable (the first: frame " "the failure reported"
+err_has "; written anyway" "the failure says the frames were written"
 [ "$(ls "$T/far" | wc -l)" -eq 5 ] && ok "all five frames written" || bad "far frames: $(ls "$T/far")"
 expect 3 "--strict withholds it" "$ELSA" interp "$A" "$L" --range -1:6 --frames 5 --clamp --strict -o "$T/far2" -q
-err_has "frame 0 bends " "the withheld frame named"
+err_has "elsa interp: frame " "the withheld frame named"
 err_has "; not written (--strict)" "the withheld frame said so"
 expect 0 "extrapolation clamped, again" "$ELSA" interp "$A" "$L" --weights -0.1,1.1 --clamp -o "$T/ex.obj"
 err_has "warning: 1 frame with targets outside the triangle inequalities (first: frame 0: face " "the warning names the face"
