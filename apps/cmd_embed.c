@@ -79,51 +79,6 @@ typedef struct embed_args {
     elsa_target_options target;
 } embed_args;
 
-/* The MESHes of a combination, kept for the target: their angles and
- * positions (aligned to the first) as starts, their range, their
- * self-intersections. */
-typedef struct embed_inputs {
-    int n;
-    double *beta;                /* n x E */
-    elsa_embed_start *starts;    /* n */
-    elsa_bending_range *range;
-    int64_t intersections;
-} embed_inputs;
-
-static void inputs_free(embed_inputs *in)
-{
-    free(in->beta);
-    free(in->starts);
-    elsa_bending_range_free(&in->range);
-    memset(in, 0, sizeof *in);
-}
-
-/* Input k of a combination: its angles bk (E) and positions X into in. */
-static int inputs_add(elsa_context *ctx, embed_inputs *in, const elsa_topology *t, int nm, int k,
-                      const double *bk, const double *X)
-{
-    if (k == 0) {
-        in->n = nm;
-        in->beta = malloc(sizeof(double) * (size_t)nm * (size_t)t->E);
-        in->starts = calloc((size_t)nm, sizeof *in->starts);
-        if (!in->beta || !in->starts)
-            return elsa_error(ctx, ELSA_ENOMEM, "out of memory");
-        int rc = elsa_bending_range_alloc(ctx, t->E, &in->range);
-        if (rc)
-            return rc;
-    }
-    double *b = in->beta + (size_t)k * (size_t)t->E;
-    memcpy(b, bk, sizeof(double) * (size_t)t->E);
-    in->starts[k].beta = b;
-    in->starts[k].name = "input";
-    elsa_bending_range_add(in->range, b);
-    elsa_intersect_report ir;
-    int rc = elsa_mesh_self_intersections(ctx, t, X, NULL, &ir);
-    if (!rc && ir.pairs > in->intersections)
-        in->intersections = ir.pairs;
-    return rc;
-}
-
 static int parse(int argc, char **argv, embed_args *a)
 {
     static const struct option longopts[] = {
@@ -325,7 +280,7 @@ static void print_report(const embed_args *a, const elsa_topology *t, const elsa
  * aligned meshes). */
 static int targets(elsa_context *ctx, const embed_args *a, char **files, int nm,
                    elsa_mesh **ref, elsa_topology **t, double **L, double **beta,
-                   embed_inputs *in)
+                   elsa_embed_examples **in)
 {
     elsa_mesh **m = calloc((size_t)nm, sizeof *m);
     double **Lk = calloc((size_t)nm, sizeof *Lk), **bk = calloc((size_t)nm, sizeof *bk);
@@ -357,8 +312,15 @@ static int targets(elsa_context *ctx, const embed_args *a, char **files, int nm,
             elsa_mesh_edge_lengths(*t, m[k]->X, Lk[k]);
             elsa_mesh_bending_angles(*t, m[k]->X, bk[k]);
         }
-        if (!rc && !a->lengths && !a->plain)
-            rc = inputs_add(ctx, in, *t, nm, k, bk[k], m[k]->X);
+    }
+    if (!rc && !a->lengths && !a->plain) { /* the MESHes as examples, before alignment */
+        const double **X = malloc(sizeof *X * (size_t)nm);
+        rc = X ? ELSA_OK : elsa_error(ctx, ELSA_ENOMEM, "out of memory");
+        for (int k = 0; !rc && k < nm; k++)
+            X[k] = m[k]->X;
+        if (!rc)
+            rc = elsa_embed_examples_alloc(ctx, *t, nm, X, 1, in);
+        free(X);
     }
     if (!rc) {
         *L = malloc(sizeof(double) * (size_t)(*t)->E);
@@ -448,13 +410,12 @@ static int targets(elsa_context *ctx, const embed_args *a, char **files, int nm,
  * with bending targets beta (in/out: the output's angles on return). */
 static int embed_combination(elsa_context *ctx, const embed_args *a, const elsa_topology *t,
                              const double *L, double *beta, const double *Xref,
-                             const elsa_embed_options *o, const embed_inputs *in, double *X,
-                             elsa_embed_result *r)
+                             const elsa_embed_options *o, const elsa_embed_examples *in,
+                             double *X, elsa_embed_result *r)
 {
     elsa_embedder *emb = NULL;
-    elsa_embed_target T = {.L = L, .beta = beta, .Xref = Xref, .n_starts = in->n,
-                           .starts = in->starts, .range = in->range,
-                           .example_intersections = in->intersections};
+    elsa_embed_target T;
+    elsa_embed_examples_target(in, L, beta, Xref, &T);
     int rc = elsa_embedder_alloc(ctx, t, o, &emb);
     if (!rc)
         rc = elsa_embedder_embed_target(ctx, emb, &T, &a->target, X, r);
@@ -482,7 +443,7 @@ int elsa_cmd_embed(int argc, char **argv)
     elsa_mesh *ref = NULL, *out = NULL;
     elsa_topology *t = NULL;
     double *L = NULL, *beta = NULL;
-    embed_inputs in = {0};
+    elsa_embed_examples *in = NULL;
     int rc = targets(ctx, &a, argv + optind, argc - optind, &ref, &t, &L, &beta, &in);
     elsa_embed_options o = elsa_embed_options_default();
     o.dihedral.method = strcmp(a.solver, "lbfgs") ? ELSA_DIHEDRAL_GAUSS_NEWTON : ELSA_DIHEDRAL_LBFGS;
@@ -498,7 +459,7 @@ int elsa_cmd_embed(int argc, char **argv)
     if (!rc)
         rc = elsa_mesh_copy(ctx, ref, &out);
     if (!rc) {
-        rc = in.n ? embed_combination(ctx, &a, t, L, beta, ref->X, &o, &in, out->X, &r)
+        rc = in ? embed_combination(ctx, &a, t, L, beta, ref->X, &o, in, out->X, &r)
                   : elsa_embed(ctx, t, L, beta, ref->X, &o, out->X, &r);
         if (rc == ELSA_EINPUT)
             elsa_error_prefix(ctx, "%s: ", a.lengths ? a.lengths : "the combined lengths");
@@ -511,7 +472,7 @@ int elsa_cmd_embed(int argc, char **argv)
         if (!failed || !a.strict) {
             if (elsa_mesh_write(ctx, a.output, out, NULL) ||
                 (a.angles_out && cli_write_vector(ctx, a.angles_out, beta, t->E)) ||
-                (a.faces && cli_faces_write(ctx, a.faces, t, out->X, L, in.range,
+                (a.faces && cli_faces_write(ctx, a.faces, t, out->X, L, in ? in->range : NULL,
                                             a.target.outside_margin)))
                 code = cli_fail("embed", ctx);
         }
@@ -528,7 +489,7 @@ int elsa_cmd_embed(int argc, char **argv)
     elsa_mesh_free(&ref);
     elsa_mesh_free(&out);
     elsa_topology_free(&t);
-    inputs_free(&in);
+    elsa_embed_examples_free(&in);
     free(L);
     free(beta);
     free(a.weights);

@@ -455,3 +455,65 @@ int elsa_embed_face_values(elsa_context *ctx, const elsa_topology *t, const doub
     elsa_free(flags);
     return rc;
 }
+
+void elsa_embed_examples_free(elsa_embed_examples **x)
+{
+    if (!x || !*x)
+        return;
+    elsa_free((*x)->beta);
+    elsa_free((*x)->starts);
+    elsa_bending_range_free(&(*x)->range);
+    elsa_free(*x);
+    *x = NULL;
+}
+
+int elsa_embed_examples_alloc(elsa_context *ctx, const elsa_topology *t, int32_t n,
+                              const double *const *X, int intersections,
+                              elsa_embed_examples **out)
+{
+    if (n < 1)
+        return elsa_error(ctx, ELSA_EUSAGE, "examples: %d meshes (at least 1)", n);
+    elsa_embed_examples *x = elsa_malloc(ctx, 1, sizeof *x);
+    if (!x)
+        return ELSA_ENOMEM;
+    x->n = n;
+    x->E = t->E;
+    x->beta = elsa_malloc(ctx, (size_t)n * (size_t)t->E, sizeof(double));
+    x->starts = elsa_malloc(ctx, (size_t)n, sizeof *x->starts);
+    int rc = x->beta && x->starts ? elsa_bending_range_alloc(ctx, t->E, &x->range) : ELSA_ENOMEM;
+    elsa_intersector *it = NULL;
+    if (!rc && intersections)
+        rc = elsa_intersector_alloc(ctx, t, &it);
+    x->intersections = it ? 0 : -1;
+    for (int32_t k = 0; !rc && k < n; k++) {
+        double *b = x->beta + (size_t)k * (size_t)t->E;
+        elsa_mesh_bending_angles(t, X[k], b);
+        elsa_bending_range_add(x->range, b);
+        x->starts[k].beta = b;
+        x->starts[k].name = "example";
+        elsa_intersect_report ir;
+        if (it && !(rc = elsa_intersector_self_intersections(ctx, it, X[k], NULL, &ir)) &&
+            ir.pairs > x->intersections)
+            x->intersections = ir.pairs;
+    }
+    elsa_intersector_free(&it);
+    if (rc) {
+        elsa_embed_examples_free(&x);
+        return rc;
+    }
+    *out = x;
+    return ELSA_OK;
+}
+
+void elsa_embed_examples_target(const elsa_embed_examples *x, const double *L, const double *beta,
+                                const double *Xref, elsa_embed_target *T)
+{
+    memset(T, 0, sizeof *T);
+    T->L = L;
+    T->beta = beta;
+    T->Xref = Xref;
+    T->n_starts = x->n;
+    T->starts = x->starts;
+    T->range = x->range;
+    T->example_intersections = x->intersections;
+}

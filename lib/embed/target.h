@@ -109,6 +109,34 @@ ELSA_API int elsa_embedder_embed_target(elsa_context *ctx, elsa_embedder *emb,
                                         const elsa_target_options *opts, double *X,
                                         elsa_embed_result *res);
 
+/* Example meshes held for targets made of them (an in-between, a blend):
+ * their angles as starts, their bending range, their self-intersections. */
+typedef struct elsa_embed_examples {
+    int32_t n, E;
+    double *beta;                /* n x E: the examples' bending angles */
+    elsa_embed_start *starts;    /* n, angles only */
+    elsa_bending_range *range;
+    int64_t intersections;       /* the most self-intersecting face pairs of an
+                                    example (-1: not counted) */
+} elsa_embed_examples;
+
+/* The n >= 1 examples with positions X[k] (V x 3 each, topology t) into
+ * *out, freed with elsa_embed_examples_free; intersections 0 leaves them
+ * uncounted (-1).  Errors: ELSA_EUSAGE (n < 1), ELSA_EINPUT (a coordinate
+ * the intersection test refuses), ELSA_ENOMEM. */
+ELSA_API int elsa_embed_examples_alloc(elsa_context *ctx, const elsa_topology *t, int32_t n,
+                                       const double *const *X, int intersections,
+                                       elsa_embed_examples **out);
+
+/* Frees *x and sets *x = NULL; NULL-safe. */
+ELSA_API void elsa_embed_examples_free(elsa_embed_examples **x);
+
+/* T for lengths L, bending targets beta and reference Xref (each may be
+ * NULL but L) with x's starts, range and intersections; T points into x. */
+ELSA_API void elsa_embed_examples_target(const elsa_embed_examples *x, const double *L,
+                                         const double *beta, const double *Xref,
+                                         elsa_embed_target *T);
+
 /* Where an embedding went wrong, per face: for face f of positions X (V x
  * 3) against target lengths L (E), values[3f] the largest relative length
  * error |l - L| / L of its edges, values[3f + 1] 1 when one of its edges

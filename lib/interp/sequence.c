@@ -8,7 +8,6 @@
 #include "embed/closure.h"
 #include "embed/target.h"
 #include "interp/combine.h"
-#include "mesh/intersect.h"
 #include "mesh/geometry.h"
 #include "mesh/rigid.h"
 
@@ -34,9 +33,8 @@ struct elsa_interp {
     int32_t key_b;                  /* an embedded frame not yet output (-1: none) */
     double *X_b, *beta_b, *bc_b;
     elsa_interp_frame rep_b;
-    /* plausibility (o.plausible): the inputs' bending range and intersections */
-    elsa_bending_range *range;
-    int64_t input_intersections;
+    /* plausibility (o.plausible): the inputs as examples (embed/target.h) */
+    elsa_embed_examples *examples;
     elsa_embed_start *starts;       /* K + 1: the warm guess, then the inputs */
     /* work */
     double *L, *bc, *beta, *theta, *scratch, *X_alt;
@@ -73,7 +71,7 @@ void elsa_interp_free(elsa_interp **sp)
     elsa_reconstructor_free(&s->recon);
     elsa_polisher_free(&s->polisher);
     elsa_interp_path_free(&s->path);
-    elsa_bending_range_free(&s->range);
+    elsa_embed_examples_free(&s->examples);
     elsa_free(s->starts);
     double *arrays[] = {s->L_in, s->beta_in, s->X_in, s->X_prev, s->beta_a, s->bc_a, s->X_b,
                         s->beta_b, s->bc_b, s->L, s->bc, s->beta, s->theta, s->scratch,
@@ -86,29 +84,16 @@ void elsa_interp_free(elsa_interp **sp)
     *sp = NULL;
 }
 
-/* The inputs' bending range, their self-intersections and the start list. */
+/* The inputs as examples, and the start list: the warm guess, then them. */
 static int plausibility_alloc(elsa_context *ctx, elsa_interp *s, const double *const *X)
 {
-    const elsa_topology *t = s->t;
-    int rc = elsa_bending_range_alloc(ctx, t->E, &s->range);
+    int rc = elsa_embed_examples_alloc(ctx, s->t, s->K, X, s->o.target.intersections,
+                                       &s->examples);
     s->starts = rc ? NULL : elsa_malloc(ctx, (size_t)s->K + 1, sizeof *s->starts);
     if (!rc && !s->starts)
-        rc = ELSA_ENOMEM;
-    elsa_intersector *it = NULL;
-    if (!rc && s->o.target.intersections)
-        rc = elsa_intersector_alloc(ctx, t, &it);
-    s->input_intersections = it ? 0 : -1;
-    for (int32_t k = 0; !rc && k < s->K; k++) {
-        elsa_bending_range_add(s->range, s->bp[k]);
-        s->starts[k + 1].beta = s->bp[k];
-        s->starts[k + 1].X = s->X_in + (size_t)k * 3 * (size_t)t->V;
-        s->starts[k + 1].name = "input";
-        elsa_intersect_report ir;
-        if (it && !(rc = elsa_intersector_self_intersections(ctx, it, X[k], NULL, &ir)) &&
-            ir.pairs > s->input_intersections)
-            s->input_intersections = ir.pairs;
-    }
-    elsa_intersector_free(&it);
+        return ELSA_ENOMEM;
+    for (int32_t k = 0; !rc && k < s->K; k++)
+        s->starts[k + 1] = s->examples->starts[k];
     return rc;
 }
 
@@ -408,9 +393,10 @@ static int target_frame(elsa_context *ctx, elsa_interp *s, const double *Xref, d
     s->starts[0].X = Xref;
     s->starts[0].name = s->has_prev ? "previous frame" : "first input";
     s->starts[0].shell = s->has_prev;
-    elsa_embed_target T = {.L = s->L, .beta = s->bc, .Xref = Xref, .n_starts = s->K + 1,
-                           .starts = s->starts, .range = s->range,
-                           .example_intersections = s->input_intersections};
+    elsa_embed_target T;
+    elsa_embed_examples_target(s->examples, s->L, s->bc, Xref, &T);
+    T.n_starts = s->K + 1;
+    T.starts = s->starts;
     int rc = elsa_embedder_embed_target(ctx, s->emb, &T, &s->o.target, X, res);
     if (!rc)
         elsa_mesh_bending_angles(s->t, X, beta_out);
