@@ -67,6 +67,12 @@ foreach prog : ['fig01_icosahedra', 'fig03_arm', 'fig04_bilinear', 'fig05_baryce
     dependencies : figutil_dep)}
 endforeach
 
+# bench_real: means, walks and leave-one-out projections of the real pose
+# sets, embedded by the default, the plain embedder and the floor
+bench_real_exe = executable('bench_real', files('bench_real.c'), dependencies : figutil_dep)
+benchmark('embed_real_sets', bench_real_exe, args : ['bench_real_out'], timeout : 3600,
+  env : {'ELSA_DATA' : data_dir, 'OPENBLAS_NUM_THREADS' : '1'})
+
 # barbells: the paper's Fig. 7 table (aligned RMS vs scaled edge lengths)
 barbells_exe = executable('barbells', files('barbells.c'),
   dependencies : [elsa_dep, elsa_synth_dep])

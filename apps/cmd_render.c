@@ -36,6 +36,9 @@ static const char *render_help =
     "                        vertices or faces; once for all meshes or once per mesh.\n"
     "                        nan marks a missing value (drawn gray, left out of the\n"
     "                        default range); inf is refused (exit 2)\n"
+    "      --column NAME     the --scalar files are CSV with a header: colour by the\n"
+    "                        column NAME (e.g. the outside column of a --report-faces\n"
+    "                        file of mean, walk, expr, embed)\n"
     "      --per vertex|face what the scalar values belong to (default: by count;\n"
     "                        vertices when V = F)\n"
     "      --range LO:HI     the colour map range (default: min and max of the values)\n"
@@ -53,7 +56,7 @@ static const char *render_help =
 enum {
     OPT_VIEW = 256, OPT_SIZE, OPT_PANEL, OPT_GRID, OPT_CAPTIONS, OPT_FIT, OPT_COLOR,
     OPT_WIRE, OPT_FLAT, OPT_FOV, OPT_SCALAR, OPT_PER, OPT_RANGE, OPT_CMAP, OPT_BAR,
-    OPT_LABEL, OPT_SSAA
+    OPT_LABEL, OPT_SSAA, OPT_COLUMN
 };
 
 /* "WxH" with both in [1, 16384]; 0 or -1. */
@@ -91,9 +94,39 @@ static int parse_color(const char *text, float rgb[3])
     return 0;
 }
 
-/* Reads one value per line into *out (malloc); returns the count, or -1
- * with the exit code in *code after printing the error. */
-static long read_scalars(const char *path, double **out, int *code)
+/* The index of column name in CSV header line (-1 when absent). */
+static int header_column(char *line, const char *name)
+{
+    line[strcspn(line, "\r\n")] = '\0';
+    int k = 0;
+    for (char *p = line;; k++) {
+        size_t n = strcspn(p, ",");
+        if (n == strlen(name) && !strncmp(p, name, n))
+            return k;
+        if (!p[n])
+            return -1;
+        p += n + 1;
+    }
+}
+
+/* Field k of a CSV line (no quoting: numbers), or NULL. */
+static char *csv_field(char *line, int k)
+{
+    char *p = line;
+    for (int i = 0; i < k; i++) {
+        p = strchr(p, ',');
+        if (!p)
+            return NULL;
+        p++;
+    }
+    p[strcspn(p, ",")] = '\0';
+    return p;
+}
+
+/* Reads one value per line (or, with column, that column of a CSV whose
+ * first line names the columns) into *out (malloc); returns the count, or
+ * -1 with the exit code in *code after printing the error. */
+static long read_scalars(const char *path, const char *column, double **out, int *code)
 {
     FILE *f = fopen(path, "r");
     if (!f) {
@@ -104,7 +137,7 @@ static long read_scalars(const char *path, double **out, int *code)
     double *v = malloc(cap * sizeof *v);
     char line[512];
     long lineno = 0;
-    int first = 1;
+    int first = 1, col = -1;
     while (v && fgets(line, sizeof line, f)) {
         lineno++;
         char *p = line;
@@ -112,6 +145,24 @@ static long read_scalars(const char *path, double **out, int *code)
             p++;
         if (*p == '\0' || *p == '\n' || *p == '\r' || *p == '#')
             continue;
+        if (column && first) {
+            first = 0;
+            if ((col = header_column(p, column)) < 0) {
+                *code = cli_error("render", CLI_INPUT, "%s: line %ld: no column '%s' in the "
+                                  "header", path, lineno, column);
+                free(v);
+                fclose(f);
+                return -1;
+            }
+            continue;
+        }
+        if (column && !(p = csv_field(p, col))) {
+            *code = cli_error("render", CLI_INPUT, "%s: line %ld: no field %d ('%s')", path,
+                              lineno, col + 1, column);
+            free(v);
+            fclose(f);
+            return -1;
+        }
         char *end;
         double x = strtod(p, &end);
         while (*end == ' ' || *end == '\t' || *end == '\r' || *end == '\n')
@@ -183,6 +234,7 @@ typedef struct render_args {
     int ncolors;
     const char *scalars[MAX_ARGS];
     int nscalars;
+    const char *column;   /* --column: the scalar files are CSV, this column */
     int per;              /* 0 auto, 1 vertex, 2 face */
     char *captions;
     int quiet;
@@ -210,7 +262,7 @@ static int render_run(render_args *a, elsa_render_options *o, char **files, int 
             goto done;
         }
     for (int k = 0; k < a->nscalars; k++)
-        if ((counts[k] = read_scalars(a->scalars[k], &values[k], &code)) < 0)
+        if ((counts[k] = read_scalars(a->scalars[k], a->column, &values[k], &code)) < 0)
             goto done;
     for (int i = 0; i < n; i++) {
         elsa_render_item *it = &items[i];
@@ -284,6 +336,7 @@ int elsa_cmd_render(int argc, char **argv)
         {"colormap", required_argument, NULL, OPT_CMAP},
         {"colorbar", no_argument, NULL, OPT_BAR},    {"label", required_argument, NULL, OPT_LABEL},
         {"ssaa", required_argument, NULL, OPT_SSAA}, {"triangulate", no_argument, NULL, 't'},
+        {"column", required_argument, NULL, OPT_COLUMN},
         {"quiet", no_argument, NULL, 'q'},           {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
     render_args a;
@@ -341,6 +394,11 @@ int elsa_cmd_render(int argc, char **argv)
             if (end == optarg || *end || !(o.fov_degrees >= 0 && o.fov_degrees < 170))
                 return cli_usage_error("render", "--fov '%s': not a number in [0, 170)", optarg);
             break;
+        case OPT_COLUMN:
+            if (!optarg[0] || strchr(optarg, ','))
+                return cli_usage_error("render", "--column '%s': a column name", optarg);
+            a.column = optarg;
+            break;
         case OPT_SCALAR:
             if (a.nscalars == MAX_ARGS)
                 return cli_usage_error("render", "too many --scalar options");
@@ -397,6 +455,8 @@ int elsa_cmd_render(int argc, char **argv)
     if (a.ncolors > 1 && a.ncolors != n)
         return cli_usage_error("render", "%d --color options for %d meshes (give 1 or %d)",
                                a.ncolors, n, n);
+    if (a.column && !a.nscalars)
+        return cli_usage_error("render", "--column needs --scalar");
     if (a.nscalars > 1 && a.nscalars != n)
         return cli_usage_error("render", "%d --scalar options for %d meshes (give 1 or %d)",
                                a.nscalars, n, n);

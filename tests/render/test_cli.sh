@@ -90,6 +90,19 @@ if [ "$rendering" -eq 1 ]; then
     expect 2 "invalid mesh" "$ELSA" render "$T/bad.off" -o "$T/pics/x.png"
     # I/O failures (exit 4)
     expect 4 "missing mesh file" "$ELSA" render "$T/nosuch.ply" -o "$T/pics/x.png"
+    # --column: a column of a CSV with a header (as --report-faces writes)
+    { echo "face,length_error,outside,intersecting"; i=0
+      while [ $i -lt 20 ]; do echo "$i,0.0$i,$((i % 2)),0"; i=$((i + 1)); done; } >"$T/faces.csv"
+    expect 0 "--column outside" "$ELSA" render "$A" --scalar "$T/faces.csv" --column outside \
+        --colorbar -q -o "$T/pics/col.png"
+    expect 2 "--column absent from the header" "$ELSA" render "$A" --scalar "$T/faces.csv" \
+        --column bending -o "$T/pics/x.png"
+    err_has "no column 'bending' in the header" "the missing column named"
+    { echo "face,outside"; echo "0"; } >"$T/short.csv"
+    expect 2 "--column: a line without the field" "$ELSA" render "$A" --scalar "$T/short.csv" \
+        --column outside -o "$T/pics/x.png"
+    err_has "line 2: no field 2 ('outside')" "the short line named"
+    expect 1 "--column without --scalar" "$ELSA" render "$A" --column outside -o "$T/pics/x.png"
     expect 4 "missing scalar file" "$ELSA" render "$A" --scalar "$T/nosuch.txt" -o "$T/pics/x.png"
     expect 4 "output folder missing" "$ELSA" render "$A" -o "$T/nodir/x.png"
     [ ! -e "$T/pics/x.png" ] && ok "no output after errors" || bad "x.png written by a failing run"
