@@ -12,11 +12,14 @@ static const char *interp_help =
     "usage: elsa interp [options] A B [C [D]] -o OUT\n\n"
     "Interpolates K meshes of one connectivity in the space of their edge lengths:\n"
     "each frame's target lengths are the weighted combination of the inputs'\n"
-    "lengths (its initial bending angles the circular combination of theirs),\n"
-    "realised by the embedder (closure solve, reconstruction, polish).  Frames\n"
-    "warm-start from the previous frame's bending angles, reuse one analysis of\n"
-    "the topology, and are rigidly aligned to the previous frame.  Inputs are mesh\n"
-    "files (OBJ, OFF, PLY, STL) or rows of a store as STORE.h5:NAME or STORE.h5:#ROW.\n\n"
+    "lengths (its bending targets the circular combination of theirs), realised\n"
+    "by the embedder as a statistical target of the inputs (embed/target.h: the\n"
+    "closure solve from the better of the warm start and the inputs' own angles;\n"
+    "where the lengths cannot be met an elastic-shell compromise, bent toward the\n"
+    "combined angles, from the better of the previous frame and the\n"
+    "reconstruction).  Frames reuse one analysis of the topology and are rigidly\n"
+    "aligned to the previous frame.  Inputs are mesh files (OBJ, OFF, PLY, STL)\n"
+    "or rows of a store as STORE.h5:NAME or STORE.h5:#ROW.\n\n"
     "paths (weights of frame i):\n"
     "  2 inputs  linear (1-t, t), t from 0 to 1 in N frames, both ends included;\n"
     "            --range T0:T1 extrapolates beyond the inputs (e.g. -0.5:1.5)\n"
@@ -55,27 +58,37 @@ static const char *interp_help =
     "      --margin M          how far inside, relative (default 0.001)\n"
     "      --no-align          do not align frames to the previous frame\n"
     "      --report FILE.csv   one row per frame: weights, closure energy, rms_rel,\n"
-    "                          max_rel, per-edge rel rms, flips, volume, time\n"
+    "                          max_rel, per-edge rel rms, flips, volume, outside,\n"
+    "                          self-intersections, compromise, usable, time\n"
+    "      --plain             the plain embedder with its retries (not judged by\n"
+    "                          the inputs, no compromise)\n"
+    "      --outside-margin RAD  widening of the inputs' bending range (0.3)\n"
+    "      --outside-max F     a frame with more than this fraction of its edges\n"
+    "                          outside is not usable (default 0.02)\n"
     "      --json              the summary as JSON on stdout\n"
-    "      --strict            stop at the first frame whose solve failed, without\n"
-    "                          writing it\n"
+    "      --strict            stop at the first frame that failed or is not usable,\n"
+    "                          without writing it\n"
     "  -t, --triangulate       split polygons of the inputs into fans\n"
     "  -q, --quiet             no progress and no summary (errors still shown)\n"
     "  -h, --help              this text\n\n"
-    "Quality is measured against each frame's own target lengths.  A frame whose\n"
-    "targets are not exactly realisable is a least-squares compromise: its closure\n"
-    "energy and length errors say how far.\n\n"
+    "Quality is measured against each frame's own target lengths, and its\n"
+    "plausibility against the inputs: 'outside' (the fraction of interior edges\n"
+    "bent beyond the inputs' range) and its self-intersecting face pairs (against\n"
+    "the most an input has).  A frame whose targets are not exactly realisable is\n"
+    "a compromise: its closure energy and length errors say how far.\n\n"
     "exit status: 0 ok, 1 usage (bad option, --frames, weights that do not sum to\n"
     "1), 2 bad input (unreadable mesh content, connectivity that differs between\n"
-    "inputs, a bad weights CSV, refused extrapolation), 3 a solve failed (the\n"
-    "other frames are written, unless --strict), 4 I/O failure.\n";
+    "inputs, a bad weights CSV, refused extrapolation), 3 a solve failed or a frame\n"
+    "is not usable (off by more than 50%, crumpled or self-intersecting beyond the\n"
+    "inputs; the frames are written, unless --strict), 4 I/O failure.\n";
 
 enum { PATH_AUTO, PATH_LINEAR, PATH_BILINEAR, PATH_SPLINE, PATH_CSV, PATH_SINGLE };
 static const char *path_names[] = {"auto", "linear", "bilinear", "spline", "csv", "weights"};
 
 typedef struct interp_args {
     int frames, path, keyframe_every, squared, vertex, warm, clamp, align, json, strict, quiet;
-    double margin, t0, t1, cu, cv, radius, phase;
+    int plain;
+    double margin, t0, t1, cu, cv, radius, phase, outside_margin, outside_max;
     const char *output, *format, *report, *weights_csv, *through;
     double *weights;
     int n_weights;
@@ -131,7 +144,8 @@ static int parse(int argc, char **argv, interp_args *a)
         {"through", required_argument, NULL, 'T'}, {"weights-csv", required_argument, NULL, 'w'},
         {"weights", required_argument, NULL, 'X'}, {"triangulate", no_argument, NULL, 't'},
         {"quiet", no_argument, NULL, 'q'},         {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
+        {"plain", no_argument, NULL, 'L'},         {"outside-margin", required_argument, NULL, 'G'},
+        {"outside-max", required_argument, NULL, 'M'}, {NULL, 0, NULL, 0}};
     int c, frames_given = 0;
     optind = 1;
     while ((c = cli_getopt(argc, argv, "n:o:k:tqh", longopts)) != -1) {
@@ -175,6 +189,19 @@ static int parse(int argc, char **argv, interp_args *a)
                                        optarg);
             break;
         case 'A': a->align = 0; break;
+        case 'L': a->plain = 1; break;
+        case 'G':
+            if (parse_double(optarg, &a->outside_margin) ||
+                !(a->outside_margin >= 0 && a->outside_margin <= 3.15))
+                return cli_usage_error("interp", "--outside-margin '%s': need radians in "
+                                       "0..3.15", optarg);
+            break;
+        case 'M':
+            if (parse_double(optarg, &a->outside_max) ||
+                !(a->outside_max >= 0 && a->outside_max <= 1))
+                return cli_usage_error("interp", "--outside-max '%s': need a fraction in 0..1",
+                                       optarg);
+            break;
         case 'r': a->report = optarg; break;
         case 'j': a->json = 1; break;
         case 'x': a->strict = 1; break;
@@ -337,6 +364,8 @@ int elsa_cmd_interp(int argc, char **argv)
     a.warm = ELSA_WARM_PREDICT;
     a.align = 1;
     a.margin = 1e-3;
+    a.outside_margin = ELSA_OUTSIDE_MARGIN;
+    a.outside_max = elsa_target_options_default().outside_max;
     a.t0 = 0;
     a.t1 = 1;
     a.cu = a.cv = 0.5;
@@ -530,6 +559,9 @@ int elsa_cmd_interp(int argc, char **argv)
     o.clamp = a.clamp;
     o.clamp_margin = a.margin;
     o.align = a.align;
+    o.plausible = !a.plain;
+    o.target.outside_margin = a.outside_margin;
+    o.target.outside_max = a.outside_max;
     if (elsa_interp_alloc(ctx, topo, K, X, &o, &s)) {
         code = cli_fail(cmd, ctx);
         goto done;

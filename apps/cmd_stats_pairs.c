@@ -24,9 +24,11 @@ static const char *expr_help =
     "subject=S can still be the base of --subject S).  With -o the change is\n"
     "realised: added to the mean of the subjects' A shapes, or with --subject S\n"
     "to S's A shape (S need not have a B row: that gives S the expression), and\n"
-    "embedded (initial angles: the A angles plus the mean angle change).  Lengths\n"
-    "that leave the valid set are refused with how far outside they are, unless\n"
-    "--clamp or --shrink.\n\n"
+    "embedded as a statistical target of the A and B rows (embed/target.h;\n"
+    "bending targets: the A angles plus the mean angle change), with its edge\n"
+    "errors, 'outside' and self-intersections reported.  Lengths that leave the\n"
+    "valid set are refused with how far outside they are, unless --clamp or\n"
+    "--shrink.\n\n"
     "options:\n"
     "      --from A           the starting label value (e.g. neutral)\n"
     "      --to B             the target label value (e.g. happy)\n"
@@ -46,13 +48,16 @@ static const char *expr_help =
     "      --name NAME        the result name (default expr-A-B, with the\n"
     "                         --where/--except conditions: expr-A-B-subject!=s3)\n"
     "      --no-store         do not write the result into the store\n"
-    "      --strict           do not write the mesh when the solve did not converge\n"
+    "      --strict           do not write the mesh when it is not usable\n"
+    SC_EMBEDDING_HELP
     "      --json             the summary as JSON on stdout\n"
     "  -q, --quiet            no report on stdout (skipped subjects still go to stderr)\n"
     "  -h, --help             this text\n\n"
     "exit status: 0 ok, 1 usage, 2 bad input (not a store, unknown label or value,\n"
-    "no subject with both, unknown --subject, invalid lengths), 3 the solve did not\n"
-    "converge, 4 I/O failure.\n";
+    "no subject with both, unknown --subject, invalid lengths), 3 the embedding is\n"
+    "not usable (did not converge, an edge off by more than 50%, bent outside the\n"
+    "rows' range or self-intersecting beyond them; written unless --strict), 4 I/O\n"
+    "failure.\n";
 
 typedef struct expr_write {
     const char *name;
