@@ -41,13 +41,14 @@ static const char *const method_names[METHODS] = {"new", "previous", "floor"};
 
 typedef struct set_spec {
     const char *name, *folder;
-    int repair; /* drop duplicated faces and split pinched vertices */
+    int repair;       /* drop duplicated faces and split pinched vertices */
+    const char *view; /* of its contact sheet (elsa render --view) */
 } set_spec;
 
-static const set_spec sets[] = {{"hand", "hand-gestures", 0},
-                                {"horse", "horse-poses", 0},
-                                {"cactus", "cactus", 0},
-                                {"camel", "camel-poses", 1}};
+static const set_spec sets[] = {{"hand", "hand-gestures", 0, "front"},
+                                {"horse", "horse-poses", 0, "left"},
+                                {"cactus", "cactus", 0, "front"},
+                                {"camel", "camel-poses", 1, "left"}};
 
 /* One measured embedding. */
 typedef struct result {
@@ -418,7 +419,7 @@ static int run_loo(bench *B, const elsa_store *s, elsa_embedder *emb, elsa_polis
     return rc;
 }
 
-static int sheet(bench *B)
+static int sheet(bench *B, const char *view)
 {
     elsa_render_item items[8];
     int32_t n = 0;
@@ -430,6 +431,7 @@ static int sheet(bench *B)
     ro.cols = 4;
     ro.rows = 2;
     ro.fit = ELSA_RENDER_FIT_PANEL;
+    elsa_render_view_parse(view, ro.view, ro.up);
     static const char *const caps[8] = {"previous: mean", "previous: mode 1 -2 sd",
                                         "previous: mode 1 +2 sd", "previous: first left out",
                                         "new: mean", "new: mode 1 -2 sd", "new: mode 1 +2 sd",
@@ -485,7 +487,7 @@ static int run_set(fig *f, const set_spec *sp, FILE *csv, FILE *md, int64_t loo)
     if (!rc)
         rc = run_loo(&B, s, emb, pol, out, loo);
     if (!rc)
-        rc = sheet(&B);
+        rc = sheet(&B, sp->view);
     for (int k = 0; !rc && k < METHODS; k++) {
         const tally *y = B.tot + k;
         fprintf(md, "| %s | %s | %d | %d / %d | %.2f%% / %.2f%% | %.4f / %.3g | %.2f |\n",

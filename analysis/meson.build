@@ -73,6 +73,14 @@ bench_real_exe = executable('bench_real', files('bench_real.c'), dependencies : 
 benchmark('embed_real_sets', bench_real_exe, args : ['bench_real_out'], timeout : 3600,
   env : {'ELSA_DATA' : data_dir, 'OPENBLAS_NUM_THREADS' : '1'})
 
+# bench_targets: statistical targets of real size on one core, the default
+# against the plain embedder (camel midpoint and sequence, horse-blend mean
+# and walk, 58k face midpoint)
+bench_targets_exe = executable('bench_targets', files('bench_targets.c'),
+  dependencies : figutil_dep)
+benchmark('embed_real_targets', bench_targets_exe, args : ['bench_targets_out'], timeout : 3600,
+  env : {'ELSA_DATA' : data_dir, 'OPENBLAS_NUM_THREADS' : '1'})
+
 # barbells: the paper's Fig. 7 table (aligned RMS vs scaled edge lengths)
 barbells_exe = executable('barbells', files('barbells.c'),
   dependencies : [elsa_dep, elsa_synth_dep])

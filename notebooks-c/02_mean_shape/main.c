@@ -5,6 +5,7 @@
  *
  * Writes OUTDIR/02_faces.h5, OUTDIR/02_mean.obj and OUTDIR/02_mean_shape.png. */
 #include <math.h>
+#include <string.h>
 
 #include "tutorial.h"
 
@@ -36,17 +37,32 @@ int main(int argc, char **argv)
            (long long)mean->n, (long long)elsa_store_N(s), where[0], nearest,
            mean->nearest_distance);
 
-    /* Embed: the circular mean of the bending angles is the initial guess,
-     * the nearest face the reference the result is aligned to. */
-    double *Xref = malloc(sizeof(double) * 3 * (size_t)t->V);
+    /* Embed the mean as a target of the rows it averages: the embedder starts
+     * from the rows nearest in length space or the circular mean of their
+     * bending angles, whichever comes nearer to closing, and judges the
+     * result by them (outside: edges bent beyond their range; their
+     * self-intersections).  The nearest face is the reference the result is
+     * aligned to. */
+    elsa_stats_examples *examples = NULL;
+    elsa_embedder *emb = NULL;
+    elsa_embed_target target;
     elsa_mesh *m = NULL;
-    TRY(ctx, elsa_store_row(ctx, s, ELSA_STORE_POSITIONS, mean->nearest_row, Xref));
+    TRY(ctx, elsa_stats_examples_alloc(ctx, s, sel, 0, 1, &examples));
     TRY(ctx, elsa_store_row_mesh(ctx, s, mean->nearest_row, &m)); /* template faces */
+    double *Xref = malloc(sizeof(double) * 3 * (size_t)t->V);
+    memcpy(Xref, m->X, sizeof(double) * 3 * (size_t)t->V);
+    TRY(ctx, elsa_stats_examples_target(ctx, examples, s, mean->lengths, mean->bending, Xref,
+                                        &target));
+    TRY(ctx, elsa_embedder_alloc(ctx, t, NULL, &emb));
     elsa_embed_result r;
-    TRY(ctx, elsa_embed(ctx, t, mean->lengths, mean->bending, Xref, NULL, m->X, &r));
-    printf("embedded mean: closure energy %.2e (stop: %s), rms_rel %.2e, max_rel %.2e, %.3f s\n",
+    TRY(ctx, elsa_embedder_embed_target(ctx, emb, &target, NULL, m->X, &r));
+    char why[256];
+    elsa_embed_result_usable(&r, why, sizeof why);
+    printf("embedded mean: closure energy %.2e (stop: %s), rms_rel %.2e, max_rel %.2e, "
+           "outside %.2g%%, %lld self-intersecting face pairs (the rows at most %lld): %s\n",
            r.closure_energy, elsa_stop_reason_name(r.dihedral.stop), r.rms_rel, r.max_rel,
-           r.seconds_total);
+           100 * r.outside, (long long)r.self_intersections, (long long)r.example_intersections,
+           why);
     tutorial_path(path, sizeof path, out, "02_mean.obj");
     TRY(ctx, elsa_mesh_write(ctx, path, m, NULL));
 
@@ -83,6 +99,8 @@ int main(int argc, char **argv)
     for (int i = 0; i < 4; i++)
         elsa_mesh_free(&faces[i]);
     elsa_mesh_free(&m);
+    elsa_embedder_free(&emb);
+    elsa_stats_examples_free(&examples);
     free(Xavg);
     free(Xref);
     elsa_stats_mean_free(&mean);
