@@ -90,13 +90,22 @@ static const char *project_help =
     "      --samples N        specificity samples (default 1000)\n"
     "      --seed S           specificity seed (default 1)\n"
     "      --json             the quality summary as JSON on stdout\n"
+    "      --embed PATTERN    also realise each MESH's projection (the model's\n"
+    "                         reconstruction on K modes) as a mesh: a pattern\n"
+    "                         with one integer conversion (proj_%d.obj), or a\n"
+    "                         file for one MESH; embedded as a statistical target\n"
+    "                         of the model's rows (embed/target.h) with its quality\n"
+    "                         (edge errors, outside, self-intersections) reported:\n"
+    "                         a held-out mesh's leave-one-out generalisation as a\n"
+    "                         shape\n"
     "  -t, --triangulate      split polygons of the MESH files into fans\n"
     "  -q, --quiet            no summary\n"
     "  -h, --help             this text\n\n"
     "Every row and MESH is read and checked before the first line is written\n"
     "(stdout included): a bad MESH leaves no partial table.\n\n"
     "exit status: 0 ok, 1 usage (K larger than the model), 2 bad input (not a\n"
-    "store, a mesh of another connectivity, no such model), 4 I/O failure.\n";
+    "store, a mesh of another connectivity, no such model), 3 an embedded\n"
+    "projection is not usable (the mesh is written), 4 I/O failure.\n";
 
 /* The scores CSV of elsa project, held in memory until every input is read:
  * one line per store row, then one per mesh file. */
@@ -334,6 +343,73 @@ static void quality_print(FILE *f, int json, const char *used, const elsa_stats_
             samples == 1 ? "" : "s", seed);
 }
 
+/* Realises the projection of each mesh file (K modes of p) as a target of
+ * the model's rows, written by the pattern; reports on f (NULL: none).  Returns the exit
+ * code (CLI_NUMERIC when one is not usable). */
+static int embed_projections(const char *cmd, elsa_context *ctx, const elsa_store *s,
+                             const elsa_stats_pca *p, int32_t k, char **meshes, int n_meshes,
+                             const elsa_read_options *ro, const char *pattern, FILE *f)
+{
+    const elsa_topology *t = elsa_store_topology(s);
+    elsa_stats_selection rows = {.n = p->n, .rows = p->rows};
+    sc_embedding em;
+    sc_embedding_init(&em);
+    em.store = s;
+    elsa_stats_examples *ex = NULL;
+    elsa_mesh *m = NULL, *ref = NULL;
+    double *L = malloc(sizeof(double) * t->E), *beta = malloc(sizeof(double) * t->E);
+    double *c = malloc(sizeof(double) * (size_t)k);
+    int code = L && beta && c ? CLI_OK : cli_error(cmd, CLI_IO, "out of memory"), poor = 0;
+    if (!code && (elsa_stats_examples_alloc(ctx, s, &rows, 0, 1, &ex) ||
+                  elsa_embedder_alloc(ctx, t, NULL, &em.emb)))
+        code = cli_fail(cmd, ctx);
+    em.examples = ex;
+    for (int i = 0; !code && i < n_meshes; i++) {
+        char name[4200], note[900], what[4300];
+        cli_pattern_name(name, sizeof name, pattern, i);
+        snprintf(what, sizeof what, "the projection of %s", meshes[i]);
+        elsa_embed_result r;
+        if (elsa_mesh_read(ctx, meshes[i], ro, &m, NULL)) {
+            code = cli_fail(cmd, ctx);
+            break;
+        }
+        elsa_mesh_edge_lengths(t, m->X, L);
+        elsa_stats_pca_project(p, L, k, c, NULL);
+        elsa_stats_pca_shape(p, k, c, L, p->bending_mean ? beta : NULL);
+        /* the reference: the row nearest the projection */
+        elsa_embed_target near;
+        if (elsa_stats_examples_target(ctx, ex, s, L, NULL, NULL, &near) ||
+            sc_fix_lengths(ctx, t, NULL, ex, L, SC_FIX_CLAMP, what, note, sizeof note) ||
+            elsa_store_row_mesh(ctx, s, ex->near[0], &ref) ||
+            sc_embed_write(ctx, &em, t, L, p->bending_mean ? beta : NULL, ref->X, name, &r)) {
+            code = cli_fail(cmd, ctx);
+            break;
+        }
+        if (note[0])
+            fprintf(stderr, "elsa project: %s: %s\n", what, note);
+        char label[8500];
+        snprintf(label, sizeof label, "%s -> %s", meshes[i], name);
+        if (f)
+            sc_print_quality(f, label, &r);
+        if (cli_embed_failed(&r)) {
+            char why[256];
+            cli_embed_failure(&r, why, sizeof why);
+            fprintf(stderr, "elsa project: %s %s; written anyway\n", name, why);
+            poor++;
+        }
+        elsa_mesh_free(&m);
+        elsa_mesh_free(&ref);
+    }
+    elsa_mesh_free(&m);
+    elsa_mesh_free(&ref);
+    elsa_embedder_free(&em.emb);
+    elsa_stats_examples_free(&ex);
+    free(L);
+    free(beta);
+    free(c);
+    return code ? code : poor ? CLI_NUMERIC : CLI_OK;
+}
+
 int elsa_cmd_project(int argc, char **argv)
 {
     const char *cmd = "project";
@@ -346,9 +422,9 @@ int elsa_cmd_project(int argc, char **argv)
         {"samples", required_argument, NULL, 'n'}, {"seed", required_argument, NULL, 'S'},
         {"json", no_argument, NULL, 'j'}, {"triangulate", no_argument, NULL, 't'},
         {"quiet", no_argument, NULL, 'q'}, {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
+        {"embed", required_argument, NULL, 'E'}, {NULL, 0, NULL, 0}};
     sc_where where = {0};
-    const char *output = NULL, *pca_name = NULL, *qout = NULL;
+    const char *output = NULL, *pca_name = NULL, *qout = NULL, *embed = NULL;
     int sn = 0, quality = 0, json = 0, quiet = 0, c;
     long modes = 3, samples = 1000, seed = 1;
     int modes_given = 0;
@@ -386,6 +462,7 @@ int elsa_cmd_project(int argc, char **argv)
         case 't': ro.triangulate = 1; break;
         case 'q': quiet = 1; break;
         case 'h': fputs(project_help, stdout); return CLI_OK;
+        case 'E': embed = optarg; break;
         default: return cli_unknown_option(cmd);
         }
     }
@@ -394,10 +471,25 @@ int elsa_cmd_project(int argc, char **argv)
     const char *path = argv[optind];
     char **meshes = argv + optind + 1;
     const int n_meshes = argc - optind - 1;
+    if (embed) {
+        int pk = cli_pattern_kind(embed);
+        char first[4200];
+        if (!n_meshes)
+            return cli_usage_error(cmd, "--embed realises the projections of MESH files: give "
+                                   "some");
+        if (pk < 0 || (pk == 0 && n_meshes > 1))
+            return cli_usage_error(cmd, pk < 0 ? "--embed '%s': a pattern needs exactly one "
+                                   "integer conversion such as %%d" : "--embed '%s': %d meshes "
+                                   "need a pattern such as proj_%%d.obj", embed, n_meshes);
+        cli_pattern_name(first, sizeof first, embed, 0);
+        if (!elsa_mesh_file_supported(first))
+            return cli_usage_error(cmd, "--embed '%s': unknown mesh format (use .obj, .off, .ply "
+                                   "or .stl)", embed);
+    }
     {
-        const char *outs[2] = {output, qout};
+        const char *outs[3] = {output, qout, embed};
         int checked = cli_check_outputs(cmd, (const char *const *)argv + optind, argc - optind,
-                                        outs, 2);
+                                        outs, 3);
         if (checked)
             return checked;
     }
@@ -459,6 +551,9 @@ int elsa_cmd_project(int argc, char **argv)
     if (quality && !quiet)
         quality_print(output && !strcmp(output, "-") ? stderr : stdout, json, used, p, k, &q,
                       samples, seed);
+    if (embed)
+        code = embed_projections(cmd, ctx, s, p, k, meshes, n_meshes, &ro, embed,
+                                 quiet ? NULL : output && !strcmp(output, "-") ? stderr : stdout);
 done:
     cli_out_abort(&out);
     cli_out_abort(&qo);

@@ -64,6 +64,22 @@ expect 4 "project a missing mesh" "$ELSA" project "$S" --modes 2 "$T/none.obj"
 expect 0 "project --quality --json" "$ELSA" project "$S" --modes 3 --quality --json --quality-output "$T/q.csv"
 json_ok "quality --json"
 exists "$T/q.csv" "quality CSV"
+# --embed: the projection of a held mesh realised as a target of the model's rows
+expect 0 "project --embed" "$ELSA" project "$S" --modes 3 -o "$T/pe.csv" \
+    "$T/faces/s0004_angry.ply" --embed "$T/proj.obj"
+exists "$T/proj.obj" "the projection's mesh written"
+out_has "s0004_angry.ply -> $T/proj.obj: closure energy" "its quality reported"
+out_has "outside " "its plausibility reported"
+expect 0 "project --embed with a pattern" "$ELSA" project "$S" --modes 3 -o "$T/pe2.csv" \
+    "$T/faces/s0004_angry.ply" "$T/faces/s0003_happy.ply" --embed "$T/proj_%d.obj"
+exists "$T/proj_1.obj" "the second projection written"
+expect 1 "project --embed without meshes" "$ELSA" project "$S" --embed "$T/p.obj" -o "$T/x.csv"
+expect 1 "project --embed of two meshes to one file" "$ELSA" project "$S" -o "$T/x.csv" \
+    "$T/faces/s0004_angry.ply" "$T/faces/s0003_happy.ply" --embed "$T/p.obj"
+expect 1 "project --embed to an unknown format" "$ELSA" project "$S" -o "$T/x.csv" \
+    "$T/faces/s0004_angry.ply" --embed "$T/p.xyz"
+expect 1 "project --embed over its input mesh" "$ELSA" project "$S" -o "$T/x.csv" \
+    "$T/faces/s0004_angry.ply" --embed "$T/faces/s0004_angry.ply"
 expect 1 "project --modes beyond the model" "$ELSA" project "$S" --modes 9 -o "$T/x.csv"
 err_has "has 4 modes" "names the model's modes"
 
