@@ -43,6 +43,7 @@ void elsa_embedder_free(elsa_embedder **emb)
     elsa_free(e->X);
     elsa_free(e->X2);
     elsa_free(e->X3);
+    elsa_free(e->X4);
     elsa_free(e->beta2);
     elsa_intersector_free(&e->intersector);
     elsa_free(e);

@@ -15,7 +15,7 @@ struct elsa_embedder {
     double *theta, *beta, *guess, *X; /* F x 3, E, E, V x 3 work */
     double *trial;                    /* E: a repair's guess (allocated at the first) */
     /* for embedding targets (embed/target.c), allocated at the first */
-    double *X2, *X3, *beta2;          /* V x 3, V x 3, E */
+    double *X2, *X3, *X4, *beta2;     /* V x 3 each, E */
     elsa_intersector *intersector;
 };
 

@@ -41,9 +41,11 @@ static int work_buffers(elsa_context *ctx, elsa_embedder *emb)
         emb->X2 = elsa_malloc(ctx, 3 * (size_t)t->V, sizeof(double));
     if (!emb->X3)
         emb->X3 = elsa_malloc(ctx, 3 * (size_t)t->V, sizeof(double));
+    if (!emb->X4)
+        emb->X4 = elsa_malloc(ctx, 3 * (size_t)t->V, sizeof(double));
     if (!emb->beta2)
         emb->beta2 = elsa_malloc(ctx, (size_t)t->E, sizeof(double));
-    if (!emb->X2 || !emb->X3 || !emb->beta2)
+    if (!emb->X2 || !emb->X3 || !emb->X4 || !emb->beta2)
         return ELSA_ENOMEM;
     if (!emb->polisher)
         return elsa_polisher_alloc(ctx, t, &emb->polisher);
@@ -267,40 +269,80 @@ static int shell_start(elsa_context *ctx, elsa_embedder *emb, const elsa_embed_t
     return ELSA_OK;
 }
 
-/* The elastic-shell compromise into out->X: from the shell start, the first
+/* The elastic-shell compromise from the start in emb->X into out: the first
  * weight raised tenfold (up to shell_weight_max) until its result is
  * plausible, then lowered tenfold per level to shell_weight_min and 0; the
- * last plausible level is kept (the first level when none is). */
+ * last plausible level is kept (the first level when none is), its weight
+ * in *weight.  keep (V x 3 in keep->X) is work. */
+static int compromise_from(elsa_context *ctx, elsa_embedder *emb, const elsa_embed_target *T,
+                           const elsa_target_options *o, const double *bend, candidate *out,
+                           candidate *keep, double *weight, elsa_embed_result *r)
+{
+    const size_t n3 = 3 * (size_t)emb->t->V;
+    int rc = ELSA_OK;
+    double w = o->shell_weight;
+    for (;; w *= 10) {
+        memcpy(out->X, emb->X, sizeof(double) * n3);
+        rc = shell_level(ctx, emb, T, o, bend, w, out, r);
+        if (rc || out->plausible || !(w * 10 <= o->shell_weight_max * 1.0000001))
+            break;
+    }
+    if (rc)
+        return rc;
+    keep_candidate(out, keep, n3);
+    *weight = w;
+    while (keep->plausible && w > 0) {
+        w = w > o->shell_weight_min * 1.0000001 ? w / 10 : 0;
+        if ((rc = shell_level(ctx, emb, T, o, bend, w, out, r)))
+            return rc;
+        if (!out->plausible)
+            break;
+        keep_candidate(out, keep, n3);
+        *weight = w;
+    }
+    keep_candidate(keep, out, n3);
+    return ELSA_OK;
+}
+
+/* Further shell starts tried when the first one's compromise is not
+ * plausible: the starts' own positions, nearest first. */
+#define SHELL_FALLBACKS 2
+
+/* The compromise into out->X: from the best shell start (shell_start), and
+ * when that is not plausible from up to SHELL_FALLBACKS starts' own
+ * positions (real meshes: a surface that bends as the examples do), the
+ * best by the score kept. */
 static int compromise(elsa_context *ctx, elsa_embedder *emb, const elsa_embed_target *T,
                       const elsa_target_options *o, const double *bend, const candidate *solved,
                       candidate *out, elsa_embed_result *r)
 {
     const size_t n3 = 3 * (size_t)emb->t->V;
     const double t0 = elsa_now();
+    candidate keep = {.X = emb->X3}, best = {.X = emb->X4};
+    double w = 0;
     int rc = shell_start(ctx, emb, T, o, bend, solved, out->X);
-    double w = o->shell_weight;
-    for (;; w *= 10) {
-        memcpy(out->X, emb->X, sizeof(double) * n3);
-        if (!rc)
-            rc = shell_level(ctx, emb, T, o, bend, w, out, r);
-        if (rc || out->plausible || !(w * 10 <= o->shell_weight_max * 1.0000001))
-            break;
-    }
-    candidate keep = {.X = emb->X3};
     if (!rc)
-        keep_candidate(out, &keep, n3);
+        rc = compromise_from(ctx, emb, T, o, bend, out, &keep, &w, r);
+    if (!rc)
+        keep_candidate(out, &best, n3);
     r->bending_weight = w;
-    while (!rc && keep.plausible && w > 0) {
-        w = w > o->shell_weight_min * 1.0000001 ? w / 10 : 0;
-        rc = shell_level(ctx, emb, T, o, bend, w, out, r);
-        if (rc || !out->plausible)
-            break;
-        keep_candidate(out, &keep, n3);
-        r->bending_weight = w;
+    for (int32_t k = 0, tries = 0; !rc && !best.plausible && k < T->n_starts &&
+                                   tries < SHELL_FALLBACKS; k++) {
+        if (!T->starts[k].X || T->starts[k].shell)
+            continue;
+        tries++;
+        memcpy(emb->X, T->starts[k].X, sizeof(double) * n3);
+        if (T->Xref && emb->opts.align)
+            elsa_rigid_align(NULL, emb->t->V, emb->X, T->Xref, NULL);
+        rc = compromise_from(ctx, emb, T, o, bend, out, &keep, &w, r);
+        if (!rc && better(out, &best, T)) {
+            keep_candidate(out, &best, n3);
+            r->bending_weight = w;
+        }
     }
     if (rc)
         return rc;
-    keep_candidate(&keep, out, n3);
+    keep_candidate(&best, out, n3);
     r->seconds_compromise = elsa_now() - t0;
     return ELSA_OK;
 }

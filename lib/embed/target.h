@@ -26,7 +26,9 @@
  *     result is plausible (at most to shell_weight_max), then lowered
  *     tenfold per level to shell_weight_min and then 0 (lengths alone),
  *     each level a few steps; the last level whose result is still
- *     plausible is kept;
+ *     plausible is kept; when even the first is not, the compromise is
+ *     run again from up to two starts' own positions (nearest first: real
+ *     meshes) and the best by the score kept;
  *  4. the result with the better score is returned.
  *
  * Score (stated, in this order): plausible beats implausible; among
