@@ -4,6 +4,7 @@
 #include <ctype.h>
 #include <errno.h>
 #include <getopt.h>
+#include <limits.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -312,11 +313,9 @@ int cli_pattern_kind(const char *p)
             continue;
         }
         p++;
-        while (*p == '0' || *p == '-')
-            p++;
-        while (*p >= '0' && *p <= '9')
-            p++;
-        if (*p != 'd' && *p != 'i' && *p != 'u')
+        if (*p == '0' && p[1] >= '1' && p[1] <= '9') /* %0Nd, N = 1..9 */
+            p += 2;
+        if (*p != 'd')
             return -1;
         conversions++;
     }
@@ -456,37 +455,6 @@ static const char *base_of(const char *path, char *buf, size_t size)
     return buf;
 }
 
-/* Whether the frame-name pattern p (one %d, %0Nd or %Nd; %% a literal %)
- * names path for some frame: same folder, and the base name read as the
- * pattern's text around a run of digits. */
-static int pattern_names(const char *p, const char *path)
-{
-    char dp[4096], di[4096], bp[1024], bi[1024];
-    folder_of(p, dp, sizeof dp);
-    folder_of(path, di, sizeof di);
-    if (strchr(dp, '%') || !elsa_file_same(dp, di))
-        return 0;
-    const char *q = base_of(p, bp, sizeof bp), *t = base_of(path, bi, sizeof bi);
-    while (*q) {
-        if (q[0] == '%' && q[1] == '%') {
-            if (*t++ != '%')
-                return 0;
-            q += 2;
-        } else if (*q == '%') {
-            q++;
-            while (*q == '0' || *q == '-' || (*q >= '1' && *q <= '9'))
-                q++;
-            if (*q++ != 'd' || !isdigit((unsigned char)*t))
-                return 0;
-            while (isdigit((unsigned char)*t))
-                t++;
-        } else if (*q++ != *t++) {
-            return 0;
-        }
-    }
-    return *t == '\0';
-}
-
 /* An input as a file name: a store row "STORE.h5:NAME" or "STORE.h5:#ROW"
  * names STORE.h5. */
 static const char *input_file(const char *in, char *buf, size_t size)
@@ -499,47 +467,180 @@ static const char *input_file(const char *in, char *buf, size_t size)
     return buf;
 }
 
-int cli_check_outputs(const char *cmd, const char *const *in, int n_in, const char *const *out,
-                      int n_out)
+/* One file a command writes, by identity: the device and inode of an
+ * existing file, else its real folder and base name. */
+typedef struct out_key {
+    int exists;
+    dev_t dev;
+    ino_t ino;
+    char *where;   /* "realfolder/base" when it does not exist */
+    const char *given; /* the output as given (the pattern for frames) */
+    int frame;     /* its frame index, -1 for a plain output */
+} out_key;
+
+static int cmp_key(const void *pa, const void *pb)
 {
-    for (int i = 0; i < n_out; i++) {
+    const out_key *a = pa, *b = pb;
+    if (a->exists != b->exists)
+        return a->exists - b->exists;
+    if (a->exists) {
+        if (a->dev != b->dev)
+            return a->dev < b->dev ? -1 : 1;
+        return a->ino < b->ino ? -1 : a->ino > b->ino;
+    }
+    return strcmp(a->where, b->where);
+}
+
+/* Fills k for the file name o (exit status on a folder that cannot take
+ * it, with the message printed). */
+static int make_key(const char *cmd, const char *o, out_key *k)
+{
+    struct stat st;
+    memset(k, 0, sizeof *k);
+    if (stat(o, &st) == 0) {
+        if (S_ISDIR(st.st_mode))
+            return cli_error(cmd, CLI_IO, "%s: cannot write: is a folder", o);
+        k->exists = 1;
+        k->dev = st.st_dev;
+        k->ino = st.st_ino;
+        /* an existing FIFO or device is written in place (cli_out): it
+         * needs to be writable, not its folder */
+        if (!S_ISREG(st.st_mode)) {
+            if (access(o, W_OK) != 0)
+                return cli_error(cmd, CLI_IO, "%s: cannot write: %s", o, strerror(errno));
+            return CLI_OK;
+        }
+    }
+    char dir[4096], real[PATH_MAX], base[1024];
+    folder_of(o, dir, sizeof dir);
+    if (stat(dir, &st) != 0)
+        return cli_error(cmd, CLI_IO, "%s: cannot write: folder %s: %s", o, dir,
+                         strerror(errno));
+    if (!S_ISDIR(st.st_mode))
+        return cli_error(cmd, CLI_IO, "%s: cannot write: %s is not a folder", o, dir);
+    if (access(dir, W_OK | X_OK) != 0)
+        return cli_error(cmd, CLI_IO, "%s: cannot write: folder %s: %s", o, dir,
+                         strerror(errno));
+    if (k->exists)
+        return CLI_OK;
+    if (!realpath(dir, real))
+        return cli_error(cmd, CLI_IO, "%s: cannot write: folder %s: %s", o, dir,
+                         strerror(errno));
+    base_of(o, base, sizeof base);
+    size_t n = strlen(real) + strlen(base) + 2;
+    if (!(k->where = malloc(n)))
+        return cli_error(cmd, CLI_IO, "out of memory");
+    snprintf(k->where, n, "%s/%s", real, base);
+    return CLI_OK;
+}
+
+/* A folder output o ("DIR/", replaced whole): no input may lie in it (by
+ * real path), and its parent must be writable. */
+static int check_folder(const char *cmd, const char *o, const char *const *in, int n_in)
+{
+    char real[PATH_MAX], dir[4096];
+    struct stat st;
+    if (realpath(o, real)) {
+        size_t n = strlen(real);
+        for (int j = 0; j < n_in; j++) {
+            char buf[4096], r[PATH_MAX];
+            const char *f = in[j] ? input_file(in[j], buf, sizeof buf) : NULL;
+            if (f && realpath(f, r) && !strncmp(r, real, n) && (r[n] == '/' || !r[n] || n == 1))
+                return cli_usage_error(cmd, "%s: replacing this folder would remove the input "
+                                       "%s", o, in[j]);
+        }
+    }
+    folder_of(o, dir, sizeof dir);
+    if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode) || access(dir, W_OK | X_OK) != 0)
+        return cli_error(cmd, CLI_IO, "%s: cannot write: folder %s: %s", o, dir,
+                         errno ? strerror(errno) : "not a folder");
+    return CLI_OK;
+}
+
+int cli_check_files(const char *cmd, const char *const *in, int n_in, const char *const *out,
+                    int n_out, int frames)
+{
+    /* every name written: plain outputs, and each frame of a pattern */
+    size_t total = 0;
+    for (int i = 0; i < n_out; i++)
+        if (out[i] && strcmp(out[i], "-"))
+            total += frames > 0 && cli_pattern_kind(out[i]) == 1 ? (size_t)frames : 1;
+    out_key *keys = calloc(total + 1, sizeof *keys);
+    struct stat *ist = calloc((size_t)n_in + 1, sizeof *ist);
+    char *iexists = calloc((size_t)n_in + 1, 1);
+    int code = keys && ist && iexists ? CLI_OK : cli_error(cmd, CLI_IO, "out of memory");
+    for (int j = 0; j < n_in && !code; j++) {
+        char buf[4096];
+        const char *f = in[j] ? input_file(in[j], buf, sizeof buf) : NULL;
+        iexists[j] = f && stat(f, &ist[j]) == 0;
+    }
+    size_t nk = 0;
+    for (int i = 0; i < n_out && !code; i++) {
         const char *o = out[i];
         if (!o || !strcmp(o, "-"))
             continue;
-        int pattern = strchr(o, '%') != NULL;
-        for (int j = 0; j < n_in; j++) {
-            char buf[4096];
-            const char *f = in[j] ? input_file(in[j], buf, sizeof buf) : NULL;
-            if (f && (pattern ? pattern_names(o, f) : !strcmp(o, f) || elsa_file_same(o, f)))
-                return cli_usage_error(cmd, "%s: would overwrite the input %s", o, in[j]);
-        }
-        for (int j = 0; j < i; j++)
-            if (out[j] && strcmp(out[j], "-") &&
-                (!strcmp(o, out[j]) || (!pattern && elsa_file_same(o, out[j])) ||
-                 (pattern && pattern_names(o, out[j]))))
-                return cli_usage_error(cmd, "%s: given for two outputs", o);
-        /* an existing FIFO or device is written in place (cli_out): it
-         * needs to be writable, not its folder */
-        struct stat st;
-        if (!pattern && stat(o, &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode)) {
-            if (access(o, W_OK) != 0)
-                return cli_error(cmd, CLI_IO, "%s: cannot write: %s", o, strerror(errno));
+        size_t ol = strlen(o);
+        if (ol > 1 && o[ol - 1] == '/') { /* a folder replaced whole */
+            code = check_folder(cmd, o, in, n_in);
             continue;
         }
-        char dir[4096];
-        folder_of(o, dir, sizeof dir);
-        if (strchr(dir, '%'))
-            continue; /* a folder per frame: checked as each frame is written */
-        if (stat(dir, &st) != 0)
-            return cli_error(cmd, CLI_IO, "%s: cannot write: folder %s: %s", o, dir,
-                             strerror(errno));
-        if (!S_ISDIR(st.st_mode))
-            return cli_error(cmd, CLI_IO, "%s: cannot write: %s is not a folder", o, dir);
-        if (access(dir, W_OK | X_OK) != 0)
-            return cli_error(cmd, CLI_IO, "%s: cannot write: folder %s: %s", o, dir,
-                             strerror(errno));
+        int pattern = frames > 0 && cli_pattern_kind(o) == 1;
+        for (int fr = 0; fr < (pattern ? frames : 1) && !code; fr++) {
+            char name[4200];
+            if (pattern)
+                cli_pattern_name(name, sizeof name, o, fr);
+            else
+                snprintf(name, sizeof name, "%s", o);
+            out_key *k = &keys[nk];
+            code = make_key(cmd, name, k);
+            k->given = o;
+            k->frame = pattern ? fr : -1;
+            nk++;
+            for (int j = 0; j < n_in && !code; j++) {
+                char buf[4096];
+                const char *f = in[j] ? input_file(in[j], buf, sizeof buf) : NULL;
+                int same = !f ? 0
+                           : k->exists ? iexists[j] && ist[j].st_dev == k->dev &&
+                                             ist[j].st_ino == k->ino
+                                       : !iexists[j] && (!strcmp(f, name) ||
+                                                         elsa_file_same(f, name));
+                if (same)
+                    code = pattern ? cli_usage_error(cmd, "%s: frame %d (%s) would overwrite "
+                                                     "the input %s", o, fr, name, in[j])
+                                   : cli_usage_error(cmd, "%s: would overwrite the input %s", o,
+                                                     in[j]);
+            }
+        }
     }
-    return CLI_OK;
+    if (!code && nk > 1) {
+        qsort(keys, nk, sizeof *keys, cmp_key);
+        for (size_t i = 1; i < nk && !code; i++)
+            if (!cmp_key(&keys[i - 1], &keys[i])) {
+                const out_key *a = &keys[i - 1], *b = &keys[i];
+                if (a->given == b->given && a->frame >= 0)
+                    code = cli_usage_error(cmd, "%s: frames %d and %d name one file", a->given,
+                                           a->frame < b->frame ? a->frame : b->frame,
+                                           a->frame < b->frame ? b->frame : a->frame);
+                else if (a->frame >= 0 || b->frame >= 0) {
+                    const out_key *p = a->frame >= 0 ? a : b, *q = a->frame >= 0 ? b : a;
+                    code = cli_usage_error(cmd, "%s: given for two outputs (frame %d of %s)",
+                                           q->given, p->frame, p->given);
+                } else
+                    code = cli_usage_error(cmd, "%s: given for two outputs", b->given);
+            }
+    }
+    for (size_t i = 0; keys && i < total; i++)
+        free(keys[i].where);
+    free(keys);
+    free(ist);
+    free(iexists);
+    return code;
+}
+
+int cli_check_outputs(const char *cmd, const char *const *in, int n_in, const char *const *out,
+                      int n_out)
+{
+    return cli_check_files(cmd, in, n_in, out, n_out, 0);
 }
 
 int cli_embed_failed(const elsa_embed_result *r)

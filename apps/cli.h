@@ -77,9 +77,9 @@ int cli_read_vector(elsa_context *ctx, const char *path, double **out, int64_t *
  * rename.  Errors: ELSA_EIO. */
 int cli_write_vector(elsa_context *ctx, const char *path, const double *v, int64_t n);
 
-/* An output pattern such as "walk_%d.obj": 1 with exactly one integer
- * conversion (%d, %i, %u, optionally with flags 0/- and a width; %% escapes
- * allowed), 0 with none, -1 when malformed. */
+/* An output pattern such as "walk_%d.obj": 1 with exactly one conversion,
+ * %d or %0Nd with N = 1..9 (%% escapes a literal %), 0 with none, -1 with
+ * anything else (another conversion, flag or width, or two conversions). */
 int cli_pattern_kind(const char *p);
 
 /* The file name for index i from a pattern that cli_pattern_kind accepted. */
@@ -136,12 +136,22 @@ void cli_embed_failure(const elsa_embed_result *r, char *buf, size_t size);
 int cli_faces_write(elsa_context *ctx, const char *path, const elsa_topology *t, const double *X,
                     const double *L, const elsa_bending_range *range, double margin);
 
-/* Checks the n_out output paths (NULL and "-" skipped) before any work: none
- * may be one of the n_in input files (by st_dev/st_ino, so links count; a
- * store row STORE:NAME as STORE; a frame pattern with %d by every name it
- * makes) nor another output (exit 1), and each one's folder must exist and
- * be writable, or an existing FIFO or device be writable (exit 4).
- * Prints the error and returns its exit status, or CLI_OK. */
+/* The one check of what a command reads against what it writes, made
+ * before any work: in are every file the command reads (meshes, stores --
+ * a store row STORE:NAME counts as STORE --, labels, lists, weights,
+ * lengths, angles, scalars; NULL entries skipped), out every file it writes
+ * (outputs, reports, scripts; NULL and "-" skipped).  With frames > 0, an
+ * output that cli_pattern_kind takes for a pattern stands for the frames
+ * names it makes for 0..frames-1, each checked.  No written name may be a
+ * read file (by st_dev/st_ino when it exists, so links count; else by real
+ * folder and base name), nor another written name (exit 1); each one's
+ * folder must exist and be writable, or an existing FIFO or device be
+ * writable (exit 4).  An output ending in '/' is a folder the command
+ * replaces whole: no read file may lie inside it.  Prints the error and returns its exit status, or
+ * CLI_OK.  cli_check_outputs is cli_check_files with frames 0 (every
+ * output taken literally). */
+int cli_check_files(const char *cmd, const char *const *in, int n_in, const char *const *out,
+                    int n_out, int frames);
 int cli_check_outputs(const char *cmd, const char *const *in, int n_in, const char *const *out,
                       int n_out);
 

@@ -230,13 +230,18 @@ static int parse(int argc, char **argv, embed_args *a)
     if (a->faces && (a->lengths || a->plain))
         return cli_usage_error("embed", "--report-faces describes a combination of MESHes "
                                "(without --lengths or --plain)");
-    const char *in[66], *out[3] = {a->output, a->angles_out, a->faces};
+    const char **in = malloc(sizeof *in * ((size_t)nm + 2));
+    const char *out[3] = {a->output, a->angles_out, a->faces};
+    if (!in)
+        return cli_error("embed", CLI_IO, "out of memory");
     int n_in = 0;
-    for (int k = optind; k < argc && n_in < 64; k++)
+    for (int k = optind; k < argc; k++)
         in[n_in++] = argv[k];
     in[n_in++] = a->lengths;
     in[n_in++] = a->angles;
-    return cli_check_outputs("embed", in, n_in, out, 3);
+    int code = cli_check_outputs("embed", in, n_in, out, 3);
+    free(in);
+    return code;
 }
 
 static void print_report(const embed_args *a, const elsa_topology *t, const elsa_embed_result *r)

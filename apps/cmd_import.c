@@ -567,9 +567,21 @@ int elsa_cmd_import(int argc, char **argv)
         code = add_path(&in, argv[i]);
     if (!code && in.n == 0 && !(o.append && o.labels))
         code = cli_usage_error("import", "no mesh files given");
-    for (size_t i = 0; i < in.n && !code; i++) /* --force must not replace an input */
-        code = cli_check_outputs("import", (const char *const *)&in.v[i].path, 1, &o.output,
-                                 1);
+    if (!code) { /* the meshes, the labels and the lists against the store */
+        const char **files = malloc(sizeof *files * (in.n + (size_t)nlists + 1));
+        if (!files)
+            code = cli_error("import", CLI_IO, "out of memory");
+        size_t nf = 0;
+        for (size_t i = 0; files && i < in.n; i++)
+            files[nf++] = in.v[i].path;
+        for (int i = 0; files && i < nlists; i++)
+            files[nf++] = lists[i];
+        if (files) {
+            files[nf++] = o.labels;
+            code = cli_check_outputs("import", files, (int)nf, &o.output, 1);
+        }
+        free(files);
+    }
     if (!code)
         code = run_import(&o, &in, argc, argv);
     free_inputs(&in);

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "cli.h"
 
@@ -229,12 +230,24 @@ static int parse(int argc, char **argv, interp_args *a)
         return cli_usage_error("interp", "--weights-csv gives the frames; drop --frames");
     if (!a->output)
         return cli_usage_error("interp", "no output given (-o OUT)");
-    const char *in[68], *out[2] = {a->output, a->report};
-    int n_in = 0;
-    for (int k = optind; k < argc && n_in < 64; k++)
-        in[n_in++] = argv[k];
-    in[n_in++] = a->weights_csv;
-    return cli_check_outputs("interp", in, n_in, out, 2);
+    return CLI_OK; /* the outputs are checked once the frame names are known */
+}
+
+/* Every file interp reads (the inputs and the weights CSV) against every
+ * file it writes (each frame's name, the report). */
+static int check_files(const interp_args *a, int K, char *const *inputs, const char *pattern,
+                       int frames)
+{
+    const char **in = malloc(sizeof *in * ((size_t)K + 1));
+    if (!in)
+        return cli_error("interp", CLI_IO, "out of memory");
+    for (int k = 0; k < K; k++)
+        in[k] = inputs[k];
+    in[K] = a->weights_csv;
+    const char *out[2] = {pattern, a->report};
+    int code = cli_check_files("interp", in, K + 1, out, 2, frames);
+    free(in);
+    return code;
 }
 
 /* Parses "a,b,c;a,b,c;..." into m x 3 points. */
@@ -406,6 +419,7 @@ int elsa_cmd_interp(int argc, char **argv)
     sm.outside_frame = -1;
     sm.intersections = sm.input_intersections = -1;
     char first_out[4200] = "", last_out[4200] = "";
+    int made_folder = 0; /* -o DIR created here: removed again when nothing was written */
     if (!meshes || !X) {
         code = cli_error(cmd, CLI_IO, "out of memory");
         goto done;
@@ -477,6 +491,7 @@ int elsa_cmd_interp(int argc, char **argv)
                                  strerror(errno));
                 goto done;
             }
+            made_folder = 1;
         } else if (!S_ISDIR(st.st_mode)) {
             code = cli_usage_error(cmd, "-o '%s' exists and is not a folder; for a sequence "
                                    "give a pattern such as out_%%04d.obj", a.output);
@@ -492,6 +507,9 @@ int elsa_cmd_interp(int argc, char **argv)
                                ".stl)", first_out);
         goto done;
     }
+    code = check_files(&a, K, inputs, pattern, n);
+    if (code)
+        goto done;
     /* the inputs, one connectivity */
     for (int k = 0; k < K; k++) {
         if (cli_read_mesh(ctx, inputs[k], &a.ro, &meshes[k])) {
@@ -759,6 +777,8 @@ done:
     free(Xf);
     free(through);
     free(pattern);
+    if (made_folder)
+        rmdir(a.output); /* only when empty: nothing was written into it */
     free(a.weights);
     elsa_interp_path_free(&P);
     elsa_context_free(&ctx);

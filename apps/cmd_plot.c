@@ -110,6 +110,18 @@ int elsa_cmd_plot(int argc, char **argv)
         return cli_usage_error("plot", "no output file (-o FIG.png)");
     if (!cli_has_extension(output, ".png"))
         return cli_usage_error("plot", "output '%s' is not a .png file", output);
+    { /* the CSV against the figure and its script (default FIG.gp) */
+        char script[4200];
+        size_t n = strlen(output);
+        if (o.script)
+            snprintf(script, sizeof script, "%s", o.script);
+        else
+            snprintf(script, sizeof script, "%.*s.gp", (int)(n - 4), output);
+        const char *in = argv[optind + 1], *outs[2] = {output, script};
+        int checked = cli_check_outputs("plot", &in, 1, outs, 2);
+        if (checked)
+            return checked;
+    }
     elsa_context *ctx = elsa_context_alloc();
     if (!ctx)
         return cli_error("plot", CLI_IO, "out of memory");

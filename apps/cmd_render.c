@@ -405,5 +405,19 @@ int elsa_cmd_render(int argc, char **argv)
     if (a.captions && !a.grid) {
         o.cols = o.rows = 1;
     }
+    { /* the meshes and scalar files against the picture */
+        const char **in = malloc(sizeof *in * ((size_t)n + (size_t)a.nscalars + 1));
+        if (!in)
+            return cli_error("render", CLI_IO, "out of memory");
+        int n_in = 0;
+        for (int i = 0; i < n; i++)
+            in[n_in++] = argv[optind + i];
+        for (int i = 0; i < a.nscalars; i++)
+            in[n_in++] = a.scalars[i];
+        int checked = cli_check_outputs("render", in, n_in, &a.output, 1);
+        free(in);
+        if (checked)
+            return checked;
+    }
     return render_run(&a, &o, argv + optind, n, &ro);
 }

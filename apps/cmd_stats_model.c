@@ -654,7 +654,7 @@ int elsa_cmd_walk(int argc, char **argv)
     const char *path = argv[optind];
     {
         const char *outs[3] = {output, report, faces};
-        int checked = cli_check_outputs(cmd, &path, 1, outs, 3);
+        int checked = cli_check_files(cmd, &path, 1, outs, 3, n_frames);
         if (checked) {
             free(sig);
             free(cmodes);

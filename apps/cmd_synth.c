@@ -390,6 +390,16 @@ int elsa_cmd_synth(int argc, char **argv)
         return cli_usage_error("synth", "'%s' exists and is not empty (--force replaces it)",
                                dir);
 
+    { /* the model folder (ict) against the folder written */
+        char slashed[PATH_MAX + 2];
+        snprintf(slashed, sizeof slashed, "%s/", dir);
+        const char *in = k == K_ICT ? (model ? model : elsa_synth_ict_options_default().model)
+                                    : NULL;
+        const char *outs[1] = {slashed};
+        int checked = cli_check_outputs("synth", &in, 1, outs, 1);
+        if (checked)
+            return checked;
+    }
     elsa_context *ctx = elsa_context_alloc();
     if (!ctx)
         return cli_error("synth", CLI_IO, "out of memory");

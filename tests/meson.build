@@ -36,6 +36,7 @@ subdir('stats')
 subdir('procrustes')
 subdir('synth')
 subdir('apps')
+subdir('hostile')
 subdir('render')
 subdir('analysis')
 

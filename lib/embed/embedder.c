@@ -286,10 +286,10 @@ int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L, 
     r.seconds_analysis = emb->seconds_analysis;
     double t0 = elsa_now();
     int rc = emb->opts.check_lengths ? elsa_mesh_lengths_check(ctx, t, L, NULL) : ELSA_OK;
-    for (int32_t e = 0; !rc && e < t->E; e++) /* never embed non-positive lengths */
-        if (!(L[e] > 0) || !isfinite(L[e]))
-            rc = elsa_error(ctx, ELSA_EINPUT, "edge %d: length %g is not positive and finite", e,
-                            L[e]);
+    for (int32_t e = 0; !rc && e < t->E; e++) /* never embed lengths out of range */
+        if (!elsa_length_ok(L[e]))
+            rc = elsa_error(ctx, ELSA_EINPUT, "edge %d: length %g is outside the lengths elsa "
+                            "takes [%g, %g]", e, L[e], ELSA_LENGTH_MIN, ELSA_LENGTH_MAX);
     if (rc)
         return rc;
     /* initial guess */

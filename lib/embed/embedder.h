@@ -158,7 +158,7 @@ ELSA_API void elsa_embedder_set_options(elsa_embedder *emb, const elsa_embed_opt
  *   X     (V x 3, out): the embedded positions.
  *   res   (may be NULL): diagnostics.
  * Returns ELSA_OK when a mesh was produced (check res->converged and the
- * errors), ELSA_EINPUT for lengths that are not positive and finite or that
+ * errors), ELSA_EINPUT for lengths outside [ELSA_LENGTH_MIN, ELSA_LENGTH_MAX] or that
  * violate a triangle inequality (message names the edge or face; see
  * check_lengths), ELSA_ENUMERIC when a solve broke down, ELSA_ENOMEM (the
  * polisher is analysed at the first polish; repairs), ELSA_EUSAGE when

@@ -131,11 +131,12 @@ int elsa_mesh_lengths_check(elsa_context *ctx, const elsa_topology *t, const dou
     int rc = ELSA_OK;
     int32_t bad = 0;
     for (int32_t e = 0; e < t->E; e++)
-        if (!(L[e] > 0) || !isfinite(L[e])) {
+        if (!elsa_length_ok(L[e])) {
             if (!bad)
                 rc = elsa_error(ctx, ELSA_EINPUT,
-                                "edge %d (%d, %d): length %g is not positive and finite", e,
-                                t->edges[2 * e], t->edges[2 * e + 1], L[e]);
+                                "edge %d (%d, %d): length %g is outside the lengths elsa takes "
+                                "[%g, %g]", e, t->edges[2 * e], t->edges[2 * e + 1], L[e],
+                                ELSA_LENGTH_MIN, ELSA_LENGTH_MAX);
             bad++;
         }
     if (bad) {

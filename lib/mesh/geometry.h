@@ -44,7 +44,22 @@ ELSA_API void elsa_mesh_bending_angles(const elsa_topology *t, const double *X, 
  * closed meshes; positive when normals point outward). */
 ELSA_API double elsa_mesh_volume(const elsa_topology *t, const double *X);
 
-/* Checks a length vector: every length positive and finite, every face
+/* The edge lengths elsa takes, everywhere (stores, lengths files, targets
+ * of the embedder, derived shape points): finite numbers in
+ * [ELSA_LENGTH_MIN, ELSA_LENGTH_MAX].  Within it the squares and sums of
+ * squares over any edge count stay finite and normal doubles, and an
+ * embedding's positions stay inside the float range mesh files hold. */
+#define ELSA_LENGTH_MIN 1e-30
+#define ELSA_LENGTH_MAX 1e30
+
+/* 1 when l lies in [ELSA_LENGTH_MIN, ELSA_LENGTH_MAX] (so not NaN), else 0. */
+static inline int elsa_length_ok(double l)
+{
+    return l >= ELSA_LENGTH_MIN && l <= ELSA_LENGTH_MAX;
+}
+
+/* Checks a length vector: every length in [ELSA_LENGTH_MIN,
+ * ELSA_LENGTH_MAX] (elsa_length_ok), every face
  * satisfying the strict triangle inequalities.  Returns ELSA_OK, or
  * ELSA_EINPUT naming the first bad edge or face and by how much it fails
  * (e.g. "face 12 (3 7 9): side 2.5 exceeds the sum of the others 2.4 by

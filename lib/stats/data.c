@@ -2,6 +2,8 @@
  * centred Gram matrix. */
 #include "stats/data.h"
 
+#include "mesh/geometry.h"
+
 #include "core/file.h"
 #include "stats/stats_internal.h"
 
@@ -148,19 +150,20 @@ static int data_begin(elsa_context *ctx, int64_t n, int32_t E,
 }
 
 /* The first length of rows i0..i0+count-1 of a stripe (columns c0.., w
- * wide; X points at row i0) that is not positive and finite, raised as
+ * wide; X points at row i0) outside [ELSA_LENGTH_MIN, ELSA_LENGTH_MAX], raised as
  * data_put raises it; ELSA_OK when there is none. */
 static int stripe_check(elsa_context *ctx, const elsa_stats_data *d, const double *X, int64_t i0,
                         int64_t count, int32_t c0, int32_t w, const char *where)
 {
     int bad = 0; /* without a branch per element (it vectorises), the culprit after */
     for (int64_t q = 0; q < count * w; q++)
-        bad |= !(X[q] > 0 && X[q] <= DBL_MAX);
+        bad |= !elsa_length_ok(X[q]);
     for (int64_t q = 0; bad && q < count * w; q++)
-        if (!(X[q] > 0 && X[q] <= DBL_MAX))
-            return elsa_error(ctx, ELSA_EINPUT, "%srow %lld: edge %lld has length %g (not "
-                              "positive and finite)", where, (long long)d->rows[i0 + q / w],
-                              (long long)(c0 + q % w), X[q]);
+        if (!elsa_length_ok(X[q]))
+            return elsa_error(ctx, ELSA_EINPUT, "%srow %lld: edge %lld has length %g (outside "
+                              "the lengths elsa takes, [%g, %g])", where,
+                              (long long)d->rows[i0 + q / w], (long long)(c0 + q % w), X[q],
+                              ELSA_LENGTH_MIN, ELSA_LENGTH_MAX);
     return ELSA_OK;
 }
 

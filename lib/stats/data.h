@@ -83,7 +83,7 @@ ELSA_API int elsa_stats_data_load(elsa_context *ctx, const elsa_store *s,
  * and for data that do not come from a store.  *out is freed with
  * elsa_stats_data_free.  opts may be NULL (only scale_normalise,
  * stripe_bytes and spill_dir apply).  Errors: ELSA_EINPUT n < 1 or E < 1, a
- * length that is not positive and finite; ELSA_EIO the spill file;
+ * length outside [ELSA_LENGTH_MIN, ELSA_LENGTH_MAX] (mesh/geometry.h); ELSA_EIO the spill file;
  * ELSA_ENOMEM. */
 ELSA_API int elsa_stats_data_from_matrix(elsa_context *ctx, int64_t n, int32_t E,
                                          const double *X, const elsa_stats_data_options *opts,

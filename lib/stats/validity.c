@@ -8,6 +8,8 @@
 
 #include "interp/clamp.h"
 
+#include "mesh/geometry.h"
+
 void elsa_stats_validity_check(const elsa_topology *t, const double *L, elsa_stats_validity *v)
 {
     v->nonpositive = 0;
@@ -17,7 +19,7 @@ void elsa_stats_validity_check(const elsa_topology *t, const double *L, elsa_sta
     v->worst_face = -1;
     v->worst_excess = -INFINITY;
     for (int32_t e = 0; e < t->E; e++) {
-        if (!(L[e] > 0) || !isfinite(L[e])) {
+        if (!elsa_length_ok(L[e])) {
             if (v->first_nonpositive < 0)
                 v->first_nonpositive = e;
             v->nonpositive++;
@@ -54,9 +56,10 @@ void elsa_stats_validity_text(const elsa_stats_validity *v, char *buf, size_t si
     }
     int w = 0;
     if (v->nonpositive)
-        w = snprintf(buf, size, "%d length%s <= 0 or not finite (smallest %.4g, first at edge "
-                     "%d)%s", v->nonpositive, v->nonpositive == 1 ? "" : "s", v->min_length,
-                     v->first_nonpositive, v->bad_faces ? "; " : "");
+        w = snprintf(buf, size, "%d length%s outside [%g, %g] (smallest %.4g, first at edge "
+                     "%d)%s", v->nonpositive, v->nonpositive == 1 ? "" : "s", ELSA_LENGTH_MIN,
+                     ELSA_LENGTH_MAX, v->min_length, v->first_nonpositive,
+                     v->bad_faces ? "; " : "");
     if (w < 0 || (size_t)w >= size)
         return;
     if (v->bad_faces) {

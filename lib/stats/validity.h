@@ -1,7 +1,8 @@
 /* elsa stats: is a length vector a shape point, and how far outside is it?
  *
  * Walking along a mode or adding an expression difference can leave the
- * valid set: a length <= 0 (or not finite), or a face whose longest side c
+ * valid set: a length outside [ELSA_LENGTH_MIN, ELSA_LENGTH_MAX]
+ * (mesh/geometry.h; so also <= 0 or not finite), or a face whose longest side c
  * is not shorter than the sum a + b of the other two.  The report says how
  * far: the smallest length, and the worst face's excess (c - (a + b)) /
  * (a + b) (> 0 outside, <= 0 inside; the margin of the tightest face).
@@ -22,8 +23,9 @@ extern "C" {
 #endif
 
 typedef struct elsa_stats_validity {
-    int valid;               /* 1 when every length > 0 and every face strict */
-    int32_t nonpositive;     /* lengths <= 0 or not finite */
+    int valid;               /* 1 when every length is in range and every face strict */
+    int32_t nonpositive;     /* lengths out of range: <= 0, not finite, or beyond
+                                [ELSA_LENGTH_MIN, ELSA_LENGTH_MAX] */
     int32_t first_nonpositive; /* the first such edge, -1 if none */
     double min_length;       /* the smallest length */
     int32_t bad_faces;       /* faces violating the strict triangle inequality */
@@ -37,7 +39,7 @@ ELSA_API void elsa_stats_validity_check(const elsa_topology *t, const double *L,
                                         elsa_stats_validity *v);
 
 /* A one-line description: "valid (tightest face 12: margin 3.2%)" or
- * "2 lengths <= 0 (smallest -0.013 at edge 5); 7 faces violate the triangle
+ * "2 lengths outside [1e-30, 1e+30] (smallest -0.013, first at edge 5); 7 faces violate the triangle
  * inequality, worst face 12 by 4.1% of the sum of its other sides". */
 ELSA_API void elsa_stats_validity_text(const elsa_stats_validity *v, char *buf, size_t size);
 

@@ -6,6 +6,7 @@
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <float.h>
 #include <limits.h>
 #include <math.h>
 #include <signal.h>
@@ -876,6 +877,183 @@ static int read_topology(elsa_context *ctx, elsa_store *s, int32_t V)
     return rc;
 }
 
+/* A dataset claims dims (its extent); the chunks HDF5 allocated say how
+ * much was written.  Refuses (ELSA_EINPUT, naming the dataset) a dataset
+ * whose extent needs more chunks than the file could hold (each chunk at
+ * least its 4-byte checksum) or than were written: a store is only ever
+ * extended by writing its rows, so an extent beyond the written chunks is
+ * a damaged or crafted file, and reading it would return fill values (or,
+ * for 1e12 rows, spin and run out of memory). */
+int store_check_written(elsa_context *ctx, const elsa_store *s, hid_t d, const char *name)
+{
+    hid_t sp = H5Dget_space(d), dcpl = H5Dget_create_plist(d);
+    hsize_t dims[8], chunk[8];
+    int rank = sp >= 0 ? H5Sget_simple_extent_dims(sp, dims, NULL) : -1;
+    int ok = rank >= 0 && rank <= 8 && dcpl >= 0;
+    int chunked = ok && H5Pget_layout(dcpl) == H5D_CHUNKED;
+    if (chunked && H5Pget_chunk(dcpl, rank, chunk) != rank)
+        ok = 0;
+    if (sp >= 0)
+        H5Sclose(sp);
+    if (dcpl >= 0)
+        H5Pclose(dcpl);
+    if (!ok)
+        return store_h5_error(ctx, s, ELSA_EINPUT, name, "unreadable shape or layout "
+                              "(corrupted store?)");
+    double need = 1, elems = 1;
+    for (int i = 0; i < rank; i++) {
+        elems *= (double)dims[i];
+        if (chunked)
+            need *= chunk[i] ? ceil((double)dims[i] / (double)chunk[i]) : INFINITY;
+    }
+    if (elems == 0)
+        return ELSA_OK;
+    struct stat st;
+    double room = stat(s->tmp_path ? s->tmp_path : s->path, &st) == 0 ? (double)st.st_size : 0;
+    if (!chunked) { /* a contiguous dataset: its bytes must fit in the file */
+        if (elems > room)
+            return elsa_error(ctx, ELSA_EINPUT, "%s: %s: claims %.0f values, more than the "
+                              "file of %.0f bytes holds (corrupted store?)", s->path, name,
+                              elems, room);
+        return ELSA_OK;
+    }
+    if (4 * need > room)
+        return elsa_error(ctx, ELSA_EINPUT, "%s: %s: claims %llu rows, more than the file of "
+                          "%.0f bytes can hold (corrupted store?)", s->path, name,
+                          (unsigned long long)dims[0], room);
+    hsize_t written = 0;
+    hid_t all = H5Dget_space(d); /* every element selected */
+    herr_t counted = all < 0 ? -1 : H5Dget_num_chunks(d, all, &written);
+    if (all >= 0)
+        H5Sclose(all);
+    if (counted < 0)
+        return store_h5_error(ctx, s, ELSA_EINPUT, name, "cannot count its chunks "
+                              "(corrupted store?)");
+    if ((double)written < need)
+        return elsa_error(ctx, ELSA_EINPUT, "%s: %s: claims %llu rows, but only %.0f of its "
+                          "%.0f chunks were written (corrupted store?)", s->path, name,
+                          (unsigned long long)dims[0], (double)written, need);
+    return ELSA_OK;
+}
+
+/* A text that names, labels or keys may hold: valid UTF-8 (no overlong
+ * forms, no surrogates, nothing above U+10FFFF).  With names != 0 also no
+ * control characters (U+0000..U+001F, U+007F). */
+int store_text_ok(const char *text, int names)
+{
+    const unsigned char *p = (const unsigned char *)text;
+    while (*p) {
+        unsigned c = *p;
+        if (c < 0x80) {
+            if (names && (c < 0x20 || c == 0x7f))
+                return 0;
+            p++;
+            continue;
+        }
+        int n = c >= 0xf0 ? 3 : c >= 0xe0 ? 2 : c >= 0xc2 ? 1 : -1;
+        if (n < 0 || c > 0xf4)
+            return 0;
+        unsigned cp = c & (0x3fu >> n);
+        for (int i = 1; i <= n; i++) {
+            if ((p[i] & 0xc0) != 0x80)
+                return 0;
+            cp = (cp << 6) | (p[i] & 0x3fu);
+        }
+        if ((n == 2 && cp < 0x800) || (n == 3 && (cp < 0x10000 || cp > 0x10ffff)) ||
+            (cp >= 0xd800 && cp <= 0xdfff))
+            return 0;
+        p += n + 1;
+    }
+    return 1;
+}
+
+/* Reads every row name once: each must be non-empty UTF-8 without control
+ * characters, and unique (the name index is kept). */
+static int validate_names(elsa_context *ctx, elsa_store *s)
+{
+    const int64_t block = 1024;
+    char *buf = elsa_malloc(ctx, (size_t)block, ELSA_STORE_STRING_MAX);
+    if (!buf)
+        return ELSA_ENOMEM;
+    store_names *nm = &s->cache->names;
+    hid_t t = store_string_type(ELSA_STORE_STRING_MAX);
+    hid_t fs = H5Dget_space(s->d_names);
+    int rc = ELSA_OK;
+    for (int64_t r0 = 0; r0 < s->N && !rc; r0 += block) {
+        hsize_t start = (hsize_t)r0, count = (hsize_t)(s->N - r0 < block ? s->N - r0 : block);
+        hid_t ms = H5Screate_simple(1, &count, NULL);
+        if (ms < 0 || H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, NULL, &count, NULL) < 0 ||
+            H5Dread(s->d_names, t, ms, fs, H5P_DEFAULT, buf) < 0)
+            rc = store_h5_error(ctx, s, ELSA_EINPUT, "/shapes/names",
+                                "cannot read rows %lld..%lld (corrupted store?)", (long long)r0,
+                                (long long)(r0 + (int64_t)count - 1));
+        if (ms >= 0)
+            H5Sclose(ms);
+        for (hsize_t i = 0; i < count && !rc; i++) {
+            char *name = buf + i * ELSA_STORE_STRING_MAX;
+            int64_t row = r0 + (int64_t)i;
+            name[ELSA_STORE_STRING_MAX - 1] = '\0';
+            int64_t prev = store_names_find(nm, name);
+            if (!name[0])
+                rc = elsa_error(ctx, ELSA_EINPUT, "%s: /shapes/names: row %lld has an empty "
+                                "name (corrupted store?)", s->path, (long long)row);
+            else if (!store_text_ok(name, 1))
+                rc = elsa_error(ctx, ELSA_EINPUT, "%s: /shapes/names: the name of row %lld is "
+                                "not UTF-8 text without control characters (corrupted "
+                                "store?)", s->path, (long long)row);
+            else if (prev >= 0)
+                rc = elsa_error(ctx, ELSA_EINPUT, "%s: /shapes/names: rows %lld and %lld are "
+                                "both named '%s' (corrupted store?)", s->path, (long long)prev,
+                                (long long)row, name);
+            else
+                rc = store_names_add(ctx, nm, name, row);
+        }
+    }
+    H5Sclose(fs);
+    H5Tclose(t);
+    elsa_free(buf);
+    if (rc)
+        store_names_clear(nm);
+    else
+        nm->loaded = 1;
+    return rc;
+}
+
+/* Reads every value of the label dataset d (path) once: each must be
+ * UTF-8. */
+static int validate_label(elsa_context *ctx, const elsa_store *s, hid_t d, const char *path)
+{
+    const int64_t block = 1024;
+    char *buf = elsa_malloc(ctx, (size_t)block, ELSA_STORE_STRING_MAX);
+    if (!buf)
+        return ELSA_ENOMEM;
+    hid_t t = store_string_type(ELSA_STORE_STRING_MAX);
+    hid_t fs = H5Dget_space(d);
+    int rc = ELSA_OK;
+    for (int64_t r0 = 0; r0 < s->N && !rc; r0 += block) {
+        hsize_t start = (hsize_t)r0, count = (hsize_t)(s->N - r0 < block ? s->N - r0 : block);
+        hid_t ms = H5Screate_simple(1, &count, NULL);
+        if (ms < 0 || H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, NULL, &count, NULL) < 0 ||
+            H5Dread(d, t, ms, fs, H5P_DEFAULT, buf) < 0)
+            rc = store_h5_error(ctx, s, ELSA_EINPUT, path,
+                                "cannot read rows %lld..%lld (corrupted store?)", (long long)r0,
+                                (long long)(r0 + (int64_t)count - 1));
+        if (ms >= 0)
+            H5Sclose(ms);
+        for (hsize_t i = 0; i < count && !rc; i++) {
+            char *v = buf + i * ELSA_STORE_STRING_MAX;
+            v[ELSA_STORE_STRING_MAX - 1] = '\0';
+            if (!store_text_ok(v, 0))
+                rc = elsa_error(ctx, ELSA_EINPUT, "%s: %s: the label of row %lld is not UTF-8 "
+                                "(corrupted store?)", s->path, path, (long long)(r0 + (int64_t)i));
+        }
+    }
+    H5Sclose(fs);
+    H5Tclose(t);
+    elsa_free(buf);
+    return rc;
+}
+
 static int validate(elsa_context *ctx, elsa_store *s)
 {
     char text[256];
@@ -968,6 +1146,28 @@ static int validate(elsa_context *ctx, elsa_store *s)
                           "%s: %s: shape disagrees with N = %lld, V = %d, E = %d of the store "
                           "(corrupted?)",
                           s->path, bad, (long long)s->N, s->V, s->topo->E);
+    {
+        hid_t ds[] = {s->d_names, s->d_inputs, s->d_lengths, s->d_bending, s->d_positions};
+        const char *dn_[] = {"/shapes/names", "/provenance/inputs", "/shapes/lengths",
+                             "/shapes/bending", "/shapes/positions"};
+        for (int i = 0; i < 5; i++) {
+            rc = store_check_written(ctx, s, ds[i], dn_[i]);
+            if (rc)
+                return rc;
+        }
+    }
+    {
+        const char *groups[] = {"/shapes/labels", "/results", "/provenance"};
+        for (int i = 0; i < 3; i++) {
+            int kind = elsa_store_path_kind(s, groups[i]);
+            if (kind == 2)
+                return elsa_error(ctx, ELSA_EINPUT, "%s: %s is a dataset, not a group "
+                                  "(corrupted store?)", s->path, groups[i]);
+        }
+    }
+    rc = validate_names(ctx, s);
+    if (rc)
+        return rc;
     /* every label has N rows */
     int64_t nk = 0;
     rc = elsa_store_child_count(ctx, s, "/shapes/labels", &nk);
@@ -981,11 +1181,18 @@ static int validate(elsa_context *ctx, elsa_store *s)
         hid_t d = store_open_checked(ctx, s, path, H5T_STRING, 1, dk, 0);
         if (d < 0)
             return elsa_context_status(ctx);
-        H5Dclose(d);
         if (dk[0] != dp[0])
             rc = elsa_error(ctx, ELSA_EINPUT,
                             "%s: %s: %llu rows, the store has %lld (corrupted?)", s->path, path,
                             (unsigned long long)dk[0], (long long)s->N);
+        if (!rc && !store_text_ok(key, 0))
+            rc = elsa_error(ctx, ELSA_EINPUT, "%s: a label key is not UTF-8 (corrupted store?)",
+                            s->path);
+        if (!rc)
+            rc = store_check_written(ctx, s, d, path);
+        if (!rc)
+            rc = validate_label(ctx, s, d, path);
+        H5Dclose(d);
     }
     return rc;
 }
@@ -1221,6 +1428,60 @@ static int read_block(elsa_context *ctx, const elsa_store *s, elsa_store_matrix 
     return rc;
 }
 
+/* What every command relies on in the rows it reads: lengths in
+ * [ELSA_LENGTH_MIN, ELSA_LENGTH_MAX]; bending angles finite in [-pi, pi]
+ * on interior edges and NaN on boundary edges; positions finite within the
+ * float range of mesh files.  out holds count rows of matrix which from
+ * row0, or one column col of every row (col >= 0). */
+static int check_values(elsa_context *ctx, const elsa_store *s, elsa_store_matrix which,
+                        int64_t row0, int64_t count, int64_t col, const double *out)
+{
+    const elsa_topology *t = s->topo;
+    const int64_t w = col >= 0 ? 1 : elsa_store_row_width(s, which);
+    const double pi = 3.14159265358979323846 + 1e-12;
+    int bad = 0; /* one pass without a branch per value, the culprit after */
+    for (int64_t q = 0; q < count * w; q++) {
+        double x = out[q];
+        int64_t c = col >= 0 ? col : q % w;
+        if (which == ELSA_STORE_LENGTHS)
+            bad |= !elsa_length_ok(x);
+        else if (which == ELSA_STORE_BENDING)
+            bad |= t->edge_faces[2 * c] < 0 || t->edge_faces[2 * c + 1] < 0 ? !isnan(x)
+                                                                             : !(fabs(x) <= pi);
+        else
+            bad |= !(fabs(x) <= FLT_MAX);
+    }
+    if (!bad)
+        return ELSA_OK;
+    const char *name;
+    store_matrix_dataset(s, which, &name);
+    for (int64_t q = 0; q < count * w; q++) {
+        double x = out[q];
+        int64_t c = col >= 0 ? col : q % w, row = col >= 0 ? row0 + q : row0 + q / w;
+        if (which == ELSA_STORE_LENGTHS && !elsa_length_ok(x))
+            return elsa_error(ctx, ELSA_EINPUT, "%s: %s: row %lld, edge %lld: length %g is "
+                              "outside the lengths elsa takes [%g, %g] (a damaged store?)",
+                              s->path, name, (long long)row, (long long)c, x, ELSA_LENGTH_MIN,
+                              ELSA_LENGTH_MAX);
+        if (which == ELSA_STORE_BENDING) {
+            int boundary = t->edge_faces[2 * c] < 0 || t->edge_faces[2 * c + 1] < 0;
+            if (boundary && !isnan(x))
+                return elsa_error(ctx, ELSA_EINPUT, "%s: %s: row %lld, edge %lld: a boundary "
+                                  "edge has bending angle %g, not NaN (a damaged store?)",
+                                  s->path, name, (long long)row, (long long)c, x);
+            if (!boundary && !(fabs(x) <= pi))
+                return elsa_error(ctx, ELSA_EINPUT, "%s: %s: row %lld, edge %lld: bending "
+                                  "angle %g is not in [-pi, pi] (a damaged store?)", s->path,
+                                  name, (long long)row, (long long)c, x);
+        }
+        if (which == ELSA_STORE_POSITIONS && !(fabs(x) <= FLT_MAX))
+            return elsa_error(ctx, ELSA_EINPUT, "%s: %s: row %lld, vertex %lld: coordinate %g "
+                              "is not finite within the float range (a damaged store?)",
+                              s->path, name, (long long)row, (long long)(c / 3), x);
+    }
+    return ELSA_OK;
+}
+
 int elsa_store_rows(elsa_context *ctx, const elsa_store *s, elsa_store_matrix which,
                     int64_t row0, int64_t count, double *out)
 {
@@ -1233,7 +1494,7 @@ int elsa_store_rows(elsa_context *ctx, const elsa_store *s, elsa_store_matrix wh
     store_quiet q = store_quiet_begin();
     int rc = read_block(ctx, s, which, row0, count, 0, elsa_store_row_width(s, which), out);
     store_quiet_end(q);
-    return rc;
+    return rc ? rc : check_values(ctx, s, which, row0, count, -1, out);
 }
 
 int elsa_store_row(elsa_context *ctx, const elsa_store *s, elsa_store_matrix which, int64_t row,
@@ -1254,7 +1515,7 @@ int elsa_store_column(elsa_context *ctx, const elsa_store *s, elsa_store_matrix 
     store_quiet q = store_quiet_begin();
     int rc = read_block(ctx, s, which, 0, s->N, col, 1, out);
     store_quiet_end(q);
-    return rc;
+    return rc ? rc : check_values(ctx, s, which, 0, s->N, col, out);
 }
 
 /* One row's string of dataset d (names or sources), range-checked. */

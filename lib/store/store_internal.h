@@ -136,6 +136,14 @@ hid_t store_open_checked(elsa_context *ctx, const elsa_store *s, const char *nam
 /* Reads /topology/source into s->source when the store has it (open). */
 int store_source_read(elsa_context *ctx, elsa_store *s);
 
+/* Refuses (ELSA_EINPUT naming the dataset) a chunked dataset whose extent
+ * needs more chunks than the file holds or than were written. */
+int store_check_written(elsa_context *ctx, const elsa_store *s, hid_t d, const char *name);
+
+/* 1 when text is valid UTF-8 (with names != 0: and has no control
+ * characters), else 0. */
+int store_text_ok(const char *text, int names);
+
 /* Extends every label dataset to s->N rows (commit). */
 int store_labels_extend(elsa_context *ctx, elsa_store *s);
 
