@@ -159,6 +159,44 @@ void cli_progress_end(cli_progress *p)
     fputc('\n', stderr);
 }
 
+const char *cli_escape(const char *s, char *buf, size_t size)
+{
+    size_t o = 0;
+    if (!size)
+        return buf;
+    for (const unsigned char *p = (const unsigned char *)s; *p && o + 5 < size;) {
+        /* a valid UTF-8 sequence is copied whole */
+        int n = *p >= 0xf0 && *p <= 0xf4 ? 4 : *p >= 0xe0 ? 3 : *p >= 0xc2 ? 2 : 1;
+        char seq[5] = {0};
+        int valid = 1;
+        for (int i = 0; i < n && valid; i++) {
+            seq[i] = (char)p[i];
+            valid = i == 0 || (p[i] & 0xc0) == 0x80;
+        }
+        if (*p >= 0x80 && n > 1 && valid && elsa_store_text_valid(seq, 0)) {
+            if (o + (size_t)n + 1 >= size)
+                break;
+            memcpy(buf + o, p, (size_t)n);
+            o += (size_t)n;
+            p += n;
+            continue;
+        }
+        if (*p == '\\')
+            o += (size_t)snprintf(buf + o, size - o, "\\\\");
+        else if (*p == '\n')
+            o += (size_t)snprintf(buf + o, size - o, "\\n");
+        else if (*p == '\t')
+            o += (size_t)snprintf(buf + o, size - o, "\\t");
+        else if (*p < 0x20 || *p >= 0x7f)
+            o += (size_t)snprintf(buf + o, size - o, "\\x%02x", *p);
+        else
+            buf[o++] = (char)*p;
+        p++;
+    }
+    buf[o] = '\0';
+    return buf;
+}
+
 void cli_json_string(FILE *f, const char *s)
 {
     fputc('"', f);
@@ -226,31 +264,57 @@ int cli_has_extension(const char *path, const char *ext)
     return n >= m && strcasecmp(path + n - m, ext) == 0;
 }
 
+int cli_getline(elsa_context *ctx, FILE *f, const char *path, char **line, size_t *cap,
+                long *lineno)
+{
+    errno = 0;
+    ssize_t got = getline(line, cap, f);
+    if (got < 0) {
+        if (ferror(f))
+            return elsa_error(ctx, ELSA_EIO, "%s: read error: %s", path,
+                              strerror(errno ? errno : EIO));
+        return 0;
+    }
+    ++*lineno;
+    size_t len = strlen(*line);
+    if (len != (size_t)got)
+        return elsa_error(ctx, ELSA_EINPUT, "%s: line %ld: holds a NUL byte (not a text file?)",
+                          path, *lineno);
+    if (got > CLI_LINE_MAX)
+        return elsa_error(ctx, ELSA_EINPUT, "%s: line %ld: longer than %d bytes", path, *lineno,
+                          CLI_LINE_MAX);
+    while (len && ((*line)[len - 1] == '\n' || (*line)[len - 1] == '\r'))
+        (*line)[--len] = '\0';
+    return 1;
+}
+
 int cli_read_vector(elsa_context *ctx, const char *path, double **out, int64_t *n)
 {
     FILE *f = fopen(path, "r");
     if (!f)
         return elsa_error(ctx, ELSA_EIO, "%s: cannot open: %s", path, strerror(errno));
-    size_t cap = 1024, cnt = 0;
+    size_t cap = 1024, cnt = 0, lcap = 0;
     double *v = malloc(cap * sizeof *v);
-    char line[512];
+    char *line = NULL;
     long lineno = 0;
-    int rc = v ? ELSA_OK : elsa_error(ctx, ELSA_ENOMEM, "out of memory");
-    while (!rc && fgets(line, sizeof line, f)) {
-        lineno++;
+    int rc = v ? ELSA_OK : elsa_error(ctx, ELSA_ENOMEM, "out of memory"), got;
+    while (!rc && (got = cli_getline(ctx, f, path, &line, &lcap, &lineno)) != 0) {
+        if (got < 0) {
+            rc = elsa_context_status(ctx);
+            break;
+        }
         char *p = line;
         while (*p == ' ' || *p == '\t')
             p++;
-        if (*p == '#' || *p == '\n' || *p == '\r' || *p == '\0')
+        if (*p == '#' || *p == '\0')
             continue;
         char *end;
         double x = strtod(p, &end);
-        while (*end == ' ' || *end == '\t' || *end == '\r' || *end == '\n')
+        while (*end == ' ' || *end == '\t')
             end++;
         if (end == p || *end) {
-            line[strcspn(line, "\r\n")] = '\0';
-            rc = elsa_error(ctx, ELSA_EINPUT, "%s: line %ld: '%s' is not a number", path, lineno,
-                            line);
+            rc = elsa_error(ctx, ELSA_EINPUT, "%s: line %ld: '%.200s' is not a number", path,
+                            lineno, line);
             break;
         }
         if (cnt == cap) {
@@ -264,8 +328,7 @@ int cli_read_vector(elsa_context *ctx, const char *path, double **out, int64_t *
         }
         v[cnt++] = x;
     }
-    if (!rc && ferror(f))
-        rc = elsa_error(ctx, ELSA_EIO, "%s: read error", path);
+    free(line);
     fclose(f);
     if (rc) {
         free(v);
@@ -641,6 +704,14 @@ int cli_check_outputs(const char *cmd, const char *const *in, int n_in, const ch
                       int n_out)
 {
     return cli_check_files(cmd, in, n_in, out, n_out, 0);
+}
+
+void cli_note_stale(const char *cmd, const elsa_store *s)
+{
+    int64_t n = elsa_store_stale_removed(s);
+    if (n > 0)
+        fprintf(stderr, "elsa %s: removed %lld temporary file%s left beside %s by killed elsa "
+                "processes\n", cmd, (long long)n, n == 1 ? "" : "s", elsa_store_path(s));
 }
 
 int cli_embed_failed(const elsa_embed_result *r)

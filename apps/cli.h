@@ -52,6 +52,11 @@ void cli_progress_end(cli_progress *p);
 /* Wall-clock seconds (monotonic). */
 double cli_now(void);
 
+/* s for a line of text into buf: control characters and bytes that are
+ * not UTF-8 as \n, \t, \xNN, a backslash as \\; cut to size - 1 bytes.
+ * Returns buf. */
+const char *cli_escape(const char *s, char *buf, size_t size);
+
 /* Writes s as a JSON string literal (with quotes) to f. */
 void cli_json_string(FILE *f, const char *s);
 
@@ -67,10 +72,21 @@ int cli_parse_range(const char *cmd, const char *text, double **out);
 /* 1 when path ends with ext (case-insensitive, ext with the dot). */
 int cli_has_extension(const char *path, const char *ext);
 
+/* The longest line the text readers take (lengths, angles, scalars, lists). */
+#define CLI_LINE_MAX 65536
+
+/* Reads the next line of f (named path in messages) into *line (getline's
+ * buffer *line of *cap bytes, the caller frees it), its end of line
+ * removed, and counts it in *lineno.  Returns 1 with a line, 0 at the end,
+ * or a negative status with the error in ctx: ELSA_EINPUT a NUL byte in the line or one
+ * longer than CLI_LINE_MAX (naming the line), ELSA_EIO a read error. */
+int cli_getline(elsa_context *ctx, FILE *f, const char *path, char **line, size_t *cap,
+                long *lineno);
+
 /* Reads a text file of numbers, one per line ('#' comments and blank lines
  * skipped; "nan" allowed) into a new array (*out, free()), *n the count.
  * Errors (in ctx): ELSA_EIO when unreadable, ELSA_EINPUT naming the line of
- * something that is not a number. */
+ * something that is not a number, or those of cli_getline. */
 int cli_read_vector(elsa_context *ctx, const char *path, double **out, int64_t *n);
 
 /* Writes n numbers, one per line (%.17g), to path via a temporary file and
@@ -114,6 +130,10 @@ int cli_read_mesh(elsa_context *ctx, const char *arg, const elsa_read_options *r
  * faces (14 duplicated), removed 2 vertices only they used, split 5 pinched
  * vertices into 10: V 21887 -> 21890, F 43814 -> 43786", into buf. */
 void cli_describe_repair(const elsa_manifold *r, char *buf, size_t size);
+
+/* After a store was created or opened for update: says on stderr how many
+ * temporary files of killed elsa processes that removed (nothing when none). */
+void cli_note_stale(const char *cmd, const elsa_store *s);
 
 /* Whether the command line reports an embedding as a numerical failure
  * (exit 3; not written under --strict): not usable by
@@ -161,9 +181,10 @@ int elsa_cmd_export(int argc, char **argv);
 
 /* 1 when path looks like an HDF5 store (signature or .h5/.hdf5).
  * cli_info_store (cmd_info_store.c), elsa info on stores: describes n
- * stores, returns the exit code. */
+ * stores (with check != 0 after reading every row and result: --verify),
+ * returns the exit code. */
 int cli_is_store(const char *path);
-int cli_info_store(int n, char **paths, int json);
+int cli_info_store(int n, char **paths, int json, int check);
 int elsa_cmd_synth(int argc, char **argv);
 int elsa_cmd_procrustes(int argc, char **argv);
 int elsa_cmd_render(int argc, char **argv);

@@ -193,19 +193,25 @@ static int add_list(input_list *l, const char *list)
         return cli_error("import", CLI_IO, "%s: cannot open list: %s", list, strerror(errno));
     const char *slash = strrchr(list, '/');
     size_t dl = slash ? (size_t)(slash - list) + 1 : 0;
-    char line[4096];
-    int code = CLI_OK;
+    char *line = NULL;
+    size_t lcap = 0;
+    int code = CLI_OK, got;
     long lineno = 0;
-    while (!code && fgets(line, sizeof line, f)) {
-        lineno++;
-        size_t n = strlen(line);
-        if (n == sizeof line - 1 && line[n - 1] != '\n') {
-            code = cli_error("import", CLI_INPUT, "%s: line %ld: longer than %zu bytes", list,
-                             lineno, sizeof line - 2);
+    elsa_context *ctx = elsa_context_alloc();
+    if (!ctx)
+        code = cli_error("import", CLI_IO, "out of memory");
+    while (!code && (got = cli_getline(ctx, f, list, &line, &lcap, &lineno)) != 0) {
+        if (got < 0) {
+            code = cli_fail("import", ctx);
             break;
         }
-        while (n && (line[n - 1] == '\n' || line[n - 1] == '\r' || line[n - 1] == ' ' ||
-                     line[n - 1] == '\t'))
+        size_t n = strlen(line);
+        if (n >= 4096) {
+            code = cli_error("import", CLI_INPUT, "%s: line %ld: a path longer than 4095 bytes",
+                             list, lineno);
+            break;
+        }
+        while (n && (line[n - 1] == ' ' || line[n - 1] == '\t'))
             line[--n] = '\0';
         char *p = line;
         while (*p == ' ' || *p == '\t')
@@ -219,6 +225,8 @@ static int add_list(input_list *l, const char *list)
             snprintf(full, sizeof full, "%.*s%s", (int)dl, list, p);
         code = add_path(l, full);
     }
+    free(line);
+    elsa_context_free(&ctx);
     fclose(f);
     return code;
 }
@@ -288,6 +296,8 @@ static int start_store(elsa_context *ctx, const import_opts *o, const char *path
     }
     int rc = elsa_store_create(ctx, o->output, t, &o->so, s);
     elsa_topology_free(&t);
+    if (!rc)
+        cli_note_stale("import", *s);
     if (!rc && !elsa_manifold_is_identity(*man))
         rc = elsa_store_source_set(ctx, *s, *man);
     return rc ? cli_fail("import", ctx) : CLI_OK;
@@ -310,7 +320,14 @@ static int run_import(const import_opts *o, input_list *in, int argc, char **arg
     elsa_store_match total = {0, 0, 0};
     int32_t triangulated = 0;
 
-    /* unique names among the inputs */
+    /* names a store can hold, unique among the inputs */
+    for (size_t i = 0; i < in->n && !code; i++)
+        if (strlen(in->v[i].name) < ELSA_STORE_STRING_MAX && !elsa_store_text_valid(in->v[i].name, 1)) {
+            char e[4200];
+            code = cli_error("import", CLI_INPUT, "%s: the file name is not UTF-8 text without "
+                             "control characters, which a store's row names are: rename the "
+                             "file", cli_escape(in->v[i].path, e, sizeof e));
+        }
     for (size_t i = 0; i < in->n && !code; i++)
         for (size_t j = 0; j < i; j++)
             if (!strcmp(in->v[i].name, in->v[j].name)) {
@@ -331,6 +348,7 @@ static int run_import(const import_opts *o, input_list *in, int argc, char **arg
             code = cli_fail("import", ctx);
             goto done;
         }
+        cli_note_stale("import", s);
         for (size_t i = 0; i < in->n; i++) {
             int64_t row;
             if (elsa_store_row_index(ctx, s, in->v[i].name, &row) == ELSA_OK) {

@@ -14,10 +14,15 @@ static const char *info_help =
     "edge-length range; then whether all files share one connectivity (the same\n"
     "V and the same faces in the same order) and, if not, the first difference.\n"
     "On shape-space stores (elsa import; HDF5 signature or .h5): N, V, E, F,\n"
-    "labels with the count of each value, results, provenance.\n\n"
+    "labels with the count of each value, results, provenance, and temporary\n"
+    "files that killed elsa processes left beside it.  Opening a store reads its\n"
+    "names and labels; --verify also reads every row (lengths, bending angles,\n"
+    "positions, sources) and every result, so that each chunk's checksum and\n"
+    "each value is checked (a flipped bit is found here, not by a later command).\n\n"
     "options:\n"
     "  -t, --triangulate  split polygons into fans (v0 v1 v2), (v0 v2 v3), ...\n"
     "      --json         machine-readable output on stdout\n"
+    "      --verify       stores: read and check every row and result\n"
     "  -q, --quiet        no progress on stderr\n"
     "  -h, --help         this text\n\n"
     "exit status: 0 ok (also when the files differ in connectivity: that is\n"
@@ -106,15 +111,17 @@ int elsa_cmd_info(int argc, char **argv)
 {
     static const struct option longopts[] = {
         {"triangulate", no_argument, NULL, 't'}, {"json", no_argument, NULL, 'j'},
+        {"verify", no_argument, NULL, 'v'},
         {"quiet", no_argument, NULL, 'q'},       {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
-    int json = 0, quiet = 0, c;
+    int json = 0, quiet = 0, check = 0, c;
     elsa_read_options ro = elsa_read_options_default();
     optind = 1;
     while ((c = cli_getopt(argc, argv, "tqh", longopts)) != -1) {
         switch (c) {
         case 't': ro.triangulate = 1; break;
         case 'j': json = 1; break;
+        case 'v': check = 1; break;
         case 'q': quiet = 1; break;
         case 'h': fputs(info_help, stdout); return CLI_OK;
         default: return cli_unknown_option("info");
@@ -124,7 +131,15 @@ int elsa_cmd_info(int argc, char **argv)
     if (n < 1)
         return cli_usage_error("info", "no files given");
     if (cli_is_store(argv[optind]))
-        return cli_info_store(n, argv + optind, json);
+        return cli_info_store(n, argv + optind, json, check);
+    if (check)
+        return cli_usage_error("info", "--verify is for stores: a mesh file is read whole "
+                               "anyway");
+    { /* info writes nothing: the check only confirms that */
+        int checked = cli_check_outputs("info", (const char *const *)argv + optind, n, NULL, 0);
+        if (checked)
+            return checked;
+    }
     mesh_summary *s = calloc((size_t)n, sizeof *s);
     elsa_context *ctx = elsa_context_alloc();
     if (!s || !ctx) {

@@ -220,6 +220,8 @@ static int run(proc_opts *o)
         code = cli_fail("procrustes", ctx);
         goto done;
     }
+    if (write_store)
+        cli_note_stale("procrustes", st);
     n = elsa_store_N(st);
     const int32_t V = elsa_store_V(st);
     if (n < 1) {

@@ -100,21 +100,29 @@ static long read_scalars(const char *path, double **out, int *code)
         *code = cli_error("render", CLI_IO, "%s: cannot open: %s", path, strerror(errno));
         return -1;
     }
-    size_t cap = 1024, n = 0;
+    size_t cap = 1024, n = 0, lcap = 0;
     double *v = malloc(cap * sizeof *v);
-    char line[512];
+    char *line = NULL;
     long lineno = 0;
-    int first = 1;
-    while (v && fgets(line, sizeof line, f)) {
-        lineno++;
+    int first = 1, got;
+    elsa_context *ctx = elsa_context_alloc();
+    while (v && ctx && (got = cli_getline(ctx, f, path, &line, &lcap, &lineno)) != 0) {
+        if (got < 0) {
+            *code = cli_fail("render", ctx);
+            free(v);
+            free(line);
+            elsa_context_free(&ctx);
+            fclose(f);
+            return -1;
+        }
         char *p = line;
         while (*p == ' ' || *p == '\t')
             p++;
-        if (*p == '\0' || *p == '\n' || *p == '\r' || *p == '#')
+        if (*p == '\0' || *p == '#')
             continue;
         char *end;
         double x = strtod(p, &end);
-        while (*end == ' ' || *end == '\t' || *end == '\r' || *end == '\n')
+        while (*end == ' ' || *end == '\t')
             end++;
         if (end == p || *end != '\0') {
             if (first) { /* a header line */
@@ -122,19 +130,23 @@ static long read_scalars(const char *path, double **out, int *code)
                 continue;
             }
             p[strcspn(p, "\r\n")] = '\0';
-            *code = cli_error("render", CLI_INPUT, "%s: line %ld: '%s' is not one number",
+            *code = cli_error("render", CLI_INPUT, "%s: line %ld: '%.200s' is not one number",
                               path, lineno, p);
             free(v);
+            free(line);
+            elsa_context_free(&ctx);
             fclose(f);
             return -1;
         }
         first = 0;
         if (isinf(x)) { /* inf, or a number too large for a double */
             p[strcspn(p, "\r\n")] = '\0';
-            *code = cli_error("render", CLI_INPUT, "%s: line %ld (value %zu): '%s' is not finite "
-                              "(nan marks a missing value; inf is refused)", path, lineno, n + 1,
-                              p);
+            *code = cli_error("render", CLI_INPUT, "%s: line %ld (value %zu): '%.200s' is not "
+                              "finite (nan marks a missing value; inf is refused)", path, lineno,
+                              n + 1, p);
             free(v);
+            free(line);
+            elsa_context_free(&ctx);
             fclose(f);
             return -1;
         }
@@ -151,10 +163,14 @@ static long read_scalars(const char *path, double **out, int *code)
         v[n++] = x;
     }
     fclose(f);
-    if (!v) {
+    free(line);
+    if (!v || !ctx) {
+        free(v);
+        elsa_context_free(&ctx);
         *code = cli_error("render", CLI_IO, "out of memory");
         return -1;
     }
+    elsa_context_free(&ctx);
     *out = v;
     return (long)n;
 }

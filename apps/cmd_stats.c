@@ -60,6 +60,12 @@ int sc_store_results(elsa_context *ctx, const char *path, const char *cmdline, s
 {
     elsa_store *s = NULL;
     int rc = elsa_store_open(ctx, path, ELSA_STORE_UPDATE, NULL, &s);
+    if (!rc) { /* cmdline is "elsa <cmd> ..." */
+        char cmd[64];
+        const char *c = strncmp(cmdline, "elsa ", 5) ? cmdline : cmdline + 5;
+        snprintf(cmd, sizeof cmd, "%.*s", (int)strcspn(c, " "), c);
+        cli_note_stale(cmd, s);
+    }
     if (!rc)
         rc = elsa_store_provenance_set(ctx, s, "command", cmdline);
     if (!rc)

@@ -7,10 +7,11 @@
 #include "cmd_stats.h"
 
 /* The model named name (or the default for the selection) from the store;
- * computed in memory (not stored) when absent, with a note on stderr. */
+ * computed in memory (not stored) when absent, and *computed set (the
+ * caller says so on stderr when it succeeds: a failure is one line). */
 static int load_model(const char *cmd, elsa_context *ctx, const elsa_store *s, const char *name,
                       const sc_where *where, int scale_normalise, int32_t modes,
-                      int quiet, elsa_stats_pca **p, char *used, size_t used_size)
+                      int *computed, elsa_stats_pca **p, char *used, size_t used_size)
 {
     elsa_stats_selection *sel = NULL;
     int rc = elsa_stats_selection_alloc(ctx, s, where->n, where->cond, &sel);
@@ -36,9 +37,7 @@ static int load_model(const char *cmd, elsa_context *ctx, const elsa_store *s, c
         }
         return CLI_OK;
     }
-    if (!quiet)
-        fprintf(stderr, "elsa %s: no stored /results/%s; computing the PCA now (not stored: "
-                "run 'elsa pca' to keep it)\n", cmd, used);
+    *computed = 1;
     elsa_stats_pca_options o = elsa_stats_pca_options_default();
     o.data.scale_normalise = scale_normalise;
     rc = elsa_stats_pca_run(ctx, s, sel, &o, p);
@@ -414,13 +413,13 @@ int elsa_cmd_project(int argc, char **argv)
     memset(&q, 0, sizeof q);
     cli_out out = {0}, qo = {0};
     char used[ELSA_STORE_STRING_MAX + ELSA_STATS_WHERE_MAX];
-    int code = CLI_OK;
+    int code = CLI_OK, computed = 0;
     if (elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s)) {
         code = cli_fail(cmd, ctx);
         goto done;
     }
     code = load_model(cmd, ctx, s, pca_name, &where, sn,
-                      modes_given ? (int32_t)modes : 0, quiet, &p, used, sizeof used);
+                      modes_given ? (int32_t)modes : 0, &computed, &p, used, sizeof used);
     if (code)
         goto done;
     if (!modes_given && modes > p->k)
@@ -460,6 +459,9 @@ int elsa_cmd_project(int argc, char **argv)
         quality_print(output && !strcmp(output, "-") ? stderr : stdout, json, used, p, k, &q,
                       samples, seed);
 done:
+    if (computed && !code && !quiet)
+        fprintf(stderr, "elsa %s: no stored /results/%s; the PCA was computed for this run "
+                "(not stored: run 'elsa pca' to keep it)\n", cmd, used);
     cli_out_abort(&out);
     cli_out_abort(&qo);
     score_table_free(&tab);
@@ -672,7 +674,7 @@ int elsa_cmd_walk(int argc, char **argv)
     char **notes = NULL;
     cli_out rep = {0};
     char used[ELSA_STORE_STRING_MAX + ELSA_STATS_WHERE_MAX];
-    int code = CLI_OK;
+    int code = CLI_OK, computed = 0;
     if (elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s)) {
         code = cli_fail(cmd, ctx);
         goto done;
@@ -680,7 +682,8 @@ int elsa_cmd_walk(int argc, char **argv)
     int32_t need = (int32_t)mode;
     for (int i = 0; i < n_coef; i++)
         need = cmodes[i] > need ? cmodes[i] : need;
-    code = load_model(cmd, ctx, s, pca_name, &where, sn, 0, quiet, &p, used, sizeof used);
+    code = load_model(cmd, ctx, s, pca_name, &where, sn, 0, &computed, &p, used,
+                      sizeof used);
     if (code)
         goto done;
     if (need > p->k) {
@@ -857,6 +860,9 @@ int elsa_cmd_walk(int argc, char **argv)
         code = CLI_NUMERIC;
     }
 done:
+    if (computed && !code && !quiet)
+        fprintf(stderr, "elsa %s: no stored /results/%s; the PCA was computed for this run "
+                "(not stored: run 'elsa pca' to keep it)\n", cmd, used);
     cli_out_abort(&rep);
     if (notes)
         for (int i = 0; i < n_frames; i++)

@@ -203,9 +203,15 @@ int elsa_interp_path_csv(elsa_context *ctx, const char *path, int32_t K, elsa_in
     int seen_content = 0;
     if (!rows || !v)
         rc = ELSA_ENOMEM;
-    while (!rc && getline(&line, &linecap, f) > 0) {
+    ssize_t got;
+    while (!rc && (got = getline(&line, &linecap, f)) > 0) {
         lineno++;
         size_t len = strlen(line);
+        if (len != (size_t)got || got > (1 << 20)) {
+            rc = elsa_error(ctx, ELSA_EINPUT, "%s: line %ld: %s", path, lineno,
+                            len != (size_t)got ? "holds a NUL byte" : "longer than 1 MiB");
+            break;
+        }
         while (len && (line[len - 1] == '\n' || line[len - 1] == '\r'))
             line[--len] = '\0';
         char *s = line;

@@ -627,12 +627,19 @@ int scan_off(const Ctx &c, const char *b0, const char *e0, Scan &s)
             return fail(c.ctx, c.path, ELSA_EINPUT, "header: binary OFF is not supported%s",
                         At(L.line).s);
     }
-    if (t.count() == 0) {
-        if (!L.next_nonempty(b, e))
-            return fail(c.ctx, c.path, ELSA_EINPUT,
-                        "header: file ends before the vertex and face counts");
-        t = Tokens(b, e);
-    }
+    /* OpenMesh 9, the cross-check, reads the counts from the line after the
+     * keyword whatever the keyword line holds: counts beside the keyword
+     * would have it read a vertex as the counts (a negative one as a huge
+     * count: out of memory). */
+    if (t.count() != 0)
+        return fail(c.ctx, c.path, ELSA_EINPUT,
+                    "header: the counts share the '%s' line, but OpenMesh (elsa's cross-check) "
+                    "reads them from the next line: put them on a line of their own%s",
+                    kw.c_str(), At(L.line).s);
+    if (!L.next_nonempty(b, e))
+        return fail(c.ctx, c.path, ELSA_EINPUT,
+                    "header: file ends before the vertex and face counts");
+    t = Tokens(b, e);
     long long cnt[3] = {0, 0, 0};
     int n = 0;
     for (; n < 3 && t.next(tb, te); n++)

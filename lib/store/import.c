@@ -60,6 +60,9 @@ static int store_append(elsa_context *ctx, elsa_store *s, const char *name, cons
     if (strlen(name) >= ELSA_STORE_STRING_MAX)
         return elsa_error(ctx, ELSA_EUSAGE, "row name '%.40s...' is longer than %d bytes", name,
                           ELSA_STORE_STRING_MAX - 1);
+    if (!store_text_ok(name, 1))
+        return elsa_error(ctx, ELSA_EINPUT, "row name is not UTF-8 text without control "
+                          "characters (a store holds UTF-8 names; rename the file)");
     int rc = store_names_load(ctx, s);
     if (rc)
         return rc;

@@ -64,6 +64,10 @@ static int label_set(elsa_context *ctx, elsa_store *s, const char *key, int64_t 
     if (strlen(value) >= ELSA_STORE_STRING_MAX)
         return elsa_error(ctx, ELSA_EUSAGE, "%s: label %s value '%.40s...' is longer than %d bytes",
                           s->path, key, value, ELSA_STORE_STRING_MAX - 1);
+    if (!store_text_ok(key, 1) || !store_text_ok(value, 0))
+        return elsa_error(ctx, ELSA_EUSAGE, "%s: label %s: the key or the value is not UTF-8 "
+                          "text (keys also without control characters)", s->path,
+                          store_text_ok(key, 1) ? key : "(key)");
     if (row < 0 || row >= s->N)
         return elsa_error(ctx, ELSA_EUSAGE, "%s: row %lld is out of range (N = %lld)", s->path,
                           (long long)row, (long long)s->N);
@@ -314,6 +318,9 @@ static void record_clear(csv_record *r)
     r->quoted = 0;
 }
 
+/* The most label columns a labels CSV may have (the header's keys). */
+#define LABEL_COLUMNS_MAX 4096
+
 static int record_push(elsa_context *ctx, csv_record *r, const char *text, size_t len)
 {
     if (r->n == r->cap) {
@@ -376,6 +383,9 @@ static int csv_next(elsa_context *ctx, const char *path, const char *text, size_
             int rc = record_push(ctx, r, scratch, len);
             if (rc)
                 return rc;
+            if (r->n > LABEL_COLUMNS_MAX)
+                return elsa_error(ctx, ELSA_EINPUT, "%s: line %lld: more than %d fields", path,
+                                  (long long)r->line, LABEL_COLUMNS_MAX);
             len = 0;
             if (c == '\n') {
                 (*line)++;
@@ -383,6 +393,9 @@ static int csv_next(elsa_context *ctx, const char *path, const char *text, size_
             }
             continue;
         }
+        if (c == '\0')
+            return elsa_error(ctx, ELSA_EINPUT, "%s: line %lld: field %d holds a NUL byte",
+                              path, (long long)*line, r->n + 1);
         if (len + 1 >= ELSA_STORE_STRING_MAX)
             return elsa_error(ctx, ELSA_EINPUT,
                               "%s: line %lld: field %d is longer than %d bytes", path,
@@ -439,6 +452,17 @@ static int strdup_to(elsa_context *ctx, const char *s, char **out)
     return ELSA_OK;
 }
 
+/* Every field of r is UTF-8 text (stores hold UTF-8); else ELSA_EINPUT
+ * naming the line and field. */
+static int record_text_ok(elsa_context *ctx, const char *path, const csv_record *r)
+{
+    for (int32_t k = 0; k < r->n; k++)
+        if (!store_text_ok(r->field[k], 0))
+            return elsa_error(ctx, ELSA_EINPUT, "%s: line %lld: field %d is not UTF-8 text",
+                              path, (long long)r->line, k + 1);
+    return ELSA_OK;
+}
+
 static int is_blank(const csv_record *r)
 {
     return r->n == 1 && !r->quoted && r->field[0][0] == '\0';
@@ -470,8 +494,10 @@ static int label_table_read(elsa_context *ctx, const char *path, elsa_store_labe
     if (rc == 0)
         rc = elsa_error(ctx, ELSA_EINPUT, "%s: empty: no header line 'name,<key>,...'", path);
     else if (rc == 1) {
-        rc = ELSA_OK;
-        if (strcmp(r.field[0], "name") != 0)
+        rc = record_text_ok(ctx, path, &r);
+        if (rc)
+            ;
+        else if (strcmp(r.field[0], "name") != 0)
             rc = elsa_error(ctx, ELSA_EINPUT,
                             "%s: line %lld: the header must start with 'name', not '%s'", path,
                             (long long)r.line, r.field[0]);
@@ -513,6 +539,9 @@ static int label_table_read(elsa_context *ctx, const char *path, elsa_store_labe
         rc = ELSA_OK;
         if (is_blank(&r))
             continue;
+        rc = record_text_ok(ctx, path, &r);
+        if (rc)
+            break;
         if (r.n != nk + 1) {
             rc = elsa_error(ctx, ELSA_EINPUT,
                             "%s: line %lld: %d fields, but the header has %d (name and %d "

@@ -506,6 +506,12 @@ static hid_t result_open(elsa_context *ctx, const elsa_store *s, const char *nam
                        "not a floating-point dataset of rank 1..%d", ELSA_STORE_MAX_RANK);
         return -1;
     }
+    /* a committed result was written whole (a session's own may be in
+     * progress) */
+    if (!s->writable && store_check_written(ctx, s, d, path)) {
+        H5Dclose(d);
+        return -1;
+    }
     *rank = r;
     return d;
 }

@@ -275,18 +275,53 @@ static void split_path(const char *path, char *dir, size_t dsize, const char **b
     }
 }
 
-/* Removes ".<base>.elsa-tmp.<pid>.*" files whose process is gone. */
-static void remove_stale_temporaries(const char *path)
+/* Whether the temporary file name (in folder dir, pid its writer's) is
+ * stale: its process is gone, or nobody holds the lock its writer keeps on
+ * it (an OFD lock, taken right after creating it) and it is older than a
+ * minute (the pid was reused). */
+static int temp_stale(const char *dir, const char *name, long pid, int64_t *bytes)
+{
+    char p[PATH_MAX + 256];
+    snprintf(p, sizeof p, "%s/%s", dir, name);
+    struct stat st;
+    if (lstat(p, &st) != 0 || !S_ISREG(st.st_mode))
+        return 0;
+    *bytes = (int64_t)st.st_size;
+    if (kill((pid_t)pid, 0) != 0 && errno == ESRCH)
+        return 1;
+    if (time(NULL) - st.st_mtime < 60)
+        return 0;
+    int fd = open(p, O_RDWR | O_CLOEXEC);
+    if (fd < 0)
+        return 0;
+    struct flock fl;
+    memset(&fl, 0, sizeof fl);
+    fl.l_type = F_WRLCK;
+    fl.l_whence = SEEK_SET;
+    int free_lock = fcntl(fd, F_OFD_GETLK, &fl) == 0 && fl.l_type == F_UNLCK;
+    close(fd);
+    return free_lock;
+}
+
+/* Lists, or with remove != 0 removes, the ".<base>.elsa-tmp.<pid>.*" files
+ * of dead writers beside path; returns how many, their bytes in *bytes and
+ * the first one's name in first (may be NULL). */
+static int64_t stale_temporaries(const char *path, int remove, int64_t *bytes, char *first,
+                                 size_t first_size)
 {
     char dir[PATH_MAX], prefix[PATH_MAX];
     const char *base;
+    int64_t found = 0;
+    *bytes = 0;
+    if (first && first_size)
+        first[0] = '\0';
     split_path(path, dir, sizeof dir, &base);
     int n = snprintf(prefix, sizeof prefix, ".%s.elsa-tmp.", base);
     if (n <= 0 || (size_t)n >= sizeof prefix)
-        return;
+        return 0;
     DIR *d = opendir(dir);
     if (!d)
-        return;
+        return 0;
     struct dirent *e;
     while ((e = readdir(d))) {
         if (strncmp(e->d_name, prefix, (size_t)n) != 0)
@@ -295,25 +330,48 @@ static void remove_stale_temporaries(const char *path)
         long pid = strtol(e->d_name + n, &end, 10);
         if (end == e->d_name + n || *end != '.' || pid <= 0 || pid == (long)getpid())
             continue;
-        if (kill((pid_t)pid, 0) == 0 || errno != ESRCH)
+        int64_t b = 0;
+        if (!temp_stale(dir, e->d_name, pid, &b))
             continue;
         char p[PATH_MAX + 256];
         snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
-        unlink(p);
+        if (remove && unlink(p) != 0)
+            continue;
+        if (first && !first[0])
+            snprintf(first, first_size, "%s", e->d_name);
+        found++;
+        *bytes += b;
     }
     closedir(d);
+    return found;
+}
+
+int64_t elsa_store_stale_temporaries(const char *path, int64_t *bytes, char *first,
+                                     size_t first_size)
+{
+    int64_t b = 0;
+    int64_t n = stale_temporaries(path, 0, &b, first, first_size);
+    if (bytes)
+        *bytes = b;
+    return n;
+}
+
+int64_t elsa_store_stale_removed(const elsa_store *s)
+{
+    return s->stale_removed;
 }
 
 /* Creates an empty temporary file beside path (mode 0666 & ~umask); its
  * name in *tmp (malloc'd). */
-static int temp_create(elsa_context *ctx, const char *path, char **tmp)
+static int temp_create(elsa_context *ctx, elsa_store *s, const char *path, char **tmp)
 {
     char dir[PATH_MAX];
     const char *base;
     split_path(path, dir, sizeof dir, &base);
     if (!*base)
         return elsa_error(ctx, ELSA_EUSAGE, "'%s' names a folder, not a file", path);
-    remove_stale_temporaries(path);
+    int64_t bytes = 0;
+    s->stale_removed = stale_temporaries(path, 1, &bytes, NULL, 0);
     size_t size = strlen(dir) + strlen(base) + 64;
     char *name = elsa_malloc(ctx, size, 1);
     if (!name)
@@ -324,9 +382,23 @@ static int temp_create(elsa_context *ctx, const char *path, char **tmp)
     for (int attempt = 0; attempt < 100; attempt++) {
         snprintf(name, size, "%s/.%s.elsa-tmp.%ld.%lx", dir, base, (long)getpid(),
                  r + (unsigned long)attempt);
-        int fd = open(name, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+        int fd = open(name, O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
         if (fd >= 0) {
-            close(fd);
+            /* held until the handle is destroyed: a live writer's file is
+             * never taken for a stale one, even when its pid is reused */
+            struct flock fl;
+            memset(&fl, 0, sizeof fl);
+            fl.l_type = F_WRLCK;
+            fl.l_whence = SEEK_SET;
+            if (fcntl(fd, F_OFD_SETLK, &fl) != 0) {
+                int err = errno;
+                close(fd);
+                unlink(name);
+                elsa_free(name);
+                return elsa_error(ctx, ELSA_EIO, "%s: cannot lock a temporary file in '%s': %s",
+                                  path, dir, strerror(err));
+            }
+            s->tmp_fd = fd;
             *tmp = name;
             return ELSA_OK;
         }
@@ -462,7 +534,7 @@ static elsa_store *store_new(elsa_context *ctx, const char *path)
     if (!s)
         return NULL;
     s->file = s->d_names = s->d_inputs = s->d_lengths = s->d_bending = s->d_positions = -1;
-    s->lock_fd = -1;
+    s->lock_fd = s->tmp_fd = -1;
     s->opts = elsa_store_options_default();
     s->cache = elsa_malloc(ctx, 1, sizeof *s->cache);
     s->path = elsa_malloc(ctx, strlen(path) + 1, 1);
@@ -497,6 +569,8 @@ static void store_destroy(elsa_store *s, int remove_tmp)
         unlink(s->tmp_path);
     if (s->lock_fd >= 0)
         close(s->lock_fd);
+    if (s->tmp_fd >= 0)
+        close(s->tmp_fd);
     if (s->cache) {
         store_names_clear(&s->cache->names);
         elsa_free(s->cache->faces.key);
@@ -701,7 +775,7 @@ static int store_create(elsa_context *ctx, const char *path, const elsa_topology
             rc = ELSA_ENOMEM;
     }
     if (!rc)
-        rc = temp_create(ctx, path, &s->tmp_path);
+        rc = temp_create(ctx, s, path, &s->tmp_path);
     if (rc) {
         store_destroy(s, 1);
         return rc;
@@ -967,6 +1041,12 @@ int store_text_ok(const char *text, int names)
     return 1;
 }
 
+int elsa_store_text_valid(const char *text, int name)
+{
+    size_t n = strlen(text);
+    return n < ELSA_STORE_STRING_MAX && (!name || n > 0) && store_text_ok(text, name);
+}
+
 /* Reads every row name once: each must be non-empty UTF-8 without control
  * characters, and unique (the name index is kept). */
 static int validate_names(elsa_context *ctx, elsa_store *s)
@@ -1227,7 +1307,7 @@ static int store_open(elsa_context *ctx, const char *path, elsa_store_mode mode,
         s->writable = 1;
         rc = lock_original(ctx, path, &s->lock_fd);
         if (!rc)
-            rc = temp_create(ctx, path, &s->tmp_path);
+            rc = temp_create(ctx, s, path, &s->tmp_path);
         if (!rc)
             rc = copy_to(ctx, path, s->lock_fd, s->tmp_path);
         h5path = s->tmp_path;

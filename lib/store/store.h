@@ -47,7 +47,9 @@
  * file open keep reading the old rows.  An update costs one copy of the file.
  * Concurrent updaters are excluded by an OFD lock on the original (a second
  * one is refused, not queued).  Temporary files left by a killed process
- * are removed by the next create/update of the same store.
+ * are removed by the next create/update of the same store (each writer
+ * holds an OFD lock on its own temporary file, so a live one is never
+ * taken for a dead one).
  * A write that fails for lack of space leaves the temporary file removed
  * and an ELSA_EIO naming the system's reason; HDF5 1.10 itself may then
  * crash in its atexit clean-up of the file whose close failed, so a
@@ -124,6 +126,12 @@ ELSA_API elsa_store_options elsa_store_options_default(void);
  * Cheap: reads a few bytes; says nothing about whether it is a store. */
 ELSA_API int elsa_store_probe(const char *path);
 
+/* 1 when text may be stored as a row name (name != 0: non-empty, valid
+ * UTF-8 without control characters U+0000..U+001F and U+007F, shorter than
+ * ELSA_STORE_STRING_MAX) or as a label value (name == 0: valid UTF-8,
+ * shorter than ELSA_STORE_STRING_MAX); else 0. */
+ELSA_API int elsa_store_text_valid(const char *text, int name);
+
 /* ---- creating, opening, committing ------------------------------------ */
 
 /* Starts a new store for topology t (copied) under a temporary name beside
@@ -166,6 +174,17 @@ ELSA_API int elsa_store_commit(elsa_context *ctx, elsa_store **s);
 /* Closes *s and sets *s = NULL; NULL-safe.  An uncommitted create or update
  * is discarded (its temporary file is removed). */
 ELSA_API void elsa_store_close(elsa_store **s);
+
+/* Temporary files of writers that died (".<name>.elsa-tmp.<pid>.*" beside
+ * path whose process is gone, or that no process holds locked for more than
+ * a minute): the next create or update of the store removes them, and
+ * elsa_store_stale_removed says how many it removed.  This function only
+ * counts them: it returns how many there are, their size in *bytes (may be
+ * NULL) and the first one's file name in first (may be NULL). */
+ELSA_API int64_t elsa_store_stale_temporaries(const char *path, int64_t *bytes, char *first,
+                                             size_t first_size);
+/* How many stale temporary files the create or update that made s removed. */
+ELSA_API int64_t elsa_store_stale_removed(const elsa_store *s);
 
 /* ---- sizes ------------------------------------------------------------- */
 

@@ -36,6 +36,8 @@ struct elsa_store {
     int broken;          /* a write failed midway: commit refused */
     int version;
     int lock_fd;         /* update: OFD-locked descriptor of the original */
+    int tmp_fd;          /* OFD-locked descriptor of the temporary file, -1 */
+    int64_t stale_removed; /* temporaries of dead writers removed when it opened */
     elsa_store_options opts;
     hid_t file;
     hid_t d_names, d_inputs, d_lengths, d_bending, d_positions;

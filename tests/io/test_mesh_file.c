@@ -697,9 +697,13 @@ static void test_openmesh_disagrees(void **state)
     (void)state;
     char dir[4096];
     tu_tmpdir(dir, sizeof dir);
-    /* OpenMesh 9 reads 0 vertices when the counts share the OFF line */
+    /* OpenMesh 9 reads the counts from the line after 'OFF': counts on the
+     * OFF line are refused before it sees the file (a negative first
+     * coordinate was a huge vertex count to it: out of memory) */
     bad_file(dir, "oneline.off", "OFF 3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", NULL, ELSA_EINPUT,
-             "OpenMesh read 0 vertices, the file has 3");
+             "the counts share the 'OFF' line");
+    bad_file(dir, "negative.off", "OFF 3 1 0\n-1 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", NULL,
+             ELSA_EINPUT, "(line 1)");
     /* ... and fails on comment lines */
     bad_file(dir, "comment.off", "# made by hand\nOFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", NULL,
              ELSA_EINPUT, "OpenMesh cannot read the file");
