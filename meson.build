@@ -16,6 +16,17 @@ add_project_arguments('-DELSA_VERSION="' + meson.project_version() + '"',
 
 m_dep = cc.find_library('m')
 
+# libFuzzer harnesses (tests/fuzz): the whole build gets coverage
+# instrumentation; the harnesses link libFuzzer's main.
+fuzz_opt = get_option('fuzz')
+if fuzz_opt.enabled()
+  if cc.get_id() != 'clang' or cxx.get_id() != 'clang'
+    error('-Dfuzz=enabled needs clang: CC=clang CXX=clang++ meson setup ...')
+  endif
+  add_project_arguments('-fsanitize=fuzzer-no-link', language : ['c', 'cpp'])
+  add_project_link_arguments('-fsanitize=fuzzer-no-link', language : ['c', 'cpp'])
+endif
+
 # --- dependencies, all from Debian packages -------------------------------
 lapacke_dep = dependency('lapacke')
 blas_dep = dependency('openblas', required : false)
@@ -52,8 +63,12 @@ if cmocka_dep.found()
   subdir('tests')
 endif
 subdir('notebooks-c')
+if fuzz_opt.enabled()
+  subdir('tests/fuzz')
+endif
 
 summary({
+  'fuzz harnesses' : fuzz_opt.enabled(),
   'LAPACKE' : lapacke_dep.found(),
   'BLAS' : blas_dep.name(),
   'CHOLMOD' : cholmod_lib.found(),

@@ -27,7 +27,8 @@ static const char *info_help =
     "  -h, --help         this text\n\n"
     "exit status: 0 ok (also when the files differ in connectivity: that is\n"
     "reported, not an error), 1 usage, 2 a file is not a valid manifold triangle\n"
-    "mesh, 4 a file cannot be read.\n";
+    "mesh or a store is damaged (found at open, or by --verify), 4 a file cannot\n"
+    "be read.\n";
 
 typedef struct mesh_summary {
     const char *path;

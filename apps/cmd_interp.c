@@ -37,8 +37,10 @@ static const char *interp_help =
     "unless --clamp.\n\n"
     "options:\n"
     "  -n, --frames N          frames (default 10)\n"
-    "  -o, --output OUT        a file pattern with one integer conversion, e.g.\n"
-    "                          out_%04d.obj; or a folder: OUT/out_0000.obj ...\n"
+    "  -o, --output OUT        a file pattern with one %d or %0Nd (N 1..9), e.g.\n"
+    "                          out_%04d.obj (also in the folder part: f%d/a.obj,\n"
+    "                          each folder must exist); or a folder:\n"
+    "                          OUT/out_0000.obj ...\n"
     "                          (created if absent); a single frame (--weights) may\n"
     "                          name a plain file.  Files are written atomically.\n"
     "      --format FMT        obj (default), ply or off, for a folder OUT\n"
@@ -392,8 +394,8 @@ int elsa_cmd_interp(int argc, char **argv)
     int pk = cli_pattern_kind(a.output);
     if (pk < 0) {
         free(a.weights);
-        return cli_usage_error(cmd, "-o '%s': a pattern needs exactly one integer conversion "
-                               "such as %%04d (write %%%% for a literal %%)", a.output);
+        return cli_usage_error(cmd, "-o '%s': a pattern needs exactly one %%d or %%0Nd "
+                               "(N 1..9), such as %%04d (write %%%% for a literal %%)", a.output);
     }
     elsa_context *ctx = elsa_context_alloc();
     if (!ctx) {

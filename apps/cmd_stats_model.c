@@ -494,7 +494,7 @@ static const char *walk_help =
     "      --sigmas A:B:N     N values from A to B standard deviations (default\n"
     "                         -3:3:7)\n"
     "      --coeffs LIST      I:C pairs, comma-separated\n"
-    "  -o, --output PATTERN   meshes: a pattern with one integer conversion\n"
+    "  -o, --output PATTERN   meshes: a pattern with one %d or %0Nd, N 1..9\n"
     "                         (walk_%d.obj: 0, 1, ...) or, for --coeffs, a file\n"
     "      --pca NAME         the model /results/NAME\n"
     "  -w, --where KEY=VALUE  the default model's selection (repeatable)\n"
@@ -631,8 +631,8 @@ int elsa_cmd_walk(int argc, char **argv)
         free(sig);
         free(cmodes);
         free(coef);
-        return cli_usage_error(cmd, pk < 0 ? "-o '%s': a pattern needs exactly one integer "
-                               "conversion such as %%d" : "-o '%s': %d shapes need a pattern "
+        return cli_usage_error(cmd, pk < 0 ? "-o '%s': a pattern needs exactly one %%d or "
+                               "%%0Nd (N 1..9)" : "-o '%s': %d shapes need a pattern "
                                "such as walk_%%d.obj", output, n_frames);
     }
     cli_pattern_name(first, sizeof first, output, 0);

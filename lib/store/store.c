@@ -1539,8 +1539,8 @@ static int check_values(elsa_context *ctx, const elsa_store *s, elsa_store_matri
         double x = out[q];
         int64_t c = col >= 0 ? col : q % w, row = col >= 0 ? row0 + q : row0 + q / w;
         if (which == ELSA_STORE_LENGTHS && !elsa_length_ok(x))
-            return elsa_error(ctx, ELSA_EINPUT, "%s: %s: row %lld, edge %lld: length %g is "
-                              "outside the lengths elsa takes [%g, %g] (a damaged store?)",
+            return elsa_error(ctx, ELSA_EINPUT, "%s: %s: row %lld: edge %lld has length %g "
+                              "(outside the lengths elsa takes, [%g, %g]; a damaged store?)",
                               s->path, name, (long long)row, (long long)c, x, ELSA_LENGTH_MIN,
                               ELSA_LENGTH_MAX);
         if (which == ELSA_STORE_BENDING) {

@@ -847,7 +847,7 @@ static void test_single_pass_errors(void **state)
             continue;
         }
         const char *want = damage ? "/shapes/lengths: row 3: checksum mismatch"
-                                  : "row 1: edge 300 has length -0.5 (not positive";
+                                  : "row 1: edge 300 has length -0.5 (outside the lengths elsa takes";
         elsa_stats_data *d = NULL;
         elsa_stats_data_options o = elsa_stats_data_options_default();
         o.stripe_bytes = 1;
@@ -894,7 +894,7 @@ static void test_validity(void **state)
     assert_true(v.bad_faces >= 2);
     char text[400];
     elsa_stats_validity_text(&v, text, sizeof text);
-    assert_non_null(strstr(text, "1 length <= 0"));
+    assert_non_null(strstr(text, "1 length outside [1e-30, 1e+30]"));
     assert_non_null(strstr(text, "faces violate the triangle inequality"));
     /* one face: the verb agrees */
     elsa_stats_validity one = v;
