@@ -11,7 +11,7 @@
 # input to BUILD/crashes/NAME and exits 1 when there is one.  A crash input,
 # once fixed, goes into SRC/regressions/NAME, which replay runs every time.
 set -u
-mode=$1 build=$2 src=$3
+mode=$1 build=$(cd "$2" && pwd) src=$(cd "$3" && pwd)
 status=0
 
 replay() {
@@ -21,7 +21,8 @@ replay() {
         [ -f "$f" ] && set -- "$@" "$f"
     done
     [ $# -gt 0 ] || { echo "$name: no seeds"; return 1; }
-    "$build/fuzz_$name" "$@" >"$build/replay-$name.log" 2>&1 ||
+    LSAN_OPTIONS=suppressions=$src/lsan.supp:print_suppressions=0 \
+        "$build/fuzz_$name" "$@" >"$build/replay-$name.log" 2>&1 ||
         { tail -n 30 "$build/replay-$name.log"; return 1; }
     echo "$name: $# inputs replayed, no crash"
 }
@@ -33,6 +34,7 @@ fuzz() {
     mkdir -p "$work" "$crashes"
     log=$build/fuzz-$name.log
     ( cd "$crashes" && ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 \
+        LSAN_OPTIONS=suppressions=$src/lsan.supp:print_suppressions=0 \
         "$build/fuzz_$name" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 \
         -max_len=65536 -print_final_stats=1 -artifact_prefix="$crashes/" \
         "$work" "$src/corpus/$name" ) >"$log" 2>&1
