@@ -20,7 +20,8 @@ static const char *conformal_help =
     "embedded by the embedder (one analysis; each frame aligned to the previous), with a\n"
     "quality line per frame (closure energy, rms_rel, max_rel, flips, time).\n\n"
     "options:\n"
-    "  -o, --output PATTERN  write the morph frames, PATTERN with one %d (or %03d)\n"
+    "  -o, --output PATTERN  write the morph frames, PATTERN with one %d (or %0Nd,\n"
+    "                        N 1..9)\n"
     "                        for the frame number 0 .. steps-1, e.g. morph_%d.obj\n"
     "      --steps N         frames of the morph, N >= 2 (default 5: k = 0, 1/4, .. 1)\n"
     "      --factors FILE    write u as text, one value per vertex per line\n"
@@ -67,66 +68,19 @@ static const char *close_holes_help =
     "exit status: 0 ok, 1 usage, 2 MESH is not a manifold or its fill is\n"
     "degenerate, 4 I/O failure.\n";
 
-/* Splits PATTERN at its single %d / %0Nd into prefix, width, suffix;
- * "%%" is a literal percent.  Returns 0 on success. */
-typedef struct frame_pattern {
-    char prefix[4096], suffix[4096];
-    int width;
-} frame_pattern;
-
-static int parse_pattern(const char *p, frame_pattern *fp)
-{
-    size_t np = 0, ns = 0;
-    int found = 0;
-    fp->width = 0;
-    for (const char *c = p; *c; c++) {
-        char *dst = found ? fp->suffix : fp->prefix;
-        size_t *n = found ? &ns : &np;
-        if (*n + 2 >= sizeof fp->prefix)
-            return -1;
-        if (*c != '%') {
-            dst[(*n)++] = *c;
-            continue;
-        }
-        if (c[1] == '%') {
-            dst[(*n)++] = '%';
-            c++;
-            continue;
-        }
-        if (found)
-            return -1;
-        const char *q = c + 1;
-        int w = 0;
-        if (*q == '0')
-            q++;
-        while (*q >= '0' && *q <= '9' && w < 100)
-            w = 10 * w + (*q++ - '0');
-        if (*q != 'd' || w >= 100)
-            return -1;
-        fp->width = w;
-        found = 1;
-        c = q;
-    }
-    fp->prefix[np] = '\0';
-    fp->suffix[ns] = '\0';
-    return found ? 0 : -1;
-}
-
-static void frame_path(const frame_pattern *fp, int i, char *buf, size_t size)
-{
-    snprintf(buf, size, "%s%0*d%s", fp->prefix, fp->width, i, fp->suffix);
-}
-
+/* The factors u as text, one per line, written atomically (cli_out). */
 static int write_factors(elsa_context *ctx, const char *path, int32_t V, const double *u)
 {
-    FILE *f = fopen(path, "w");
-    if (!f)
-        return elsa_error(ctx, ELSA_EIO, "%s: cannot open: %s", path, strerror(errno));
+    cli_out o;
+    memset(&o, 0, sizeof o);
+    int rc = cli_out_open(ctx, path, &o);
+    if (rc)
+        return rc;
     for (int32_t i = 0; i < V; i++)
-        fprintf(f, "%.17g\n", u[i]);
-    if (fclose(f))
-        return elsa_error(ctx, ELSA_EIO, "%s: cannot write: %s", path, strerror(errno));
-    return ELSA_OK;
+        fprintf(o.f, "%.17g\n", u[i]);
+    rc = cli_out_commit(ctx, &o);
+    cli_out_abort(&o);
+    return rc;
 }
 
 static int parse_int(const char *s, long lo, long hi, long *out)
@@ -216,13 +170,12 @@ int elsa_cmd_conformal(int argc, char **argv)
     if (argc - optind != 1)
         return cli_usage_error("conformal", argc - optind < 1 ? "no mesh given"
                                                               : "one mesh at a time");
-    frame_pattern fp;
-    if (out && parse_pattern(out, &fp))
+    if (out && cli_pattern_kind(out) != 1)
         return cli_usage_error("conformal", "-o '%s': the pattern needs exactly one %%d "
-                               "(or %%0Nd) for the frame number", out);
+                               "(or %%0Nd, N 1..9) for the frame number", out);
     if (out) {
         char probe[8300];
-        frame_path(&fp, 0, probe, sizeof probe);
+        cli_pattern_name(probe, sizeof probe, out, 0);
         if (!elsa_mesh_file_supported(probe))
             return cli_usage_error("conformal", "-o '%s': not a mesh file name (.obj, .off, "
                                    ".ply)", out);
@@ -231,7 +184,7 @@ int elsa_cmd_conformal(int argc, char **argv)
         return cli_usage_error("conformal", "--sphere '%s': not a mesh file name", sphere_path);
     const char *path = argv[optind];
     const char *outs[3] = {out, factors, sphere_path};
-    int checked = cli_check_outputs("conformal", &path, 1, outs, 3);
+    int checked = cli_check_files("conformal", &path, 1, outs, 3, (int)steps);
     if (checked)
         return checked;
     FILE *txt = json ? stderr : stdout;
@@ -348,7 +301,7 @@ int elsa_cmd_conformal(int argc, char **argv)
             r->clamped = f.clamped_edges;
             r->clamp_max_rel = f.clamp_max_rel;
             char fpath[8300];
-            frame_path(&fp, i, fpath, sizeof fpath);
+            cli_pattern_name(fpath, sizeof fpath, out, i);
             memcpy(frame_mesh->X, X, sizeof(double) * 3 * (size_t)t->V);
             if ((rc = elsa_mesh_write(ctx, fpath, frame_mesh, NULL))) {
                 code = cli_fail("conformal", ctx);

@@ -115,6 +115,12 @@ mkdir -p "$IN/model"
 echo keep >"$IN/model/keep.txt"
 hostile 1 "synth --force over the model folder" \
     "$ELSA" synth ict --model "$IN/model" --force -o "$IN"
+# conformal: its frame pattern is checked frame by frame too
+mkdir -p "$IN/c/0"
+"$ELSA" synth icosahedron --format obj -q -o "$IN/ico" || bad "synth icosahedron"
+cp "$IN/ico/regular.obj" "$IN/c/0/m.obj"
+hostile 1 "conformal: a frame is the input" \
+    "$ELSA" conformal -q "$IN/c/0/m.obj" --steps 2 -o "$IN/c/%d/m.obj"
 # output patterns: only %d and %0Nd (N <= 9)
 hostile 1 "pattern %2147483648d" \
     "$ELSA" walk "$IN/s.h5" --mode 1 --sigmas -1:1:2 -o "$T/w_%2147483648d.obj"
@@ -148,6 +154,14 @@ if [ -n "$MAKE" ] && [ -x "$MAKE" ]; then
     hostile 2 "a length of 0: mean" "$ELSA" mean --no-store "$H/zero.h5"
     NM=$("$ELSA" export "$S" --row 0 -o - --lengths >/dev/null 2>&1; "$ELSA" info "$S" | sed -n 's/  rows: \([^ ,]*\).*/\1/p')
     HEX=$(printf '%s' "$NM" | od -An -tx1 | tr -d ' \n')
+    # expr reads its rows through the same check
+    "$ELSA" synth faces --vertices 200 --subjects 3 --format ply -q -o "$IN/f" || bad "synth faces"
+    "$ELSA" import -q -o "$IN/f.h5" --labels "$IN/f/labels.csv" "$IN/f" || bad "import faces"
+    "$MAKE" "$IN/f.h5" "$H/fneg.h5" length 1 2 -0.01 || bad "hostile_store faces"
+    hostile 2 "a length of -0.01: expr" "$ELSA" expr --no-store "$H/fneg.h5" --from neutral --to happy
+    err_has "has length -0.01" "the length is named"
+    "$MAKE" "$IN/f.h5" "$H/fzero.h5" length 2 2 0 || bad "hostile_store faces"
+    hostile 2 "a length of 0: expr" "$ELSA" expr --no-store "$H/fzero.h5" --from neutral --to happy
     mk dup.h5 name 1 "$HEX"
     hostile 2 "duplicate row names: info" "$ELSA" info "$H/dup.h5"
     err_has "both named" "the rows are named"
@@ -159,6 +173,9 @@ if [ -n "$MAKE" ] && [ -x "$MAKE" ]; then
     hostile 2 "a newline in a name: info" "$ELSA" info "$H/nl.h5"
     mk lab.h5 label subject 0 c328
     hostile 2 "a non-UTF-8 label: info" "$ELSA" info "$H/lab.h5"
+    mk labnl.h5 label note 0 610a62
+    expect 0 "a newline in a label: info" "$ELSA" info "$H/labnl.h5"
+    out_has 'a\\nb 1' "shown escaped on one line"
     mk nanpos.h5 position 0 4 nan
     hostile 2 "a NaN position: export --row" "$ELSA" export "$H/nanpos.h5" --row 0 -o "$T/n.obj"
     hostile 2 "a NaN position: procrustes" "$ELSA" procrustes "$H/nanpos.h5"
