@@ -5,6 +5,7 @@
 #                                    store, text (labels, numbers, list,
 #                                    scalars: a share each), args (coeffs)
 #   run.sh long BUILD SRC            every harness for $FUZZ_SECONDS (600)
+#   run.sh one BUILD SRC NAME SECONDS  one harness
 # BUILD is the folder of the fuzz_* programs, SRC this folder.  A fuzzing
 # run grows BUILD/corpus/NAME from SRC/corpus/NAME, prints one line per
 # harness ("NAME: N executions, cov C, ft F, K crashes"), copies any crash
@@ -63,6 +64,7 @@ groups)
 long)
     for h in mesh store labels numbers list scalars coeffs; do fuzz "$h" "${FUZZ_SECONDS:-600}"; done
     ;;
+one) fuzz "$4" "$5" ;;
 *) echo "usage: run.sh replay|groups|long BUILD SRC ..."; exit 2 ;;
 esac
 exit $status

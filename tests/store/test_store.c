@@ -975,6 +975,127 @@ static void test_append(void **state)
     tu_rmdir_all(dir);
 }
 
+/* Which texts a store takes as row names and label values. */
+static void test_text_valid(void **state)
+{
+    (void)state;
+    assert_true(elsa_store_text_valid("s0001_neutral", 1));
+    assert_true(elsa_store_text_valid("caf\xc3\xa9 \xe6\x97\xa5 \xf0\x9f\x98\x80", 1));
+    assert_false(elsa_store_text_valid("", 1));
+    assert_true(elsa_store_text_valid("", 0));
+    assert_false(elsa_store_text_valid("\xff\xfe", 1));         /* not UTF-8 */
+    assert_false(elsa_store_text_valid("\xc0\x80", 0));         /* overlong NUL */
+    assert_false(elsa_store_text_valid("\xe0\x80\xaf", 0));     /* overlong '/' */
+    assert_false(elsa_store_text_valid("\xed\xa0\x80", 0));     /* a surrogate */
+    assert_false(elsa_store_text_valid("\xf4\x90\x80\x80", 0)); /* above U+10FFFF */
+    assert_false(elsa_store_text_valid("\xe6\x97", 0));         /* cut short */
+    assert_false(elsa_store_text_valid("a\nb", 1));              /* names: no controls */
+    assert_true(elsa_store_text_valid("a\nb", 0));               /* labels may hold them */
+    assert_false(elsa_store_text_valid("a\x7f", 1));
+    char longer[300];
+    memset(longer, 'x', sizeof longer - 1);
+    longer[sizeof longer - 1] = '\0';
+    assert_false(elsa_store_text_valid(longer, 0));
+    /* append refuses such a name */
+    char dir[512], path[600];
+    tu_tmpdir(dir, sizeof dir);
+    snprintf(path, sizeof path, "%s/t.h5", dir);
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_mesh *m = shape(0, 0);
+    elsa_topology *t = topo_of(m);
+    elsa_store *st = NULL;
+    expect_ok(ctx, elsa_store_create(ctx, path, t, NULL, &st));
+    expect_error(ctx, elsa_store_append(ctx, st, "\xff\xfe", m->X, NULL), ELSA_EINPUT,
+                 "not UTF-8", NULL);
+    expect_ok(ctx, elsa_store_append(ctx, st, "ok", m->X, NULL));
+    expect_error(ctx, elsa_store_label_set(ctx, st, "k", 0, "\xc3"), ELSA_EUSAGE, "UTF-8", NULL);
+    elsa_store_close(&st);
+    elsa_topology_free(&t);
+    elsa_mesh_free(&m);
+    elsa_context_free(&ctx);
+    tu_rmdir_all(dir);
+}
+
+/* A store whose row datasets claim more rows than were written is refused
+ * at open, naming the dataset. */
+static void test_claimed_rows(void **state)
+{
+    (void)state;
+    char dir[512], path[600];
+    tu_tmpdir(dir, sizeof dir);
+    snprintf(path, sizeof path, "%s/space.h5", dir);
+    const hsize_t claims[2] = {NSHAPES + 1, 1000000000000ull};
+    const char *sets[] = {"/shapes/lengths", "/shapes/names"};
+    for (int c = 0; c < 2; c++)
+        for (int k = 0; k < 2; k++) {
+            make_store(path, 0);
+            hid_t f = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+            hid_t d = H5Dopen2(f, sets[k], H5P_DEFAULT);
+            hid_t sp = H5Dget_space(d);
+            hsize_t dims[3];
+            int rank = H5Sget_simple_extent_dims(sp, dims, NULL);
+            H5Sclose(sp);
+            dims[0] = claims[c];
+            assert_true(rank > 0 && H5Dset_extent(d, dims) >= 0);
+            H5Dclose(d);
+            H5Fclose(f);
+            elsa_context *ctx = elsa_context_alloc();
+            elsa_store *s = NULL;
+            int rc = elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s);
+            /* a different N in one dataset is a shape mismatch; all of them
+             * claiming more is caught by the written chunks (CLI tests) */
+            expect_error(ctx, rc, ELSA_EINPUT, sets[k], NULL);
+            assert_null(s);
+            elsa_context_free(&ctx);
+            unlink(path);
+        }
+    tu_rmdir_all(dir);
+}
+
+/* Temporary files of dead writers are counted, removed by the next update
+ * (which says how many), and a live writer's is left alone. */
+static void test_stale_temporaries(void **state)
+{
+    (void)state;
+    char dir[512], path[600], stale[700], live[700];
+    tu_tmpdir(dir, sizeof dir);
+    snprintf(path, sizeof path, "%s/space.h5", dir);
+    make_store(path, 0);
+    pid_t dead = fork();
+    if (dead == 0)
+        _exit(0);
+    waitpid(dead, NULL, 0);
+    snprintf(stale, sizeof stale, "%s/.space.h5.elsa-tmp.%ld.1a2b", dir, (long)dead);
+    snprintf(live, sizeof live, "%s/.space.h5.elsa-tmp.%ld.3c4d", dir, (long)getppid());
+    FILE *f = fopen(stale, "w");
+    fputs("1234567", f);
+    fclose(f);
+    f = fopen(live, "w");
+    fputs("live", f);
+    fclose(f);
+    int64_t bytes = 0;
+    char first[256];
+    assert_int_equal(elsa_store_stale_temporaries(path, &bytes, first, sizeof first), 1);
+    assert_int_equal(bytes, 7);
+    assert_non_null(strstr(first, ".1a2b"));
+    elsa_context *ctx = elsa_context_alloc();
+    elsa_store *s = NULL;
+    expect_ok(ctx, elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s));
+    assert_int_equal(elsa_store_stale_removed(s), 0); /* reading removes nothing */
+    elsa_store_close(&s);
+    assert_int_equal(access(stale, F_OK), 0);
+    expect_ok(ctx, elsa_store_open(ctx, path, ELSA_STORE_UPDATE, NULL, &s));
+    assert_int_equal(elsa_store_stale_removed(s), 1);
+    /* the session's own temporary (this pid, locked) is not a dead one */
+    assert_int_equal(elsa_store_stale_temporaries(path, NULL, NULL, 0), 0);
+    elsa_store_close(&s);
+    assert_int_equal(access(stale, F_OK), -1);
+    assert_int_equal(access(live, F_OK), 0);
+    unlink(live);
+    elsa_context_free(&ctx);
+    tu_rmdir_all(dir);
+}
+
 /* Failing the n-th allocation anywhere in create/append/commit/open must
  * give ELSA_ENOMEM (or succeed), never crash or leak (ASan). */
 static void test_fault_injection(void **state)
@@ -1083,6 +1204,8 @@ int main(void)
         cmocka_unit_test(test_label_csv),     cmocka_unit_test(test_results),
         cmocka_unit_test(test_refusals),      cmocka_unit_test(test_connectivity),
         cmocka_unit_test(test_append),        cmocka_unit_test(test_fault_injection),
+        cmocka_unit_test(test_text_valid),    cmocka_unit_test(test_claimed_rows),
+        cmocka_unit_test(test_stale_temporaries),
         cmocka_unit_test(test_real_ict),      cmocka_unit_test(test_real_horse),
         cmocka_unit_test(test_real_hand),     cmocka_unit_test(test_real_cactus),
     };
