@@ -920,6 +920,14 @@ static int read_topology(elsa_context *ctx, elsa_store *s, int32_t V)
     else if (ed[1] != 2 || ed[0] < 1 || ed[0] > INT32_MAX / 2)
         rc = elsa_error(ctx, ELSA_EINPUT, "%s: /topology/edges: shape [%llu,%llu] is not [E,2]",
                         s->path, (unsigned long long)ed[0], (unsigned long long)ed[1]);
+    if (!rc && (hsize_t)V > 3 * fd[0])
+        rc = elsa_error(ctx, ELSA_EINPUT, "%s: /shapes/positions: %d vertices, more than the "
+                        "%llu faces of /topology/faces can use (corrupted?)", s->path, V,
+                        (unsigned long long)fd[0]);
+    if (!rc)
+        rc = store_check_written(ctx, s, df, "/topology/faces");
+    if (!rc)
+        rc = store_check_written(ctx, s, de, "/topology/edges");
     if (!rc) {
         faces = elsa_malloc(ctx, 3 * (size_t)fd[0], sizeof *faces);
         edges = elsa_malloc(ctx, 2 * (size_t)ed[0], sizeof *edges);

@@ -2,7 +2,8 @@
  *   hostile_store IN OUT KIND [ARGS]
  * copies IN to OUT and changes OUT through HDF5 itself (so every checksum
  * is right and only the content is wrong).  KIND:
- *   rows N                 every row dataset claims N rows (H5Dset_extent)
+ *   rows N                 every row dataset (labels too) claims N rows
+ *                          (H5Dset_extent)
  *   length ROW EDGE X      /shapes/lengths[ROW][EDGE] = X
  *   bending ROW EDGE X     /shapes/bending[ROW][EDGE] = X
  *   position ROW K X       /shapes/positions[ROW] flat index K = X
@@ -172,6 +173,18 @@ int main(int argc, char **argv)
         rc = 0;
         for (size_t i = 0; i < sizeof sets / sizeof *sets && !rc; i++)
             rc = set_extent(f, sets[i], n);
+        /* and every label, so that all row datasets agree */
+        hid_t g = rc ? -1 : H5Gopen2(f, "/shapes/labels", H5P_DEFAULT);
+        hsize_t nl = 0;
+        if (g >= 0 && H5Gget_num_objs(g, &nl) >= 0)
+            for (hsize_t i = 0; i < nl && !rc; i++) {
+                char key[300], path[400];
+                H5Gget_objname_by_idx(g, i, key, sizeof key);
+                snprintf(path, sizeof path, "/shapes/labels/%s", key);
+                rc = set_extent(f, path, n);
+            }
+        if (g >= 0)
+            H5Gclose(g);
     } else if (!strcmp(kind, "length") && argc == 7)
         rc = write_double(f, "/shapes/lengths", 2, strtoull(argv[4], NULL, 10),
                           strtoull(argv[5], NULL, 10), strtod(argv[6], NULL));
