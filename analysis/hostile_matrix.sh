@@ -1,8 +1,8 @@
 #!/bin/sh
 # Every crafted store of tests/hostile against every store command: each
 # run must exit 2 (the damage named in one line) or, where the command does
-# not read the damaged part, succeed; never crash, never change a file it
-# read.  Prints one line per store and the figures
+# not read the damaged part, succeed; never crash or hang (60 s), never
+# change a file it read.  Prints one line per store and the figures
 # "N bad inputs tried, N refused cleanly, N crashes, N inputs overwritten".
 # (procrustes runs with --no-store: its GPA is otherwise written into the
 # store, an update by copy-on-write, not damage.)
@@ -47,7 +47,7 @@ cpos.h5 corrupt /shapes/positions
 cbend.h5 corrupt /shapes/bending
 csrc.h5 corrupt /provenance/inputs
 EOM
-tried=0 refused=0 ok=0 crashes=0 overwritten=0
+tried=0 refused=0 ok=0 crashes=0 hangs=0 overwritten=0
 for h in "$T"/h/*.h5; do
     line="$(basename "$h"):"
     for c in "info --verify" "export --row 0 -o $T/o/x.obj" "export --lengths --row 2" \
@@ -60,7 +60,9 @@ for h in "$T"/h/*.h5; do
         st=$?
         tried=$((tried + 1))
         [ "$(md5sum "$h")" = "$sum" ] || overwritten=$((overwritten + 1))
-        if [ "$st" -ge 124 ] || grep -q -E "Sanitizer|runtime error" "$T/err"; then
+        if [ "$st" -eq 124 ]; then
+            crashes=$((crashes + 1)) hangs=$((hangs + 1)); line="$line ${1}:HANG"
+        elif [ "$st" -gt 124 ] || grep -q -E "Sanitizer|runtime error" "$T/err"; then
             crashes=$((crashes + 1)); line="$line ${1}:CRASH($st)"
         elif [ "$st" -eq 0 ]; then
             ok=$((ok + 1)); line="$line ${1}:0"
@@ -72,4 +74,4 @@ for h in "$T"/h/*.h5; do
     done
     echo "$line"
 done
-echo "matrix: $tried bad inputs tried, $refused refused cleanly, $ok succeeded (not reading the damage), $crashes crashes, $overwritten inputs overwritten"
+echo "matrix: $tried bad inputs tried, $refused refused cleanly, $ok succeeded (not reading the damage), $crashes crashes ($hangs of them hangs past 60 s), $overwritten inputs overwritten"
