@@ -579,6 +579,11 @@ int elsa_cmd_pca(int argc, char **argv)
         return cli_usage_error(cmd, argc - optind < 1 ? "no store given" : "one store only");
     o.data.scale_normalise = a.scale_normalise;
     const char *path = argv[optind];
+    { /* pca writes no file but the store itself (copy-on-write) */
+        int checked = cli_check_outputs(cmd, &path, 1, NULL, 0);
+        if (checked)
+            return checked;
+    }
     elsa_context *ctx = elsa_context_alloc();
     elsa_store *s = NULL;
     elsa_stats_selection *sel = NULL;

@@ -30,22 +30,26 @@ replay() {
 
 fuzz() {
     name=$1 seconds=$2
+    timer=
+    [ -x /usr/bin/time ] && timer="/usr/bin/time -f cpu:%U:%S -o $build/time-$name.txt"
     work=$build/corpus/$name
     crashes=$build/crashes/$name
     mkdir -p "$work" "$crashes"
     log=$build/fuzz-$name.log
     ( cd "$crashes" && ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 \
         LSAN_OPTIONS=suppressions=$src/lsan.supp:print_suppressions=0 \
-        "$build/fuzz_$name" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 \
+        $timer "$build/fuzz_$name" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 \
         -max_len=65536 -print_final_stats=1 -artifact_prefix="$crashes/" \
         "$work" "$src/corpus/$name" ) >"$log" 2>&1
     rc=$?
+    cpu=$(sed -n 's/^cpu:\([0-9.]*\):\([0-9.]*\)$/\1 \2/p' "$build/time-$name.txt" 2>/dev/null |
+        awk '{ printf "%.0f", $1 + $2 }')
     execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
     cov=$(grep -o 'cov: [0-9]*' "$log" | tail -n 1 | cut -d' ' -f2)
     ft=$(grep -o 'ft: [0-9]*' "$log" | tail -n 1 | cut -d' ' -f2)
     n=$(find "$crashes" -type f \( -name 'crash-*' -o -name 'leak-*' -o -name 'timeout-*' \
         -o -name 'oom-*' \) | wc -l)
-    echo "$name: ${execs:-0} executions in ${seconds} s, cov ${cov:-?}, ft ${ft:-?}, $n crashes"
+    echo "$name: ${execs:-0} executions in ${seconds} s (${cpu:-?} CPU s), cov ${cov:-?}, ft ${ft:-?}, $n crashes"
     if [ "$rc" -ne 0 ] || [ "$n" -ne 0 ]; then
         grep -m 3 -E 'ERROR|SUMMARY|Test unit written' "$log"
         status=1
