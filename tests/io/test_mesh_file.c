@@ -687,7 +687,7 @@ static void test_keep_defects(void **state)
     bad_file(dir, "range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", &o, ELSA_EINPUT,
              "out of range");
     bad_file(dir, "oneline.off", "OFF 3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", &o, ELSA_EINPUT,
-             "OpenMesh read 0 vertices, the file has 3");
+             "the counts share the 'OFF' line");
     tu_rmdir_all(dir);
 }
 
