@@ -4,14 +4,14 @@
 # seeds and the regressions (every input that once crashed); `ninja -C BUILD
 # fuzz-short` runs each harness group for about a minute (CI), `fuzz-long`
 # for FUZZ_SECONDS (default 600) per harness.
-elsa_cli_lib = static_library('elsa_cli', elsa_cmd_sources,
-  dependencies : [elsa_dep, elsa_synth_dep])
+fuzz_cmds_lib = static_library('elsa_fuzz_cmds', elsa_cmd_sources,
+  dependencies : [elsa_cli_dep, elsa_synth_dep])
 fuzz_harnesses = ['mesh', 'store', 'labels', 'numbers', 'list', 'scalars', 'coeffs']
 fuzz_exes = []
 foreach h : fuzz_harnesses
   exe = executable('fuzz_' + h, files('fuzz_' + h + '.c'),
     include_directories : include_directories('../../apps'),
-    link_with : elsa_cli_lib, dependencies : [elsa_dep, elsa_synth_dep, hdf5_dep],
+    link_with : fuzz_cmds_lib, dependencies : [elsa_cli_dep, elsa_synth_dep, hdf5_dep],
     c_args : ['-fsanitize=fuzzer', '-Wno-missing-prototypes'],
     link_args : ['-fsanitize=fuzzer'])
   fuzz_exes += exe
