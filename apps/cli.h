@@ -52,6 +52,11 @@ void cli_progress_end(cli_progress *p);
 /* Wall-clock seconds (monotonic). */
 double cli_now(void);
 
+/* s for a line of text into buf: control characters and bytes that are
+ * not UTF-8 as \n, \t, \xNN, a backslash as \\; cut to size - 1 bytes.
+ * Returns buf. */
+const char *cli_escape(const char *s, char *buf, size_t size);
+
 /* Writes s as a JSON string literal (with quotes) to f. */
 void cli_json_string(FILE *f, const char *s);
 
@@ -67,19 +72,30 @@ int cli_parse_range(const char *cmd, const char *text, double **out);
 /* 1 when path ends with ext (case-insensitive, ext with the dot). */
 int cli_has_extension(const char *path, const char *ext);
 
+/* The longest line the text readers take (lengths, angles, scalars, lists). */
+#define CLI_LINE_MAX 65536
+
+/* Reads the next line of f (named path in messages) into *line (getline's
+ * buffer *line of *cap bytes, the caller frees it), its end of line
+ * removed, and counts it in *lineno.  Returns 1 with a line, 0 at the end,
+ * or a negative status with the error in ctx: ELSA_EINPUT a NUL byte in the line or one
+ * longer than CLI_LINE_MAX (naming the line), ELSA_EIO a read error. */
+int cli_getline(elsa_context *ctx, FILE *f, const char *path, char **line, size_t *cap,
+                long *lineno);
+
 /* Reads a text file of numbers, one per line ('#' comments and blank lines
  * skipped; "nan" allowed) into a new array (*out, free()), *n the count.
  * Errors (in ctx): ELSA_EIO when unreadable, ELSA_EINPUT naming the line of
- * something that is not a number. */
+ * something that is not a number, or those of cli_getline. */
 int cli_read_vector(elsa_context *ctx, const char *path, double **out, int64_t *n);
 
 /* Writes n numbers, one per line (%.17g), to path via a temporary file and
  * rename.  Errors: ELSA_EIO. */
 int cli_write_vector(elsa_context *ctx, const char *path, const double *v, int64_t n);
 
-/* An output pattern such as "walk_%d.obj": 1 with exactly one integer
- * conversion (%d, %i, %u, optionally with flags 0/- and a width; %% escapes
- * allowed), 0 with none, -1 when malformed. */
+/* An output pattern such as "walk_%d.obj": 1 with exactly one conversion,
+ * %d or %0Nd with N = 1..9 (%% escapes a literal %), 0 with none, -1 with
+ * anything else (another conversion, flag or width, or two conversions). */
 int cli_pattern_kind(const char *p);
 
 /* The file name for index i from a pattern that cli_pattern_kind accepted. */
@@ -115,6 +131,10 @@ int cli_read_mesh(elsa_context *ctx, const char *arg, const elsa_read_options *r
  * vertices into 10: V 21887 -> 21890, F 43814 -> 43786", into buf. */
 void cli_describe_repair(const elsa_manifold *r, char *buf, size_t size);
 
+/* After a store was created or opened for update: says on stderr how many
+ * temporary files of killed elsa processes that removed (nothing when none). */
+void cli_note_stale(const char *cmd, const elsa_store *s);
+
 /* Whether the command line reports an embedding as a numerical failure
  * (exit 3; not written under --strict): not usable by
  * elsa_embed_result_usable (the solve did not converge, an edge misses its
@@ -136,12 +156,22 @@ void cli_embed_failure(const elsa_embed_result *r, char *buf, size_t size);
 int cli_faces_write(elsa_context *ctx, const char *path, const elsa_topology *t, const double *X,
                     const double *L, const elsa_bending_range *range, double margin);
 
-/* Checks the n_out output paths (NULL and "-" skipped) before any work: none
- * may be one of the n_in input files (by st_dev/st_ino, so links count; a
- * store row STORE:NAME as STORE; a frame pattern with %d by every name it
- * makes) nor another output (exit 1), and each one's folder must exist and
- * be writable, or an existing FIFO or device be writable (exit 4).
- * Prints the error and returns its exit status, or CLI_OK. */
+/* The one check of what a command reads against what it writes, made
+ * before any work: in are every file the command reads (meshes, stores --
+ * a store row STORE:NAME counts as STORE --, labels, lists, weights,
+ * lengths, angles, scalars; NULL entries skipped), out every file it writes
+ * (outputs, reports, scripts; NULL and "-" skipped).  With frames > 0, an
+ * output that cli_pattern_kind takes for a pattern stands for the frames
+ * names it makes for 0..frames-1, each checked.  No written name may be a
+ * read file (by st_dev/st_ino when it exists, so links count; else by real
+ * folder and base name), nor another written name (exit 1); each one's
+ * folder must exist and be writable, or an existing FIFO or device be
+ * writable (exit 4).  An output ending in '/' is a folder the command
+ * replaces whole: no read file may lie inside it.  Prints the error and returns its exit status, or
+ * CLI_OK.  cli_check_outputs is cli_check_files with frames 0 (every
+ * output taken literally). */
+int cli_check_files(const char *cmd, const char *const *in, int n_in, const char *const *out,
+                    int n_out, int frames);
 int cli_check_outputs(const char *cmd, const char *const *in, int n_in, const char *const *out,
                       int n_out);
 
@@ -151,9 +181,10 @@ int elsa_cmd_export(int argc, char **argv);
 
 /* 1 when path looks like an HDF5 store (signature or .h5/.hdf5).
  * cli_info_store (cmd_info_store.c), elsa info on stores: describes n
- * stores, returns the exit code. */
+ * stores (with check != 0 after reading every row and result: --verify),
+ * returns the exit code. */
 int cli_is_store(const char *path);
-int cli_info_store(int n, char **paths, int json);
+int cli_info_store(int n, char **paths, int json, int check);
 int elsa_cmd_synth(int argc, char **argv);
 int elsa_cmd_procrustes(int argc, char **argv);
 int elsa_cmd_render(int argc, char **argv);

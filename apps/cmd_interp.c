@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "cli.h"
 
@@ -39,8 +40,10 @@ static const char *interp_help =
     "unless --clamp.\n\n"
     "options:\n"
     "  -n, --frames N          frames (default 10)\n"
-    "  -o, --output OUT        a file pattern with one integer conversion, e.g.\n"
-    "                          out_%04d.obj; or a folder: OUT/out_0000.obj ...\n"
+    "  -o, --output OUT        a file pattern with one %d or %0Nd (N 1..9), e.g.\n"
+    "                          out_%04d.obj (also in the folder part: f%d/a.obj,\n"
+    "                          each folder must exist); or a folder:\n"
+    "                          OUT/out_0000.obj ...\n"
     "                          (created if absent); a single frame (--weights) may\n"
     "                          name a plain file.  Files are written atomically.\n"
     "      --format FMT        obj (default), ply or off, for a folder OUT\n"
@@ -256,12 +259,24 @@ static int parse(int argc, char **argv, interp_args *a)
         return cli_usage_error("interp", "--weights-csv gives the frames; drop --frames");
     if (!a->output)
         return cli_usage_error("interp", "no output given (-o OUT)");
-    const char *in[68], *out[2] = {a->output, a->report};
-    int n_in = 0;
-    for (int k = optind; k < argc && n_in < 64; k++)
-        in[n_in++] = argv[k];
-    in[n_in++] = a->weights_csv;
-    return cli_check_outputs("interp", in, n_in, out, 2);
+    return CLI_OK; /* the outputs are checked once the frame names are known */
+}
+
+/* Every file interp reads (the inputs and the weights CSV) against every
+ * file it writes (each frame's name, the report). */
+static int check_files(const interp_args *a, int K, char *const *inputs, const char *pattern,
+                       int frames)
+{
+    const char **in = malloc(sizeof *in * ((size_t)K + 1));
+    if (!in)
+        return cli_error("interp", CLI_IO, "out of memory");
+    for (int k = 0; k < K; k++)
+        in[k] = inputs[k];
+    in[K] = a->weights_csv;
+    const char *out[2] = {pattern, a->report};
+    int code = cli_check_files("interp", in, K + 1, out, 2, frames);
+    free(in);
+    return code;
 }
 
 /* Parses "a,b,c;a,b,c;..." into m x 3 points. */
@@ -408,8 +423,8 @@ int elsa_cmd_interp(int argc, char **argv)
     int pk = cli_pattern_kind(a.output);
     if (pk < 0) {
         free(a.weights);
-        return cli_usage_error(cmd, "-o '%s': a pattern needs exactly one integer conversion "
-                               "such as %%04d (write %%%% for a literal %%)", a.output);
+        return cli_usage_error(cmd, "-o '%s': a pattern needs exactly one %%d or %%0Nd "
+                               "(N 1..9), such as %%04d (write %%%% for a literal %%)", a.output);
     }
     elsa_context *ctx = elsa_context_alloc();
     if (!ctx) {
@@ -435,6 +450,7 @@ int elsa_cmd_interp(int argc, char **argv)
     sm.outside_frame = -1;
     sm.intersections = sm.input_intersections = -1;
     char first_out[4200] = "", last_out[4200] = "";
+    int made_folder = 0; /* -o DIR created here: removed again when nothing was written */
     if (!meshes || !X) {
         code = cli_error(cmd, CLI_IO, "out of memory");
         goto done;
@@ -506,6 +522,7 @@ int elsa_cmd_interp(int argc, char **argv)
                                  strerror(errno));
                 goto done;
             }
+            made_folder = 1;
         } else if (!S_ISDIR(st.st_mode)) {
             code = cli_usage_error(cmd, "-o '%s' exists and is not a folder; for a sequence "
                                    "give a pattern such as out_%%04d.obj", a.output);
@@ -521,6 +538,9 @@ int elsa_cmd_interp(int argc, char **argv)
                                ".stl)", first_out);
         goto done;
     }
+    code = check_files(&a, K, inputs, pattern, n);
+    if (code)
+        goto done;
     /* the inputs, one connectivity */
     for (int k = 0; k < K; k++) {
         if (cli_read_mesh(ctx, inputs[k], &a.ro, &meshes[k])) {
@@ -791,6 +811,8 @@ done:
     free(Xf);
     free(through);
     free(pattern);
+    if (made_folder)
+        rmdir(a.output); /* only when empty: nothing was written into it */
     free(a.weights);
     elsa_interp_path_free(&P);
     elsa_context_free(&ctx);

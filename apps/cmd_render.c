@@ -133,39 +133,39 @@ static long read_scalars(const char *path, const char *column, double **out, int
         *code = cli_error("render", CLI_IO, "%s: cannot open: %s", path, strerror(errno));
         return -1;
     }
-    size_t cap = 1024, n = 0;
+    size_t cap = 1024, n = 0, lcap = 0;
     double *v = malloc(cap * sizeof *v);
-    char line[512];
+    char *line = NULL;
     long lineno = 0;
-    int first = 1, col = -1;
-    while (v && fgets(line, sizeof line, f)) {
-        lineno++;
+    int first = 1, got, col = -1;
+    elsa_context *ctx = elsa_context_alloc();
+    while (v && ctx && (got = cli_getline(ctx, f, path, &line, &lcap, &lineno)) != 0) {
+        if (got < 0) {
+            *code = cli_fail("render", ctx);
+            goto fail;
+        }
         char *p = line;
         while (*p == ' ' || *p == '\t')
             p++;
-        if (*p == '\0' || *p == '\n' || *p == '\r' || *p == '#')
+        if (*p == '\0' || *p == '#')
             continue;
         if (column && first) {
             first = 0;
             if ((col = header_column(p, column)) < 0) {
                 *code = cli_error("render", CLI_INPUT, "%s: line %ld: no column '%s' in the "
                                   "header", path, lineno, column);
-                free(v);
-                fclose(f);
-                return -1;
+                goto fail;
             }
             continue;
         }
         if (column && !(p = csv_field(p, col))) {
             *code = cli_error("render", CLI_INPUT, "%s: line %ld: no field %d ('%s')", path,
                               lineno, col + 1, column);
-            free(v);
-            fclose(f);
-            return -1;
+            goto fail;
         }
         char *end;
         double x = strtod(p, &end);
-        while (*end == ' ' || *end == '\t' || *end == '\r' || *end == '\n')
+        while (*end == ' ' || *end == '\t')
             end++;
         if (end == p || *end != '\0') {
             if (first) { /* a header line */
@@ -173,21 +173,17 @@ static long read_scalars(const char *path, const char *column, double **out, int
                 continue;
             }
             p[strcspn(p, "\r\n")] = '\0';
-            *code = cli_error("render", CLI_INPUT, "%s: line %ld: '%s' is not one number",
+            *code = cli_error("render", CLI_INPUT, "%s: line %ld: '%.200s' is not one number",
                               path, lineno, p);
-            free(v);
-            fclose(f);
-            return -1;
+            goto fail;
         }
         first = 0;
         if (isinf(x)) { /* inf, or a number too large for a double */
             p[strcspn(p, "\r\n")] = '\0';
-            *code = cli_error("render", CLI_INPUT, "%s: line %ld (value %zu): '%s' is not finite "
-                              "(nan marks a missing value; inf is refused)", path, lineno, n + 1,
-                              p);
-            free(v);
-            fclose(f);
-            return -1;
+            *code = cli_error("render", CLI_INPUT, "%s: line %ld (value %zu): '%.200s' is not "
+                              "finite (nan marks a missing value; inf is refused)", path, lineno,
+                              n + 1, p);
+            goto fail;
         }
         if (n == cap) {
             double *w = realloc(v, 2 * cap * sizeof *v);
@@ -202,12 +198,22 @@ static long read_scalars(const char *path, const char *column, double **out, int
         v[n++] = x;
     }
     fclose(f);
-    if (!v) {
+    free(line);
+    if (!v || !ctx) {
+        free(v);
+        elsa_context_free(&ctx);
         *code = cli_error("render", CLI_IO, "out of memory");
         return -1;
     }
+    elsa_context_free(&ctx);
     *out = v;
     return (long)n;
+fail:
+    free(v);
+    free(line);
+    elsa_context_free(&ctx);
+    fclose(f);
+    return -1;
 }
 
 /* Splits a comma list in place into at most max pointers; returns the count. */
@@ -464,6 +470,20 @@ int elsa_cmd_render(int argc, char **argv)
         return cli_usage_error("render", "--colorbar needs --scalar");
     if (a.captions && !a.grid) {
         o.cols = o.rows = 1;
+    }
+    { /* the meshes and scalar files against the picture */
+        const char **in = malloc(sizeof *in * ((size_t)n + (size_t)a.nscalars + 1));
+        if (!in)
+            return cli_error("render", CLI_IO, "out of memory");
+        int n_in = 0;
+        for (int i = 0; i < n; i++)
+            in[n_in++] = argv[optind + i];
+        for (int i = 0; i < a.nscalars; i++)
+            in[n_in++] = a.scalars[i];
+        int checked = cli_check_outputs("render", in, n_in, &a.output, 1);
+        free(in);
+        if (checked)
+            return checked;
     }
     return render_run(&a, &o, argv + optind, n, &ro);
 }

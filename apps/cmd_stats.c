@@ -60,6 +60,12 @@ int sc_store_results(elsa_context *ctx, const char *path, const char *cmdline, s
 {
     elsa_store *s = NULL;
     int rc = elsa_store_open(ctx, path, ELSA_STORE_UPDATE, NULL, &s);
+    if (!rc) { /* cmdline is "elsa <cmd> ..." */
+        char cmd[64];
+        const char *c = strncmp(cmdline, "elsa ", 5) ? cmdline : cmdline + 5;
+        snprintf(cmd, sizeof cmd, "%.*s", (int)strcspn(c, " "), c);
+        cli_note_stale(cmd, s);
+    }
     if (!rc)
         rc = elsa_store_provenance_set(ctx, s, "command", cmdline);
     if (!rc)
@@ -573,6 +579,11 @@ int elsa_cmd_pca(int argc, char **argv)
         return cli_usage_error(cmd, argc - optind < 1 ? "no store given" : "one store only");
     o.data.scale_normalise = a.scale_normalise;
     const char *path = argv[optind];
+    { /* pca writes no file but the store itself (copy-on-write) */
+        int checked = cli_check_outputs(cmd, &path, 1, NULL, 0);
+        if (checked)
+            return checked;
+    }
     elsa_context *ctx = elsa_context_alloc();
     elsa_store *s = NULL;
     elsa_stats_selection *sel = NULL;

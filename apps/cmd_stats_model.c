@@ -7,10 +7,11 @@
 #include "cmd_stats.h"
 
 /* The model named name (or the default for the selection) from the store;
- * computed in memory (not stored) when absent, with a note on stderr. */
+ * computed in memory (not stored) when absent, and *computed set (the
+ * caller says so on stderr when it succeeds: a failure is one line). */
 static int load_model(const char *cmd, elsa_context *ctx, const elsa_store *s, const char *name,
                       const sc_where *where, int scale_normalise, int32_t modes,
-                      int quiet, elsa_stats_pca **p, char *used, size_t used_size)
+                      int *computed, elsa_stats_pca **p, char *used, size_t used_size)
 {
     elsa_stats_selection *sel = NULL;
     int rc = elsa_stats_selection_alloc(ctx, s, where->n, where->cond, &sel);
@@ -36,9 +37,7 @@ static int load_model(const char *cmd, elsa_context *ctx, const elsa_store *s, c
         }
         return CLI_OK;
     }
-    if (!quiet)
-        fprintf(stderr, "elsa %s: no stored /results/%s; computing the PCA now (not stored: "
-                "run 'elsa pca' to keep it)\n", cmd, used);
+    *computed = 1;
     elsa_stats_pca_options o = elsa_stats_pca_options_default();
     o.data.scale_normalise = scale_normalise;
     rc = elsa_stats_pca_run(ctx, s, sel, &o, p);
@@ -487,9 +486,10 @@ int elsa_cmd_project(int argc, char **argv)
                                    "or .stl)", embed);
     }
     {
+        /* --embed's pattern stands for one name per MESH */
         const char *outs[3] = {output, qout, embed};
-        int checked = cli_check_outputs(cmd, (const char *const *)argv + optind, argc - optind,
-                                        outs, 3);
+        int checked = cli_check_files(cmd, (const char *const *)argv + optind, argc - optind,
+                                      outs, 3, embed ? n_meshes : 0);
         if (checked)
             return checked;
     }
@@ -506,13 +506,13 @@ int elsa_cmd_project(int argc, char **argv)
     memset(&q, 0, sizeof q);
     cli_out out = {0}, qo = {0};
     char used[ELSA_STORE_STRING_MAX + ELSA_STATS_WHERE_MAX];
-    int code = CLI_OK;
+    int code = CLI_OK, computed = 0;
     if (elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s)) {
         code = cli_fail(cmd, ctx);
         goto done;
     }
     code = load_model(cmd, ctx, s, pca_name, &where, sn,
-                      modes_given ? (int32_t)modes : 0, quiet, &p, used, sizeof used);
+                      modes_given ? (int32_t)modes : 0, &computed, &p, used, sizeof used);
     if (code)
         goto done;
     if (!modes_given && modes > p->k)
@@ -555,6 +555,9 @@ int elsa_cmd_project(int argc, char **argv)
         code = embed_projections(cmd, ctx, s, p, k, meshes, n_meshes, &ro, embed,
                                  quiet ? NULL : output && !strcmp(output, "-") ? stderr : stdout);
 done:
+    if (computed && !code && !quiet)
+        fprintf(stderr, "elsa %s: no stored /results/%s; the PCA was computed for this run "
+                "(not stored: run 'elsa pca' to keep it)\n", cmd, used);
     cli_out_abort(&out);
     cli_out_abort(&qo);
     score_table_free(&tab);
@@ -593,7 +596,7 @@ static const char *walk_help =
     "      --sigmas A:B:N     N values from A to B standard deviations (default\n"
     "                         -3:3:7)\n"
     "      --coeffs LIST      I:C pairs, comma-separated\n"
-    "  -o, --output PATTERN   meshes: a pattern with one integer conversion\n"
+    "  -o, --output PATTERN   meshes: a pattern with one %d or %0Nd, N 1..9\n"
     "                         (walk_%d.obj: 0, 1, ...) or, for --coeffs, a file\n"
     "      --pca NAME         the model /results/NAME\n"
     "  -w, --where KEY=VALUE  the default model's selection (repeatable)\n"
@@ -735,8 +738,8 @@ int elsa_cmd_walk(int argc, char **argv)
         free(sig);
         free(cmodes);
         free(coef);
-        return cli_usage_error(cmd, pk < 0 ? "-o '%s': a pattern needs exactly one integer "
-                               "conversion such as %%d" : "-o '%s': %d shapes need a pattern "
+        return cli_usage_error(cmd, pk < 0 ? "-o '%s': a pattern needs exactly one %%d or "
+                               "%%0Nd (N 1..9)" : "-o '%s': %d shapes need a pattern "
                                "such as walk_%%d.obj", output, n_frames);
     }
     cli_pattern_name(first, sizeof first, output, 0);
@@ -760,7 +763,7 @@ int elsa_cmd_walk(int argc, char **argv)
     const char *path = argv[optind];
     {
         const char *outs[3] = {output, report, faces};
-        int checked = cli_check_outputs(cmd, &path, 1, outs, 3);
+        int checked = cli_check_files(cmd, &path, 1, outs, 3, n_frames);
         if (checked) {
             free(sig);
             free(cmodes);
@@ -778,7 +781,7 @@ int elsa_cmd_walk(int argc, char **argv)
     char **notes = NULL;
     cli_out rep = {0};
     char used[ELSA_STORE_STRING_MAX + ELSA_STATS_WHERE_MAX];
-    int code = CLI_OK;
+    int code = CLI_OK, computed = 0;
     if (elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s)) {
         code = cli_fail(cmd, ctx);
         goto done;
@@ -786,7 +789,8 @@ int elsa_cmd_walk(int argc, char **argv)
     int32_t need = (int32_t)mode;
     for (int i = 0; i < n_coef; i++)
         need = cmodes[i] > need ? cmodes[i] : need;
-    code = load_model(cmd, ctx, s, pca_name, &where, sn, 0, quiet, &p, used, sizeof used);
+    code = load_model(cmd, ctx, s, pca_name, &where, sn, 0, &computed, &p, used,
+                      sizeof used);
     if (code)
         goto done;
     if (need > p->k) {
@@ -963,6 +967,9 @@ int elsa_cmd_walk(int argc, char **argv)
         code = CLI_NUMERIC;
     }
 done:
+    if (computed && !code && !quiet)
+        fprintf(stderr, "elsa %s: no stored /results/%s; the PCA was computed for this run "
+                "(not stored: run 'elsa pca' to keep it)\n", cmd, used);
     cli_out_abort(&rep);
     if (notes)
         for (int i = 0; i < n_frames; i++)

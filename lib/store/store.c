@@ -6,6 +6,7 @@
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <float.h>
 #include <limits.h>
 #include <math.h>
 #include <signal.h>
@@ -274,18 +275,53 @@ static void split_path(const char *path, char *dir, size_t dsize, const char **b
     }
 }
 
-/* Removes ".<base>.elsa-tmp.<pid>.*" files whose process is gone. */
-static void remove_stale_temporaries(const char *path)
+/* Whether the temporary file name (in folder dir, pid its writer's) is
+ * stale: its process is gone, or nobody holds the lock its writer keeps on
+ * it (an OFD lock, taken right after creating it) and it is older than a
+ * minute (the pid was reused). */
+static int temp_stale(const char *dir, const char *name, long pid, int64_t *bytes)
+{
+    char p[PATH_MAX + 256];
+    snprintf(p, sizeof p, "%s/%s", dir, name);
+    struct stat st;
+    if (lstat(p, &st) != 0 || !S_ISREG(st.st_mode))
+        return 0;
+    *bytes = (int64_t)st.st_size;
+    if (kill((pid_t)pid, 0) != 0 && errno == ESRCH)
+        return 1;
+    if (time(NULL) - st.st_mtime < 60)
+        return 0;
+    int fd = open(p, O_RDWR | O_CLOEXEC);
+    if (fd < 0)
+        return 0;
+    struct flock fl;
+    memset(&fl, 0, sizeof fl);
+    fl.l_type = F_WRLCK;
+    fl.l_whence = SEEK_SET;
+    int free_lock = fcntl(fd, F_OFD_GETLK, &fl) == 0 && fl.l_type == F_UNLCK;
+    close(fd);
+    return free_lock;
+}
+
+/* Lists, or with remove != 0 removes, the ".<base>.elsa-tmp.<pid>.*" files
+ * of dead writers beside path; returns how many, their bytes in *bytes and
+ * the first one's name in first (may be NULL). */
+static int64_t stale_temporaries(const char *path, int remove, int64_t *bytes, char *first,
+                                 size_t first_size)
 {
     char dir[PATH_MAX], prefix[PATH_MAX];
     const char *base;
+    int64_t found = 0;
+    *bytes = 0;
+    if (first && first_size)
+        first[0] = '\0';
     split_path(path, dir, sizeof dir, &base);
     int n = snprintf(prefix, sizeof prefix, ".%s.elsa-tmp.", base);
     if (n <= 0 || (size_t)n >= sizeof prefix)
-        return;
+        return 0;
     DIR *d = opendir(dir);
     if (!d)
-        return;
+        return 0;
     struct dirent *e;
     while ((e = readdir(d))) {
         if (strncmp(e->d_name, prefix, (size_t)n) != 0)
@@ -294,25 +330,48 @@ static void remove_stale_temporaries(const char *path)
         long pid = strtol(e->d_name + n, &end, 10);
         if (end == e->d_name + n || *end != '.' || pid <= 0 || pid == (long)getpid())
             continue;
-        if (kill((pid_t)pid, 0) == 0 || errno != ESRCH)
+        int64_t b = 0;
+        if (!temp_stale(dir, e->d_name, pid, &b))
             continue;
         char p[PATH_MAX + 256];
         snprintf(p, sizeof p, "%s/%s", dir, e->d_name);
-        unlink(p);
+        if (remove && unlink(p) != 0)
+            continue;
+        if (first && !first[0])
+            snprintf(first, first_size, "%s", e->d_name);
+        found++;
+        *bytes += b;
     }
     closedir(d);
+    return found;
+}
+
+int64_t elsa_store_stale_temporaries(const char *path, int64_t *bytes, char *first,
+                                     size_t first_size)
+{
+    int64_t b = 0;
+    int64_t n = stale_temporaries(path, 0, &b, first, first_size);
+    if (bytes)
+        *bytes = b;
+    return n;
+}
+
+int64_t elsa_store_stale_removed(const elsa_store *s)
+{
+    return s->stale_removed;
 }
 
 /* Creates an empty temporary file beside path (mode 0666 & ~umask); its
  * name in *tmp (malloc'd). */
-static int temp_create(elsa_context *ctx, const char *path, char **tmp)
+static int temp_create(elsa_context *ctx, elsa_store *s, const char *path, char **tmp)
 {
     char dir[PATH_MAX];
     const char *base;
     split_path(path, dir, sizeof dir, &base);
     if (!*base)
         return elsa_error(ctx, ELSA_EUSAGE, "'%s' names a folder, not a file", path);
-    remove_stale_temporaries(path);
+    int64_t bytes = 0;
+    s->stale_removed = stale_temporaries(path, 1, &bytes, NULL, 0);
     size_t size = strlen(dir) + strlen(base) + 64;
     char *name = elsa_malloc(ctx, size, 1);
     if (!name)
@@ -323,9 +382,23 @@ static int temp_create(elsa_context *ctx, const char *path, char **tmp)
     for (int attempt = 0; attempt < 100; attempt++) {
         snprintf(name, size, "%s/.%s.elsa-tmp.%ld.%lx", dir, base, (long)getpid(),
                  r + (unsigned long)attempt);
-        int fd = open(name, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+        int fd = open(name, O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
         if (fd >= 0) {
-            close(fd);
+            /* held until the handle is destroyed: a live writer's file is
+             * never taken for a stale one, even when its pid is reused */
+            struct flock fl;
+            memset(&fl, 0, sizeof fl);
+            fl.l_type = F_WRLCK;
+            fl.l_whence = SEEK_SET;
+            if (fcntl(fd, F_OFD_SETLK, &fl) != 0) {
+                int err = errno;
+                close(fd);
+                unlink(name);
+                elsa_free(name);
+                return elsa_error(ctx, ELSA_EIO, "%s: cannot lock a temporary file in '%s': %s",
+                                  path, dir, strerror(err));
+            }
+            s->tmp_fd = fd;
             *tmp = name;
             return ELSA_OK;
         }
@@ -461,7 +534,7 @@ static elsa_store *store_new(elsa_context *ctx, const char *path)
     if (!s)
         return NULL;
     s->file = s->d_names = s->d_inputs = s->d_lengths = s->d_bending = s->d_positions = -1;
-    s->lock_fd = -1;
+    s->lock_fd = s->tmp_fd = -1;
     s->opts = elsa_store_options_default();
     s->cache = elsa_malloc(ctx, 1, sizeof *s->cache);
     s->path = elsa_malloc(ctx, strlen(path) + 1, 1);
@@ -496,6 +569,8 @@ static void store_destroy(elsa_store *s, int remove_tmp)
         unlink(s->tmp_path);
     if (s->lock_fd >= 0)
         close(s->lock_fd);
+    if (s->tmp_fd >= 0)
+        close(s->tmp_fd);
     if (s->cache) {
         store_names_clear(&s->cache->names);
         elsa_free(s->cache->faces.key);
@@ -700,7 +775,7 @@ static int store_create(elsa_context *ctx, const char *path, const elsa_topology
             rc = ELSA_ENOMEM;
     }
     if (!rc)
-        rc = temp_create(ctx, path, &s->tmp_path);
+        rc = temp_create(ctx, s, path, &s->tmp_path);
     if (rc) {
         store_destroy(s, 1);
         return rc;
@@ -845,6 +920,14 @@ static int read_topology(elsa_context *ctx, elsa_store *s, int32_t V)
     else if (ed[1] != 2 || ed[0] < 1 || ed[0] > INT32_MAX / 2)
         rc = elsa_error(ctx, ELSA_EINPUT, "%s: /topology/edges: shape [%llu,%llu] is not [E,2]",
                         s->path, (unsigned long long)ed[0], (unsigned long long)ed[1]);
+    if (!rc && (hsize_t)V > 3 * fd[0])
+        rc = elsa_error(ctx, ELSA_EINPUT, "%s: /shapes/positions: %d vertices, more than the "
+                        "%llu faces of /topology/faces can use (corrupted?)", s->path, V,
+                        (unsigned long long)fd[0]);
+    if (!rc)
+        rc = store_check_written(ctx, s, df, "/topology/faces");
+    if (!rc)
+        rc = store_check_written(ctx, s, de, "/topology/edges");
     if (!rc) {
         faces = elsa_malloc(ctx, 3 * (size_t)fd[0], sizeof *faces);
         edges = elsa_malloc(ctx, 2 * (size_t)ed[0], sizeof *edges);
@@ -873,6 +956,189 @@ static int read_topology(elsa_context *ctx, elsa_store *s, int32_t V)
     elsa_free(edges);
     H5Dclose(df);
     H5Dclose(de);
+    return rc;
+}
+
+/* A dataset claims dims (its extent); the chunks HDF5 allocated say how
+ * much was written.  Refuses (ELSA_EINPUT, naming the dataset) a dataset
+ * whose extent needs more chunks than the file could hold (each chunk at
+ * least its 4-byte checksum) or than were written: a store is only ever
+ * extended by writing its rows, so an extent beyond the written chunks is
+ * a damaged or crafted file, and reading it would return fill values (or,
+ * for 1e12 rows, spin and run out of memory). */
+int store_check_written(elsa_context *ctx, const elsa_store *s, hid_t d, const char *name)
+{
+    hid_t sp = H5Dget_space(d), dcpl = H5Dget_create_plist(d);
+    hsize_t dims[8], chunk[8];
+    int rank = sp >= 0 ? H5Sget_simple_extent_dims(sp, dims, NULL) : -1;
+    int ok = rank >= 0 && rank <= 8 && dcpl >= 0;
+    int chunked = ok && H5Pget_layout(dcpl) == H5D_CHUNKED;
+    if (chunked && H5Pget_chunk(dcpl, rank, chunk) != rank)
+        ok = 0;
+    if (sp >= 0)
+        H5Sclose(sp);
+    if (dcpl >= 0)
+        H5Pclose(dcpl);
+    if (!ok)
+        return store_h5_error(ctx, s, ELSA_EINPUT, name, "unreadable shape or layout "
+                              "(corrupted store?)");
+    double need = 1, elems = 1;
+    for (int i = 0; i < rank; i++) {
+        elems *= (double)dims[i];
+        if (chunked)
+            need *= chunk[i] ? ceil((double)dims[i] / (double)chunk[i]) : INFINITY;
+    }
+    if (elems == 0)
+        return ELSA_OK;
+    struct stat st;
+    double room = stat(s->tmp_path ? s->tmp_path : s->path, &st) == 0 ? (double)st.st_size : 0;
+    if (!chunked) { /* a contiguous dataset: its bytes must fit in the file */
+        if (elems > room)
+            return elsa_error(ctx, ELSA_EINPUT, "%s: %s: claims %.0f values, more than the "
+                              "file of %.0f bytes holds (corrupted store?)", s->path, name,
+                              elems, room);
+        return ELSA_OK;
+    }
+    if (4 * need > room)
+        return elsa_error(ctx, ELSA_EINPUT, "%s: %s: claims %llu rows, more than the file of "
+                          "%.0f bytes can hold (corrupted store?)", s->path, name,
+                          (unsigned long long)dims[0], room);
+    hsize_t written = 0;
+    hid_t all = H5Dget_space(d); /* every element selected */
+    herr_t counted = all < 0 ? -1 : H5Dget_num_chunks(d, all, &written);
+    if (all >= 0)
+        H5Sclose(all);
+    if (counted < 0)
+        return store_h5_error(ctx, s, ELSA_EINPUT, name, "cannot count its chunks "
+                              "(corrupted store?)");
+    if ((double)written < need)
+        return elsa_error(ctx, ELSA_EINPUT, "%s: %s: claims %llu rows, but only %.0f of its "
+                          "%.0f chunks were written (corrupted store?)", s->path, name,
+                          (unsigned long long)dims[0], (double)written, need);
+    return ELSA_OK;
+}
+
+/* A text that names, labels or keys may hold: valid UTF-8 (no overlong
+ * forms, no surrogates, nothing above U+10FFFF).  With names != 0 also no
+ * control characters (U+0000..U+001F, U+007F). */
+int store_text_ok(const char *text, int names)
+{
+    const unsigned char *p = (const unsigned char *)text;
+    while (*p) {
+        unsigned c = *p;
+        if (c < 0x80) {
+            if (names && (c < 0x20 || c == 0x7f))
+                return 0;
+            p++;
+            continue;
+        }
+        int n = c >= 0xf0 ? 3 : c >= 0xe0 ? 2 : c >= 0xc2 ? 1 : -1;
+        if (n < 0 || c > 0xf4)
+            return 0;
+        unsigned cp = c & (0x3fu >> n);
+        for (int i = 1; i <= n; i++) {
+            if ((p[i] & 0xc0) != 0x80)
+                return 0;
+            cp = (cp << 6) | (p[i] & 0x3fu);
+        }
+        if ((n == 2 && cp < 0x800) || (n == 3 && (cp < 0x10000 || cp > 0x10ffff)) ||
+            (cp >= 0xd800 && cp <= 0xdfff))
+            return 0;
+        p += n + 1;
+    }
+    return 1;
+}
+
+int elsa_store_text_valid(const char *text, int name)
+{
+    size_t n = strlen(text);
+    return n < ELSA_STORE_STRING_MAX && (!name || n > 0) && store_text_ok(text, name);
+}
+
+/* Reads every row name once: each must be non-empty UTF-8 without control
+ * characters, and unique (the name index is kept). */
+static int validate_names(elsa_context *ctx, elsa_store *s)
+{
+    const int64_t block = 1024;
+    char *buf = elsa_malloc(ctx, (size_t)block, ELSA_STORE_STRING_MAX);
+    if (!buf)
+        return ELSA_ENOMEM;
+    store_names *nm = &s->cache->names;
+    hid_t t = store_string_type(ELSA_STORE_STRING_MAX);
+    hid_t fs = H5Dget_space(s->d_names);
+    int rc = ELSA_OK;
+    for (int64_t r0 = 0; r0 < s->N && !rc; r0 += block) {
+        hsize_t start = (hsize_t)r0, count = (hsize_t)(s->N - r0 < block ? s->N - r0 : block);
+        hid_t ms = H5Screate_simple(1, &count, NULL);
+        if (ms < 0 || H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, NULL, &count, NULL) < 0 ||
+            H5Dread(s->d_names, t, ms, fs, H5P_DEFAULT, buf) < 0)
+            rc = store_h5_error(ctx, s, ELSA_EINPUT, "/shapes/names",
+                                "cannot read rows %lld..%lld (corrupted store?)", (long long)r0,
+                                (long long)(r0 + (int64_t)count - 1));
+        if (ms >= 0)
+            H5Sclose(ms);
+        for (hsize_t i = 0; i < count && !rc; i++) {
+            char *name = buf + i * ELSA_STORE_STRING_MAX;
+            int64_t row = r0 + (int64_t)i;
+            name[ELSA_STORE_STRING_MAX - 1] = '\0';
+            int64_t prev = store_names_find(nm, name);
+            if (!name[0])
+                rc = elsa_error(ctx, ELSA_EINPUT, "%s: /shapes/names: row %lld has an empty "
+                                "name (corrupted store?)", s->path, (long long)row);
+            else if (!store_text_ok(name, 1))
+                rc = elsa_error(ctx, ELSA_EINPUT, "%s: /shapes/names: the name of row %lld is "
+                                "not UTF-8 text without control characters (corrupted "
+                                "store?)", s->path, (long long)row);
+            else if (prev >= 0)
+                rc = elsa_error(ctx, ELSA_EINPUT, "%s: /shapes/names: rows %lld and %lld are "
+                                "both named '%s' (corrupted store?)", s->path, (long long)prev,
+                                (long long)row, name);
+            else
+                rc = store_names_add(ctx, nm, name, row);
+        }
+    }
+    H5Sclose(fs);
+    H5Tclose(t);
+    elsa_free(buf);
+    if (rc)
+        store_names_clear(nm);
+    else
+        nm->loaded = 1;
+    return rc;
+}
+
+/* Reads every value of the label dataset d (path) once: each must be
+ * UTF-8. */
+static int validate_label(elsa_context *ctx, const elsa_store *s, hid_t d, const char *path)
+{
+    const int64_t block = 1024;
+    char *buf = elsa_malloc(ctx, (size_t)block, ELSA_STORE_STRING_MAX);
+    if (!buf)
+        return ELSA_ENOMEM;
+    hid_t t = store_string_type(ELSA_STORE_STRING_MAX);
+    hid_t fs = H5Dget_space(d);
+    int rc = ELSA_OK;
+    for (int64_t r0 = 0; r0 < s->N && !rc; r0 += block) {
+        hsize_t start = (hsize_t)r0, count = (hsize_t)(s->N - r0 < block ? s->N - r0 : block);
+        hid_t ms = H5Screate_simple(1, &count, NULL);
+        if (ms < 0 || H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, NULL, &count, NULL) < 0 ||
+            H5Dread(d, t, ms, fs, H5P_DEFAULT, buf) < 0)
+            rc = store_h5_error(ctx, s, ELSA_EINPUT, path,
+                                "cannot read rows %lld..%lld (corrupted store?)", (long long)r0,
+                                (long long)(r0 + (int64_t)count - 1));
+        if (ms >= 0)
+            H5Sclose(ms);
+        for (hsize_t i = 0; i < count && !rc; i++) {
+            char *v = buf + i * ELSA_STORE_STRING_MAX;
+            v[ELSA_STORE_STRING_MAX - 1] = '\0';
+            if (!store_text_ok(v, 0))
+                rc = elsa_error(ctx, ELSA_EINPUT, "%s: %s: the label of row %lld is not UTF-8 "
+                                "(corrupted store?)", s->path, path, (long long)(r0 + (int64_t)i));
+        }
+    }
+    H5Sclose(fs);
+    H5Tclose(t);
+    elsa_free(buf);
     return rc;
 }
 
@@ -968,6 +1234,28 @@ static int validate(elsa_context *ctx, elsa_store *s)
                           "%s: %s: shape disagrees with N = %lld, V = %d, E = %d of the store "
                           "(corrupted?)",
                           s->path, bad, (long long)s->N, s->V, s->topo->E);
+    {
+        hid_t ds[] = {s->d_names, s->d_inputs, s->d_lengths, s->d_bending, s->d_positions};
+        const char *dn_[] = {"/shapes/names", "/provenance/inputs", "/shapes/lengths",
+                             "/shapes/bending", "/shapes/positions"};
+        for (int i = 0; i < 5; i++) {
+            rc = store_check_written(ctx, s, ds[i], dn_[i]);
+            if (rc)
+                return rc;
+        }
+    }
+    {
+        const char *groups[] = {"/shapes/labels", "/results", "/provenance"};
+        for (int i = 0; i < 3; i++) {
+            int kind = elsa_store_path_kind(s, groups[i]);
+            if (kind == 2)
+                return elsa_error(ctx, ELSA_EINPUT, "%s: %s is a dataset, not a group "
+                                  "(corrupted store?)", s->path, groups[i]);
+        }
+    }
+    rc = validate_names(ctx, s);
+    if (rc)
+        return rc;
     /* every label has N rows */
     int64_t nk = 0;
     rc = elsa_store_child_count(ctx, s, "/shapes/labels", &nk);
@@ -981,11 +1269,18 @@ static int validate(elsa_context *ctx, elsa_store *s)
         hid_t d = store_open_checked(ctx, s, path, H5T_STRING, 1, dk, 0);
         if (d < 0)
             return elsa_context_status(ctx);
-        H5Dclose(d);
         if (dk[0] != dp[0])
             rc = elsa_error(ctx, ELSA_EINPUT,
                             "%s: %s: %llu rows, the store has %lld (corrupted?)", s->path, path,
                             (unsigned long long)dk[0], (long long)s->N);
+        if (!rc && !store_text_ok(key, 0))
+            rc = elsa_error(ctx, ELSA_EINPUT, "%s: a label key is not UTF-8 (corrupted store?)",
+                            s->path);
+        if (!rc)
+            rc = store_check_written(ctx, s, d, path);
+        if (!rc)
+            rc = validate_label(ctx, s, d, path);
+        H5Dclose(d);
     }
     return rc;
 }
@@ -1020,7 +1315,7 @@ static int store_open(elsa_context *ctx, const char *path, elsa_store_mode mode,
         s->writable = 1;
         rc = lock_original(ctx, path, &s->lock_fd);
         if (!rc)
-            rc = temp_create(ctx, path, &s->tmp_path);
+            rc = temp_create(ctx, s, path, &s->tmp_path);
         if (!rc)
             rc = copy_to(ctx, path, s->lock_fd, s->tmp_path);
         h5path = s->tmp_path;
@@ -1221,6 +1516,60 @@ static int read_block(elsa_context *ctx, const elsa_store *s, elsa_store_matrix 
     return rc;
 }
 
+/* What every command relies on in the rows it reads: lengths in
+ * [ELSA_LENGTH_MIN, ELSA_LENGTH_MAX]; bending angles finite in [-pi, pi]
+ * on interior edges and NaN on boundary edges; positions finite within the
+ * float range of mesh files.  out holds count rows of matrix which from
+ * row0, or one column col of every row (col >= 0). */
+static int check_values(elsa_context *ctx, const elsa_store *s, elsa_store_matrix which,
+                        int64_t row0, int64_t count, int64_t col, const double *out)
+{
+    const elsa_topology *t = s->topo;
+    const int64_t w = col >= 0 ? 1 : elsa_store_row_width(s, which);
+    const double pi = 3.14159265358979323846 + 1e-12;
+    int bad = 0; /* one pass without a branch per value, the culprit after */
+    for (int64_t q = 0; q < count * w; q++) {
+        double x = out[q];
+        int64_t c = col >= 0 ? col : q % w;
+        if (which == ELSA_STORE_LENGTHS)
+            bad |= !elsa_length_ok(x);
+        else if (which == ELSA_STORE_BENDING)
+            bad |= t->edge_faces[2 * c] < 0 || t->edge_faces[2 * c + 1] < 0 ? !isnan(x)
+                                                                             : !(fabs(x) <= pi);
+        else
+            bad |= !(fabs(x) <= FLT_MAX);
+    }
+    if (!bad)
+        return ELSA_OK;
+    const char *name;
+    store_matrix_dataset(s, which, &name);
+    for (int64_t q = 0; q < count * w; q++) {
+        double x = out[q];
+        int64_t c = col >= 0 ? col : q % w, row = col >= 0 ? row0 + q : row0 + q / w;
+        if (which == ELSA_STORE_LENGTHS && !elsa_length_ok(x))
+            return elsa_error(ctx, ELSA_EINPUT, "%s: %s: row %lld: edge %lld has length %g "
+                              "(outside the lengths elsa takes, [%g, %g]; a damaged store?)",
+                              s->path, name, (long long)row, (long long)c, x, ELSA_LENGTH_MIN,
+                              ELSA_LENGTH_MAX);
+        if (which == ELSA_STORE_BENDING) {
+            int boundary = t->edge_faces[2 * c] < 0 || t->edge_faces[2 * c + 1] < 0;
+            if (boundary && !isnan(x))
+                return elsa_error(ctx, ELSA_EINPUT, "%s: %s: row %lld, edge %lld: a boundary "
+                                  "edge has bending angle %g, not NaN (a damaged store?)",
+                                  s->path, name, (long long)row, (long long)c, x);
+            if (!boundary && !(fabs(x) <= pi))
+                return elsa_error(ctx, ELSA_EINPUT, "%s: %s: row %lld, edge %lld: bending "
+                                  "angle %g is not in [-pi, pi] (a damaged store?)", s->path,
+                                  name, (long long)row, (long long)c, x);
+        }
+        if (which == ELSA_STORE_POSITIONS && !(fabs(x) <= FLT_MAX))
+            return elsa_error(ctx, ELSA_EINPUT, "%s: %s: row %lld, vertex %lld: coordinate %g "
+                              "is not finite within the float range (a damaged store?)",
+                              s->path, name, (long long)row, (long long)(c / 3), x);
+    }
+    return ELSA_OK;
+}
+
 int elsa_store_rows(elsa_context *ctx, const elsa_store *s, elsa_store_matrix which,
                     int64_t row0, int64_t count, double *out)
 {
@@ -1233,7 +1582,7 @@ int elsa_store_rows(elsa_context *ctx, const elsa_store *s, elsa_store_matrix wh
     store_quiet q = store_quiet_begin();
     int rc = read_block(ctx, s, which, row0, count, 0, elsa_store_row_width(s, which), out);
     store_quiet_end(q);
-    return rc;
+    return rc ? rc : check_values(ctx, s, which, row0, count, -1, out);
 }
 
 int elsa_store_row(elsa_context *ctx, const elsa_store *s, elsa_store_matrix which, int64_t row,
@@ -1254,7 +1603,7 @@ int elsa_store_column(elsa_context *ctx, const elsa_store *s, elsa_store_matrix 
     store_quiet q = store_quiet_begin();
     int rc = read_block(ctx, s, which, 0, s->N, col, 1, out);
     store_quiet_end(q);
-    return rc;
+    return rc ? rc : check_values(ctx, s, which, 0, s->N, col, out);
 }
 
 /* One row's string of dataset d (names or sources), range-checked. */

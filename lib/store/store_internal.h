@@ -36,6 +36,8 @@ struct elsa_store {
     int broken;          /* a write failed midway: commit refused */
     int version;
     int lock_fd;         /* update: OFD-locked descriptor of the original */
+    int tmp_fd;          /* OFD-locked descriptor of the temporary file, -1 */
+    int64_t stale_removed; /* temporaries of dead writers removed when it opened */
     elsa_store_options opts;
     hid_t file;
     hid_t d_names, d_inputs, d_lengths, d_bending, d_positions;
@@ -135,6 +137,14 @@ hid_t store_open_checked(elsa_context *ctx, const elsa_store *s, const char *nam
 
 /* Reads /topology/source into s->source when the store has it (open). */
 int store_source_read(elsa_context *ctx, elsa_store *s);
+
+/* Refuses (ELSA_EINPUT naming the dataset) a chunked dataset whose extent
+ * needs more chunks than the file holds or than were written. */
+int store_check_written(elsa_context *ctx, const elsa_store *s, hid_t d, const char *name);
+
+/* 1 when text is valid UTF-8 (with names != 0: and has no control
+ * characters), else 0. */
+int store_text_ok(const char *text, int names);
 
 /* Extends every label dataset to s->N rows (commit). */
 int store_labels_extend(elsa_context *ctx, elsa_store *s);
