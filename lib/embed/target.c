@@ -503,6 +503,7 @@ void elsa_embed_examples_free(elsa_embed_examples **x)
     if (!x || !*x)
         return;
     elsa_free((*x)->beta);
+    elsa_free((*x)->X);
     elsa_free((*x)->starts);
     elsa_bending_range_free(&(*x)->range);
     elsa_free(*x);
@@ -520,9 +521,13 @@ int elsa_embed_examples_alloc(elsa_context *ctx, const elsa_topology *t, int32_t
         return ELSA_ENOMEM;
     x->n = n;
     x->E = t->E;
+    x->V = t->V;
+    const size_t n3 = 3 * (size_t)t->V;
     x->beta = elsa_malloc(ctx, (size_t)n * (size_t)t->E, sizeof(double));
+    x->X = elsa_malloc(ctx, (size_t)n * n3, sizeof(double));
     x->starts = elsa_malloc(ctx, (size_t)n, sizeof *x->starts);
-    int rc = x->beta && x->starts ? elsa_bending_range_alloc(ctx, t->E, &x->range) : ELSA_ENOMEM;
+    int rc = x->beta && x->X && x->starts ? elsa_bending_range_alloc(ctx, t->E, &x->range)
+                                           : ELSA_ENOMEM;
     elsa_intersector *it = NULL;
     if (!rc && intersections)
         rc = elsa_intersector_alloc(ctx, t, &it);
@@ -531,7 +536,9 @@ int elsa_embed_examples_alloc(elsa_context *ctx, const elsa_topology *t, int32_t
         double *b = x->beta + (size_t)k * (size_t)t->E;
         elsa_mesh_bending_angles(t, X[k], b);
         elsa_bending_range_add(x->range, b);
+        memcpy(x->X + (size_t)k * n3, X[k], sizeof(double) * n3);
         x->starts[k].beta = b;
+        x->starts[k].X = x->X + (size_t)k * n3;
         x->starts[k].name = "example";
         elsa_intersect_report ir;
         if (it && !(rc = elsa_intersector_self_intersections(ctx, it, X[k], NULL, &ir)) &&

@@ -112,11 +112,13 @@ ELSA_API int elsa_embedder_embed_target(elsa_context *ctx, elsa_embedder *emb,
                                         elsa_embed_result *res);
 
 /* Example meshes held for targets made of them (an in-between, a blend):
- * their angles as starts, their bending range, their self-intersections. */
+ * their angles and positions as starts, their bending range, their
+ * self-intersections. */
 typedef struct elsa_embed_examples {
-    int32_t n, E;
+    int32_t n, E, V;
     double *beta;                /* n x E: the examples' bending angles */
-    elsa_embed_start *starts;    /* n, angles only */
+    double *X;                   /* n x 3V: their positions (copied) */
+    elsa_embed_start *starts;    /* n: angles and positions */
     elsa_bending_range *range;
     int64_t intersections;       /* the most self-intersecting face pairs of an
                                     example (-1: not counted) */

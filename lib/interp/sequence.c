@@ -36,6 +36,7 @@ struct elsa_interp {
     /* plausibility (o.plausible): the inputs as examples (embed/target.h) */
     elsa_embed_examples *examples;
     elsa_embed_start *starts;       /* K + 1: the warm guess, then the inputs */
+    double warm_weight;             /* the last frame's compromise weight (-1: none) */
     /* work */
     double *L, *bc, *beta, *theta, *scratch, *X_alt;
 };
@@ -249,6 +250,7 @@ int elsa_interp_start(elsa_context *ctx, elsa_interp *s, const elsa_interp_path 
     memcpy(s->path->w, p->w, sizeof(double) * (size_t)p->n * (size_t)p->K);
     s->next = 0;
     s->has_prev = 0;
+    s->warm_weight = -1;
     s->has_key = 0;
     s->key_a = -1;
     s->key_b = -1;
@@ -397,9 +399,16 @@ static int target_frame(elsa_context *ctx, elsa_interp *s, const double *Xref, d
     elsa_embed_examples_target(s->examples, s->L, s->bc, Xref, &T);
     T.n_starts = s->K + 1;
     T.starts = s->starts;
-    int rc = elsa_embedder_embed_target(ctx, s->emb, &T, &s->o.target, X, res);
-    if (!rc)
+    /* the compromise of a frame near the last starts at the last one's
+     * weight: the levels above it were passed already */
+    elsa_target_options to = s->o.target;
+    if (s->has_prev && s->warm_weight >= 0)
+        to.shell_weight = fmax(s->warm_weight, to.shell_weight_min);
+    int rc = elsa_embedder_embed_target(ctx, s->emb, &T, &to, X, res);
+    if (!rc) {
         elsa_mesh_bending_angles(s->t, X, beta_out);
+        s->warm_weight = res->compromise ? res->bending_weight : -1;
+    }
     return rc;
 }
 
