@@ -178,6 +178,48 @@ int elsa_stats_selection_alloc(elsa_context *ctx, const elsa_store *s, int n_whe
     return ELSA_OK;
 }
 
+int elsa_stats_selection_groups(elsa_context *ctx, const elsa_store *s,
+                                const elsa_stats_selection *sel, const char *key,
+                                int32_t *group, int32_t *n_values)
+{
+    if (!s || !sel || !key || !group)
+        return elsa_error(ctx, ELSA_EUSAGE, "selection groups: NULL argument");
+    char path[ELSA_STORE_STRING_MAX + 32];
+    snprintf(path, sizeof path, "/shapes/labels/%s", key);
+    if (!*key || strchr(key, '/') || strlen(key) >= ELSA_STORE_STRING_MAX ||
+        elsa_store_path_kind(s, path) != 2) {
+        char keys[600];
+        list_keys(ctx, s, keys, sizeof keys);
+        return elsa_error(ctx, ELSA_EINPUT, "%s: no label '%s' (labels: %s)", elsa_store_path(s),
+                          key, keys);
+    }
+    elsa_store_label_values *v = NULL;
+    char *label = elsa_malloc(ctx, ELSA_STORE_STRING_MAX, 1);
+    int rc = label ? elsa_store_label_values_alloc(ctx, s, key, &v) : ELSA_ENOMEM;
+    for (int64_t i = 0; i < sel->n && !rc; i++) {
+        rc = elsa_store_label_get(ctx, s, key, sel->rows[i], label, ELSA_STORE_STRING_MAX);
+        int32_t lo = 0, hi = rc ? 0 : v->n; /* the values are sorted: bisect */
+        while (lo < hi) {
+            int32_t mid = lo + (hi - lo) / 2;
+            if (strcmp(v->value[mid], label) < 0)
+                lo = mid + 1;
+            else
+                hi = mid;
+        }
+        if (!rc && (lo == v->n || strcmp(v->value[lo], label)))
+            rc = elsa_error(ctx, ELSA_EINPUT, "%s: label '%s' of row %lld: '%s' is not among "
+                            "its values (damaged label)", elsa_store_path(s), key,
+                            (long long)sel->rows[i], label);
+        if (!rc)
+            group[i] = label[0] ? lo : -1;
+    }
+    if (!rc && n_values)
+        *n_values = v->n;
+    elsa_store_label_values_free(&v);
+    elsa_free(label);
+    return rc;
+}
+
 void elsa_stats_result_name(const char *base, const elsa_stats_selection *sel, char *buf,
                             size_t size)
 {

@@ -44,6 +44,17 @@ ELSA_API int elsa_stats_selection_alloc(elsa_context *ctx, const elsa_store *s, 
 ELSA_API int elsa_stats_selection_all(elsa_context *ctx, const elsa_store *s,
                                       elsa_stats_selection **out);
 
+/* The value of label key for each selected row as a group index into
+ * group[0..sel->n-1]: the index of the row's value among the key's distinct
+ * values in the store (sorted by strcmp, as elsa_store_label_values_alloc
+ * lists them), or -1 when the row's value is "" (unset).  *n_values (may be
+ * NULL) gets the number of distinct values in the store, "" included.
+ * Errors: ELSA_EUSAGE NULL arguments or a malformed key; ELSA_EINPUT an
+ * unknown key (the message lists the keys), a damaged label; ELSA_ENOMEM. */
+ELSA_API int elsa_stats_selection_groups(elsa_context *ctx, const elsa_store *s,
+                                         const elsa_stats_selection *sel, const char *key,
+                                         int32_t *group, int32_t *n_values);
+
 /* Frees *sel and sets *sel = NULL; NULL-safe. */
 ELSA_API void elsa_stats_selection_free(elsa_stats_selection **sel);
 

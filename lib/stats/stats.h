@@ -15,5 +15,6 @@
 #include "stats/validity.h"
 #include "stats/compare.h"
 #include "stats/examples.h"
+#include "stats/retrieval.h"
 
 #endif
