@@ -668,7 +668,7 @@ done:
 
 static const char *dist_help =
     "usage: elsa dist STORE [--where KEY=VALUE]... [--scale-normalise] -o DIST.csv\n"
-    "                 [--nearest K [--nearest-output FILE.csv]]\n\n"
+    "                 [--nearest K [--nearest-output FILE.csv]] [--by LABEL]...\n\n"
     "The n x n matrix of Euclidean distances between the selected rows' length\n"
     "vectors, by the Gram trick: D_ij^2 = G_ii + G_jj - 2 G_ij with G the\n"
     "centred Gram matrix (rows read once, dsyrk over column stripes); nearly equal\n"
@@ -687,11 +687,13 @@ static const char *dist_help =
     "      --nearest-output FILE  where to write it\n"
     "      --store            also store the matrix as /results/dist[-WHERE]/distances\n"
     "      --name NAME        with --store: the result name (dist[-scaled][-WHERE])\n"
-    "      --json             a summary as JSON on stdout\n"
+    SC_BY_HELP
+    "      --json             a summary as JSON on stdout (with --by: \"retrieval\")\n"
     "  -q, --quiet            no summary\n"
     "  -h, --help             this text\n\n"
+    "The summary and the --by table are not printed when a CSV goes to stdout.\n\n"
     "exit status: 0 ok, 1 usage, 2 bad input (not a store, unknown label, empty\n"
-    "selection), 4 I/O failure.\n";
+    "selection, a --by label whose values are all distinct), 4 I/O failure.\n";
 
 typedef struct dist_write {
     const char *name;
@@ -735,9 +737,11 @@ int elsa_cmd_dist(int argc, char **argv)
         COMMON_LONGOPTS, {"scale-normalise", no_argument, NULL, 's'},
         {"scale-normalize", no_argument, NULL, 's'}, {"nearest", required_argument, NULL, 'K'},
         {"nearest-output", required_argument, NULL, 'O'}, {"store", no_argument, NULL, 'S'},
-        {NULL, 0, NULL, 0}};
+        SC_BY_LONGOPTS, {NULL, 0, NULL, 0}};
     common_args a;
     memset(&a, 0, sizeof a);
+    sc_by by = {0};
+    sc_retrieval ret = {0};
     long nearest = 0;
     int store = 0;
     const char *nearest_out = NULL;
@@ -764,6 +768,12 @@ int elsa_cmd_dist(int argc, char **argv)
             store = 1;
             continue;
         }
+        int byc = sc_by_option(cmd, c, optarg, &by);
+        if (byc >= 0) {
+            if (byc)
+                return byc;
+            continue;
+        }
         if (c == 'x')
             return cli_usage_error(cmd, "--strict: dist embeds no mesh");
         if (c == 'n')
@@ -774,13 +784,16 @@ int elsa_cmd_dist(int argc, char **argv)
     }
     if (argc - optind != 1)
         return cli_usage_error(cmd, argc - optind < 1 ? "no store given" : "one store only");
-    if (!a.output && !nearest && !store)
-        return cli_usage_error(cmd, "no output given (-o DIST.csv, --nearest K or --store)");
+    if (!a.output && !nearest && !store && !by.n)
+        return cli_usage_error(cmd, "no output given (-o DIST.csv, --nearest K, --store or "
+                               "--by LABEL)");
     if (nearest_out && !nearest)
         return cli_usage_error(cmd, "--nearest-output needs --nearest K");
+    if (sc_by_check(cmd, &by))
+        return CLI_USAGE;
     const char *path = argv[optind];
-    const char *outs[2] = {a.output, nearest_out};
-    int checked = cli_check_outputs(cmd, &path, 1, outs, 2);
+    const char *outs[3] = {a.output, nearest_out, by.output};
+    int checked = cli_check_outputs(cmd, &path, 1, outs, 3);
     if (checked)
         return checked;
     elsa_context *ctx = elsa_context_alloc();
@@ -804,6 +817,8 @@ int elsa_cmd_dist(int argc, char **argv)
                                (long long)(n - 1), n - 1 == 1 ? "" : "s");
         goto done;
     }
+    if (by.n && (code = sc_retrieval_labels(cmd, ctx, s, sel, &by, &ret)))
+        goto done;
     elsa_stats_data_options dopt = elsa_stats_data_options_default();
     dopt.scale_normalise = a.scale_normalise;
     D = malloc(sizeof(double) * (size_t)(n * n));
@@ -825,6 +840,14 @@ int elsa_cmd_dist(int argc, char **argv)
         goto done;
     }
     elsa_store_close(&s);
+    if (by.n) {
+        const double *mats[1] = {D};
+        const char *ids[1] = {"edge"};
+        const char *labels[1] = {a.scale_normalise ? "edge lengths (scale-normalised)"
+                                                  : "edge lengths"};
+        if ((code = sc_retrieval_score(cmd, ctx, &ret, 1, mats, ids, labels)))
+            goto done;
+    }
     if (a.output) {
         if (cli_out_open(ctx, a.output, &out)) {
             code = cli_fail(cmd, ctx);
@@ -872,6 +895,10 @@ int elsa_cmd_dist(int argc, char **argv)
             goto done;
         }
     }
+    if (by.output && sc_retrieval_csv(ctx, by.output, &ret)) {
+        code = cli_fail(cmd, ctx);
+        goto done;
+    }
     if (store) {
         elsa_stats_result_name(a.scale_normalise ? "dist-scaled" : "dist", sel, name,
                                sizeof name);
@@ -888,19 +915,28 @@ int elsa_cmd_dist(int argc, char **argv)
         mx = D[i] > mx ? D[i] : mx;
     int to_stdout = (a.output && !strcmp(a.output, "-")) || (nearest && !nearest_out);
     if (!a.quiet && !to_stdout) {
-        if (a.json)
+        if (a.json) {
             printf("{\"rows\": %lld, \"scale_normalise\": %s, \"max_distance\": %.12g, "
-                   "\"refined_pairs\": %lld, \"seconds\": %.4f}\n", (long long)n,
+                   "\"refined_pairs\": %lld, \"seconds\": %.4f", (long long)n,
                    a.scale_normalise ? "true" : "false", mx, (long long)refined,
                    elsa_now() - t0);
-        else
+            if (by.n) {
+                printf(", \"retrieval\": ");
+                sc_retrieval_json(stdout, &ret);
+            }
+            printf("}\n");
+        } else {
             printf("distances of %lld rows%s%s%s%s: max %.6g, %lld near-equal pairs recomputed "
                    "directly, %.2fs%s%s\n", (long long)n, sel->where[0] ? " (" : "", sel->where,
                    sel->where[0] ? ")" : "", a.scale_normalise ? ", scale-normalised" : "", mx,
                    (long long)refined, elsa_now() - t0, a.output ? " -> " : "",
                    a.output ? a.output : "");
+            if (by.n)
+                sc_retrieval_print(stdout, &ret);
+        }
     }
 done:
+    sc_retrieval_free(&ret);
     cli_out_abort(&out);
     cli_out_abort(&nout);
     if (names)

@@ -99,6 +99,67 @@ void sc_print_quality(FILE *f, const char *label, const elsa_embed_result *r);
 void sc_json_quality(FILE *f, const elsa_embed_result *r);
 
 
+/* --by LABEL (repeatable) and --by-output FILE of dist and compare: the
+ * retrieval scores of each distance by each label (stats/retrieval.h). */
+#define SC_MAX_BY 8
+#define SC_MAX_DIST 4
+enum { SC_OPT_BY = 0x1002, SC_OPT_BY_OUTPUT };
+#define SC_BY_LONGOPTS                                                                       \
+    {"by", required_argument, NULL, SC_OPT_BY},                                              \
+        {"by-output", required_argument, NULL, SC_OPT_BY_OUTPUT}
+#define SC_BY_HELP                                                                           \
+    "      --by LABEL         how well each distance finds rows of the same LABEL\n"         \
+    "                         (repeatable): leave-one-out nearest-neighbour\n"              \
+    "                         same-label rate, mean average precision (each row\n"          \
+    "                         ranks the others by distance; ties count as every\n"          \
+    "                         order equally likely) and the ratio of the mean\n"            \
+    "                         distance between labels to the mean within; chance is\n"      \
+    "                         the rate of a distance blind to the label.  Rows\n"           \
+    "                         without the label take no part\n"                            \
+    "      --by-output FILE   the scores as CSV (name, by, distance, nn_same, map,\n"       \
+    "                         chance, within, between, ratio, queries), for\n"             \
+    "                         'elsa plot bars FILE --x name --y nn_same,map'\n"
+
+typedef struct sc_by {
+    int n;
+    const char *key[SC_MAX_BY];
+    const char *output; /* --by-output or NULL */
+} sc_by;
+
+/* Parses SC_OPT_BY / SC_OPT_BY_OUTPUT into b: CLI_OK, a usage error
+ * (printed: too many, empty, repeated), or -1 when c is neither. */
+int sc_by_option(const char *cmd, int c, const char *arg, sc_by *b);
+/* CLI_OK, or a usage error (printed) for --by-output without --by. */
+int sc_by_check(const char *cmd, const sc_by *b);
+
+typedef struct sc_retrieval {
+    int n_by, n_dist;
+    int64_t n;                           /* selected rows */
+    const char *key[SC_MAX_BY];
+    int32_t *group[SC_MAX_BY];           /* n group indices per key */
+    const char *id[SC_MAX_DIST];         /* "edge", "procrustes" */
+    const char *name[SC_MAX_DIST];       /* "edge lengths (scale-normalised)" */
+    elsa_stats_retrieval_scores *scores; /* n_by x n_dist */
+} sc_retrieval;
+
+/* Reads the --by labels of the selected rows into r (before any distance
+ * is computed): the exit code after printing the error (an unknown label;
+ * exit 2 when no value of a label is shared by two selected rows), or
+ * CLI_OK.  sc_retrieval_free frees r, also after a failure. */
+int sc_retrieval_labels(const char *cmd, elsa_context *ctx, const elsa_store *s,
+                        const elsa_stats_selection *sel, const sc_by *by, sc_retrieval *r);
+/* Scores the n_dist n x n matrices D[d] (named ids[d] in JSON and CSV,
+ * names[d] in text; the strings must outlive r) by every label. */
+int sc_retrieval_score(const char *cmd, elsa_context *ctx, sc_retrieval *r, int n_dist,
+                       const double *const *D, const char *const *ids,
+                       const char *const *names);
+/* The scores as a text table (two-space indent), as a JSON array (no
+ * newline), as CSV through cli_out (an elsa status). */
+void sc_retrieval_print(FILE *f, const sc_retrieval *r);
+void sc_retrieval_json(FILE *f, const sc_retrieval *r);
+int sc_retrieval_csv(elsa_context *ctx, const char *path, const sc_retrieval *r);
+void sc_retrieval_free(sc_retrieval *r);
+
 /* Parses an integer >= lo into *out; -1 when malformed. */
 int sc_parse_int(const char *text, long lo, long *out);
 

@@ -394,7 +394,10 @@ static const char *compare_help =
     "Reports the Pearson and Spearman correlations of the n (n - 1) / 2 pairs, a\n"
     "Mantel test (seeded permutations of rows and columns; p one-sided) and the\n"
     "nearest-neighbour agreement (rows whose nearest other row is the same under\n"
-    "both).\n\n"
+    "both: the two distances agreeing, not either one being right).  With --by\n"
+    "LABEL, how well each distance finds rows of the same label: e.g. --by\n"
+    "subject and --by pose tell a pose-invariant distance from a pose-sensitive\n"
+    "one.\n\n"
     "options:\n"
     "  -w, --where KEY=VALUE     select rows by label (repeatable)\n"
     "      --except KEY=VALUE    leave out the rows whose label KEY is VALUE (or one\n"
@@ -408,13 +411,16 @@ static const char *compare_help =
     "      --pearson             Mantel on the values (default: on the ranks)\n"
     "      --edge-output FILE    the edge-length distance matrix (CSV)\n"
     "      --procrustes-output FILE  the Procrustes distance matrix (CSV)\n"
-    "      --json                the summary as JSON on stdout\n"
+    SC_BY_HELP
+    "      --json                the summary as JSON on stdout (with --by:\n"
+    "                            \"retrieval\")\n"
     "  -q, --quiet               no summary\n"
     "  -h, --help                this text\n\n"
     "Memory: the positions of the selected rows (n V 3 doubles) and (3n)^2 for\n"
     "the Procrustes cross products.\n\n"
     "exit status: 0 ok, 1 usage, 2 bad input (not a store, unknown label, fewer\n"
-    "than 3 rows), 3 a Procrustes fit failed, 4 I/O failure.\n";
+    "than 3 rows, a --by label whose values are all distinct), 3 a Procrustes fit\n"
+    "failed, 4 I/O failure.\n";
 
 static int write_matrix(elsa_context *ctx, const char *path, int64_t n, char **names,
                         const double *D)
@@ -452,8 +458,10 @@ int elsa_cmd_compare(int argc, char **argv)
         {"edge-output", required_argument, NULL, 'E'},
         {"procrustes-output", required_argument, NULL, 'R'}, {"json", no_argument, NULL, 'j'},
         {"quiet", no_argument, NULL, 'q'}, {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
+        SC_BY_LONGOPTS, {NULL, 0, NULL, 0}};
     sc_where where = {0};
+    sc_by by = {0};
+    sc_retrieval ret = {0};
     const char *eout = NULL, *pout = NULL;
     int scale = 1, reflect = 0, pearson = 0, json = 0, quiet = 0, c;
     int type = ELSA_PROCRUSTES_FULL;
@@ -490,15 +498,21 @@ int elsa_cmd_compare(int argc, char **argv)
         case 'j': json = 1; break;
         case 'q': quiet = 1; break;
         case 'h': fputs(compare_help, stdout); return CLI_OK;
-        default: return cli_unknown_option(cmd);
+        default: {
+            int code = sc_by_option(cmd, c, optarg, &by);
+            if (code)
+                return code < 0 ? cli_unknown_option(cmd) : code;
+        }
         }
     }
     if (argc - optind != 1)
         return cli_usage_error(cmd, argc - optind < 1 ? "no store given" : "one store only");
+    if (sc_by_check(cmd, &by))
+        return CLI_USAGE;
     const char *path = argv[optind];
     {
-        const char *outs[2] = {eout, pout};
-        int checked = cli_check_outputs(cmd, &path, 1, outs, 2);
+        const char *outs[3] = {eout, pout, by.output};
+        int checked = cli_check_outputs(cmd, &path, 1, outs, 3);
         if (checked)
             return checked;
     }
@@ -528,6 +542,8 @@ int elsa_cmd_compare(int argc, char **argv)
                          "more", path, (long long)n, n == 1 ? "" : "s");
         goto done;
     }
+    if (by.n && (code = sc_retrieval_labels(cmd, ctx, s, sel, &by, &ret)))
+        goto done;
     const int32_t V = elsa_store_V(s);
     A = malloc(sizeof(double) * (size_t)(n * n));
     B = malloc(sizeof(double) * (size_t)(n * n));
@@ -576,12 +592,23 @@ int elsa_cmd_compare(int argc, char **argv)
         code = cli_fail(cmd, ctx);
         goto done;
     }
+    const char *tname = elsa_procrustes_type_name(type);
+    char pname[64];
+    snprintf(pname, sizeof pname, "%s Procrustes", tname);
+    if (by.n) {
+        const double *mats[2] = {A, B};
+        const char *ids[2] = {"edge", "procrustes"};
+        const char *labels[2] = {scale ? "edge lengths (scale-normalised)" : "edge lengths",
+                                 pname};
+        if ((code = sc_retrieval_score(cmd, ctx, &ret, 2, mats, ids, labels)))
+            goto done;
+    }
     if ((eout && write_matrix(ctx, eout, n, names, A)) ||
-        (pout && write_matrix(ctx, pout, n, names, B))) {
+        (pout && write_matrix(ctx, pout, n, names, B)) ||
+        (by.output && sc_retrieval_csv(ctx, by.output, &ret))) {
         code = cli_fail(cmd, ctx);
         goto done;
     }
-    const char *tname = elsa_procrustes_type_name(type);
     if (json && !quiet) {
         printf("{\"store\": ");
         cli_json_string(stdout, path);
@@ -591,11 +618,16 @@ int elsa_cmd_compare(int argc, char **argv)
                "\"reflect\": %s, \"pearson\": %.9g, \"spearman\": %.9g, \"mantel\": {\"on\": "
                "\"%s\", \"r\": %.9g, \"p\": %.9g, \"permutations\": %ld, \"seed\": %ld}, "
                "\"nearest_agreement\": %.9g, \"nearest_same\": %lld, \"seconds\": {\"edge\": "
-               "%.4f, \"procrustes\": %.4f, \"total\": %.4f}}\n",
+               "%.4f, \"procrustes\": %.4f, \"total\": %.4f}",
                (long long)n, (long long)cr.pairs, scale ? "scale-normalised" : "raw", tname,
                reflect ? "true" : "false", cr.pearson, cr.spearman, pearson ? "values" : "ranks",
                cr.mantel_r, cr.mantel_p, perms, seed, cr.nearest_agreement,
                (long long)cr.nearest_same, t_edge, t_proc, elsa_now() - t0);
+        if (by.n) {
+            printf(", \"retrieval\": ");
+            sc_retrieval_json(stdout, &ret);
+        }
+        printf("}\n");
     } else if (!quiet) {
         printf("%lld rows%s%s%s: %s edge-length distances vs %s Procrustes distances%s\n",
                (long long)n, sel->where[0] ? " (" : "", sel->where, sel->where[0] ? ")" : "",
@@ -606,9 +638,12 @@ int elsa_cmd_compare(int argc, char **argv)
                pearson ? "values" : "ranks", cr.mantel_r, cr.mantel_p, perms, seed);
         printf("  nearest neighbour agreement: %lld of %lld rows (%.1f%%)\n",
                (long long)cr.nearest_same, (long long)n, 100 * cr.nearest_agreement);
+        if (by.n)
+            sc_retrieval_print(stdout, &ret);
         printf("  time: edge lengths %.2fs, procrustes %.2fs\n", t_edge, t_proc);
     }
 done:
+    sc_retrieval_free(&ret);
     if (names)
         for (int64_t i = 0; i < n; i++)
             free(names[i]);

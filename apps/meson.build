@@ -12,6 +12,7 @@ elsa_cmd_sources += files('cmd_render.c', 'cmd_plot.c')
 elsa_cmd_sources += files('cmd_embed.c')
 elsa_cmd_sources += files('cmd_interp.c')
 elsa_cmd_sources += files('cmd_conformal.c')
-elsa_cmd_sources += files('cmd_stats.c', 'cmd_stats_model.c', 'cmd_stats_pairs.c')
+elsa_cmd_sources += files('cmd_stats.c', 'cmd_stats_model.c', 'cmd_stats_pairs.c',
+  'cmd_stats_retrieval.c')
 elsa_exe = executable('elsa', files('main.c') + elsa_cmd_sources,
   dependencies : [elsa_cli_dep, elsa_synth_dep], install : true)

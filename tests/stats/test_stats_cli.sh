@@ -172,6 +172,38 @@ json_ok "compare --json"
 expect 1 "compare bad type" "$ELSA" compare "$S" --type wobbly
 expect 2 "compare too few rows" "$ELSA" compare "$S" --where subject=s0004
 
+# --by LABEL: retrieval scores of each distance (14 rows: s0004 has 2)
+expect 0 "compare --by subject --by expression" "$ELSA" compare "$S" --permutations 9 --by subject \
+    --by expression --by-output "$T/ret.csv" --json
+json_ok "compare --by --json"
+out_has '"retrieval": \[{"by": "subject", "values": 5, "rows": 14, "queries": 14, "singletons": 0, "chance": 0.142857143' \
+    "chance by subject: (12 x 2/13 + 2 x 1/13) / 14"
+out_has '"distance": "procrustes", "name": "full Procrustes", "nn_same": ' "procrustes scored"
+[ "$(wc -l < "$T/ret.csv")" -eq 5 ] && ok "retrieval CSV: header and 2 labels x 2 distances" || bad "ret.csv lines"
+has "$T/ret.csv" "^name,by,distance,nn_same,map,chance,within,between,ratio,queries$" "retrieval CSV header"
+has "$T/ret.csv" "^expression: edge,expression,edge,[0-9.]*,[0-9.]*,0.285714286," "expression chance (5 x 4 + 4 x 3 + 5 x 4) / (14 x 13)"
+expect 0 "compare --by, text" "$ELSA" compare "$S" --permutations 9 --by subject
+out_has "retrieval by subject: 5 values, 14 queries; chance 14.3%" "text header of the table"
+out_has "full Procrustes  *[0-9.]*%  [0-9.]*  [0-9.]*" "a row per distance"
+expect 0 "dist --by alone" "$ELSA" dist "$S" -s --by expression --by-output "$T/dret.csv"
+out_has "edge lengths (scale-normalised)" "dist scores its distance"
+exists "$T/dret.csv" "dist --by-output"
+expect 0 "dist --by with -o and --json" "$ELSA" dist "$S" --by subject -o "$T/dby.csv" --json
+json_ok "dist --by --json"
+out_has '"retrieval": \[{"by": "subject"' "dist JSON retrieval"
+expect 2 "compare --by an unknown label" "$ELSA" compare "$S" --by colour --by-output "$T/no.csv" \
+    --edge-output "$T/no_e.csv"
+err_has "no label 'colour' (labels: " "unknown --by label named"
+[ -e "$T/no.csv" ] || [ -e "$T/no_e.csv" ] && bad "outputs written after a bad --by" || ok "nothing written"
+expect 2 "--by a label of distinct values" "$ELSA" dist "$S" --where expression=neutral --by subject \
+    -o "$T/no_d.csv"
+err_has "label 'subject': no value is shared by two of the 5 selected rows" "nothing to retrieve"
+[ -e "$T/no_d.csv" ] && bad "dist wrote its matrix after a bad --by" || ok "no matrix written"
+expect 1 "--by-output without --by" "$ELSA" compare "$S" --by-output "$T/no.csv"
+expect 1 "--by twice" "$ELSA" dist "$S" --by subject --by subject
+expect 1 "--by KEY=VALUE" "$ELSA" dist "$S" --by subject=s0001
+expect 1 "--by-output over the store" "$ELSA" compare "$S" --by subject --by-output "$S"
+
 # leave-out workflows: --except, alone and with --where, in every command that selects rows
 expect 0 "mean --except a subject" "$ELSA" mean "$S" --except subject=s0004 --json --no-store
 out_has '"where": "subject!=s0004", "rows": 12' "12 of the 14 rows without s0004"
