@@ -21,7 +21,8 @@ static const char *synth_help =
     "kinds:\n"
     "  faces         open face-like surfaces: subjects x expressions (neutral, happy,\n"
     "                angry), true identity and intensity in the labels\n"
-    "  ict           subjects composed from the ICT face model (--model DIR)\n"
+    "  ict           subjects composed from the ICT face model (the packed copy\n"
+    "                shipped with elsa, or --model FILE.h5|DIR)\n"
     "  barbell       round and box ends x two bar lengths, one connectivity\n"
     "  arm           capped cylinder: straight, LBS-bent elbow, length-preserving bend\n"
     "  bend          ellipsoids from geodesic spheres, straight to bent (benchmarks)\n"
@@ -37,7 +38,7 @@ static const char *synth_help =
     "  -q, --quiet          no progress or summary\n"
     "  -h, --help           this text; 'elsa synth <kind> --help' for a kind\n\n"
     "exit status: 0 ok, 1 usage (unknown kind, bad option value, DIR exists and is\n"
-    "not empty), 2 bad model files, 4 I/O failure (cannot write, ICT model folder\n"
+    "not empty), 2 bad model files, 4 I/O failure (cannot write, ICT model\n"
     "missing).\n";
 
 static const char *faces_help =
@@ -57,19 +58,28 @@ static const char *faces_help =
     "  plus -o, --force, --seed, --format, -q (see 'elsa synth --help')\n";
 
 static const char *ict_help =
-    "usage: elsa synth ict [options] -o DIR\n\n"
-    "Subjects of the ICT face model: neutral + sum_i w_i (identity_i - neutral),\n"
+    "usage: elsa synth ict [options] -o DIR\n"
+    "       elsa synth ict --model DIR --pack FILE.h5\n\n"
+    "Subjects of the ICT face model (11,248 vertices: face, head and neck; MIT\n"
+    "licence, USC ICT's ICT-FaceKit): neutral + sum_i w_i (identity_i - neutral),\n"
     "w_i ~ N(0,1); happy adds t (mouthSmile_L/R + cheekSquint_L/R), angry adds\n"
     "t (browDown_L/R + noseSneer_L/R + mouthFrown_L/R), t ~ U[0.5, 1] per subject\n"
-    "and expression (each shape taken relative to neutral).  The quad OBJs are\n"
+    "and expression (each shape taken relative to neutral).  The quads are\n"
     "triangulated as fans, the same for all.  Labels subject, expression,\n"
     "intensity, w00, w01, ...\n\n"
+    "The model: elsa's packed copy (data/ict-face/ict-face.h5 in the source tree,\n"
+    "<datadir>/elsa/ict-face.h5 once installed: the neutral mesh, 30 identity\n"
+    "modes and 14 expression shapes, lossless), or the ICT-FaceKit folder of\n"
+    "OBJs (neutral.obj, identity000.obj, ..., mouthSmile_L.obj, ...).  --pack\n"
+    "writes such a folder as one packed file (HDF5, int32 millionths, shuffled\n"
+    "and deflated) and generates nothing.\n\n"
     "options:\n"
-    "      --model DIR        ICT-FaceKit folder (default ../shared/data/ict-face,\n"
-    "                         relative to the current folder)\n"
+    "      --model PATH       the packed model file or the ICT-FaceKit folder\n"
+    "                         (default: the packed copy shipped with elsa)\n"
+    "      --pack FILE.h5     pack the --model folder into FILE.h5\n"
     "      --subjects N       number of subjects (default 10)\n"
     "      --expressions L    comma list of neutral,happy,angry (default all)\n"
-    "      --identities K     identity modes used (default all found)\n"
+    "      --identities K     identity modes used (default all: 30)\n"
     "  plus -o, --force, --seed, --format, -q\n";
 
 static const char *barbell_help =
@@ -134,7 +144,8 @@ enum kind { K_FACES, K_ICT, K_BARBELL, K_ARM, K_BEND, K_TORUS, K_ICO, K_COUNT };
 /* option bits: which kinds take which options */
 enum {
     O_SEED = 1 << 0, O_VERT = 1 << 1, O_SUBJ = 1 << 2, O_EXPR = 1 << 3, O_MODEL = 1 << 4,
-    O_IDS = 1 << 5, O_ANGLE = 1 << 6, O_STEPS = 1 << 7, O_OPEN = 1 << 8, O_STRETCH = 1 << 9
+    O_IDS = 1 << 5, O_ANGLE = 1 << 6, O_STEPS = 1 << 7, O_OPEN = 1 << 8, O_STRETCH = 1 << 9,
+    O_PACK = 1 << 10
 };
 
 static const struct {
@@ -143,7 +154,7 @@ static const struct {
     unsigned allowed;
 } kinds[K_COUNT] = {
     [K_FACES] = {"faces", &faces_help, O_SEED | O_VERT | O_SUBJ | O_EXPR},
-    [K_ICT] = {"ict", &ict_help, O_SEED | O_SUBJ | O_EXPR | O_MODEL | O_IDS},
+    [K_ICT] = {"ict", &ict_help, O_SEED | O_SUBJ | O_EXPR | O_MODEL | O_IDS | O_PACK},
     [K_BARBELL] = {"barbell", &barbell_help, O_SEED | O_VERT},
     [K_ARM] = {"arm", &arm_help, O_SEED | O_VERT | O_ANGLE},
     [K_BEND] = {"bend", &bend_help, O_SEED | O_VERT | O_ANGLE | O_STEPS | O_OPEN},
@@ -153,7 +164,7 @@ static const struct {
 
 static const char *const option_name[] = {"--seed",  "--vertices", "--subjects", "--expressions",
                                           "--model", "--identities", "--angle", "--steps",
-                                          "--open",  "--stretch"};
+                                          "--open",  "--stretch", "--pack"};
 
 static int parse_long(const char *opt, const char *text, long lo, long hi, long *out)
 {
@@ -230,6 +241,35 @@ static void rm_tree(const char *path)
     nftw(path, rm_entry, 16, FTW_DEPTH | FTW_PHYS);
 }
 
+/* elsa synth ict --model DIR --pack FILE. */
+static int pack_model(const char *model, const char *pack, const char *out, int quiet)
+{
+    if (!model)
+        return cli_usage_error("synth", "--pack needs --model DIR (the ICT-FaceKit folder)");
+    if (out)
+        return cli_usage_error("synth", "--pack writes one file and no meshes: drop -o");
+    if (!cli_has_extension(pack, ".h5"))
+        return cli_usage_error("synth", "--pack '%s': name it FILE.h5", pack);
+    const char *outs[1] = {pack};
+    int code = cli_check_outputs("synth", &model, 1, outs, 1);
+    if (code)
+        return code;
+    elsa_context *ctx = elsa_context_alloc();
+    if (!ctx)
+        return cli_error("synth", CLI_IO, "out of memory");
+    double t0 = cli_now();
+    code = CLI_OK;
+    if (elsa_synth_ict_pack(ctx, model, pack))
+        code = cli_fail("synth", ctx);
+    else if (!quiet) {
+        struct stat sb;
+        printf("packed %s into %s (%.1f MB) in %.2f s\n", model, pack,
+               stat(pack, &sb) == 0 ? (double)sb.st_size / 1e6 : 0.0, cli_now() - t0);
+    }
+    elsa_context_free(&ctx);
+    return code;
+}
+
 static int generate(elsa_context *ctx, enum kind k, uint64_t seed, long vertices, int have_vert,
                     long subjects, unsigned expr, const char *model, long ids, double angle,
                     long steps, int open, double stretch, elsa_synth_set **set)
@@ -288,7 +328,7 @@ int elsa_cmd_synth(int argc, char **argv)
                                "torus-barrel, icosahedron)",
                                argv[1]);
     enum { OPT_SEED = 256, OPT_VERT, OPT_SUBJ, OPT_EXPR, OPT_MODEL, OPT_IDS, OPT_ANGLE,
-           OPT_STEPS, OPT_OPEN, OPT_STRETCH, OPT_FORMAT, OPT_FORCE };
+           OPT_STEPS, OPT_OPEN, OPT_STRETCH, OPT_FORMAT, OPT_FORCE, OPT_PACK };
     static const struct option longopts[] = {
         {"output", required_argument, NULL, 'o'},   {"force", no_argument, NULL, OPT_FORCE},
         {"seed", required_argument, NULL, OPT_SEED}, {"vertices", required_argument, NULL, OPT_VERT},
@@ -299,9 +339,10 @@ int elsa_cmd_synth(int argc, char **argv)
         {"angle", required_argument, NULL, OPT_ANGLE},
         {"steps", required_argument, NULL, OPT_STEPS}, {"open", no_argument, NULL, OPT_OPEN},
         {"stretch", required_argument, NULL, OPT_STRETCH},
+        {"pack", required_argument, NULL, OPT_PACK},
         {"format", required_argument, NULL, OPT_FORMAT}, {"quiet", no_argument, NULL, 'q'},
         {"help", no_argument, NULL, 'h'},            {NULL, 0, NULL, 0}};
-    const char *out = NULL, *model = NULL;
+    const char *out = NULL, *model = NULL, *pack = NULL;
     int quiet = 0, force = 0, format = ELSA_SYNTH_PLY, open = 0, have_vert = 0, c, rc;
     long seed = 1, vertices = 0, subjects = 10, ids = 0, steps = 2;
     double angle = 90, stretch = 4;
@@ -342,6 +383,7 @@ int elsa_cmd_synth(int argc, char **argv)
             rc = parse_expressions(optarg, &expr);
             break;
         case OPT_MODEL: used |= O_MODEL, model = optarg; break;
+        case OPT_PACK: used |= O_PACK, pack = optarg; break;
         case OPT_IDS:
             used |= O_IDS;
             rc = parse_long("--identities", optarg, 1, 1000, &ids);
@@ -370,6 +412,8 @@ int elsa_cmd_synth(int argc, char **argv)
         if ((used & (1u << b)) && !(kinds[k].allowed & (1u << b)))
             return cli_usage_error("synth", "%s does not apply to kind '%s'", option_name[b],
                                    kinds[k].name);
+    if (pack)
+        return pack_model(model, pack, out, quiet);
     if (!out || !*out)
         return cli_usage_error("synth", "no output folder (-o DIR)");
     /* DIR without trailing slashes */

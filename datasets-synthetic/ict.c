@@ -31,9 +31,17 @@ static void free_ict_state(void *p)
     elsa_free(st);
 }
 
+const char *elsa_synth_ict_default_model(void)
+{
+    struct stat sb;
+    if (stat(ELSA_ICT_MODEL_INSTALLED, &sb) == 0)
+        return ELSA_ICT_MODEL_INSTALLED;
+    return ELSA_ICT_MODEL_SOURCE;
+}
+
 elsa_synth_ict_options elsa_synth_ict_options_default(void)
 {
-    elsa_synth_ict_options o = {.seed = 1, .model = "../shared/data/ict-face", .subjects = 10,
+    elsa_synth_ict_options o = {.seed = 1, .model = NULL, .subjects = 10,
                                 .identities = 0, .expressions = 7u, .intensity_min = 0.5,
                                 .intensity_max = 1.0};
     return o;
@@ -79,43 +87,11 @@ static int ict_positions(elsa_context *ctx, const elsa_synth_set *s, int32_t i, 
                                   st->intensity[3 * subj + e], X);
 }
 
-static int file_exists(const char *path)
-{
-    struct stat sb;
-    return stat(path, &sb) == 0 && S_ISREG(sb.st_mode);
-}
-
-/* Reads dir/name.obj, checks its connectivity against ref (NULL: none) and
- * returns it in *out. */
-static int read_model(elsa_context *ctx, const char *dir, const char *name, const elsa_mesh *ref,
-                      elsa_mesh **out)
-{
-    char path[4096];
-    if (snprintf(path, sizeof path, "%s/%s.obj", dir, name) >= (int)sizeof path)
-        return elsa_error(ctx, ELSA_EUSAGE, "ICT model path too long");
-    if (!file_exists(path))
-        return elsa_error(ctx, ELSA_EIO, "ICT model file '%s' not found", path);
-    elsa_read_options ro = elsa_read_options_default();
-    ro.triangulate = 1;
-    elsa_mesh *m = NULL;
-    int rc = elsa_mesh_read(ctx, path, &ro, &m, NULL);
-    if (rc)
-        return rc;
-    int32_t f = -1;
-    if (ref && elsa_mesh_same_connectivity(ref, m, &f)) {
-        elsa_mesh_free(&m);
-        return elsa_error(ctx, ELSA_EINPUT, "%s: does not share neutral.obj's connectivity%s",
-                          path, f >= 0 ? " (faces differ)" : " (V or F differ)");
-    }
-    *out = m;
-    return ELSA_OK;
-}
-
 int elsa_synth_ict(elsa_context *ctx, const elsa_synth_ict_options *opts, elsa_synth_set **out)
 {
     elsa_synth_ict_options o = opts ? *opts : elsa_synth_ict_options_default();
     if (!o.model || !*o.model)
-        o.model = elsa_synth_ict_options_default().model;
+        o.model = elsa_synth_ict_default_model();
     if (o.subjects < 1 || o.subjects > 100000)
         return elsa_error(ctx, ELSA_EUSAGE, "subjects %d out of range [1, 100000]", o.subjects);
     if (o.identities < 0 || o.identities > 1000)
@@ -126,27 +102,19 @@ int elsa_synth_ict(elsa_context *ctx, const elsa_synth_ict_options *opts, elsa_s
     if (!(o.intensity_min >= 0 && o.intensity_min <= o.intensity_max && o.intensity_max <= 2))
         return elsa_error(ctx, ELSA_EUSAGE, "intensity range [%g, %g] not within [0, 2]",
                           o.intensity_min, o.intensity_max);
-    struct stat sb;
-    if (stat(o.model, &sb) != 0 || !S_ISDIR(sb.st_mode))
-        return elsa_error(ctx, ELSA_EIO,
-                          "ICT model folder '%s' not found (%s); pass --model DIR, the folder "
-                          "of neutral.obj, identity000.obj, ... from ICT-FaceKit",
-                          o.model, errno ? strerror(errno) : "not a folder");
-    /* how many identity modes */
-    int32_t n_id = 0;
-    for (;; n_id++) {
-        char path[4096];
-        snprintf(path, sizeof path, "%s/identity%03d.obj", o.model, n_id);
-        if ((o.identities && n_id >= o.identities) || !file_exists(path))
-            break;
-    }
-    if (o.identities && n_id < o.identities)
-        return elsa_error(ctx, ELSA_EUSAGE, "%s: only %d identity file%s, %d asked for", o.model,
-                          n_id, n_id == 1 ? "" : "s", o.identities);
-    elsa_mesh *neutral = NULL, *m = NULL;
-    int rc = read_model(ctx, o.model, "neutral", NULL, &neutral);
+    ict_model *model = NULL;
+    int rc = ict_model_open(ctx, o.model, o.identities, &model);
     if (rc)
         return rc;
+    int32_t n_id = ict_model_identities(model);
+    if (o.identities)
+        n_id = o.identities;
+    const elsa_mesh *neutral = ict_model_neutral(model);
+    double *X = elsa_malloc(ctx, 3 * (size_t)neutral->V, sizeof *X);
+    if (!X) {
+        ict_model_close(&model);
+        return ELSA_ENOMEM;
+    }
     int32_t V = neutral->V, F = neutral->F;
     size_t n3 = (size_t)V * 3;
     int ne = 0, expr[3];
@@ -175,8 +143,12 @@ int elsa_synth_ict(elsa_context *ctx, const elsa_synth_ict_options *opts, elsa_s
     memcpy(st->expr_list, expr, sizeof expr);
     st->n_expr = ne;
     memcpy(s->faces, neutral->faces, sizeof(int32_t) * 3 * (size_t)F);
-    st->neutral = neutral->X;
-    neutral->X = NULL;
+    st->neutral = elsa_malloc(ctx, n3, sizeof(double));
+    if (!st->neutral) {
+        rc = ELSA_ENOMEM;
+        goto fail;
+    }
+    memcpy(st->neutral, neutral->X, n3 * sizeof(double));
     st->identity = elsa_malloc(ctx, (size_t)(n_id ? n_id : 1) * n3, sizeof(double));
     st->expr = elsa_malloc(ctx, 3 * n3, sizeof(double));
     st->w = elsa_malloc(ctx, (size_t)o.subjects * (size_t)(n_id ? n_id : 1), sizeof(double));
@@ -188,12 +160,11 @@ int elsa_synth_ict(elsa_context *ctx, const elsa_synth_ict_options *opts, elsa_s
     for (int32_t i = 0; i < n_id; i++) {
         char name[32];
         snprintf(name, sizeof name, "identity%03d", i);
-        if ((rc = read_model(ctx, o.model, name, neutral, &m)))
+        if ((rc = ict_model_shape(ctx, model, name, X)))
             goto fail;
         double *D = st->identity + (size_t)i * n3;
         for (size_t j = 0; j < n3; j++)
-            D[j] = m->X[j] - st->neutral[j];
-        elsa_mesh_free(&m);
+            D[j] = X[j] - st->neutral[j];
     }
     static const char *const happy[] = {"mouthSmile_L", "mouthSmile_R", "cheekSquint_L",
                                         "cheekSquint_R", NULL};
@@ -205,11 +176,10 @@ int elsa_synth_ict(elsa_context *ctx, const elsa_synth_ict_options *opts, elsa_s
             continue; /* read only what is used */
         double *D = st->expr + (size_t)e * n3;
         for (const char *const *nm = lists[e]; *nm; nm++) {
-            if ((rc = read_model(ctx, o.model, *nm, neutral, &m)))
+            if ((rc = ict_model_shape(ctx, model, *nm, X)))
                 goto fail;
             for (size_t j = 0; j < n3; j++)
-                D[j] += m->X[j] - st->neutral[j];
-            elsa_mesh_free(&m);
+                D[j] += X[j] - st->neutral[j];
         }
     }
     elsa_synth_rng rng;
@@ -241,12 +211,13 @@ int elsa_synth_ict(elsa_context *ctx, const elsa_synth_ict_options *opts, elsa_s
              "%d ICT faces (%d subject%s x %d expression%s, %d identity mode%s): V %d F %d",
              s->n, o.subjects, o.subjects == 1 ? "" : "s", ne, ne == 1 ? "" : "s", n_id,
              n_id == 1 ? "" : "s", V, F);
-    elsa_mesh_free(&neutral);
+    elsa_free(X);
+    ict_model_close(&model);
     *out = s;
     return ELSA_OK;
 fail:
-    elsa_mesh_free(&m);
-    elsa_mesh_free(&neutral);
+    elsa_free(X);
+    ict_model_close(&model);
     elsa_synth_set_free(&s);
     return rc;
 }

@@ -152,8 +152,10 @@ int elsa_synth_face_shape(elsa_context *ctx, const elsa_synth_set *s,
 
 typedef struct elsa_synth_ict_options {
     uint64_t seed;        /* default 1 */
-    const char *model;    /* folder of neutral.obj, identityNNN.obj, expression OBJs;
-                             default "../shared/data/ict-face" (relative to the cwd) */
+    const char *model;    /* elsa's packed model (an HDF5 file, elsa_synth_ict_pack)
+                             or the ICT-FaceKit folder of neutral.obj,
+                             identityNNN.obj and the expression OBJs; default
+                             NULL: elsa_synth_ict_default_model() */
     int32_t subjects;     /* default 10 */
     int32_t identities;   /* identity modes used, default 0 = all found (30) */
     unsigned expressions; /* bit mask, default all three */
@@ -163,15 +165,34 @@ typedef struct elsa_synth_ict_options {
 
 elsa_synth_ict_options elsa_synth_ict_options_default(void);
 
+/* The packed ICT model that ships with elsa (data/ict-face/ict-face.h5 of
+ * the source tree, or its installed copy under <datadir>/elsa when that
+ * exists). */
+const char *elsa_synth_ict_default_model(void);
+
+/* Packs the ICT-FaceKit folder (neutral.obj, identity000.obj, ... and the
+ * expression OBJs: every other .obj) into one HDF5 file at path, lossless:
+ * the faces as elsa triangulates the quads (fans, /faces [F,3]), the neutral
+ * positions (/neutral [V,3]) and each shape's change from it
+ * (/identity [K,V,3], /expressions/<name> [V,3]), all int32 millionths
+ * (the OBJs' 6 decimals), shuffled and deflated; attributes format
+ * ("elsa-ict-face-model"), source, licence, triangulation.  A model read
+ * from the file gives the same doubles as from the folder.  Written to a
+ * temporary file and renamed.  Errors: ELSA_EIO (folder missing, cannot
+ * write), ELSA_EINPUT (a file unreadable, of another connectivity, or a
+ * coordinate that is not a whole number of millionths, named with its
+ * vertex), ELSA_ENOMEM. */
+int elsa_synth_ict_pack(elsa_context *ctx, const char *folder, const char *path);
+
 /* Subject = neutral + sum_i w_i (identity_i - neutral), w_i ~ N(0, 1);
  * happy adds t (mouthSmile_L + mouthSmile_R + cheekSquint_L + cheekSquint_R
  * - 4 neutral), angry adds t (browDown_L/R + noseSneer_L/R + mouthFrown_L/R
  * - 6 neutral), t the subject's intensity.  The quad OBJs are read once each,
  * triangulated as fans (the same for all).  Labels: subject, expression,
- * intensity, w00, w01, ...  Errors: ELSA_EIO when the folder or a file is
- * missing (message names it), ELSA_EINPUT when a file is unreadable or does
- * not share neutral.obj's connectivity, ELSA_EUSAGE when more identities are
- * asked for than the folder has. */
+ * intensity, w00, w01, ...  Errors: ELSA_EIO when the model or a file is
+ * missing (message names it), ELSA_EINPUT when a file is unreadable, damaged
+ * or does not share neutral.obj's connectivity, ELSA_EUSAGE when more
+ * identities are asked for than the model has. */
 int elsa_synth_ict(elsa_context *ctx, const elsa_synth_ict_options *opts, elsa_synth_set **out);
 
 /* Composes a subject from weights w (s's identity count of them; NULL = all

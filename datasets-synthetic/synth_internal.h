@@ -51,6 +51,21 @@ void synth_arc_bend(double x0, double len, double angle, const double *p, double
 /* Maximal relative edge-length change |l'/l - 1| between two embeddings. */
 double synth_max_rel_change(int32_t F, const int32_t *faces, const double *A, const double *B);
 
+/* The ICT face model (ict_model.c): a folder of ICT-FaceKit OBJs or elsa's
+ * packed HDF5 copy (synth.h, elsa_synth_ict_pack).  open reads the neutral
+ * mesh (triangulated as fans) and counts the identity modes (ELSA_EUSAGE
+ * when fewer than want, checked first); shape gives
+ * the positions (V x 3) of "identityNNN" or an expression ("mouthSmile_L"),
+ * identical from either source.  Errors name the file and what is wrong:
+ * ELSA_EIO a missing path or file, ELSA_EINPUT a damaged or foreign file, a
+ * mesh of other connectivity, ELSA_EUSAGE an identity beyond the model's. */
+typedef struct ict_model ict_model;
+int ict_model_open(elsa_context *ctx, const char *path, int32_t want, ict_model **out);
+const elsa_mesh *ict_model_neutral(const ict_model *m);
+int32_t ict_model_identities(const ict_model *m);
+int ict_model_shape(elsa_context *ctx, ict_model *m, const char *name, double *X);
+void ict_model_close(ict_model **m);
+
 /* Checks the ranges documented in synth.h; ELSA_EUSAGE naming the option. */
 int synth_check_shape_options(elsa_context *ctx, const elsa_synth_shape_options *o);
 

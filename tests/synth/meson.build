@@ -1,7 +1,7 @@
 # tests/synth: the synthetic generators (issue 3).  They need elsa_synth_dep,
 # so they are built here rather than through the shared elsa_tests loop.
 test_synth_exe = executable('test_synth', files('test_synth.c'),
-  dependencies : [testutil_dep, elsa_synth_dep])
+  dependencies : [testutil_dep, elsa_synth_dep, hdf5_dep])
 test('synth', test_synth_exe, suite : ['synth', 'unit'], env : test_env, timeout : 300,
   workdir : meson.current_build_dir())
 

@@ -95,6 +95,24 @@ mkdir -p "$T/tiny-model" && : >"$T/tiny-model/identity000.obj" && : >"$T/tiny-mo
 expect 1 "ict --identities beyond the model" "$ELSA" synth ict --model "$T/tiny-model" --identities 5 -o "$T/ict5"
 err_has "only 2 identity files, 5 asked for" "the bound named"
 [ -e "$T/ict5" ] && bad "ict created output" || ok "nothing created"
+# the packed ICT model shipped with elsa: no data needed
+expect 0 "ict from the shipped model" "$ELSA" synth ict --subjects 2 --identities 4 -q -o "$T/ictp"
+[ "$(ls "$T/ictp" | grep -c '\.ply$')" -eq 6 ] && ok "2 subjects x 3 expressions" || bad "ict files"
+expect 0 "an ict face's counts" "$ELSA" info "$T/ictp/s0001_angry.ply"
+out_has "V 11248  E 33538  F 22288  components 1  boundary loops 4" "the ICT face's topology"
+expect 1 "--pack without --model" "$ELSA" synth ict --pack "$T/p.h5"
+err_has "--pack needs --model DIR" "pack needs the folder"
+expect 1 "--pack with -o" "$ELSA" synth ict --model "$T/tiny-model" --pack "$T/p.h5" -o "$T/x"
+expect 1 "--pack not .h5" "$ELSA" synth ict --model "$T/tiny-model" --pack "$T/p.dat"
+expect 1 "--pack for another kind" "$ELSA" synth faces --pack "$T/p.h5"
+expect 4 "--pack a missing folder" "$ELSA" synth ict --model "$T/no-such-model" --pack "$T/p.h5"
+[ -e "$T/p.h5" ] && bad "a pack was written" || ok "no pack written"
+echo "not a model" >"$T/fake.h5"
+expect 2 "a model file that is not HDF5" "$ELSA" synth ict --model "$T/fake.h5" -o "$T/ictf"
+err_has "fake.h5: not an HDF5 file" "the file named"
+"$ELSA" synth icosahedron -q -o "$T/ico_m" && "$ELSA" import -q -o "$T/store.h5" "$T/ico_m"
+expect 2 "an elsa store is no model" "$ELSA" synth ict --model "$T/store.h5" -o "$T/icts"
+err_has "attribute format is not 'elsa-ict-face-model'" "says it is not a model"
 # an unwritable location: exit 4
 expect 4 "unwritable parent" "$ELSA" synth icosahedron -o "$T/no/such/parent/dir"
 # with the shared data, ict works
@@ -104,6 +122,13 @@ if [ -n "${ELSA_DATA:-}" ] && [ -d "$ELSA_DATA/ict-face" ]; then
     head -n 1 "$T/ict2/labels.csv" | grep -q '^name,subject,expression,intensity,w00,w01,w02,w03,w04$' \
         && ok "ict labels header" || bad "ict labels: $(head -n 1 "$T/ict2/labels.csv")"
     [ "$(ls "$T/ict2" | grep -c '\.ply$')" -eq 2 ] && ok "two ict files" || bad "ict files"
+    # packing the folder again gives the shipped model's meshes, bit for bit
+    expect 0 "--pack the shared folder" "$ELSA" synth ict --model "$ELSA_DATA/ict-face" --pack "$T/re.h5"
+    expect 0 "ict from the new pack" "$ELSA" synth ict --model "$T/re.h5" --subjects 2 -q -o "$T/ictre"
+    expect 0 "ict from the folder" "$ELSA" synth ict --model "$ELSA_DATA/ict-face" --subjects 2 -q -o "$T/ictfo"
+    expect 0 "ict from the shipped pack" "$ELSA" synth ict --subjects 2 -q -o "$T/ictsh"
+    diff -r "$T/ictre" "$T/ictfo" >/dev/null && diff -r "$T/ictre" "$T/ictsh" >/dev/null \
+        && ok "folder, new pack and shipped pack give identical meshes" || bad "pack differs from the folder"
 else
     echo "skipped: ict with data (ELSA_DATA/ict-face absent)"
 fi

@@ -8,6 +8,8 @@
 
 #include "synth.h"
 
+#include <hdf5.h>
+
 static elsa_context *ctx_new(void)
 {
     elsa_context *ctx = elsa_context_alloc();
@@ -630,6 +632,102 @@ static void test_fault_injection(void **state)
     elsa_context_free(&ctx);
 }
 
+/* A 3 x 3 grid of quads written as an ICT-FaceKit OBJ: vertex (i, j) at
+ * (i + di, j, dz (i j)) with 6 decimals (or 7 when odd). */
+static void tiny_obj(const char *dir, const char *name, double di, double dz, int odd)
+{
+    char path[1200], text[4096];
+    size_t n = 0;
+    for (int j = 0; j < 3; j++)
+        for (int i = 0; i < 3; i++)
+            n += (size_t)snprintf(text + n, sizeof text - n, odd ? "v %.7f %.6f %.6f\n"
+                                  : "v %.6f %.6f %.6f\n", i + di + (odd ? 1e-7 : 0), (double)j,
+                                  dz * i * j);
+    static const int q[4][4] = {{1, 2, 5, 4}, {2, 3, 6, 5}, {4, 5, 8, 7}, {5, 6, 9, 8}};
+    for (int f = 0; f < 4; f++)
+        n += (size_t)snprintf(text + n, sizeof text - n, "f %d %d %d %d\n", q[f][0], q[f][1],
+                              q[f][2], q[f][3]);
+    snprintf(path, sizeof path, "%s/%s.obj", dir, name);
+    tu_write_file(path, text);
+}
+
+/* A packed model gives the same subjects as its folder; damaged packs and
+ * coordinates the pack cannot keep exactly are refused by name; the model
+ * shipped with elsa reads. */
+static void test_ict_pack(void **state)
+{
+    (void)state;
+    elsa_context *ctx = ctx_new();
+    char dir[512], folder[600], pack[600];
+    tu_tmpdir(dir, sizeof dir);
+    snprintf(folder, sizeof folder, "%s/model", dir);
+    snprintf(pack, sizeof pack, "%s/model.h5", dir);
+    mkdir(folder, 0755);
+    tiny_obj(folder, "neutral", 0, 0.25, 0);
+    tiny_obj(folder, "identity000", 0.125, 0.5, 0);
+    tiny_obj(folder, "identity001", -0.375, 0.75, 0);
+    tiny_obj(folder, "jawOpen", 0.015625, 1.25, 0);
+    CHECK_OK(ctx, elsa_synth_ict_pack(ctx, folder, pack));
+    elsa_synth_ict_options o = elsa_synth_ict_options_default();
+    o.subjects = 3;
+    o.expressions = 1u; /* neutral: needs no expression shapes */
+    elsa_synth_set *a = NULL, *b = NULL;
+    o.model = folder;
+    CHECK_OK(ctx, elsa_synth_ict(ctx, &o, &a));
+    o.model = pack;
+    CHECK_OK(ctx, elsa_synth_ict(ctx, &o, &b));
+    assert_int_equal(elsa_synth_ict_identities(b), 2);
+    assert_int_equal(a->F, 8);
+    assert_memory_equal(a->faces, b->faces, sizeof(int32_t) * 3 * 8);
+    for (int32_t i = 0; i < a->n; i++) {
+        double *X = positions(ctx, a, i), *Y = positions(ctx, b, i);
+        assert_memory_equal(X, Y, sizeof(double) * 3 * 9);
+        free(X);
+        free(Y);
+    }
+    elsa_synth_set_free(&a);
+    elsa_synth_set_free(&b);
+    o.identities = 3;
+    assert_int_equal(elsa_synth_ict(ctx, &o, &b), ELSA_EUSAGE);
+    assert_non_null(strstr(elsa_context_message(ctx), "only 2 identity modes, 3 asked for"));
+    o.identities = 0;
+    /* happy needs mouthSmile_L, which the pack lacks */
+    o.expressions = 3u;
+    assert_int_equal(elsa_synth_ict(ctx, &o, &b), ELSA_EINPUT);
+    assert_non_null(strstr(elsa_context_message(ctx), "no dataset /expressions/mouthSmile_L"));
+    o.expressions = 1u;
+    /* damaged: the identity modes removed */
+    hid_t f = H5Fopen(pack, H5F_ACC_RDWR, H5P_DEFAULT);
+    assert_true(f >= 0);
+    assert_true(H5Ldelete(f, "/identity", H5P_DEFAULT) >= 0);
+    H5Fclose(f);
+    assert_int_equal(elsa_synth_ict(ctx, &o, &b), ELSA_EINPUT);
+    assert_non_null(strstr(elsa_context_message(ctx), "model.h5: no dataset /identity"));
+    /* not a model: an HDF5 file without the format attribute, and not HDF5 */
+    f = H5Fcreate(pack, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    H5Fclose(f);
+    assert_int_equal(elsa_synth_ict(ctx, &o, &b), ELSA_EINPUT);
+    assert_non_null(strstr(elsa_context_message(ctx), "attribute format is not"));
+    tu_write_file(pack, "not hdf5\n");
+    assert_int_equal(elsa_synth_ict(ctx, &o, &b), ELSA_EINPUT);
+    assert_non_null(strstr(elsa_context_message(ctx), "not an HDF5 file"));
+    /* a seventh decimal cannot be packed exactly */
+    tiny_obj(folder, "identity001", -0.375, 0.75, 1);
+    assert_int_equal(elsa_synth_ict_pack(ctx, folder, pack), ELSA_EINPUT);
+    assert_non_null(strstr(elsa_context_message(ctx), "identity001.obj: vertex 0: coordinate"));
+    assert_int_equal(elsa_synth_ict_pack(ctx, "/nonexistent/model", pack), ELSA_EIO);
+    /* the model shipped with elsa */
+    o = elsa_synth_ict_options_default();
+    o.subjects = 1;
+    o.identities = 2;
+    CHECK_OK(ctx, elsa_synth_ict(ctx, &o, &b));
+    assert_int_equal(b->V, 11248);
+    assert_int_equal(b->n, 3);
+    elsa_synth_set_free(&b);
+    tu_rmdir_all(dir);
+    elsa_context_free(&ctx);
+}
+
 static void test_ict(void **state)
 {
     (void)state;
@@ -728,6 +826,7 @@ int main(void)
         cmocka_unit_test(test_bad_options),
         cmocka_unit_test(test_fault_injection),
         cmocka_unit_test(test_ict),
+        cmocka_unit_test(test_ict_pack),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
