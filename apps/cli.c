@@ -12,8 +12,20 @@
 #include <time.h>
 #include <unistd.h>
 
+/* Whether a progress bar is on the terminal's last line (cleared before
+ * an error message). */
+static int bar_drawn;
+
+static void clear_bar(void)
+{
+    if (bar_drawn)
+        fputs("\r\033[K", stderr);
+    bar_drawn = 0;
+}
+
 int cli_fail(const char *cmd, const elsa_context *ctx)
 {
+    clear_bar();
     fprintf(stderr, "elsa %s: %s\n", cmd, elsa_context_message(ctx));
     return elsa_exit_code(elsa_context_status(ctx));
 }
@@ -22,6 +34,7 @@ int cli_error(const char *cmd, int code, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
+    clear_bar();
     fprintf(stderr, "elsa %s: ", cmd);
     vfprintf(stderr, fmt, ap);
     fputc('\n', stderr);
@@ -33,6 +46,7 @@ int cli_usage_error(const char *cmd, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
+    clear_bar();
     fprintf(stderr, "elsa %s: ", cmd);
     vfprintf(stderr, fmt, ap);
     fprintf(stderr, "\ntry 'elsa %s --help'\n", cmd);
@@ -123,39 +137,87 @@ double cli_now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* Whether --progress was given (set once by main before the command). */
+static int progress_requested;
+
+void cli_progress_request(int on)
+{
+    progress_requested = on;
+}
+
 void cli_progress_start(cli_progress *p, const char *label, long total, int quiet)
 {
-    p->enabled = !quiet && isatty(STDERR_FILENO);
+    p->mode = quiet ? 0 : isatty(STDERR_FILENO) ? 1 : progress_requested ? 2 : 0;
     p->label = label;
-    p->total = total;
+    p->total = total > 0 ? total : 1;
     p->done = 0;
-    p->started = p->last = cli_now();
+    p->ended = 0;
+    p->started = cli_now();
+    p->last = p->started - 1;
+}
+
+/* Draws the bar or prints a line for p->done, with note (may be NULL). */
+static void progress_show(cli_progress *p, double now, const char *note)
+{
+    const double t = now - p->started;
+    if (p->mode == 2) {
+        fprintf(stderr, "elsa %s: %ld/%ld, %.1f s%s%s\n", p->label, p->done, p->total, t,
+                note ? ": " : "", note ? note : "");
+    } else {
+        int width = 30, filled = (int)(width * p->done / p->total);
+        char bar[64];
+        for (int i = 0; i < width; i++)
+            bar[i] = i < filled ? '#' : '.';
+        bar[width] = '\0';
+        fprintf(stderr, "\r%s [%s] %ld/%ld %.1fs%s%.60s\033[K", p->label, bar, p->done,
+                p->total, t, note ? ": " : "", note ? note : "");
+        bar_drawn = 1;
+    }
+    fflush(stderr);
+    p->last = now;
 }
 
 void cli_progress_step(cli_progress *p, long done)
 {
-    p->done = done;
-    if (!p->enabled)
+    p->done = done < 0 ? 0 : done > p->total ? p->total : done;
+    if (!p->mode)
         return;
     double now = cli_now();
-    if (now - p->last < 0.1 && done < p->total)
+    double gap = p->mode == 1 ? 0.1 : 0.2;
+    if (p->mode == 2 && p->done == p->total)
+        return; /* cli_progress_end says "done" */
+    if (now - p->last < gap && p->done < p->total && p->done > 1)
         return;
-    p->last = now;
-    int width = 30, filled = p->total > 0 ? (int)(width * done / p->total) : 0;
-    char bar[64];
-    for (int i = 0; i < width; i++)
-        bar[i] = i < filled ? '#' : '.';
-    bar[width] = '\0';
-    fprintf(stderr, "\r%s [%s] %ld/%ld %.1fs", p->label, bar, done, p->total, now - p->started);
-    fflush(stderr);
+    progress_show(p, now, NULL);
+}
+
+void cli_progress_note(cli_progress *p, long done, const char *fmt, ...)
+{
+    p->done = done < 0 ? 0 : done > p->total ? p->total : done;
+    if (!p->mode)
+        return;
+    char note[300];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(note, sizeof note, fmt, ap);
+    va_end(ap);
+    progress_show(p, cli_now(), note);
 }
 
 void cli_progress_end(cli_progress *p)
 {
-    if (!p->enabled)
+    if (!p->mode || p->ended)
         return;
-    cli_progress_step(p, p->total);
-    fputc('\n', stderr);
+    p->ended = 1;
+    double t = cli_now() - p->started;
+    if (p->done < p->total) /* stopped by an error: its message follows */
+        clear_bar();
+    else if (p->mode == 2)
+        fprintf(stderr, "elsa %s: done, %.1f s\n", p->label, t);
+    else
+        fprintf(stderr, "\r%s done, %.1fs\033[K\n", p->label, t);
+    bar_drawn = 0;
+    fflush(stderr);
 }
 
 void cli_json_string(FILE *f, const char *s)

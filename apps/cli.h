@@ -37,17 +37,34 @@ int cli_getopt(int argc, char **argv, const char *shortopts, const struct option
 const char *cli_getopt_error(void);
 int cli_unknown_option(const char *cmd);
 
-/* Progress on stderr, only when stderr is a terminal and not quiet. */
+/* Progress on stderr, for every command that can take more than a second.
+ * When stderr is a terminal: a bar redrawn in place ("walk [#####.....]
+ * 2/5 12.3s: embedding walk1_3.obj").  Otherwise, when --progress was given
+ * (cli_progress_request): a line per step with the elapsed time ("elsa walk:
+ * 2/5, 12.3 s: embedding walk1_3.obj"; steps without a note at most five a
+ * second, the first and the last always), and a last line "elsa walk: done,
+ * 15.0 s" (cli_progress_end after the last step; before it, as on an
+ * error, it ends the bar's line and says nothing).  Nothing when quiet (-q), or when stderr is no terminal and
+ * --progress was not given.  label names the command ("walk").  Steps count
+ * work done: cli_progress_step(p, k) after k of total steps;
+ * cli_progress_note(p, k, ...) says what comes next ("embedding the mean").
+ * Progress goes to stderr only, so it never mixes with a command's output. */
 typedef struct cli_progress {
-    int enabled;
+    int mode;             /* 0 off, 1 bar, 2 lines */
     const char *label;
     long total, done;
     double started, last;
+    int ended;
 } cli_progress;
 
 void cli_progress_start(cli_progress *p, const char *label, long total, int quiet);
 void cli_progress_step(cli_progress *p, long done);
+void cli_progress_note(cli_progress *p, long done, const char *fmt, ...) ELSA_PRINTF(3, 4);
 void cli_progress_end(cli_progress *p);
+
+/* Asks for progress lines when stderr is not a terminal (main, on
+ * --progress: it takes the option out of any command's arguments). */
+void cli_progress_request(int on);
 
 /* Wall-clock seconds (monotonic). */
 double cli_now(void);

@@ -36,7 +36,9 @@ static const char *conformal_help =
     "                        a crumpled, isometric but non-spherical last frame)\n"
     "  -t, --triangulate     split polygons of MESH into fans\n"
     "      --json            machine-readable summary on stdout (text to stderr)\n"
-    "  -q, --quiet           no text report\n"
+    "      --progress        a line per step on stderr with the elapsed time\n"
+    "                        (on a terminal: a bar, without --progress)\n"
+    "  -q, --quiet           no text report, no progress\n"
     "  -h, --help            this text\n\n"
     "exit status: 0 ok, 1 usage, 2 MESH is not a closed genus-0 manifold or a frame\n"
     "violates a triangle inequality under --refuse, 3 numerical failure (no\n"
@@ -270,6 +272,9 @@ int elsa_cmd_conformal(int argc, char **argv)
     elsa_conformal_options co = elsa_conformal_options_default();
     co.pole = (int32_t)pole;
     co.defect_tol = tol;
+    cli_progress prog;
+    cli_progress_start(&prog, "conformal", 1 + (out ? steps : 0), quiet);
+    cli_progress_note(&prog, 0, "conformal factors to the sphere");
     rc = elsa_conformal_sphere_alloc(ctx, t, L, m->X, &co, &sph);
     if (rc) {
         elsa_error_prefix(ctx, "%s: ", path);
@@ -329,6 +334,7 @@ int elsa_cmd_conformal(int argc, char **argv)
             double k = (double)i / (double)(steps - 1);
             elsa_conformal_frame f;
             double tf = elsa_now();
+            cli_progress_note(&prog, 1 + i, "morph frame %d of %ld", i + 1, steps);
             rc = elsa_conformal_morph_frame(ctx, morph, k, violation, X, &f);
             if (rc) {
                 snprintf(fail_msg, sizeof fail_msg, "frame %d of %ld: %s", i, steps,
@@ -366,6 +372,10 @@ int elsa_cmd_conformal(int argc, char **argv)
                             100 * r->clamp_max_rel);
             }
         }
+    }
+    if (!code) {
+        cli_progress_step(&prog, prog.total);
+        cli_progress_end(&prog);
     }
     if (json) {
         printf("{\n  \"file\": ");

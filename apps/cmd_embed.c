@@ -60,6 +60,8 @@ static const char *embed_help =
     "      --json           the report as JSON on stdout\n"
     "      --strict         do not write the mesh when it is not usable\n"
     "  -t, --triangulate    split polygons of the input meshes into fans\n"
+    "      --progress       a line per step on stderr with the elapsed time\n"
+    "                       (on a terminal: a bar, without --progress)\n"
     "  -q, --quiet          no report on stdout (errors still go to stderr)\n"
     "  -h, --help           this text\n\n"
     "exit status: 0 ok, 1 usage, 2 bad input (wrong length count, non-positive or\n"
@@ -458,9 +460,16 @@ int elsa_cmd_embed(int argc, char **argv)
     elsa_embed_result r;
     if (!rc)
         rc = elsa_mesh_copy(ctx, ref, &out);
+    cli_progress prog;
+    cli_progress_start(&prog, "embed", 1, a.quiet);
     if (!rc) {
+        cli_progress_note(&prog, 0, "embedding %d vertices", t->V);
         rc = in ? embed_combination(ctx, &a, t, L, beta, ref->X, &o, in, out->X, &r)
                   : elsa_embed(ctx, t, L, beta, ref->X, &o, out->X, &r);
+        if (!rc) {
+            cli_progress_step(&prog, 1);
+            cli_progress_end(&prog);
+        }
         if (rc == ELSA_EINPUT)
             elsa_error_prefix(ctx, "%s: ", a.lengths ? a.lengths : "the combined lengths");
     }

@@ -59,6 +59,8 @@ static const char *import_help =
     "      --deflate N       compression level 0-9 of the shape matrices (default 0:\n"
     "                        off; float64 shapes compress only to ~86%)\n"
     "      --json            machine-readable summary on stdout\n"
+    "      --progress        a line per step on stderr with the elapsed time\n"
+    "                        (on a terminal: a bar, without --progress)\n"
     "  -q, --quiet           no progress or summary\n"
     "  -h, --help            this text\n\n"
     "exit status: 0 ok, 1 usage (also: STORE exists without --append/--force),\n"
@@ -380,7 +382,7 @@ static int run_import(const import_opts *o, input_list *in, int argc, char **arg
         goto done;
     }
     cli_progress prog;
-    cli_progress_start(&prog, "importing", (long)in->n, o->quiet || in->n < 4);
+    cli_progress_start(&prog, "import", (long)in->n, o->quiet);
     for (size_t i = 0; i < in->n; i++) {
         elsa_read_info ri = {0, 0};
         if (elsa_store_reader_next(ctx, reader, &m, &ri) || !m) {

@@ -18,6 +18,8 @@ static const char *info_help =
     "options:\n"
     "  -t, --triangulate  split polygons into fans (v0 v1 v2), (v0 v2 v3), ...\n"
     "      --json         machine-readable output on stdout\n"
+    "      --progress     a line per step on stderr with the elapsed time\n"
+    "                     (on a terminal: a bar, without --progress)\n"
     "  -q, --quiet        no progress on stderr\n"
     "  -h, --help         this text\n\n"
     "exit status: 0 ok (also when the files differ in connectivity: that is\n"
@@ -133,7 +135,7 @@ int elsa_cmd_info(int argc, char **argv)
         return cli_error("info", CLI_IO, "out of memory");
     }
     cli_progress prog;
-    cli_progress_start(&prog, "reading", n, quiet || n < 4);
+    cli_progress_start(&prog, "info", n, quiet || n < 2);
     int code = CLI_OK, ok = 0;
     for (int i = 0; i < n; i++) {
         elsa_context_clear(ctx);

@@ -69,6 +69,8 @@ static const char *interp_help =
     "      --strict            stop at the first frame that failed or is not usable,\n"
     "                          without writing it\n"
     "  -t, --triangulate       split polygons of the inputs into fans\n"
+    "      --progress          a line per step on stderr with the elapsed time\n"
+    "                          (on a terminal: a bar, without --progress)\n"
     "  -q, --quiet             no progress and no summary (errors still shown)\n"
     "  -h, --help              this text\n\n"
     "Quality is measured against each frame's own target lengths, and its\n"
@@ -633,6 +635,7 @@ int elsa_cmd_interp(int argc, char **argv)
         elsa_interp_frame fr;
         char name[4200];
         cli_pattern_name(name, sizeof name, pattern, i);
+        cli_progress_note(&prog, i, "frame %s", name);
         rc = elsa_interp_next(ctx, s, Xf, NULL, &fr);
         int bad_solve = rc == ELSA_OK && fr.kind == ELSA_FRAME_KEY && !fr.converged;
         if (rc) {

@@ -36,6 +36,8 @@ static const char *procrustes_help =
     "      --no-store     do not write the GPA into the store (print it only)\n"
     "      --strict       a GPA that did not converge is not written\n"
     "      --json         machine-readable summary on stdout\n"
+    "      --progress     a line per step on stderr with the elapsed time\n"
+    "                     (on a terminal: a bar, without --progress)\n"
     "  -q, --quiet        no progress on stderr\n"
     "  -h, --help         this text\n\n"
     "exit status: 0 ok, 1 usage, 2 bad input (not a store, fewer than 2 rows for a\n"
@@ -240,7 +242,7 @@ static int run(proc_opts *o)
         goto done;
     }
     cli_progress prog;
-    cli_progress_start(&prog, "reading", (long)n, o->quiet || o->json);
+    cli_progress_start(&prog, "procrustes", (long)n + 1, o->quiet);
     for (int64_t i = 0; i < n; i++) {
         char name[ELSA_STORE_STRING_MAX];
         if (elsa_store_row_name(ctx, st, i, name, sizeof name) ||
@@ -262,10 +264,11 @@ static int run(proc_opts *o)
         }
         cli_progress_step(&prog, (long)i + 1);
     }
-    cli_progress_end(&prog);
     t_read = elsa_now() - t0;
     if (o->output) {
         double t1 = elsa_now();
+        cli_progress_note(&prog, (long)n, "the %lld x %lld distances", (long long)n,
+                          (long long)n);
         D = malloc((size_t)n * (size_t)n * sizeof *D);
         if (!D) {
             code = cli_error("procrustes", CLI_IO, "out of memory for the %lld x %lld matrix",
@@ -283,6 +286,7 @@ static int run(proc_opts *o)
     }
     if (o->gpa) {
         double t1 = elsa_now();
+        cli_progress_note(&prog, (long)n, "generalised Procrustes analysis");
         int rc = elsa_procrustes_gpa_run(ctx, set, &o->g, &g);
         t_gpa = elsa_now() - t1;
         if (rc && !g) {
@@ -303,6 +307,8 @@ static int run(proc_opts *o)
             stored = 1;
         }
     }
+    cli_progress_step(&prog, (long)n + 1);
+    cli_progress_end(&prog);
     print_summary(o, n, V, g, t_read, t_dist, t_gpa, stored);
 done:
     elsa_store_close(&st); /* an uncommitted update is discarded */

@@ -47,7 +47,9 @@ static const char *render_help =
     "      --label TEXT      a title over the colour bar\n"
     "      --ssaa N          supersampling factor 1..4 (default 2)\n"
     "  -t, --triangulate     split polygons into fans\n"
-    "  -q, --quiet           print nothing on success\n"
+    "      --progress        a line per step on stderr with the elapsed time\n"
+    "                        (on a terminal: a bar, without --progress)\n"
+    "  -q, --quiet           print nothing on success, no progress\n"
     "  -h, --help            this text\n\n"
     "exit status: 0 ok, 1 usage (bad option, grid too small for the meshes), 2 bad\n"
     "input (invalid mesh, scalar count, a scalar value not a number or infinite),\n"
@@ -256,11 +258,15 @@ static int render_run(render_args *a, elsa_render_options *o, char **files, int 
         code = cli_error("render", CLI_IO, "out of memory");
         goto done;
     }
-    for (int i = 0; i < n; i++)
+    cli_progress prog;
+    cli_progress_start(&prog, "render", n + 1, a->quiet);
+    for (int i = 0; i < n; i++) {
         if (elsa_mesh_read(ctx, files[i], ro, &meshes[i], NULL)) {
             code = cli_fail("render", ctx);
             goto done;
         }
+        cli_progress_step(&prog, i + 1);
+    }
     for (int k = 0; k < a->nscalars; k++)
         if ((counts[k] = read_scalars(a->scalars[k], a->column, &values[k], &code)) < 0)
             goto done;
@@ -299,11 +305,14 @@ static int render_run(render_args *a, elsa_render_options *o, char **files, int 
             goto done;
         }
     }
+    cli_progress_note(&prog, n, "drawing %d mesh%s", n, n == 1 ? "" : "es");
     if (elsa_render_sheet(ctx, items, n, o, &img) ||
         elsa_render_png_write(ctx, a->output, img)) {
         code = cli_fail("render", ctx);
         goto done;
     }
+    cli_progress_step(&prog, n + 1);
+    cli_progress_end(&prog);
     if (!a->quiet)
         printf("wrote %s (%dx%d, %d mesh%s)\n", a->output, img->width, img->height, n,
                n == 1 ? "" : "es");

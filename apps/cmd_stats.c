@@ -260,7 +260,9 @@ static const char *mean_help =
     "      --strict           do not write the mesh when it is not usable\n"
     SC_EMBEDDING_HELP
     "      --json             the summary as JSON on stdout\n"
-    "  -q, --quiet            no report on stdout\n"
+    "      --progress         a line per step on stderr with the elapsed time\n"
+    "                         (on a terminal: a bar, without --progress)\n"
+    "  -q, --quiet            no report on stdout, no progress\n"
     "  -h, --help             this text\n\n"
     "exit status: 0 ok, 1 usage, 2 bad input (not a store, unknown label or\n"
     "value, empty selection), 3 the embedding is not usable (did not converge,\n"
@@ -385,6 +387,9 @@ int elsa_cmd_mean(int argc, char **argv)
         code = cli_usage_error(cmd, "result name '%s': 1 to 255 bytes without '/'", name);
         goto done;
     }
+    cli_progress prog;
+    cli_progress_start(&prog, cmd, a.output ? 2 : 1, a.quiet);
+    cli_progress_note(&prog, 0, "mean of %lld row%s", (long long)sel->n, sel->n == 1 ? "" : "s");
     if (elsa_stats_mean_run(ctx, s, sel, NULL, &m)) {
         code = cli_fail(cmd, ctx);
         goto done;
@@ -396,6 +401,7 @@ int elsa_cmd_mean(int argc, char **argv)
     }
     const elsa_topology *t = elsa_store_topology(s);
     if (a.output) {
+        cli_progress_note(&prog, 1, "embedding %s", a.output);
         beta = malloc(sizeof(double) * (size_t)t->E);
         if (!beta) {
             code = cli_error(cmd, CLI_IO, "out of memory");
@@ -420,6 +426,8 @@ int elsa_cmd_mean(int argc, char **argv)
         }
     }
     elsa_store_close(&s);
+    cli_progress_step(&prog, prog.total);
+    cli_progress_end(&prog);
     if (!a.no_store) {
         mean_write w = {name, m, sel};
         if (sc_store_results(ctx, path, cmdline, write_mean, &w)) {
@@ -505,7 +513,9 @@ static const char *pca_help =
     "      --name NAME        the result name (default pca or pca-WHERE)\n"
     "      --no-store         compute and report only\n"
     "      --json             the summary as JSON on stdout\n"
-    "  -q, --quiet            no report on stdout\n"
+    "      --progress         a line per step on stderr with the elapsed time\n"
+    "                         (on a terminal: a bar, without --progress)\n"
+    "  -q, --quiet            no report on stdout, no progress\n"
     "  -h, --help             this text\n\n"
     "exit status: 0 ok, 1 usage (K > min(n - 1, E)), 2 bad input (not a store,\n"
     "unknown label or value, empty selection, fewer than 2 rows, a mode of zero\n"
@@ -597,6 +607,9 @@ int elsa_cmd_pca(int argc, char **argv)
                     "covariance (%.1f GiB, O(E^3) to decompose); gram needs %lld x %lld\n", E,
                     E, gib, (long long)sel->n, (long long)sel->n);
     }
+    cli_progress prog;
+    cli_progress_start(&prog, cmd, a.no_store ? 1 : 2, a.quiet);
+    cli_progress_note(&prog, 0, "PCA of %lld rows", (long long)sel->n);
     if (elsa_stats_pca_run(ctx, s, sel, &o, &p)) {
         code = elsa_context_status(ctx) == ELSA_EUSAGE
                    ? cli_usage_error(cmd, "%s", elsa_context_message(ctx))
@@ -605,6 +618,8 @@ int elsa_cmd_pca(int argc, char **argv)
     }
     elsa_store_close(&s);
     double t = elsa_now();
+    if (!a.no_store)
+        cli_progress_note(&prog, 1, "storing /results/%s", name);
     if (!a.no_store) {
         pca_write w = {name, p};
         if (sc_store_results(ctx, path, cmdline, write_pca, &w)) {
@@ -613,6 +628,8 @@ int elsa_cmd_pca(int argc, char **argv)
         }
     }
     double t_store = elsa_now() - t;
+    cli_progress_step(&prog, prog.total);
+    cli_progress_end(&prog);
     const char *method = p->method == ELSA_STATS_PCA_GRAM ? "gram" : "covariance";
     if (a.json && !a.quiet) {
         printf("{\"store\": ");
@@ -689,7 +706,9 @@ static const char *dist_help =
     "      --name NAME        with --store: the result name (dist[-scaled][-WHERE])\n"
     SC_BY_HELP
     "      --json             a summary as JSON on stdout (with --by: \"retrieval\")\n"
-    "  -q, --quiet            no summary\n"
+    "      --progress         a line per step on stderr with the elapsed time\n"
+    "                         (on a terminal: a bar, without --progress)\n"
+    "  -q, --quiet            no summary, no progress\n"
     "  -h, --help             this text\n\n"
     "The summary and the --by table are not printed when a CSV goes to stdout.\n\n"
     "exit status: 0 ok, 1 usage, 2 bad input (not a store, unknown label, empty\n"
@@ -834,12 +853,16 @@ int elsa_cmd_dist(int argc, char **argv)
             goto done;
         }
     }
+    cli_progress prog;
+    cli_progress_start(&prog, cmd, 2, a.quiet);
+    cli_progress_note(&prog, 0, "distances of %lld rows", (long long)n);
     if (elsa_stats_data_load(ctx, s, sel, &dopt, &d) ||
         elsa_stats_distance_matrix(ctx, d, NULL, D, &refined)) {
         code = cli_fail(cmd, ctx);
         goto done;
     }
     elsa_store_close(&s);
+    cli_progress_note(&prog, 1, "writing");
     if (by.n) {
         const double *mats[1] = {D};
         const char *ids[1] = {"edge"};
@@ -910,6 +933,8 @@ int elsa_cmd_dist(int argc, char **argv)
             goto done;
         }
     }
+    cli_progress_step(&prog, 2);
+    cli_progress_end(&prog);
     double mx = 0;
     for (int64_t i = 0; i < n * n; i++)
         mx = D[i] > mx ? D[i] : mx;

@@ -99,7 +99,9 @@ static const char *project_help =
     "                         a held-out mesh's leave-one-out generalisation as a\n"
     "                         shape\n"
     "  -t, --triangulate      split polygons of the MESH files into fans\n"
-    "  -q, --quiet            no summary\n"
+    "      --progress         a line per step on stderr with the elapsed time\n"
+    "                         (on a terminal: a bar, without --progress)\n"
+    "  -q, --quiet            no summary, no progress\n"
     "  -h, --help             this text\n\n"
     "Every row and MESH is read and checked before the first line is written\n"
     "(stdout included): a bad MESH leaves no partial table.\n\n"
@@ -519,10 +521,20 @@ int elsa_cmd_project(int argc, char **argv)
         modes = p->k;
     const int32_t k = (int32_t)modes;
     /* every input read and every number computed before the first output */
+    cli_progress prog;
+    cli_progress_start(&prog, cmd, 2, quiet);
+    if (output)
+        cli_progress_note(&prog, 0, "scores of %lld row%s and %d file%s",
+                          (long long)elsa_store_N(s), elsa_store_N(s) == 1 ? "" : "s", n_meshes,
+                          n_meshes == 1 ? "" : "s");
     if (output && (code = score_rows(cmd, ctx, s, p, k, meshes, n_meshes, &ro, &tab)))
         goto done;
+    if (quality)
+        cli_progress_note(&prog, 1, "compactness, generalisation (leave-one-out), specificity");
     if (quality && (code = quality_compute(cmd, ctx, p, k, samples, (uint64_t)seed, &q)))
         goto done;
+    cli_progress_step(&prog, 2);
+    cli_progress_end(&prog);
     if (output) {
         if (cli_out_open(ctx, output, &out)) {
             code = cli_fail(cmd, ctx);
@@ -607,7 +619,9 @@ static const char *walk_help =
     SC_EMBEDDING_HELP
     "                         (--report-faces takes a pattern like -o)\n"
     "      --json             the summary as JSON on stdout\n"
-    "  -q, --quiet            no report\n"
+    "      --progress         a line per step on stderr with the elapsed time\n"
+    "                         (on a terminal: a bar, without --progress)\n"
+    "  -q, --quiet            no report, no progress\n"
     "  -h, --help             this text\n\n"
     "exit status: 0 ok, 1 usage (bad --sigmas or --coeffs, mode out of range), 2\n"
     "bad input (not a store, no model, lengths outside the valid set), 3 an\n"
@@ -875,9 +889,12 @@ int elsa_cmd_walk(int argc, char **argv)
                 "are the initial guess\n");
     int not_converged = 0, poor = 0, written = 0;
     double worst_max = 0, worst_closure = 0;
+    cli_progress prog;
+    cli_progress_start(&prog, cmd, n_frames, quiet);
     for (int i = 0; i < n_frames; i++) {
         char name[4200];
         cli_pattern_name(name, sizeof name, output, i);
+        cli_progress_note(&prog, i, "embedding %s", name);
         double *bi = p->bending_mean ? betas + (size_t)i * E : NULL;
         char face_name[4200];
         if (faces) {
@@ -904,6 +921,8 @@ int elsa_cmd_walk(int argc, char **argv)
             sc_print_quality(stdout, label, &res[i]);
         }
     }
+    cli_progress_step(&prog, n_frames);
+    cli_progress_end(&prog);
     if (report) {
         if (cli_out_open(ctx, report, &rep)) {
             code = cli_fail(cmd, ctx);

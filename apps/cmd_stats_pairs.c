@@ -51,6 +51,8 @@ static const char *expr_help =
     "      --strict           do not write the mesh when it is not usable\n"
     SC_EMBEDDING_HELP
     "      --json             the summary as JSON on stdout\n"
+    "      --progress         a line per step on stderr with the elapsed time\n"
+    "                         (on a terminal: a bar, without --progress)\n"
     "  -q, --quiet            no report on stdout (skipped subjects still go to stderr)\n"
     "  -h, --help             this text\n\n"
     "exit status: 0 ok, 1 usage, 2 bad input (not a store, unknown label or value,\n"
@@ -220,6 +222,9 @@ int elsa_cmd_expr(int argc, char **argv)
         code = cli_fail(cmd, ctx);
         goto done;
     }
+    cli_progress prog;
+    cli_progress_start(&prog, cmd, output ? 2 : 1, quiet);
+    cli_progress_note(&prog, 0, "%s -> %s change", o.from, o.to);
     if (elsa_stats_expression_run(ctx, s, &o, &x)) {
         code = elsa_context_status(ctx) == ELSA_EUSAGE
                    ? cli_usage_error(cmd, "%s", elsa_context_message(ctx))
@@ -255,6 +260,7 @@ int elsa_cmd_expr(int argc, char **argv)
     const int32_t E = t->E;
     int64_t ref_row = x->from_row[0];
     if (output) {
+        cli_progress_note(&prog, 1, "embedding %s", output);
         L = malloc(sizeof(double) * (size_t)E);
         base = malloc(sizeof(double) * (size_t)E);
         beta = malloc(sizeof(double) * (size_t)E);
@@ -306,6 +312,8 @@ int elsa_cmd_expr(int argc, char **argv)
         }
     }
     elsa_store_close(&s);
+    cli_progress_step(&prog, prog.total);
+    cli_progress_end(&prog);
     if (!no_store) {
         expr_write w = {name, x, &o};
         if (sc_store_results(ctx, path, cmdline, write_expr, &w)) {
@@ -414,7 +422,9 @@ static const char *compare_help =
     SC_BY_HELP
     "      --json                the summary as JSON on stdout (with --by:\n"
     "                            \"retrieval\")\n"
-    "  -q, --quiet               no summary\n"
+    "      --progress            a line per step on stderr with the elapsed time\n"
+    "                            (on a terminal: a bar, without --progress)\n"
+    "  -q, --quiet               no summary, no progress\n"
     "  -h, --help                this text\n\n"
     "Memory: the positions of the selected rows (n V 3 doubles) and (3n)^2 for\n"
     "the Procrustes cross products.\n\n"
@@ -561,6 +571,9 @@ int elsa_cmd_compare(int argc, char **argv)
             goto done;
         }
     }
+    cli_progress prog;
+    cli_progress_start(&prog, cmd, n + 3, quiet);
+    cli_progress_note(&prog, 0, "edge-length distances");
     elsa_stats_data_options dopt = elsa_stats_data_options_default();
     dopt.scale_normalise = scale;
     if (elsa_stats_data_load(ctx, s, sel, &dopt, &d) ||
@@ -575,23 +588,30 @@ int elsa_cmd_compare(int argc, char **argv)
         code = cli_fail(cmd, ctx);
         goto done;
     }
-    for (int64_t i = 0; i < n; i++)
+    cli_progress_note(&prog, 1, "reading positions");
+    for (int64_t i = 0; i < n; i++) {
         if (elsa_store_row(ctx, s, ELSA_STORE_POSITIONS, sel->rows[i], X) ||
             elsa_procrustes_set_put(ctx, ps, i, X)) {
             code = cli_fail(cmd, ctx);
             goto done;
         }
+        cli_progress_step(&prog, 2 + i);
+    }
+    cli_progress_note(&prog, n + 1, "%s Procrustes distances", elsa_procrustes_type_name(type));
     if (elsa_procrustes_distance_matrix(ctx, ps, type, reflect, B)) {
         code = cli_fail(cmd, ctx);
         goto done;
     }
     elsa_procrustes_set_free(&ps);
     t_proc = elsa_now() - t1;
+    cli_progress_note(&prog, n + 2, "correlations, Mantel test%s", by.n ? ", retrieval" : "");
     elsa_stats_comparison cr;
     if (elsa_stats_compare(ctx, n, A, B, perms, (uint64_t)seed, !pearson, &cr)) {
         code = cli_fail(cmd, ctx);
         goto done;
     }
+    cli_progress_step(&prog, n + 3);
+    cli_progress_end(&prog);
     const char *tname = elsa_procrustes_type_name(type);
     char pname[64];
     snprintf(pname, sizeof pname, "%s Procrustes", tname);

@@ -35,6 +35,8 @@ static const char *synth_help =
     "      --force          replace an existing non-empty DIR\n"
     "      --seed N         random seed (default 1)\n"
     "      --format F       ply (binary, exact doubles: the fast default), obj, off\n"
+    "      --progress       a line per step on stderr with the elapsed time\n"
+    "                       (on a terminal: a bar, without --progress)\n"
     "  -q, --quiet          no progress or summary\n"
     "  -h, --help           this text; 'elsa synth <kind> --help' for a kind\n\n"
     "exit status: 0 ok, 1 usage (unknown kind, bad option value, DIR exists and is\n"
@@ -459,7 +461,7 @@ int elsa_cmd_synth(int argc, char **argv)
         chmod(tmp, 0777 & ~um);
     }
     cli_progress prog;
-    cli_progress_start(&prog, "writing", set->n, quiet);
+    cli_progress_start(&prog, "synth", set->n, quiet);
     int code = CLI_OK;
     for (int32_t i = 0; i < set->n && !code; i++) {
         if (elsa_synth_write_mesh(ctx, set, i, tmp, format))

@@ -41,7 +41,9 @@ static void usage(FILE *f)
                "connectivity, in the space of their edge lengths.\n\ncommands:\n");
     for (size_t i = 0; i < sizeof commands / sizeof *commands; i++)
         fprintf(f, "  %-12s %s\n", commands[i].name, commands[i].summary);
-    fprintf(f, "\n'elsa <command> --help' describes a command.\n"
+    fprintf(f, "\n'elsa <command> --help' describes a command.  Commands that take more\n"
+               "than a second show progress on stderr: a bar on a terminal, a line per step\n"
+               "with the elapsed time when given --progress; -q silences it.\n"
                "exit status: 0 ok, 1 usage error, 2 bad input, 3 numerical failure, "
                "4 I/O failure\n");
 }
@@ -72,6 +74,15 @@ int main(int argc, char **argv)
         return CLI_OK;
     }
     opterr = 0; /* one message per error, elsa's own (cli_unknown_option) */
+    /* --progress, in any command's options (before a "--"): progress lines
+     * on stderr when it is not a terminal (cli.h, cli_progress) */
+    for (int i = 2; i < argc && strcmp(argv[i], "--"); i++)
+        if (!strcmp(argv[i], "--progress")) {
+            cli_progress_request(1);
+            memmove(argv + i, argv + i + 1, sizeof *argv * (size_t)(argc - i));
+            argc--;
+            i--;
+        }
     for (size_t i = 0; i < sizeof commands / sizeof *commands; i++)
         if (!strcmp(commands[i].name, argv[1]))
             return commands[i].run(argc - 1, argv + 1);

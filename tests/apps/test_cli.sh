@@ -182,6 +182,26 @@ expect 0 "embed with lbfgs" "$ELSA" embed "$B" "$C" --solver lbfgs -q -o "$T/lb.
 expect 4 "unwritable output" "$ELSA" embed "$B" "$C" -q -o "$T/no/such/dir/out.obj"
 ls "$T" | grep -q 'tmp' && bad "temporary file left behind" || ok "no temporary files left"
 
+# --- progress: lines with --progress, a bar on a terminal, nothing with -q ---
+expect 0 "embed --progress" "$ELSA" embed "$B" "$C" -o "$T/prog.obj" --progress
+err_has "^elsa embed: 0/1, [0-9.]* s: embedding [0-9]* vertices$" "embed: a line for the step"
+err_has "^elsa embed: done, [0-9.]* s$" "embed: done"
+expect 0 "import --progress" "$ELSA" import -o "$T/prog.h5" "$T/bend" --progress
+err_has "^elsa import: 1/3, [0-9.]* s$" "import: the first mesh"
+err_has "^elsa import: done" "import: done"
+expect 0 "render --progress" "$ELSA" render "$B" "$C" --grid 2x1 -o "$T/prog.png" --progress
+err_has "^elsa render: 2/3, [0-9.]* s: drawing 2 meshes$" "render: reading, then drawing"
+expect 0 "--progress after -- is an argument" "$ELSA" info -- "$B"
+if command -v script >/dev/null 2>&1; then
+    script -qec "$ELSA embed $B $C -o $T/tty.obj" /dev/null >"$T/tty.txt" 2>&1
+    grep -q "embed \[\.*\] 0/1" "$T/tty.txt" && grep -q "embed done" "$T/tty.txt" \
+        && ok "a bar on a terminal" || { bad "no bar on a terminal"; od -c "$T/tty.txt" | head; }
+    script -qec "$ELSA embed $B $C -q -o $T/tty.obj" /dev/null >"$T/tty.txt" 2>&1
+    [ -s "$T/tty.txt" ] && bad "-q on a terminal printed: $(cat "$T/tty.txt")" || ok "-q: no bar"
+else
+    echo "skipped: the terminal bar (no script(1))"
+fi
+
 # --- options: long options match exactly, in every command ------------------
 # For each command, every long option its --help lists: the option without
 # its last letter (unless that is an option too) is refused as a usage

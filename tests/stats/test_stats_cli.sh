@@ -204,6 +204,40 @@ expect 1 "--by twice" "$ELSA" dist "$S" --by subject --by subject
 expect 1 "--by KEY=VALUE" "$ELSA" dist "$S" --by subject=s0001
 expect 1 "--by-output over the store" "$ELSA" compare "$S" --by subject --by-output "$S"
 
+# progress on stderr: lines with --progress (stderr is no terminal here), none with -q
+expect 0 "walk --progress" "$ELSA" walk "$S" --mode 1 --sigmas -1:1:3 -o "$T/pw_%d.obj" --progress
+err_has "^elsa walk: 0/3, [0-9.]* s: embedding $T/pw_0.obj$" "a line before the first mesh"
+err_has "^elsa walk: 2/3, [0-9.]* s: embedding $T/pw_2.obj$" "a line before the last mesh"
+err_has "^elsa walk: done, [0-9.]* s$" "the last line says done"
+out_has "pw_1.obj (+0 sd)" "the report still on stdout"
+grep -q "elsa walk: [0-9]/3" "$T/out" && bad "progress on stdout" || ok "no progress on stdout"
+expect 0 "walk without --progress" "$ELSA" walk "$S" --mode 1 --sigmas -1:1:3 -o "$T/pw_%d.obj"
+grep -q "^elsa walk: [0-9]" "$T/err" && bad "progress without --progress off a terminal" \
+    || ok "no progress lines unless asked"
+expect 0 "walk --progress -q" "$ELSA" walk "$S" --mode 1 --sigmas -1:1:3 -o "$T/pw_%d.obj" --progress -q
+[ -s "$T/err" ] && { bad "-q did not silence the progress"; cat "$T/err"; } || ok "-q silences the progress"
+expect 0 "mean --progress" "$ELSA" mean "$S" -o "$T/pmean.obj" --no-store --progress
+err_has "^elsa mean: 0/2, [0-9.]* s: mean of 14 rows$" "mean: the mean step"
+err_has "^elsa mean: 1/2, [0-9.]* s: embedding $T/pmean.obj$" "mean: the embedding step"
+expect 0 "expr --progress" "$ELSA" expr "$S" --from neutral --to happy -o "$T/pexpr.obj" --no-store --progress
+err_has "^elsa expr: 1/2, [0-9.]* s: embedding" "expr: the embedding step"
+expect 0 "compare --progress" "$ELSA" compare "$S" --permutations 9 -q --progress
+[ -s "$T/err" ] && bad "compare -q --progress printed" || ok "compare -q silent"
+expect 0 "compare --progress" "$ELSA" compare "$S" --permutations 9 --json --progress
+json_ok "compare --json with --progress"
+err_has "^elsa compare: 1/17, [0-9.]* s: reading positions$" "compare: reading the positions"
+err_has "^elsa compare: 15/17, [0-9.]* s: full Procrustes distances$" "compare: the Procrustes step"
+expect 0 "pca --progress" "$ELSA" pca "$S" --no-store --progress
+err_has "^elsa pca: done" "pca progress"
+expect 0 "dist --progress" "$ELSA" dist "$S" -o "$T/pd.csv" --progress
+err_has "^elsa dist: 0/2, [0-9.]* s: distances of 14 rows$" "dist progress"
+expect 0 "project --progress" "$ELSA" project "$S" --modes 2 -o "$T/pp.csv" --quality --progress
+err_has "^elsa project: 1/2, [0-9.]* s: compactness" "project: the quality step"
+expect 1 "--progres (an abbreviation)" "$ELSA" walk "$S" --mode 1 -o "$T/pw_%d.obj" --progres
+err_has "unknown option '--progres'" "abbreviation of --progress refused"
+expect 4 "a failing command under --progress" "$ELSA" walk "$T/absent.h5" --mode 1 -o "$T/w_%d.obj" --progress
+err_has "absent.h5: cannot open" "its one-line error"
+
 # leave-out workflows: --except, alone and with --where, in every command that selects rows
 expect 0 "mean --except a subject" "$ELSA" mean "$S" --except subject=s0004 --json --no-store
 out_has '"where": "subject!=s0004", "rows": 12' "12 of the 14 rows without s0004"
