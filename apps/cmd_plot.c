@@ -1,5 +1,6 @@
 /* elsa plot: figures of CSV tables, drawn by gnuplot. */
 #include <getopt.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "cli.h"
@@ -18,7 +19,9 @@ static const char *plot_help =
     "  bars      one bar per row (clustered for several y), e.g. explained\n"
     "            variance per mode; --x names the bar labels\n"
     "  heatmap   a numeric matrix as an image, e.g. a distance matrix; a header\n"
-    "            row and a first column of names are recognised and label the axes\n\n"
+    "            row and a first column of names are recognised and label the axes\n"
+    "            (every k-th name when they would overlap); --by LABEL --labels FILE\n"
+    "            sorts the rows and columns by a label and draws its blocks\n\n"
     "options:\n"
     "  -o, --output FILE    the PNG to write\n"
     "      --x COL          the x column (scatter, lines) or bar labels (bars)\n"
@@ -31,18 +34,96 @@ static const char *plot_help =
     "      --logy           logarithmic y axis (scatter, lines)\n"
     "      --no-points      lines: no point markers\n"
     "      --script FILE    where to write the gnuplot script (default FIG.gp)\n"
+    "      --by LABEL       heatmap: group the rows and columns by this label:\n"
+    "                       sorted by its value, white lines between the blocks,\n"
+    "                       one tic per block\n"
+    "      --labels FILE    where the rows' labels are: a labels CSV (name,<key>,...\n"
+    "                       as for 'elsa import --labels') or a store (.h5)\n"
     "  -q, --quiet          print nothing on success\n"
     "  -h, --help           this text\n\n"
     "Every row must have as many fields as the header.  The values plotted (x and\n"
     "y of scatter and lines, y of bars, a heat map's cells but its names) must be\n"
     "finite numbers or NaN (a missing value, left out).\n\n"
     "exit status: 0 ok, 1 usage (unknown kind or column, bad option, -o or --script\n"
-    "the same file as the CSV or as each other), 2 bad input (no data rows, a row\n"
-    "with too few or too many fields, a plotted value empty, not a number or\n"
-    "infinite), 4 I/O failure (cannot read or write, gnuplot missing or failing).\n";
+    "the same file as the CSV or as each other, --by on a matrix that is not\n"
+    "square or has no names), 2 bad input (no data rows, a row with too few or too\n"
+    "many fields, a plotted value empty, not a number or infinite, a labels file\n"
+    "without the label or without a row of the matrix), 4 I/O failure (cannot read\n"
+    "or write, gnuplot missing or failing).\n";
 
 enum { OPT_X = 256, OPT_Y, OPT_COLOR_BY, OPT_TITLE, OPT_XLABEL, OPT_YLABEL, OPT_SIZE,
-       OPT_LOGY, OPT_NOPOINTS, OPT_SCRIPT };
+       OPT_LOGY, OPT_NOPOINTS, OPT_SCRIPT, OPT_BY, OPT_LABELS };
+
+/* The rows' values of label key from a labels CSV or a store, as (name,
+ * value) pairs into g (names[i], values[i], n); freed by groups_free. */
+typedef struct groups {
+    int64_t n;
+    char **names, **values;
+    elsa_store_label_table *table;
+} groups;
+
+static void groups_free(groups *g)
+{
+    if (!g->table && g->names)
+        for (int64_t i = 0; i < g->n; i++) {
+            free(g->names[i]);
+            free(g->values[i]);
+        }
+    if (g->table || g->names) {
+        free(g->names);
+        free(g->values);
+    }
+    elsa_store_label_table_free(&g->table);
+    memset(g, 0, sizeof *g);
+}
+
+static int groups_read(elsa_context *ctx, const char *path, const char *key, groups *g)
+{
+    memset(g, 0, sizeof *g);
+    if (cli_is_store(path)) {
+        elsa_store *s = NULL;
+        int rc = elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s);
+        if (rc)
+            return rc;
+        g->n = elsa_store_N(s);
+        g->names = calloc((size_t)g->n + 1, sizeof *g->names);
+        g->values = calloc((size_t)g->n + 1, sizeof *g->values);
+        rc = g->names && g->values ? ELSA_OK : elsa_error(ctx, ELSA_ENOMEM, "out of memory");
+        for (int64_t i = 0; i < g->n && !rc; i++) {
+            g->names[i] = malloc(ELSA_STORE_STRING_MAX);
+            g->values[i] = malloc(ELSA_STORE_STRING_MAX);
+            if (!g->names[i] || !g->values[i])
+                rc = elsa_error(ctx, ELSA_ENOMEM, "out of memory");
+            if (!rc)
+                rc = elsa_store_row_name(ctx, s, i, g->names[i], ELSA_STORE_STRING_MAX);
+            if (!rc)
+                rc = elsa_store_label_get(ctx, s, key, i, g->values[i], ELSA_STORE_STRING_MAX);
+        }
+        if (rc == ELSA_EINPUT)
+            elsa_error_prefix(ctx, "%s: ", path);
+        elsa_store_close(&s);
+        return rc;
+    }
+    int rc = elsa_store_label_table_read(ctx, path, &g->table);
+    if (rc)
+        return rc;
+    int32_t k = 0;
+    while (k < g->table->n_keys && strcmp(g->table->keys[k], key))
+        k++;
+    if (k == g->table->n_keys)
+        return elsa_error(ctx, ELSA_EINPUT, "%s: no column '%s' (the header names %d label%s)",
+                          path, key, g->table->n_keys, g->table->n_keys == 1 ? "" : "s");
+    g->n = g->table->n_rows;
+    g->names = calloc((size_t)g->n + 1, sizeof *g->names);
+    g->values = calloc((size_t)g->n + 1, sizeof *g->values);
+    if (!g->names || !g->values)
+        return elsa_error(ctx, ELSA_ENOMEM, "out of memory");
+    for (int64_t i = 0; i < g->n; i++) {
+        g->names[i] = g->table->names[i];
+        g->values[i] = g->table->values[i * g->table->n_keys + k];
+    }
+    return ELSA_OK;
+}
 
 int elsa_cmd_plot(int argc, char **argv)
 {
@@ -56,10 +137,11 @@ int elsa_cmd_plot(int argc, char **argv)
         {"size", required_argument, NULL, OPT_SIZE}, {"logy", no_argument, NULL, OPT_LOGY},
         {"no-points", no_argument, NULL, OPT_NOPOINTS},
         {"script", required_argument, NULL, OPT_SCRIPT},
+        {"by", required_argument, NULL, OPT_BY}, {"labels", required_argument, NULL, OPT_LABELS},
         {"quiet", no_argument, NULL, 'q'},         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
     elsa_plot_options o = elsa_plot_options_default();
-    const char *output = NULL;
+    const char *output = NULL, *by = NULL, *labels = NULL;
     int quiet = 0, c;
     optind = 1;
     while ((c = cli_getopt(argc, argv, "o:qh", longopts)) != -1) {
@@ -83,6 +165,8 @@ int elsa_cmd_plot(int argc, char **argv)
         case OPT_LOGY: o.logy = 1; break;
         case OPT_NOPOINTS: o.points = 0; break;
         case OPT_SCRIPT: o.script = optarg; break;
+        case OPT_BY: by = optarg; break;
+        case OPT_LABELS: labels = optarg; break;
         case 'q': quiet = 1; break;
         case 'h': fputs(plot_help, stdout); return CLI_OK;
         default: return cli_unknown_option("plot");
@@ -110,14 +194,28 @@ int elsa_cmd_plot(int argc, char **argv)
         return cli_usage_error("plot", "no output file (-o FIG.png)");
     if (!cli_has_extension(output, ".png"))
         return cli_usage_error("plot", "output '%s' is not a .png file", output);
+    if ((by || labels) && fn != elsa_plot_heatmap)
+        return cli_usage_error("plot", "--by and --labels group a heatmap");
+    if (!by != !labels)
+        return cli_usage_error("plot", "--by LABEL and --labels FILE go together");
     elsa_context *ctx = elsa_context_alloc();
     if (!ctx)
         return cli_error("plot", CLI_IO, "out of memory");
     int code = CLI_OK;
-    if (fn(ctx, argv[optind + 1], output, &o))
+    groups g = {0};
+    if (by && groups_read(ctx, labels, by, &g))
         code = cli_fail("plot", ctx);
+    o.group_names = (const char *const *)g.names;
+    o.group_values = (const char *const *)g.values;
+    o.n_groups = (int32_t)g.n;
+    o.group_title = by;
+    if (!code && fn(ctx, argv[optind + 1], output, &o))
+        code = elsa_context_status(ctx) == ELSA_EUSAGE
+                   ? cli_usage_error("plot", "%s", elsa_context_message(ctx))
+                   : cli_fail("plot", ctx);
     else if (!quiet)
         printf("wrote %s (%s script beside it)\n", output, o.script ? o.script : "gnuplot");
+    groups_free(&g);
     elsa_context_free(&ctx);
     return code;
 }

@@ -369,7 +369,74 @@ typedef struct plot_spec {
     int32_t ny;
     int32_t color_by;       /* column or -1 */
     int heat_colhead, heat_rowhead, heat_labels;
+    int32_t heat_r0, heat_first;     /* the first matrix row and column */
+    int32_t heat_rows, heat_cols;
+    int32_t *heat_order;             /* matrix rows (and columns) in drawing order */
+    const char **heat_group;         /* grouped: each matrix row's value, else NULL */
 } plot_spec;
+
+static void spec_free(plot_spec *sp)
+{
+    elsa_free(sp->heat_order);
+    elsa_free(sp->heat_group);
+    sp->heat_order = NULL;
+    sp->heat_group = NULL;
+}
+
+/* The name of matrix row i (its first field, or its column header). */
+static const char *heat_name(const table *t, const plot_spec *sp, int32_t i)
+{
+    if (sp->heat_rowhead)
+        return t->rows[sp->heat_r0 + i][0];
+    return sp->heat_colhead ? t->rows[0][sp->heat_first + i] : "";
+}
+
+/* Drawing order of the matrix rows: as in the file, or grouped by the
+ * options' labels (sorted by value, stable). */
+static int heat_order(elsa_context *ctx, const char *csv, const table *t, plot_spec *sp,
+                      const elsa_plot_options *o)
+{
+    const int32_t n = sp->heat_rows;
+    sp->heat_order = elsa_malloc(ctx, (size_t)n, sizeof *sp->heat_order);
+    if (!sp->heat_order)
+        return ELSA_ENOMEM;
+    for (int32_t i = 0; i < n; i++)
+        sp->heat_order[i] = i;
+    if (o->n_groups <= 0)
+        return ELSA_OK;
+    if (!o->group_names || !o->group_values)
+        return elsa_error(ctx, ELSA_EUSAGE, "heat map groups: NULL names or values");
+    if (!sp->heat_rowhead && !sp->heat_colhead)
+        return elsa_error(ctx, ELSA_EUSAGE, "%s: grouping needs named rows (a header row or a "
+                          "first column of names)", csv);
+    if (sp->heat_rows != sp->heat_cols)
+        return elsa_error(ctx, ELSA_EUSAGE, "%s: grouping needs a square matrix (this one is "
+                          "%d x %d)", csv, sp->heat_rows, sp->heat_cols);
+    sp->heat_group = elsa_malloc(ctx, (size_t)n, sizeof *sp->heat_group);
+    if (!sp->heat_group)
+        return ELSA_ENOMEM;
+    for (int32_t i = 0; i < n; i++) {
+        const char *name = heat_name(t, sp, i);
+        int32_t k = 0;
+        while (k < o->n_groups && strcmp(o->group_names[k], name))
+            k++;
+        if (k == o->n_groups)
+            return elsa_error(ctx, ELSA_EINPUT, "%s: row '%s' (line %d) has no %s label", csv,
+                              name, t->line[sp->heat_r0 + i],
+                              o->group_title ? o->group_title : "group");
+        sp->heat_group[i] = o->group_values[k];
+    }
+    /* insertion sort by value: stable, n is a few thousand at most */
+    for (int32_t i = 1; i < n; i++) {
+        int32_t v = sp->heat_order[i], j = i;
+        while (j > 0 && strcmp(sp->heat_group[sp->heat_order[j - 1]], sp->heat_group[v]) > 0) {
+            sp->heat_order[j] = sp->heat_order[j - 1];
+            j--;
+        }
+        sp->heat_order[j] = v;
+    }
+    return ELSA_OK;
+}
 
 static int resolve(elsa_context *ctx, plot_kind kind, const char *csv, const table *t,
                    const elsa_plot_options *o, plot_spec *sp)
@@ -395,8 +462,12 @@ static int resolve(elsa_context *ctx, plot_kind kind, const char *csv, const tab
                 rc = check_value(ctx, csv, t, r, c, 0);
         if (rc)
             return rc;
-        sp->heat_labels = (colhead || first) && width <= 40 && t->nrows - r0 <= 40;
-        return ELSA_OK;
+        sp->heat_labels = colhead || first;
+        sp->heat_r0 = r0;
+        sp->heat_first = first;
+        sp->heat_rows = t->nrows - r0;
+        sp->heat_cols = width;
+        return heat_order(ctx, csv, t, sp, o);
     }
     if (t->nrows < 2)
         return elsa_error(ctx, ELSA_EINPUT, "%s: no data rows under the header", csv);
@@ -439,6 +510,122 @@ static int resolve(elsa_context *ctx, plot_kind kind, const char *csv, const tab
     return ELSA_OK;
 }
 
+/* Labels of a heat map axis keep about this many pixels apart. */
+#define HEAT_LABEL_PX 16
+
+/* The tics of a heat map: every step-th name, or one per block of rows
+ * sharing a group (every step-th block), as a gnuplot tic list. */
+static void heat_tics(FILE *f, const table *t, const plot_spec *sp, const char *axis, int rotate,
+                      int32_t step)
+{
+    const int32_t n = sp->heat_rows;
+    fprintf(f, "set %stics%s (", axis, rotate ? " rotate by -60" : "");
+    int32_t shown = 0;
+    if (!sp->heat_group) {
+        for (int32_t i = 0; i < n; i += step) {
+            fprintf(f, "%s", shown++ ? ", \\\n    " : "");
+            gp_string(f, heat_name(t, sp, sp->heat_order[i]));
+            fprintf(f, " %d", i);
+        }
+    } else {
+        int32_t block = 0;
+        for (int32_t a = 0; a < n; block++) {
+            int32_t b = a + 1;
+            const char *v = sp->heat_group[sp->heat_order[a]];
+            while (b < n && !strcmp(sp->heat_group[sp->heat_order[b]], v))
+                b++;
+            if (block % step == 0) {
+                fprintf(f, "%s", shown++ ? ", \\\n    " : "");
+                gp_string(f, v);
+                fprintf(f, " %.1f", 0.5 * (a + b - 1));
+            }
+            a = b;
+        }
+    }
+    fprintf(f, ")\n");
+}
+
+/* A heat map: the matrix (in drawing order) as a datablock, thinned tics,
+ * separators between groups. */
+static void write_heatmap(FILE *f, const table *t, const plot_spec *sp,
+                          const elsa_plot_options *o)
+{
+    const int32_t n = sp->heat_rows, m = sp->heat_cols;
+    const int grouped = sp->heat_group != NULL;
+    fprintf(f, "%s", viridis_palette);
+    fprintf(f, "set size ratio -1\nunset key\nunset grid\nset tics scale 0\nset border 15\n");
+    fprintf(f, "set xrange [-0.5:%d.5]\nset yrange [%d.5:-0.5]\n", m - 1, n - 1);
+    /* the square's side in pixels, roughly: the picture less margins for
+     * the title, the tic labels and the colour box */
+    int32_t side = o->width - 260 < o->height - 170 ? o->width - 260 : o->height - 170;
+    if (side < 80)
+        side = 80;
+    int32_t items = n, longest = 0;
+    if (grouped) {
+        items = 0;
+        for (int32_t a = 0; a < n; items++) {
+            int32_t b = a + 1;
+            const char *v = sp->heat_group[sp->heat_order[a]];
+            while (b < n && !strcmp(sp->heat_group[sp->heat_order[b]], v))
+                b++;
+            int32_t len = (int32_t)strlen(v);
+            longest = len > longest ? len : longest;
+            a = b;
+        }
+    } else if (sp->heat_labels) {
+        for (int32_t i = 0; i < n; i++) {
+            int32_t len = (int32_t)strlen(heat_name(t, sp, i));
+            longest = len > longest ? len : longest;
+        }
+    }
+    if (sp->heat_labels) {
+        /* a label per HEAT_LABEL_PX: every step-th item */
+        const double per_row = (double)side / (n > m ? n : m);
+        const double per_item = grouped ? per_row * n / items : per_row;
+        int32_t step = (int32_t)ceil(HEAT_LABEL_PX / per_item);
+        if (step < 1)
+            step = 1;
+        /* x labels lie flat when they fit side by side, else they turn */
+        const int rotate = 7.0 * longest > 0.9 * per_item * step;
+        heat_tics(f, t, sp, "x", rotate, step);
+        heat_tics(f, t, sp, "y", 0, step);
+        if (step > 1)
+            fprintf(f, "# one %s in %d named (labels %d pixels apart)\n",
+                    grouped ? "block" : "row", step, HEAT_LABEL_PX);
+    } else {
+        fprintf(f, "set xtics auto\nset ytics auto\n");
+        if (m > 9)
+            fprintf(f, "set xtics rotate by -60\n");
+    }
+    gp_label(f, "x", o->xlabel ? o->xlabel : grouped ? o->group_title : NULL);
+    gp_label(f, "y", o->ylabel ? o->ylabel : grouped ? o->group_title : NULL);
+    if (grouped) { /* white lines between the blocks */
+        int32_t arrows = 0;
+        for (int32_t i = 1; i < n; i++)
+            if (strcmp(sp->heat_group[sp->heat_order[i]], sp->heat_group[sp->heat_order[i - 1]])) {
+                fprintf(f, "set arrow %d from %.1f,-0.5 to %.1f,%d.5 nohead front lc rgb 'white' "
+                        "lw 1.5\n", ++arrows, i - 0.5, i - 0.5, n - 1);
+                fprintf(f, "set arrow %d from -0.5,%.1f to %d.5,%.1f nohead front lc rgb 'white' "
+                        "lw 1.5\n", ++arrows, i - 0.5, m - 1, i - 0.5);
+            }
+    }
+    fprintf(f, "$matrix << EOD\n");
+    int missing = 0;
+    for (int32_t i = 0; i < n; i++) {
+        const int32_t r = sp->heat_r0 + sp->heat_order[i];
+        for (int32_t j = 0; j < m; j++) {
+            const int32_t c = sp->heat_first + (grouped ? sp->heat_order[j] : j);
+            fprintf(f, "%s%s", j ? " " : "", t->rows[r][c]);
+            missing |= isnan(strtod(t->rows[r][c], NULL));
+        }
+        fputc('\n', f);
+    }
+    /* one image (no seams between the cells); cell by cell when some are
+     * missing, which an image cannot leave out */
+    fprintf(f, "EOD\nset datafile separator whitespace\n"
+               "plot $matrix matrix using 1:2:3 with image%s notitle\n", missing ? " pixels" : "");
+}
+
 static void write_script(FILE *f, plot_kind kind, const table *t, const plot_spec *sp,
                          const elsa_plot_options *o, const char *data, const char *out)
 {
@@ -446,19 +633,7 @@ static void write_script(FILE *f, plot_kind kind, const table *t, const plot_spe
     gp_preamble(f, names[kind], data, out, o);
     const char *const *hdr = (const char *const *)t->rows[0];
     if (kind == PLOT_HEATMAP) {
-        fprintf(f, "%s", viridis_palette);
-        fprintf(f, "set size ratio -1\nset yrange [] reverse\nunset key\n"
-                   "unset grid\nset tics scale 0\nset border 15\n");
-        if (t->ncols[0] > 9)
-            fprintf(f, "set xtics rotate by -60\n");
-        if (!sp->heat_labels)
-            fprintf(f, "set xtics auto\nset ytics auto\n");
-        gp_label(f, "x", o->xlabel);
-        gp_label(f, "y", o->ylabel);
-        fprintf(f, "plot data matrix%s%s using 1:2:3 with image pixels notitle\n",
-                sp->heat_rowhead ? " rowheaders" : "", sp->heat_colhead ? " columnheaders" : "");
-        if (!sp->heat_labels && (sp->heat_rowhead || sp->heat_colhead))
-            fprintf(f, "# (more than 40 rows or columns: names not shown as tics)\n");
+        write_heatmap(f, t, sp, o);
         return;
     }
     gp_label(f, "x", o->xlabel ? o->xlabel : sp->x >= 0 ? hdr[sp->x] : NULL);
@@ -669,10 +844,12 @@ static int plot(elsa_context *ctx, plot_kind kind, const char *csv, const char *
     plot_spec sp;
     rc = resolve(ctx, kind, csv, &t, &o, &sp);
     if (rc) {
+        spec_free(&sp);
         table_free(&t);
         return rc;
     }
     if (!elsa_plot_available()) {
+        spec_free(&sp);
         table_free(&t);
         return elsa_error(ctx, ELSA_EIO, "%s: gnuplot not found (%s; install gnuplot-nox, or set "
                           "ELSA_GNUPLOT)", png, gnuplot_program());
@@ -689,6 +866,7 @@ static int plot(elsa_context *ctx, plot_kind kind, const char *csv, const char *
         bad = csv;
     if (bad) {
         int e = errno;
+        spec_free(&sp);
         table_free(&t);
         return elsa_error(ctx, ELSA_EIO, "%s: cannot write: its folder: %s", bad, strerror(e));
     }
@@ -707,10 +885,12 @@ static int plot(elsa_context *ctx, plot_kind kind, const char *csv, const char *
             close(sfd);
             unlink(stmp);
         }
+        spec_free(&sp);
         table_free(&t);
         return elsa_error(ctx, ELSA_EIO, "%s: cannot write: %s", script, strerror(e));
     }
     write_script(f, kind, &t, &sp, &o, data, out);
+    spec_free(&sp);
     table_free(&t);
     int werr = ferror(f) ? (errno ? errno : EIO) : 0;
     if (fclose(f) != 0 && !werr)

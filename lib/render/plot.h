@@ -53,6 +53,16 @@ typedef struct elsa_plot_options {
     int32_t width, height;   /* pixels (default 800 x 600) */
     int logy;                /* logarithmic y axis (lines, scatter) */
     int points;              /* lines: mark the data points (default 1) */
+    /* heat map: group rows and columns by a label, given as n_groups pairs
+     * (group_names[i], group_values[i]): a row name and its label value.
+     * The matrix must be square with named rows (header or first column);
+     * every row name must be listed.  Rows (and columns, alike) are sorted by
+     * value (strcmp, stable), separated by white lines, and the tics name
+     * the values at the middle of each block.  NULL / 0: no grouping. */
+    const char *const *group_names;
+    const char *const *group_values;
+    int32_t n_groups;
+    const char *group_title; /* the label's name, for the axis titles (NULL: none) */
 } elsa_plot_options;
 
 /* The defaults: everything NULL/0 except width 800, height 600, points 1. */
@@ -73,8 +83,14 @@ ELSA_API int elsa_plot_bars(elsa_context *ctx, const char *csv, const char *png,
 
 /* Distance matrices: a square colour image of a numeric matrix.  The file
  * may have a header row of column names and a first column of row names
- * (detected: non-numeric); names label the axes when there are at most 40.
- * x and y options are ignored. */
+ * (detected: non-numeric); names label the axes, thinned to every k-th
+ * name so that labels keep about 16 pixels apart (k from the picture's
+ * size and the row count), or with groups (options above) the blocks of
+ * rows sharing a label.  The script holds the matrix (reordered when
+ * grouped) as a datablock, so its tics name the right rows; 'data' is not
+ * read by it.  x and y options are ignored.  Errors besides those above:
+ * ELSA_EUSAGE grouping a matrix that is not square or has no names,
+ * ELSA_EINPUT a row name missing from the groups. */
 ELSA_API int elsa_plot_heatmap(elsa_context *ctx, const char *csv, const char *png,
                                const elsa_plot_options *opts);
 
