@@ -16,9 +16,14 @@ static const char *render_help =
     "(row-major) of a contact sheet, every panel seen by the SAME camera.\n\n"
     "options:\n"
     "  -o, --output FILE     the PNG to write (written to a temporary file, renamed)\n"
-    "      --view V          front (default, looking down -z, y up), back, left,\n"
-    "                        right, top, bottom, iso, or x,y,z: the direction from\n"
-    "                        the meshes toward the camera\n"
+    "      --view V          front (default), back, left, right, top, bottom, iso,\n"
+    "                        as seen by a model with the --up axis up (front of a\n"
+    "                        y-up model looks down -z, of a z-up one along +y),\n"
+    "                        or x,y,z: the direction from the meshes toward the\n"
+    "                        camera, in the files' coordinates\n"
+    "      --up AXIS         the meshes' up axis: x, y, z, -x, -y or -z (default:\n"
+    "                        z when the meshes extend more than 1.25 times as far\n"
+    "                        along z as along y, else y)\n"
     "      --size WxH        the whole image in pixels (default: 400x400 per panel\n"
     "                        plus the caption strip and colour bar)\n"
     "      --panel-size WxH  the size of one panel instead (default 400x400)\n"
@@ -58,7 +63,7 @@ static const char *render_help =
 enum {
     OPT_VIEW = 256, OPT_SIZE, OPT_PANEL, OPT_GRID, OPT_CAPTIONS, OPT_FIT, OPT_COLOR,
     OPT_WIRE, OPT_FLAT, OPT_FOV, OPT_SCALAR, OPT_PER, OPT_RANGE, OPT_CMAP, OPT_BAR,
-    OPT_LABEL, OPT_SSAA, OPT_COLUMN
+    OPT_LABEL, OPT_SSAA, OPT_COLUMN, OPT_UP
 };
 
 /* "WxH" with both in [1, 16384]; 0 or -1. */
@@ -241,6 +246,9 @@ typedef struct render_args {
     char *captions;
     int quiet;
     int grid;
+    const char *view;     /* --view or NULL (front) */
+    int have_up;          /* --up given */
+    double up[3];
 } render_args;
 
 static int render_run(render_args *a, elsa_render_options *o, char **files, int n,
@@ -270,6 +278,10 @@ static int render_run(render_args *a, elsa_render_options *o, char **files, int 
     for (int k = 0; k < a->nscalars; k++)
         if ((counts[k] = read_scalars(a->scalars[k], a->column, &values[k], &code)) < 0)
             goto done;
+    /* the camera: the view as seen by a model with its up axis up */
+    if (!a->have_up)
+        elsa_render_up_axis((const elsa_mesh *const *)meshes, n, a->up);
+    elsa_render_view_parse_up(a->view ? a->view : "front", a->up, o->view, o->up);
     for (int i = 0; i < n; i++) {
         elsa_render_item *it = &items[i];
         it->mesh = meshes[i];
@@ -346,6 +358,7 @@ int elsa_cmd_render(int argc, char **argv)
         {"colorbar", no_argument, NULL, OPT_BAR},    {"label", required_argument, NULL, OPT_LABEL},
         {"ssaa", required_argument, NULL, OPT_SSAA}, {"triangulate", no_argument, NULL, 't'},
         {"column", required_argument, NULL, OPT_COLUMN},
+        {"up", required_argument, NULL, OPT_UP},
         {"quiet", no_argument, NULL, 'q'},           {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
     render_args a;
@@ -362,6 +375,12 @@ int elsa_cmd_render(int argc, char **argv)
             if (elsa_render_view_parse(optarg, o.view, o.up))
                 return cli_usage_error("render", "--view '%s': not front, back, left, right, "
                                        "top, bottom, iso or a nonzero x,y,z", optarg);
+            a.view = optarg;
+            break;
+        case OPT_UP:
+            if (elsa_render_axis_parse(optarg, a.up))
+                return cli_usage_error("render", "--up '%s': not x, y, z, -x, -y or -z", optarg);
+            a.have_up = 1;
             break;
         case OPT_SIZE:
             if (parse_size(optarg, &o.width, &o.height))

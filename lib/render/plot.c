@@ -685,8 +685,16 @@ static void write_script(FILE *f, plot_kind kind, const table *t, const plot_spe
     fprintf(f, "set style data histograms\nset style histogram clustered gap 1\n"
                "set style fill solid 0.85 border lc rgb '#303030'\nset boxwidth 0.9\n"
                "set yrange [0:*]\nset grid noxtics ytics\n");
-    if (t->nrows - 1 > 12)
-        fprintf(f, "set xtics rotate by -45\n");
+    /* bar labels turn when they would not fit side by side (8 pixels a
+     * character, the plot about 100 pixels narrower than the picture) */
+    int32_t longest = 0;
+    for (int32_t r = 1; r < t->nrows && sp->x >= 0; r++) {
+        int32_t len = (int32_t)strlen(t->rows[r][sp->x]);
+        longest = len > longest ? len : longest;
+    }
+    if (t->nrows - 1 > 12 || 8.0 * longest > 0.9 * (o->width - 100) / (t->nrows - 1))
+        fprintf(f, "set xtics rotate by -30\n");
+    fprintf(f, "set xrange [-0.6:%d.6]\n", t->nrows - 2);
     if (sp->ny == 1)
         fprintf(f, "set key off\n");
     fprintf(f, "plot \\\n");

@@ -2,6 +2,7 @@
 #include "render/sheet.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <stdio.h>
 #include <string.h>
 #include <strings.h>
@@ -73,6 +74,92 @@ int elsa_render_view_parse(const char *text, double view[3], double up[3])
     /* y up unless looking along y, then -z (as for top) or +z */
     double up_y[3] = {0, 1, 0}, up_z[3] = {0, 0, d[1] > 0 ? -1 : 1};
     memcpy(up, fabs(d[1]) > 0.99 * n ? up_z : up_y, sizeof up_y);
+    return 0;
+}
+
+int elsa_render_axis_parse(const char *text, double axis[3])
+{
+    if (!text)
+        return -1;
+    double sign = 1;
+    if (*text == '-' || *text == '+')
+        sign = *text++ == '-' ? -1 : 1;
+    int k = !strcasecmp(text, "x") ? 0 : !strcasecmp(text, "y") ? 1 : !strcasecmp(text, "z") ? 2 : -1;
+    if (k < 0)
+        return -1;
+    axis[0] = axis[1] = axis[2] = 0;
+    axis[k] = sign;
+    return 0;
+}
+
+void elsa_render_up_axis(const elsa_mesh *const *meshes, int32_t n, double axis[3])
+{
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (int32_t i = 0; i < n; i++)
+        for (int32_t p = 0; meshes && meshes[i] && p < meshes[i]->V; p++)
+            for (int k = 0; k < 3; k++) {
+                lo[k] = fmin(lo[k], meshes[i]->X[3 * p + k]);
+                hi[k] = fmax(hi[k], meshes[i]->X[3 * p + k]);
+            }
+    axis[0] = axis[1] = axis[2] = 0;
+    if (lo[1] <= hi[1] && hi[2] - lo[2] > 1.25 * (hi[1] - lo[1]))
+        axis[2] = 1;
+    else
+        axis[1] = 1;
+}
+
+/* R e for the rotation R taking +y to axis: the columns of R are the
+ * images of x, y and z (z to the front of the turned model). */
+static int turn_frame(const double axis[3], double R[3][3])
+{
+    int k = -1;
+    for (int j = 0; j < 3; j++)
+        if (fabs(axis[j]) == 1 && axis[(j + 1) % 3] == 0 && axis[(j + 2) % 3] == 0)
+            k = j;
+    if (k < 0)
+        return -1;
+    const double sgn = axis[k];
+    double y[3] = {0, 0, 0}, z[3] = {0, 0, 0};
+    y[k] = sgn;
+    if (k == 2)
+        z[1] = -sgn; /* z-up: the front looks along +y, the camera at -y */
+    else
+        z[2] = 1;
+    double x[3] = {y[1] * z[2] - y[2] * z[1], y[2] * z[0] - y[0] * z[2],
+                   y[0] * z[1] - y[1] * z[0]};
+    for (int r = 0; r < 3; r++) {
+        R[r][0] = x[r];
+        R[r][1] = y[r];
+        R[r][2] = z[r];
+    }
+    return 0;
+}
+
+int elsa_render_view_parse_up(const char *text, const double axis[3], double view[3],
+                              double up[3])
+{
+    double R[3][3], v[3], u[3];
+    if (!axis || turn_frame(axis, R) || elsa_render_view_parse(text, v, u))
+        return -1;
+    double d[3];
+    int used = 0;
+    if (sscanf(text, "%lf,%lf,%lf%n", &d[0], &d[1], &d[2], &used) == 3 && !text[used]) {
+        /* a world direction: axis up unless it looks along it */
+        double n = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        double along = (d[0] * axis[0] + d[1] * axis[1] + d[2] * axis[2]) / n;
+        memcpy(view, d, sizeof d);
+        if (fabs(along) <= 0.99) {
+            memcpy(up, axis, 3 * sizeof *up);
+        } else { /* as elsa_render_view_parse does for y: the turned -z or +z */
+            for (int r = 0; r < 3; r++)
+                up[r] = (along > 0 ? -1 : 1) * R[r][2];
+        }
+        return 0;
+    }
+    for (int r = 0; r < 3; r++) {
+        view[r] = R[r][0] * v[0] + R[r][1] * v[1] + R[r][2] * v[2];
+        up[r] = R[r][0] * u[0] + R[r][1] * u[1] + R[r][2] * u[2];
+    }
     return 0;
 }
 
@@ -210,6 +297,60 @@ static void scalar_range(const elsa_render_item *items, int32_t n, const elsa_re
     *hi = b;
 }
 
+/* How a caption fits a width of w pixels, at font scale s or one smaller:
+ * on one line; else wrapped at spaces and after '_', '-', ',', '/' or '.'
+ * into at most two lines that each fit; else, when a single name is too
+ * long, elided in its middle ("tr_reg..._000" keeps both ends) on one line.
+ * Never cut at the end.  The lines go into out (joined by '\n'), the scale
+ * into *scale; returns the number of lines. */
+static int32_t caption_fit(const char *text, int32_t w, int32_t s, char *out, size_t size,
+                           int32_t *scale)
+{
+    char buf[256];
+    snprintf(buf, sizeof buf, "%s", text);
+    for (char *p = buf; *p; p++)
+        if (*p == '\n')
+            *p = ' ';
+    const int32_t n = (int32_t)strlen(buf);
+    for (int32_t sc = s; sc >= 1 && sc >= s - 1; sc--) {
+        if (elsa_render_text_width(sc, buf) <= w) {
+            *scale = sc;
+            snprintf(out, size, "%s", buf);
+            return 1;
+        }
+    }
+    for (int32_t sc = s; sc >= 1 && sc >= s - 1; sc--) {
+        /* the break nearest the middle whose two halves both fit */
+        int32_t best = -1;
+        for (int32_t k = 1; k < n; k++) {
+            const char c = buf[k - 1];
+            if (c != ' ' && c != '_' && c != '-' && c != ',' && c != '/' && c != '.')
+                continue;
+            int32_t a = k - (c == ' '), b = n - k; /* a space ends no line */
+            if ((a * 6 - 1) * sc > w || (b * 6 - 1) * sc > w)
+                continue;
+            if (best < 0 || abs(2 * k - n) < abs(2 * best - n))
+                best = k;
+        }
+        if (best > 0) {
+            const int32_t a = best - (buf[best - 1] == ' ');
+            snprintf(out, size, "%.*s\n%s", (int)a, buf, buf + best);
+            *scale = sc;
+            return 2;
+        }
+    }
+    const int32_t sc = s > 1 ? s - 1 : 1;
+    int32_t fit = (w / sc + 1) / 6; /* characters that fit */
+    *scale = sc;
+    if (fit >= n || fit < 4) {
+        snprintf(out, size, "%.*s", (int)(fit > 0 ? fit : 0), buf);
+        return 1;
+    }
+    const int32_t head = (fit - 2) / 2, tail = fit - 2 - head;
+    snprintf(out, size, "%.*s..%s", (int)head, buf, buf + n - tail);
+    return 1;
+}
+
 typedef struct layout {
     int32_t W, H;           /* image */
     int32_t pw, ph;         /* panel */
@@ -227,10 +368,6 @@ static int make_layout(elsa_context *ctx, const elsa_render_options *o, double l
     int32_t ph_guess = o->width ? o->height / o->rows : o->panel_height;
     L->s = ph_guess >= 700 ? 3 : ph_guess >= 280 ? 2 : 1;
     int32_t s = L->s;
-    int captions = 0;
-    for (int32_t i = 0; i < o->n_captions; i++)
-        captions |= o->captions && o->captions[i] && o->captions[i][0];
-    L->cap_h = captions ? 16 * s : 0;
     if (o->colorbar) {
         snprintf(L->labels[0], sizeof L->labels[0], "%.3g", hi);
         snprintf(L->labels[1], sizeof L->labels[1], "%.3g", 0.5 * (lo + hi));
@@ -246,13 +383,22 @@ static int make_layout(elsa_context *ctx, const elsa_render_options *o, double l
             L->bar_w = w > L->bar_w ? w : L->bar_w;
         }
     }
+    L->pw = o->width ? (o->width - L->bar_w) / o->cols : o->panel_width;
+    /* the caption strip: as tall as the tallest caption needs */
+    for (int32_t i = 0; i < o->n_captions; i++) {
+        if (!o->captions || !o->captions[i] || !o->captions[i][0])
+            continue;
+        char lines[300];
+        int32_t sc = s, n = caption_fit(o->captions[i], L->pw - 2 * s, s, lines, sizeof lines, &sc);
+        int32_t h = 7 * s + n * 9 * sc;
+        L->cap_h = h > L->cap_h ? h : L->cap_h;
+        L->cap_h = 16 * s > L->cap_h ? 16 * s : L->cap_h;
+    }
     if (o->width) {
         L->W = o->width;
         L->H = o->height;
-        L->pw = (L->W - L->bar_w) / o->cols;
         L->ph = (L->H - o->rows * L->cap_h) / o->rows;
     } else {
-        L->pw = o->panel_width;
         L->ph = o->panel_height;
         L->W = o->cols * L->pw + L->bar_w;
         L->H = o->rows * (L->ph + L->cap_h);
@@ -280,28 +426,25 @@ static void to_rgb8(const float c[3], uint8_t out[3])
     }
 }
 
-/* A caption, shortened with ".." to fit width w, centred under a panel. */
+/* A caption fitted to the panel's width (caption_fit), each line centred
+ * under the panel. */
 static void draw_caption(elsa_render_image *img, const layout *L, int32_t x, int32_t y,
                          const char *text)
 {
     static const uint8_t ink[3] = {20, 20, 20};
-    char buf[256];
-    snprintf(buf, sizeof buf, "%s", text);
-    for (char *p = buf; *p; p++)
-        if (*p == '\n')
-            *p = ' ';
-    int32_t fit = (L->pw - 2 * L->s + L->s) / (6 * L->s);
-    if (fit < 1)
-        return;
-    if ((int32_t)strlen(buf) > fit) {
-        if (fit >= 3) {
-            buf[fit - 2] = '.';
-            buf[fit - 1] = '.';
-        }
-        buf[fit] = '\0';
+    char lines[300];
+    int32_t sc = L->s;
+    caption_fit(text, L->pw - 2 * L->s, L->s, lines, sizeof lines, &sc);
+    int32_t ly = y + 3 * L->s;
+    for (char *line = lines; line;) {
+        char *nl = strchr(line, '\n');
+        if (nl)
+            *nl = '\0';
+        int32_t tw = elsa_render_text_width(sc, line);
+        elsa_render_text(img, x + (L->pw - tw) / 2, ly, sc, ink, line);
+        ly += 9 * sc;
+        line = nl ? nl + 1 : NULL;
     }
-    int32_t tw = elsa_render_text_width(L->s, buf);
-    elsa_render_text(img, x + (L->pw - tw) / 2, y + 3 * L->s, L->s, ink, buf);
 }
 
 static void draw_colorbar(elsa_render_image *img, const layout *L, const elsa_render_options *o)

@@ -99,6 +99,27 @@ ELSA_API void elsa_render_palette(int32_t i, float rgb[3]);
  * suitable up vector.  Returns 0, or -1 when text is not a view. */
 ELSA_API int elsa_render_view_parse(const char *text, double view[3], double up[3]);
 
+/* Parses an axis: x, y, z, -x, -y, -z (or +x, ...) into a unit vector.
+ * Returns 0, or -1 when text is none of them. */
+ELSA_API int elsa_render_axis_parse(const char *text, double axis[3]);
+
+/* The up axis the n meshes were most likely modelled with: +z when the
+ * extent of all their positions along z exceeds 1.25 times the extent
+ * along y (a z-up model: figures, animals and heads are taller than deep
+ * or wide), else +y (the y-up convention of OBJ files and of the views
+ * above).  Meshes without vertices are skipped; none at all give +y. */
+ELSA_API void elsa_render_up_axis(const elsa_mesh *const *meshes, int32_t n, double axis[3]);
+
+/* elsa_render_view_parse for a model whose up is axis (a unit coordinate
+ * axis): the named views are those of the y-up frame turned so that +y goes
+ * to axis (front of a z-up model: view (0, -1, 0), up (0, 0, 1); of an
+ * x-up model: view (0, 0, 1), up (1, 0, 0)); a direction "x,y,z" keeps its
+ * world coordinates and gets axis as its up (unless parallel to it, as in
+ * elsa_render_view_parse).  Returns 0, or -1 when text is not a view or
+ * axis not a coordinate axis. */
+ELSA_API int elsa_render_view_parse_up(const char *text, const double axis[3], double view[3],
+                                       double up[3]);
+
 /* Renders the n items into a new image (*out, free with
  * elsa_render_image_free).  Errors:
  *   ELSA_EUSAGE  n < 1, a panel outside the grid, more captions than panels,

@@ -55,6 +55,8 @@ fi
 expect 1 "bad --size" "$ELSA" render "$A" --size 100 -o "$T/pics/x.png"
 expect 1 "zero --size" "$ELSA" render "$A" --size 0x50 -o "$T/pics/x.png"
 expect 1 "bad --view" "$ELSA" render "$A" --view sideways -o "$T/pics/x.png"
+expect 1 "bad --up" "$ELSA" render "$A" --up w -o "$T/pics/x.png"
+err_has "--up 'w': not x, y, z, -x, -y or -z" "bad --up named"
 expect 1 "bad --grid" "$ELSA" render "$A" --grid 3 -o "$T/pics/x.png"
 expect 1 "bad --color" "$ELSA" render "$A" --color 2,0,0 -o "$T/pics/x.png"
 expect 1 "bad --range" "$ELSA" render "$A" --range 3:1 -o "$T/pics/x.png"

@@ -288,7 +288,8 @@ static void test_grid_layout(void **state)
     elsa_context_free(&ctx);
 }
 
-/* A caption puts dark pixels in the strip under its panel only. */
+/* A caption puts dark pixels in the strip under its panel only; long ones
+ * wrap, never cut. */
 static void test_caption(void **state)
 {
     (void)state;
@@ -324,6 +325,31 @@ static void test_caption(void **state)
     assert_true(dark0 > 50);
     assert_int_equal(dark1, 0);
     elsa_render_image_free(&img);
+    /* a long caption wraps at '_' onto a second line (a taller strip: 7 + 2 x 9
+     * font pixels instead of 16) rather than being cut; the ink then reaches
+     * the second line's rows; an unbreakable one keeps one line */
+    o.cols = 1;
+    o.n_captions = 1;
+    const char *wrap[1] = {"tr_reg_000_subject_alpha"};
+    o.captions = wrap;
+    o.panel_width = o.panel_height = 120;
+    assert_int_equal(elsa_render_sheet(ctx, items, 1, &o, &img), 0);
+    assert_int_equal(img->height, 120 + 25);
+    long low = 0;
+    for (int32_t y = 120 + 3 + 9; y < img->height; y++)
+        for (int32_t x = 0; x < 120; x++) {
+            const uint8_t *p = pixel(img, x, y);
+            low += p[0] < 80 && p[1] < 80 && p[2] < 80;
+        }
+    assert_true(low > 20);
+    elsa_render_image_free(&img);
+    const char *one[1] = {"averyveryverylongnamewithoutbreaks"};
+    o.captions = one;
+    assert_int_equal(elsa_render_sheet(ctx, items, 1, &o, &img), 0);
+    assert_int_equal(img->height, 120 + 16);
+    elsa_render_image_free(&img);
+    o.cols = 2;
+    o.panel_width = o.panel_height = 160;
     /* too many captions */
     o.n_captions = 3;
     const char *three[3] = {"a", "b", "c"};
@@ -331,6 +357,68 @@ static void test_caption(void **state)
     assert_int_equal(elsa_render_sheet(ctx, items, 2, &o, &img), ELSA_EUSAGE);
     elsa_mesh_free(&m);
     elsa_context_free(&ctx);
+}
+
+static void assert_vec(const double *v, double x, double y, double z)
+{
+    assert_double_equal(v[0], x, 1e-15);
+    assert_double_equal(v[1], y, 1e-15);
+    assert_double_equal(v[2], z, 1e-15);
+}
+
+/* The up axis guessed from the extents, and the views of a model with
+ * another axis up (no rendering needed). */
+static void test_up_axis(void **state)
+{
+    (void)state;
+    double a[3], v[3], u[3];
+    elsa_mesh *m = tu_ellipsoid(2, 1, 2, 1); /* tall along y */
+    const elsa_mesh *ms[1] = {m};
+    elsa_render_up_axis(ms, 1, a);
+    assert_vec(a, 0, 1, 0);
+    for (int32_t p = 0; p < m->V; p++) { /* the same turned z-up: (x, y, z) -> (x, -z, y) */
+        double y = m->X[3 * p + 1], z = m->X[3 * p + 2];
+        m->X[3 * p + 1] = -z;
+        m->X[3 * p + 2] = y;
+    }
+    elsa_render_up_axis(ms, 1, a);
+    assert_vec(a, 0, 0, 1);
+    double none[3];
+    elsa_render_up_axis(NULL, 0, none);
+    assert_vec(none, 0, 1, 0);
+    /* front and top of a z-up model; front of y-up is as before */
+    assert_int_equal(elsa_render_view_parse_up("front", a, v, u), 0);
+    assert_vec(v, 0, -1, 0);
+    assert_vec(u, 0, 0, 1);
+    assert_int_equal(elsa_render_view_parse_up("top", a, v, u), 0);
+    assert_vec(v, 0, 0, 1);
+    assert_int_equal(elsa_render_view_parse_up("left", a, v, u), 0);
+    assert_vec(v, -1, 0, 0);
+    assert_vec(u, 0, 0, 1);
+    assert_int_equal(elsa_render_axis_parse("y", a), 0);
+    assert_int_equal(elsa_render_view_parse_up("front", a, v, u), 0);
+    assert_vec(v, 0, 0, 1);
+    assert_vec(u, 0, 1, 0);
+    assert_int_equal(elsa_render_axis_parse("-x", a), 0);
+    assert_vec(a, -1, 0, 0);
+    assert_int_equal(elsa_render_view_parse_up("front", a, v, u), 0);
+    assert_vec(v, 0, 0, 1);
+    assert_vec(u, -1, 0, 0);
+    /* a world direction keeps its coordinates, with the axis as its up */
+    assert_int_equal(elsa_render_axis_parse("+z", a), 0);
+    assert_int_equal(elsa_render_view_parse_up("1,2,0", a, v, u), 0);
+    assert_vec(v, 1, 2, 0);
+    assert_vec(u, 0, 0, 1);
+    assert_int_equal(elsa_render_view_parse_up("0,0,5", a, v, u), 0);
+    assert_vec(u, 0, 1, 0); /* looking down z: the turned frame's front is up */
+    /* bad input */
+    assert_int_equal(elsa_render_axis_parse("w", a), -1);
+    assert_int_equal(elsa_render_axis_parse("--y", a), -1);
+    assert_int_equal(elsa_render_axis_parse(NULL, a), -1);
+    double tilted[3] = {0.6, 0.8, 0};
+    assert_int_equal(elsa_render_view_parse_up("front", tilted, v, u), -1);
+    assert_int_equal(elsa_render_view_parse_up("sideways", a, v, u), -1);
+    elsa_mesh_free(&m);
 }
 
 static void test_wireframe_and_views(void **state)
@@ -806,6 +894,7 @@ int main(void)
         cmocka_unit_test(test_tetrahedron_png), cmocka_unit_test(test_depth),
         cmocka_unit_test(test_colormap_extremes), cmocka_unit_test(test_grid_layout),
         cmocka_unit_test(test_caption),         cmocka_unit_test(test_wireframe_and_views),
+        cmocka_unit_test(test_up_axis),
         cmocka_unit_test(test_errors),          cmocka_unit_test(test_fault_injection),
         cmocka_unit_test(test_font),            cmocka_unit_test(test_colormap),
         cmocka_unit_test(test_plots),           cmocka_unit_test(test_plot_input),
