@@ -684,7 +684,7 @@ static void write_script(FILE *f, plot_kind kind, const table *t, const plot_spe
     /* bars */
     fprintf(f, "set style data histograms\nset style histogram clustered gap 1\n"
                "set style fill solid 0.85 border lc rgb '#303030'\nset boxwidth 0.9\n"
-               "set yrange [0:*]\nset grid noxtics ytics\n");
+               "set yrange [0:*]\nset offsets 0, 0, graph 0.18, 0\nset grid noxtics ytics\n");
     /* bar labels turn when they would not fit side by side (8 pixels a
      * character, the plot about 100 pixels narrower than the picture) */
     int32_t longest = 0;

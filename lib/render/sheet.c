@@ -297,10 +297,10 @@ static void scalar_range(const elsa_render_item *items, int32_t n, const elsa_re
     *hi = b;
 }
 
-/* How a caption fits a width of w pixels, at font scale s or one smaller:
- * on one line; else wrapped at spaces and after '_', '-', ',', '/' or '.'
- * into at most two lines that each fit; else, when a single name is too
- * long, elided in its middle ("tr_reg..._000" keeps both ends) on one line.
+/* How a caption fits a width of w pixels: on one line at font scale s;
+ * else wrapped at a space or after '_', '-', ',', '/' or '.' into two lines
+ * that each fit; else the same one scale smaller; else (a single word too
+ * long even so) elided in its middle ("tr_reg..000" keeps both ends).
  * Never cut at the end.  The lines go into out (joined by '\n'), the scale
  * into *scale; returns the number of lines. */
 static int32_t caption_fit(const char *text, int32_t w, int32_t s, char *out, size_t size,
@@ -313,14 +313,12 @@ static int32_t caption_fit(const char *text, int32_t w, int32_t s, char *out, si
             *p = ' ';
     const int32_t n = (int32_t)strlen(buf);
     for (int32_t sc = s; sc >= 1 && sc >= s - 1; sc--) {
+        *scale = sc;
         if (elsa_render_text_width(sc, buf) <= w) {
-            *scale = sc;
             snprintf(out, size, "%s", buf);
             return 1;
         }
-    }
-    for (int32_t sc = s; sc >= 1 && sc >= s - 1; sc--) {
-        /* the break nearest the middle whose two halves both fit */
+        /* two lines: the break nearest the middle whose halves both fit */
         int32_t best = -1;
         for (int32_t k = 1; k < n; k++) {
             const char c = buf[k - 1];
@@ -335,7 +333,6 @@ static int32_t caption_fit(const char *text, int32_t w, int32_t s, char *out, si
         if (best > 0) {
             const int32_t a = best - (buf[best - 1] == ' ');
             snprintf(out, size, "%.*s\n%s", (int)a, buf, buf + best);
-            *scale = sc;
             return 2;
         }
     }
