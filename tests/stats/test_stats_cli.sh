@@ -204,6 +204,20 @@ expect 1 "--by twice" "$ELSA" dist "$S" --by subject --by subject
 expect 1 "--by KEY=VALUE" "$ELSA" dist "$S" --by subject=s0001
 expect 1 "--by-output over the store" "$ELSA" compare "$S" --by subject --by-output "$S"
 
+# real faces (the ICT model shipped with elsa): 6 subjects x neutral/happy/angry.  With all 30
+# identity modes the subjects differ far more than the expressions: both distances find the
+# same subject every time; with 3 modes the expressions dominate
+for ids in 30 3; do
+    "$ELSA" synth ict --subjects 6 --identities $ids -q -o "$T/ict$ids" \
+        && "$ELSA" import -q -o "$T/ict$ids.h5" --labels "$T/ict$ids/labels.csv" "$T/ict$ids" \
+        || bad "ICT store with $ids identity modes"
+    expect 0 "compare --by on ICT faces ($ids identity modes)" "$ELSA" compare "$T/ict$ids.h5" \
+        --by subject --by expression --permutations 9 --by-output "$T/ict$ids.csv"
+    sed -n '/retrieval by/,/Procrustes  /p' "$T/out"
+done
+has "$T/ict30.csv" "^subject: edge,subject,edge,1,1," "30 modes: edge lengths find the same subject every time"
+has "$T/ict30.csv" "^subject: procrustes,subject,procrustes,1,1," "30 modes: so does Procrustes"
+
 # progress on stderr: lines with --progress (stderr is no terminal here), none with -q
 expect 0 "walk --progress" "$ELSA" walk "$S" --mode 1 --sigmas -1:1:3 -o "$T/pw_%d.obj" --progress
 err_has "^elsa walk: 0/3, [0-9.]* s: embedding $T/pw_0.obj$" "a line before the first mesh"
