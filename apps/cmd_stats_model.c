@@ -563,9 +563,15 @@ int elsa_cmd_project(int argc, char **argv)
     if (quality && !quiet)
         quality_print(output && !strcmp(output, "-") ? stderr : stdout, json, used, p, k, &q,
                       samples, seed);
-    if (embed)
+    if (embed) {
+        cli_progress_start(&prog, cmd, 1, quiet);
+        cli_progress_note(&prog, 0, "embedding %d projection%s", n_meshes,
+                          n_meshes == 1 ? "" : "s");
         code = embed_projections(cmd, ctx, s, p, k, meshes, n_meshes, &ro, embed,
                                  quiet ? NULL : output && !strcmp(output, "-") ? stderr : stdout);
+        cli_progress_step(&prog, 1);
+        cli_progress_end(&prog);
+    }
 done:
     cli_out_abort(&out);
     cli_out_abort(&qo);
