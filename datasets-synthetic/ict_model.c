@@ -62,8 +62,9 @@ static int read_obj(elsa_context *ctx, const char *dir, const char *name, const 
 
 /* ---- the packed file ---------------------------------------------------------- */
 
-/* Dataset name of m's file into dims (rank dims, each checked against want[k]
- * unless want[k] < 0); the message names the file and the dataset. */
+/* Opens dataset name of m's file into *out and its rank sizes into dims,
+ * checked: an integer array of that rank whose sizes are want[k] (any when
+ * want[k] < 0); the message names the file and the dataset. */
 static int dataset_dims(elsa_context *ctx, const struct ict_model *m, const char *name,
                         int rank, const int64_t *want, hsize_t *dims, hid_t *out)
 {
@@ -142,7 +143,7 @@ static int open_packed(elsa_context *ctx, struct ict_model *m)
     if (strcmp(fmt, ICT_FORMAT))
         return elsa_error(ctx, ELSA_EINPUT, "%s: attribute format is not '%s' (not a packed ICT "
                           "model)", m->path, ICT_FORMAT);
-    hsize_t fd[2], nd[2], id[3];
+    hsize_t fd[2] = {0, 0}, nd[2] = {0, 0}, id[3] = {0, 0, 0};
     hid_t df = -1, dn = -1, di = -1;
     const int64_t any2[2] = {-1, 3};
     H5E_BEGIN_TRY {

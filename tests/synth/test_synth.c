@@ -703,7 +703,20 @@ static void test_ict_pack(void **state)
     H5Fclose(f);
     assert_int_equal(elsa_synth_ict(ctx, &o, &b), ELSA_EINPUT);
     assert_non_null(strstr(elsa_context_message(ctx), "model.h5: no dataset /identity"));
-    /* not a model: an HDF5 file without the format attribute, and not HDF5 */
+    /* damaged: the faces of the wrong shape */
+    CHECK_OK(ctx, elsa_synth_ict_pack(ctx, folder, pack));
+    f = H5Fopen(pack, H5F_ACC_RDWR, H5P_DEFAULT);
+    assert_true(H5Ldelete(f, "/faces", H5P_DEFAULT) >= 0);
+    hsize_t five = 5;
+    hid_t sp = H5Screate_simple(1, &five, NULL);
+    hid_t d = H5Dcreate2(f, "/faces", H5T_STD_I32LE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    assert_true(d >= 0);
+    H5Dclose(d);
+    H5Sclose(sp);
+    H5Fclose(f);
+    assert_int_equal(elsa_synth_ict(ctx, &o, &b), ELSA_EINPUT);
+    assert_non_null(strstr(elsa_context_message(ctx), "dataset /faces: not an integer array of F x 3"));
+        /* not a model: an HDF5 file without the format attribute, and not HDF5 */
     f = H5Fcreate(pack, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     H5Fclose(f);
     assert_int_equal(elsa_synth_ict(ctx, &o, &b), ELSA_EINPUT);
