@@ -266,7 +266,9 @@ static const char *mean_help =
     "      --strict           do not write the mesh when it is not usable\n"
     SC_EMBEDDING_HELP
     "      --json             the summary as JSON on stdout\n"
-    "  -q, --quiet            no report on stdout\n"
+    "      --progress         a line per step on stderr with the elapsed time\n"
+    "                         (on a terminal: a bar, without --progress)\n"
+    "  -q, --quiet            no report on stdout, no progress\n"
     "  -h, --help             this text\n\n"
     "exit status: 0 ok, 1 usage, 2 bad input (not a store, unknown label or\n"
     "value, empty selection), 3 the embedding is not usable (did not converge,\n"
@@ -391,6 +393,9 @@ int elsa_cmd_mean(int argc, char **argv)
         code = cli_usage_error(cmd, "result name '%s': 1 to 255 bytes without '/'", name);
         goto done;
     }
+    cli_progress prog;
+    cli_progress_start(&prog, cmd, a.output ? 2 : 1, a.quiet);
+    cli_progress_note(&prog, 0, "mean of %lld row%s", (long long)sel->n, sel->n == 1 ? "" : "s");
     if (elsa_stats_mean_run(ctx, s, sel, NULL, &m)) {
         code = cli_fail(cmd, ctx);
         goto done;
@@ -402,6 +407,7 @@ int elsa_cmd_mean(int argc, char **argv)
     }
     const elsa_topology *t = elsa_store_topology(s);
     if (a.output) {
+        cli_progress_note(&prog, 1, "embedding %s", a.output);
         beta = malloc(sizeof(double) * (size_t)t->E);
         if (!beta) {
             code = cli_error(cmd, CLI_IO, "out of memory");
@@ -426,6 +432,8 @@ int elsa_cmd_mean(int argc, char **argv)
         }
     }
     elsa_store_close(&s);
+    cli_progress_step(&prog, prog.total);
+    cli_progress_end(&prog);
     if (!a.no_store) {
         mean_write w = {name, m, sel};
         if (sc_store_results(ctx, path, cmdline, write_mean, &w)) {
@@ -511,7 +519,9 @@ static const char *pca_help =
     "      --name NAME        the result name (default pca or pca-WHERE)\n"
     "      --no-store         compute and report only\n"
     "      --json             the summary as JSON on stdout\n"
-    "  -q, --quiet            no report on stdout\n"
+    "      --progress         a line per step on stderr with the elapsed time\n"
+    "                         (on a terminal: a bar, without --progress)\n"
+    "  -q, --quiet            no report on stdout, no progress\n"
     "  -h, --help             this text\n\n"
     "exit status: 0 ok, 1 usage (K > min(n - 1, E)), 2 bad input (not a store,\n"
     "unknown label or value, empty selection, fewer than 2 rows, a mode of zero\n"
@@ -608,6 +618,9 @@ int elsa_cmd_pca(int argc, char **argv)
                     "covariance (%.1f GiB, O(E^3) to decompose); gram needs %lld x %lld\n", E,
                     E, gib, (long long)sel->n, (long long)sel->n);
     }
+    cli_progress prog;
+    cli_progress_start(&prog, cmd, a.no_store ? 1 : 2, a.quiet);
+    cli_progress_note(&prog, 0, "PCA of %lld rows", (long long)sel->n);
     if (elsa_stats_pca_run(ctx, s, sel, &o, &p)) {
         code = elsa_context_status(ctx) == ELSA_EUSAGE
                    ? cli_usage_error(cmd, "%s", elsa_context_message(ctx))
@@ -616,6 +629,8 @@ int elsa_cmd_pca(int argc, char **argv)
     }
     elsa_store_close(&s);
     double t = elsa_now();
+    if (!a.no_store)
+        cli_progress_note(&prog, 1, "storing /results/%s", name);
     if (!a.no_store) {
         pca_write w = {name, p};
         if (sc_store_results(ctx, path, cmdline, write_pca, &w)) {
@@ -624,6 +639,8 @@ int elsa_cmd_pca(int argc, char **argv)
         }
     }
     double t_store = elsa_now() - t;
+    cli_progress_step(&prog, prog.total);
+    cli_progress_end(&prog);
     const char *method = p->method == ELSA_STATS_PCA_GRAM ? "gram" : "covariance";
     if (a.json && !a.quiet) {
         printf("{\"store\": ");
@@ -679,7 +696,7 @@ done:
 
 static const char *dist_help =
     "usage: elsa dist STORE [--where KEY=VALUE]... [--scale-normalise] -o DIST.csv\n"
-    "                 [--nearest K [--nearest-output FILE.csv]]\n\n"
+    "                 [--nearest K [--nearest-output FILE.csv]] [--by LABEL]...\n\n"
     "The n x n matrix of Euclidean distances between the selected rows' length\n"
     "vectors, by the Gram trick: D_ij^2 = G_ii + G_jj - 2 G_ij with G the\n"
     "centred Gram matrix (rows read once, dsyrk over column stripes); nearly equal\n"
@@ -698,11 +715,15 @@ static const char *dist_help =
     "      --nearest-output FILE  where to write it\n"
     "      --store            also store the matrix as /results/dist[-WHERE]/distances\n"
     "      --name NAME        with --store: the result name (dist[-scaled][-WHERE])\n"
-    "      --json             a summary as JSON on stdout\n"
-    "  -q, --quiet            no summary\n"
+    SC_BY_HELP
+    "      --json             a summary as JSON on stdout (with --by: \"retrieval\")\n"
+    "      --progress         a line per step on stderr with the elapsed time\n"
+    "                         (on a terminal: a bar, without --progress)\n"
+    "  -q, --quiet            no summary, no progress\n"
     "  -h, --help             this text\n\n"
+    "The summary and the --by table are not printed when a CSV goes to stdout.\n\n"
     "exit status: 0 ok, 1 usage, 2 bad input (not a store, unknown label, empty\n"
-    "selection), 4 I/O failure.\n";
+    "selection, a --by label whose values are all distinct), 4 I/O failure.\n";
 
 typedef struct dist_write {
     const char *name;
@@ -746,9 +767,11 @@ int elsa_cmd_dist(int argc, char **argv)
         COMMON_LONGOPTS, {"scale-normalise", no_argument, NULL, 's'},
         {"scale-normalize", no_argument, NULL, 's'}, {"nearest", required_argument, NULL, 'K'},
         {"nearest-output", required_argument, NULL, 'O'}, {"store", no_argument, NULL, 'S'},
-        {NULL, 0, NULL, 0}};
+        SC_BY_LONGOPTS, {NULL, 0, NULL, 0}};
     common_args a;
     memset(&a, 0, sizeof a);
+    sc_by by = {0};
+    sc_retrieval ret = {0};
     long nearest = 0;
     int store = 0;
     const char *nearest_out = NULL;
@@ -775,6 +798,12 @@ int elsa_cmd_dist(int argc, char **argv)
             store = 1;
             continue;
         }
+        int byc = sc_by_option(cmd, c, optarg, &by);
+        if (byc >= 0) {
+            if (byc)
+                return byc;
+            continue;
+        }
         if (c == 'x')
             return cli_usage_error(cmd, "--strict: dist embeds no mesh");
         if (c == 'n')
@@ -785,13 +814,16 @@ int elsa_cmd_dist(int argc, char **argv)
     }
     if (argc - optind != 1)
         return cli_usage_error(cmd, argc - optind < 1 ? "no store given" : "one store only");
-    if (!a.output && !nearest && !store)
-        return cli_usage_error(cmd, "no output given (-o DIST.csv, --nearest K or --store)");
+    if (!a.output && !nearest && !store && !by.n)
+        return cli_usage_error(cmd, "no output given (-o DIST.csv, --nearest K, --store or "
+                               "--by LABEL)");
     if (nearest_out && !nearest)
         return cli_usage_error(cmd, "--nearest-output needs --nearest K");
+    if (sc_by_check(cmd, &by))
+        return CLI_USAGE;
     const char *path = argv[optind];
-    const char *outs[2] = {a.output, nearest_out};
-    int checked = cli_check_outputs(cmd, &path, 1, outs, 2);
+    const char *outs[3] = {a.output, nearest_out, by.output};
+    int checked = cli_check_outputs(cmd, &path, 1, outs, 3);
     if (checked)
         return checked;
     elsa_context *ctx = elsa_context_alloc();
@@ -815,6 +847,8 @@ int elsa_cmd_dist(int argc, char **argv)
                                (long long)(n - 1), n - 1 == 1 ? "" : "s");
         goto done;
     }
+    if (by.n && (code = sc_retrieval_labels(cmd, ctx, s, sel, &by, &ret)))
+        goto done;
     elsa_stats_data_options dopt = elsa_stats_data_options_default();
     dopt.scale_normalise = a.scale_normalise;
     D = malloc(sizeof(double) * (size_t)(n * n));
@@ -830,12 +864,24 @@ int elsa_cmd_dist(int argc, char **argv)
             goto done;
         }
     }
+    cli_progress prog;
+    cli_progress_start(&prog, cmd, 2, a.quiet);
+    cli_progress_note(&prog, 0, "distances of %lld rows", (long long)n);
     if (elsa_stats_data_load(ctx, s, sel, &dopt, &d) ||
         elsa_stats_distance_matrix(ctx, d, NULL, D, &refined)) {
         code = cli_fail(cmd, ctx);
         goto done;
     }
     elsa_store_close(&s);
+    cli_progress_note(&prog, 1, "writing");
+    if (by.n) {
+        const double *mats[1] = {D};
+        const char *ids[1] = {"edge"};
+        const char *labels[1] = {a.scale_normalise ? "edge lengths (scale-normalised)"
+                                                  : "edge lengths"};
+        if ((code = sc_retrieval_score(cmd, ctx, &ret, 1, mats, ids, labels)))
+            goto done;
+    }
     if (a.output) {
         if (cli_out_open(ctx, a.output, &out)) {
             code = cli_fail(cmd, ctx);
@@ -883,6 +929,10 @@ int elsa_cmd_dist(int argc, char **argv)
             goto done;
         }
     }
+    if (by.output && sc_retrieval_csv(ctx, by.output, &ret)) {
+        code = cli_fail(cmd, ctx);
+        goto done;
+    }
     if (store) {
         elsa_stats_result_name(a.scale_normalise ? "dist-scaled" : "dist", sel, name,
                                sizeof name);
@@ -894,24 +944,35 @@ int elsa_cmd_dist(int argc, char **argv)
             goto done;
         }
     }
+    cli_progress_step(&prog, 2);
+    cli_progress_end(&prog);
     double mx = 0;
     for (int64_t i = 0; i < n * n; i++)
         mx = D[i] > mx ? D[i] : mx;
     int to_stdout = (a.output && !strcmp(a.output, "-")) || (nearest && !nearest_out);
     if (!a.quiet && !to_stdout) {
-        if (a.json)
+        if (a.json) {
             printf("{\"rows\": %lld, \"scale_normalise\": %s, \"max_distance\": %.12g, "
-                   "\"refined_pairs\": %lld, \"seconds\": %.4f}\n", (long long)n,
+                   "\"refined_pairs\": %lld, \"seconds\": %.4f", (long long)n,
                    a.scale_normalise ? "true" : "false", mx, (long long)refined,
                    elsa_now() - t0);
-        else
+            if (by.n) {
+                printf(", \"retrieval\": ");
+                sc_retrieval_json(stdout, &ret);
+            }
+            printf("}\n");
+        } else {
             printf("distances of %lld rows%s%s%s%s: max %.6g, %lld near-equal pairs recomputed "
                    "directly, %.2fs%s%s\n", (long long)n, sel->where[0] ? " (" : "", sel->where,
                    sel->where[0] ? ")" : "", a.scale_normalise ? ", scale-normalised" : "", mx,
                    (long long)refined, elsa_now() - t0, a.output ? " -> " : "",
                    a.output ? a.output : "");
+            if (by.n)
+                sc_retrieval_print(stdout, &ret);
+        }
     }
 done:
+    sc_retrieval_free(&ret);
     cli_out_abort(&out);
     cli_out_abort(&nout);
     if (names)

@@ -172,6 +172,86 @@ json_ok "compare --json"
 expect 1 "compare bad type" "$ELSA" compare "$S" --type wobbly
 expect 2 "compare too few rows" "$ELSA" compare "$S" --where subject=s0004
 
+# --by LABEL: retrieval scores of each distance (14 rows: s0004 has 2)
+expect 0 "compare --by subject --by expression" "$ELSA" compare "$S" --permutations 9 --by subject \
+    --by expression --by-output "$T/ret.csv" --json
+json_ok "compare --by --json"
+out_has '"retrieval": \[{"by": "subject", "values": 5, "rows": 14, "queries": 14, "singletons": 0, "chance": 0.142857143' \
+    "chance by subject: (12 x 2/13 + 2 x 1/13) / 14"
+out_has '"distance": "procrustes", "name": "full Procrustes", "nn_same": ' "procrustes scored"
+[ "$(wc -l < "$T/ret.csv")" -eq 5 ] && ok "retrieval CSV: header and 2 labels x 2 distances" || bad "ret.csv lines"
+has "$T/ret.csv" "^name,by,distance,nn_same,map,chance,within,between,ratio,queries$" "retrieval CSV header"
+has "$T/ret.csv" "^expression: edge,expression,edge,[0-9.]*,[0-9.]*,0.285714286," "expression chance (5 x 4 + 4 x 3 + 5 x 4) / (14 x 13)"
+expect 0 "compare --by, text" "$ELSA" compare "$S" --permutations 9 --by subject
+out_has "retrieval by subject: 5 values, 14 queries; chance 14.3%" "text header of the table"
+out_has "full Procrustes  *[0-9.]*%  [0-9.]*  [0-9.]*" "a row per distance"
+expect 0 "dist --by alone" "$ELSA" dist "$S" -s --by expression --by-output "$T/dret.csv"
+out_has "edge lengths (scale-normalised)" "dist scores its distance"
+exists "$T/dret.csv" "dist --by-output"
+expect 0 "dist --by with -o and --json" "$ELSA" dist "$S" --by subject -o "$T/dby.csv" --json
+json_ok "dist --by --json"
+out_has '"retrieval": \[{"by": "subject"' "dist JSON retrieval"
+expect 2 "compare --by an unknown label" "$ELSA" compare "$S" --by colour --by-output "$T/no.csv" \
+    --edge-output "$T/no_e.csv"
+err_has "no label 'colour' (labels: " "unknown --by label named"
+[ -e "$T/no.csv" ] || [ -e "$T/no_e.csv" ] && bad "outputs written after a bad --by" || ok "nothing written"
+expect 2 "--by a label of distinct values" "$ELSA" dist "$S" --where expression=neutral --by subject \
+    -o "$T/no_d.csv"
+err_has "label 'subject': no value is shared by two of the 5 selected rows" "nothing to retrieve"
+[ -e "$T/no_d.csv" ] && bad "dist wrote its matrix after a bad --by" || ok "no matrix written"
+expect 1 "--by-output without --by" "$ELSA" compare "$S" --by-output "$T/no.csv"
+expect 1 "--by twice" "$ELSA" dist "$S" --by subject --by subject
+expect 1 "--by KEY=VALUE" "$ELSA" dist "$S" --by subject=s0001
+expect 1 "--by-output over the store" "$ELSA" compare "$S" --by subject --by-output "$S"
+
+# real faces (the ICT model shipped with elsa): 6 subjects x neutral/happy/angry.  With all 30
+# identity modes the subjects differ far more than the expressions: both distances find the
+# same subject every time; with 3 modes the expressions dominate
+for ids in 30 3; do
+    "$ELSA" synth ict --subjects 6 --identities $ids -q -o "$T/ict$ids" \
+        && "$ELSA" import -q -o "$T/ict$ids.h5" --labels "$T/ict$ids/labels.csv" "$T/ict$ids" \
+        || bad "ICT store with $ids identity modes"
+    expect 0 "compare --by on ICT faces ($ids identity modes)" "$ELSA" compare "$T/ict$ids.h5" \
+        --by subject --by expression --permutations 9 --by-output "$T/ict$ids.csv"
+    sed -n '/retrieval by/,/Procrustes  /p' "$T/out"
+done
+has "$T/ict30.csv" "^subject: edge,subject,edge,1,1," "30 modes: edge lengths find the same subject every time"
+has "$T/ict30.csv" "^subject: procrustes,subject,procrustes,1,1," "30 modes: so does Procrustes"
+
+# progress on stderr: lines with --progress (stderr is no terminal here), none with -q
+expect 0 "walk --progress" "$ELSA" walk "$S" --mode 1 --sigmas -1:1:3 -o "$T/pw_%d.obj" --progress
+err_has "^elsa walk: 0/3, [0-9.]* s: embedding $T/pw_0.obj$" "a line before the first mesh"
+err_has "^elsa walk: 2/3, [0-9.]* s: embedding $T/pw_2.obj$" "a line before the last mesh"
+err_has "^elsa walk: done, [0-9.]* s$" "the last line says done"
+out_has "pw_1.obj (+0 sd)" "the report still on stdout"
+grep -q "elsa walk: [0-9]/3" "$T/out" && bad "progress on stdout" || ok "no progress on stdout"
+expect 0 "walk without --progress" "$ELSA" walk "$S" --mode 1 --sigmas -1:1:3 -o "$T/pw_%d.obj"
+grep -q "^elsa walk: [0-9]" "$T/err" && bad "progress without --progress off a terminal" \
+    || ok "no progress lines unless asked"
+expect 0 "walk --progress -q" "$ELSA" walk "$S" --mode 1 --sigmas -1:1:3 -o "$T/pw_%d.obj" --progress -q
+[ -s "$T/err" ] && { bad "-q did not silence the progress"; cat "$T/err"; } || ok "-q silences the progress"
+expect 0 "mean --progress" "$ELSA" mean "$S" -o "$T/pmean.obj" --no-store --progress
+err_has "^elsa mean: 0/2, [0-9.]* s: mean of 14 rows$" "mean: the mean step"
+err_has "^elsa mean: 1/2, [0-9.]* s: embedding $T/pmean.obj$" "mean: the embedding step"
+expect 0 "expr --progress" "$ELSA" expr "$S" --from neutral --to happy -o "$T/pexpr.obj" --no-store --progress
+err_has "^elsa expr: 1/2, [0-9.]* s: embedding" "expr: the embedding step"
+expect 0 "compare --progress" "$ELSA" compare "$S" --permutations 9 -q --progress
+[ -s "$T/err" ] && bad "compare -q --progress printed" || ok "compare -q silent"
+expect 0 "compare --progress" "$ELSA" compare "$S" --permutations 9 --json --progress
+json_ok "compare --json with --progress"
+err_has "^elsa compare: 1/17, [0-9.]* s: reading positions$" "compare: reading the positions"
+err_has "^elsa compare: 15/17, [0-9.]* s: full Procrustes distances$" "compare: the Procrustes step"
+expect 0 "pca --progress" "$ELSA" pca "$S" --no-store --progress
+err_has "^elsa pca: done" "pca progress"
+expect 0 "dist --progress" "$ELSA" dist "$S" -o "$T/pd.csv" --progress
+err_has "^elsa dist: 0/2, [0-9.]* s: distances of 14 rows$" "dist progress"
+expect 0 "project --progress" "$ELSA" project "$S" --modes 2 -o "$T/pp.csv" --quality --progress
+err_has "^elsa project: 1/2, [0-9.]* s: compactness" "project: the quality step"
+expect 1 "--progres (an abbreviation)" "$ELSA" walk "$S" --mode 1 -o "$T/pw_%d.obj" --progres
+err_has "unknown option '--progres'" "abbreviation of --progress refused"
+expect 4 "a failing command under --progress" "$ELSA" walk "$T/absent.h5" --mode 1 -o "$T/w_%d.obj" --progress
+err_has "absent.h5: cannot open" "its one-line error"
+
 # leave-out workflows: --except, alone and with --where, in every command that selects rows
 expect 0 "mean --except a subject" "$ELSA" mean "$S" --except subject=s0004 --json --no-store
 out_has '"where": "subject!=s0004", "rows": 12' "12 of the 14 rows without s0004"
