@@ -49,14 +49,6 @@ typedef struct row {
     long peak_kb;
 } row;
 
-static double urand(uint64_t *s)
-{
-    uint64_t z = (*s += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return (double)((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
-}
-
 /* The solver argument of run_case beyond the dihedral methods: Gauss-Newton
  * with local repairs of a stalled solve. */
 enum { BENCH_GN_REPAIR = 100 };
@@ -91,7 +83,7 @@ static void run_case(const elsa_topology *t, const double *XA, const double *XB,
         uint64_t seed = 12345;
         memcpy(L, LB, sizeof(double) * E);
         for (int32_t e = 0; e < E; e++)
-            beta[e] = bB[e] + 0.05 * (2 * urand(&seed) - 1);
+            beta[e] = bB[e] + 0.05 * (2 * elsa_splitmix64_uniform(&seed) - 1);
         /* no reference: pose B is the answer, and a poor dihedral solve would
          * be rescued by polishing from it (the embedder's fallback); the
          * result is aligned to pose B afterwards, below */

@@ -27,10 +27,7 @@
 static uint64_t rng = 0x2385;
 static double uniform(void)
 {
-    uint64_t z = (rng += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return (double)((z ^ (z >> 31)) >> 11) / 9007199254740992.0;
+    return elsa_splitmix64_uniform(&rng);
 }
 static double gauss(void)
 {

@@ -44,14 +44,6 @@ static double cpu(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
-static double uniform(uint64_t *s)
-{
-    uint64_t z = (*s += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return (double)((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
-}
-
 static void die(elsa_context *ctx, const char *what)
 {
     fprintf(stderr, "bench_import: %s: %s\n", what, elsa_context_message(ctx));
@@ -144,13 +136,13 @@ int main(int argc, char **argv)
     for (int k = 0; k < count; k++) {
         memcpy(m->X, basis[0]->X, n3 * sizeof(double));
         for (int i = 1; i <= nb; i++) {
-            double w = 1.2 * (uniform(&seed) - 0.5);
+            double w = 1.2 * (elsa_splitmix64_uniform(&seed) - 0.5);
             for (size_t j = 0; j < n3; j++)
                 m->X[j] += w * (basis[i]->X[j] - basis[0]->X[j]);
         }
         if (!nb)
             for (size_t j = 2; j < n3; j += 3)
-                m->X[j] += 0.01 * (uniform(&seed) - 0.5);
+                m->X[j] += 0.01 * (elsa_splitmix64_uniform(&seed) - 0.5);
         char p[4200];
         snprintf(p, sizeof p, "%s/face%04d.%s", dir, k, fmt);
         if (elsa_mesh_write(ctx, p, m, &wo))

@@ -63,14 +63,6 @@ static void *xmalloc(size_t n)
     return p;
 }
 
-static double urand(uint64_t *s)
-{
-    uint64_t z = (*s += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return (double)((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
-}
-
 static double diagonal(int32_t V, const double *X)
 {
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
@@ -162,7 +154,9 @@ static void perturbed(const subject *s, double amplitude, int seed, double *beta
 {
     uint64_t st = 0x5eed0000ULL + (uint64_t)seed * 7919;
     for (int32_t e = 0; e < s->t->E; e++)
-        beta[e] = isnan(s->beta[e]) ? NAN : s->beta[e] + amplitude * (2 * urand(&st) - 1);
+        beta[e] = isnan(s->beta[e])
+                      ? NAN
+                      : s->beta[e] + amplitude * (2 * elsa_splitmix64_uniform(&st) - 1);
 }
 
 /* One start: the embed (or the floor) from beta, judged against s. */

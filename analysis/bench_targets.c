@@ -219,12 +219,12 @@ static int horse_blends(fig *f, int n, elsa_topology **t, double **X)
     const size_t V3 = 3 * (size_t)m[0]->V;
     if (!rc && !(*X = malloc(sizeof(double) * V3 * (size_t)n)))
         rc = ELSA_ENOMEM;
-    elsa_synth_rng rng;
-    elsa_synth_rng_seed(&rng, 2385);
+    elsa_rng rng;
+    elsa_rng_seed(&rng, 2385);
     for (int i = 0; !rc && i < n; i++) {
         double w[11], sum = 0;
         for (int k = 0; k < 11; k++) { /* a few poses dominate each blend */
-            double u = elsa_synth_rng_uniform(&rng);
+            double u = elsa_rng_uniform(&rng);
             w[k] = u * u * u * u;
             sum += w[k];
         }

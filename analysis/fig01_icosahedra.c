@@ -69,13 +69,13 @@ int main(int argc, char **argv)
         return fig_done(&f, 4);
     fprintf(csv, "shape,start,volume,rms_to_start,rms_to_other,max_rel,closure_energy,"
                  "closure_initial,iterations,seconds\n");
-    elsa_synth_rng rng;
-    elsa_synth_rng_seed(&rng, 2385);
+    elsa_rng rng;
+    elsa_rng_seed(&rng, 2385);
     double *b = malloc(sizeof(double) * (size_t)E);
     for (int r = 0; r < RUNS; r++) {
         int k = r / 2;
         for (int32_t e = 0; e < E; e++)
-            b[e] = beta[k][e] + (r % 2 ? PERTURB * (2 * elsa_synth_rng_uniform(&rng) - 1) : 0);
+            b[e] = beta[k][e] + (r % 2 ? PERTURB * (2 * elsa_rng_uniform(&rng) - 1) : 0);
         int rc = elsa_embed(f.ctx, t, L[0], b, in[k]->X, NULL, X[r], &res[r]);
         if (rc)
             return fig_done(&f, fig_fail(&f, names[k]));

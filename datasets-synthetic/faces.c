@@ -216,19 +216,19 @@ int elsa_synth_faces(elsa_context *ctx, const elsa_synth_faces_options *opts,
                           nv, nf, V, F);
     }
     /* subjects: the same draws whatever expressions are chosen */
-    elsa_synth_rng rng;
-    elsa_synth_rng_seed(&rng, o.seed);
+    elsa_rng rng;
+    elsa_rng_seed(&rng, o.seed);
     for (int32_t j = 0; j < o.subjects; j++) {
         elsa_synth_face_params *p = &st->params[j];
-        p->width = elsa_synth_rng_normal(&rng);
-        p->nose = elsa_synth_rng_normal(&rng);
-        p->chin = elsa_synth_rng_normal(&rng);
-        p->cheeks = elsa_synth_rng_normal(&rng);
-        p->brow = elsa_synth_rng_normal(&rng);
+        p->width = elsa_rng_normal(&rng);
+        p->nose = elsa_rng_normal(&rng);
+        p->chin = elsa_rng_normal(&rng);
+        p->cheeks = elsa_rng_normal(&rng);
+        p->brow = elsa_rng_normal(&rng);
         st->intensity[3 * j] = 0;
         for (int e = 1; e < 3; e++)
             st->intensity[3 * j + e] =
-                o.intensity_min + (o.intensity_max - o.intensity_min) * elsa_synth_rng_uniform(&rng);
+                o.intensity_min + (o.intensity_max - o.intensity_min) * elsa_rng_uniform(&rng);
     }
     for (int32_t i = 0; i < s->n && !rc; i++) {
         int32_t j = i / ne;

@@ -212,15 +212,15 @@ int elsa_synth_ict(elsa_context *ctx, const elsa_synth_ict_options *opts, elsa_s
             elsa_mesh_free(&m);
         }
     }
-    elsa_synth_rng rng;
-    elsa_synth_rng_seed(&rng, o.seed);
+    elsa_rng rng;
+    elsa_rng_seed(&rng, o.seed);
     for (int32_t j = 0; j < o.subjects; j++) {
         for (int32_t i = 0; i < n_id; i++)
-            st->w[(size_t)j * n_id + i] = elsa_synth_rng_normal(&rng);
+            st->w[(size_t)j * n_id + i] = elsa_rng_normal(&rng);
         st->intensity[3 * j] = 0;
         for (int e = 1; e < 3; e++)
             st->intensity[3 * j + e] =
-                o.intensity_min + (o.intensity_max - o.intensity_min) * elsa_synth_rng_uniform(&rng);
+                o.intensity_min + (o.intensity_max - o.intensity_min) * elsa_rng_uniform(&rng);
     }
     for (int32_t i = 0; i < s->n && !rc; i++) {
         int32_t j = i / ne;

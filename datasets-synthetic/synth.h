@@ -1,4 +1,4 @@
-/* elsa synth: synthetic mesh sets whose truth is known (issue 3).
+/* elsa synth: synthetic mesh sets whose truth is known.
  *
  * Every generator returns an elsa_synth_set: n meshes that share ONE
  * connectivity (V vertices, F triangles, consistently oriented, outward
@@ -10,9 +10,9 @@
  *
  * Conventions: positions are V x 3 row-major doubles, faces F x 3 int32
  * (as in mesh/mesh.h).  Every generator is deterministic for its seed: it
- * uses the xoshiro256** generator below (seeded through splitmix64) and
- * Box-Muller normals, never rand(), so the same options give the same bytes
- * on every machine with IEEE doubles and the same libm.
+ * uses the library's elsa_rng (core/rng.h: xoshiro256** seeded through
+ * splitmix64, Box-Muller normals), never rand(), so the same options give
+ * the same bytes on every machine with IEEE doubles and the same libm.
  *
  * Errors: every fallible function returns ELSA_OK or a negative status with
  * the message in ctx (core/context.h): ELSA_EUSAGE for option values out of
@@ -30,23 +30,6 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
-
-/* ---- random numbers ----------------------------------------------------- */
-
-/* xoshiro256** state (Blackman & Vigna), seeded with splitmix64. */
-typedef struct elsa_synth_rng {
-    uint64_t s[4];
-} elsa_synth_rng;
-
-/* Seeds r from a 64-bit seed (any value, 0 included). */
-void elsa_synth_rng_seed(elsa_synth_rng *r, uint64_t seed);
-/* The next 64 random bits. */
-uint64_t elsa_synth_rng_next(elsa_synth_rng *r);
-/* Uniform in [0, 1) with 53 random bits. */
-double elsa_synth_rng_uniform(elsa_synth_rng *r);
-/* Standard normal N(0, 1) by Box-Muller (two uniforms per call, the second
- * value of the pair is not kept, so the stream has no hidden state). */
-double elsa_synth_rng_normal(elsa_synth_rng *r);
 
 /* ---- the set ------------------------------------------------------------ */
 

@@ -24,8 +24,8 @@ int elsa_synth_torus_barrel(elsa_context *ctx, const elsa_synth_shape_options *o
     elsa_synth_set *s = NULL;
     if ((rc = synth_set_alloc(ctx, "torus-barrel", 2, V, F, 2, keys, 1, &s)))
         return rc;
-    elsa_synth_rng rng;
-    elsa_synth_rng_seed(&rng, o.seed);
+    elsa_rng rng;
+    elsa_rng_seed(&rng, o.seed);
     int32_t f = 0;
     for (int32_t i = 0; i < nu; i++)
         for (int32_t j = 0; j < nv; j++) {
@@ -33,7 +33,7 @@ int elsa_synth_torus_barrel(elsa_context *ctx, const elsa_synth_shape_options *o
             int32_t a = i * nv + j, b = ((i + 1) % nu) * nv + j;
             int32_t c = ((i + 1) % nu) * nv + (j + 1) % nv, d = i * nv + (j + 1) % nv;
             int32_t *t = s->faces + 3 * f;
-            if (elsa_synth_rng_next(&rng) >> 63) {
+            if (elsa_rng_next(&rng) >> 63) {
                 t[0] = a, t[1] = b, t[2] = c, t[3] = a, t[4] = c, t[5] = d;
             } else {
                 t[0] = a, t[1] = b, t[2] = d, t[3] = b, t[4] = c, t[5] = d;

@@ -7,6 +7,7 @@
 
 #include "core/context.h"
 #include "core/file.h"
+#include "core/rng.h"
 #include "linalg/spd.h"
 #include "mesh/mesh.h"
 #include "mesh/topology.h"

@@ -1,2 +1,2 @@
-elsa_sources += files('context.c', 'file.c')
-elsa_headers += {'core' : files('context.h', 'file.h')}
+elsa_sources += files('context.c', 'file.c', 'rng.c')
+elsa_headers += {'core' : files('context.h', 'file.h', 'rng.h')}

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "core/rng.h"
 #include "stats/stats_internal.h"
 
 typedef struct keyed {
@@ -119,14 +120,14 @@ int elsa_stats_compare(elsa_context *ctx, int64_t n, const double *A, const doub
                 Bt[i * n + j] = Bt[j * n + i] = src[p];
         }
         const double *fixed = rank ? ra : a;
-        stats_rng r;
-        stats_rng_seed(&r, seed);
+        elsa_rng r;
+        elsa_rng_seed(&r, seed);
         int64_t ge = 0;
         for (int64_t t = 0; t < permutations; t++) {
             for (int64_t i = 0; i < n; i++)
                 perm[i] = i;
             for (int64_t i = n - 1; i > 0; i--) { /* Fisher-Yates */
-                int64_t j = (int64_t)(stats_rng_uniform(&r) * (double)(i + 1));
+                int64_t j = (int64_t)(elsa_rng_uniform(&r) * (double)(i + 1));
                 if (j > i)
                     j = i;
                 int64_t tmp = perm[i];

@@ -1,50 +1,13 @@
 /* elsa stats: compactness, generalisation (leave-one-out by the Gram trick),
- * specificity; and the deterministic random numbers of lib/stats. */
+ * specificity. */
 #include "stats/quality.h"
 
 #include <lapacke.h>
 #include <math.h>
 #include <string.h>
 
+#include "core/rng.h"
 #include "stats/stats_internal.h"
-
-/* ---- random numbers: splitmix64-seeded xoshiro256** -------------------- */
-
-static uint64_t splitmix64(uint64_t *x)
-{
-    uint64_t z = (*x += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-}
-
-void stats_rng_seed(stats_rng *r, uint64_t seed)
-{
-    for (int i = 0; i < 4; i++)
-        r->s[i] = splitmix64(&seed);
-}
-
-static uint64_t rotl(uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-
-static uint64_t rng_next(stats_rng *r)
-{
-    uint64_t *s = r->s, result = rotl(s[1] * 5, 7) * 9, t = s[1] << 17;
-    s[2] ^= s[0];
-    s[3] ^= s[1];
-    s[1] ^= s[2];
-    s[0] ^= s[3];
-    s[2] ^= t;
-    s[3] = rotl(s[3], 45);
-    return result;
-}
-
-double stats_rng_uniform(stats_rng *r) { return (double)(rng_next(r) >> 11) * 0x1.0p-53; }
-
-double stats_rng_normal(stats_rng *r)
-{
-    double u = stats_rng_uniform(r), v = stats_rng_uniform(r);
-    return sqrt(-2.0 * log(1.0 - u)) * cos(2.0 * M_PI * v);
-}
 
 /* ---- generalisation --------------------------------------------------------- */
 
@@ -148,11 +111,11 @@ int elsa_stats_specificity(elsa_context *ctx, const elsa_stats_pca *p, int32_t k
         elsa_free(sum2);
         return ELSA_ENOMEM;
     }
-    stats_rng r;
-    stats_rng_seed(&r, seed);
+    elsa_rng r;
+    elsa_rng_seed(&r, seed);
     for (int64_t t = 0; t < samples; t++) {
         for (int32_t j = 0; j < kmax; j++)
-            c[j] = stats_rng_normal(&r) * sqrt(p->variances[j]);
+            c[j] = elsa_rng_normal(&r) * sqrt(p->variances[j]);
         memset(dot, 0, sizeof(double) * (size_t)n);
         double ys2 = 0;
         for (int32_t k = 0; k < kmax; k++) {

@@ -80,12 +80,4 @@ double *stats_data_take_gram(elsa_stats_data *d);
  * split by rows so the parts cost the same and write disjoint blocks. */
 void stats_gram_part(int part, int64_t n, int32_t w, const double *S, double *G);
 
-/* Deterministic normal random numbers: splitmix64-seeded xoshiro256**. */
-typedef struct stats_rng {
-    uint64_t s[4];
-} stats_rng;
-void stats_rng_seed(stats_rng *r, uint64_t seed);
-double stats_rng_uniform(stats_rng *r);
-double stats_rng_normal(stats_rng *r);
-
 #endif

@@ -97,10 +97,10 @@ int main(int argc, char **argv)
 
     /* 5. A target no mesh has: every length off by ~0.3% at random.  The
      * closure energy cannot reach 0; the polish finds the best fit. */
-    elsa_synth_rng rng;
-    elsa_synth_rng_seed(&rng, 7);
+    elsa_rng rng;
+    elsa_rng_seed(&rng, 7);
     for (size_t e = 0; e < E; e++)
-        Ln[e] = L[e] * (1 + 0.003 * elsa_synth_rng_normal(&rng));
+        Ln[e] = L[e] * (1 + 0.003 * elsa_rng_normal(&rng));
     TRY(ctx, elsa_embedder_embed(ctx, emb, Ln, NULL, ref->X, m[2]->X, &r));
     print_result("noisy lengths (0.3%), polished", &r);
 

@@ -285,19 +285,10 @@ elsa_mesh *tu_two_tetrahedra(void)
     return m;
 }
 
-double tu_uniform(uint64_t *state)
-{
-    uint64_t z = (*state += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    z ^= z >> 31;
-    return (double)(z >> 11) * 0x1.0p-53;
-}
-
 void tu_jitter(elsa_mesh *m, double amp, uint64_t seed)
 {
     for (int32_t i = 0; i < 3 * m->V; i++)
-        m->X[i] += amp * (2 * tu_uniform(&seed) - 1);
+        m->X[i] += amp * (2 * elsa_splitmix64_uniform(&seed) - 1);
 }
 
 static void slurp(const char *path, char *buf, size_t size)

@@ -68,10 +68,8 @@ elsa_mesh *tu_grid_holes(int nx, int ny, int holes); /* tu_grid minus 2 x 2-cell
                                                       along the middle row (nx >= 4 holes + 2) */
 elsa_mesh *tu_two_tetrahedra(void);              /* two components */
 
-/* Deterministic pseudo-random numbers in [0, 1) (splitmix64 on *state). */
-double tu_uniform(uint64_t *state);
-
-/* Moves every vertex by up to amp in each coordinate (deterministic). */
+/* Moves every vertex by up to amp in each coordinate (deterministic:
+ * elsa_splitmix64_uniform from seed). */
 void tu_jitter(elsa_mesh *m, double amp, uint64_t seed);
 
 #endif

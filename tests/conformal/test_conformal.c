@@ -81,8 +81,8 @@ static void test_energy_derivatives(void **st)
     uint8_t *fixed = calloc(V, 1);
     uint64_t seed = 9;
     for (int32_t i = 0; i < V; i++) {
-        u[i] = 0.3 * (tu_uniform(&seed) - 0.5);
-        Th[i] = 2 * M_PI - 0.1 * tu_uniform(&seed);
+        u[i] = 0.3 * (elsa_splitmix64_uniform(&seed) - 0.5);
+        Th[i] = 2 * M_PI - 0.1 * elsa_splitmix64_uniform(&seed);
         fixed[i] = f.t->vertex_boundary[i];
     }
     double *Lu = malloc(sizeof(double) * f.t->E);

@@ -101,7 +101,7 @@ static void test_jacobian_finite_differences(void **s)
     angles a = angles_of(m);
     uint64_t seed = 4;
     for (int32_t e = 0; e < a.t->E; e++) /* away from closure */
-        a.beta[e] += 0.2 * (2 * tu_uniform(&seed) - 1);
+        a.beta[e] += 0.2 * (2 * elsa_splitmix64_uniform(&seed) - 1);
     for (int32_t v = 0; v < a.t->V; v += 7) {
         int32_t k = elsa_topology_degree(a.t, v), s0 = a.t->ring_start[v];
         double r[3], J[3 * 16];

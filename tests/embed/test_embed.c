@@ -45,7 +45,7 @@ static double *perturbed(const fixture *f, double amp, uint64_t seed)
 {
     double *b = malloc(sizeof(double) * f->t->E);
     for (int32_t e = 0; e < f->t->E; e++)
-        b[e] = f->beta[e] + amp * (2 * tu_uniform(&seed) - 1);
+        b[e] = f->beta[e] + amp * (2 * elsa_splitmix64_uniform(&seed) - 1);
     return b;
 }
 
@@ -332,7 +332,7 @@ static void test_retry_from_reference(void **s)
     uint64_t seed = 31;
     double *Ln = malloc(sizeof(double) * f.t->E);
     for (int32_t e = 0; e < f.t->E; e++) /* not exactly realisable */
-        Ln[e] = f.L[e] * (1 + 0.002 * (2 * tu_uniform(&seed) - 1));
+        Ln[e] = f.L[e] * (1 + 0.002 * (2 * elsa_splitmix64_uniform(&seed) - 1));
     double *b = malloc(sizeof(double) * f.t->E), *ref = malloc(sizeof(double) * 3 * f.t->V);
     for (int32_t i = 0; i < 3 * f.t->V; i++) /* a reference far off in every length */
         ref[i] = 1.2 * f.m->X[i];
@@ -341,7 +341,7 @@ static void test_retry_from_reference(void **s)
     for (int k = 0; k < 2; k++) {
         seed = 32;
         for (int32_t e = 0; e < f.t->E; e++) /* garbage angles, the same twice */
-            b[e] = M_PI * (2 * tu_uniform(&seed) - 1);
+            b[e] = M_PI * (2 * elsa_splitmix64_uniform(&seed) - 1);
         o.retry_threshold = k ? 1e-4 : 0;
         assert_int_equal(elsa_embed(NULL, f.t, Ln, b, ref, &o, f.X, &r[k]), ELSA_OK);
         print_message("retry %s: max_rel %.3g rms_rel_edge %.3g from reference %d\n",

@@ -92,7 +92,7 @@ static void test_jacobian(void **s)
     elsa_mesh_bending_angles(t, m->X, b);
     uint64_t seed = 11;
     for (int32_t e = 0; e < t->E; e++) /* away from closure: the general case */
-        b[e] += 0.2 * (2 * tu_uniform(&seed) - 1);
+        b[e] += 0.2 * (2 * elsa_splitmix64_uniform(&seed) - 1);
     elsa_loops *lp = NULL;
     assert_int_equal(elsa_loops_alloc(NULL, t, &lp), ELSA_OK);
     const double h = 0.37, d = 1e-6;
@@ -136,7 +136,7 @@ static void expect_embeds(elsa_mesh *m, double amp)
     elsa_mesh_bending_angles(t, m->X, b);
     uint64_t seed = 21;
     for (int32_t e = 0; e < t->E; e++)
-        b[e] += amp * (2 * tu_uniform(&seed) - 1);
+        b[e] += amp * (2 * elsa_splitmix64_uniform(&seed) - 1);
     elsa_embed_options o = elsa_embed_options_default();
     o.polish_mode = ELSA_POLISH_OFF; /* the solve alone must do it */
     elsa_embed_result r;

@@ -52,7 +52,7 @@ static double *noisy(const bend *b, uint64_t seed)
 {
     double *g = malloc(sizeof(double) * b->t->E);
     for (int32_t e = 0; e < b->t->E; e++)
-        g[e] = b->beta[e] + 0.05 * (2 * tu_uniform(&seed) - 1);
+        g[e] = b->beta[e] + 0.05 * (2 * elsa_splitmix64_uniform(&seed) - 1);
     return g;
 }
 

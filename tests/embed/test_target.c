@@ -93,8 +93,10 @@ static void test_shell_objective(void **st)
     double *L = malloc(sizeof(double) * E), *target = malloc(sizeof(double) * E);
     uint64_t seed = 7;
     for (int32_t e = 0; e < E; e++) {
-        L[e] = f.L[e] * (1 + 0.02 * (2 * tu_uniform(&seed) - 1));
-        target[e] = isnan(f.beta[e]) ? NAN : f.beta[e] + 0.1 * (2 * tu_uniform(&seed) - 1);
+        L[e] = f.L[e] * (1 + 0.02 * (2 * elsa_splitmix64_uniform(&seed) - 1));
+        target[e] = isnan(f.beta[e])
+                        ? NAN
+                        : f.beta[e] + 0.1 * (2 * elsa_splitmix64_uniform(&seed) - 1);
     }
     const double w = 2.385e-3;
     double expect = 0;
@@ -179,7 +181,7 @@ static void test_target_compromise(void **st)
     double *L = malloc(sizeof(double) * E);
     uint64_t seed = 11;
     for (int32_t e = 0; e < E; e++)
-        L[e] = a.L[e] * (1 + 0.03 * (2 * tu_uniform(&seed) - 1));
+        L[e] = a.L[e] * (1 + 0.03 * (2 * elsa_splitmix64_uniform(&seed) - 1));
     assert_int_equal(elsa_mesh_lengths_check(NULL, a.t, L, NULL), ELSA_OK);
     const double *X[1] = {a.m->X};
     elsa_embed_examples *x = NULL;

@@ -472,23 +472,23 @@ static void random_quad(uint64_t *st, int kind, double p[4][3])
 {
     for (int i = 0; i < 4; i++)
         for (int k = 0; k < 3; k++)
-            p[i][k] = tu_uniform(st) * 2 - 1;
+            p[i][k] = elsa_splitmix64_uniform(st) * 2 - 1;
     if (kind == 0) {
-        double s = tu_uniform(st), r = tu_uniform(st);
+        double s = elsa_splitmix64_uniform(st), r = elsa_splitmix64_uniform(st);
         for (int k = 0; k < 3; k++)
             p[3][k] = p[0][k] + s * (p[1][k] - p[0][k]) + r * (p[2][k] - p[0][k]);
     } else if (kind == 1) {
         for (int i = 0; i < 4; i++)
-            on_plane(1 + tu_uniform(st), 1 + tu_uniform(st), p[i]);
+            on_plane(1 + elsa_splitmix64_uniform(st), 1 + elsa_splitmix64_uniform(st), p[i]);
     } else if (kind == 2) {
         for (int i = 0; i < 4; i++)
             for (int k = 0; k < 3; k++)
-                p[i][k] = floor(tu_uniform(st) * 5) - 2;
+                p[i][k] = floor(elsa_splitmix64_uniform(st) * 5) - 2;
     } else {
         for (int i = 0; i < 4; i++)
             for (int k = 0; k < 3; k++)
-                p[i][k] = ldexp(p[i][k], (int)(tu_uniform(st) * 380) - 190);
-        double s = tu_uniform(st);
+                p[i][k] = ldexp(p[i][k], (int)(elsa_splitmix64_uniform(st) * 380) - 190);
+        double s = elsa_splitmix64_uniform(st);
         for (int k = 0; k < 3; k++) /* also near-collinear in the big ones */
             p[3][k] = p[0][k] + s * (p[1][k] - p[0][k]);
     }
@@ -529,7 +529,7 @@ static void random_corners(uint64_t *st, int kind, double *X, int n)
 {
     for (int i = 0; i < n; i++)
         for (int k = 0; k < 3; k++) {
-            double u = tu_uniform(st);
+            double u = elsa_splitmix64_uniform(st);
             if (kind == 0)
                 X[3 * i + k] = floor(u * 5) * 0.5 - 1; /* a coarse lattice: touching */
             else
@@ -537,7 +537,7 @@ static void random_corners(uint64_t *st, int kind, double *X, int n)
         }
     if (kind == 1) /* the last corner on the plane of three others, rounded */
         for (int k = 0; k < 3; k++) {
-            double s = tu_uniform(st) * 0.8, r = tu_uniform(st) * 0.8;
+            double s = elsa_splitmix64_uniform(st) * 0.8, r = elsa_splitmix64_uniform(st) * 0.8;
             X[3 * (n - 1) + k] = X[k] + s * (X[3 + k] - X[k]) + r * (X[6 + k] - X[k]);
         }
     if (kind == 2) /* all on the tilted plane z = x + y, exactly */
@@ -589,9 +589,12 @@ static void test_triangle_pairs_oracle(void **state)
  * and B along the bottom (y about 1), C on top, counter-clockwise in xy. */
 static void tilted_triangle(uint64_t *st, double T[9])
 {
-    on_plane(1 + 0.0625 * tu_uniform(st), 1 + 0.0625 * tu_uniform(st), T);
-    on_plane(1.5 + 0.0625 * tu_uniform(st), 1 + 0.0625 * tu_uniform(st), T + 3);
-    on_plane(1.25 + 0.0625 * tu_uniform(st), 1.5 + 0.0625 * tu_uniform(st), T + 6);
+    on_plane(1 + 0.0625 * elsa_splitmix64_uniform(st), 1 + 0.0625 * elsa_splitmix64_uniform(st),
+             T);
+    on_plane(1.5 + 0.0625 * elsa_splitmix64_uniform(st),
+             1 + 0.0625 * elsa_splitmix64_uniform(st), T + 3);
+    on_plane(1.25 + 0.0625 * elsa_splitmix64_uniform(st),
+             1.5 + 0.0625 * elsa_splitmix64_uniform(st), T + 6);
 }
 
 static void midpoint(const double *a, const double *b, double m[3])
@@ -709,9 +712,12 @@ static void test_tiny_offsets(void **state)
     int naive_wrong = 0;
     for (int trial = 0; trial < 50; trial++) {
         double T1[9];
-        on_plane(-1 + 0.25 * tu_uniform(&st), -1 + 0.25 * tu_uniform(&st), T1);
-        on_plane(1 + 0.25 * tu_uniform(&st), -0.25 * tu_uniform(&st), T1 + 3);
-        on_plane(-0.25 * tu_uniform(&st), 1 + 0.25 * tu_uniform(&st), T1 + 6);
+        on_plane(-1 + 0.25 * elsa_splitmix64_uniform(&st),
+                 -1 + 0.25 * elsa_splitmix64_uniform(&st), T1);
+        on_plane(1 + 0.25 * elsa_splitmix64_uniform(&st), -0.25 * elsa_splitmix64_uniform(&st),
+                 T1 + 3);
+        on_plane(-0.25 * elsa_splitmix64_uniform(&st), 1 + 0.25 * elsa_splitmix64_uniform(&st),
+                 T1 + 6);
         double p[3] = {3 * 0x1p-59, 5 * 0x1p-59, 0x1p-56}; /* on the plane, about 1e-17 */
         const double up[3] = {0.25, 0.125, 1}, up2[3] = {0.125, 0.25, 1};
         double T2[9];
@@ -955,7 +961,7 @@ static void test_random_meshes(void **state)
         if (seed % 3 == 2) { /* on a lattice of 0.25: coplanar, touching, degenerate */
             uint64_t st = 100 + seed;
             for (int32_t i = 0; i < 3 * m->V; i++)
-                m->X[i] = grid(m->X[i] * 2 + (tu_uniform(&st) - 0.5) * 1.5, 2);
+                m->X[i] = grid(m->X[i] * 2 + (elsa_splitmix64_uniform(&st) - 0.5) * 1.5, 2);
         } else {
             tu_jitter(m, seed < 6 ? 0.2 : 0.45, 500 + seed);
         }

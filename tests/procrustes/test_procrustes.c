@@ -12,7 +12,7 @@ static const elsa_procrustes_type all_types[] = {
 static void random_config(int32_t k, int m, double *X, uint64_t *st)
 {
     for (int i = 0; i < k * m; i++)
-        X[i] = 2.385 * (2 * tu_uniform(st) - 1);
+        X[i] = 2.385 * (2 * elsa_splitmix64_uniform(st) - 1);
 }
 
 /* A rotation (m x m row-major, det +1) from three angles. */
@@ -151,7 +151,7 @@ static void test_triangle(void **state)
         random_config(K, 3, X[i], &st);
     /* near copies too, so that small distances are tested */
     for (int p = 0; p < K * 3; p++)
-        X[1][p] = X[0][p] + 1e-4 * (2 * tu_uniform(&st) - 1);
+        X[1][p] = X[0][p] + 1e-4 * (2 * elsa_splitmix64_uniform(&st) - 1);
     for (int rf = 0; rf <= 1; rf++)
         for (int i = 0; i < N; i++)
             for (int j = 0; j < N; j++)
@@ -284,14 +284,16 @@ static double *copies(const double *mu, int64_t n, int32_t k, double noise, doub
     uint64_t st = seed;
     double *X = malloc((size_t)(n * k * 3) * sizeof *X), *Y = malloc((size_t)k * 3 * sizeof *Y);
     for (int64_t i = 0; i < n; i++) {
-        double R[9], t[3] = {10 * tu_uniform(&st), -3, 5 * tu_uniform(&st)};
-        rotation(3, 6.28 * tu_uniform(&st), 3 * tu_uniform(&st), 6.28 * tu_uniform(&st), R);
+        double R[9],
+            t[3] = {10 * elsa_splitmix64_uniform(&st), -3, 5 * elsa_splitmix64_uniform(&st)};
+        rotation(3, 6.28 * elsa_splitmix64_uniform(&st), 3 * elsa_splitmix64_uniform(&st),
+                 6.28 * elsa_splitmix64_uniform(&st), R);
         double amp = mode_amp * (i % 2 ? 1.0 : -1.0) * (0.5 + 0.5 * (double)(i / 2 % 3) / 2);
         for (int32_t p = 0; p < k; p++)
             for (int a = 0; a < 3; a++)
-                Y[p * 3 + a] = mu[p * 3 + a] + noise * (2 * tu_uniform(&st) - 1) +
+                Y[p * 3 + a] = mu[p * 3 + a] + noise * (2 * elsa_splitmix64_uniform(&st) - 1) +
                                (a == 1 ? amp * mu[p * 3] : 0.0); /* a shear mode */
-        similarity(k, 3, Y, 0.5 + tu_uniform(&st), R, t, X + i * k * 3);
+        similarity(k, 3, Y, 0.5 + elsa_splitmix64_uniform(&st), R, t, X + i * k * 3);
     }
     free(Y);
     return X;

@@ -320,12 +320,12 @@ static double *synthetic(int64_t n, int32_t k, int m, uint64_t seed)
     double *base = malloc((size_t)(k * m) * sizeof *base);
     double *X = malloc((size_t)(n * k * m) * sizeof *X);
     for (int i = 0; i < k * m; i++)
-        base[i] = 2 * tu_uniform(&st) - 1;
+        base[i] = 2 * elsa_splitmix64_uniform(&st) - 1;
     for (int64_t i = 0; i < n; i++) {
-        double R[9], ang[3], sc = 0.5 + 2 * tu_uniform(&st), t[3];
+        double R[9], ang[3], sc = 0.5 + 2 * elsa_splitmix64_uniform(&st), t[3];
         for (int a = 0; a < 3; a++) {
-            ang[a] = 6.283 * tu_uniform(&st);
-            t[a] = 10 * tu_uniform(&st) - 5;
+            ang[a] = 6.283 * elsa_splitmix64_uniform(&st);
+            t[a] = 10 * elsa_splitmix64_uniform(&st) - 5;
         }
         if (m == 2) {
             R[0] = cos(ang[0]);
@@ -343,7 +343,7 @@ static double *synthetic(int64_t n, int32_t k, int m, uint64_t seed)
         for (int32_t p = 0; p < k; p++) {
             double y[3];
             for (int a = 0; a < m; a++)
-                y[a] = base[p * m + a] + 0.25 * (2 * tu_uniform(&st) - 1);
+                y[a] = base[p * m + a] + 0.25 * (2 * elsa_splitmix64_uniform(&st) - 1);
             if (i == 2)
                 y[0] = -y[0];
             for (int a = 0; a < m; a++) {

@@ -626,7 +626,8 @@ static void test_plots(void **state)
     const char *ex[3] = {"neutral", "happy", "angry"};
     for (int i = 0; i < 30; i++)
         fprintf(f, "s%02d_%s,%s,%.6f,%.6f,%.6f,%.6f\n", i / 3, ex[i % 3], ex[i % 3],
-                2.385 * (i % 3) + tu_uniform(&seed), tu_uniform(&seed) - (i % 3),
+                2.385 * (i % 3) + elsa_splitmix64_uniform(&seed),
+                elsa_splitmix64_uniform(&seed) - (i % 3),
                 0.01 * i * i + 0.1, 0.3 * sqrt(i + 1.0));
     fclose(f);
     elsa_plot_options o = elsa_plot_options_default();

@@ -15,7 +15,7 @@
 #include "synth.h"
 
 static uint64_t seed_state = 7;
-static double urand(void) { return tu_uniform(&seed_state); }
+static double urand(void) { return elsa_splitmix64_uniform(&seed_state); }
 
 /* Orthonormal columns Q (m x k) by Gram-Schmidt of random vectors. */
 static void orthonormal(int64_t m, int k, double *Q)

@@ -791,14 +791,14 @@ static void test_refusals(void **state)
     int refused = 0, harmless = 0;
     for (int trial = 0; trial < 60; trial++) {
         copy_file(path, other, -1);
-        long at = trial < 30 ? (long)(tu_uniform(&seed) * (double)size)
+        long at = trial < 30 ? (long)(elsa_splitmix64_uniform(&seed) * (double)size)
                              : (long)(size * (trial - 30) / 30.0);
-        int len = 1 + (int)(tu_uniform(&seed) * 16);
+        int len = 1 + (int)(elsa_splitmix64_uniform(&seed) * 16);
         int fd = open(other, O_WRONLY);
         assert_true(fd >= 0);
         unsigned char junk[16];
         for (int k = 0; k < 16; k++)
-            junk[k] = (unsigned char)(tu_uniform(&seed) * 256);
+            junk[k] = (unsigned char)(elsa_splitmix64_uniform(&seed) * 256);
         assert_true(pwrite(fd, junk, (size_t)len, at) >= 0);
         close(fd);
         int r = isolated_read(other, path, "bad.h5");

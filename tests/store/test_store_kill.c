@@ -187,7 +187,7 @@ static void test_kill(void **state)
         copy(base, path);
         /* odd trials aim at the end of the run: the last rows, the commit
          * (flush, fsync, rename) */
-        double u = tu_uniform(&seed);
+        double u = elsa_splitmix64_uniform(&seed);
         double delay = trial % 2 ? full * (0.75 + 0.35 * u) : full * 1.1 * u;
         pid_t pid = start(args);
         struct timespec ts = {(time_t)delay, (long)((delay - (double)(time_t)delay) * 1e9)};

@@ -70,29 +70,6 @@ static double check_set(elsa_context *ctx, const elsa_synth_set *s, int skip)
     return amin * 180 / M_PI;
 }
 
-static void test_rng(void **state)
-{
-    (void)state;
-    elsa_synth_rng a, b;
-    elsa_synth_rng_seed(&a, 42);
-    elsa_synth_rng_seed(&b, 42);
-    for (int i = 0; i < 100; i++)
-        assert_true(elsa_synth_rng_next(&a) == elsa_synth_rng_next(&b));
-    elsa_synth_rng_seed(&b, 43);
-    assert_false(elsa_synth_rng_next(&a) == elsa_synth_rng_next(&b));
-    double m = 0, m2 = 0, umin = 1, umax = 0;
-    const int n = 200000;
-    for (int i = 0; i < n; i++) {
-        double z = elsa_synth_rng_normal(&a), u = elsa_synth_rng_uniform(&a);
-        m += z, m2 += z * z;
-        umin = fmin(umin, u), umax = fmax(umax, u);
-    }
-    m /= n, m2 /= n;
-    assert_double_equal(m, 0.0, 0.01);
-    assert_double_equal(m2, 1.0, 0.015);
-    assert_true(umin >= 0 && umin < 1e-3 && umax < 1 && umax > 1 - 1e-3);
-}
-
 typedef int (*shape_fn)(elsa_context *, const elsa_synth_shape_options *, elsa_synth_set **);
 
 static void test_shapes_valid(void **state)
@@ -714,7 +691,6 @@ static void test_ict(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_rng),
         cmocka_unit_test(test_shapes_valid),
         cmocka_unit_test(test_determinism),
         cmocka_unit_test(test_written_files_deterministic),
