@@ -393,8 +393,6 @@ void cli_pattern_name(char *buf, size_t size, const char *pattern, int i)
 #pragma GCC diagnostic pop
 }
 
-static void folder_of(const char *path, char *buf, size_t size);
-
 int cli_out_open(elsa_context *ctx, const char *path, cli_out *o)
 {
     o->path = path;
@@ -417,7 +415,7 @@ int cli_out_open(elsa_context *ctx, const char *path, cli_out *o)
         ssize_t n = readlink(path, target, sizeof target - 1);
         target[n > 0 ? n : 0] = '\0';
         char dir[4096];
-        folder_of(path, dir, sizeof dir);
+        elsa_file_split(path, dir, sizeof dir, NULL, 0);
         if (n <= 0)
             snprintf(o->dest, sizeof o->dest, "%s", path);
         else if (target[0] == '/')
@@ -487,37 +485,6 @@ void cli_out_abort(cli_out *o)
     o->tmp[0] = '\0';
 }
 
-/* The folder part of path ("." when there is none) into buf. */
-static void folder_of(const char *path, char *buf, size_t size)
-{
-    size_t n = strlen(path);
-    while (n > 1 && path[n - 1] == '/') /* "out/" is the folder out itself */
-        n--;
-    const char *slash = NULL;
-    for (size_t i = 0; i < n; i++)
-        if (path[i] == '/')
-            slash = path + i;
-    if (!slash)
-        snprintf(buf, size, ".");
-    else if (slash == path)
-        snprintf(buf, size, "/");
-    else
-        snprintf(buf, size, "%.*s", (int)(slash - path), path);
-}
-
-/* The base name of path (after the last '/', trailing slashes ignored). */
-static const char *base_of(const char *path, char *buf, size_t size)
-{
-    size_t n = strlen(path);
-    while (n > 1 && path[n - 1] == '/')
-        n--;
-    size_t k = n;
-    while (k > 0 && path[k - 1] != '/')
-        k--;
-    snprintf(buf, size, "%.*s", (int)(n - k), path + k);
-    return buf;
-}
-
 /* An input as a file name: a store row "STORE.h5:NAME" or "STORE.h5:#ROW"
  * names STORE.h5. */
 static const char *input_file(const char *in, char *buf, size_t size)
@@ -575,7 +542,7 @@ static int make_key(const char *cmd, const char *o, out_key *k)
         }
     }
     char dir[4096], real[PATH_MAX], base[1024];
-    folder_of(o, dir, sizeof dir);
+    elsa_file_split(o, dir, sizeof dir, NULL, 0);
     if (stat(dir, &st) != 0)
         return cli_error(cmd, CLI_IO, "%s: cannot write: folder %s: %s", o, dir,
                          strerror(errno));
@@ -589,7 +556,7 @@ static int make_key(const char *cmd, const char *o, out_key *k)
     if (!realpath(dir, real))
         return cli_error(cmd, CLI_IO, "%s: cannot write: folder %s: %s", o, dir,
                          strerror(errno));
-    base_of(o, base, sizeof base);
+    elsa_file_split(o, NULL, 0, base, sizeof base);
     size_t n = strlen(real) + strlen(base) + 2;
     if (!(k->where = malloc(n)))
         return cli_error(cmd, CLI_IO, "out of memory");
@@ -613,7 +580,7 @@ static int check_folder(const char *cmd, const char *o, const char *const *in, i
                                        "%s", o, in[j]);
         }
     }
-    folder_of(o, dir, sizeof dir);
+    elsa_file_split(o, dir, sizeof dir, NULL, 0);
     if (stat(dir, &st) != 0 || !S_ISDIR(st.st_mode) || access(dir, W_OK | X_OK) != 0)
         return cli_error(cmd, CLI_IO, "%s: cannot write: folder %s: %s", o, dir,
                          errno ? strerror(errno) : "not a folder");

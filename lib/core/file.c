@@ -1,4 +1,5 @@
-/* elsa core: temporary files with ordinary permissions; whole pread/pwrite. */
+/* elsa core: temporary files with ordinary permissions; whole pread/pwrite;
+ * paths. */
 #include "core/file.h"
 
 #include <errno.h>
@@ -58,9 +59,7 @@ int elsa_file_pwrite_full(int fd, const void *buf, size_t len, int64_t off)
     return 0;
 }
 
-/* The folder part of path ("." when there is none) and its base name,
- * trailing slashes ignored. */
-static void split_path(const char *path, char *dir, size_t dsize, char *base, size_t bsize)
+void elsa_file_split(const char *path, char *dir, size_t dsize, char *base, size_t bsize)
 {
     size_t n = strlen(path);
     while (n > 1 && path[n - 1] == '/')
@@ -68,7 +67,10 @@ static void split_path(const char *path, char *dir, size_t dsize, char *base, si
     size_t k = n;
     while (k > 0 && path[k - 1] != '/')
         k--;
-    snprintf(base, bsize, "%.*s", (int)(n - k), path + k);
+    if (base)
+        snprintf(base, bsize, "%.*s", (int)(n - k), path + k);
+    if (!dir)
+        return;
     if (k == 0)
         snprintf(dir, dsize, ".");
     else if (k == 1)
@@ -85,7 +87,7 @@ int elsa_file_same(const char *a, const char *b)
         return ea && eb && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
     char da[PATH_MAX], db[PATH_MAX], ba[NAME_MAX + 1], bb[NAME_MAX + 1];
     char ra[PATH_MAX], rb[PATH_MAX];
-    split_path(a, da, sizeof da, ba, sizeof ba);
-    split_path(b, db, sizeof db, bb, sizeof bb);
+    elsa_file_split(a, da, sizeof da, ba, sizeof ba);
+    elsa_file_split(b, db, sizeof db, bb, sizeof bb);
     return !strcmp(ba, bb) && realpath(da, ra) && realpath(db, rb) && !strcmp(ra, rb);
 }

@@ -1,5 +1,6 @@
 /* elsa core: temporary files for atomic output (write, then rename), whole
- * positioned reads and writes, and whether two paths name one file. */
+ * positioned reads and writes, a path's folder and base name, and whether
+ * two paths name one file. */
 #ifndef ELSA_CORE_FILE_H
 #define ELSA_CORE_FILE_H
 
@@ -14,6 +15,12 @@ extern "C" {
  * mkstemp's 0600, so that renaming it over the target gives an ordinary
  * file.  Returns the descriptor, or -1 with errno set. */
 ELSA_API int elsa_file_temp(char *name);
+
+/* The folder part of path and its base name, trailing slashes ignored
+ * ("out/" is out): "a/b.obj" gives "a" and "b.obj", "b.obj" gives "." and
+ * "b.obj", "/b" gives "/" and "b".  dir or base may be NULL (not wanted);
+ * each is truncated to its size (dsize, bsize) and always terminated. */
+ELSA_API void elsa_file_split(const char *path, char *dir, size_t dsize, char *base, size_t bsize);
 
 /* 1 when paths a and b name one file: the same device and inode when both
  * exist (so symbolic and hard links, ./ and ../ count), else, when neither

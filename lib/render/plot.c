@@ -242,37 +242,20 @@ static int column_error(elsa_context *ctx, const char *csv, const table *t, cons
 
 /* ---- paths and the gnuplot script ------------------------------------------ */
 
-static void dir_of(const char *path, char *out, size_t size)
-{
-    const char *slash = strrchr(path, '/');
-    if (!slash)
-        snprintf(out, size, ".");
-    else if (slash == path)
-        snprintf(out, size, "/");
-    else
-        snprintf(out, size, "%.*s", (int)(slash - path), path);
-}
-
-static const char *base_of(const char *path)
-{
-    const char *slash = strrchr(path, '/');
-    return slash ? slash + 1 : path;
-}
-
 /* How the script (in folder sdir, absolute) should name path: its base name
  * when it lies in sdir, else its absolute path.  0, or -1 when the folder of
  * path does not exist. */
 static int name_from(const char *sdir, const char *path, char *out, size_t size)
 {
-    char d[PATH_MAX], real[PATH_MAX];
-    dir_of(path, d, sizeof d);
+    char d[PATH_MAX], real[PATH_MAX], base[PATH_MAX];
+    elsa_file_split(path, d, sizeof d, base, sizeof base);
     if (!realpath(d, real))
         return -1;
     int n;
     if (!strcmp(real, sdir))
-        n = snprintf(out, size, "%s", base_of(path));
+        n = snprintf(out, size, "%s", base);
     else
-        n = snprintf(out, size, "%s/%s", strcmp(real, "/") ? real : "", base_of(path));
+        n = snprintf(out, size, "%s/%s", strcmp(real, "/") ? real : "", base);
     if (n < 0 || (size_t)n >= size) {
         errno = ENAMETOOLONG;
         return -1;
@@ -679,8 +662,9 @@ static int plot(elsa_context *ctx, plot_kind kind, const char *csv, const char *
     }
     /* the script's folder and how it names the data and the picture */
     char sdir_rel[PATH_MAX], sdir[PATH_MAX], data[PATH_MAX], out[PATH_MAX];
+    char sbase[PATH_MAX];
     const char *bad = NULL;
-    dir_of(script, sdir_rel, sizeof sdir_rel);
+    elsa_file_split(script, sdir_rel, sizeof sdir_rel, sbase, sizeof sbase);
     if (!realpath(sdir_rel, sdir))
         bad = o.script ? script : png; /* the default script goes beside the PNG */
     else if (name_from(sdir, png, out, sizeof out))
@@ -694,7 +678,7 @@ static int plot(elsa_context *ctx, plot_kind kind, const char *csv, const char *
     }
     /* the script, through a temporary file beside it */
     char stmp[PATH_MAX];
-    if ((size_t)snprintf(stmp, sizeof stmp, "%s/.%s.XXXXXX", sdir, base_of(script)) >=
+    if ((size_t)snprintf(stmp, sizeof stmp, "%s/.%s.XXXXXX", sdir, sbase) >=
         sizeof stmp) {
         table_free(&t);
         return elsa_error(ctx, ELSA_EIO, "%s: unusable file name", script);
@@ -722,11 +706,11 @@ static int plot(elsa_context *ctx, plot_kind kind, const char *csv, const char *
         return elsa_error(ctx, ELSA_EIO, "%s: cannot write: %s", script, strerror(werr));
     }
     /* gnuplot writes a temporary file beside the PNG, renamed when done */
-    char pdir[PATH_MAX], preal[PATH_MAX], tmp[PATH_MAX];
-    dir_of(png, pdir, sizeof pdir);
+    char pdir[PATH_MAX], pbase[PATH_MAX], preal[PATH_MAX], tmp[PATH_MAX];
+    elsa_file_split(png, pdir, sizeof pdir, pbase, sizeof pbase);
     if (!realpath(pdir, preal))
         return elsa_error(ctx, ELSA_EIO, "%s: cannot write: %s", png, strerror(errno));
-    if ((size_t)snprintf(tmp, sizeof tmp, "%s/.%s.XXXXXX", preal, base_of(png)) >= sizeof tmp ||
+    if ((size_t)snprintf(tmp, sizeof tmp, "%s/.%s.XXXXXX", preal, pbase) >= sizeof tmp ||
         strchr(tmp, '\''))
         return elsa_error(ctx, ELSA_EIO, "%s: unusable file name", png);
     int fd = elsa_file_temp(tmp);
@@ -735,7 +719,7 @@ static int plot(elsa_context *ctx, plot_kind kind, const char *csv, const char *
                           strerror(errno));
     close(fd);
     char msg[512];
-    if (run_gnuplot(sdir, base_of(script), tmp, msg, sizeof msg)) {
+    if (run_gnuplot(sdir, sbase, tmp, msg, sizeof msg)) {
         unlink(tmp);
         return elsa_error(ctx, ELSA_EIO, "%s: gnuplot: %s (script %s)", png, msg, script);
     }

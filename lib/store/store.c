@@ -2,6 +2,7 @@
  * The atomicity design is described in store.h. */
 #define _GNU_SOURCE /* copy_file_range, renameat2, F_OFD_SETLK */
 #include "store/store_internal.h"
+#include "core/file.h"
 
 #include <dirent.h>
 #include <errno.h>
@@ -260,19 +261,11 @@ int elsa_store_probe(const char *path)
 
 /* ---- temporary files, locking, copying -------------------------------------- */
 
-static void split_path(const char *path, char *dir, size_t dsize, const char **base)
+/* A path that ends in '/' names a folder: no store. */
+static int store_path_is_folder(const char *path)
 {
-    const char *slash = strrchr(path, '/');
-    if (!slash) {
-        snprintf(dir, dsize, ".");
-        *base = path;
-    } else if (slash == path) {
-        snprintf(dir, dsize, "/");
-        *base = slash + 1;
-    } else {
-        snprintf(dir, dsize, "%.*s", (int)(slash - path), path);
-        *base = slash + 1;
-    }
+    size_t n = strlen(path);
+    return n == 0 || path[n - 1] == '/';
 }
 
 /* Whether the temporary file name (in folder dir, pid its writer's) is
@@ -309,13 +302,14 @@ static int temp_stale(const char *dir, const char *name, long pid, int64_t *byte
 static int64_t stale_temporaries(const char *path, int remove, int64_t *bytes, char *first,
                                  size_t first_size)
 {
-    char dir[PATH_MAX], prefix[PATH_MAX];
-    const char *base;
+    char dir[PATH_MAX], base[PATH_MAX], prefix[PATH_MAX + 16];
     int64_t found = 0;
     *bytes = 0;
     if (first && first_size)
         first[0] = '\0';
-    split_path(path, dir, sizeof dir, &base);
+    if (store_path_is_folder(path))
+        return 0;
+    elsa_file_split(path, dir, sizeof dir, base, sizeof base);
     int n = snprintf(prefix, sizeof prefix, ".%s.elsa-tmp.", base);
     if (n <= 0 || (size_t)n >= sizeof prefix)
         return 0;
@@ -365,11 +359,10 @@ int64_t elsa_store_stale_removed(const elsa_store *s)
  * name in *tmp (malloc'd). */
 static int temp_create(elsa_context *ctx, elsa_store *s, const char *path, char **tmp)
 {
-    char dir[PATH_MAX];
-    const char *base;
-    split_path(path, dir, sizeof dir, &base);
-    if (!*base)
+    char dir[PATH_MAX], base[PATH_MAX];
+    if (store_path_is_folder(path))
         return elsa_error(ctx, ELSA_EUSAGE, "'%s' names a folder, not a file", path);
+    elsa_file_split(path, dir, sizeof dir, base, sizeof base);
     int64_t bytes = 0;
     s->stale_removed = stale_temporaries(path, 1, &bytes, NULL, 0);
     size_t size = strlen(dir) + strlen(base) + 64;
@@ -1429,8 +1422,7 @@ static int store_commit(elsa_context *ctx, elsa_store *s)
     elsa_free(s->tmp_path);
     s->tmp_path = NULL; /* published: nothing to remove */
     char dir[PATH_MAX];
-    const char *base;
-    split_path(s->path, dir, sizeof dir, &base);
+    elsa_file_split(s->path, dir, sizeof dir, NULL, 0);
     if (fsync_path(dir, 1) != 0)
         return elsa_error(ctx, ELSA_EIO, "%s: renamed, but cannot flush folder '%s': %s",
                           s->path, dir, strerror(errno));
