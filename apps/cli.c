@@ -259,6 +259,37 @@ const char *cli_escape(const char *s, char *buf, size_t size)
     return buf;
 }
 
+void cli_csv_field(FILE *f, const char *s)
+{
+    if (!strpbrk(s, ",\"\n\r")) {
+        fputs(s, f);
+        return;
+    }
+    fputc('"', f);
+    for (; *s; s++) {
+        if (*s == '"')
+            fputc('"', f);
+        fputc(*s, f);
+    }
+    fputc('"', f);
+}
+
+void cli_matrix_csv(FILE *f, int64_t n, char *const *names, const double *D)
+{
+    fputs("name", f);
+    for (int64_t j = 0; j < n; j++) {
+        fputc(',', f);
+        cli_csv_field(f, names[j]);
+    }
+    fputc('\n', f);
+    for (int64_t i = 0; i < n; i++) {
+        cli_csv_field(f, names[i]);
+        for (int64_t j = 0; j < n; j++)
+            fprintf(f, ",%.17g", D[i * n + j]);
+        fputc('\n', f);
+    }
+}
+
 void cli_json_string(FILE *f, const char *s)
 {
     fputc('"', f);

@@ -77,6 +77,15 @@ const char *cli_escape(const char *s, char *buf, size_t size);
 /* Writes s as a JSON string literal (with quotes) to f. */
 void cli_json_string(FILE *f, const char *s);
 
+/* Writes s as one CSV field to f: quoted (quotes doubled) when it holds a
+ * comma, a quote or a line break, else as it is. */
+void cli_csv_field(FILE *f, const char *s);
+
+/* Writes the n x n matrix D (row-major) to f as CSV: a header line "name,"
+ * then the n names, then one line per row, its name then its values
+ * (%.17g). */
+void cli_matrix_csv(FILE *f, int64_t n, char *const *names, const double *D);
+
 /* Parses a comma-separated list of doubles into a new array (*out, free());
  * returns the count, or -1 with a message on stderr on bad syntax. */
 int cli_parse_doubles(const char *cmd, const char *text, double **out);

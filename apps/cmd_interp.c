@@ -737,16 +737,7 @@ int elsa_cmd_interp(int argc, char **argv)
                     fr.rms_rel_edge, fr.max_rel_edge, fr.flipped, fr.volume, fr.bad_faces,
                     fr.clamped_faces, fr.converged, fr.iterations, fr.retried, fr.outside,
                     (long long)fr.self_intersections, fr.compromise, fr.usable, fr.seconds);
-            if (strchr(name, ',') || strchr(name, '"')) {
-                fputc('"', rep);
-                for (const char *c = name; *c; c++) {
-                    if (*c == '"')
-                        fputc('"', rep);
-                    fputc(*c, rep);
-                }
-                fputc('"', rep);
-            } else
-                fputs(name, rep);
+            cli_csv_field(rep, name);
             fputc('\n', rep);
         }
         cli_progress_step(&prog, i + 1);

@@ -50,22 +50,6 @@ typedef struct proc_opts {
     elsa_procrustes_gpa_options g;
 } proc_opts;
 
-/* A CSV field: quoted when it holds a comma, quote or line break. */
-static void csv_field(FILE *f, const char *s)
-{
-    if (!strpbrk(s, ",\"\r\n")) {
-        fputs(s, f);
-        return;
-    }
-    fputc('"', f);
-    for (; *s; s++) {
-        if (*s == '"')
-            fputc('"', f);
-        fputc(*s, f);
-    }
-    fputc('"', f);
-}
-
 static int write_matrix(const proc_opts *o, int64_t n, char **names, const double *D)
 {
     elsa_context *ctx = elsa_context_alloc();
@@ -78,19 +62,7 @@ static int write_matrix(const proc_opts *o, int64_t n, char **names, const doubl
         elsa_context_free(&ctx);
         return code;
     }
-    FILE *f = out.f;
-    fputs("name", f);
-    for (int64_t j = 0; j < n; j++) {
-        fputc(',', f);
-        csv_field(f, names[j]);
-    }
-    fputc('\n', f);
-    for (int64_t i = 0; i < n; i++) {
-        csv_field(f, names[i]);
-        for (int64_t j = 0; j < n; j++)
-            fprintf(f, ",%.17g", D[i * n + j]);
-        fputc('\n', f);
-    }
+    cli_matrix_csv(out.f, n, names, D);
     if (cli_out_commit(ctx, &out))
         code = cli_fail("procrustes", ctx);
     cli_out_abort(&out);

@@ -40,21 +40,6 @@ void sc_command_line(int argc, char **argv, char *buf, size_t size)
     }
 }
 
-void sc_csv_field(FILE *f, const char *s)
-{
-    if (!strpbrk(s, ",\"\n\r")) {
-        fputs(s, f);
-        return;
-    }
-    fputc('"', f);
-    for (; *s; s++) {
-        if (*s == '"')
-            fputc('"', f);
-        fputc(*s, f);
-    }
-    fputc('"', f);
-}
-
 int sc_store_results(elsa_context *ctx, const char *path, const char *cmdline, sc_writer write,
                      const void *data)
 {
@@ -887,18 +872,7 @@ int elsa_cmd_dist(int argc, char **argv)
             code = cli_fail(cmd, ctx);
             goto done;
         }
-        fputs("name", out.f);
-        for (int64_t j = 0; j < n; j++) {
-            fputc(',', out.f);
-            sc_csv_field(out.f, names[j]);
-        }
-        fputc('\n', out.f);
-        for (int64_t i = 0; i < n; i++) {
-            sc_csv_field(out.f, names[i]);
-            for (int64_t j = 0; j < n; j++)
-                fprintf(out.f, ",%.17g", D[i * n + j]);
-            fputc('\n', out.f);
-        }
+        cli_matrix_csv(out.f, n, names, D);
         if (cli_out_commit(ctx, &out)) {
             code = cli_fail(cmd, ctx);
             goto done;
@@ -919,9 +893,9 @@ int elsa_cmd_dist(int argc, char **argv)
         fputs("name,rank,neighbour,distance\n", nout.f);
         for (int64_t i = 0; i < n; i++)
             for (long k = 0; k < nearest; k++) {
-                sc_csv_field(nout.f, names[i]);
+                cli_csv_field(nout.f, names[i]);
                 fprintf(nout.f, ",%ld,", k + 1);
-                sc_csv_field(nout.f, names[ni[i * nearest + k]]);
+                cli_csv_field(nout.f, names[ni[i * nearest + k]]);
                 fprintf(nout.f, ",%.17g\n", nd[i * nearest + k]);
             }
         if (cli_out_commit(ctx, &nout)) {

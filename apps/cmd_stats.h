@@ -36,8 +36,6 @@ int sc_add_where(const char *cmd, sc_where *w, const char *cond, int except);
 /* "elsa <argv joined by spaces>" into buf (for the provenance). */
 void sc_command_line(int argc, char **argv, char *buf, size_t size);
 
-/* Writes a CSV field (quoted when it holds a comma, quote or newline). */
-void sc_csv_field(FILE *f, const char *s);
 
 /* Opens the store for update, records the command line as provenance,
  * calls write(ctx, s, data), commits.  Returns an elsa status. */

@@ -182,17 +182,17 @@ static void score_table_write(FILE *f, const score_table *t)
     fputs("name", f);
     for (int64_t j = 0; j < t->n_keys; j++) {
         fputc(',', f);
-        sc_csv_field(f, t->keys[j]);
+        cli_csv_field(f, t->keys[j]);
     }
     fputs(",in_model", f);
     for (int32_t j = 0; j < t->k; j++)
         fprintf(f, ",s%d", j + 1);
     fputs(",residual\n", f);
     for (int64_t i = 0; i < t->n; i++) {
-        sc_csv_field(f, t->name[i]);
+        cli_csv_field(f, t->name[i]);
         for (int64_t j = 0; j < t->n_keys; j++) {
             fputc(',', f);
-            sc_csv_field(f, t->label[i * t->n_keys + j]);
+            cli_csv_field(f, t->label[i * t->n_keys + j]);
         }
         fprintf(f, ",%d", t->in_model[i]);
         for (int32_t j = 0; j < t->k; j++)
@@ -944,13 +944,13 @@ int elsa_cmd_walk(int argc, char **argv)
             char name[4200];
             cli_pattern_name(name, sizeof name, output, i);
             fprintf(rep.f, "%d,%.17g,", i, coeffs_text ? NAN : sig[i]);
-            sc_csv_field(rep.f, name);
+            cli_csv_field(rep.f, name);
             fprintf(rep.f, ",%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%lld,%lld,%d,",
                     !cli_embed_failed(&res[i]), res[i].converged, res[i].closure_energy_final,
                     res[i].rms_rel, res[i].max_rel, res[i].rms_rel_edge, res[i].outside,
                     (long long)res[i].self_intersections,
                     (long long)res[i].example_intersections, res[i].compromise);
-            sc_csv_field(rep.f, notes[i] ? notes[i] : "");
+            cli_csv_field(rep.f, notes[i] ? notes[i] : "");
             fputc('\n', rep.f);
         }
         if (cli_out_commit(ctx, &rep)) {

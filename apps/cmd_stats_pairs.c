@@ -439,18 +439,7 @@ static int write_matrix(elsa_context *ctx, const char *path, int64_t n, char **n
     int rc = cli_out_open(ctx, path, &o);
     if (rc)
         return rc;
-    fputs("name", o.f);
-    for (int64_t j = 0; j < n; j++) {
-        fputc(',', o.f);
-        sc_csv_field(o.f, names[j]);
-    }
-    fputc('\n', o.f);
-    for (int64_t i = 0; i < n; i++) {
-        sc_csv_field(o.f, names[i]);
-        for (int64_t j = 0; j < n; j++)
-            fprintf(o.f, ",%.17g", D[i * n + j]);
-        fputc('\n', o.f);
-    }
+    cli_matrix_csv(o.f, n, names, D);
     rc = cli_out_commit(ctx, &o);
     cli_out_abort(&o);
     return rc;

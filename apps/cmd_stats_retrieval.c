@@ -179,11 +179,11 @@ int sc_retrieval_csv(elsa_context *ctx, const char *path, const sc_retrieval *r)
             const elsa_stats_retrieval_scores *s = &r->scores[k * r->n_dist + d];
             char name[2 * ELSA_STORE_STRING_MAX];
             snprintf(name, sizeof name, "%s: %s", r->key[k], r->id[d]);
-            sc_csv_field(o.f, name);
+            cli_csv_field(o.f, name);
             fputc(',', o.f);
-            sc_csv_field(o.f, r->key[k]);
+            cli_csv_field(o.f, r->key[k]);
             fputc(',', o.f);
-            sc_csv_field(o.f, r->id[d]);
+            cli_csv_field(o.f, r->id[d]);
             const double v[6] = {s->nn_rate, s->map, s->chance, s->within, s->between, s->ratio};
             for (int j = 0; j < 6; j++) {
                 if (isnan(v[j]))
