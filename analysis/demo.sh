@@ -46,7 +46,8 @@ done_
 
 step "5. walks along modes 1 and 2 (-2, 0, +2 sd)"
 for i in 1 2; do
-    run walk "$S" --mode $i --sigmas -2:2:3 --clamp -o "$M/walk${i}_%d.obj" --report "$OUT/walk$i.csv" --progress
+    run walk "$S" --mode $i --sigmas -2:2:3 --clamp -o "$M/walk${i}_%d.obj" --report "$OUT/walk$i.csv" \
+        --report-faces "$OUT/walk${i}_faces_%d.csv" --progress
 done
 done_
 
@@ -87,6 +88,13 @@ run render "$M/mean_neutral.obj" "$M/mean_happy.obj" "$M/mean_angry.obj" "$M/s00
 run render "$M"/walk1_*.obj "$M"/walk2_*.obj --grid 3x2 \
     --captions "mode 1 -2 sd,mode 1 mean,mode 1 +2 sd,mode 2 -2 sd,mode 2 mean,mode 2 +2 sd" \
     -o "$F/walks.png"
+# where the mode-1 +2 sd face misses its target lengths, and where it bends outside the
+# range of the faces it was learnt from (per-face values of walk --report-faces)
+run render "$M/walk1_2.obj" --scalar "$OUT/walk1_faces_2.csv" --column length_error --colorbar \
+    --captions "mode 1 +2 sd: relative edge-length error per face" -o "$F/walk_length_error.png"
+run render "$M/walk1_2.obj" --scalar "$OUT/walk1_faces_2.csv" --column outside --colorbar \
+    --captions "mode 1 +2 sd: share of edges bent outside the range" \
+    -o "$F/walk_outside.png"
 run render "$OUT"/interp/frame_*.obj --grid 5x1 -o "$F/interp.png" \
     --captions "neutral,1/4,1/2,3/4,happy"
 run plot scatter "$OUT/scores.csv" --x s1 --y s2 --color-by expression \
@@ -124,6 +132,12 @@ step "11. report"
     echo
     echo '## Walks along the first two modes'
     echo '![walks](figures/walks.png)'
+    echo
+    echo 'Where the +2 sd face of mode 1 is not quite a face of these lengths: the relative'
+    echo 'edge-length error of each face, and the share of its edges bent outside the range of the'
+    echo 'faces the model was learnt from (`walk --report-faces`, drawn by `render --scalar --column`):'
+    echo
+    echo '![length error](figures/walk_length_error.png) ![outside](figures/walk_outside.png)'
     echo '```'; head -n 14 "$OUT/pca.txt"; echo '```'
     echo
     echo '## Where the faces sit: scores on modes 1 and 2'
