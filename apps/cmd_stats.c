@@ -61,11 +61,6 @@ int sc_store_results(elsa_context *ctx, const char *path, const char *cmdline, s
     return rc;
 }
 
-const char *sc_fix_name(int fix)
-{
-    return fix == SC_FIX_CLAMP ? "clamp" : fix == SC_FIX_SHRINK ? "shrink" : "fail";
-}
-
 int sc_fix_lengths(elsa_context *ctx, const elsa_topology *t, const double *base,
                    const elsa_stats_examples *ex, double *L, int fix, const char *what,
                    char *note, size_t note_size)
@@ -109,10 +104,26 @@ int sc_embedding_option(const char *cmd, int c, const char *arg, sc_embedding *e
     }
 }
 
-int sc_embed_write(elsa_context *ctx, const sc_embedding *em, const elsa_topology *t,
-                   const double *L, const double *beta, const double *Xref, const char *path,
+int sc_embedding_open(elsa_context *ctx, sc_embedding *em, const elsa_store *s,
+                      const elsa_stats_selection *rows, int strict)
+{
+    em->store = s;
+    em->strict = strict;
+    return elsa_stats_examples_alloc(ctx, s, rows, 0, 1, &em->examples);
+}
+
+void sc_embedding_close(sc_embedding *em)
+{
+    elsa_embedder_free(&em->emb);
+    elsa_stats_examples_free(&em->examples);
+}
+
+int sc_embed_write(elsa_context *ctx, sc_embedding *em, const elsa_topology *t, const double *L,
+                   const double *beta, const double *Xref, const char *path,
                    elsa_embed_result *res)
 {
+    if (!em->emb && elsa_embedder_alloc(ctx, t, NULL, &em->emb))
+        return elsa_context_status(ctx);
     elsa_mesh *m = NULL;
     elsa_embed_target T;
     int rc = elsa_mesh_alloc(ctx, t->V, t->F, &m);
@@ -200,27 +211,98 @@ int sc_parse_int(const char *text, long lo, long *out)
     return 0;
 }
 
+int sc_fail(const char *cmd, const elsa_context *ctx)
+{
+    return elsa_context_status(ctx) == ELSA_EUSAGE
+               ? cli_usage_error(cmd, "%s", elsa_context_message(ctx))
+               : cli_fail(cmd, ctx);
+}
+
+int sc_embed_verdict(const char *cmd, const elsa_embed_result *r, int strict)
+{
+    if (!cli_embed_failed(r))
+        return CLI_OK;
+    char why[200];
+    cli_embed_failure(r, why, sizeof why);
+    fprintf(stderr, "elsa %s: the embedding %s%s\n", cmd, why,
+            strict ? "; nothing written (--strict)" : "");
+    return CLI_NUMERIC;
+}
+
 /* Options every store command shares. */
 typedef struct common_args {
     sc_where where;
     int quiet, json, scale_normalise, no_store, strict;
     const char *name, *output;
+    const char *path;   /* the store */
+    char cmdline[4096]; /* the provenance, taken before getopt_long permutes argv */
 } common_args;
 
-/* The store and the selection, with the command's exit code on failure. */
-static int open_selection(const char *cmd, elsa_context *ctx, const char *path,
-                          const common_args *a, elsa_store **s, elsa_stats_selection **sel)
+static int parse_common(const char *cmd, int c, common_args *a)
 {
-    if (elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, s))
+    switch (c) {
+    case 'w': return sc_add_where(cmd, &a->where, optarg, 0);
+    case SC_OPT_EXCEPT: return sc_add_where(cmd, &a->where, optarg, 1);
+    case 'o': a->output = optarg; return CLI_OK;
+    case 'N': a->name = optarg; return CLI_OK;
+    case 'n': a->no_store = 1; return CLI_OK;
+    case 'x': a->strict = 1; return CLI_OK;
+    case 'j': a->json = 1; return CLI_OK;
+    case 'q': a->quiet = 1; return CLI_OK;
+    case 's': a->scale_normalise = 1; return CLI_OK;
+    default: return cli_unknown_option(cmd);
+    }
+}
+
+#define COMMON_LONGOPTS                                                                      \
+    {"where", required_argument, NULL, 'w'}, {"except", required_argument, NULL, SC_OPT_EXCEPT}, \
+        {"output", required_argument, NULL, 'o'}, {"name", required_argument, NULL, 'N'},    \
+        {"no-store", no_argument, NULL, 'n'}, {"strict", no_argument, NULL, 'x'},            \
+        {"json", no_argument, NULL, 'j'}, {"quiet", no_argument, NULL, 'q'},                 \
+        {"help", no_argument, NULL, 'h'}
+
+/* The one STORE operand into a->path: CLI_OK or a usage error. */
+static int store_operand(const char *cmd, int argc, char **argv, common_args *a)
+{
+    if (argc - optind != 1)
+        return cli_usage_error(cmd, argc - optind < 1 ? "no store given" : "one store only");
+    a->path = argv[optind];
+    return CLI_OK;
+}
+
+/* The store and the selection, with the command's exit code on failure. */
+static int open_selection(const char *cmd, elsa_context *ctx, const common_args *a,
+                          elsa_store **s, elsa_stats_selection **sel)
+{
+    if (elsa_store_open(ctx, a->path, ELSA_STORE_READ, NULL, s))
         return cli_fail(cmd, ctx);
     if (elsa_stats_selection_alloc(ctx, *s, a->where.n, a->where.cond, sel)) {
-        int code = elsa_context_status(ctx) == ELSA_EUSAGE
-                       ? cli_usage_error(cmd, "%s", elsa_context_message(ctx))
-                       : cli_fail(cmd, ctx);
+        int code = sc_fail(cmd, ctx);
         elsa_store_close(s);
         return code;
     }
     return CLI_OK;
+}
+
+/* The result name: --name, else base[-WHERE]; a usage error when it cannot
+ * name a result. */
+static int result_name(const char *cmd, const common_args *a, const char *base,
+                       const elsa_stats_selection *sel, char *name, size_t size)
+{
+    if (a->name)
+        snprintf(name, size, "%s", a->name);
+    else
+        elsa_stats_result_name(base, sel, name, size);
+    if (strlen(name) >= ELSA_STORE_STRING_MAX || strchr(name, '/') || !name[0])
+        return cli_usage_error(cmd, "result name '%s': 1 to 255 bytes without '/'", name);
+    return CLI_OK;
+}
+
+/* " (WHERE)" of a summary line, or "" for every row. */
+static const char *where_suffix(const elsa_stats_selection *sel, char *buf, size_t size)
+{
+    snprintf(buf, size, "%s%s%s", sel->where[0] ? " (" : "", sel->where, sel->where[0] ? ")" : "");
+    return buf;
 }
 
 /* ---- elsa mean --------------------------------------------------------------- */
@@ -299,180 +381,163 @@ static int write_mean(elsa_context *ctx, elsa_store *s, const void *data)
     return rc;
 }
 
-static int parse_common(const char *cmd, int c, common_args *a)
-{
-    switch (c) {
-    case 'w': return sc_add_where(cmd, &a->where, optarg, 0);
-    case SC_OPT_EXCEPT: return sc_add_where(cmd, &a->where, optarg, 1);
-    case 'o': a->output = optarg; return CLI_OK;
-    case 'N': a->name = optarg; return CLI_OK;
-    case 'n': a->no_store = 1; return CLI_OK;
-    case 'x': a->strict = 1; return CLI_OK;
-    case 'j': a->json = 1; return CLI_OK;
-    case 'q': a->quiet = 1; return CLI_OK;
-    case 's': a->scale_normalise = 1; return CLI_OK;
-    default: return cli_unknown_option(cmd);
-    }
-}
+typedef struct mean_args {
+    common_args a;
+    sc_embedding em; /* with -o */
+} mean_args;
 
-#define COMMON_LONGOPTS                                                                      \
-    {"where", required_argument, NULL, 'w'}, {"except", required_argument, NULL, SC_OPT_EXCEPT}, \
-        {"output", required_argument, NULL, 'o'}, {"name", required_argument, NULL, 'N'}, {"no-store", no_argument, NULL, 'n'},        \
-        {"strict", no_argument, NULL, 'x'}, {"json", no_argument, NULL, 'j'},                \
-        {"quiet", no_argument, NULL, 'q'}, {"help", no_argument, NULL, 'h'}
-
-int elsa_cmd_mean(int argc, char **argv)
+static int mean_parse(int argc, char **argv, mean_args *m)
 {
     const char *cmd = "mean";
     static const struct option longopts[] = {COMMON_LONGOPTS, SC_EMBEDDING_LONGOPTS,
                                              {NULL, 0, NULL, 0}};
-    common_args a;
-    memset(&a, 0, sizeof a);
-    sc_embedding em;
-    sc_embedding_init(&em);
-    int c;
-    char cmdline[4096]; /* before getopt_long permutes argv */
-    sc_command_line(argc, argv, cmdline, sizeof cmdline);
+    common_args *a = &m->a;
+    sc_command_line(argc, argv, a->cmdline, sizeof a->cmdline);
     optind = 1;
+    int c;
     while ((c = cli_getopt(argc, argv, "w:o:qh", longopts)) != -1) {
         if (c == 'h') {
             fputs(mean_help, stdout);
-            return CLI_OK;
+            return SC_HELP;
         }
-        int code = sc_embedding_option(cmd, c, optarg, &em);
+        int code = sc_embedding_option(cmd, c, optarg, &m->em);
         if (code < 0)
-            code = parse_common(cmd, c, &a);
+            code = parse_common(cmd, c, a);
         if (code)
             return code;
     }
-    if (em.faces && !a.output)
+    if (m->em.faces && !a->output)
         return cli_usage_error(cmd, "--report-faces needs -o (the mesh it describes)");
-    if (argc - optind != 1)
-        return cli_usage_error(cmd, argc - optind < 1 ? "no store given" : "one store only");
-    if (a.output && !elsa_mesh_file_supported(a.output))
+    if (store_operand(cmd, argc, argv, a))
+        return CLI_USAGE;
+    if (a->output && !elsa_mesh_file_supported(a->output))
         return cli_usage_error(cmd, "-o '%s': unknown mesh format (use .obj, .off, .ply or .stl)",
-                               a.output);
-    const char *path = argv[optind];
-    const char *outs[2] = {a.output, em.faces};
-    int checked = cli_check_outputs(cmd, &path, 1, outs, 2);
-    if (checked)
-        return checked;
-    elsa_context *ctx = elsa_context_alloc();
-    elsa_store *s = NULL;
-    elsa_stats_selection *sel = NULL;
-    elsa_stats_mean *m = NULL;
-    elsa_stats_examples *ex = NULL;
-    elsa_mesh *ref = NULL;
-    double *beta = NULL;
-    elsa_embed_result r;
-    memset(&r, 0, sizeof r);
+                               a->output);
+    const char *outs[2] = {a->output, m->em.faces};
+    return cli_check_outputs(cmd, &a->path, 1, outs, 2);
+}
+
+/* What elsa mean computes and reports. */
+typedef struct mean_job {
+    elsa_store *s;
+    elsa_stats_selection *sel;
+    elsa_stats_mean *m;
+    elsa_embed_result r; /* of the mesh, with -o */
     char name[ELSA_STORE_STRING_MAX + ELSA_STATS_WHERE_MAX];
-    int code = open_selection(cmd, ctx, path, &a, &s, &sel);
-    if (code)
-        goto done;
-    if (a.name)
-        snprintf(name, sizeof name, "%s", a.name);
-    else
-        elsa_stats_result_name("mean", sel, name, sizeof name);
-    if (strlen(name) >= ELSA_STORE_STRING_MAX || strchr(name, '/') || !name[0]) {
-        code = cli_usage_error(cmd, "result name '%s': 1 to 255 bytes without '/'", name);
-        goto done;
-    }
-    cli_progress prog;
-    cli_progress_start(&prog, cmd, a.output ? 2 : 1, a.quiet);
-    cli_progress_note(&prog, 0, "mean of %lld row%s", (long long)sel->n, sel->n == 1 ? "" : "s");
-    if (elsa_stats_mean_run(ctx, s, sel, NULL, &m)) {
+    char row_name[ELSA_STORE_STRING_MAX]; /* of the nearest row */
+} mean_job;
+
+/* Realises the mean as a target of the selected rows, written to -o. */
+static int mean_embed(const char *cmd, elsa_context *ctx, mean_args *ma, mean_job *j)
+{
+    const elsa_topology *t = elsa_store_topology(j->s);
+    /* the embedder moves its initial angles; the mean's are stored */
+    double *beta = malloc(sizeof(double) * (size_t)t->E);
+    if (!beta)
+        return cli_error(cmd, CLI_IO, "out of memory");
+    memcpy(beta, j->m->bending, sizeof(double) * (size_t)t->E);
+    elsa_mesh *ref = NULL;
+    char note[800];
+    int code = CLI_OK;
+    if (sc_fix_lengths(ctx, t, NULL, NULL, j->m->lengths, SC_FIX_FAIL, "the mean", note,
+                       sizeof note) ||
+        elsa_store_row_mesh(ctx, j->s, j->m->nearest_row, &ref) ||
+        sc_embedding_open(ctx, &ma->em, j->s, j->sel, ma->a.strict) ||
+        sc_embed_write(ctx, &ma->em, t, j->m->lengths, beta, ref->X, ma->a.output, &j->r))
         code = cli_fail(cmd, ctx);
-        goto done;
-    }
-    char row_name[ELSA_STORE_STRING_MAX] = ""; /* of the nearest row, for the report */
-    if (elsa_store_row_name(ctx, s, m->nearest_row, row_name, sizeof row_name)) {
-        code = cli_fail(cmd, ctx);
-        goto done;
-    }
-    const elsa_topology *t = elsa_store_topology(s);
-    if (a.output) {
-        cli_progress_note(&prog, 1, "embedding %s", a.output);
-        beta = malloc(sizeof(double) * (size_t)t->E);
-        if (!beta) {
-            code = cli_error(cmd, CLI_IO, "out of memory");
-            goto done;
-        }
-        memcpy(beta, m->bending, sizeof(double) * (size_t)t->E);
-        char note[800];
-        em.strict = a.strict;
-        em.store = s;
-        if (sc_fix_lengths(ctx, t, NULL, NULL, m->lengths, SC_FIX_FAIL, "the mean", note,
-                           sizeof note) ||
-            elsa_store_row_mesh(ctx, s, m->nearest_row, &ref) ||
-            elsa_stats_examples_alloc(ctx, s, sel, 0, 1, &ex) ||
-            elsa_embedder_alloc(ctx, t, NULL, &em.emb)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
-        em.examples = ex;
-        if (sc_embed_write(ctx, &em, t, m->lengths, beta, ref->X, a.output, &r)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
-    }
-    elsa_store_close(&s);
-    cli_progress_step(&prog, prog.total);
-    cli_progress_end(&prog);
-    if (!a.no_store) {
-        mean_write w = {name, m, sel};
-        if (sc_store_results(ctx, path, cmdline, write_mean, &w)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
-    }
-    code = a.output && cli_embed_failed(&r) ? CLI_NUMERIC : CLI_OK;
-    if (a.json && !a.quiet) {
-        printf("{\"store\": ");
-        cli_json_string(stdout, path);
-        printf(", \"where\": ");
-        cli_json_string(stdout, sel->where);
-        printf(", \"rows\": %lld, \"E\": %d, \"result\": ", (long long)m->n, m->E);
-        cli_json_string(stdout, a.no_store ? "" : name);
-        printf(", \"nearest_row\": %lld, \"nearest_name\": ", (long long)m->nearest_row);
-        cli_json_string(stdout, row_name);
-        printf(", \"nearest_distance\": %.9g, \"seconds\": %.4f", m->nearest_distance,
-               m->seconds);
-        if (a.output) {
-            printf(", \"output\": ");
-            cli_json_string(stdout, a.output);
-            printf(", \"quality\": ");
-            sc_json_quality(stdout, &r);
-        }
-        printf("}\n");
-    } else if (!a.quiet) {
-        printf("mean of %lld row%s%s%s%s of %s (E %d) in %.2fs\n", (long long)m->n,
-               m->n == 1 ? "" : "s",
-               sel->where[0] ? " (" : "", sel->where, sel->where[0] ? ")" : "", path, m->E,
-               m->seconds);
-        if (!a.no_store)
-            printf("  stored: /results/%s (lengths, bending, rows)\n", name);
-        printf("  nearest row: %s (row %lld) at distance %.6g\n", row_name,
-               (long long)m->nearest_row, m->nearest_distance);
-        if (a.output && (!cli_embed_failed(&r) || !a.strict))
-            printf("  written: %s\n", a.output);
-        if (a.output)
-            sc_print_quality(stdout, "embedded", &r);
-    }
-    if (a.output && cli_embed_failed(&r)) {
-        char why[200];
-        cli_embed_failure(&r, why, sizeof why);
-        fprintf(stderr, "elsa mean: the embedding %s%s\n", why,
-                a.strict ? "; nothing written (--strict)" : "");
-    }
-done:
-    elsa_embedder_free(&em.emb);
-    elsa_stats_examples_free(&ex);
     elsa_mesh_free(&ref);
     free(beta);
-    elsa_stats_mean_free(&m);
-    elsa_stats_selection_free(&sel);
-    elsa_store_close(&s);
+    return code;
+}
+
+/* The mean of the selection, its mesh with -o, and the stored result. */
+static int mean_run(const char *cmd, elsa_context *ctx, mean_args *ma, mean_job *j)
+{
+    const common_args *a = &ma->a;
+    int code = open_selection(cmd, ctx, a, &j->s, &j->sel);
+    if (!code)
+        code = result_name(cmd, a, "mean", j->sel, j->name, sizeof j->name);
+    if (code)
+        return code;
+    cli_progress prog;
+    cli_progress_start(&prog, cmd, a->output ? 2 : 1, a->quiet);
+    cli_progress_note(&prog, 0, "mean of %lld row%s", (long long)j->sel->n,
+                      j->sel->n == 1 ? "" : "s");
+    if (elsa_stats_mean_run(ctx, j->s, j->sel, NULL, &j->m) ||
+        elsa_store_row_name(ctx, j->s, j->m->nearest_row, j->row_name, sizeof j->row_name))
+        return cli_fail(cmd, ctx);
+    if (a->output) {
+        cli_progress_note(&prog, 1, "embedding %s", a->output);
+        if ((code = mean_embed(cmd, ctx, ma, j)))
+            return code;
+    }
+    elsa_store_close(&j->s);
+    cli_progress_step(&prog, prog.total);
+    cli_progress_end(&prog);
+    mean_write w = {j->name, j->m, j->sel};
+    if (!a->no_store && sc_store_results(ctx, a->path, a->cmdline, write_mean, &w))
+        return cli_fail(cmd, ctx);
+    return CLI_OK;
+}
+
+static void mean_json(const common_args *a, const mean_job *j)
+{
+    const elsa_stats_mean *m = j->m;
+    printf("{\"store\": ");
+    cli_json_string(stdout, a->path);
+    printf(", \"where\": ");
+    cli_json_string(stdout, j->sel->where);
+    printf(", \"rows\": %lld, \"E\": %d, \"result\": ", (long long)m->n, m->E);
+    cli_json_string(stdout, a->no_store ? "" : j->name);
+    printf(", \"nearest_row\": %lld, \"nearest_name\": ", (long long)m->nearest_row);
+    cli_json_string(stdout, j->row_name);
+    printf(", \"nearest_distance\": %.9g, \"seconds\": %.4f", m->nearest_distance, m->seconds);
+    if (a->output) {
+        printf(", \"output\": ");
+        cli_json_string(stdout, a->output);
+        printf(", \"quality\": ");
+        sc_json_quality(stdout, &j->r);
+    }
+    printf("}\n");
+}
+
+static void mean_text(const common_args *a, const mean_job *j)
+{
+    const elsa_stats_mean *m = j->m;
+    char where[ELSA_STATS_WHERE_MAX + 4];
+    printf("mean of %lld row%s%s of %s (E %d) in %.2fs\n", (long long)m->n, m->n == 1 ? "" : "s",
+           where_suffix(j->sel, where, sizeof where), a->path, m->E, m->seconds);
+    if (!a->no_store)
+        printf("  stored: /results/%s (lengths, bending, rows)\n", j->name);
+    printf("  nearest row: %s (row %lld) at distance %.6g\n", j->row_name,
+           (long long)m->nearest_row, m->nearest_distance);
+    if (a->output && (!cli_embed_failed(&j->r) || !a->strict))
+        printf("  written: %s\n", a->output);
+    if (a->output)
+        sc_print_quality(stdout, "embedded", &j->r);
+}
+
+int elsa_cmd_mean(int argc, char **argv)
+{
+    const char *cmd = "mean";
+    mean_args ma = {0};
+    sc_embedding_init(&ma.em);
+    int code = mean_parse(argc, argv, &ma);
+    if (code)
+        return code == SC_HELP ? CLI_OK : code;
+    elsa_context *ctx = elsa_context_alloc();
+    mean_job j = {0};
+    code = mean_run(cmd, ctx, &ma, &j);
+    if (!code && ma.a.json && !ma.a.quiet)
+        mean_json(&ma.a, &j);
+    else if (!code && !ma.a.quiet)
+        mean_text(&ma.a, &j);
+    if (!code && ma.a.output)
+        code = sc_embed_verdict(cmd, &j.r, ma.a.strict);
+    sc_embedding_close(&ma.em);
+    elsa_stats_mean_free(&j.m);
+    elsa_stats_selection_free(&j.sel);
+    elsa_store_close(&j.s);
     elsa_context_free(&ctx);
     return code;
 }
@@ -523,156 +588,207 @@ static int write_pca(elsa_context *ctx, elsa_store *s, const void *data)
     return elsa_stats_pca_write(ctx, s, w->name, w->p);
 }
 
-int elsa_cmd_pca(int argc, char **argv)
+typedef struct pca_args {
+    common_args a;
+    elsa_stats_pca_options o;
+} pca_args;
+
+/* One of pca's own options (c, optarg) into pa: CLI_OK, a usage error, or
+ * -1 when c is not one of them. */
+static int pca_option(const char *cmd, int c, const char *arg, pca_args *pa)
+{
+    long v;
+    switch (c) {
+    case 'k':
+        if (sc_parse_int(arg, 1, &v))
+            return cli_usage_error(cmd, "--modes '%s': need a whole number in 1..1000000000",
+                                   arg);
+        pa->o.modes = (int32_t)v;
+        return CLI_OK;
+    case 'M':
+        if (!strcmp(arg, "auto"))
+            pa->o.method = ELSA_STATS_PCA_AUTO;
+        else if (!strcmp(arg, "gram"))
+            pa->o.method = ELSA_STATS_PCA_GRAM;
+        else if (!strcmp(arg, "covariance"))
+            pa->o.method = ELSA_STATS_PCA_COVARIANCE;
+        else
+            return cli_usage_error(cmd, "--method '%s': auto, gram or covariance", arg);
+        return CLI_OK;
+    case 'o':
+        return cli_usage_error(cmd, "pca writes into the store; use 'elsa project' or "
+                               "'elsa export' for files");
+    case 'x':
+        return cli_usage_error(cmd, "--strict: pca embeds no mesh");
+    default:
+        return -1;
+    }
+}
+
+static int pca_parse(int argc, char **argv, pca_args *pa)
 {
     const char *cmd = "pca";
     static const struct option longopts[] = {
         COMMON_LONGOPTS, {"modes", required_argument, NULL, 'k'},
         {"scale-normalise", no_argument, NULL, 's'}, {"scale-normalize", no_argument, NULL, 's'},
         {"method", required_argument, NULL, 'M'}, {NULL, 0, NULL, 0}};
-    common_args a;
-    memset(&a, 0, sizeof a);
-    elsa_stats_pca_options o = elsa_stats_pca_options_default();
-    int c;
-    long v;
-    char cmdline[4096]; /* before getopt_long permutes argv */
-    sc_command_line(argc, argv, cmdline, sizeof cmdline);
+    common_args *a = &pa->a;
+    sc_command_line(argc, argv, a->cmdline, sizeof a->cmdline);
     optind = 1;
+    int c;
     while ((c = cli_getopt(argc, argv, "w:k:sqh", longopts)) != -1) {
         if (c == 'h') {
             fputs(pca_help, stdout);
-            return CLI_OK;
+            return SC_HELP;
         }
-        if (c == 'k') {
-            if (sc_parse_int(optarg, 1, &v))
-                return cli_usage_error(cmd, "--modes '%s': need a whole number "
-                                       "in 1..1000000000", optarg);
-            o.modes = (int32_t)v;
-            continue;
-        }
-        if (c == 'M') {
-            if (!strcmp(optarg, "auto"))
-                o.method = ELSA_STATS_PCA_AUTO;
-            else if (!strcmp(optarg, "gram"))
-                o.method = ELSA_STATS_PCA_GRAM;
-            else if (!strcmp(optarg, "covariance"))
-                o.method = ELSA_STATS_PCA_COVARIANCE;
-            else
-                return cli_usage_error(cmd, "--method '%s': auto, gram or covariance", optarg);
-            continue;
-        }
-        if (c == 'o')
-            return cli_usage_error(cmd, "pca writes into the store; use 'elsa project' or "
-                                   "'elsa export' for files");
-        if (c == 'x')
-            return cli_usage_error(cmd, "--strict: pca embeds no mesh");
-        int code = parse_common(cmd, c, &a);
+        int code = pca_option(cmd, c, optarg, pa);
+        if (code < 0)
+            code = parse_common(cmd, c, a);
         if (code)
             return code;
     }
-    if (argc - optind != 1)
-        return cli_usage_error(cmd, argc - optind < 1 ? "no store given" : "one store only");
-    o.data.scale_normalise = a.scale_normalise;
-    const char *path = argv[optind];
-    { /* pca writes no file but the store itself (copy-on-write) */
-        int checked = cli_check_outputs(cmd, &path, 1, NULL, 0);
-        if (checked)
-            return checked;
-    }
-    elsa_context *ctx = elsa_context_alloc();
-    elsa_store *s = NULL;
-    elsa_stats_selection *sel = NULL;
-    elsa_stats_pca *p = NULL;
+    if (store_operand(cmd, argc, argv, a))
+        return CLI_USAGE;
+    pa->o.data.scale_normalise = a->scale_normalise;
+    /* pca writes no file but the store itself (copy-on-write) */
+    return cli_check_outputs(cmd, &a->path, 1, NULL, 0);
+}
+
+/* The E x E covariance is rarely what one wants on meshes: says what it costs. */
+static void pca_covariance_warning(const pca_args *pa, const elsa_store *s,
+                                   const elsa_stats_selection *sel)
+{
+    const double E = elsa_store_topology(s)->E, gib = E * E * 8 / 1073741824.0;
+    if (pa->o.method == ELSA_STATS_PCA_COVARIANCE && gib > 1 && !pa->a.quiet)
+        fprintf(stderr, "elsa pca: warning: --method covariance builds the %.0f x %.0f "
+                "covariance (%.1f GiB, O(E^3) to decompose); gram needs %lld x %lld\n", E, E,
+                gib, (long long)sel->n, (long long)sel->n);
+}
+
+/* What elsa pca computes and reports. */
+typedef struct pca_job {
+    elsa_store *s;
+    elsa_stats_selection *sel;
+    elsa_stats_pca *p;
+    double seconds_store;
     char name[ELSA_STORE_STRING_MAX + ELSA_STATS_WHERE_MAX];
-    int code = open_selection(cmd, ctx, path, &a, &s, &sel);
+} pca_job;
+
+static int pca_run(const char *cmd, elsa_context *ctx, const pca_args *pa, pca_job *j)
+{
+    const common_args *a = &pa->a;
+    int code = open_selection(cmd, ctx, a, &j->s, &j->sel);
+    if (!code)
+        code = result_name(cmd, a, a->scale_normalise ? "pca-scaled" : "pca", j->sel, j->name,
+                           sizeof j->name);
     if (code)
-        goto done;
-    if (a.name)
-        snprintf(name, sizeof name, "%s", a.name);
-    else
-        elsa_stats_result_name(a.scale_normalise ? "pca-scaled" : "pca", sel, name, sizeof name);
-    if (strlen(name) >= ELSA_STORE_STRING_MAX || strchr(name, '/') || !name[0]) {
-        code = cli_usage_error(cmd, "result name '%s': 1 to 255 bytes without '/'", name);
-        goto done;
-    }
-    {
-        /* the E x E covariance is rarely what one wants on meshes: say what it costs */
-        const double E = elsa_store_topology(s)->E, gib = E * E * 8 / 1073741824.0;
-        if (o.method == ELSA_STATS_PCA_COVARIANCE && gib > 1 && !a.quiet)
-            fprintf(stderr, "elsa pca: warning: --method covariance builds the %.0f x %.0f "
-                    "covariance (%.1f GiB, O(E^3) to decompose); gram needs %lld x %lld\n", E,
-                    E, gib, (long long)sel->n, (long long)sel->n);
-    }
+        return code;
+    pca_covariance_warning(pa, j->s, j->sel);
     cli_progress prog;
-    cli_progress_start(&prog, cmd, a.no_store ? 1 : 2, a.quiet);
-    cli_progress_note(&prog, 0, "PCA of %lld rows", (long long)sel->n);
-    if (elsa_stats_pca_run(ctx, s, sel, &o, &p)) {
-        code = elsa_context_status(ctx) == ELSA_EUSAGE
-                   ? cli_usage_error(cmd, "%s", elsa_context_message(ctx))
-                   : cli_fail(cmd, ctx);
-        goto done;
-    }
-    elsa_store_close(&s);
+    cli_progress_start(&prog, cmd, a->no_store ? 1 : 2, a->quiet);
+    cli_progress_note(&prog, 0, "PCA of %lld rows", (long long)j->sel->n);
+    if (elsa_stats_pca_run(ctx, j->s, j->sel, &pa->o, &j->p))
+        return sc_fail(cmd, ctx);
+    elsa_store_close(&j->s);
     double t = elsa_now();
-    if (!a.no_store)
-        cli_progress_note(&prog, 1, "storing /results/%s", name);
-    if (!a.no_store) {
-        pca_write w = {name, p};
-        if (sc_store_results(ctx, path, cmdline, write_pca, &w)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
+    if (!a->no_store) {
+        cli_progress_note(&prog, 1, "storing /results/%s", j->name);
+        pca_write w = {j->name, j->p};
+        if (sc_store_results(ctx, a->path, a->cmdline, write_pca, &w))
+            return cli_fail(cmd, ctx);
     }
-    double t_store = elsa_now() - t;
+    j->seconds_store = elsa_now() - t;
     cli_progress_step(&prog, prog.total);
     cli_progress_end(&prog);
-    const char *method = p->method == ELSA_STATS_PCA_GRAM ? "gram" : "covariance";
-    if (a.json && !a.quiet) {
-        printf("{\"store\": ");
-        cli_json_string(stdout, path);
-        printf(", \"where\": ");
-        cli_json_string(stdout, sel->where);
-        printf(", \"result\": ");
-        cli_json_string(stdout, a.no_store ? "" : name);
-        printf(", \"rows\": %lld, \"E\": %d, \"modes\": %d, \"method\": \"%s\", "
-               "\"scale_normalise\": %s, \"total_variance\": %.12g,\n  \"variances\": [",
-               (long long)p->n, p->E, p->k, method, p->scale_normalise ? "true" : "false",
-               p->total_variance);
-        for (int32_t j = 0; j < p->k; j++)
-            printf("%s%.12g", j ? ", " : "", p->variances[j]);
-        printf("],\n  \"explained\": [");
-        for (int32_t j = 0; j < p->k; j++)
-            printf("%s%.9g", j ? ", " : "", p->explained[j]);
-        printf("],\n  \"cumulative\": [");
-        for (int32_t j = 0; j < p->k; j++)
-            printf("%s%.9g", j ? ", " : "", p->cumulative[j]);
-        printf("],\n  \"seconds\": {\"read\": %.4f, \"gram\": %.4f, \"eigen\": %.4f, "
-               "\"modes\": %.4f, \"bending\": %.4f, \"store\": %.4f, \"total\": %.4f}, "
-               "\"gram_gflops\": %.3f}\n", p->seconds_read, p->seconds_gram, p->seconds_eigen,
-               p->seconds_modes, p->seconds_bending, t_store, p->seconds_total + t_store,
-               p->seconds_gram > 0 ? p->gram_flops / p->seconds_gram * 1e-9 : 0);
-    } else if (!a.quiet) {
-        printf("PCA of %lld rows%s%s%s x %d edges (%s%s): %d mode%s, total variance %.6g\n",
-               (long long)p->n, sel->where[0] ? " (" : "", sel->where, sel->where[0] ? ")" : "",
-               p->E, method, p->scale_normalise ? ", scale-normalised" : "", p->k, p->k == 1 ? "" : "s",
-               p->total_variance);
-        printf("  mode   variance       sd             explained  cumulative\n");
-        for (int32_t j = 0; j < p->k && j < 12; j++)
-            printf("  %4d   %-13.6g  %-13.6g  %7.3f%%  %8.3f%%\n", j + 1, p->variances[j],
-                   sqrt(p->variances[j]), 100 * p->explained[j], 100 * p->cumulative[j]);
-        if (p->k > 12)
-            printf("  ... (%d modes in all; --json lists them)\n", p->k);
-        printf("  time: read %.3fs, gram %.3fs (%.2f GFLOP/s), eigen %.3fs, modes %.3fs, "
-               "bending %.3fs, store %.3fs\n", p->seconds_read, p->seconds_gram,
-               p->seconds_gram > 0 ? p->gram_flops / p->seconds_gram * 1e-9 : 0,
-               p->seconds_eigen, p->seconds_modes, p->seconds_bending, t_store);
-        if (!a.no_store)
-            printf("  stored: /results/%s\n", name);
+    return CLI_OK;
+}
+
+static const char *pca_method_name(const elsa_stats_pca *p)
+{
+    return p->method == ELSA_STATS_PCA_GRAM ? "gram" : "covariance";
+}
+
+static double pca_gram_gflops(const elsa_stats_pca *p)
+{
+    return p->seconds_gram > 0 ? p->gram_flops / p->seconds_gram * 1e-9 : 0;
+}
+
+/* "[v1, v2, ...]" with format fmt per value. */
+static void json_doubles(const char *fmt, const double *v, int32_t n)
+{
+    printf("[");
+    for (int32_t j = 0; j < n; j++) {
+        printf("%s", j ? ", " : "");
+        printf(fmt, v[j]);
     }
-done:
-    elsa_stats_pca_free(&p);
-    elsa_stats_selection_free(&sel);
-    elsa_store_close(&s);
+    printf("]");
+}
+
+static void pca_json(const common_args *a, const pca_job *j)
+{
+    const elsa_stats_pca *p = j->p;
+    printf("{\"store\": ");
+    cli_json_string(stdout, a->path);
+    printf(", \"where\": ");
+    cli_json_string(stdout, j->sel->where);
+    printf(", \"result\": ");
+    cli_json_string(stdout, a->no_store ? "" : j->name);
+    printf(", \"rows\": %lld, \"E\": %d, \"modes\": %d, \"method\": \"%s\", "
+           "\"scale_normalise\": %s, \"total_variance\": %.12g,\n  \"variances\": ",
+           (long long)p->n, p->E, p->k, pca_method_name(p), p->scale_normalise ? "true" : "false",
+           p->total_variance);
+    json_doubles("%.12g", p->variances, p->k);
+    printf(",\n  \"explained\": ");
+    json_doubles("%.9g", p->explained, p->k);
+    printf(",\n  \"cumulative\": ");
+    json_doubles("%.9g", p->cumulative, p->k);
+    printf(",\n  \"seconds\": {\"read\": %.4f, \"gram\": %.4f, \"eigen\": %.4f, "
+           "\"modes\": %.4f, \"bending\": %.4f, \"store\": %.4f, \"total\": %.4f}, "
+           "\"gram_gflops\": %.3f}\n", p->seconds_read, p->seconds_gram, p->seconds_eigen,
+           p->seconds_modes, p->seconds_bending, j->seconds_store,
+           p->seconds_total + j->seconds_store, pca_gram_gflops(p));
+}
+
+static void pca_text(const common_args *a, const pca_job *j)
+{
+    const elsa_stats_pca *p = j->p;
+    char where[ELSA_STATS_WHERE_MAX + 4];
+    printf("PCA of %lld rows%s x %d edges (%s%s): %d mode%s, total variance %.6g\n",
+           (long long)p->n, where_suffix(j->sel, where, sizeof where), p->E, pca_method_name(p),
+           p->scale_normalise ? ", scale-normalised" : "", p->k, p->k == 1 ? "" : "s",
+           p->total_variance);
+    printf("  mode   variance       sd             explained  cumulative\n");
+    for (int32_t m = 0; m < p->k && m < 12; m++)
+        printf("  %4d   %-13.6g  %-13.6g  %7.3f%%  %8.3f%%\n", m + 1, p->variances[m],
+               sqrt(p->variances[m]), 100 * p->explained[m], 100 * p->cumulative[m]);
+    if (p->k > 12)
+        printf("  ... (%d modes in all; --json lists them)\n", p->k);
+    printf("  time: read %.3fs, gram %.3fs (%.2f GFLOP/s), eigen %.3fs, modes %.3fs, "
+           "bending %.3fs, store %.3fs\n", p->seconds_read, p->seconds_gram,
+           pca_gram_gflops(p), p->seconds_eigen, p->seconds_modes, p->seconds_bending,
+           j->seconds_store);
+    if (!a->no_store)
+        printf("  stored: /results/%s\n", j->name);
+}
+
+int elsa_cmd_pca(int argc, char **argv)
+{
+    const char *cmd = "pca";
+    pca_args pa = {0};
+    pa.o = elsa_stats_pca_options_default();
+    int code = pca_parse(argc, argv, &pa);
+    if (code)
+        return code == SC_HELP ? CLI_OK : code;
+    elsa_context *ctx = elsa_context_alloc();
+    pca_job j = {0};
+    code = pca_run(cmd, ctx, &pa, &j);
+    if (!code && pa.a.json && !pa.a.quiet)
+        pca_json(&pa.a, &j);
+    else if (!code && !pa.a.quiet)
+        pca_text(&pa.a, &j);
+    elsa_stats_pca_free(&j.p);
+    elsa_stats_selection_free(&j.sel);
+    elsa_store_close(&j.s);
     elsa_context_free(&ctx);
     return code;
 }
@@ -745,7 +861,33 @@ static int write_dist(elsa_context *ctx, elsa_store *s, const void *data)
     return rc;
 }
 
-int elsa_cmd_dist(int argc, char **argv)
+typedef struct dist_args {
+    common_args a;
+    sc_by by;
+    long nearest;            /* --nearest K, 0 without */
+    const char *nearest_out; /* --nearest-output or NULL (stdout) */
+    int store;               /* --store */
+} dist_args;
+
+/* One of dist's own options (c, optarg) into da: CLI_OK, a usage error, or
+ * -1 when c is not one of them. */
+static int dist_option(const char *cmd, int c, const char *arg, dist_args *da)
+{
+    switch (c) {
+    case 'K':
+        if (sc_parse_int(arg, 1, &da->nearest))
+            return cli_usage_error(cmd, "--nearest '%s': need a whole number in 1..1000000000",
+                                   arg);
+        return CLI_OK;
+    case 'O': da->nearest_out = arg; return CLI_OK;
+    case 'S': da->store = 1; return CLI_OK;
+    case 'x': return cli_usage_error(cmd, "--strict: dist embeds no mesh");
+    case 'n': return cli_usage_error(cmd, "--no-store: dist stores nothing unless --store");
+    default: return sc_by_option(cmd, c, arg, &da->by);
+    }
+}
+
+static int dist_parse(int argc, char **argv, dist_args *da)
 {
     const char *cmd = "dist";
     static const struct option longopts[] = {
@@ -753,212 +895,235 @@ int elsa_cmd_dist(int argc, char **argv)
         {"scale-normalize", no_argument, NULL, 's'}, {"nearest", required_argument, NULL, 'K'},
         {"nearest-output", required_argument, NULL, 'O'}, {"store", no_argument, NULL, 'S'},
         SC_BY_LONGOPTS, {NULL, 0, NULL, 0}};
-    common_args a;
-    memset(&a, 0, sizeof a);
-    sc_by by = {0};
-    sc_retrieval ret = {0};
-    long nearest = 0;
-    int store = 0;
-    const char *nearest_out = NULL;
-    int c;
-    char cmdline[4096]; /* before getopt_long permutes argv */
-    sc_command_line(argc, argv, cmdline, sizeof cmdline);
+    common_args *a = &da->a;
+    sc_command_line(argc, argv, a->cmdline, sizeof a->cmdline);
     optind = 1;
+    int c;
     while ((c = cli_getopt(argc, argv, "w:o:sqh", longopts)) != -1) {
         if (c == 'h') {
             fputs(dist_help, stdout);
-            return CLI_OK;
+            return SC_HELP;
         }
-        if (c == 'K') {
-            if (sc_parse_int(optarg, 1, &nearest))
-                return cli_usage_error(cmd, "--nearest '%s': need a whole number "
-                                       "in 1..1000000000", optarg);
-            continue;
-        }
-        if (c == 'O') {
-            nearest_out = optarg;
-            continue;
-        }
-        if (c == 'S') {
-            store = 1;
-            continue;
-        }
-        int byc = sc_by_option(cmd, c, optarg, &by);
-        if (byc >= 0) {
-            if (byc)
-                return byc;
-            continue;
-        }
-        if (c == 'x')
-            return cli_usage_error(cmd, "--strict: dist embeds no mesh");
-        if (c == 'n')
-            return cli_usage_error(cmd, "--no-store: dist stores nothing unless --store");
-        int code = parse_common(cmd, c, &a);
+        int code = dist_option(cmd, c, optarg, da);
+        if (code < 0)
+            code = parse_common(cmd, c, a);
         if (code)
             return code;
     }
-    if (argc - optind != 1)
-        return cli_usage_error(cmd, argc - optind < 1 ? "no store given" : "one store only");
-    if (!a.output && !nearest && !store && !by.n)
+    if (store_operand(cmd, argc, argv, a))
+        return CLI_USAGE;
+    if (!a->output && !da->nearest && !da->store && !da->by.n)
         return cli_usage_error(cmd, "no output given (-o DIST.csv, --nearest K, --store or "
                                "--by LABEL)");
-    if (nearest_out && !nearest)
+    if (da->nearest_out && !da->nearest)
         return cli_usage_error(cmd, "--nearest-output needs --nearest K");
-    if (sc_by_check(cmd, &by))
+    if (sc_by_check(cmd, &da->by))
         return CLI_USAGE;
-    const char *path = argv[optind];
-    const char *outs[3] = {a.output, nearest_out, by.output};
-    int checked = cli_check_outputs(cmd, &path, 1, outs, 3);
-    if (checked)
-        return checked;
-    elsa_context *ctx = elsa_context_alloc();
-    elsa_store *s = NULL;
-    elsa_stats_selection *sel = NULL;
-    elsa_stats_data *d = NULL;
-    double *D = NULL, *nd = NULL;
-    int64_t *ni = NULL;
-    char **names = NULL;
-    int64_t n = 0, refined = 0;
-    cli_out out = {0}, nout = {0};
-    char name[ELSA_STORE_STRING_MAX + ELSA_STATS_WHERE_MAX];
-    double t0 = elsa_now();
-    int code = open_selection(cmd, ctx, path, &a, &s, &sel);
-    if (code)
-        goto done;
-    n = sel->n;
-    if (nearest && nearest > n - 1) {
-        code = cli_usage_error(cmd, "--nearest %ld: the selection has %lld row%s (at most %lld "
-                               "neighbour%s)", nearest, (long long)n, n == 1 ? "" : "s",
-                               (long long)(n - 1), n - 1 == 1 ? "" : "s");
-        goto done;
-    }
-    if (by.n && (code = sc_retrieval_labels(cmd, ctx, s, sel, &by, &ret)))
-        goto done;
-    elsa_stats_data_options dopt = elsa_stats_data_options_default();
-    dopt.scale_normalise = a.scale_normalise;
-    D = malloc(sizeof(double) * (size_t)(n * n));
-    names = calloc((size_t)n, sizeof *names);
-    if (!D || !names) {
-        code = cli_error(cmd, CLI_IO, "out of memory");
-        goto done;
-    }
+    const char *outs[3] = {a->output, da->nearest_out, da->by.output};
+    return cli_check_outputs(cmd, &a->path, 1, outs, 3);
+}
+
+/* What elsa dist computes and reports. */
+typedef struct dist_job {
+    elsa_store *s;
+    elsa_stats_selection *sel;
+    elsa_stats_data *d;
+    sc_retrieval ret;   /* with --by */
+    int64_t n, refined; /* rows; near-equal pairs recomputed directly */
+    double *D;          /* n x n */
+    char **names;       /* n row names */
+    double t0;
+} dist_job;
+
+static void dist_job_free(dist_job *j)
+{
+    sc_retrieval_free(&j->ret);
+    for (int64_t i = 0; j->names && i < j->n; i++)
+        free(j->names[i]);
+    free(j->names);
+    free(j->D);
+    elsa_stats_data_free(&j->d);
+    elsa_stats_selection_free(&j->sel);
+    elsa_store_close(&j->s);
+}
+
+/* The matrix and the names of the selected rows. */
+static int dist_alloc(const char *cmd, elsa_context *ctx, dist_job *j)
+{
+    const int64_t n = j->n;
+    j->D = malloc(sizeof(double) * (size_t)(n * n));
+    j->names = calloc((size_t)n, sizeof *j->names);
+    if (!j->D || !j->names)
+        return cli_error(cmd, CLI_IO, "out of memory");
     for (int64_t i = 0; i < n; i++) {
-        names[i] = malloc(ELSA_STORE_STRING_MAX);
-        if (!names[i] || elsa_store_row_name(ctx, s, sel->rows[i], names[i], ELSA_STORE_STRING_MAX)) {
-            code = names[i] ? cli_fail(cmd, ctx) : cli_error(cmd, CLI_IO, "out of memory");
-            goto done;
-        }
+        j->names[i] = malloc(ELSA_STORE_STRING_MAX);
+        if (!j->names[i])
+            return cli_error(cmd, CLI_IO, "out of memory");
+        if (elsa_store_row_name(ctx, j->s, j->sel->rows[i], j->names[i], ELSA_STORE_STRING_MAX))
+            return cli_fail(cmd, ctx);
     }
-    cli_progress prog;
-    cli_progress_start(&prog, cmd, 2, a.quiet);
-    cli_progress_note(&prog, 0, "distances of %lld rows", (long long)n);
-    if (elsa_stats_data_load(ctx, s, sel, &dopt, &d) ||
-        elsa_stats_distance_matrix(ctx, d, NULL, D, &refined)) {
-        code = cli_fail(cmd, ctx);
-        goto done;
-    }
-    elsa_store_close(&s);
-    cli_progress_note(&prog, 1, "writing");
-    if (by.n) {
-        const double *mats[1] = {D};
-        const char *ids[1] = {"edge"};
-        const char *labels[1] = {a.scale_normalise ? "edge lengths (scale-normalised)"
-                                                  : "edge lengths"};
-        if ((code = sc_retrieval_score(cmd, ctx, &ret, 1, mats, ids, labels)))
-            goto done;
-    }
-    if (a.output) {
-        if (cli_out_open(ctx, a.output, &out)) {
+    return CLI_OK;
+}
+
+/* The selection, the --by labels and the distance matrix. */
+static int dist_matrix(const char *cmd, elsa_context *ctx, const dist_args *da, dist_job *j,
+                       cli_progress *prog)
+{
+    int code = open_selection(cmd, ctx, &da->a, &j->s, &j->sel);
+    if (code)
+        return code;
+    const int64_t n = j->n = j->sel->n;
+    if (da->nearest && da->nearest > n - 1)
+        return cli_usage_error(cmd, "--nearest %ld: the selection has %lld row%s (at most %lld "
+                               "neighbour%s)", da->nearest, (long long)n, n == 1 ? "" : "s",
+                               (long long)(n - 1), n - 1 == 1 ? "" : "s");
+    if (da->by.n && (code = sc_retrieval_labels(cmd, ctx, j->s, j->sel, &da->by, &j->ret)))
+        return code;
+    if ((code = dist_alloc(cmd, ctx, j)))
+        return code;
+    elsa_stats_data_options dopt = elsa_stats_data_options_default();
+    dopt.scale_normalise = da->a.scale_normalise;
+    cli_progress_start(prog, cmd, 2, da->a.quiet);
+    cli_progress_note(prog, 0, "distances of %lld rows", (long long)n);
+    if (elsa_stats_data_load(ctx, j->s, j->sel, &dopt, &j->d) ||
+        elsa_stats_distance_matrix(ctx, j->d, NULL, j->D, &j->refined))
+        return cli_fail(cmd, ctx);
+    elsa_store_close(&j->s);
+    return CLI_OK;
+}
+
+/* The --nearest table: name,rank,neighbour,distance for every row.
+ * Returns the exit code. */
+static int dist_nearest_write(const char *cmd, elsa_context *ctx, const dist_args *da,
+                              const dist_job *j)
+{
+    const int64_t n = j->n;
+    const long K = da->nearest;
+    int64_t *ni = malloc(sizeof(int64_t) * (size_t)(n * K));
+    double *nd = malloc(sizeof(double) * (size_t)(n * K));
+    cli_out out = {0};
+    int code = ni && nd ? CLI_OK : cli_error(cmd, CLI_IO, "out of memory");
+    if (!code) {
+        elsa_stats_nearest(ctx, n, j->D, (int32_t)K, ni, nd);
+        if (cli_out_open(ctx, da->nearest_out ? da->nearest_out : "-", &out))
             code = cli_fail(cmd, ctx);
-            goto done;
-        }
-        cli_matrix_csv(out.f, n, names, D);
-        if (cli_out_commit(ctx, &out)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
     }
-    if (nearest) {
-        ni = malloc(sizeof(int64_t) * (size_t)(n * nearest));
-        nd = malloc(sizeof(double) * (size_t)(n * nearest));
-        if (!ni || !nd) {
-            code = cli_error(cmd, CLI_IO, "out of memory");
-            goto done;
-        }
-        elsa_stats_nearest(ctx, n, D, (int32_t)nearest, ni, nd);
-        if (cli_out_open(ctx, nearest_out ? nearest_out : "-", &nout)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
-        fputs("name,rank,neighbour,distance\n", nout.f);
+    if (!code) {
+        fputs("name,rank,neighbour,distance\n", out.f);
         for (int64_t i = 0; i < n; i++)
-            for (long k = 0; k < nearest; k++) {
-                cli_csv_field(nout.f, names[i]);
-                fprintf(nout.f, ",%ld,", k + 1);
-                cli_csv_field(nout.f, names[ni[i * nearest + k]]);
-                fprintf(nout.f, ",%.17g\n", nd[i * nearest + k]);
+            for (long k = 0; k < K; k++) {
+                cli_csv_field(out.f, j->names[i]);
+                fprintf(out.f, ",%ld,", k + 1);
+                cli_csv_field(out.f, j->names[ni[i * K + k]]);
+                fprintf(out.f, ",%.17g\n", nd[i * K + k]);
             }
-        if (cli_out_commit(ctx, &nout)) {
+        if (cli_out_commit(ctx, &out))
             code = cli_fail(cmd, ctx);
-            goto done;
-        }
     }
-    if (by.output && sc_retrieval_csv(ctx, by.output, &ret)) {
-        code = cli_fail(cmd, ctx);
-        goto done;
-    }
-    if (store) {
-        elsa_stats_result_name(a.scale_normalise ? "dist-scaled" : "dist", sel, name,
-                               sizeof name);
-        if (a.name)
-            snprintf(name, sizeof name, "%s", a.name);
-        dist_write w = {name, n, D, sel, a.scale_normalise};
-        if (sc_store_results(ctx, path, cmdline, write_dist, &w)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
-    }
-    cli_progress_step(&prog, 2);
-    cli_progress_end(&prog);
-    double mx = 0;
-    for (int64_t i = 0; i < n * n; i++)
-        mx = D[i] > mx ? D[i] : mx;
-    int to_stdout = (a.output && !strcmp(a.output, "-")) || (nearest && !nearest_out);
-    if (!a.quiet && !to_stdout) {
-        if (a.json) {
-            printf("{\"rows\": %lld, \"scale_normalise\": %s, \"max_distance\": %.12g, "
-                   "\"refined_pairs\": %lld, \"seconds\": %.4f", (long long)n,
-                   a.scale_normalise ? "true" : "false", mx, (long long)refined,
-                   elsa_now() - t0);
-            if (by.n) {
-                printf(", \"retrieval\": ");
-                sc_retrieval_json(stdout, &ret);
-            }
-            printf("}\n");
-        } else {
-            printf("distances of %lld rows%s%s%s%s: max %.6g, %lld near-equal pairs recomputed "
-                   "directly, %.2fs%s%s\n", (long long)n, sel->where[0] ? " (" : "", sel->where,
-                   sel->where[0] ? ")" : "", a.scale_normalise ? ", scale-normalised" : "", mx,
-                   (long long)refined, elsa_now() - t0, a.output ? " -> " : "",
-                   a.output ? a.output : "");
-            if (by.n)
-                sc_retrieval_print(stdout, &ret);
-        }
-    }
-done:
-    sc_retrieval_free(&ret);
     cli_out_abort(&out);
-    cli_out_abort(&nout);
-    if (names)
-        for (int64_t i = 0; i < n; i++)
-            free(names[i]);
-    free(names);
-    free(D);
     free(ni);
     free(nd);
-    elsa_stats_data_free(&d);
-    elsa_stats_selection_free(&sel);
-    elsa_store_close(&s);
+    return code;
+}
+
+/* The matrix as CSV to -o. */
+static int dist_matrix_write(elsa_context *ctx, const char *path, const dist_job *j)
+{
+    cli_out out = {0};
+    int rc = cli_out_open(ctx, path, &out);
+    if (!rc) {
+        cli_matrix_csv(out.f, j->n, j->names, j->D);
+        rc = cli_out_commit(ctx, &out);
+    }
+    cli_out_abort(&out);
+    return rc;
+}
+
+/* The --by scores, every file asked for, and the stored matrix. */
+static int dist_outputs(const char *cmd, elsa_context *ctx, const dist_args *da, dist_job *j)
+{
+    const common_args *a = &da->a;
+    if (da->by.n) {
+        const double *mats[1] = {j->D};
+        const char *ids[1] = {"edge"};
+        const char *labels[1] = {a->scale_normalise ? "edge lengths (scale-normalised)"
+                                                    : "edge lengths"};
+        int scored = sc_retrieval_score(cmd, ctx, &j->ret, 1, mats, ids, labels);
+        if (scored)
+            return scored;
+    }
+    if (a->output && dist_matrix_write(ctx, a->output, j))
+        return cli_fail(cmd, ctx);
+    int code = da->nearest ? dist_nearest_write(cmd, ctx, da, j) : CLI_OK;
+    if (code)
+        return code;
+    if (da->by.output && sc_retrieval_csv(ctx, da->by.output, &j->ret))
+        return cli_fail(cmd, ctx);
+    if (da->store) {
+        char name[ELSA_STORE_STRING_MAX + ELSA_STATS_WHERE_MAX];
+        elsa_stats_result_name(a->scale_normalise ? "dist-scaled" : "dist", j->sel, name,
+                               sizeof name);
+        if (a->name)
+            snprintf(name, sizeof name, "%s", a->name);
+        dist_write w = {name, j->n, j->D, j->sel, a->scale_normalise};
+        if (sc_store_results(ctx, a->path, a->cmdline, write_dist, &w))
+            return cli_fail(cmd, ctx);
+    }
+    return CLI_OK;
+}
+
+static void dist_report(const dist_args *da, const dist_job *j)
+{
+    const common_args *a = &da->a;
+    double mx = 0;
+    for (int64_t i = 0; i < j->n * j->n; i++)
+        mx = j->D[i] > mx ? j->D[i] : mx;
+    if (a->json) {
+        printf("{\"rows\": %lld, \"scale_normalise\": %s, \"max_distance\": %.12g, "
+               "\"refined_pairs\": %lld, \"seconds\": %.4f", (long long)j->n,
+               a->scale_normalise ? "true" : "false", mx, (long long)j->refined,
+               elsa_now() - j->t0);
+        if (da->by.n) {
+            printf(", \"retrieval\": ");
+            sc_retrieval_json(stdout, &j->ret);
+        }
+        printf("}\n");
+        return;
+    }
+    char where[ELSA_STATS_WHERE_MAX + 4];
+    printf("distances of %lld rows%s%s: max %.6g, %lld near-equal pairs recomputed directly, "
+           "%.2fs%s%s\n", (long long)j->n, where_suffix(j->sel, where, sizeof where),
+           a->scale_normalise ? ", scale-normalised" : "", mx, (long long)j->refined,
+           elsa_now() - j->t0, a->output ? " -> " : "", a->output ? a->output : "");
+    if (da->by.n)
+        sc_retrieval_print(stdout, &j->ret);
+}
+
+int elsa_cmd_dist(int argc, char **argv)
+{
+    const char *cmd = "dist";
+    dist_args da = {0};
+    int code = dist_parse(argc, argv, &da);
+    if (code)
+        return code == SC_HELP ? CLI_OK : code;
+    elsa_context *ctx = elsa_context_alloc();
+    dist_job j = {0};
+    j.t0 = elsa_now();
+    cli_progress prog;
+    code = dist_matrix(cmd, ctx, &da, &j, &prog);
+    if (!code) {
+        cli_progress_note(&prog, 1, "writing");
+        code = dist_outputs(cmd, ctx, &da, &j);
+    }
+    if (!code) {
+        cli_progress_step(&prog, 2);
+        cli_progress_end(&prog);
+    }
+    /* a CSV on stdout is the output: no summary around it */
+    int to_stdout = (da.a.output && !strcmp(da.a.output, "-")) || (da.nearest && !da.nearest_out);
+    if (!code && !da.a.quiet && !to_stdout)
+        dist_report(&da, &j);
+    dist_job_free(&j);
     elsa_context_free(&ctx);
     return code;
 }

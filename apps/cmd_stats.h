@@ -43,9 +43,10 @@ typedef int (*sc_writer)(elsa_context *ctx, elsa_store *s, const void *data);
 int sc_store_results(elsa_context *ctx, const char *path, const char *cmdline, sc_writer write,
                      const void *data);
 
-/* elsa_stats_fix_lengths with the examples' shortest lengths as the floor
- * (ex may be NULL); what names the shape in messages, and a refusal says
- * which options help. */
+/* The length policy of stats/validity.h (elsa_stats_fix_lengths) as the
+ * commands apply it: the examples' shortest lengths as the clamp's floor
+ * (ex may be NULL), messages prefixed by what (the shape), and a refusal
+ * under SC_FIX_FAIL naming the options that help (--clamp, --shrink). */
 int sc_fix_lengths(elsa_context *ctx, const elsa_topology *t, const double *base,
                    const elsa_stats_examples *ex, double *L, int fix, const char *what,
                    char *note, size_t note_size);
@@ -67,7 +68,7 @@ enum { SC_OPT_FACES = 1000, SC_OPT_MARGIN, SC_OPT_OUTSIDE_MAX };
 
 /* What an embedding of a statistical shape needs besides its lengths. */
 typedef struct sc_embedding {
-    elsa_embedder *emb;
+    elsa_embedder *emb;            /* made at the first sc_embed_write when NULL */
     elsa_stats_examples *examples; /* the rows the shape comes from */
     const elsa_store *store;
     elsa_target_options target;    /* embed/target.h */
@@ -79,13 +80,34 @@ typedef struct sc_embedding {
  * NULL) and reference Xref (V x 3) as a target of the examples
  * (embed/target.h) and writes the mesh to path (faces of t) unless it is
  * not usable under --strict, and the per-face report when asked; *res
- * receives the quality.  Returns an elsa status. */
-int sc_embed_write(elsa_context *ctx, const sc_embedding *em, const elsa_topology *t,
-                   const double *L, const double *beta, const double *Xref, const char *path,
+ * receives the quality.  The first call analyses t for em->emb unless the
+ * caller made it.  Returns an elsa status. */
+int sc_embed_write(elsa_context *ctx, sc_embedding *em, const elsa_topology *t, const double *L,
+                   const double *beta, const double *Xref, const char *path,
                    elsa_embed_result *res);
 
 /* Defaults of the embedding options. */
 void sc_embedding_init(sc_embedding *em);
+
+/* Readies em to embed targets of the rows sel of s: reads their examples
+ * (stats/examples.h) and sets the store and --strict.  Returns an elsa
+ * status; sc_embedding_close frees the examples and the embedder, also
+ * after a failure. */
+int sc_embedding_open(elsa_context *ctx, sc_embedding *em, const elsa_store *s,
+                      const elsa_stats_selection *sel, int strict);
+void sc_embedding_close(sc_embedding *em);
+
+/* The exit code after embedding one shape: CLI_OK when r is usable, else
+ * CLI_NUMERIC after saying why on stderr ("elsa CMD: the embedding ...",
+ * and that nothing was written under strict). */
+int sc_embed_verdict(const char *cmd, const elsa_embed_result *r, int strict);
+
+/* cli_fail, but a usage error (with the help hint) when the library's
+ * status is ELSA_EUSAGE: an option the data cannot satisfy. */
+int sc_fail(const char *cmd, const elsa_context *ctx);
+
+/* What a command's parser returns after printing --help: exit 0. */
+enum { SC_HELP = -1 };
 
 /* Parses one of SC_EMBEDDING_LONGOPTS (c, optarg) into em: CLI_OK, a usage
  * error (printed), or -1 when c is not one of them. */
@@ -160,8 +182,5 @@ void sc_retrieval_free(sc_retrieval *r);
 
 /* Parses an integer >= lo into *out; -1 when malformed. */
 int sc_parse_int(const char *text, long lo, long *out);
-
-/* The shape-fix options parsed by the commands that derive lengths. */
-const char *sc_fix_name(int fix);
 
 #endif
