@@ -16,9 +16,7 @@ static int load_model(const char *cmd, elsa_context *ctx, const elsa_store *s, c
     elsa_stats_selection *sel = NULL;
     int rc = elsa_stats_selection_alloc(ctx, s, where->n, where->cond, &sel);
     if (rc)
-        return elsa_context_status(ctx) == ELSA_EUSAGE
-                   ? cli_usage_error(cmd, "%s", elsa_context_message(ctx))
-                   : cli_fail(cmd, ctx);
+        return sc_fail(cmd, ctx);
     if (name)
         snprintf(used, used_size, "%s", name);
     else
@@ -43,9 +41,7 @@ static int load_model(const char *cmd, elsa_context *ctx, const elsa_store *s, c
     rc = elsa_stats_pca_run(ctx, s, sel, &o, p);
     elsa_stats_selection_free(&sel);
     if (rc)
-        return elsa_context_status(ctx) == ELSA_EUSAGE
-                   ? cli_usage_error(cmd, "%s", elsa_context_message(ctx))
-                   : cli_fail(cmd, ctx);
+        return sc_fail(cmd, ctx);
     if (modes > (*p)->k) {
         int32_t k = (*p)->k;
         elsa_stats_pca_free(p);
@@ -411,7 +407,73 @@ static int embed_projections(const char *cmd, elsa_context *ctx, const elsa_stor
     return code ? code : poor ? CLI_NUMERIC : CLI_OK;
 }
 
-int elsa_cmd_project(int argc, char **argv)
+typedef struct project_args {
+    sc_where where;
+    const char *output, *pca_name, *qout, *embed; /* -o, --pca, --quality-output, --embed */
+    int sn, quality, json, quiet, modes_given;
+    long modes, samples, seed;
+    elsa_read_options ro;
+    const char *path; /* the store */
+    char **meshes;    /* the MESH operands */
+    int n_meshes;
+} project_args;
+
+/* One option (c, optarg) into pa: CLI_OK, SC_HELP, or a usage error. */
+static int project_option(const char *cmd, int c, const char *arg, project_args *pa)
+{
+    switch (c) {
+    case 'k':
+        if (sc_parse_int(arg, 1, &pa->modes))
+            return cli_usage_error(cmd, "--modes '%s': need a whole number in 1..1000000000",
+                                   arg);
+        pa->modes_given = 1;
+        return CLI_OK;
+    case 'o': pa->output = arg; return CLI_OK;
+    case 'P': pa->pca_name = arg; return CLI_OK;
+    case 'w':
+    case SC_OPT_EXCEPT: return sc_add_where(cmd, &pa->where, arg, c == SC_OPT_EXCEPT);
+    case 's': pa->sn = 1; return CLI_OK;
+    case 'Q': pa->quality = 1; return CLI_OK;
+    case 'R': pa->qout = arg; pa->quality = 1; return CLI_OK;
+    case 'n':
+        if (sc_parse_int(arg, 1, &pa->samples))
+            return cli_usage_error(cmd, "--samples '%s': need a whole number in 1..1000000000",
+                                   arg);
+        return CLI_OK;
+    case 'S':
+        if (sc_parse_int(arg, 0, &pa->seed))
+            return cli_usage_error(cmd, "--seed '%s': need a whole number in 0..1000000000",
+                                   arg);
+        return CLI_OK;
+    case 'j': pa->json = 1; return CLI_OK;
+    case 't': pa->ro.triangulate = 1; return CLI_OK;
+    case 'q': pa->quiet = 1; return CLI_OK;
+    case 'h': fputs(project_help, stdout); return SC_HELP;
+    case 'E': pa->embed = arg; return CLI_OK;
+    default: return cli_unknown_option(cmd);
+    }
+}
+
+/* --embed: meshes to realise, one name per MESH, a mesh format. */
+static int project_check_embed(const char *cmd, const project_args *pa)
+{
+    const char *embed = pa->embed;
+    const int n = pa->n_meshes, pk = cli_pattern_kind(embed);
+    if (!n)
+        return cli_usage_error(cmd, "--embed realises the projections of MESH files: give some");
+    if (pk < 0 || (pk == 0 && n > 1))
+        return cli_usage_error(cmd, pk < 0 ? "--embed '%s': a pattern needs exactly one "
+                               "integer conversion such as %%d" : "--embed '%s': %d meshes "
+                               "need a pattern such as proj_%%d.obj", embed, n);
+    char first[4200];
+    cli_pattern_name(first, sizeof first, embed, 0);
+    if (!elsa_mesh_file_supported(first))
+        return cli_usage_error(cmd, "--embed '%s': unknown mesh format (use .obj, .off, .ply "
+                               "or .stl)", embed);
+    return CLI_OK;
+}
+
+static int project_parse(int argc, char **argv, project_args *pa)
 {
     const char *cmd = "project";
     static const struct option longopts[] = {
@@ -424,164 +486,156 @@ int elsa_cmd_project(int argc, char **argv)
         {"json", no_argument, NULL, 'j'}, {"triangulate", no_argument, NULL, 't'},
         {"quiet", no_argument, NULL, 'q'}, {"help", no_argument, NULL, 'h'},
         {"embed", required_argument, NULL, 'E'}, {NULL, 0, NULL, 0}};
-    sc_where where = {0};
-    const char *output = NULL, *pca_name = NULL, *qout = NULL, *embed = NULL;
-    int sn = 0, quality = 0, json = 0, quiet = 0, c;
-    long modes = 3, samples = 1000, seed = 1;
-    int modes_given = 0;
-    elsa_read_options ro = elsa_read_options_default();
     optind = 1;
+    int c;
     while ((c = cli_getopt(argc, argv, "k:o:w:stqh", longopts)) != -1) {
-        switch (c) {
-        case 'k':
-            if (sc_parse_int(optarg, 1, &modes))
-                return cli_usage_error(cmd, "--modes '%s': need a whole number "
-                                       "in 1..1000000000", optarg);
-            modes_given = 1;
-            break;
-        case 'o': output = optarg; break;
-        case 'P': pca_name = optarg; break;
-        case 'w':
-        case SC_OPT_EXCEPT:
-            if (sc_add_where(cmd, &where, optarg, c == SC_OPT_EXCEPT))
-                return CLI_USAGE;
-            break;
-        case 's': sn = 1; break;
-        case 'Q': quality = 1; break;
-        case 'R': qout = optarg; quality = 1; break;
-        case 'n':
-            if (sc_parse_int(optarg, 1, &samples))
-                return cli_usage_error(cmd, "--samples '%s': need a whole number "
-                                       "in 1..1000000000", optarg);
-            break;
-        case 'S':
-            if (sc_parse_int(optarg, 0, &seed))
-                return cli_usage_error(cmd, "--seed '%s': need a whole number "
-                                       "in 0..1000000000", optarg);
-            break;
-        case 'j': json = 1; break;
-        case 't': ro.triangulate = 1; break;
-        case 'q': quiet = 1; break;
-        case 'h': fputs(project_help, stdout); return CLI_OK;
-        case 'E': embed = optarg; break;
-        default: return cli_unknown_option(cmd);
-        }
+        int code = project_option(cmd, c, optarg, pa);
+        if (code)
+            return code;
     }
     if (argc - optind < 1)
         return cli_usage_error(cmd, "no store given");
-    const char *path = argv[optind];
-    char **meshes = argv + optind + 1;
-    const int n_meshes = argc - optind - 1;
-    if (embed) {
-        int pk = cli_pattern_kind(embed);
-        char first[4200];
-        if (!n_meshes)
-            return cli_usage_error(cmd, "--embed realises the projections of MESH files: give "
-                                   "some");
-        if (pk < 0 || (pk == 0 && n_meshes > 1))
-            return cli_usage_error(cmd, pk < 0 ? "--embed '%s': a pattern needs exactly one "
-                                   "integer conversion such as %%d" : "--embed '%s': %d meshes "
-                                   "need a pattern such as proj_%%d.obj", embed, n_meshes);
-        cli_pattern_name(first, sizeof first, embed, 0);
-        if (!elsa_mesh_file_supported(first))
-            return cli_usage_error(cmd, "--embed '%s': unknown mesh format (use .obj, .off, .ply "
-                                   "or .stl)", embed);
-    }
-    {
-        /* --embed's pattern stands for one name per MESH */
-        const char *outs[3] = {output, qout, embed};
-        int checked = cli_check_files(cmd, (const char *const *)argv + optind, argc - optind,
-                                      outs, 3, embed ? n_meshes : 0);
-        if (checked)
-            return checked;
-    }
-    if (!output && quality && !n_meshes)
-        output = NULL; /* quality only */
-    else if (!output)
-        output = "-";
-    elsa_context *ctx = elsa_context_alloc();
-    elsa_store *s = NULL;
-    elsa_stats_pca *p = NULL;
-    score_table tab;
-    memset(&tab, 0, sizeof tab);
-    model_quality q;
-    memset(&q, 0, sizeof q);
-    cli_out out = {0}, qo = {0};
-    char used[ELSA_STORE_STRING_MAX + ELSA_STATS_WHERE_MAX];
-    int code = CLI_OK, computed = 0;
-    if (elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s)) {
-        code = cli_fail(cmd, ctx);
-        goto done;
-    }
-    code = load_model(cmd, ctx, s, pca_name, &where, sn,
-                      modes_given ? (int32_t)modes : 0, &computed, &p, used, sizeof used);
+    pa->path = argv[optind];
+    pa->meshes = argv + optind + 1;
+    pa->n_meshes = argc - optind - 1;
+    if (pa->embed && project_check_embed(cmd, pa))
+        return CLI_USAGE;
+    /* --embed's pattern stands for one name per MESH */
+    const char *outs[3] = {pa->output, pa->qout, pa->embed};
+    int checked = cli_check_files(cmd, (const char *const *)argv + optind, argc - optind, outs,
+                                  3, pa->embed ? pa->n_meshes : 0);
+    if (checked)
+        return checked;
+    if (!pa->output && !(pa->quality && !pa->n_meshes))
+        pa->output = "-"; /* the scores, unless only the quality is asked for */
+    return CLI_OK;
+}
+
+/* What elsa project computes and reports. */
+typedef struct project_job {
+    elsa_store *s;
+    elsa_stats_pca *p;
+    int32_t k;       /* modes used */
+    int computed;    /* the model was computed for this run */
+    score_table tab; /* with output */
+    model_quality q; /* with --quality */
+    char used[ELSA_STORE_STRING_MAX + ELSA_STATS_WHERE_MAX]; /* the model's name */
+} project_job;
+
+/* Every input read and every number computed before the first output. */
+static int project_compute(const char *cmd, elsa_context *ctx, project_args *pa,
+                           project_job *j)
+{
+    if (elsa_store_open(ctx, pa->path, ELSA_STORE_READ, NULL, &j->s))
+        return cli_fail(cmd, ctx);
+    int code = load_model(cmd, ctx, j->s, pa->pca_name, &pa->where, pa->sn,
+                          pa->modes_given ? (int32_t)pa->modes : 0, &j->computed, &j->p, j->used,
+                          sizeof j->used);
     if (code)
-        goto done;
-    if (!modes_given && modes > p->k)
-        modes = p->k;
-    const int32_t k = (int32_t)modes;
-    /* every input read and every number computed before the first output */
+        return code;
+    if (!pa->modes_given && pa->modes > j->p->k)
+        pa->modes = j->p->k;
+    j->k = (int32_t)pa->modes;
+    const int64_t N = elsa_store_N(j->s);
+    const int n = pa->n_meshes;
     cli_progress prog;
-    cli_progress_start(&prog, cmd, 2, quiet);
-    if (output)
-        cli_progress_note(&prog, 0, "scores of %lld row%s and %d file%s",
-                          (long long)elsa_store_N(s), elsa_store_N(s) == 1 ? "" : "s", n_meshes,
-                          n_meshes == 1 ? "" : "s");
-    if (output && (code = score_rows(cmd, ctx, s, p, k, meshes, n_meshes, &ro, &tab)))
-        goto done;
-    if (quality)
+    cli_progress_start(&prog, cmd, 2, pa->quiet);
+    if (pa->output)
+        cli_progress_note(&prog, 0, "scores of %lld row%s and %d file%s", (long long)N,
+                          N == 1 ? "" : "s", n, n == 1 ? "" : "s");
+    if (pa->output &&
+        (code = score_rows(cmd, ctx, j->s, j->p, j->k, pa->meshes, n, &pa->ro, &j->tab)))
+        return code;
+    if (pa->quality)
         cli_progress_note(&prog, 1, "compactness, generalisation (leave-one-out), specificity");
-    if (quality && (code = quality_compute(cmd, ctx, p, k, samples, (uint64_t)seed, &q)))
-        goto done;
+    if (pa->quality &&
+        (code = quality_compute(cmd, ctx, j->p, j->k, pa->samples, (uint64_t)pa->seed, &j->q)))
+        return code;
     cli_progress_step(&prog, 2);
     cli_progress_end(&prog);
-    if (output) {
-        if (cli_out_open(ctx, output, &out)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
-        score_table_write(out.f, &tab);
-        if (cli_out_commit(ctx, &out)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
+    return CLI_OK;
+}
+
+static int project_scores_write(elsa_context *ctx, const char *path, const score_table *tab)
+{
+    cli_out out = {0};
+    int rc = cli_out_open(ctx, path, &out);
+    if (!rc) {
+        score_table_write(out.f, tab);
+        rc = cli_out_commit(ctx, &out);
     }
-    if (quality && qout) {
-        if (cli_out_open(ctx, qout, &qo)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
-        fputs("k,compactness,generalisation,generalisation_sd,specificity,specificity_sd\n", qo.f);
-        for (int32_t j = 0; j < k; j++)
-            fprintf(qo.f, "%d,%.17g,%.17g,%.17g,%.17g,%.17g\n", j + 1, p->cumulative[j], q.gm[j],
-                    q.gs[j], q.sm[j], q.ss[j]);
-        if (cli_out_commit(ctx, &qo)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
-    }
-    if (quality && !quiet)
-        quality_print(output && !strcmp(output, "-") ? stderr : stdout, json, used, p, k, &q,
-                      samples, seed);
-    if (embed) {
-        cli_progress_start(&prog, cmd, 1, quiet);
-        cli_progress_note(&prog, 0, "embedding %d projection%s", n_meshes,
-                          n_meshes == 1 ? "" : "s");
-        code = embed_projections(cmd, ctx, s, p, k, meshes, n_meshes, &ro, embed,
-                                 quiet ? NULL : output && !strcmp(output, "-") ? stderr : stdout);
-        cli_progress_step(&prog, 1);
-        cli_progress_end(&prog);
-    }
-done:
-    if (computed && !code && !quiet)
-        fprintf(stderr, "elsa %s: no stored /results/%s; the PCA was computed for this run "
-                "(not stored: run 'elsa pca' to keep it)\n", cmd, used);
     cli_out_abort(&out);
-    cli_out_abort(&qo);
-    score_table_free(&tab);
-    model_quality_free(&q);
-    elsa_stats_pca_free(&p);
-    elsa_store_close(&s);
+    return rc;
+}
+
+/* --quality-output: one line per k. */
+static int project_quality_write(elsa_context *ctx, const char *path, const project_job *j)
+{
+    const model_quality *q = &j->q;
+    cli_out out = {0};
+    int rc = cli_out_open(ctx, path, &out);
+    if (!rc) {
+        fputs("k,compactness,generalisation,generalisation_sd,specificity,specificity_sd\n",
+              out.f);
+        for (int32_t m = 0; m < j->k; m++)
+            fprintf(out.f, "%d,%.17g,%.17g,%.17g,%.17g,%.17g\n", m + 1, j->p->cumulative[m],
+                    q->gm[m], q->gs[m], q->sm[m], q->ss[m]);
+        rc = cli_out_commit(ctx, &out);
+    }
+    cli_out_abort(&out);
+    return rc;
+}
+
+/* The scores, the quality, the embedded projections; the summaries go to
+ * stderr when the scores take stdout. */
+static int project_report(const char *cmd, elsa_context *ctx, const project_args *pa,
+                          const project_job *j)
+{
+    FILE *f = pa->output && !strcmp(pa->output, "-") ? stderr : stdout;
+    if ((pa->output && project_scores_write(ctx, pa->output, &j->tab)) ||
+        (pa->quality && pa->qout && project_quality_write(ctx, pa->qout, j)))
+        return cli_fail(cmd, ctx);
+    if (pa->quality && !pa->quiet)
+        quality_print(f, pa->json, j->used, j->p, j->k, &j->q, pa->samples, pa->seed);
+    if (!pa->embed)
+        return CLI_OK;
+    const int n = pa->n_meshes;
+    cli_progress prog;
+    cli_progress_start(&prog, cmd, 1, pa->quiet);
+    cli_progress_note(&prog, 0, "embedding %d projection%s", n, n == 1 ? "" : "s");
+    int code = embed_projections(cmd, ctx, j->s, j->p, j->k, pa->meshes, n, &pa->ro, pa->embed,
+                                 pa->quiet ? NULL : f);
+    cli_progress_step(&prog, 1);
+    cli_progress_end(&prog);
+    return code;
+}
+
+/* Says on stderr that the model used was not stored. */
+static void model_computed_note(const char *cmd, const char *used)
+{
+    fprintf(stderr, "elsa %s: no stored /results/%s; the PCA was computed for this run (not "
+            "stored: run 'elsa pca' to keep it)\n", cmd, used);
+}
+
+int elsa_cmd_project(int argc, char **argv)
+{
+    const char *cmd = "project";
+    project_args pa = {.modes = 3, .samples = 1000, .seed = 1};
+    pa.ro = elsa_read_options_default();
+    int code = project_parse(argc, argv, &pa);
+    if (code)
+        return code == SC_HELP ? CLI_OK : code;
+    elsa_context *ctx = elsa_context_alloc();
+    project_job j = {0};
+    code = project_compute(cmd, ctx, &pa, &j);
+    if (!code)
+        code = project_report(cmd, ctx, &pa, &j);
+    if (j.computed && !code && !pa.quiet)
+        model_computed_note(cmd, j.used);
+    score_table_free(&j.tab);
+    model_quality_free(&j.q);
+    elsa_stats_pca_free(&j.p);
+    elsa_store_close(&j.s);
     elsa_context_free(&ctx);
     return code;
 }
@@ -669,7 +723,102 @@ static int parse_coeffs(const char *text, int *n, int32_t **modes, double **coef
     return 0;
 }
 
-int elsa_cmd_walk(int argc, char **argv)
+typedef struct walk_args {
+    sc_embedding em;
+    sc_where where;
+    const char *output, *pca_name, *report; /* -o, --pca, --report */
+    const char *faces;                      /* the --report-faces pattern or NULL */
+    const char *sigmas_text, *coeffs_text;
+    int sn, fix, strict, json, quiet;
+    long mode; /* --mode, 0 with --coeffs */
+    const char *path;
+    /* the shapes: n_frames sigmas of --mode, or one of n_coef --coeffs */
+    int n_frames, n_coef;
+    double *sig;
+    int32_t *cmodes;
+    double *coef;
+} walk_args;
+
+static void walk_args_free(walk_args *wa)
+{
+    free(wa->sig);
+    free(wa->cmodes);
+    free(wa->coef);
+}
+
+/* One option (c, optarg) into wa: CLI_OK, SC_HELP, or a usage error. */
+static int walk_option(const char *cmd, int c, const char *arg, walk_args *wa)
+{
+    switch (c) {
+    case 'm':
+        if (sc_parse_int(arg, 1, &wa->mode))
+            return cli_usage_error(cmd, "--mode '%s': need a mode number >= 1", arg);
+        return CLI_OK;
+    case 'S': wa->sigmas_text = arg; return CLI_OK;
+    case 'C': wa->coeffs_text = arg; return CLI_OK;
+    case 'o': wa->output = arg; return CLI_OK;
+    case 'P': wa->pca_name = arg; return CLI_OK;
+    case 'w':
+    case SC_OPT_EXCEPT: return sc_add_where(cmd, &wa->where, arg, c == SC_OPT_EXCEPT);
+    case 's': wa->sn = 1; return CLI_OK;
+    case 'c':
+    case 'r': return sc_set_fix(cmd, &wa->fix, c == 'c' ? SC_FIX_CLAMP : SC_FIX_SHRINK)
+                         ? CLI_USAGE : CLI_OK;
+    case 'R': wa->report = arg; return CLI_OK;
+    case 'x': wa->strict = 1; return CLI_OK;
+    case 'j': wa->json = 1; return CLI_OK;
+    case 'q': wa->quiet = 1; return CLI_OK;
+    case 'h': fputs(walk_help, stdout); return SC_HELP;
+    default: {
+        int code = sc_embedding_option(cmd, c, arg, &wa->em);
+        return code < 0 ? cli_unknown_option(cmd) : code;
+    }
+    }
+}
+
+/* The shapes of --coeffs or --sigmas into wa. */
+static int walk_frames(const char *cmd, walk_args *wa)
+{
+    if (wa->coeffs_text) {
+        wa->n_frames = 1;
+        if (parse_coeffs(wa->coeffs_text, &wa->n_coef, &wa->cmodes, &wa->coef))
+            return cli_usage_error(cmd, "--coeffs '%s': need I:C pairs such as \"1:2.0,3:-1.5\", "
+                                   "each mode once", wa->coeffs_text);
+        return CLI_OK;
+    }
+    wa->n_frames = cli_parse_range(cmd, wa->sigmas_text ? wa->sigmas_text : "-3:3:7", &wa->sig);
+    if (wa->n_frames < 0)
+        return CLI_USAGE;
+    for (int i = 0; i < wa->n_frames; i++)
+        if (!isfinite(wa->sig[i]))
+            return cli_usage_error(cmd, "--sigmas '%s': not finite", wa->sigmas_text);
+    return CLI_OK;
+}
+
+/* -o and --report-faces: a pattern for several shapes, a mesh format; no
+ * output over an input. */
+static int walk_check_outputs(const char *cmd, walk_args *wa)
+{
+    const int pk = cli_pattern_kind(wa->output);
+    if (pk < 0 || (pk == 0 && wa->n_frames > 1))
+        return cli_usage_error(cmd, pk < 0 ? "-o '%s': a pattern needs exactly one %%d or "
+                               "%%0Nd (N 1..9)" : "-o '%s': %d shapes need a pattern "
+                               "such as walk_%%d.obj", wa->output, wa->n_frames);
+    const int fk = wa->faces ? cli_pattern_kind(wa->faces) : 0;
+    if (wa->faces && (fk < 0 || (fk == 0) != (pk == 0)))
+        return cli_usage_error(cmd, "--report-faces '%s': %s", wa->faces, pk == 0
+                               ? "one shape, one file (no pattern)"
+                               : "a pattern with one integer conversion, as -o has");
+    char first[4200];
+    cli_pattern_name(first, sizeof first, wa->output, 0);
+    if (!elsa_mesh_file_supported(first))
+        return cli_usage_error(cmd, "-o '%s': unknown mesh format (use .obj, .off, .ply or .stl)",
+                               wa->output);
+    const char *outs[3] = {wa->output, wa->report, wa->faces};
+    return cli_check_files(cmd, &wa->path, 1, outs, 3, wa->n_frames);
+}
+
+static int walk_parse(int argc, char **argv, walk_args *wa)
 {
     const char *cmd = "walk";
     static const struct option longopts[] = {
@@ -682,339 +831,304 @@ int elsa_cmd_walk(int argc, char **argv)
         {"report", required_argument, NULL, 'R'}, {"strict", no_argument, NULL, 'x'},
         {"json", no_argument, NULL, 'j'}, {"quiet", no_argument, NULL, 'q'},
         {"help", no_argument, NULL, 'h'}, SC_EMBEDDING_LONGOPTS, {NULL, 0, NULL, 0}};
-    sc_embedding em;
-    sc_embedding_init(&em);
-    sc_where where = {0};
-    const char *output = NULL, *pca_name = NULL, *report = NULL;
-    const char *sigmas_text = NULL, *coeffs_text = NULL;
-    int sn = 0, fix = SC_FIX_FAIL, strict = 0, json = 0, quiet = 0, c;
-    long mode = 0;
     optind = 1;
+    int c;
     while ((c = cli_getopt(argc, argv, "m:o:w:sqh", longopts)) != -1) {
-        switch (c) {
-        case 'm':
-            if (sc_parse_int(optarg, 1, &mode))
-                return cli_usage_error(cmd, "--mode '%s': need a mode number >= 1", optarg);
-            break;
-        case 'S': sigmas_text = optarg; break;
-        case 'C': coeffs_text = optarg; break;
-        case 'o': output = optarg; break;
-        case 'P': pca_name = optarg; break;
-        case 'w':
-        case SC_OPT_EXCEPT:
-            if (sc_add_where(cmd, &where, optarg, c == SC_OPT_EXCEPT))
-                return CLI_USAGE;
-            break;
-        case 's': sn = 1; break;
-        case 'c':
-        case 'r':
-            if (sc_set_fix(cmd, &fix, c == 'c' ? SC_FIX_CLAMP : SC_FIX_SHRINK))
-                return CLI_USAGE;
-            break;
-        case 'R': report = optarg; break;
-        case 'x': strict = 1; break;
-        case 'j': json = 1; break;
-        case 'q': quiet = 1; break;
-        case 'h': fputs(walk_help, stdout); return CLI_OK;
-        default: {
-            int code = sc_embedding_option(cmd, c, optarg, &em);
-            if (code)
-                return code < 0 ? cli_unknown_option(cmd) : code;
-        }
-        }
+        int code = walk_option(cmd, c, optarg, wa);
+        if (code)
+            return code;
     }
     if (argc - optind != 1)
         return cli_usage_error(cmd, argc - optind < 1 ? "no store given" : "one store only");
-    if (!output)
+    wa->path = argv[optind];
+    wa->faces = wa->em.faces;
+    if (!wa->output)
         return cli_usage_error(cmd, "no output given (-o WALK_%%d.obj)");
-    if (coeffs_text && (mode || sigmas_text))
+    if (wa->coeffs_text && (wa->mode || wa->sigmas_text))
         return cli_usage_error(cmd, "--coeffs excludes --mode and --sigmas");
-    if (!coeffs_text && !mode)
+    if (!wa->coeffs_text && !wa->mode)
         return cli_usage_error(cmd, "give --mode I (with --sigmas) or --coeffs");
-    double *sig = NULL, *coef = NULL;
-    int32_t *cmodes = NULL;
-    int n_frames = 0, n_coef = 0;
-    if (coeffs_text) {
-        if (parse_coeffs(coeffs_text, &n_coef, &cmodes, &coef)) {
-            free(cmodes);
-            free(coef);
-            return cli_usage_error(cmd, "--coeffs '%s': need I:C pairs such as \"1:2.0,3:-1.5\", "
-                                   "each mode once", coeffs_text);
-        }
-        n_frames = 1;
-    } else {
-        n_frames = cli_parse_range(cmd, sigmas_text ? sigmas_text : "-3:3:7", &sig);
-        if (n_frames < 0)
-            return CLI_USAGE;
-        for (int i = 0; i < n_frames; i++)
-            if (!isfinite(sig[i])) {
-                free(sig);
-                return cli_usage_error(cmd, "--sigmas '%s': not finite", sigmas_text);
-            }
-    }
-    int pk = cli_pattern_kind(output);
-    char first[4200];
-    if (pk < 0 || (pk == 0 && n_frames > 1)) {
-        free(sig);
-        free(cmodes);
-        free(coef);
-        return cli_usage_error(cmd, pk < 0 ? "-o '%s': a pattern needs exactly one %%d or "
-                               "%%0Nd (N 1..9)" : "-o '%s': %d shapes need a pattern "
-                               "such as walk_%%d.obj", output, n_frames);
-    }
-    cli_pattern_name(first, sizeof first, output, 0);
-    const char *faces = em.faces;
-    int fk = faces ? cli_pattern_kind(faces) : 0;
-    if (faces && (fk < 0 || (fk == 0) != (pk == 0))) {
-        free(sig);
-        free(cmodes);
-        free(coef);
-        return cli_usage_error(cmd, "--report-faces '%s': %s", faces, pk == 0
-                               ? "one shape, one file (no pattern)"
-                               : "a pattern with one integer conversion, as -o has");
-    }
-    if (!elsa_mesh_file_supported(first)) {
-        free(sig);
-        free(cmodes);
-        free(coef);
-        return cli_usage_error(cmd, "-o '%s': unknown mesh format (use .obj, .off, .ply or .stl)",
-                               output);
-    }
-    const char *path = argv[optind];
-    {
-        const char *outs[3] = {output, report, faces};
-        int checked = cli_check_files(cmd, &path, 1, outs, 3, n_frames);
-        if (checked) {
-            free(sig);
-            free(cmodes);
-            free(coef);
-            return checked;
-        }
-    }
-    elsa_context *ctx = elsa_context_alloc();
-    elsa_store *s = NULL;
-    elsa_stats_pca *p = NULL;
-    elsa_stats_examples *ex = NULL;
-    elsa_mesh *ref = NULL;
-    double *Ls = NULL, *betas = NULL, *c_all = NULL, *base = NULL, *beta = NULL, *steps = NULL;
-    elsa_embed_result *res = NULL;
-    char **notes = NULL;
-    cli_out rep = {0};
-    char used[ELSA_STORE_STRING_MAX + ELSA_STATS_WHERE_MAX];
-    int code = CLI_OK, computed = 0;
-    if (elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s)) {
-        code = cli_fail(cmd, ctx);
-        goto done;
-    }
-    int32_t need = (int32_t)mode;
-    for (int i = 0; i < n_coef; i++)
-        need = cmodes[i] > need ? cmodes[i] : need;
-    code = load_model(cmd, ctx, s, pca_name, &where, sn, 0, &computed, &p, used,
-                      sizeof used);
+    int code = walk_frames(cmd, wa);
+    return code ? code : walk_check_outputs(cmd, wa);
+}
+
+/* The quality totals of a walk. */
+typedef struct walk_tally {
+    int not_converged, poor, written; /* poor: converged but not usable */
+    double worst_max, worst_closure;  /* the largest max_rel and closure energy */
+} walk_tally;
+
+static void walk_tally_add(walk_tally *w, const elsa_embed_result *r, int strict)
+{
+    const int failed = cli_embed_failed(r);
+    w->not_converged += !r->converged;
+    w->poor += r->converged && failed;
+    w->written += !failed || !strict;
+    w->worst_max = r->max_rel > w->worst_max ? r->max_rel : w->worst_max;
+    w->worst_closure = r->closure_energy_final > w->worst_closure ? r->closure_energy_final
+                                                                  : w->worst_closure;
+}
+
+/* What elsa walk computes and reports. */
+typedef struct walk_job {
+    elsa_store *s;
+    elsa_stats_pca *p;
+    int computed;           /* the model was computed for this run */
+    double *Ls, *betas;     /* n_frames x E: every shape's lengths and bending targets */
+    char **notes;           /* n_frames: what was fixed, NULL for nothing */
+    elsa_embed_result *res; /* n_frames */
+    walk_tally tally;
+    char used[ELSA_STORE_STRING_MAX + ELSA_STATS_WHERE_MAX]; /* the model's name */
+} walk_job;
+
+static void walk_job_free(walk_job *j, int n_frames)
+{
+    for (int i = 0; j->notes && i < n_frames; i++)
+        free(j->notes[i]);
+    free(j->notes);
+    free(j->res);
+    free(j->Ls);
+    free(j->betas);
+    elsa_stats_pca_free(&j->p);
+    elsa_store_close(&j->s);
+}
+
+/* The model, with every mode asked for, and the examples of its rows. */
+static int walk_model(const char *cmd, elsa_context *ctx, walk_args *wa, walk_job *j)
+{
+    if (elsa_store_open(ctx, wa->path, ELSA_STORE_READ, NULL, &j->s))
+        return cli_fail(cmd, ctx);
+    int32_t need = (int32_t)wa->mode;
+    for (int i = 0; i < wa->n_coef; i++)
+        need = wa->cmodes[i] > need ? wa->cmodes[i] : need;
+    int code = load_model(cmd, ctx, j->s, wa->pca_name, &wa->where, wa->sn, 0, &j->computed,
+                          &j->p, j->used, sizeof j->used);
     if (code)
-        goto done;
-    if (need > p->k) {
-        code = cli_usage_error(cmd, "mode %d: /results/%s has %d mode%s", need, used, p->k,
+        return code;
+    const elsa_stats_pca *p = j->p;
+    if (need > p->k)
+        return cli_usage_error(cmd, "mode %d: /results/%s has %d mode%s", need, j->used, p->k,
                                p->k == 1 ? "" : "s");
-        goto done;
+    elsa_stats_selection rows = {.n = p->n, .rows = p->rows};
+    if (sc_embedding_open(ctx, &wa->em, j->s, &rows, wa->strict))
+        return cli_fail(cmd, ctx);
+    return CLI_OK;
+}
+
+/* The model coefficients (K) of shape i: --coeffs or sig[i] along --mode,
+ * in standard deviations. */
+static void walk_coefficients(const walk_args *wa, const elsa_stats_pca *p, int i, double *c)
+{
+    memset(c, 0, sizeof(double) * (size_t)p->k);
+    if (!wa->coeffs_text) {
+        c[wa->mode - 1] = wa->sig[i] * sqrt(p->variances[wa->mode - 1]);
+        return;
     }
-    const elsa_topology *t = elsa_store_topology(s);
-    const int32_t E = t->E, K = p->k;
-    {
-        elsa_stats_selection rows = {.n = p->n, .rows = p->rows};
-        if (elsa_stats_examples_alloc(ctx, s, &rows, 0, 1, &ex)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
-    }
-    Ls = malloc(sizeof(double) * (size_t)E * (size_t)n_frames);
-    betas = malloc(sizeof(double) * (size_t)E * (size_t)n_frames);
-    c_all = calloc((size_t)K * (size_t)n_frames, sizeof(double));
-    base = malloc(sizeof(double) * (size_t)E);
-    beta = malloc(sizeof(double) * (size_t)E);
-    steps = malloc(sizeof(double) * (size_t)n_frames);
-    res = calloc((size_t)n_frames, sizeof *res);
-    notes = calloc((size_t)n_frames, sizeof *notes);
-    if (!Ls || !betas || !c_all || !base || !beta || !steps || !res || !notes) {
-        code = cli_error(cmd, CLI_IO, "out of memory");
-        goto done;
-    }
-    /* every frame's lengths first: refused ones write nothing */
-    {
-        double *zero = calloc((size_t)K, sizeof(double));
-        if (!zero) {
-            code = cli_error(cmd, CLI_IO, "out of memory");
-            goto done;
-        }
-        elsa_stats_pca_shape(p, K, zero, base, NULL);
-        free(zero);
-    }
-    for (int i = 0; i < n_frames; i++) {
-        double *ci = c_all + (size_t)i * K;
-        if (coeffs_text)
-            for (int j = 0; j < n_coef; j++)
-                ci[cmodes[j] - 1] += coef[j] * sqrt(p->variances[cmodes[j] - 1]);
-        else
-            ci[mode - 1] = sig[i] * sqrt(p->variances[mode - 1]);
-        double *L = Ls + (size_t)i * E;
-        elsa_stats_pca_shape(p, K, ci, L, betas + (size_t)i * E);
+    for (int m = 0; m < wa->n_coef; m++)
+        c[wa->cmodes[m] - 1] += wa->coef[m] * sqrt(p->variances[wa->cmodes[m] - 1]);
+}
+
+/* "mode 1 at 2 sd" or "--coeffs 1:2": shape i in messages. */
+static void walk_shape_name(const walk_args *wa, int i, char *buf, size_t size)
+{
+    if (wa->coeffs_text)
+        snprintf(buf, size, "--coeffs %s", wa->coeffs_text);
+    else
+        snprintf(buf, size, "mode %ld at %g sd", wa->mode, wa->sig[i]);
+}
+
+/* Every shape's lengths, brought into the valid set as --clamp or --shrink
+ * say, before anything is embedded: a refused shape writes nothing. */
+static int walk_lengths(const char *cmd, elsa_context *ctx, const walk_args *wa, walk_job *j)
+{
+    const elsa_stats_pca *p = j->p;
+    const elsa_topology *t = elsa_store_topology(j->s);
+    const size_t E = (size_t)t->E, n = (size_t)wa->n_frames;
+    j->Ls = malloc(sizeof(double) * E * n);
+    j->betas = malloc(sizeof(double) * E * n);
+    j->res = calloc(n, sizeof *j->res);
+    j->notes = calloc(n, sizeof *j->notes);
+    double *c = calloc((size_t)p->k, sizeof *c), *base = malloc(sizeof(double) * E);
+    int code = j->Ls && j->betas && j->res && j->notes && c && base
+                   ? CLI_OK : cli_error(cmd, CLI_IO, "out of memory");
+    if (!code)
+        elsa_stats_pca_shape(p, p->k, c, base, NULL); /* the mean: where --shrink starts */
+    for (int i = 0; !code && i < wa->n_frames; i++) {
+        double *L = j->Ls + (size_t)i * E;
+        walk_coefficients(wa, p, i, c);
+        elsa_stats_pca_shape(p, p->k, c, L, j->betas + (size_t)i * E);
         char what[128], note[900];
-        if (coeffs_text)
-            snprintf(what, sizeof what, "--coeffs %s", coeffs_text);
-        else
-            snprintf(what, sizeof what, "mode %ld at %g sd", mode, sig[i]);
-        if (sc_fix_lengths(ctx, t, base, ex, L, fix, what, note, sizeof note)) {
+        walk_shape_name(wa, i, what, sizeof what);
+        if (sc_fix_lengths(ctx, t, base, wa->em.examples, L, wa->fix, what, note, sizeof note))
             code = cli_fail(cmd, ctx);
-            goto done;
-        }
-        steps[i] = 1;
-        if (note[0]) {
-            notes[i] = strdup(note);
-            if (!quiet)
-                fprintf(stderr, "elsa walk: %s: %s\n", what, note);
-        }
+        else if (note[0] && !(j->notes[i] = strdup(note)))
+            code = cli_error(cmd, CLI_IO, "out of memory");
+        else if (note[0] && !wa->quiet)
+            fprintf(stderr, "elsa walk: %s: %s\n", what, note);
     }
-    /* the reference: the training row nearest the mean in score space */
+    free(c);
+    free(base);
+    return code;
+}
+
+/* The training row nearest the mean in score space: the walk's reference. */
+static int64_t walk_reference_row(const elsa_stats_pca *p)
+{
     int64_t best = 0;
     double bd = INFINITY;
     for (int64_t i = 0; i < p->n; i++) {
         double d2 = 0;
-        for (int32_t j = 0; j < K; j++)
-            d2 += p->scores[i * K + j] * p->scores[i * K + j];
+        for (int32_t m = 0; m < p->k; m++)
+            d2 += p->scores[i * p->k + m] * p->scores[i * p->k + m];
         if (d2 < bd) {
             bd = d2;
             best = i;
         }
     }
-    em.strict = strict;
-    em.store = s;
-    em.examples = ex;
-    if (elsa_store_row_mesh(ctx, s, p->rows[best], &ref) ||
-        elsa_embedder_alloc(ctx, t, NULL, &em.emb)) {
-        code = cli_fail(cmd, ctx);
-        goto done;
-    }
-    if (!p->bending_mean && !quiet)
+    return p->rows[best];
+}
+
+/* Embeds and writes every shape, one quality line each. */
+static int walk_embed(const char *cmd, elsa_context *ctx, walk_args *wa, walk_job *j)
+{
+    const elsa_stats_pca *p = j->p;
+    const elsa_topology *t = elsa_store_topology(j->s);
+    elsa_mesh *ref = NULL;
+    if (elsa_store_row_mesh(ctx, j->s, walk_reference_row(p), &ref))
+        return cli_fail(cmd, ctx);
+    if (!p->bending_mean && !wa->quiet)
         fprintf(stderr, "elsa walk: the model has no bending regression; the reference's angles "
                 "are the initial guess\n");
-    int not_converged = 0, poor = 0, written = 0;
-    double worst_max = 0, worst_closure = 0;
+    int code = CLI_OK;
     cli_progress prog;
-    cli_progress_start(&prog, cmd, n_frames, quiet);
-    for (int i = 0; i < n_frames; i++) {
-        char name[4200];
-        cli_pattern_name(name, sizeof name, output, i);
+    cli_progress_start(&prog, cmd, wa->n_frames, wa->quiet);
+    for (int i = 0; i < wa->n_frames && !code; i++) {
+        char name[4200], face_name[4200], label[4300];
+        cli_pattern_name(name, sizeof name, wa->output, i);
         cli_progress_note(&prog, i, "embedding %s", name);
-        double *bi = p->bending_mean ? betas + (size_t)i * E : NULL;
-        char face_name[4200];
-        if (faces) {
-            cli_pattern_name(face_name, sizeof face_name, faces, i);
-            em.faces = face_name;
+        if (wa->faces) {
+            cli_pattern_name(face_name, sizeof face_name, wa->faces, i);
+            wa->em.faces = face_name;
         }
-        if (sc_embed_write(ctx, &em, t, Ls + (size_t)i * E, bi, ref->X, name, &res[i])) {
+        const double *beta = p->bending_mean ? j->betas + (size_t)i * t->E : NULL;
+        if (sc_embed_write(ctx, &wa->em, t, j->Ls + (size_t)i * t->E, beta, ref->X, name,
+                           &j->res[i])) {
             code = cli_fail(cmd, ctx);
-            elsa_error_prefix(ctx, "%s: ", name);
-            goto done;
+            break;
         }
-        not_converged += !res[i].converged;
-        poor += res[i].converged && cli_embed_failed(&res[i]);
-        written += !cli_embed_failed(&res[i]) || !strict;
-        worst_max = res[i].max_rel > worst_max ? res[i].max_rel : worst_max;
-        worst_closure = res[i].closure_energy_final > worst_closure ? res[i].closure_energy_final
-                                                                    : worst_closure;
-        if (!quiet && !json) {
-            char label[4300];
-            if (coeffs_text)
-                snprintf(label, sizeof label, "%s", name);
-            else
-                snprintf(label, sizeof label, "%s (%+.3g sd)", name, sig[i]);
-            sc_print_quality(stdout, label, &res[i]);
-        }
+        walk_tally_add(&j->tally, &j->res[i], wa->strict);
+        if (wa->coeffs_text)
+            snprintf(label, sizeof label, "%s", name);
+        else
+            snprintf(label, sizeof label, "%s (%+.3g sd)", name, wa->sig[i]);
+        if (!wa->quiet && !wa->json)
+            sc_print_quality(stdout, label, &j->res[i]);
     }
-    cli_progress_step(&prog, n_frames);
-    cli_progress_end(&prog);
-    if (report) {
-        if (cli_out_open(ctx, report, &rep)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
-        fputs("index,sigma,file,usable,converged,closure_energy,rms_rel,max_rel,rms_rel_edge,"
-              "outside,self_intersections,example_intersections,compromise,fixed\n", rep.f);
-        for (int i = 0; i < n_frames; i++) {
-            char name[4200];
-            cli_pattern_name(name, sizeof name, output, i);
-            fprintf(rep.f, "%d,%.17g,", i, coeffs_text ? NAN : sig[i]);
-            cli_csv_field(rep.f, name);
-            fprintf(rep.f, ",%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%lld,%lld,%d,",
-                    !cli_embed_failed(&res[i]), res[i].converged, res[i].closure_energy_final,
-                    res[i].rms_rel, res[i].max_rel, res[i].rms_rel_edge, res[i].outside,
-                    (long long)res[i].self_intersections,
-                    (long long)res[i].example_intersections, res[i].compromise);
-            cli_csv_field(rep.f, notes[i] ? notes[i] : "");
-            fputc('\n', rep.f);
-        }
-        if (cli_out_commit(ctx, &rep)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
+    wa->em.faces = wa->faces;
+    if (!code) {
+        cli_progress_step(&prog, wa->n_frames);
+        cli_progress_end(&prog);
     }
-    if (json && !quiet) {
-        printf("{\"model\": ");
-        cli_json_string(stdout, used);
-        printf(", \"mode\": %ld, \"meshes\": [", mode);
-        for (int i = 0; i < n_frames; i++) {
-            char name[4200];
-            cli_pattern_name(name, sizeof name, output, i);
-            printf("%s{\"file\": ", i ? ",\n  " : "\n  ");
-            cli_json_string(stdout, name);
-            if (!coeffs_text)
-                printf(", \"sigma\": %.9g", sig[i]);
-            printf(", \"fixed\": %s, \"quality\": ", notes[i] ? "true" : "false");
-            sc_json_quality(stdout, &res[i]);
-            printf("}");
-        }
-        printf("],\n \"written\": %d, \"not_converged\": %d, \"poor\": %d, \"worst_max_rel\": "
-               "%.6g, \"worst_closure_energy\": %.6g}\n", written, not_converged, poor, worst_max,
-               worst_closure);
-    } else if (!quiet) {
-        printf("walk on /results/%s: %d meshes written, worst max_rel %.3g, worst closure "
-               "energy %.3g%s\n", used, written, worst_max, worst_closure,
-               not_converged + poor ? " (some embeddings failed)" : "");
-    }
-    if (not_converged + poor) {
-        char why[200] = "";
-        for (int i = 0; i < n_frames && !why[0]; i++)
-            if (cli_embed_failed(&res[i]))
-                cli_embed_failure(&res[i], why, sizeof why);
-        fprintf(stderr, "elsa walk: %d of %d embeddings failed (the first %s)%s\n",
-                not_converged + poor, n_frames, why,
-                strict ? "; those meshes were not written (--strict)" : "");
-        code = CLI_NUMERIC;
-    }
-done:
-    if (computed && !code && !quiet)
-        fprintf(stderr, "elsa %s: no stored /results/%s; the PCA was computed for this run "
-                "(not stored: run 'elsa pca' to keep it)\n", cmd, used);
-    cli_out_abort(&rep);
-    if (notes)
-        for (int i = 0; i < n_frames; i++)
-            free(notes[i]);
-    free(notes);
-    free(res);
-    free(Ls);
-    free(betas);
-    free(c_all);
-    free(base);
-    free(beta);
-    free(steps);
-    free(sig);
-    free(cmodes);
-    free(coef);
-    elsa_embedder_free(&em.emb);
-    elsa_stats_examples_free(&ex);
     elsa_mesh_free(&ref);
-    elsa_stats_pca_free(&p);
-    elsa_store_close(&s);
-    elsa_context_free(&ctx);
     return code;
+}
+
+/* --report: one CSV line per shape. */
+static int walk_report_write(elsa_context *ctx, const walk_args *wa, const walk_job *j)
+{
+    cli_out out = {0};
+    int rc = cli_out_open(ctx, wa->report, &out);
+    if (rc)
+        return rc;
+    fputs("index,sigma,file,usable,converged,closure_energy,rms_rel,max_rel,rms_rel_edge,"
+          "outside,self_intersections,example_intersections,compromise,fixed\n", out.f);
+    for (int i = 0; i < wa->n_frames; i++) {
+        const elsa_embed_result *r = &j->res[i];
+        char name[4200];
+        cli_pattern_name(name, sizeof name, wa->output, i);
+        fprintf(out.f, "%d,%.17g,", i, wa->coeffs_text ? NAN : wa->sig[i]);
+        cli_csv_field(out.f, name);
+        fprintf(out.f, ",%d,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%lld,%lld,%d,", !cli_embed_failed(r),
+                r->converged, r->closure_energy_final, r->rms_rel, r->max_rel, r->rms_rel_edge,
+                r->outside, (long long)r->self_intersections,
+                (long long)r->example_intersections, r->compromise);
+        cli_csv_field(out.f, j->notes[i] ? j->notes[i] : "");
+        fputc('\n', out.f);
+    }
+    rc = cli_out_commit(ctx, &out);
+    cli_out_abort(&out);
+    return rc;
+}
+
+static void walk_json(const walk_args *wa, const walk_job *j)
+{
+    const walk_tally *w = &j->tally;
+    printf("{\"model\": ");
+    cli_json_string(stdout, j->used);
+    printf(", \"mode\": %ld, \"meshes\": [", wa->mode);
+    for (int i = 0; i < wa->n_frames; i++) {
+        char name[4200];
+        cli_pattern_name(name, sizeof name, wa->output, i);
+        printf("%s{\"file\": ", i ? ",\n  " : "\n  ");
+        cli_json_string(stdout, name);
+        if (!wa->coeffs_text)
+            printf(", \"sigma\": %.9g", wa->sig[i]);
+        printf(", \"fixed\": %s, \"quality\": ", j->notes[i] ? "true" : "false");
+        sc_json_quality(stdout, &j->res[i]);
+        printf("}");
+    }
+    printf("],\n \"written\": %d, \"not_converged\": %d, \"poor\": %d, \"worst_max_rel\": "
+           "%.6g, \"worst_closure_energy\": %.6g}\n", w->written, w->not_converged, w->poor,
+           w->worst_max, w->worst_closure);
+}
+
+/* The exit code: CLI_NUMERIC, after saying how many and the first reason,
+ * when some embedding is not usable. */
+static int walk_verdict(const walk_args *wa, const walk_job *j)
+{
+    const int failed = j->tally.not_converged + j->tally.poor;
+    if (!failed)
+        return CLI_OK;
+    char why[200] = "";
+    for (int i = 0; i < wa->n_frames && !why[0]; i++)
+        if (cli_embed_failed(&j->res[i]))
+            cli_embed_failure(&j->res[i], why, sizeof why);
+    fprintf(stderr, "elsa walk: %d of %d embeddings failed (the first %s)%s\n", failed,
+            wa->n_frames, why, wa->strict ? "; those meshes were not written (--strict)" : "");
+    return CLI_NUMERIC;
+}
+
+int elsa_cmd_walk(int argc, char **argv)
+{
+    const char *cmd = "walk";
+    walk_args wa = {0};
+    sc_embedding_init(&wa.em);
+    wa.fix = SC_FIX_FAIL;
+    int code = walk_parse(argc, argv, &wa);
+    elsa_context *ctx = code ? NULL : elsa_context_alloc();
+    walk_job j = {0};
+    if (!code)
+        code = walk_model(cmd, ctx, &wa, &j);
+    if (!code)
+        code = walk_lengths(cmd, ctx, &wa, &j);
+    if (!code)
+        code = walk_embed(cmd, ctx, &wa, &j);
+    if (!code && wa.report && walk_report_write(ctx, &wa, &j))
+        code = cli_fail(cmd, ctx);
+    const walk_tally *w = &j.tally;
+    if (!code && wa.json && !wa.quiet)
+        walk_json(&wa, &j);
+    else if (!code && !wa.quiet)
+        printf("walk on /results/%s: %d meshes written, worst max_rel %.3g, worst closure "
+               "energy %.3g%s\n", j.used, w->written, w->worst_max, w->worst_closure,
+               w->not_converged + w->poor ? " (some embeddings failed)" : "");
+    if (!code)
+        code = walk_verdict(&wa, &j);
+    if (j.computed && !code && !wa.quiet)
+        model_computed_note(cmd, j.used);
+    walk_job_free(&j, wa.n_frames);
+    sc_embedding_close(&wa.em);
+    walk_args_free(&wa);
+    elsa_context_free(&ctx);
+    return code == SC_HELP ? CLI_OK : code;
 }
