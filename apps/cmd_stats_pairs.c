@@ -125,7 +125,19 @@ static int write_expr(elsa_context *ctx, elsa_store *s, const void *data)
     return rc;
 }
 
-int elsa_cmd_expr(int argc, char **argv)
+typedef struct expr_args {
+    elsa_stats_expression_options x;
+    sc_where where;
+    sc_embedding em;
+    const char *path, *subject, *output, *rname;
+    int fix, no_store, strict, json, quiet;
+    double factor;
+    char cmdline[4096]; /* before getopt_long permutes argv */
+} expr_args;
+
+/* Parses argv into a: CLI_OK, -1 after --help, or the exit code of a usage
+ * error (printed). */
+static int expr_parse(int argc, char **argv, expr_args *a)
 {
     const char *cmd = "expr";
     static const struct option longopts[] = {
@@ -138,49 +150,42 @@ int elsa_cmd_expr(int argc, char **argv)
         {"json", no_argument, NULL, 'j'}, {"quiet", no_argument, NULL, 'q'},
         {"where", required_argument, NULL, 'w'}, {"except", required_argument, NULL, SC_OPT_EXCEPT},
         {"help", no_argument, NULL, 'h'}, SC_EMBEDDING_LONGOPTS, {NULL, 0, NULL, 0}};
-    elsa_stats_expression_options o = elsa_stats_expression_options_default();
-    sc_where where = {0};
-    sc_embedding em;
-    sc_embedding_init(&em);
-    const char *subject = NULL, *output = NULL, *rname = NULL;
-    int fix = SC_FIX_FAIL, no_store = 0, strict = 0, json = 0, quiet = 0, c;
-    double factor = 1;
-    char cmdline[4096]; /* before getopt_long permutes argv */
-    sc_command_line(argc, argv, cmdline, sizeof cmdline);
+    int c;
+    sc_command_line(argc, argv, a->cmdline, sizeof a->cmdline);
     optind = 1;
     while ((c = cli_getopt(argc, argv, "w:o:qh", longopts)) != -1) {
         switch (c) {
         case 'w':
         case SC_OPT_EXCEPT:
-            if (sc_add_where(cmd, &where, optarg, c == SC_OPT_EXCEPT))
+            if (sc_add_where(cmd, &a->where, optarg, c == SC_OPT_EXCEPT))
                 return CLI_USAGE;
             break;
-        case 'F': o.from = optarg; break;
-        case 'T': o.to = optarg; break;
-        case 'p': o.pair_by = optarg; break;
-        case 'K': o.key = optarg; break;
-        case 'S': subject = optarg; break;
+        case 'F': a->x.from = optarg; break;
+        case 'T': a->x.to = optarg; break;
+        case 'p': a->x.pair_by = optarg; break;
+        case 'K': a->x.key = optarg; break;
+        case 'S': a->subject = optarg; break;
         case 'f': {
             char *end;
-            factor = strtod(optarg, &end);
-            if (end == optarg || *end || !isfinite(factor))
+            a->factor = strtod(optarg, &end);
+            if (end == optarg || *end || !isfinite(a->factor))
                 return cli_usage_error(cmd, "--scale '%s': need a number", optarg);
             break;
         }
-        case 'o': output = optarg; break;
+        case 'o': a->output = optarg; break;
         case 'c':
         case 'r':
-            if (sc_set_fix(cmd, &fix, c == 'c' ? SC_FIX_CLAMP : SC_FIX_SHRINK))
+            if (sc_set_fix(cmd, &a->fix, c == 'c' ? SC_FIX_CLAMP : SC_FIX_SHRINK))
                 return CLI_USAGE;
             break;
-        case 'N': rname = optarg; break;
-        case 'n': no_store = 1; break;
-        case 'x': strict = 1; break;
-        case 'j': json = 1; break;
-        case 'q': quiet = 1; break;
-        case 'h': fputs(expr_help, stdout); return CLI_OK;
+        case 'N': a->rname = optarg; break;
+        case 'n': a->no_store = 1; break;
+        case 'x': a->strict = 1; break;
+        case 'j': a->json = 1; break;
+        case 'q': a->quiet = 1; break;
+        case 'h': fputs(expr_help, stdout); return -1;
         default: {
-            int code = sc_embedding_option(cmd, c, optarg, &em);
+            int code = sc_embedding_option(cmd, c, optarg, &a->em);
             if (code)
                 return code < 0 ? cli_unknown_option(cmd) : code;
         }
@@ -188,206 +193,261 @@ int elsa_cmd_expr(int argc, char **argv)
     }
     if (argc - optind != 1)
         return cli_usage_error(cmd, argc - optind < 1 ? "no store given" : "one store only");
-    o.n_where = where.n;
-    o.where = where.cond;
-    if (!o.from || !o.to)
+    a->path = argv[optind];
+    a->x.n_where = a->where.n;
+    a->x.where = a->where.cond;
+    return CLI_OK;
+}
+
+/* The option combinations and the files, before any work. */
+static int expr_check(expr_args *a)
+{
+    const char *cmd = "expr";
+    if (!a->x.from || !a->x.to)
         return cli_usage_error(cmd, "give --from and --to (label values, e.g. --from neutral "
                                "--to happy)");
-    if (output && !elsa_mesh_file_supported(output))
+    if (a->output && !elsa_mesh_file_supported(a->output))
         return cli_usage_error(cmd, "-o '%s': unknown mesh format (use .obj, .off, .ply or .stl)",
-                               output);
-    if (subject && !output)
+                               a->output);
+    if (a->subject && !a->output)
         return cli_usage_error(cmd, "--subject realises the change: give -o FILE");
-    if (em.faces && !output)
+    if (a->em.faces && !a->output)
         return cli_usage_error(cmd, "--report-faces needs -o (the mesh it describes)");
-    const char *path = argv[optind];
-    {
-        const char *outs[2] = {output, em.faces};
-        int checked = cli_check_outputs(cmd, &path, 1, outs, 2);
-        if (checked)
-            return checked;
-    }
-    elsa_context *ctx = elsa_context_alloc();
-    elsa_store *s = NULL;
-    elsa_stats_expression *x = NULL;
-    elsa_stats_examples *ex = NULL;
-    elsa_stats_selection *used = NULL;
-    elsa_mesh *ref = NULL;
-    double *L = NULL, *base = NULL, *beta = NULL;
+    const char *outs[2] = {a->output, a->em.faces};
+    return cli_check_outputs(cmd, &a->path, 1, outs, 2);
+}
+
+/* What a run holds; expr_free releases it. */
+typedef struct expr_run {
+    elsa_context *ctx;
+    elsa_store *s;
+    elsa_stats_expression *x;
+    elsa_stats_examples *ex;
+    elsa_stats_selection *used;
+    elsa_mesh *ref;
+    double *L, *base, *beta;
     elsa_embed_result r;
-    memset(&r, 0, sizeof r);
-    char name[3 * ELSA_STORE_STRING_MAX], note[900] = "";
-    int code = CLI_OK;
-    if (elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s)) {
-        code = cli_fail(cmd, ctx);
-        goto done;
-    }
     cli_progress prog;
-    cli_progress_start(&prog, cmd, output ? 2 : 1, quiet);
-    cli_progress_note(&prog, 0, "%s -> %s change", o.from, o.to);
-    if (elsa_stats_expression_run(ctx, s, &o, &x)) {
-        code = elsa_context_status(ctx) == ELSA_EUSAGE
-                   ? cli_usage_error(cmd, "%s", elsa_context_message(ctx))
-                   : cli_fail(cmd, ctx);
-        goto done;
-    }
+    char name[3 * ELSA_STORE_STRING_MAX], note[900];
+} expr_run;
+
+static void expr_free(expr_run *u, sc_embedding *em)
+{
+    elsa_embedder_free(&em->emb);
+    elsa_stats_examples_free(&u->ex);
+    elsa_stats_selection_free(&u->used);
+    elsa_mesh_free(&u->ref);
+    free(u->L);
+    free(u->base);
+    free(u->beta);
+    elsa_stats_expression_free(&u->x);
+    elsa_store_close(&u->s);
+    elsa_context_free(&u->ctx);
+}
+
+/* The subjects and rows the change left out, on stderr. */
+static void expr_print_skipped(const expr_args *a, const elsa_stats_expression *x)
+{
     if (x->n_skipped) {
         fprintf(stderr, "elsa expr: skipped %lld %s%s lacking a row: ", (long long)x->n_skipped,
-                o.pair_by, x->n_skipped == 1 ? "" : "s");
+                a->x.pair_by, x->n_skipped == 1 ? "" : "s");
         for (int64_t i = 0; i < x->n_skipped; i++)
             fprintf(stderr, "%s%s (%s)", i ? ", " : "", x->skipped[i], x->skipped_reason[i]);
         fputc('\n', stderr);
     }
     if (x->unlabelled)
         fprintf(stderr, "elsa expr: skipped %lld %s/%s rows without a %s label\n",
-                (long long)x->unlabelled, o.from, o.to, o.pair_by);
-    if (rname) {
-        snprintf(name, sizeof name, "%s", rname);
-    } else { /* labels may hold '/', a result name may not */
-        snprintf(name, sizeof name, "expr-%s-%s", o.from, o.to);
-        for (int i = 0; i < where.n; i++) /* as elsa_stats_result_name joins them */
-            snprintf(name + strlen(name), sizeof name - strlen(name), "%s%s", i ? ";" : "-",
-                     where.cond[i]);
-        for (char *q = name; *q; q++)
-            if (*q == '/')
-                *q = '_';
+                (long long)x->unlabelled, a->x.from, a->x.to, a->x.pair_by);
+}
+
+/* The result name (--name or the default) into u->name, checked. */
+static int expr_result_name(const expr_args *a, expr_run *u)
+{
+    if (a->rname)
+        snprintf(u->name, sizeof u->name, "%s", a->rname);
+    else
+        elsa_stats_expression_name(&a->x, u->name, sizeof u->name);
+    if (strlen(u->name) >= ELSA_STORE_STRING_MAX || !u->name[0] || strchr(u->name, '/'))
+        return cli_usage_error("expr", "result name '%s': 1 to 255 bytes without '/'", u->name);
+    return CLI_OK;
+}
+
+/* The lengths and angles of the base shape (a subject's or the mean) plus
+ * the change, into u->L, u->base and u->beta; *ref_row the base row. */
+static int expr_lengths(const expr_args *a, expr_run *u, int32_t E, int64_t *ref_row)
+{
+    u->L = malloc(sizeof(double) * (size_t)E);
+    u->base = malloc(sizeof(double) * (size_t)E);
+    u->beta = malloc(sizeof(double) * (size_t)E);
+    if (!u->L || !u->base || !u->beta)
+        return cli_error("expr", CLI_IO, "out of memory");
+    if (a->subject) {
+        if (elsa_stats_expression_subject(u->ctx, u->s, &a->x, a->subject, u->base, u->beta,
+                                          ref_row))
+            return cli_fail("expr", u->ctx);
+    } else {
+        memcpy(u->base, u->x->from_mean, sizeof(double) * (size_t)E);
+        memcpy(u->beta, u->x->from_bending, sizeof(double) * (size_t)E);
     }
-    if (strlen(name) >= ELSA_STORE_STRING_MAX || !name[0] || strchr(name, '/')) {
-        code = cli_usage_error(cmd, "result name '%s': 1 to 255 bytes without '/'", name);
-        goto done;
+    elsa_stats_expression_realise(u->x, u->base, a->factor, u->L, u->beta);
+    return CLI_OK;
+}
+
+/* Realises the change as a mesh: lengths fixed as --clamp/--shrink allow,
+ * embedded as a target of every from and to row, written to -o. */
+static int expr_realise(expr_args *a, expr_run *u)
+{
+    const elsa_topology *t = elsa_store_topology(u->s);
+    int64_t ref_row = u->x->from_row[0];
+    cli_progress_note(&u->prog, 1, "embedding %s", a->output);
+    int code = expr_lengths(a, u, t->E, &ref_row);
+    if (code)
+        return code;
+    char what[600], cond[2 * ELSA_STORE_STRING_MAX + 8];
+    snprintf(what, sizeof what, "%s + (%s - %s)", a->subject ? a->subject : "the mean", a->x.to,
+             a->x.from);
+    snprintf(cond, sizeof cond, "%s=%s,%s", a->x.key, a->x.from, a->x.to);
+    const char *conds[1] = {cond};
+    if (elsa_stats_selection_alloc(u->ctx, u->s, 1, conds, &u->used) ||
+        elsa_stats_examples_alloc(u->ctx, u->s, u->used, 0, 1, &u->ex) ||
+        sc_fix_lengths(u->ctx, t, u->base, u->ex, u->L, a->fix, what, u->note, sizeof u->note))
+        return cli_fail("expr", u->ctx);
+    if (u->note[0])
+        fprintf(stderr, "elsa expr: %s: %s\n", what, u->note);
+    /* the reference: the same change made in vertex space */
+    a->em.strict = a->strict;
+    a->em.store = u->s;
+    a->em.examples = u->ex;
+    if (elsa_store_row_mesh(u->ctx, u->s, ref_row, &u->ref) ||
+        elsa_stats_expression_reference(u->ctx, u->s, u->x, a->subject ? ref_row : -1,
+                                        a->factor, u->ref->X) ||
+        elsa_embedder_alloc(u->ctx, t, NULL, &a->em.emb) ||
+        sc_embed_write(u->ctx, &a->em, t, u->L, u->beta, u->ref->X, a->output, &u->r))
+        return cli_fail("expr", u->ctx);
+    return CLI_OK;
+}
+
+/* The Euclidean norm of v (n). */
+static double norm(int32_t n, const double *v)
+{
+    double s = 0;
+    for (int32_t i = 0; i < n; i++)
+        s += v[i] * v[i];
+    return sqrt(s);
+}
+
+static void expr_print_json(const expr_args *a, const expr_run *u)
+{
+    const elsa_stats_expression *x = u->x;
+    printf("{\"store\": ");
+    cli_json_string(stdout, a->path);
+    printf(", \"from\": ");
+    cli_json_string(stdout, a->x.from);
+    printf(", \"to\": ");
+    cli_json_string(stdout, a->x.to);
+    printf(", \"pair_by\": ");
+    cli_json_string(stdout, a->x.pair_by);
+    printf(", \"where\": [");
+    for (int i = 0; i < a->where.n; i++) {
+        printf("%s", i ? ", " : "");
+        cli_json_string(stdout, a->where.cond[i]);
     }
-    const elsa_topology *t = elsa_store_topology(s);
-    const int32_t E = t->E;
-    int64_t ref_row = x->from_row[0];
-    if (output) {
-        cli_progress_note(&prog, 1, "embedding %s", output);
-        L = malloc(sizeof(double) * (size_t)E);
-        base = malloc(sizeof(double) * (size_t)E);
-        beta = malloc(sizeof(double) * (size_t)E);
-        if (!L || !base || !beta) {
-            code = cli_error(cmd, CLI_IO, "out of memory");
-            goto done;
-        }
-        if (subject) {
-            if (elsa_stats_expression_subject(ctx, s, &o, subject, base, beta, &ref_row)) {
-                code = cli_fail(cmd, ctx);
-                goto done;
-            }
-        } else {
-            memcpy(base, x->from_mean, sizeof(double) * (size_t)E);
-            memcpy(beta, x->from_bending, sizeof(double) * (size_t)E);
-        }
-        for (int32_t e = 0; e < E; e++) {
-            L[e] = base[e] + factor * x->delta[e];
-            if (!isnan(beta[e]))
-                beta[e] = elsa_interp_unwrap(beta[e] + factor * x->bending_delta[e], 0.0);
-        }
-        char what[600], cond[2 * ELSA_STORE_STRING_MAX + 8];
-        snprintf(what, sizeof what, "%s + (%s - %s)", subject ? subject : "the mean", o.to,
-                 o.from);
-        /* the examples: every from and to row */
-        snprintf(cond, sizeof cond, "%s=%s,%s", o.key, o.from, o.to);
-        const char *conds[1] = {cond};
-        if (elsa_stats_selection_alloc(ctx, s, 1, conds, &used) ||
-            elsa_stats_examples_alloc(ctx, s, used, 0, 1, &ex)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
-        if (sc_fix_lengths(ctx, t, base, ex, L, fix, what, note, sizeof note)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
-        if (note[0])
-            fprintf(stderr, "elsa expr: %s: %s\n", what, note);
-        /* the reference: the same change made in vertex space */
-        em.strict = strict;
-        em.store = s;
-        em.examples = ex;
-        if (elsa_store_row_mesh(ctx, s, ref_row, &ref) ||
-            elsa_stats_expression_reference(ctx, s, x, subject ? ref_row : -1, factor, ref->X) ||
-            elsa_embedder_alloc(ctx, t, NULL, &em.emb) ||
-            sc_embed_write(ctx, &em, t, L, beta, ref->X, output, &r)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
+    printf("]");
+    printf(", \"subjects\": %lld, \"skipped\": %lld, \"averaged_groups\": %lld, "
+           "\"delta_norm\": %.9g, \"delta_sd_norm\": %.9g, \"result\": ",
+           (long long)x->n_pairs, (long long)x->n_skipped, (long long)x->multiple,
+           norm(x->E, x->delta), norm(x->E, x->delta_sd));
+    cli_json_string(stdout, a->no_store ? "" : u->name);
+    if (a->output) {
+        printf(", \"output\": ");
+        cli_json_string(stdout, a->output);
+        printf(", \"base\": ");
+        cli_json_string(stdout, a->subject ? a->subject : "mean");
+        printf(", \"fixed\": %s, \"quality\": ", u->note[0] ? "true" : "false");
+        sc_json_quality(stdout, &u->r);
     }
-    elsa_store_close(&s);
-    cli_progress_step(&prog, prog.total);
-    cli_progress_end(&prog);
-    if (!no_store) {
-        expr_write w = {name, x, &o};
-        if (sc_store_results(ctx, path, cmdline, write_expr, &w)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
+    printf("}\n");
+}
+
+static void expr_print_text(const expr_args *a, const expr_run *u)
+{
+    const elsa_stats_expression *x = u->x;
+    printf("%s -> %s over %lld %ss (%lld skipped): |delta| %.6g (per-subject sd %.6g)\n",
+           a->x.from, a->x.to, (long long)x->n_pairs, a->x.pair_by, (long long)x->n_skipped,
+           norm(x->E, x->delta), norm(x->E, x->delta_sd));
+    if (x->multiple)
+        printf("  %lld subject%s had several rows of one kind: averaged\n",
+               (long long)x->multiple, x->multiple == 1 ? "" : "s");
+    if (!a->no_store)
+        printf("  stored: /results/%s\n", u->name);
+    if (a->output) {
+        printf("  realised on %s%s: %s\n", a->subject ? "subject " : "the mean of the ",
+               a->subject ? a->subject : a->x.from, a->output);
+        sc_print_quality(stdout, "embedded", &u->r);
     }
-    double dn = 0, dsd = 0;
-    for (int32_t e = 0; e < E; e++) {
-        dn += x->delta[e] * x->delta[e];
-        dsd += x->delta_sd[e] * x->delta_sd[e];
-    }
-    if (json && !quiet) {
-        printf("{\"store\": ");
-        cli_json_string(stdout, path);
-        printf(", \"from\": ");
-        cli_json_string(stdout, o.from);
-        printf(", \"to\": ");
-        cli_json_string(stdout, o.to);
-        printf(", \"pair_by\": ");
-        cli_json_string(stdout, o.pair_by);
-        printf(", \"where\": [");
-        for (int i = 0; i < where.n; i++) {
-            printf("%s", i ? ", " : "");
-            cli_json_string(stdout, where.cond[i]);
-        }
-        printf("]");
-        printf(", \"subjects\": %lld, \"skipped\": %lld, \"averaged_groups\": %lld, "
-               "\"delta_norm\": %.9g, \"delta_sd_norm\": %.9g, \"result\": ",
-               (long long)x->n_pairs, (long long)x->n_skipped, (long long)x->multiple, sqrt(dn),
-               sqrt(dsd));
-        cli_json_string(stdout, no_store ? "" : name);
-        if (output) {
-            printf(", \"output\": ");
-            cli_json_string(stdout, output);
-            printf(", \"base\": ");
-            cli_json_string(stdout, subject ? subject : "mean");
-            printf(", \"fixed\": %s, \"quality\": ", note[0] ? "true" : "false");
-            sc_json_quality(stdout, &r);
-        }
-        printf("}\n");
-    } else if (!quiet) {
-        printf("%s -> %s over %lld %ss (%lld skipped): |delta| %.6g (per-subject sd %.6g)\n",
-               o.from, o.to, (long long)x->n_pairs, o.pair_by, (long long)x->n_skipped,
-               sqrt(dn), sqrt(dsd));
-        if (x->multiple)
-            printf("  %lld subject%s had several rows of one kind: averaged\n",
-                   (long long)x->multiple, x->multiple == 1 ? "" : "s");
-        if (!no_store)
-            printf("  stored: /results/%s\n", name);
-        if (output) {
-            printf("  realised on %s%s: %s\n", subject ? "subject " : "the mean of the ",
-                   subject ? subject : o.from, output);
-            sc_print_quality(stdout, "embedded", &r);
-        }
-    }
-    code = output && cli_embed_failed(&r) ? CLI_NUMERIC : CLI_OK;
-    if (output && cli_embed_failed(&r)) {
-        char why[200];
-        cli_embed_failure(&r, why, sizeof why);
-        fprintf(stderr, "elsa expr: the embedding %s%s\n", why,
-                strict ? "; nothing written (--strict)" : "");
-    }
-done:
-    elsa_embedder_free(&em.emb);
-    elsa_stats_examples_free(&ex);
-    elsa_stats_selection_free(&used);
-    elsa_mesh_free(&ref);
-    free(L);
-    free(base);
-    free(beta);
-    elsa_stats_expression_free(&x);
-    elsa_store_close(&s);
-    elsa_context_free(&ctx);
+}
+
+/* Exit 3, with the reason on stderr, when the realised mesh is not usable. */
+static int expr_usable(const expr_args *a, const expr_run *u)
+{
+    if (!a->output || !cli_embed_failed(&u->r))
+        return CLI_OK;
+    char why[200];
+    cli_embed_failure(&u->r, why, sizeof why);
+    fprintf(stderr, "elsa expr: the embedding %s%s\n", why,
+            a->strict ? "; nothing written (--strict)" : "");
+    return CLI_NUMERIC;
+}
+
+/* The change, the mesh when asked, the result stored, the report. */
+static int expr_run_all(expr_args *a, expr_run *u)
+{
+    const char *cmd = "expr";
+    if (elsa_store_open(u->ctx, a->path, ELSA_STORE_READ, NULL, &u->s))
+        return cli_fail(cmd, u->ctx);
+    cli_progress_start(&u->prog, cmd, a->output ? 2 : 1, a->quiet);
+    cli_progress_note(&u->prog, 0, "%s -> %s change", a->x.from, a->x.to);
+    if (elsa_stats_expression_run(u->ctx, u->s, &a->x, &u->x))
+        return elsa_context_status(u->ctx) == ELSA_EUSAGE
+                   ? cli_usage_error(cmd, "%s", elsa_context_message(u->ctx))
+                   : cli_fail(cmd, u->ctx);
+    expr_print_skipped(a, u->x);
+    int code = expr_result_name(a, u);
+    if (!code && a->output)
+        code = expr_realise(a, u);
+    if (code)
+        return code;
+    elsa_store_close(&u->s);
+    cli_progress_step(&u->prog, u->prog.total);
+    cli_progress_end(&u->prog);
+    expr_write w = {u->name, u->x, &a->x};
+    if (!a->no_store && sc_store_results(u->ctx, a->path, a->cmdline, write_expr, &w))
+        return cli_fail(cmd, u->ctx);
+    if (a->json && !a->quiet)
+        expr_print_json(a, u);
+    else if (!a->quiet)
+        expr_print_text(a, u);
+    return expr_usable(a, u);
+}
+
+int elsa_cmd_expr(int argc, char **argv)
+{
+    expr_args a;
+    memset(&a, 0, sizeof a);
+    a.x = elsa_stats_expression_options_default();
+    sc_embedding_init(&a.em);
+    a.fix = SC_FIX_FAIL;
+    a.factor = 1;
+    int code = expr_parse(argc, argv, &a);
+    if (!code)
+        code = expr_check(&a);
+    if (code)
+        return code < 0 ? CLI_OK : code;
+    expr_run u;
+    memset(&u, 0, sizeof u);
+    u.ctx = elsa_context_alloc();
+    code = expr_run_all(&a, &u);
+    expr_free(&u, &a.em);
     return code;
 }
 

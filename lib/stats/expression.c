@@ -372,3 +372,26 @@ int elsa_stats_expression_reference(elsa_context *ctx, const elsa_store *s,
     elsa_free(B0);
     return rc;
 }
+
+void elsa_stats_expression_realise(const elsa_stats_expression *x, const double *base,
+                                   double factor, double *L, double *beta)
+{
+    for (int32_t e = 0; e < x->E; e++) {
+        L[e] = base[e] + factor * x->delta[e];
+        if (!isnan(beta[e]))
+            beta[e] = elsa_interp_unwrap(beta[e] + factor * x->bending_delta[e], 0.0);
+    }
+}
+
+void elsa_stats_expression_name(const elsa_stats_expression_options *opts, char *buf,
+                                size_t size)
+{
+    if (!size)
+        return;
+    snprintf(buf, size, "expr-%s-%s", opts->from, opts->to);
+    for (int i = 0; i < opts->n_where; i++)
+        snprintf(buf + strlen(buf), size - strlen(buf), "%s%s", i ? ";" : "-", opts->where[i]);
+    for (char *q = buf; *q; q++)
+        if (*q == '/')
+            *q = '_';
+}

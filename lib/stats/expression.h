@@ -95,6 +95,22 @@ ELSA_API int elsa_stats_expression_reference(elsa_context *ctx, const elsa_store
                                              const elsa_stats_expression *x, int64_t base_row,
                                              double factor, double *X);
 
+/* The lengths and bending angles of a base shape plus factor times the
+ * change: L[e] = base[e] + factor delta[e] (E), and where beta[e] is not
+ * NaN (a boundary edge keeps NaN) beta[e] + factor bending_delta[e], wrapped
+ * to the representative nearest 0 (interp/combine.h), in place.  base and
+ * beta are the mean from shape (x->from_mean, a copy of x->from_bending) or
+ * one subject's (elsa_stats_expression_subject); L may be base. */
+ELSA_API void elsa_stats_expression_realise(const elsa_stats_expression *x, const double *base,
+                                            double factor, double *L, double *beta);
+
+/* The default result name of the change: "expr-FROM-TO", then the where
+ * conditions joined by ';' after a '-' (as elsa_stats_result_name joins a
+ * selection's), with '/' replaced by '_' (labels may hold it, an HDF5 name
+ * may not), e.g. "expr-neutral-happy-subject!=s3".  Cut to size - 1 bytes. */
+ELSA_API void elsa_stats_expression_name(const elsa_stats_expression_options *opts, char *buf,
+                                         size_t size);
+
 #ifdef __cplusplus
 }
 #endif

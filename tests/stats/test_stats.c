@@ -1018,6 +1018,51 @@ static void test_expression_faces(void **state)
     elsa_context_free(&ctx);
 }
 
+/* Realising a change: lengths add factor times delta, angles add factor
+ * times the angle change and wrap to (-pi, pi], boundary angles stay NaN;
+ * the default name joins the conditions and replaces '/'. */
+static void test_expression_realise(void **state)
+{
+    (void)state;
+    double delta[3] = {0.25, -0.5, 1.125}, bd[3] = {0.75, 2.5, 0.3};
+    elsa_stats_expression x;
+    memset(&x, 0, sizeof x);
+    x.E = 3;
+    x.delta = delta;
+    x.bending_delta = bd;
+    const double base[3] = {2.385, 1.75, 0.5};
+    double L[3], beta[3] = {0.5, 2.9, NAN};
+    elsa_stats_expression_realise(&x, base, -1.5, L, beta);
+    assert_double_equal(L[0], 2.385 - 0.375, 1e-15);
+    assert_double_equal(L[1], 1.75 + 0.75, 1e-15);
+    assert_double_equal(L[2], 0.5 - 1.6875, 1e-15);
+    assert_double_equal(beta[0], 0.5 - 1.125, 1e-15);
+    assert_double_equal(beta[1], 2.9 - 3.75, 1e-15);
+    assert_true(isnan(beta[2]));
+    double b2[3] = {3.0, -3.0, 0.0}, L2[3];
+    elsa_stats_expression_realise(&x, base, 1.0, L2, b2); /* past pi: wraps */
+    assert_double_equal(b2[0], 3.75 - 2 * M_PI, 1e-12);
+    assert_double_equal(b2[1], -0.5, 1e-12);
+    assert_double_equal(b2[2], 0.3, 1e-15);
+    memcpy(L2, base, sizeof L2); /* in place */
+    elsa_stats_expression_realise(&x, L2, 2.0, L2, b2);
+    assert_double_equal(L2[2], 0.5 + 2.25, 1e-15);
+
+    elsa_stats_expression_options o = elsa_stats_expression_options_default();
+    o.from = "neutral";
+    o.to = "a/b";
+    char name[64];
+    elsa_stats_expression_name(&o, name, sizeof name);
+    assert_string_equal(name, "expr-neutral-a_b");
+    const char *where[2] = {"subject!=s3", "site=x/y"};
+    o.n_where = 2;
+    o.where = where;
+    elsa_stats_expression_name(&o, name, sizeof name);
+    assert_string_equal(name, "expr-neutral-a_b-subject!=s3;site=x_y");
+    elsa_stats_expression_name(&o, name, 8);
+    assert_string_equal(name, "expr-ne");
+}
+
 /* The vertex-space reference of an expression change: subject b is subject
  * a moved rigidly, so the change made on the mean (or on b) is a's (b's)
  * own `to` mesh exactly. */
@@ -1173,6 +1218,7 @@ int main(void)
         cmocka_unit_test(test_single_pass_shift),
         cmocka_unit_test(test_validity),
         cmocka_unit_test(test_expression_faces),
+        cmocka_unit_test(test_expression_realise),
         cmocka_unit_test(test_expression_reference),
         cmocka_unit_test(test_compare),
         cmocka_unit_test(test_fault_injection),
