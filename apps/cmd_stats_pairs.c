@@ -505,7 +505,17 @@ static int write_matrix(elsa_context *ctx, const char *path, int64_t n, char **n
     return rc;
 }
 
-int elsa_cmd_compare(int argc, char **argv)
+typedef struct compare_args {
+    sc_where where;
+    sc_by by;
+    const char *path, *eout, *pout;
+    int scale, reflect, pearson, json, quiet, type;
+    long perms, seed;
+} compare_args;
+
+/* Parses argv into a: CLI_OK, -1 after --help, or the exit code of a usage
+ * error (printed). */
+static int compare_parse(int argc, char **argv, compare_args *a)
 {
     const char *cmd = "compare";
     static const struct option longopts[] = {
@@ -518,47 +528,41 @@ int elsa_cmd_compare(int argc, char **argv)
         {"procrustes-output", required_argument, NULL, 'R'}, {"json", no_argument, NULL, 'j'},
         {"quiet", no_argument, NULL, 'q'}, {"help", no_argument, NULL, 'h'},
         SC_BY_LONGOPTS, {NULL, 0, NULL, 0}};
-    sc_where where = {0};
-    sc_by by = {0};
-    sc_retrieval ret = {0};
-    const char *eout = NULL, *pout = NULL;
-    int scale = 1, reflect = 0, pearson = 0, json = 0, quiet = 0, c;
-    int type = ELSA_PROCRUSTES_FULL;
-    long perms = 999, seed = 1;
+    int c;
     optind = 1;
     while ((c = cli_getopt(argc, argv, "w:qh", longopts)) != -1) {
         switch (c) {
         case 'w':
         case SC_OPT_EXCEPT:
-            if (sc_add_where(cmd, &where, optarg, c == SC_OPT_EXCEPT))
+            if (sc_add_where(cmd, &a->where, optarg, c == SC_OPT_EXCEPT))
                 return CLI_USAGE;
             break;
-        case 'U': scale = 0; break;
+        case 'U': a->scale = 0; break;
         case 'T':
-            type = elsa_procrustes_type_parse(optarg);
-            if (type < 0)
+            a->type = elsa_procrustes_type_parse(optarg);
+            if (a->type < 0)
                 return cli_usage_error(cmd, "--type '%s': full, partial, riemannian, "
                                        "size-and-shape or rms", optarg);
             break;
-        case 'r': reflect = 1; break;
+        case 'r': a->reflect = 1; break;
         case 'P':
-            if (sc_parse_int(optarg, 0, &perms))
+            if (sc_parse_int(optarg, 0, &a->perms))
                 return cli_usage_error(cmd, "--permutations '%s': need a whole number in "
                                        "0..1000000000", optarg);
             break;
         case 'S':
-            if (sc_parse_int(optarg, 0, &seed))
+            if (sc_parse_int(optarg, 0, &a->seed))
                 return cli_usage_error(cmd, "--seed '%s': need a whole number "
                                        "in 0..1000000000", optarg);
             break;
-        case 'p': pearson = 1; break;
-        case 'E': eout = optarg; break;
-        case 'R': pout = optarg; break;
-        case 'j': json = 1; break;
-        case 'q': quiet = 1; break;
-        case 'h': fputs(compare_help, stdout); return CLI_OK;
+        case 'p': a->pearson = 1; break;
+        case 'E': a->eout = optarg; break;
+        case 'R': a->pout = optarg; break;
+        case 'j': a->json = 1; break;
+        case 'q': a->quiet = 1; break;
+        case 'h': fputs(compare_help, stdout); return -1;
         default: {
-            int code = sc_by_option(cmd, c, optarg, &by);
+            int code = sc_by_option(cmd, c, optarg, &a->by);
             if (code)
                 return code < 0 ? cli_unknown_option(cmd) : code;
         }
@@ -566,164 +570,221 @@ int elsa_cmd_compare(int argc, char **argv)
     }
     if (argc - optind != 1)
         return cli_usage_error(cmd, argc - optind < 1 ? "no store given" : "one store only");
-    if (sc_by_check(cmd, &by))
+    a->path = argv[optind];
+    return CLI_OK;
+}
+
+/* The option combinations and the files, before any work. */
+static int compare_check(compare_args *a)
+{
+    if (sc_by_check("compare", &a->by))
         return CLI_USAGE;
-    const char *path = argv[optind];
-    {
-        const char *outs[3] = {eout, pout, by.output};
-        int checked = cli_check_outputs(cmd, &path, 1, outs, 3);
-        if (checked)
-            return checked;
-    }
-    elsa_context *ctx = elsa_context_alloc();
-    elsa_store *s = NULL;
-    elsa_stats_selection *sel = NULL;
-    elsa_stats_data *d = NULL;
-    elsa_procrustes_set *ps = NULL;
-    double *A = NULL, *B = NULL, *X = NULL;
-    char **names = NULL;
-    int64_t n = 0;
-    int code = CLI_OK;
-    double t0 = elsa_now(), t_edge = 0, t_proc = 0;
-    if (elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s)) {
-        code = cli_fail(cmd, ctx);
-        goto done;
-    }
-    if (elsa_stats_selection_alloc(ctx, s, where.n, where.cond, &sel)) {
-        code = elsa_context_status(ctx) == ELSA_EUSAGE
-                   ? cli_usage_error(cmd, "%s", elsa_context_message(ctx))
-                   : cli_fail(cmd, ctx);
-        goto done;
-    }
-    n = sel->n;
-    if (n < 3) {
-        code = cli_error(cmd, CLI_INPUT, "%s: the selection has %lld row%s; comparing needs 3 or "
-                         "more", path, (long long)n, n == 1 ? "" : "s");
-        goto done;
-    }
-    if (by.n && (code = sc_retrieval_labels(cmd, ctx, s, sel, &by, &ret)))
-        goto done;
-    const int32_t V = elsa_store_V(s);
-    A = malloc(sizeof(double) * (size_t)(n * n));
-    B = malloc(sizeof(double) * (size_t)(n * n));
-    X = malloc(sizeof(double) * 3 * (size_t)V);
-    names = calloc((size_t)n, sizeof *names);
-    if (!A || !B || !X || !names) {
-        code = cli_error(cmd, CLI_IO, "out of memory");
-        goto done;
-    }
-    for (int64_t i = 0; i < n; i++) {
-        names[i] = malloc(ELSA_STORE_STRING_MAX);
-        if (!names[i] ||
-            elsa_store_row_name(ctx, s, sel->rows[i], names[i], ELSA_STORE_STRING_MAX)) {
-            code = names[i] ? cli_fail(cmd, ctx) : cli_error(cmd, CLI_IO, "out of memory");
-            goto done;
-        }
-    }
+    const char *outs[3] = {a->eout, a->pout, a->by.output};
+    return cli_check_outputs("compare", &a->path, 1, outs, 3);
+}
+
+/* What a run holds; compare_free releases it. */
+typedef struct compare_run {
+    elsa_context *ctx;
+    elsa_store *s;
+    elsa_stats_selection *sel;
+    elsa_stats_data *d;
+    elsa_procrustes_set *ps;
+    double *A, *B, *X; /* n x n edge-length and Procrustes distances, V x 3 positions */
+    char **names;      /* n row names */
+    int64_t n;
+    sc_retrieval ret;
     cli_progress prog;
-    cli_progress_start(&prog, cmd, n + 3, quiet);
-    cli_progress_note(&prog, 0, "edge-length distances");
-    elsa_stats_data_options dopt = elsa_stats_data_options_default();
-    dopt.scale_normalise = scale;
-    if (elsa_stats_data_load(ctx, s, sel, &dopt, &d) ||
-        elsa_stats_distance_matrix(ctx, d, NULL, A, NULL)) {
-        code = cli_fail(cmd, ctx);
-        goto done;
-    }
-    elsa_stats_data_free(&d);
-    t_edge = elsa_now() - t0;
-    double t1 = elsa_now();
-    if (elsa_procrustes_set_alloc(ctx, n, V, 3, &ps)) {
-        code = cli_fail(cmd, ctx);
-        goto done;
-    }
-    cli_progress_note(&prog, 1, "reading positions");
-    for (int64_t i = 0; i < n; i++) {
-        if (elsa_store_row(ctx, s, ELSA_STORE_POSITIONS, sel->rows[i], X) ||
-            elsa_procrustes_set_put(ctx, ps, i, X)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
-        cli_progress_step(&prog, 2 + i);
-    }
-    cli_progress_note(&prog, n + 1, "%s Procrustes distances", elsa_procrustes_type_name(type));
-    if (elsa_procrustes_distance_matrix(ctx, ps, type, reflect, B)) {
-        code = cli_fail(cmd, ctx);
-        goto done;
-    }
-    elsa_procrustes_set_free(&ps);
-    t_proc = elsa_now() - t1;
-    cli_progress_note(&prog, n + 2, "correlations, Mantel test%s", by.n ? ", retrieval" : "");
     elsa_stats_comparison cr;
-    if (elsa_stats_compare(ctx, n, A, B, perms, (uint64_t)seed, !pearson, &cr)) {
-        code = cli_fail(cmd, ctx);
-        goto done;
+    double t0, t_edge, t_proc;
+    char pname[64]; /* "full Procrustes": a retrieval name, outlives ret */
+} compare_run;
+
+static void compare_free(compare_run *u)
+{
+    sc_retrieval_free(&u->ret);
+    if (u->names)
+        for (int64_t i = 0; i < u->n; i++)
+            free(u->names[i]);
+    free(u->names);
+    free(u->A);
+    free(u->B);
+    free(u->X);
+    elsa_procrustes_set_free(&u->ps);
+    elsa_stats_data_free(&u->d);
+    elsa_stats_selection_free(&u->sel);
+    elsa_store_close(&u->s);
+    elsa_context_free(&u->ctx);
+}
+
+/* The selected rows (3 or more), their --by labels, names and buffers. */
+static int compare_select(const compare_args *a, compare_run *u)
+{
+    const char *cmd = "compare";
+    if (elsa_store_open(u->ctx, a->path, ELSA_STORE_READ, NULL, &u->s))
+        return cli_fail(cmd, u->ctx);
+    if (elsa_stats_selection_alloc(u->ctx, u->s, a->where.n, a->where.cond, &u->sel))
+        return elsa_context_status(u->ctx) == ELSA_EUSAGE
+                   ? cli_usage_error(cmd, "%s", elsa_context_message(u->ctx))
+                   : cli_fail(cmd, u->ctx);
+    const int64_t n = u->n = u->sel->n;
+    if (n < 3)
+        return cli_error(cmd, CLI_INPUT, "%s: the selection has %lld row%s; comparing needs 3 "
+                         "or more", a->path, (long long)n, n == 1 ? "" : "s");
+    int code;
+    if (a->by.n && (code = sc_retrieval_labels(cmd, u->ctx, u->s, u->sel, &a->by, &u->ret)))
+        return code;
+    u->A = malloc(sizeof(double) * (size_t)(n * n));
+    u->B = malloc(sizeof(double) * (size_t)(n * n));
+    u->X = malloc(sizeof(double) * 3 * (size_t)elsa_store_V(u->s));
+    u->names = calloc((size_t)n, sizeof *u->names);
+    if (!u->A || !u->B || !u->X || !u->names)
+        return cli_error(cmd, CLI_IO, "out of memory");
+    for (int64_t i = 0; i < n; i++) {
+        u->names[i] = malloc(ELSA_STORE_STRING_MAX);
+        if (!u->names[i])
+            return cli_error(cmd, CLI_IO, "out of memory");
+        if (elsa_store_row_name(u->ctx, u->s, u->sel->rows[i], u->names[i],
+                                ELSA_STORE_STRING_MAX))
+            return cli_fail(cmd, u->ctx);
     }
-    cli_progress_step(&prog, n + 3);
-    cli_progress_end(&prog);
-    const char *tname = elsa_procrustes_type_name(type);
-    char pname[64];
-    snprintf(pname, sizeof pname, "%s Procrustes", tname);
-    if (by.n) {
-        const double *mats[2] = {A, B};
-        const char *ids[2] = {"edge", "procrustes"};
-        const char *labels[2] = {scale ? "edge lengths (scale-normalised)" : "edge lengths",
-                                 pname};
-        if ((code = sc_retrieval_score(cmd, ctx, &ret, 2, mats, ids, labels)))
-            goto done;
+    return CLI_OK;
+}
+
+/* The edge-length distances into u->A, the Procrustes distances into u->B. */
+static int compare_distances(const compare_args *a, compare_run *u)
+{
+    const int64_t n = u->n;
+    cli_progress_note(&u->prog, 0, "edge-length distances");
+    elsa_stats_data_options dopt = elsa_stats_data_options_default();
+    dopt.scale_normalise = a->scale;
+    if (elsa_stats_data_load(u->ctx, u->s, u->sel, &dopt, &u->d) ||
+        elsa_stats_distance_matrix(u->ctx, u->d, NULL, u->A, NULL))
+        return cli_fail("compare", u->ctx);
+    elsa_stats_data_free(&u->d);
+    u->t_edge = elsa_now() - u->t0;
+    double t1 = elsa_now();
+    if (elsa_procrustes_set_alloc(u->ctx, n, elsa_store_V(u->s), 3, &u->ps))
+        return cli_fail("compare", u->ctx);
+    cli_progress_note(&u->prog, 1, "reading positions");
+    for (int64_t i = 0; i < n; i++) {
+        if (elsa_store_row(u->ctx, u->s, ELSA_STORE_POSITIONS, u->sel->rows[i], u->X) ||
+            elsa_procrustes_set_put(u->ctx, u->ps, i, u->X))
+            return cli_fail("compare", u->ctx);
+        cli_progress_step(&u->prog, 2 + i);
     }
-    if ((eout && write_matrix(ctx, eout, n, names, A)) ||
-        (pout && write_matrix(ctx, pout, n, names, B)) ||
-        (by.output && sc_retrieval_csv(ctx, by.output, &ret))) {
-        code = cli_fail(cmd, ctx);
-        goto done;
+    cli_progress_note(&u->prog, n + 1, "%s Procrustes distances",
+                      elsa_procrustes_type_name(a->type));
+    if (elsa_procrustes_distance_matrix(u->ctx, u->ps, a->type, a->reflect, u->B))
+        return cli_fail("compare", u->ctx);
+    elsa_procrustes_set_free(&u->ps);
+    u->t_proc = elsa_now() - t1;
+    return CLI_OK;
+}
+
+/* The correlations, the Mantel test and the retrieval scores. */
+static int compare_score(const compare_args *a, compare_run *u)
+{
+    cli_progress_note(&u->prog, u->n + 2, "correlations, Mantel test%s",
+                      a->by.n ? ", retrieval" : "");
+    if (elsa_stats_compare(u->ctx, u->n, u->A, u->B, a->perms, (uint64_t)a->seed, !a->pearson,
+                           &u->cr))
+        return cli_fail("compare", u->ctx);
+    cli_progress_step(&u->prog, u->n + 3);
+    cli_progress_end(&u->prog);
+    snprintf(u->pname, sizeof u->pname, "%s Procrustes", elsa_procrustes_type_name(a->type));
+    if (!a->by.n)
+        return CLI_OK;
+    const double *mats[2] = {u->A, u->B};
+    const char *ids[2] = {"edge", "procrustes"};
+    const char *labels[2] = {a->scale ? "edge lengths (scale-normalised)" : "edge lengths",
+                             u->pname};
+    return sc_retrieval_score("compare", u->ctx, &u->ret, 2, mats, ids, labels);
+}
+
+/* The matrices and the retrieval scores as CSV, where asked. */
+static int compare_write(const compare_args *a, compare_run *u)
+{
+    if ((a->eout && write_matrix(u->ctx, a->eout, u->n, u->names, u->A)) ||
+        (a->pout && write_matrix(u->ctx, a->pout, u->n, u->names, u->B)) ||
+        (a->by.output && sc_retrieval_csv(u->ctx, a->by.output, &u->ret)))
+        return cli_fail("compare", u->ctx);
+    return CLI_OK;
+}
+
+static void compare_print_json(const compare_args *a, const compare_run *u)
+{
+    const elsa_stats_comparison *cr = &u->cr;
+    printf("{\"store\": ");
+    cli_json_string(stdout, a->path);
+    printf(", \"where\": ");
+    cli_json_string(stdout, u->sel->where);
+    printf(", \"rows\": %lld, \"pairs\": %lld, \"edge\": \"%s\", \"procrustes\": \"%s\", "
+           "\"reflect\": %s, \"pearson\": %.9g, \"spearman\": %.9g, \"mantel\": {\"on\": "
+           "\"%s\", \"r\": %.9g, \"p\": %.9g, \"permutations\": %ld, \"seed\": %ld}, "
+           "\"nearest_agreement\": %.9g, \"nearest_same\": %lld, \"seconds\": {\"edge\": "
+           "%.4f, \"procrustes\": %.4f, \"total\": %.4f}",
+           (long long)u->n, (long long)cr->pairs, a->scale ? "scale-normalised" : "raw",
+           elsa_procrustes_type_name(a->type), a->reflect ? "true" : "false", cr->pearson,
+           cr->spearman, a->pearson ? "values" : "ranks", cr->mantel_r, cr->mantel_p, a->perms,
+           a->seed, cr->nearest_agreement, (long long)cr->nearest_same, u->t_edge, u->t_proc,
+           elsa_now() - u->t0);
+    if (a->by.n) {
+        printf(", \"retrieval\": ");
+        sc_retrieval_json(stdout, &u->ret);
     }
-    if (json && !quiet) {
-        printf("{\"store\": ");
-        cli_json_string(stdout, path);
-        printf(", \"where\": ");
-        cli_json_string(stdout, sel->where);
-        printf(", \"rows\": %lld, \"pairs\": %lld, \"edge\": \"%s\", \"procrustes\": \"%s\", "
-               "\"reflect\": %s, \"pearson\": %.9g, \"spearman\": %.9g, \"mantel\": {\"on\": "
-               "\"%s\", \"r\": %.9g, \"p\": %.9g, \"permutations\": %ld, \"seed\": %ld}, "
-               "\"nearest_agreement\": %.9g, \"nearest_same\": %lld, \"seconds\": {\"edge\": "
-               "%.4f, \"procrustes\": %.4f, \"total\": %.4f}",
-               (long long)n, (long long)cr.pairs, scale ? "scale-normalised" : "raw", tname,
-               reflect ? "true" : "false", cr.pearson, cr.spearman, pearson ? "values" : "ranks",
-               cr.mantel_r, cr.mantel_p, perms, seed, cr.nearest_agreement,
-               (long long)cr.nearest_same, t_edge, t_proc, elsa_now() - t0);
-        if (by.n) {
-            printf(", \"retrieval\": ");
-            sc_retrieval_json(stdout, &ret);
-        }
-        printf("}\n");
-    } else if (!quiet) {
-        printf("%lld rows%s%s%s: %s edge-length distances vs %s Procrustes distances%s\n",
-               (long long)n, sel->where[0] ? " (" : "", sel->where, sel->where[0] ? ")" : "",
-               scale ? "scale-normalised" : "raw", tname, reflect ? " (reflections allowed)" : "");
-        printf("  pearson %.4f  spearman %.4f over %lld pairs\n", cr.pearson, cr.spearman,
-               (long long)cr.pairs);
-        printf("  mantel (%s): r %.4f, p %.4g from %ld permutations (seed %ld)\n",
-               pearson ? "values" : "ranks", cr.mantel_r, cr.mantel_p, perms, seed);
-        printf("  nearest neighbour agreement: %lld of %lld rows (%.1f%%)\n",
-               (long long)cr.nearest_same, (long long)n, 100 * cr.nearest_agreement);
-        if (by.n)
-            sc_retrieval_print(stdout, &ret);
-        printf("  time: edge lengths %.2fs, procrustes %.2fs\n", t_edge, t_proc);
+    printf("}\n");
+}
+
+static void compare_print_text(const compare_args *a, const compare_run *u)
+{
+    const elsa_stats_comparison *cr = &u->cr;
+    const char *where = u->sel->where;
+    printf("%lld rows%s%s%s: %s edge-length distances vs %s Procrustes distances%s\n",
+           (long long)u->n, where[0] ? " (" : "", where, where[0] ? ")" : "",
+           a->scale ? "scale-normalised" : "raw", elsa_procrustes_type_name(a->type),
+           a->reflect ? " (reflections allowed)" : "");
+    printf("  pearson %.4f  spearman %.4f over %lld pairs\n", cr->pearson, cr->spearman,
+           (long long)cr->pairs);
+    printf("  mantel (%s): r %.4f, p %.4g from %ld permutations (seed %ld)\n",
+           a->pearson ? "values" : "ranks", cr->mantel_r, cr->mantel_p, a->perms, a->seed);
+    printf("  nearest neighbour agreement: %lld of %lld rows (%.1f%%)\n",
+           (long long)cr->nearest_same, (long long)u->n, 100 * cr->nearest_agreement);
+    if (a->by.n)
+        sc_retrieval_print(stdout, &u->ret);
+    printf("  time: edge lengths %.2fs, procrustes %.2fs\n", u->t_edge, u->t_proc);
+}
+
+int elsa_cmd_compare(int argc, char **argv)
+{
+    compare_args a;
+    memset(&a, 0, sizeof a);
+    a.scale = 1;
+    a.type = ELSA_PROCRUSTES_FULL;
+    a.perms = 999;
+    a.seed = 1;
+    int code = compare_parse(argc, argv, &a);
+    if (!code)
+        code = compare_check(&a);
+    if (code)
+        return code < 0 ? CLI_OK : code;
+    compare_run u;
+    memset(&u, 0, sizeof u);
+    u.ctx = elsa_context_alloc();
+    u.t0 = elsa_now();
+    code = compare_select(&a, &u);
+    if (!code) {
+        cli_progress_start(&u.prog, "compare", u.n + 3, a.quiet);
+        code = compare_distances(&a, &u);
     }
-done:
-    sc_retrieval_free(&ret);
-    if (names)
-        for (int64_t i = 0; i < n; i++)
-            free(names[i]);
-    free(names);
-    free(A);
-    free(B);
-    free(X);
-    elsa_procrustes_set_free(&ps);
-    elsa_stats_data_free(&d);
-    elsa_stats_selection_free(&sel);
-    elsa_store_close(&s);
-    elsa_context_free(&ctx);
+    if (!code)
+        code = compare_score(&a, &u);
+    if (!code)
+        code = compare_write(&a, &u);
+    if (!code && a.json && !a.quiet)
+        compare_print_json(&a, &u);
+    else if (!code && !a.quiet)
+        compare_print_text(&a, &u);
+    compare_free(&u);
     return code;
 }
