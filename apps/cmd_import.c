@@ -242,8 +242,12 @@ static long find_input(const input_list *l, const char *name)
     return -1;
 }
 
+#define IMPORT_MAX_LISTS 64
+
 typedef struct import_opts {
     const char *output, *labels;
+    const char *lists[IMPORT_MAX_LISTS]; /* --list files */
+    int nlists, first_path;              /* argv[first_path..]: files and folders */
     int append, force, reorder, json, quiet;
     elsa_read_options ro;
     elsa_manifold_options mo;
@@ -305,151 +309,174 @@ static int start_store(elsa_context *ctx, const import_opts *o, const char *path
     return rc ? cli_fail("import", ctx) : CLI_OK;
 }
 
-static int run_import(const import_opts *o, input_list *in, int argc, char **argv)
-{
-    elsa_context *ctx = elsa_context_alloc();
-    if (!ctx)
-        return cli_error("import", CLI_IO, "out of memory");
-    elsa_store *s = NULL;
-    elsa_store_label_table *lt = NULL;
-    elsa_mesh *m = NULL;
-    elsa_store_reader *reader = NULL;
-    elsa_manifold *man = NULL;
-    char **paths = NULL;
-    int64_t *csv_row = NULL;
-    int code = CLI_OK;
-    double t0 = cli_now();
-    elsa_store_match total = {0, 0, 0};
-    int32_t triangulated = 0;
+/* What a run holds; import_free releases it (an uncommitted store is
+ * discarded). */
+typedef struct import_run {
+    elsa_context *ctx;
+    elsa_store *s;
+    elsa_store_label_table *lt;
+    elsa_mesh *m;
+    elsa_store_reader *reader;
+    elsa_manifold *man;
+    char **paths;
+    int64_t *csv_row;          /* the store row of each labels line */
+    elsa_store_match total;    /* faces matched to the template, over the meshes */
+    int32_t triangulated;      /* polygons split into fans */
+} import_run;
 
-    /* names a store can hold, unique among the inputs */
-    for (size_t i = 0; i < in->n && !code; i++)
-        if (strlen(in->v[i].name) < ELSA_STORE_STRING_MAX && !elsa_store_text_valid(in->v[i].name, 1)) {
+static void import_free(import_run *u)
+{
+    elsa_store_reader_free(&u->reader);
+    elsa_manifold_free(&u->man);
+    free(u->paths);
+    elsa_mesh_free(&u->m);
+    elsa_store_close(&u->s);
+    elsa_store_label_table_free(&u->lt);
+    free(u->csv_row);
+    elsa_context_free(&u->ctx);
+}
+
+/* Row names a store can hold, unique among the inputs. */
+static int check_names(const input_list *in)
+{
+    for (size_t i = 0; i < in->n; i++)
+        if (strlen(in->v[i].name) < ELSA_STORE_STRING_MAX &&
+            !elsa_store_text_valid(in->v[i].name, 1)) {
             char e[4200];
-            code = cli_error("import", CLI_INPUT, "%s: the file name is not UTF-8 text without "
+            return cli_error("import", CLI_INPUT, "%s: the file name is not UTF-8 text without "
                              "control characters, which a store's row names are: rename the "
                              "file", cli_escape(in->v[i].path, e, sizeof e));
         }
-    for (size_t i = 0; i < in->n && !code; i++)
+    for (size_t i = 0; i < in->n; i++)
         for (size_t j = 0; j < i; j++)
-            if (!strcmp(in->v[i].name, in->v[j].name)) {
-                code = cli_error("import", CLI_INPUT,
+            if (!strcmp(in->v[i].name, in->v[j].name))
+                return cli_error("import", CLI_INPUT,
                                  "%s and %s give the same row name '%s'; rename one",
                                  in->v[j].path, in->v[i].path, in->v[i].name);
-                break;
-            }
-    if (code)
-        goto done;
-    if (o->labels && elsa_store_label_table_read(ctx, o->labels, &lt)) {
-        code = cli_fail("import", ctx);
-        goto done;
+    return CLI_OK;
+}
+
+/* --append: the store opened for update, none of the names in it yet. */
+static int open_for_append(const import_opts *o, const input_list *in, import_run *u)
+{
+    if (elsa_store_open(u->ctx, o->output, ELSA_STORE_UPDATE, &o->so, &u->s))
+        return cli_fail("import", u->ctx);
+    cli_note_stale("import", u->s);
+    for (size_t i = 0; i < in->n; i++) {
+        int64_t row;
+        if (elsa_store_row_index(u->ctx, u->s, in->v[i].name, &row) == ELSA_OK)
+            return cli_error("import", CLI_INPUT, "%s: row name '%s' is already in %s (row %lld)",
+                             in->v[i].path, in->v[i].name, o->output, (long long)row);
+        elsa_context_clear(u->ctx);
     }
-    /* open or start the store */
-    if (o->append) {
-        if (elsa_store_open(ctx, o->output, ELSA_STORE_UPDATE, &o->so, &s)) {
-            code = cli_fail("import", ctx);
-            goto done;
-        }
-        cli_note_stale("import", s);
-        for (size_t i = 0; i < in->n; i++) {
-            int64_t row;
-            if (elsa_store_row_index(ctx, s, in->v[i].name, &row) == ELSA_OK) {
-                code = cli_error("import", CLI_INPUT,
-                                 "%s: row name '%s' is already in %s (row %lld)", in->v[i].path,
-                                 in->v[i].name, o->output, (long long)row);
-                goto done;
-            }
-            elsa_context_clear(ctx);
-        }
+    return CLI_OK;
+}
+
+/* The store row of every labels line: a mesh of this import or, appending,
+ * a row of the store. */
+static int label_rows(const import_opts *o, const input_list *in, import_run *u)
+{
+    const elsa_store_label_table *lt = u->lt;
+    u->csv_row = calloc((size_t)lt->n_rows + 1, sizeof *u->csv_row);
+    if (!u->csv_row)
+        return cli_error("import", CLI_IO, "out of memory");
+    for (int64_t r = 0; r < lt->n_rows; r++) {
+        long k = find_input(in, lt->names[r]);
+        int64_t row = -1;
+        if (k >= 0)
+            row = (u->s ? elsa_store_N(u->s) : 0) + k;
+        else if (u->s && elsa_store_row_index(u->ctx, u->s, lt->names[r], &row) != ELSA_OK)
+            row = -1;
+        elsa_context_clear(u->ctx);
+        if (row < 0)
+            return cli_error("import", CLI_INPUT,
+                             "%s: line %lld: '%s' names no mesh of this import%s", o->labels,
+                             (long long)lt->lines[r], lt->names[r],
+                             u->s ? " nor a row of the store" : "");
+        u->csv_row[r] = row;
     }
-    /* every labels line must name a mesh (of this import or, appending, the store) */
-    if (lt) {
-        csv_row = calloc((size_t)lt->n_rows + 1, sizeof *csv_row);
-        if (!csv_row) {
-            code = cli_error("import", CLI_IO, "out of memory");
-            goto done;
-        }
-        for (int64_t r = 0; r < lt->n_rows; r++) {
-            long k = find_input(in, lt->names[r]);
-            int64_t row = -1;
-            if (k >= 0)
-                row = (s ? elsa_store_N(s) : 0) + k;
-            else if (s && elsa_store_row_index(ctx, s, lt->names[r], &row) != ELSA_OK)
-                row = -1;
-            elsa_context_clear(ctx);
-            if (row < 0) {
-                code = cli_error("import", CLI_INPUT,
-                                 "%s: line %lld: '%s' names no mesh of this import%s", o->labels,
-                                 (long long)lt->lines[r], lt->names[r],
-                                 s ? " nor a row of the store" : "");
-                goto done;
-            }
-            csv_row[r] = row;
-        }
+    return CLI_OK;
+}
+
+/* One mesh appended to the store (started from it when it is the first);
+ * a failure ends the progress display before its message, as it comes. */
+static int append_one(const import_opts *o, const input *in, import_run *u, cli_progress *prog)
+{
+    elsa_read_info ri = {0, 0};
+    if (elsa_store_reader_next(u->ctx, u->reader, &u->m, &ri) || !u->m) {
+        cli_progress_end(prog);
+        return cli_fail("import", u->ctx);
     }
-    paths = malloc((in->n + 1) * sizeof *paths);
-    if (!paths) {
-        code = cli_error("import", CLI_IO, "out of memory");
-        goto done;
+    u->triangulated += ri.triangulated;
+    int code;
+    if (!u->s && (code = start_store(u->ctx, o, in->path, u->m, &u->s, &u->man))) {
+        cli_progress_end(prog); /* the first mesh is the template */
+        return code;
     }
+    elsa_store_match mt = {0, 0, 0};
+    if (elsa_store_append_mesh(u->ctx, u->s, in->name, u->m, in->path, o->reorder, &mt)) {
+        if (elsa_context_status(u->ctx) == ELSA_EINPUT)
+            elsa_error_prefix(u->ctx, "%s: ", in->path);
+        cli_progress_end(prog);
+        return cli_fail("import", u->ctx);
+    }
+    if (mt.moved || mt.rotated || mt.reversed) {
+        if (!o->quiet && !o->json)
+            fprintf(stderr,
+                    "elsa import: %s: faces matched to the template: %d at another index, "
+                    "%d rotated, %d with the opposite winding\n",
+                    in->path, mt.moved, mt.rotated, mt.reversed);
+        u->total.moved += mt.moved;
+        u->total.rotated += mt.rotated;
+        u->total.reversed += mt.reversed;
+    }
+    elsa_mesh_free(&u->m);
+    return CLI_OK;
+}
+
+/* Every mesh read (parsed ahead in a background thread) and appended. */
+static int append_meshes(const import_opts *o, const input_list *in, import_run *u)
+{
+    u->paths = malloc((in->n + 1) * sizeof *u->paths);
+    if (!u->paths)
+        return cli_error("import", CLI_IO, "out of memory");
     for (size_t i = 0; i < in->n; i++)
-        paths[i] = in->v[i].path;
-    if (elsa_store_reader_alloc(ctx, (const char *const *)paths, (int64_t)in->n, &o->ro, 2,
-                                &reader)) {
-        code = cli_fail("import", ctx);
-        goto done;
-    }
+        u->paths[i] = in->v[i].path;
+    if (elsa_store_reader_alloc(u->ctx, (const char *const *)u->paths, (int64_t)in->n, &o->ro, 2,
+                                &u->reader))
+        return cli_fail("import", u->ctx);
     cli_progress prog;
     cli_progress_start(&prog, "import", (long)in->n, o->quiet);
     for (size_t i = 0; i < in->n; i++) {
-        elsa_read_info ri = {0, 0};
-        if (elsa_store_reader_next(ctx, reader, &m, &ri) || !m) {
-            cli_progress_end(&prog);
-            code = cli_fail("import", ctx);
-            goto done;
-        }
-        triangulated += ri.triangulated;
-        if (!s && (code = start_store(ctx, o, in->v[i].path, m, &s, &man))) {
-            cli_progress_end(&prog); /* the first mesh is the template */
-            goto done;
-        }
-        elsa_store_match mt = {0, 0, 0};
-        if (elsa_store_append_mesh(ctx, s, in->v[i].name, m, in->v[i].path, o->reorder, &mt)) {
-            if (elsa_context_status(ctx) == ELSA_EINPUT)
-                elsa_error_prefix(ctx, "%s: ", in->v[i].path);
-            cli_progress_end(&prog);
-            code = cli_fail("import", ctx);
-            goto done;
-        }
-        if (mt.moved || mt.rotated || mt.reversed) {
-            if (!o->quiet && !o->json)
-                fprintf(stderr,
-                        "elsa import: %s: faces matched to the template: %d at another index, "
-                        "%d rotated, %d with the opposite winding\n",
-                        in->v[i].path, mt.moved, mt.rotated, mt.reversed);
-            total.moved += mt.moved;
-            total.rotated += mt.rotated;
-            total.reversed += mt.reversed;
-        }
-        elsa_mesh_free(&m);
+        int code = append_one(o, &in->v[i], u, &prog);
+        if (code)
+            return code;
         cli_progress_step(&prog, (long)i + 1);
     }
     cli_progress_end(&prog);
-    if (!s) { /* unreachable: main checks that there are inputs */
-        code = cli_usage_error("import", "no mesh files given");
-        goto done;
-    }
-    if (lt)
-        for (int64_t r = 0; r < lt->n_rows; r++)
-            for (int32_t k = 0; k < lt->n_keys; k++)
-                if (elsa_store_label_set(ctx, s, lt->keys[k], csv_row[r],
-                                         lt->values[r * lt->n_keys + k])) {
-                    elsa_error_prefix(ctx, "%s: line %lld: ", o->labels,
-                                      (long long)lt->lines[r]);
-                    code = cli_fail("import", ctx);
-                    goto done;
-                }
-    elsa_store_reader_free(&reader);
+    if (!u->s) /* unreachable: elsa_cmd_import checks that there are inputs */
+        return cli_usage_error("import", "no mesh files given");
+    return CLI_OK;
+}
+
+/* The labels of every line set on its row. */
+static int set_labels(const import_opts *o, import_run *u)
+{
+    const elsa_store_label_table *lt = u->lt;
+    for (int64_t r = 0; r < lt->n_rows; r++)
+        for (int32_t k = 0; k < lt->n_keys; k++)
+            if (elsa_store_label_set(u->ctx, u->s, lt->keys[k], u->csv_row[r],
+                                     lt->values[r * lt->n_keys + k])) {
+                elsa_error_prefix(u->ctx, "%s: line %lld: ", o->labels, (long long)lt->lines[r]);
+                return cli_fail("import", u->ctx);
+            }
+    return CLI_OK;
+}
+
+/* The command line, the options and the input count as provenance. */
+static int record_provenance(const import_opts *o, size_t n_inputs, import_run *u, int argc,
+                             char **argv)
+{
     char *cmdline = join_args(argc, argv);
     char options[512];
     snprintf(options, sizeof options,
@@ -458,31 +485,48 @@ static int run_import(const import_opts *o, input_list *in, int argc, char **arg
              o->ro.triangulate, o->reorder, o->mo.drop_duplicates, o->mo.split_pinched,
              o->append, o->so.deflate, o->labels ? " labels=" : "", o->labels ? o->labels : "");
     char count[64];
-    snprintf(count, sizeof count, "%zu", in->n);
-    int rc = elsa_store_provenance_set(ctx, s, "command", cmdline ? cmdline : "elsa import");
+    snprintf(count, sizeof count, "%zu", n_inputs);
+    int rc = elsa_store_provenance_set(u->ctx, u->s, "command", cmdline ? cmdline : "elsa import");
     if (!rc)
-        rc = elsa_store_provenance_set(ctx, s, "options", options);
+        rc = elsa_store_provenance_set(u->ctx, u->s, "options", options);
     if (!rc)
-        rc = elsa_store_provenance_set(ctx, s, "inputs", count);
+        rc = elsa_store_provenance_set(u->ctx, u->s, "inputs", count);
     free(cmdline);
-    int64_t N = elsa_store_N(s), added = (int64_t)in->n;
-    int32_t V = elsa_store_V(s), E = elsa_store_E(s), F = elsa_store_F(s);
-    elsa_manifold none = {0};
-    const elsa_manifold *rep = elsa_store_source(s) ? elsa_store_source(s) : &none;
-    none.source_V = V;
-    none.source_F = F;
-    char repair[256] = "";
-    if (elsa_store_source(s))
-        cli_describe_repair(rep, repair, sizeof repair);
-    int32_t rd = rep->dropped, rr = rep->removed, rp = rep->pinched, ra = rep->added,
-            rdup = rep->duplicated, sV = rep->source_V, sF = rep->source_F;
-    if (!rc)
-        rc = elsa_store_commit(ctx, &s);
-    if (rc) {
-        code = cli_fail("import", ctx);
-        goto done;
+    return rc;
+}
+
+/* What the report tells, taken from the store before it is committed. */
+typedef struct import_summary {
+    int64_t N, added, labels;
+    int32_t V, E, F;
+    elsa_manifold rep; /* the counts of the repair (none: zeros, source V and F) */
+    char repair[256];  /* the repair in words, or "" */
+} import_summary;
+
+static void summarise(const elsa_store *s, int64_t added, const elsa_store_label_table *lt,
+                      import_summary *sum)
+{
+    memset(sum, 0, sizeof *sum);
+    sum->N = elsa_store_N(s);
+    sum->added = added;
+    sum->labels = lt ? (long long)lt->n_rows : 0LL;
+    sum->V = elsa_store_V(s);
+    sum->E = elsa_store_E(s);
+    sum->F = elsa_store_F(s);
+    const elsa_manifold *src = elsa_store_source(s);
+    if (src) {
+        sum->rep = *src;
+        cli_describe_repair(src, sum->repair, sizeof sum->repair);
+    } else {
+        sum->rep.source_V = sum->V;
+        sum->rep.source_F = sum->F;
     }
-    double secs = cli_now() - t0;
+}
+
+static void import_print(const import_opts *o, const import_run *u, const import_summary *m,
+                         double secs)
+{
+    const elsa_manifold *r = &m->rep;
     if (o->json) {
         printf("{\"store\": ");
         cli_json_string(stdout, o->output);
@@ -492,32 +536,66 @@ static int run_import(const import_opts *o, input_list *in, int argc, char **arg
                "\"duplicated_faces\": %d, \"dropped_faces\": %d, \"removed_vertices\": %d, "
                "\"pinched_vertices\": %d, \"added_vertices\": %d, \"labels\": %lld, "
                "\"seconds\": %.3f}\n",
-               (long long)added, (long long)N, V, E, F, o->append ? "true" : "false",
-               triangulated, total.moved, total.rotated, total.reversed, sV, sF, rdup, rd, rr,
-               rp, ra, lt ? (long long)lt->n_rows : 0LL, secs);
+               (long long)m->added, (long long)m->N, m->V, m->E, m->F,
+               o->append ? "true" : "false", u->triangulated, u->total.moved, u->total.rotated,
+               u->total.reversed, r->source_V, r->source_F, r->duplicated, r->dropped,
+               r->removed, r->pinched, r->added, (long long)m->labels, secs);
     } else if (!o->quiet) {
         printf("%s: %s %lld shape%s (N %lld, V %d, E %d, F %d)", o->output,
-               o->append ? "appended" : "imported", (long long)added, added == 1 ? "" : "s",
-               (long long)N, V, E, F);
-        if (lt)
-            printf(", labels for %lld", (long long)lt->n_rows);
+               o->append ? "appended" : "imported", (long long)m->added,
+               m->added == 1 ? "" : "s", (long long)m->N, m->V, m->E, m->F);
+        if (u->lt)
+            printf(", labels for %lld", (long long)m->labels);
         printf(" in %.2f s\n", secs);
-        if (repair[0])
-            printf("  repaired as the template file: %s\n", repair);
+        if (m->repair[0])
+            printf("  repaired as the template file: %s\n", m->repair);
     }
-done:
-    elsa_store_reader_free(&reader);
-    elsa_manifold_free(&man);
-    free(paths);
-    elsa_mesh_free(&m);
-    elsa_store_close(&s); /* discards an uncommitted store */
-    elsa_store_label_table_free(&lt);
-    free(csv_row);
-    elsa_context_free(&ctx);
+}
+
+static int run_steps(const import_opts *o, const input_list *in, import_run *u, int argc,
+                     char **argv)
+{
+    double t0 = cli_now();
+    int code = check_names(in);
+    if (!code && o->labels && elsa_store_label_table_read(u->ctx, o->labels, &u->lt))
+        code = cli_fail("import", u->ctx);
+    if (!code && o->append)
+        code = open_for_append(o, in, u);
+    if (!code && u->lt)
+        code = label_rows(o, in, u);
+    if (!code)
+        code = append_meshes(o, in, u);
+    if (!code && u->lt)
+        code = set_labels(o, u);
+    if (code)
+        return code;
+    elsa_store_reader_free(&u->reader);
+    int rc = record_provenance(o, in->n, u, argc, argv);
+    import_summary sum;
+    summarise(u->s, (int64_t)in->n, u->lt, &sum);
+    if (!rc)
+        rc = elsa_store_commit(u->ctx, &u->s);
+    if (rc)
+        return cli_fail("import", u->ctx);
+    import_print(o, u, &sum, cli_now() - t0);
+    return CLI_OK;
+}
+
+static int run_import(const import_opts *o, const input_list *in, int argc, char **argv)
+{
+    import_run u;
+    memset(&u, 0, sizeof u);
+    u.ctx = elsa_context_alloc();
+    if (!u.ctx)
+        return cli_error("import", CLI_IO, "out of memory");
+    int code = run_steps(o, in, &u, argc, argv);
+    import_free(&u);
     return code;
 }
 
-int elsa_cmd_import(int argc, char **argv)
+/* Parses argv into o: CLI_OK, -1 after --help, or the exit code of a usage
+ * error (printed). */
+static int import_parse(int argc, char **argv, import_opts *o)
 {
     static const struct option longopts[] = {
         {"output", required_argument, NULL, 'o'}, {"append", no_argument, NULL, 'a'},
@@ -527,81 +605,108 @@ int elsa_cmd_import(int argc, char **argv)
         {"json", no_argument, NULL, 'j'},         {"quiet", no_argument, NULL, 'q'},
         {"drop-duplicates", no_argument, NULL, 'D'}, {"split-pinched", no_argument, NULL, 'P'},
         {"help", no_argument, NULL, 'h'},         {NULL, 0, NULL, 0}};
+    int c;
+    optind = 1;
+    while ((c = cli_getopt(argc, argv, "o:afl:trL:qh", longopts)) != -1) {
+        switch (c) {
+        case 'o': o->output = optarg; break;
+        case 'a': o->append = 1; break;
+        case 'f': o->force = 1; break;
+        case 'l':
+            if (o->nlists == IMPORT_MAX_LISTS)
+                return cli_usage_error("import", "more than 64 --list files");
+            o->lists[o->nlists++] = optarg;
+            break;
+        case 't': o->ro.triangulate = 1; break;
+        case 'r': o->reorder = 1; break;
+        case 'D': o->mo.drop_duplicates = 1; break;
+        case 'P': o->mo.split_pinched = 1; break;
+        case 'L': o->labels = optarg; break;
+        case 'z': {
+            char *end;
+            long v = strtol(optarg, &end, 10);
+            if (*end || v < 0 || v > 9)
+                return cli_usage_error("import", "--deflate wants a level 0-9, not '%s'", optarg);
+            o->so.deflate = (int)v;
+            break;
+        }
+        case 'j': o->json = 1; break;
+        case 'q': o->quiet = 1; break;
+        case 'h': fputs(import_help, stdout); return -1;
+        default: return cli_unknown_option("import");
+        }
+    }
+    o->first_path = optind;
+    return CLI_OK;
+}
+
+/* -o with --append or --force against what is there. */
+static int check_store(import_opts *o)
+{
+    if (!o->output)
+        return cli_usage_error("import", "no output store given (-o STORE)");
+    if (o->append && o->force)
+        return cli_usage_error("import", "--append and --force exclude each other");
+    struct stat st;
+    int exists = stat(o->output, &st) == 0;
+    if (o->append && !exists)
+        return cli_error("import", CLI_IO, "%s: cannot append: %s (drop --append to create it)",
+                         o->output, strerror(errno));
+    if (!o->append && exists && !o->force)
+        return cli_usage_error("import", "%s exists; use --append to add to it or --force to "
+                                         "replace it",
+                               o->output);
+    o->so.overwrite = o->force;
+    return CLI_OK;
+}
+
+/* The mesh files of the lists and the arguments, in that order. */
+static int gather_inputs(const import_opts *o, int argc, char **argv, input_list *in)
+{
+    int code = CLI_OK;
+    for (int i = 0; i < o->nlists && !code; i++)
+        code = add_list(in, o->lists[i]);
+    for (int i = o->first_path; i < argc && !code; i++)
+        code = add_path(in, argv[i]);
+    if (!code && in->n == 0 && !(o->append && o->labels))
+        code = cli_usage_error("import", "no mesh files given");
+    return code;
+}
+
+/* The meshes, the labels and the lists against the store. */
+static int check_files(const import_opts *o, const input_list *in)
+{
+    const char **files = malloc(sizeof *files * (in->n + (size_t)o->nlists + 1));
+    if (!files)
+        return cli_error("import", CLI_IO, "out of memory");
+    size_t nf = 0;
+    for (size_t i = 0; i < in->n; i++)
+        files[nf++] = in->v[i].path;
+    for (int i = 0; i < o->nlists; i++)
+        files[nf++] = o->lists[i];
+    files[nf++] = o->labels;
+    int code = cli_check_outputs("import", files, (int)nf, &o->output, 1);
+    free(files);
+    return code;
+}
+
+int elsa_cmd_import(int argc, char **argv)
+{
     import_opts o;
     memset(&o, 0, sizeof o);
     o.ro = elsa_read_options_default();
     o.ro.keep_defects = 1; /* the template's topology is checked (and repaired) here */
     o.so = elsa_store_options_default();
     o.mo = elsa_manifold_options_default();
-    const char *lists[64];
-    int nlists = 0, c;
-    optind = 1;
-    while ((c = cli_getopt(argc, argv, "o:afl:trL:qh", longopts)) != -1) {
-        switch (c) {
-        case 'o': o.output = optarg; break;
-        case 'a': o.append = 1; break;
-        case 'f': o.force = 1; break;
-        case 'l':
-            if (nlists == 64)
-                return cli_usage_error("import", "more than 64 --list files");
-            lists[nlists++] = optarg;
-            break;
-        case 't': o.ro.triangulate = 1; break;
-        case 'r': o.reorder = 1; break;
-        case 'D': o.mo.drop_duplicates = 1; break;
-        case 'P': o.mo.split_pinched = 1; break;
-        case 'L': o.labels = optarg; break;
-        case 'z': {
-            char *end;
-            long v = strtol(optarg, &end, 10);
-            if (*end || v < 0 || v > 9)
-                return cli_usage_error("import", "--deflate wants a level 0-9, not '%s'", optarg);
-            o.so.deflate = (int)v;
-            break;
-        }
-        case 'j': o.json = 1; break;
-        case 'q': o.quiet = 1; break;
-        case 'h': fputs(import_help, stdout); return CLI_OK;
-        default: return cli_unknown_option("import");
-        }
-    }
-    if (!o.output)
-        return cli_usage_error("import", "no output store given (-o STORE)");
-    if (o.append && o.force)
-        return cli_usage_error("import", "--append and --force exclude each other");
-    struct stat st;
-    int exists = stat(o.output, &st) == 0;
-    if (o.append && !exists)
-        return cli_error("import", CLI_IO, "%s: cannot append: %s (drop --append to create it)",
-                         o.output, strerror(errno));
-    if (!o.append && exists && !o.force)
-        return cli_usage_error("import", "%s exists; use --append to add to it or --force to "
-                                         "replace it",
-                               o.output);
-    o.so.overwrite = o.force;
+    int code = import_parse(argc, argv, &o);
+    if (!code)
+        code = check_store(&o);
+    if (code)
+        return code < 0 ? CLI_OK : code;
     input_list in = {NULL, 0, 0};
-    int code = CLI_OK;
-    for (int i = 0; i < nlists && !code; i++)
-        code = add_list(&in, lists[i]);
-    for (int i = optind; i < argc && !code; i++)
-        code = add_path(&in, argv[i]);
-    if (!code && in.n == 0 && !(o.append && o.labels))
-        code = cli_usage_error("import", "no mesh files given");
-    if (!code) { /* the meshes, the labels and the lists against the store */
-        const char **files = malloc(sizeof *files * (in.n + (size_t)nlists + 1));
-        if (!files)
-            code = cli_error("import", CLI_IO, "out of memory");
-        size_t nf = 0;
-        for (size_t i = 0; files && i < in.n; i++)
-            files[nf++] = in.v[i].path;
-        for (int i = 0; files && i < nlists; i++)
-            files[nf++] = lists[i];
-        if (files) {
-            files[nf++] = o.labels;
-            code = cli_check_outputs("import", files, (int)nf, &o.output, 1);
-        }
-        free(files);
-    }
+    code = gather_inputs(&o, argc, argv, &in);
+    if (!code)
+        code = check_files(&o, &in);
     if (!code)
         code = run_import(&o, &in, argc, argv);
     free_inputs(&in);
