@@ -125,7 +125,19 @@ static int write_expr(elsa_context *ctx, elsa_store *s, const void *data)
     return rc;
 }
 
-int elsa_cmd_expr(int argc, char **argv)
+typedef struct expr_args {
+    elsa_stats_expression_options x;
+    sc_where where;
+    sc_embedding em;
+    const char *path, *subject, *output, *rname;
+    int fix, no_store, strict, json, quiet;
+    double factor;
+    char cmdline[4096]; /* before getopt_long permutes argv */
+} expr_args;
+
+/* Parses argv into a: CLI_OK, -1 after --help, or the exit code of a usage
+ * error (printed). */
+static int expr_parse(int argc, char **argv, expr_args *a)
 {
     const char *cmd = "expr";
     static const struct option longopts[] = {
@@ -138,49 +150,42 @@ int elsa_cmd_expr(int argc, char **argv)
         {"json", no_argument, NULL, 'j'}, {"quiet", no_argument, NULL, 'q'},
         {"where", required_argument, NULL, 'w'}, {"except", required_argument, NULL, SC_OPT_EXCEPT},
         {"help", no_argument, NULL, 'h'}, SC_EMBEDDING_LONGOPTS, {NULL, 0, NULL, 0}};
-    elsa_stats_expression_options o = elsa_stats_expression_options_default();
-    sc_where where = {0};
-    sc_embedding em;
-    sc_embedding_init(&em);
-    const char *subject = NULL, *output = NULL, *rname = NULL;
-    int fix = SC_FIX_FAIL, no_store = 0, strict = 0, json = 0, quiet = 0, c;
-    double factor = 1;
-    char cmdline[4096]; /* before getopt_long permutes argv */
-    sc_command_line(argc, argv, cmdline, sizeof cmdline);
+    int c;
+    sc_command_line(argc, argv, a->cmdline, sizeof a->cmdline);
     optind = 1;
     while ((c = cli_getopt(argc, argv, "w:o:qh", longopts)) != -1) {
         switch (c) {
         case 'w':
         case SC_OPT_EXCEPT:
-            if (sc_add_where(cmd, &where, optarg, c == SC_OPT_EXCEPT))
+            if (sc_add_where(cmd, &a->where, optarg, c == SC_OPT_EXCEPT))
                 return CLI_USAGE;
             break;
-        case 'F': o.from = optarg; break;
-        case 'T': o.to = optarg; break;
-        case 'p': o.pair_by = optarg; break;
-        case 'K': o.key = optarg; break;
-        case 'S': subject = optarg; break;
+        case 'F': a->x.from = optarg; break;
+        case 'T': a->x.to = optarg; break;
+        case 'p': a->x.pair_by = optarg; break;
+        case 'K': a->x.key = optarg; break;
+        case 'S': a->subject = optarg; break;
         case 'f': {
             char *end;
-            factor = strtod(optarg, &end);
-            if (end == optarg || *end || !isfinite(factor))
+            a->factor = strtod(optarg, &end);
+            if (end == optarg || *end || !isfinite(a->factor))
                 return cli_usage_error(cmd, "--scale '%s': need a number", optarg);
             break;
         }
-        case 'o': output = optarg; break;
+        case 'o': a->output = optarg; break;
         case 'c':
         case 'r':
-            if (sc_set_fix(cmd, &fix, c == 'c' ? SC_FIX_CLAMP : SC_FIX_SHRINK))
+            if (sc_set_fix(cmd, &a->fix, c == 'c' ? SC_FIX_CLAMP : SC_FIX_SHRINK))
                 return CLI_USAGE;
             break;
-        case 'N': rname = optarg; break;
-        case 'n': no_store = 1; break;
-        case 'x': strict = 1; break;
-        case 'j': json = 1; break;
-        case 'q': quiet = 1; break;
-        case 'h': fputs(expr_help, stdout); return CLI_OK;
+        case 'N': a->rname = optarg; break;
+        case 'n': a->no_store = 1; break;
+        case 'x': a->strict = 1; break;
+        case 'j': a->json = 1; break;
+        case 'q': a->quiet = 1; break;
+        case 'h': fputs(expr_help, stdout); return -1;
         default: {
-            int code = sc_embedding_option(cmd, c, optarg, &em);
+            int code = sc_embedding_option(cmd, c, optarg, &a->em);
             if (code)
                 return code < 0 ? cli_unknown_option(cmd) : code;
         }
@@ -188,206 +193,261 @@ int elsa_cmd_expr(int argc, char **argv)
     }
     if (argc - optind != 1)
         return cli_usage_error(cmd, argc - optind < 1 ? "no store given" : "one store only");
-    o.n_where = where.n;
-    o.where = where.cond;
-    if (!o.from || !o.to)
+    a->path = argv[optind];
+    a->x.n_where = a->where.n;
+    a->x.where = a->where.cond;
+    return CLI_OK;
+}
+
+/* The option combinations and the files, before any work. */
+static int expr_check(expr_args *a)
+{
+    const char *cmd = "expr";
+    if (!a->x.from || !a->x.to)
         return cli_usage_error(cmd, "give --from and --to (label values, e.g. --from neutral "
                                "--to happy)");
-    if (output && !elsa_mesh_file_supported(output))
+    if (a->output && !elsa_mesh_file_supported(a->output))
         return cli_usage_error(cmd, "-o '%s': unknown mesh format (use .obj, .off, .ply or .stl)",
-                               output);
-    if (subject && !output)
+                               a->output);
+    if (a->subject && !a->output)
         return cli_usage_error(cmd, "--subject realises the change: give -o FILE");
-    if (em.faces && !output)
+    if (a->em.faces && !a->output)
         return cli_usage_error(cmd, "--report-faces needs -o (the mesh it describes)");
-    const char *path = argv[optind];
-    {
-        const char *outs[2] = {output, em.faces};
-        int checked = cli_check_outputs(cmd, &path, 1, outs, 2);
-        if (checked)
-            return checked;
-    }
-    elsa_context *ctx = elsa_context_alloc();
-    elsa_store *s = NULL;
-    elsa_stats_expression *x = NULL;
-    elsa_stats_examples *ex = NULL;
-    elsa_stats_selection *used = NULL;
-    elsa_mesh *ref = NULL;
-    double *L = NULL, *base = NULL, *beta = NULL;
+    const char *outs[2] = {a->output, a->em.faces};
+    return cli_check_outputs(cmd, &a->path, 1, outs, 2);
+}
+
+/* What a run holds; expr_free releases it. */
+typedef struct expr_run {
+    elsa_context *ctx;
+    elsa_store *s;
+    elsa_stats_expression *x;
+    elsa_stats_examples *ex;
+    elsa_stats_selection *used;
+    elsa_mesh *ref;
+    double *L, *base, *beta;
     elsa_embed_result r;
-    memset(&r, 0, sizeof r);
-    char name[3 * ELSA_STORE_STRING_MAX], note[900] = "";
-    int code = CLI_OK;
-    if (elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s)) {
-        code = cli_fail(cmd, ctx);
-        goto done;
-    }
     cli_progress prog;
-    cli_progress_start(&prog, cmd, output ? 2 : 1, quiet);
-    cli_progress_note(&prog, 0, "%s -> %s change", o.from, o.to);
-    if (elsa_stats_expression_run(ctx, s, &o, &x)) {
-        code = elsa_context_status(ctx) == ELSA_EUSAGE
-                   ? cli_usage_error(cmd, "%s", elsa_context_message(ctx))
-                   : cli_fail(cmd, ctx);
-        goto done;
-    }
+    char name[3 * ELSA_STORE_STRING_MAX], note[900];
+} expr_run;
+
+static void expr_free(expr_run *u, sc_embedding *em)
+{
+    elsa_embedder_free(&em->emb);
+    elsa_stats_examples_free(&u->ex);
+    elsa_stats_selection_free(&u->used);
+    elsa_mesh_free(&u->ref);
+    free(u->L);
+    free(u->base);
+    free(u->beta);
+    elsa_stats_expression_free(&u->x);
+    elsa_store_close(&u->s);
+    elsa_context_free(&u->ctx);
+}
+
+/* The subjects and rows the change left out, on stderr. */
+static void expr_print_skipped(const expr_args *a, const elsa_stats_expression *x)
+{
     if (x->n_skipped) {
         fprintf(stderr, "elsa expr: skipped %lld %s%s lacking a row: ", (long long)x->n_skipped,
-                o.pair_by, x->n_skipped == 1 ? "" : "s");
+                a->x.pair_by, x->n_skipped == 1 ? "" : "s");
         for (int64_t i = 0; i < x->n_skipped; i++)
             fprintf(stderr, "%s%s (%s)", i ? ", " : "", x->skipped[i], x->skipped_reason[i]);
         fputc('\n', stderr);
     }
     if (x->unlabelled)
         fprintf(stderr, "elsa expr: skipped %lld %s/%s rows without a %s label\n",
-                (long long)x->unlabelled, o.from, o.to, o.pair_by);
-    if (rname) {
-        snprintf(name, sizeof name, "%s", rname);
-    } else { /* labels may hold '/', a result name may not */
-        snprintf(name, sizeof name, "expr-%s-%s", o.from, o.to);
-        for (int i = 0; i < where.n; i++) /* as elsa_stats_result_name joins them */
-            snprintf(name + strlen(name), sizeof name - strlen(name), "%s%s", i ? ";" : "-",
-                     where.cond[i]);
-        for (char *q = name; *q; q++)
-            if (*q == '/')
-                *q = '_';
+                (long long)x->unlabelled, a->x.from, a->x.to, a->x.pair_by);
+}
+
+/* The result name (--name or the default) into u->name, checked. */
+static int expr_result_name(const expr_args *a, expr_run *u)
+{
+    if (a->rname)
+        snprintf(u->name, sizeof u->name, "%s", a->rname);
+    else
+        elsa_stats_expression_name(&a->x, u->name, sizeof u->name);
+    if (strlen(u->name) >= ELSA_STORE_STRING_MAX || !u->name[0] || strchr(u->name, '/'))
+        return cli_usage_error("expr", "result name '%s': 1 to 255 bytes without '/'", u->name);
+    return CLI_OK;
+}
+
+/* The lengths and angles of the base shape (a subject's or the mean) plus
+ * the change, into u->L, u->base and u->beta; *ref_row the base row. */
+static int expr_lengths(const expr_args *a, expr_run *u, int32_t E, int64_t *ref_row)
+{
+    u->L = malloc(sizeof(double) * (size_t)E);
+    u->base = malloc(sizeof(double) * (size_t)E);
+    u->beta = malloc(sizeof(double) * (size_t)E);
+    if (!u->L || !u->base || !u->beta)
+        return cli_error("expr", CLI_IO, "out of memory");
+    if (a->subject) {
+        if (elsa_stats_expression_subject(u->ctx, u->s, &a->x, a->subject, u->base, u->beta,
+                                          ref_row))
+            return cli_fail("expr", u->ctx);
+    } else {
+        memcpy(u->base, u->x->from_mean, sizeof(double) * (size_t)E);
+        memcpy(u->beta, u->x->from_bending, sizeof(double) * (size_t)E);
     }
-    if (strlen(name) >= ELSA_STORE_STRING_MAX || !name[0] || strchr(name, '/')) {
-        code = cli_usage_error(cmd, "result name '%s': 1 to 255 bytes without '/'", name);
-        goto done;
+    elsa_stats_expression_realise(u->x, u->base, a->factor, u->L, u->beta);
+    return CLI_OK;
+}
+
+/* Realises the change as a mesh: lengths fixed as --clamp/--shrink allow,
+ * embedded as a target of every from and to row, written to -o. */
+static int expr_realise(expr_args *a, expr_run *u)
+{
+    const elsa_topology *t = elsa_store_topology(u->s);
+    int64_t ref_row = u->x->from_row[0];
+    cli_progress_note(&u->prog, 1, "embedding %s", a->output);
+    int code = expr_lengths(a, u, t->E, &ref_row);
+    if (code)
+        return code;
+    char what[600], cond[2 * ELSA_STORE_STRING_MAX + 8];
+    snprintf(what, sizeof what, "%s + (%s - %s)", a->subject ? a->subject : "the mean", a->x.to,
+             a->x.from);
+    snprintf(cond, sizeof cond, "%s=%s,%s", a->x.key, a->x.from, a->x.to);
+    const char *conds[1] = {cond};
+    if (elsa_stats_selection_alloc(u->ctx, u->s, 1, conds, &u->used) ||
+        elsa_stats_examples_alloc(u->ctx, u->s, u->used, 0, 1, &u->ex) ||
+        sc_fix_lengths(u->ctx, t, u->base, u->ex, u->L, a->fix, what, u->note, sizeof u->note))
+        return cli_fail("expr", u->ctx);
+    if (u->note[0])
+        fprintf(stderr, "elsa expr: %s: %s\n", what, u->note);
+    /* the reference: the same change made in vertex space */
+    a->em.strict = a->strict;
+    a->em.store = u->s;
+    a->em.examples = u->ex;
+    if (elsa_store_row_mesh(u->ctx, u->s, ref_row, &u->ref) ||
+        elsa_stats_expression_reference(u->ctx, u->s, u->x, a->subject ? ref_row : -1,
+                                        a->factor, u->ref->X) ||
+        elsa_embedder_alloc(u->ctx, t, NULL, &a->em.emb) ||
+        sc_embed_write(u->ctx, &a->em, t, u->L, u->beta, u->ref->X, a->output, &u->r))
+        return cli_fail("expr", u->ctx);
+    return CLI_OK;
+}
+
+/* The Euclidean norm of v (n). */
+static double norm(int32_t n, const double *v)
+{
+    double s = 0;
+    for (int32_t i = 0; i < n; i++)
+        s += v[i] * v[i];
+    return sqrt(s);
+}
+
+static void expr_print_json(const expr_args *a, const expr_run *u)
+{
+    const elsa_stats_expression *x = u->x;
+    printf("{\"store\": ");
+    cli_json_string(stdout, a->path);
+    printf(", \"from\": ");
+    cli_json_string(stdout, a->x.from);
+    printf(", \"to\": ");
+    cli_json_string(stdout, a->x.to);
+    printf(", \"pair_by\": ");
+    cli_json_string(stdout, a->x.pair_by);
+    printf(", \"where\": [");
+    for (int i = 0; i < a->where.n; i++) {
+        printf("%s", i ? ", " : "");
+        cli_json_string(stdout, a->where.cond[i]);
     }
-    const elsa_topology *t = elsa_store_topology(s);
-    const int32_t E = t->E;
-    int64_t ref_row = x->from_row[0];
-    if (output) {
-        cli_progress_note(&prog, 1, "embedding %s", output);
-        L = malloc(sizeof(double) * (size_t)E);
-        base = malloc(sizeof(double) * (size_t)E);
-        beta = malloc(sizeof(double) * (size_t)E);
-        if (!L || !base || !beta) {
-            code = cli_error(cmd, CLI_IO, "out of memory");
-            goto done;
-        }
-        if (subject) {
-            if (elsa_stats_expression_subject(ctx, s, &o, subject, base, beta, &ref_row)) {
-                code = cli_fail(cmd, ctx);
-                goto done;
-            }
-        } else {
-            memcpy(base, x->from_mean, sizeof(double) * (size_t)E);
-            memcpy(beta, x->from_bending, sizeof(double) * (size_t)E);
-        }
-        for (int32_t e = 0; e < E; e++) {
-            L[e] = base[e] + factor * x->delta[e];
-            if (!isnan(beta[e]))
-                beta[e] = elsa_interp_unwrap(beta[e] + factor * x->bending_delta[e], 0.0);
-        }
-        char what[600], cond[2 * ELSA_STORE_STRING_MAX + 8];
-        snprintf(what, sizeof what, "%s + (%s - %s)", subject ? subject : "the mean", o.to,
-                 o.from);
-        /* the examples: every from and to row */
-        snprintf(cond, sizeof cond, "%s=%s,%s", o.key, o.from, o.to);
-        const char *conds[1] = {cond};
-        if (elsa_stats_selection_alloc(ctx, s, 1, conds, &used) ||
-            elsa_stats_examples_alloc(ctx, s, used, 0, 1, &ex)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
-        if (sc_fix_lengths(ctx, t, base, ex, L, fix, what, note, sizeof note)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
-        if (note[0])
-            fprintf(stderr, "elsa expr: %s: %s\n", what, note);
-        /* the reference: the same change made in vertex space */
-        em.strict = strict;
-        em.store = s;
-        em.examples = ex;
-        if (elsa_store_row_mesh(ctx, s, ref_row, &ref) ||
-            elsa_stats_expression_reference(ctx, s, x, subject ? ref_row : -1, factor, ref->X) ||
-            elsa_embedder_alloc(ctx, t, NULL, &em.emb) ||
-            sc_embed_write(ctx, &em, t, L, beta, ref->X, output, &r)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
+    printf("]");
+    printf(", \"subjects\": %lld, \"skipped\": %lld, \"averaged_groups\": %lld, "
+           "\"delta_norm\": %.9g, \"delta_sd_norm\": %.9g, \"result\": ",
+           (long long)x->n_pairs, (long long)x->n_skipped, (long long)x->multiple,
+           norm(x->E, x->delta), norm(x->E, x->delta_sd));
+    cli_json_string(stdout, a->no_store ? "" : u->name);
+    if (a->output) {
+        printf(", \"output\": ");
+        cli_json_string(stdout, a->output);
+        printf(", \"base\": ");
+        cli_json_string(stdout, a->subject ? a->subject : "mean");
+        printf(", \"fixed\": %s, \"quality\": ", u->note[0] ? "true" : "false");
+        sc_json_quality(stdout, &u->r);
     }
-    elsa_store_close(&s);
-    cli_progress_step(&prog, prog.total);
-    cli_progress_end(&prog);
-    if (!no_store) {
-        expr_write w = {name, x, &o};
-        if (sc_store_results(ctx, path, cmdline, write_expr, &w)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
+    printf("}\n");
+}
+
+static void expr_print_text(const expr_args *a, const expr_run *u)
+{
+    const elsa_stats_expression *x = u->x;
+    printf("%s -> %s over %lld %ss (%lld skipped): |delta| %.6g (per-subject sd %.6g)\n",
+           a->x.from, a->x.to, (long long)x->n_pairs, a->x.pair_by, (long long)x->n_skipped,
+           norm(x->E, x->delta), norm(x->E, x->delta_sd));
+    if (x->multiple)
+        printf("  %lld subject%s had several rows of one kind: averaged\n",
+               (long long)x->multiple, x->multiple == 1 ? "" : "s");
+    if (!a->no_store)
+        printf("  stored: /results/%s\n", u->name);
+    if (a->output) {
+        printf("  realised on %s%s: %s\n", a->subject ? "subject " : "the mean of the ",
+               a->subject ? a->subject : a->x.from, a->output);
+        sc_print_quality(stdout, "embedded", &u->r);
     }
-    double dn = 0, dsd = 0;
-    for (int32_t e = 0; e < E; e++) {
-        dn += x->delta[e] * x->delta[e];
-        dsd += x->delta_sd[e] * x->delta_sd[e];
-    }
-    if (json && !quiet) {
-        printf("{\"store\": ");
-        cli_json_string(stdout, path);
-        printf(", \"from\": ");
-        cli_json_string(stdout, o.from);
-        printf(", \"to\": ");
-        cli_json_string(stdout, o.to);
-        printf(", \"pair_by\": ");
-        cli_json_string(stdout, o.pair_by);
-        printf(", \"where\": [");
-        for (int i = 0; i < where.n; i++) {
-            printf("%s", i ? ", " : "");
-            cli_json_string(stdout, where.cond[i]);
-        }
-        printf("]");
-        printf(", \"subjects\": %lld, \"skipped\": %lld, \"averaged_groups\": %lld, "
-               "\"delta_norm\": %.9g, \"delta_sd_norm\": %.9g, \"result\": ",
-               (long long)x->n_pairs, (long long)x->n_skipped, (long long)x->multiple, sqrt(dn),
-               sqrt(dsd));
-        cli_json_string(stdout, no_store ? "" : name);
-        if (output) {
-            printf(", \"output\": ");
-            cli_json_string(stdout, output);
-            printf(", \"base\": ");
-            cli_json_string(stdout, subject ? subject : "mean");
-            printf(", \"fixed\": %s, \"quality\": ", note[0] ? "true" : "false");
-            sc_json_quality(stdout, &r);
-        }
-        printf("}\n");
-    } else if (!quiet) {
-        printf("%s -> %s over %lld %ss (%lld skipped): |delta| %.6g (per-subject sd %.6g)\n",
-               o.from, o.to, (long long)x->n_pairs, o.pair_by, (long long)x->n_skipped,
-               sqrt(dn), sqrt(dsd));
-        if (x->multiple)
-            printf("  %lld subject%s had several rows of one kind: averaged\n",
-                   (long long)x->multiple, x->multiple == 1 ? "" : "s");
-        if (!no_store)
-            printf("  stored: /results/%s\n", name);
-        if (output) {
-            printf("  realised on %s%s: %s\n", subject ? "subject " : "the mean of the ",
-                   subject ? subject : o.from, output);
-            sc_print_quality(stdout, "embedded", &r);
-        }
-    }
-    code = output && cli_embed_failed(&r) ? CLI_NUMERIC : CLI_OK;
-    if (output && cli_embed_failed(&r)) {
-        char why[200];
-        cli_embed_failure(&r, why, sizeof why);
-        fprintf(stderr, "elsa expr: the embedding %s%s\n", why,
-                strict ? "; nothing written (--strict)" : "");
-    }
-done:
-    elsa_embedder_free(&em.emb);
-    elsa_stats_examples_free(&ex);
-    elsa_stats_selection_free(&used);
-    elsa_mesh_free(&ref);
-    free(L);
-    free(base);
-    free(beta);
-    elsa_stats_expression_free(&x);
-    elsa_store_close(&s);
-    elsa_context_free(&ctx);
+}
+
+/* Exit 3, with the reason on stderr, when the realised mesh is not usable. */
+static int expr_usable(const expr_args *a, const expr_run *u)
+{
+    if (!a->output || !cli_embed_failed(&u->r))
+        return CLI_OK;
+    char why[200];
+    cli_embed_failure(&u->r, why, sizeof why);
+    fprintf(stderr, "elsa expr: the embedding %s%s\n", why,
+            a->strict ? "; nothing written (--strict)" : "");
+    return CLI_NUMERIC;
+}
+
+/* The change, the mesh when asked, the result stored, the report. */
+static int expr_run_all(expr_args *a, expr_run *u)
+{
+    const char *cmd = "expr";
+    if (elsa_store_open(u->ctx, a->path, ELSA_STORE_READ, NULL, &u->s))
+        return cli_fail(cmd, u->ctx);
+    cli_progress_start(&u->prog, cmd, a->output ? 2 : 1, a->quiet);
+    cli_progress_note(&u->prog, 0, "%s -> %s change", a->x.from, a->x.to);
+    if (elsa_stats_expression_run(u->ctx, u->s, &a->x, &u->x))
+        return elsa_context_status(u->ctx) == ELSA_EUSAGE
+                   ? cli_usage_error(cmd, "%s", elsa_context_message(u->ctx))
+                   : cli_fail(cmd, u->ctx);
+    expr_print_skipped(a, u->x);
+    int code = expr_result_name(a, u);
+    if (!code && a->output)
+        code = expr_realise(a, u);
+    if (code)
+        return code;
+    elsa_store_close(&u->s);
+    cli_progress_step(&u->prog, u->prog.total);
+    cli_progress_end(&u->prog);
+    expr_write w = {u->name, u->x, &a->x};
+    if (!a->no_store && sc_store_results(u->ctx, a->path, a->cmdline, write_expr, &w))
+        return cli_fail(cmd, u->ctx);
+    if (a->json && !a->quiet)
+        expr_print_json(a, u);
+    else if (!a->quiet)
+        expr_print_text(a, u);
+    return expr_usable(a, u);
+}
+
+int elsa_cmd_expr(int argc, char **argv)
+{
+    expr_args a;
+    memset(&a, 0, sizeof a);
+    a.x = elsa_stats_expression_options_default();
+    sc_embedding_init(&a.em);
+    a.fix = SC_FIX_FAIL;
+    a.factor = 1;
+    int code = expr_parse(argc, argv, &a);
+    if (!code)
+        code = expr_check(&a);
+    if (code)
+        return code < 0 ? CLI_OK : code;
+    expr_run u;
+    memset(&u, 0, sizeof u);
+    u.ctx = elsa_context_alloc();
+    code = expr_run_all(&a, &u);
+    expr_free(&u, &a.em);
     return code;
 }
 
@@ -445,7 +505,17 @@ static int write_matrix(elsa_context *ctx, const char *path, int64_t n, char **n
     return rc;
 }
 
-int elsa_cmd_compare(int argc, char **argv)
+typedef struct compare_args {
+    sc_where where;
+    sc_by by;
+    const char *path, *eout, *pout;
+    int scale, reflect, pearson, json, quiet, type;
+    long perms, seed;
+} compare_args;
+
+/* Parses argv into a: CLI_OK, -1 after --help, or the exit code of a usage
+ * error (printed). */
+static int compare_parse(int argc, char **argv, compare_args *a)
 {
     const char *cmd = "compare";
     static const struct option longopts[] = {
@@ -458,47 +528,41 @@ int elsa_cmd_compare(int argc, char **argv)
         {"procrustes-output", required_argument, NULL, 'R'}, {"json", no_argument, NULL, 'j'},
         {"quiet", no_argument, NULL, 'q'}, {"help", no_argument, NULL, 'h'},
         SC_BY_LONGOPTS, {NULL, 0, NULL, 0}};
-    sc_where where = {0};
-    sc_by by = {0};
-    sc_retrieval ret = {0};
-    const char *eout = NULL, *pout = NULL;
-    int scale = 1, reflect = 0, pearson = 0, json = 0, quiet = 0, c;
-    int type = ELSA_PROCRUSTES_FULL;
-    long perms = 999, seed = 1;
+    int c;
     optind = 1;
     while ((c = cli_getopt(argc, argv, "w:qh", longopts)) != -1) {
         switch (c) {
         case 'w':
         case SC_OPT_EXCEPT:
-            if (sc_add_where(cmd, &where, optarg, c == SC_OPT_EXCEPT))
+            if (sc_add_where(cmd, &a->where, optarg, c == SC_OPT_EXCEPT))
                 return CLI_USAGE;
             break;
-        case 'U': scale = 0; break;
+        case 'U': a->scale = 0; break;
         case 'T':
-            type = elsa_procrustes_type_parse(optarg);
-            if (type < 0)
+            a->type = elsa_procrustes_type_parse(optarg);
+            if (a->type < 0)
                 return cli_usage_error(cmd, "--type '%s': full, partial, riemannian, "
                                        "size-and-shape or rms", optarg);
             break;
-        case 'r': reflect = 1; break;
+        case 'r': a->reflect = 1; break;
         case 'P':
-            if (sc_parse_int(optarg, 0, &perms))
+            if (sc_parse_int(optarg, 0, &a->perms))
                 return cli_usage_error(cmd, "--permutations '%s': need a whole number in "
                                        "0..1000000000", optarg);
             break;
         case 'S':
-            if (sc_parse_int(optarg, 0, &seed))
+            if (sc_parse_int(optarg, 0, &a->seed))
                 return cli_usage_error(cmd, "--seed '%s': need a whole number "
                                        "in 0..1000000000", optarg);
             break;
-        case 'p': pearson = 1; break;
-        case 'E': eout = optarg; break;
-        case 'R': pout = optarg; break;
-        case 'j': json = 1; break;
-        case 'q': quiet = 1; break;
-        case 'h': fputs(compare_help, stdout); return CLI_OK;
+        case 'p': a->pearson = 1; break;
+        case 'E': a->eout = optarg; break;
+        case 'R': a->pout = optarg; break;
+        case 'j': a->json = 1; break;
+        case 'q': a->quiet = 1; break;
+        case 'h': fputs(compare_help, stdout); return -1;
         default: {
-            int code = sc_by_option(cmd, c, optarg, &by);
+            int code = sc_by_option(cmd, c, optarg, &a->by);
             if (code)
                 return code < 0 ? cli_unknown_option(cmd) : code;
         }
@@ -506,164 +570,221 @@ int elsa_cmd_compare(int argc, char **argv)
     }
     if (argc - optind != 1)
         return cli_usage_error(cmd, argc - optind < 1 ? "no store given" : "one store only");
-    if (sc_by_check(cmd, &by))
+    a->path = argv[optind];
+    return CLI_OK;
+}
+
+/* The option combinations and the files, before any work. */
+static int compare_check(compare_args *a)
+{
+    if (sc_by_check("compare", &a->by))
         return CLI_USAGE;
-    const char *path = argv[optind];
-    {
-        const char *outs[3] = {eout, pout, by.output};
-        int checked = cli_check_outputs(cmd, &path, 1, outs, 3);
-        if (checked)
-            return checked;
-    }
-    elsa_context *ctx = elsa_context_alloc();
-    elsa_store *s = NULL;
-    elsa_stats_selection *sel = NULL;
-    elsa_stats_data *d = NULL;
-    elsa_procrustes_set *ps = NULL;
-    double *A = NULL, *B = NULL, *X = NULL;
-    char **names = NULL;
-    int64_t n = 0;
-    int code = CLI_OK;
-    double t0 = elsa_now(), t_edge = 0, t_proc = 0;
-    if (elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s)) {
-        code = cli_fail(cmd, ctx);
-        goto done;
-    }
-    if (elsa_stats_selection_alloc(ctx, s, where.n, where.cond, &sel)) {
-        code = elsa_context_status(ctx) == ELSA_EUSAGE
-                   ? cli_usage_error(cmd, "%s", elsa_context_message(ctx))
-                   : cli_fail(cmd, ctx);
-        goto done;
-    }
-    n = sel->n;
-    if (n < 3) {
-        code = cli_error(cmd, CLI_INPUT, "%s: the selection has %lld row%s; comparing needs 3 or "
-                         "more", path, (long long)n, n == 1 ? "" : "s");
-        goto done;
-    }
-    if (by.n && (code = sc_retrieval_labels(cmd, ctx, s, sel, &by, &ret)))
-        goto done;
-    const int32_t V = elsa_store_V(s);
-    A = malloc(sizeof(double) * (size_t)(n * n));
-    B = malloc(sizeof(double) * (size_t)(n * n));
-    X = malloc(sizeof(double) * 3 * (size_t)V);
-    names = calloc((size_t)n, sizeof *names);
-    if (!A || !B || !X || !names) {
-        code = cli_error(cmd, CLI_IO, "out of memory");
-        goto done;
-    }
-    for (int64_t i = 0; i < n; i++) {
-        names[i] = malloc(ELSA_STORE_STRING_MAX);
-        if (!names[i] ||
-            elsa_store_row_name(ctx, s, sel->rows[i], names[i], ELSA_STORE_STRING_MAX)) {
-            code = names[i] ? cli_fail(cmd, ctx) : cli_error(cmd, CLI_IO, "out of memory");
-            goto done;
-        }
-    }
+    const char *outs[3] = {a->eout, a->pout, a->by.output};
+    return cli_check_outputs("compare", &a->path, 1, outs, 3);
+}
+
+/* What a run holds; compare_free releases it. */
+typedef struct compare_run {
+    elsa_context *ctx;
+    elsa_store *s;
+    elsa_stats_selection *sel;
+    elsa_stats_data *d;
+    elsa_procrustes_set *ps;
+    double *A, *B, *X; /* n x n edge-length and Procrustes distances, V x 3 positions */
+    char **names;      /* n row names */
+    int64_t n;
+    sc_retrieval ret;
     cli_progress prog;
-    cli_progress_start(&prog, cmd, n + 3, quiet);
-    cli_progress_note(&prog, 0, "edge-length distances");
-    elsa_stats_data_options dopt = elsa_stats_data_options_default();
-    dopt.scale_normalise = scale;
-    if (elsa_stats_data_load(ctx, s, sel, &dopt, &d) ||
-        elsa_stats_distance_matrix(ctx, d, NULL, A, NULL)) {
-        code = cli_fail(cmd, ctx);
-        goto done;
-    }
-    elsa_stats_data_free(&d);
-    t_edge = elsa_now() - t0;
-    double t1 = elsa_now();
-    if (elsa_procrustes_set_alloc(ctx, n, V, 3, &ps)) {
-        code = cli_fail(cmd, ctx);
-        goto done;
-    }
-    cli_progress_note(&prog, 1, "reading positions");
-    for (int64_t i = 0; i < n; i++) {
-        if (elsa_store_row(ctx, s, ELSA_STORE_POSITIONS, sel->rows[i], X) ||
-            elsa_procrustes_set_put(ctx, ps, i, X)) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
-        cli_progress_step(&prog, 2 + i);
-    }
-    cli_progress_note(&prog, n + 1, "%s Procrustes distances", elsa_procrustes_type_name(type));
-    if (elsa_procrustes_distance_matrix(ctx, ps, type, reflect, B)) {
-        code = cli_fail(cmd, ctx);
-        goto done;
-    }
-    elsa_procrustes_set_free(&ps);
-    t_proc = elsa_now() - t1;
-    cli_progress_note(&prog, n + 2, "correlations, Mantel test%s", by.n ? ", retrieval" : "");
     elsa_stats_comparison cr;
-    if (elsa_stats_compare(ctx, n, A, B, perms, (uint64_t)seed, !pearson, &cr)) {
-        code = cli_fail(cmd, ctx);
-        goto done;
+    double t0, t_edge, t_proc;
+    char pname[64]; /* "full Procrustes": a retrieval name, outlives ret */
+} compare_run;
+
+static void compare_free(compare_run *u)
+{
+    sc_retrieval_free(&u->ret);
+    if (u->names)
+        for (int64_t i = 0; i < u->n; i++)
+            free(u->names[i]);
+    free(u->names);
+    free(u->A);
+    free(u->B);
+    free(u->X);
+    elsa_procrustes_set_free(&u->ps);
+    elsa_stats_data_free(&u->d);
+    elsa_stats_selection_free(&u->sel);
+    elsa_store_close(&u->s);
+    elsa_context_free(&u->ctx);
+}
+
+/* The selected rows (3 or more), their --by labels, names and buffers. */
+static int compare_select(const compare_args *a, compare_run *u)
+{
+    const char *cmd = "compare";
+    if (elsa_store_open(u->ctx, a->path, ELSA_STORE_READ, NULL, &u->s))
+        return cli_fail(cmd, u->ctx);
+    if (elsa_stats_selection_alloc(u->ctx, u->s, a->where.n, a->where.cond, &u->sel))
+        return elsa_context_status(u->ctx) == ELSA_EUSAGE
+                   ? cli_usage_error(cmd, "%s", elsa_context_message(u->ctx))
+                   : cli_fail(cmd, u->ctx);
+    const int64_t n = u->n = u->sel->n;
+    if (n < 3)
+        return cli_error(cmd, CLI_INPUT, "%s: the selection has %lld row%s; comparing needs 3 "
+                         "or more", a->path, (long long)n, n == 1 ? "" : "s");
+    int code;
+    if (a->by.n && (code = sc_retrieval_labels(cmd, u->ctx, u->s, u->sel, &a->by, &u->ret)))
+        return code;
+    u->A = malloc(sizeof(double) * (size_t)(n * n));
+    u->B = malloc(sizeof(double) * (size_t)(n * n));
+    u->X = malloc(sizeof(double) * 3 * (size_t)elsa_store_V(u->s));
+    u->names = calloc((size_t)n, sizeof *u->names);
+    if (!u->A || !u->B || !u->X || !u->names)
+        return cli_error(cmd, CLI_IO, "out of memory");
+    for (int64_t i = 0; i < n; i++) {
+        u->names[i] = malloc(ELSA_STORE_STRING_MAX);
+        if (!u->names[i])
+            return cli_error(cmd, CLI_IO, "out of memory");
+        if (elsa_store_row_name(u->ctx, u->s, u->sel->rows[i], u->names[i],
+                                ELSA_STORE_STRING_MAX))
+            return cli_fail(cmd, u->ctx);
     }
-    cli_progress_step(&prog, n + 3);
-    cli_progress_end(&prog);
-    const char *tname = elsa_procrustes_type_name(type);
-    char pname[64];
-    snprintf(pname, sizeof pname, "%s Procrustes", tname);
-    if (by.n) {
-        const double *mats[2] = {A, B};
-        const char *ids[2] = {"edge", "procrustes"};
-        const char *labels[2] = {scale ? "edge lengths (scale-normalised)" : "edge lengths",
-                                 pname};
-        if ((code = sc_retrieval_score(cmd, ctx, &ret, 2, mats, ids, labels)))
-            goto done;
+    return CLI_OK;
+}
+
+/* The edge-length distances into u->A, the Procrustes distances into u->B. */
+static int compare_distances(const compare_args *a, compare_run *u)
+{
+    const int64_t n = u->n;
+    cli_progress_note(&u->prog, 0, "edge-length distances");
+    elsa_stats_data_options dopt = elsa_stats_data_options_default();
+    dopt.scale_normalise = a->scale;
+    if (elsa_stats_data_load(u->ctx, u->s, u->sel, &dopt, &u->d) ||
+        elsa_stats_distance_matrix(u->ctx, u->d, NULL, u->A, NULL))
+        return cli_fail("compare", u->ctx);
+    elsa_stats_data_free(&u->d);
+    u->t_edge = elsa_now() - u->t0;
+    double t1 = elsa_now();
+    if (elsa_procrustes_set_alloc(u->ctx, n, elsa_store_V(u->s), 3, &u->ps))
+        return cli_fail("compare", u->ctx);
+    cli_progress_note(&u->prog, 1, "reading positions");
+    for (int64_t i = 0; i < n; i++) {
+        if (elsa_store_row(u->ctx, u->s, ELSA_STORE_POSITIONS, u->sel->rows[i], u->X) ||
+            elsa_procrustes_set_put(u->ctx, u->ps, i, u->X))
+            return cli_fail("compare", u->ctx);
+        cli_progress_step(&u->prog, 2 + i);
     }
-    if ((eout && write_matrix(ctx, eout, n, names, A)) ||
-        (pout && write_matrix(ctx, pout, n, names, B)) ||
-        (by.output && sc_retrieval_csv(ctx, by.output, &ret))) {
-        code = cli_fail(cmd, ctx);
-        goto done;
+    cli_progress_note(&u->prog, n + 1, "%s Procrustes distances",
+                      elsa_procrustes_type_name(a->type));
+    if (elsa_procrustes_distance_matrix(u->ctx, u->ps, a->type, a->reflect, u->B))
+        return cli_fail("compare", u->ctx);
+    elsa_procrustes_set_free(&u->ps);
+    u->t_proc = elsa_now() - t1;
+    return CLI_OK;
+}
+
+/* The correlations, the Mantel test and the retrieval scores. */
+static int compare_score(const compare_args *a, compare_run *u)
+{
+    cli_progress_note(&u->prog, u->n + 2, "correlations, Mantel test%s",
+                      a->by.n ? ", retrieval" : "");
+    if (elsa_stats_compare(u->ctx, u->n, u->A, u->B, a->perms, (uint64_t)a->seed, !a->pearson,
+                           &u->cr))
+        return cli_fail("compare", u->ctx);
+    cli_progress_step(&u->prog, u->n + 3);
+    cli_progress_end(&u->prog);
+    snprintf(u->pname, sizeof u->pname, "%s Procrustes", elsa_procrustes_type_name(a->type));
+    if (!a->by.n)
+        return CLI_OK;
+    const double *mats[2] = {u->A, u->B};
+    const char *ids[2] = {"edge", "procrustes"};
+    const char *labels[2] = {a->scale ? "edge lengths (scale-normalised)" : "edge lengths",
+                             u->pname};
+    return sc_retrieval_score("compare", u->ctx, &u->ret, 2, mats, ids, labels);
+}
+
+/* The matrices and the retrieval scores as CSV, where asked. */
+static int compare_write(const compare_args *a, compare_run *u)
+{
+    if ((a->eout && write_matrix(u->ctx, a->eout, u->n, u->names, u->A)) ||
+        (a->pout && write_matrix(u->ctx, a->pout, u->n, u->names, u->B)) ||
+        (a->by.output && sc_retrieval_csv(u->ctx, a->by.output, &u->ret)))
+        return cli_fail("compare", u->ctx);
+    return CLI_OK;
+}
+
+static void compare_print_json(const compare_args *a, const compare_run *u)
+{
+    const elsa_stats_comparison *cr = &u->cr;
+    printf("{\"store\": ");
+    cli_json_string(stdout, a->path);
+    printf(", \"where\": ");
+    cli_json_string(stdout, u->sel->where);
+    printf(", \"rows\": %lld, \"pairs\": %lld, \"edge\": \"%s\", \"procrustes\": \"%s\", "
+           "\"reflect\": %s, \"pearson\": %.9g, \"spearman\": %.9g, \"mantel\": {\"on\": "
+           "\"%s\", \"r\": %.9g, \"p\": %.9g, \"permutations\": %ld, \"seed\": %ld}, "
+           "\"nearest_agreement\": %.9g, \"nearest_same\": %lld, \"seconds\": {\"edge\": "
+           "%.4f, \"procrustes\": %.4f, \"total\": %.4f}",
+           (long long)u->n, (long long)cr->pairs, a->scale ? "scale-normalised" : "raw",
+           elsa_procrustes_type_name(a->type), a->reflect ? "true" : "false", cr->pearson,
+           cr->spearman, a->pearson ? "values" : "ranks", cr->mantel_r, cr->mantel_p, a->perms,
+           a->seed, cr->nearest_agreement, (long long)cr->nearest_same, u->t_edge, u->t_proc,
+           elsa_now() - u->t0);
+    if (a->by.n) {
+        printf(", \"retrieval\": ");
+        sc_retrieval_json(stdout, &u->ret);
     }
-    if (json && !quiet) {
-        printf("{\"store\": ");
-        cli_json_string(stdout, path);
-        printf(", \"where\": ");
-        cli_json_string(stdout, sel->where);
-        printf(", \"rows\": %lld, \"pairs\": %lld, \"edge\": \"%s\", \"procrustes\": \"%s\", "
-               "\"reflect\": %s, \"pearson\": %.9g, \"spearman\": %.9g, \"mantel\": {\"on\": "
-               "\"%s\", \"r\": %.9g, \"p\": %.9g, \"permutations\": %ld, \"seed\": %ld}, "
-               "\"nearest_agreement\": %.9g, \"nearest_same\": %lld, \"seconds\": {\"edge\": "
-               "%.4f, \"procrustes\": %.4f, \"total\": %.4f}",
-               (long long)n, (long long)cr.pairs, scale ? "scale-normalised" : "raw", tname,
-               reflect ? "true" : "false", cr.pearson, cr.spearman, pearson ? "values" : "ranks",
-               cr.mantel_r, cr.mantel_p, perms, seed, cr.nearest_agreement,
-               (long long)cr.nearest_same, t_edge, t_proc, elsa_now() - t0);
-        if (by.n) {
-            printf(", \"retrieval\": ");
-            sc_retrieval_json(stdout, &ret);
-        }
-        printf("}\n");
-    } else if (!quiet) {
-        printf("%lld rows%s%s%s: %s edge-length distances vs %s Procrustes distances%s\n",
-               (long long)n, sel->where[0] ? " (" : "", sel->where, sel->where[0] ? ")" : "",
-               scale ? "scale-normalised" : "raw", tname, reflect ? " (reflections allowed)" : "");
-        printf("  pearson %.4f  spearman %.4f over %lld pairs\n", cr.pearson, cr.spearman,
-               (long long)cr.pairs);
-        printf("  mantel (%s): r %.4f, p %.4g from %ld permutations (seed %ld)\n",
-               pearson ? "values" : "ranks", cr.mantel_r, cr.mantel_p, perms, seed);
-        printf("  nearest neighbour agreement: %lld of %lld rows (%.1f%%)\n",
-               (long long)cr.nearest_same, (long long)n, 100 * cr.nearest_agreement);
-        if (by.n)
-            sc_retrieval_print(stdout, &ret);
-        printf("  time: edge lengths %.2fs, procrustes %.2fs\n", t_edge, t_proc);
+    printf("}\n");
+}
+
+static void compare_print_text(const compare_args *a, const compare_run *u)
+{
+    const elsa_stats_comparison *cr = &u->cr;
+    const char *where = u->sel->where;
+    printf("%lld rows%s%s%s: %s edge-length distances vs %s Procrustes distances%s\n",
+           (long long)u->n, where[0] ? " (" : "", where, where[0] ? ")" : "",
+           a->scale ? "scale-normalised" : "raw", elsa_procrustes_type_name(a->type),
+           a->reflect ? " (reflections allowed)" : "");
+    printf("  pearson %.4f  spearman %.4f over %lld pairs\n", cr->pearson, cr->spearman,
+           (long long)cr->pairs);
+    printf("  mantel (%s): r %.4f, p %.4g from %ld permutations (seed %ld)\n",
+           a->pearson ? "values" : "ranks", cr->mantel_r, cr->mantel_p, a->perms, a->seed);
+    printf("  nearest neighbour agreement: %lld of %lld rows (%.1f%%)\n",
+           (long long)cr->nearest_same, (long long)u->n, 100 * cr->nearest_agreement);
+    if (a->by.n)
+        sc_retrieval_print(stdout, &u->ret);
+    printf("  time: edge lengths %.2fs, procrustes %.2fs\n", u->t_edge, u->t_proc);
+}
+
+int elsa_cmd_compare(int argc, char **argv)
+{
+    compare_args a;
+    memset(&a, 0, sizeof a);
+    a.scale = 1;
+    a.type = ELSA_PROCRUSTES_FULL;
+    a.perms = 999;
+    a.seed = 1;
+    int code = compare_parse(argc, argv, &a);
+    if (!code)
+        code = compare_check(&a);
+    if (code)
+        return code < 0 ? CLI_OK : code;
+    compare_run u;
+    memset(&u, 0, sizeof u);
+    u.ctx = elsa_context_alloc();
+    u.t0 = elsa_now();
+    code = compare_select(&a, &u);
+    if (!code) {
+        cli_progress_start(&u.prog, "compare", u.n + 3, a.quiet);
+        code = compare_distances(&a, &u);
     }
-done:
-    sc_retrieval_free(&ret);
-    if (names)
-        for (int64_t i = 0; i < n; i++)
-            free(names[i]);
-    free(names);
-    free(A);
-    free(B);
-    free(X);
-    elsa_procrustes_set_free(&ps);
-    elsa_stats_data_free(&d);
-    elsa_stats_selection_free(&sel);
-    elsa_store_close(&s);
-    elsa_context_free(&ctx);
+    if (!code)
+        code = compare_score(&a, &u);
+    if (!code)
+        code = compare_write(&a, &u);
+    if (!code && a.json && !a.quiet)
+        compare_print_json(&a, &u);
+    else if (!code && !a.quiet)
+        compare_print_text(&a, &u);
+    compare_free(&u);
     return code;
 }
