@@ -1,5 +1,5 @@
 /* elsa procrustes: Procrustes distances between the stored shapes and their
- * generalised Procrustes analysis (issue 8; lib/procrustes). */
+ * generalised Procrustes analysis (lib/procrustes). */
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
@@ -45,10 +45,26 @@ static const char *procrustes_help =
     "with its objective unless --strict), 4 I/O failure.\n";
 
 typedef struct proc_opts {
-    int type, reflect, gpa, store, strict, json, quiet, modes;
+    int type, reflect, gpa, store, strict, json, quiet, help;
     const char *output, *result, *path;
     elsa_procrustes_gpa_options g;
 } proc_opts;
+
+/* One run: what it holds open and allocated, and what it found. */
+typedef struct proc_run {
+    elsa_context *ctx;
+    elsa_store *st;
+    elsa_procrustes_set *set;
+    elsa_procrustes_gpa *g; /* NULL without a GPA */
+    char **names;           /* the n row names */
+    double *D;              /* the n x n distances, with -o */
+    int64_t n;
+    int32_t V;
+    int write_store, stored;
+    int status; /* the exit code of a GPA kept although it did not converge */
+    double t_read, t_dist, t_gpa;
+    cli_progress prog; /* n + 1 steps: the rows, then the analyses */
+} proc_run;
 
 static int write_matrix(const proc_opts *o, int64_t n, char **names, const double *D)
 {
@@ -94,7 +110,8 @@ static int store_gpa(elsa_context *ctx, elsa_store *st, const proc_opts *o,
         (rc = elsa_store_result_write(ctx, st, r, "percent", 1, dpc, g->percent)) ||
         (rc = elsa_store_result_write(ctx, st, r, "scores", 2, dsc, g->scores)))
         return rc;
-    if (g->n_modes > 0 && (rc = elsa_store_result_write(ctx, st, r, "loadings", 3, dl, g->loadings)))
+    if (g->n_modes > 0 &&
+        (rc = elsa_store_result_write(ctx, st, r, "loadings", 3, dl, g->loadings)))
         return rc;
     char path[ELSA_STORE_STRING_MAX + 16];
     snprintf(path, sizeof path, "/results/%s", r);
@@ -120,188 +137,280 @@ static int store_gpa(elsa_context *ctx, elsa_store *st, const proc_opts *o,
     return elsa_store_provenance_set(ctx, st, "command", "elsa procrustes");
 }
 
-static void print_summary(const proc_opts *o, int64_t n, int32_t V, const elsa_procrustes_gpa *g,
-                          double t_read, double t_dist, double t_gpa, int stored)
+static void print_json(const proc_opts *o, const proc_run *r)
 {
-    if (o->json) {
-        printf("{\n  \"store\": ");
-        cli_json_string(stdout, o->path);
-        printf(",\n  \"N\": %lld, \"V\": %d, \"type\": \"%s\", \"reflect\": %s,\n",
-               (long long)n, V, elsa_procrustes_type_name(o->type), o->reflect ? "true" : "false");
-        printf("  \"distances\": ");
-        if (o->output)
-            cli_json_string(stdout, o->output);
+    const elsa_procrustes_gpa *g = r->g;
+    printf("{\n  \"store\": ");
+    cli_json_string(stdout, o->path);
+    printf(",\n  \"N\": %lld, \"V\": %d, \"type\": \"%s\", \"reflect\": %s,\n", (long long)r->n,
+           r->V, elsa_procrustes_type_name(o->type), o->reflect ? "true" : "false");
+    printf("  \"distances\": ");
+    if (o->output)
+        cli_json_string(stdout, o->output);
+    else
+        printf("null");
+    printf(",\n  \"seconds\": {\"read\": %.3f, \"distances\": %.3f, \"gpa\": %.3f}", r->t_read,
+           r->t_dist, r->t_gpa);
+    if (g) {
+        printf(",\n  \"gpa\": {\"result\": ");
+        if (r->stored)
+            printf("\"/results/%s\"", o->result);
         else
             printf("null");
-        printf(",\n  \"seconds\": {\"read\": %.3f, \"distances\": %.3f, \"gpa\": %.3f}", t_read,
-               t_dist, t_gpa);
-        if (g) {
-            printf(",\n  \"gpa\": {\"result\": ");
-            if (stored)
-                printf("\"/results/%s\"", o->result);
-            else
-                printf("null");
-            printf(", \"scale\": %s, \"tangent\": \"%s\", \"rmsrho\": %.17g, \"rmsd1\": %.17g, "
-                   "\"objective\": %.17g, \"rotation_sweeps\": %d, \"scaling_rounds\": %d, "
-                   "\"converged\": %s, \"percent\": [",
-                   o->g.scale ? "true" : "false", tangent_name(o->g.tangent), g->rmsrho,
-                   g->rmsd1, g->objective, g->sweeps, g->rounds,
-                   g->converged ? "true" : "false");
-            for (int32_t c = 0; c < g->n_pc && c < 10; c++)
-                printf("%s%.17g", c ? ", " : "", g->percent[c]);
-            printf("]}");
-        }
-        printf("\n}\n");
-        return;
+        printf(", \"scale\": %s, \"tangent\": \"%s\", \"rmsrho\": %.17g, \"rmsd1\": %.17g, "
+               "\"objective\": %.17g, \"rotation_sweeps\": %d, \"scaling_rounds\": %d, "
+               "\"converged\": %s, \"percent\": [",
+               o->g.scale ? "true" : "false", tangent_name(o->g.tangent), g->rmsrho, g->rmsd1,
+               g->objective, g->sweeps, g->rounds, g->converged ? "true" : "false");
+        for (int32_t c = 0; c < g->n_pc && c < 10; c++)
+            printf("%s%.17g", c ? ", " : "", g->percent[c]);
+        printf("]}");
     }
-    if (o->quiet)
-        return;
-    printf("%s: %lld shapes, %d landmarks\n", o->path, (long long)n, V);
-    if (o->output)
-        printf("distances: %s (%s%s) in %.2f s\n", !strcmp(o->output, "-") ? "stdout" : o->output,
-               elsa_procrustes_type_name(o->type), o->reflect ? ", reflections" : "", t_dist);
-    if (g) {
-        printf("GPA (%s, %s tangent): rmsrho %.10g, rmsd1 %.10g, %d rotation sweep%s, %d "
-               "scaling round%s, %.2f s%s\n",
-               o->g.scale ? "scaled" : "no scaling", tangent_name(o->g.tangent), g->rmsrho,
-               g->rmsd1, g->sweeps, g->sweeps == 1 ? "" : "s", g->rounds, g->rounds == 1 ? "" : "s",
-               t_gpa, g->converged ? "" : ", NOT converged");
-        printf("  percent variance:");
-        for (int32_t c = 0; c < g->n_pc && c < 6; c++)
-            printf(" %.2f", g->percent[c]);
-        printf("\n");
-        if (stored)
-            printf("  written to %s:/results/%s\n", o->path, o->result);
-    }
+    printf("\n}\n");
 }
 
-static int run(proc_opts *o)
+static void print_text(const proc_opts *o, const proc_run *r)
 {
-    elsa_context *ctx = elsa_context_alloc();
-    if (!ctx)
-        return cli_error("procrustes", CLI_IO, "out of memory");
-    elsa_store *st = NULL;
-    elsa_procrustes_set *set = NULL;
-    elsa_procrustes_gpa *g = NULL;
-    double *row = NULL, *D = NULL;
-    char **names = NULL;
-    int64_t n = 0;
-    int code = CLI_OK, stored = 0;
-    double t0 = elsa_now(), t_read = 0, t_dist = 0, t_gpa = 0;
-    int write_store = o->gpa && o->store;
-    if (elsa_store_open(ctx, o->path, write_store ? ELSA_STORE_UPDATE : ELSA_STORE_READ, NULL,
-                        &st)) {
-        code = cli_fail("procrustes", ctx);
-        goto done;
-    }
-    if (write_store)
-        cli_note_stale("procrustes", st);
-    n = elsa_store_N(st);
-    const int32_t V = elsa_store_V(st);
-    if (n < 1) {
-        code = cli_error("procrustes", CLI_INPUT, "%s: the store has no shapes", o->path);
-        goto done;
-    }
-    if (o->gpa && n < 2) {
-        code = cli_error("procrustes", CLI_INPUT, "%s: a GPA needs at least 2 shapes, the store "
+    const elsa_procrustes_gpa *g = r->g;
+    printf("%s: %lld shapes, %d landmarks\n", o->path, (long long)r->n, r->V);
+    if (o->output)
+        printf("distances: %s (%s%s) in %.2f s\n", !strcmp(o->output, "-") ? "stdout" : o->output,
+               elsa_procrustes_type_name(o->type), o->reflect ? ", reflections" : "", r->t_dist);
+    if (!g)
+        return;
+    printf("GPA (%s, %s tangent): rmsrho %.10g, rmsd1 %.10g, %d rotation sweep%s, %d "
+           "scaling round%s, %.2f s%s\n",
+           o->g.scale ? "scaled" : "no scaling", tangent_name(o->g.tangent), g->rmsrho, g->rmsd1,
+           g->sweeps, g->sweeps == 1 ? "" : "s", g->rounds, g->rounds == 1 ? "" : "s", r->t_gpa,
+           g->converged ? "" : ", NOT converged");
+    printf("  percent variance:");
+    for (int32_t c = 0; c < g->n_pc && c < 6; c++)
+        printf(" %.2f", g->percent[c]);
+    printf("\n");
+    if (r->stored)
+        printf("  written to %s:/results/%s\n", o->path, o->result);
+}
+
+/* Opens the store (for update when the GPA goes into it) and checks that it
+ * has enough shapes for what was asked. */
+static int open_store(const proc_opts *o, proc_run *r)
+{
+    r->write_store = o->gpa && o->store;
+    if (elsa_store_open(r->ctx, o->path, r->write_store ? ELSA_STORE_UPDATE : ELSA_STORE_READ,
+                        NULL, &r->st))
+        return cli_fail("procrustes", r->ctx);
+    if (r->write_store)
+        cli_note_stale("procrustes", r->st);
+    r->n = elsa_store_N(r->st);
+    r->V = elsa_store_V(r->st);
+    if (r->n < 1)
+        return cli_error("procrustes", CLI_INPUT, "%s: the store has no shapes", o->path);
+    if (o->gpa && r->n < 2)
+        return cli_error("procrustes", CLI_INPUT, "%s: a GPA needs at least 2 shapes, the store "
                                                   "has 1 (use --no-gpa for distances only)",
                          o->path);
-        goto done;
+    return CLI_OK;
+}
+
+/* Row i's name into r->names and its positions (through the buffer row)
+ * into the set. */
+static int read_shape(const proc_opts *o, proc_run *r, int64_t i, double *row)
+{
+    char name[ELSA_STORE_STRING_MAX];
+    if (elsa_store_row_name(r->ctx, r->st, i, name, sizeof name) ||
+        elsa_store_row(r->ctx, r->st, ELSA_STORE_POSITIONS, i, row)) {
+        cli_progress_end(&r->prog);
+        return cli_fail("procrustes", r->ctx);
     }
-    names = calloc((size_t)n, sizeof *names);
-    row = malloc((size_t)V * 3 * sizeof *row);
-    if (!names || !row || elsa_procrustes_set_alloc(ctx, n, V, 3, &set)) {
-        code = cli_error("procrustes", CLI_IO, "out of memory for %lld x %d landmarks",
-                         (long long)n, V);
-        goto done;
+    r->names[i] = strdup(name);
+    if (!r->names[i])
+        return cli_error("procrustes", CLI_IO, "out of memory");
+    if (elsa_procrustes_set_put(r->ctx, r->set, i, row)) {
+        cli_progress_end(&r->prog);
+        elsa_error_prefix(r->ctx, "%s: shape '%s': ", o->path, name);
+        return cli_fail("procrustes", r->ctx);
     }
-    cli_progress prog;
-    cli_progress_start(&prog, "procrustes", (long)n + 1, o->quiet);
-    for (int64_t i = 0; i < n; i++) {
-        char name[ELSA_STORE_STRING_MAX];
-        if (elsa_store_row_name(ctx, st, i, name, sizeof name) ||
-            elsa_store_row(ctx, st, ELSA_STORE_POSITIONS, i, row)) {
-            cli_progress_end(&prog);
-            code = cli_fail("procrustes", ctx);
-            goto done;
-        }
-        names[i] = strdup(name);
-        if (!names[i]) {
-            code = cli_error("procrustes", CLI_IO, "out of memory");
-            goto done;
-        }
-        if (elsa_procrustes_set_put(ctx, set, i, row)) {
-            cli_progress_end(&prog);
-            elsa_error_prefix(ctx, "%s: shape '%s': ", o->path, name);
-            code = cli_fail("procrustes", ctx);
-            goto done;
-        }
-        cli_progress_step(&prog, (long)i + 1);
+    cli_progress_step(&r->prog, (long)i + 1);
+    return CLI_OK;
+}
+
+/* Every row into the set; starts the progress. */
+static int read_shapes(const proc_opts *o, proc_run *r)
+{
+    r->names = calloc((size_t)r->n, sizeof *r->names);
+    double *row = malloc((size_t)r->V * 3 * sizeof *row);
+    if (!r->names || !row || elsa_procrustes_set_alloc(r->ctx, r->n, r->V, 3, &r->set)) {
+        free(row);
+        return cli_error("procrustes", CLI_IO, "out of memory for %lld x %d landmarks",
+                         (long long)r->n, r->V);
     }
-    t_read = elsa_now() - t0;
-    if (o->output) {
-        double t1 = elsa_now();
-        cli_progress_note(&prog, (long)n, "the %lld x %lld distances", (long long)n,
-                          (long long)n);
-        D = malloc((size_t)n * (size_t)n * sizeof *D);
-        if (!D) {
-            code = cli_error("procrustes", CLI_IO, "out of memory for the %lld x %lld matrix",
-                             (long long)n, (long long)n);
-            goto done;
-        }
-        if (elsa_procrustes_distance_matrix(ctx, set, (elsa_procrustes_type)o->type, o->reflect,
-                                            D)) {
-            code = cli_fail("procrustes", ctx);
-            goto done;
-        }
-        t_dist = elsa_now() - t1;
-        if ((code = write_matrix(o, n, names, D)))
-            goto done;
-    }
-    if (o->gpa) {
-        double t1 = elsa_now();
-        cli_progress_note(&prog, (long)n, "generalised Procrustes analysis");
-        int rc = elsa_procrustes_gpa_run(ctx, set, &o->g, &g);
-        t_gpa = elsa_now() - t1;
-        if (rc && !g) {
-            code = cli_fail("procrustes", ctx);
-            goto done;
-        }
-        if (rc) { /* not converged: reported, written unless --strict */
-            code = cli_fail("procrustes", ctx);
-            if (o->strict)
-                goto done;
-        }
-        if (write_store) {
-            if (store_gpa(ctx, st, o, g) || elsa_store_commit(ctx, &st)) {
-                elsa_error_prefix(ctx, "%s: ", o->path);
-                code = cli_fail("procrustes", ctx);
-                goto done;
-            }
-            stored = 1;
-        }
-    }
-    cli_progress_step(&prog, (long)n + 1);
-    cli_progress_end(&prog);
-    print_summary(o, n, V, g, t_read, t_dist, t_gpa, stored);
-done:
-    elsa_store_close(&st); /* an uncommitted update is discarded */
-    elsa_procrustes_gpa_free(&g);
-    elsa_procrustes_set_free(&set);
-    if (names)
-        for (int64_t i = 0; i < n; i++)
-            free(names[i]);
-    free(names);
+    cli_progress_start(&r->prog, "procrustes", (long)r->n + 1, o->quiet);
+    int code = CLI_OK;
+    for (int64_t i = 0; i < r->n && !code; i++)
+        code = read_shape(o, r, i, row);
     free(row);
-    free(D);
-    elsa_context_free(&ctx);
     return code;
 }
 
-int elsa_cmd_procrustes(int argc, char **argv)
+/* The distance matrix, written to -o. */
+static int write_distances(const proc_opts *o, proc_run *r)
 {
-    enum { O_REFLECT = 256, O_NOGPA, O_NOSCALE, O_TANGENT, O_TOL, O_MODES, O_RESULT, O_NOSTORE,
-           O_STRICT, O_JSON, O_MAXSWEEPS };
+    const int64_t n = r->n;
+    const double t1 = elsa_now();
+    cli_progress_note(&r->prog, (long)n, "the %lld x %lld distances", (long long)n,
+                      (long long)n);
+    r->D = malloc((size_t)n * (size_t)n * sizeof *r->D);
+    if (!r->D)
+        return cli_error("procrustes", CLI_IO, "out of memory for the %lld x %lld matrix",
+                         (long long)n, (long long)n);
+    if (elsa_procrustes_distance_matrix(r->ctx, r->set, (elsa_procrustes_type)o->type,
+                                        o->reflect, r->D))
+        return cli_fail("procrustes", r->ctx);
+    r->t_dist = elsa_now() - t1;
+    return write_matrix(o, n, r->names, r->D);
+}
+
+/* The GPA, written into the store unless --no-store.  One that did not
+ * converge is reported (r->status) and kept with its objective, unless
+ * --strict. */
+static int run_gpa(const proc_opts *o, proc_run *r)
+{
+    const double t1 = elsa_now();
+    cli_progress_note(&r->prog, (long)r->n, "generalised Procrustes analysis");
+    int rc = elsa_procrustes_gpa_run(r->ctx, r->set, &o->g, &r->g);
+    r->t_gpa = elsa_now() - t1;
+    if (rc && (!r->g || o->strict))
+        return cli_fail("procrustes", r->ctx);
+    if (rc)
+        r->status = cli_fail("procrustes", r->ctx);
+    if (!r->write_store)
+        return CLI_OK;
+    if (store_gpa(r->ctx, r->st, o, r->g) || elsa_store_commit(r->ctx, &r->st)) {
+        elsa_error_prefix(r->ctx, "%s: ", o->path);
+        return cli_fail("procrustes", r->ctx);
+    }
+    r->stored = 1;
+    return CLI_OK;
+}
+
+static void proc_run_free(proc_run *r)
+{
+    elsa_store_close(&r->st); /* an uncommitted update is discarded */
+    elsa_procrustes_gpa_free(&r->g);
+    elsa_procrustes_set_free(&r->set);
+    if (r->names)
+        for (int64_t i = 0; i < r->n; i++)
+            free(r->names[i]);
+    free(r->names);
+    free(r->D);
+    elsa_context_free(&r->ctx);
+}
+
+static int run(const proc_opts *o)
+{
+    proc_run r = {.ctx = elsa_context_alloc()};
+    if (!r.ctx)
+        return cli_error("procrustes", CLI_IO, "out of memory");
+    const double t0 = elsa_now();
+    int code = open_store(o, &r);
+    if (!code)
+        code = read_shapes(o, &r);
+    r.t_read = elsa_now() - t0;
+    if (!code && o->output)
+        code = write_distances(o, &r);
+    if (!code && o->gpa)
+        code = run_gpa(o, &r);
+    if (!code) {
+        cli_progress_step(&r.prog, (long)r.n + 1);
+        cli_progress_end(&r.prog);
+        if (o->json)
+            print_json(o, &r);
+        else if (!o->quiet)
+            print_text(o, &r);
+        code = r.status;
+    }
+    proc_run_free(&r);
+    return code;
+}
+
+enum { O_REFLECT = 256, O_NOGPA, O_NOSCALE, O_TANGENT, O_TOL, O_MODES, O_RESULT, O_NOSTORE,
+       O_STRICT, O_JSON, O_MAXSWEEPS };
+
+/* arg as a whole number in lo..hi into *v; 0, or -1 when it is not one. */
+static int parse_count(const char *arg, long lo, long hi, long *v)
+{
+    char *end;
+    errno = 0;
+    *v = strtol(arg, &end, 10);
+    return !*arg || *end || errno || *v < lo || *v > hi ? -1 : 0;
+}
+
+static int parse_tangent(const char *arg, elsa_procrustes_tangent *t)
+{
+    if (!strcmp(arg, "residual"))
+        *t = ELSA_PROCRUSTES_TANGENT_RESIDUAL;
+    else if (!strcmp(arg, "partial"))
+        *t = ELSA_PROCRUSTES_TANGENT_PARTIAL;
+    else if (!strcmp(arg, "expomap"))
+        *t = ELSA_PROCRUSTES_TANGENT_EXPOMAP;
+    else
+        return cli_usage_error("procrustes", "unknown --tangent '%s' (residual, partial, "
+                               "expomap)", arg);
+    return CLI_OK;
+}
+
+/* The option of getopt code c, with its value arg, into o. */
+static int parse_option(proc_opts *o, int c, const char *arg)
+{
+    char *end;
+    long v;
+    switch (c) {
+    case 't':
+        o->type = elsa_procrustes_type_parse(arg);
+        if (o->type < 0)
+            return cli_usage_error("procrustes", "unknown --type '%s' (full, partial, "
+                                   "riemannian, size-and-shape, rms)", arg);
+        return CLI_OK;
+    case O_REFLECT: o->reflect = o->g.reflect = 1; return CLI_OK;
+    case 'o': o->output = arg; return CLI_OK;
+    case O_NOGPA: o->gpa = 0; return CLI_OK;
+    case O_NOSCALE: o->g.scale = 0; return CLI_OK;
+    case O_TANGENT: return parse_tangent(arg, &o->g.tangent);
+    case O_TOL:
+        errno = 0;
+        o->g.tol1 = o->g.tol2 = strtod(arg, &end);
+        if (!*arg || *end || errno || !(o->g.tol1 >= 0) || !isfinite(o->g.tol1))
+            return cli_usage_error("procrustes", "--tol wants a number >= 0, not '%s'", arg);
+        return CLI_OK;
+    case O_MODES:
+        if (parse_count(arg, 0, 100000, &v))
+            return cli_usage_error("procrustes", "--modes wants a count >= 0, not '%s'", arg);
+        o->g.n_modes = (int32_t)v;
+        return CLI_OK;
+    case O_MAXSWEEPS:
+        if (parse_count(arg, 1, 100000000, &v))
+            return cli_usage_error("procrustes", "--max-sweeps wants a count >= 1, not '%s'",
+                                   arg);
+        o->g.max_sweeps = (int)v;
+        return CLI_OK;
+    case O_RESULT:
+        if (!*arg || strchr(arg, '/') || strlen(arg) >= ELSA_STORE_STRING_MAX)
+            return cli_usage_error("procrustes", "--result wants a name without '/', not '%s'",
+                                   arg);
+        o->result = arg;
+        return CLI_OK;
+    case O_NOSTORE: o->store = 0; return CLI_OK;
+    case O_STRICT: o->strict = 1; return CLI_OK;
+    case O_JSON: o->json = 1; return CLI_OK;
+    case 'q': o->quiet = 1; return CLI_OK;
+    default: return cli_unknown_option("procrustes");
+    }
+}
+
+/* The command line into o: CLI_OK (o->help set for --help, where parsing
+ * stops) or the usage error. */
+static int parse(int argc, char **argv, proc_opts *o)
+{
     static const struct option longopts[] = {
         {"type", required_argument, NULL, 't'},     {"reflect", no_argument, NULL, O_REFLECT},
         {"output", required_argument, NULL, 'o'},   {"no-gpa", no_argument, NULL, O_NOGPA},
@@ -312,88 +421,43 @@ int elsa_cmd_procrustes(int argc, char **argv)
         {"json", no_argument, NULL, O_JSON},        {"quiet", no_argument, NULL, 'q'},
         {"max-sweeps", required_argument, NULL, O_MAXSWEEPS},
         {"help", no_argument, NULL, 'h'},           {NULL, 0, NULL, 0}};
-    proc_opts o = {.type = ELSA_PROCRUSTES_FULL, .gpa = 1, .store = 1, .result = "gpa"};
-    o.g = elsa_procrustes_gpa_options_default();
-    o.g.n_modes = 5;
-    int c;
-    char *end;
+    *o = (proc_opts){.type = ELSA_PROCRUSTES_FULL, .gpa = 1, .store = 1, .result = "gpa"};
+    o->g = elsa_procrustes_gpa_options_default();
+    o->g.n_modes = 5;
+    int c, code;
     optind = 1;
     while ((c = cli_getopt(argc, argv, ":t:o:qh", longopts)) != -1) {
-        switch (c) {
-        case 't':
-            o.type = elsa_procrustes_type_parse(optarg);
-            if (o.type < 0)
-                return cli_usage_error("procrustes", "unknown --type '%s' (full, partial, "
-                                       "riemannian, size-and-shape, rms)", optarg);
-            break;
-        case O_REFLECT: o.reflect = o.g.reflect = 1; break;
-        case 'o': o.output = optarg; break;
-        case O_NOGPA: o.gpa = 0; break;
-        case O_NOSCALE: o.g.scale = 0; break;
-        case O_TANGENT:
-            if (!strcmp(optarg, "residual"))
-                o.g.tangent = ELSA_PROCRUSTES_TANGENT_RESIDUAL;
-            else if (!strcmp(optarg, "partial"))
-                o.g.tangent = ELSA_PROCRUSTES_TANGENT_PARTIAL;
-            else if (!strcmp(optarg, "expomap"))
-                o.g.tangent = ELSA_PROCRUSTES_TANGENT_EXPOMAP;
-            else
-                return cli_usage_error("procrustes", "unknown --tangent '%s' (residual, partial, "
-                                       "expomap)", optarg);
-            break;
-        case O_TOL:
-            errno = 0;
-            o.g.tol1 = o.g.tol2 = strtod(optarg, &end);
-            if (!*optarg || *end || errno || !(o.g.tol1 >= 0) || !isfinite(o.g.tol1))
-                return cli_usage_error("procrustes", "--tol wants a number >= 0, not '%s'",
-                                       optarg);
-            break;
-        case O_MODES: {
-            errno = 0;
-            long v = strtol(optarg, &end, 10);
-            if (!*optarg || *end || errno || v < 0 || v > 100000)
-                return cli_usage_error("procrustes", "--modes wants a count >= 0, not '%s'",
-                                       optarg);
-            o.g.n_modes = (int32_t)v;
-            break;
+        if (c == 'h') {
+            o->help = 1;
+            return CLI_OK;
         }
-        case O_MAXSWEEPS: {
-            errno = 0;
-            long v = strtol(optarg, &end, 10);
-            if (!*optarg || *end || errno || v < 1 || v > 100000000)
-                return cli_usage_error("procrustes", "--max-sweeps wants a count >= 1, not '%s'",
-                                       optarg);
-            o.g.max_sweeps = (int)v;
-            break;
-        }
-        case O_RESULT:
-            if (!*optarg || strchr(optarg, '/') || strlen(optarg) >= ELSA_STORE_STRING_MAX)
-                return cli_usage_error("procrustes", "--result wants a name without '/', not "
-                                       "'%s'", optarg);
-            o.result = optarg;
-            break;
-        case O_NOSTORE: o.store = 0; break;
-        case O_STRICT: o.strict = 1; break;
-        case O_JSON: o.json = 1; break;
-        case 'q': o.quiet = 1; break;
-        case 'h': fputs(procrustes_help, stdout); return CLI_OK;
-        case ':':
+        if (c == ':')
             return cli_usage_error("procrustes", "option '%s' needs a value", argv[optind - 1]);
-        default: return cli_unknown_option("procrustes");
-        }
+        if ((code = parse_option(o, c, optarg)))
+            return code;
     }
     if (argc - optind < 1)
         return cli_usage_error("procrustes", "no store given");
     if (argc - optind > 1)
         return cli_usage_error("procrustes", "one store at a time ('%s' is extra)",
                                argv[optind + 1]);
-    if (!o.gpa && !o.output)
+    if (!o->gpa && !o->output)
         return cli_usage_error("procrustes", "--no-gpa without -o: nothing to do");
-    if (o.json && o.output && !strcmp(o.output, "-"))
+    if (o->json && o->output && !strcmp(o->output, "-"))
         return cli_usage_error("procrustes", "--json and -o - both want stdout");
-    o.path = argv[optind];
-    int checked = cli_check_outputs("procrustes", &o.path, 1, &o.output, 1);
-    if (checked)
-        return checked;
-    return run(&o);
+    o->path = argv[optind];
+    return CLI_OK;
+}
+
+int elsa_cmd_procrustes(int argc, char **argv)
+{
+    proc_opts o;
+    int code = parse(argc, argv, &o);
+    if (code || o.help) {
+        if (o.help)
+            fputs(procrustes_help, stdout);
+        return code;
+    }
+    code = cli_check_outputs("procrustes", &o.path, 1, &o.output, 1);
+    return code ? code : run(&o);
 }
