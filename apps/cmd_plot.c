@@ -125,11 +125,64 @@ static int groups_read(elsa_context *ctx, const char *path, const char *key, gro
     return ELSA_OK;
 }
 
-int elsa_cmd_plot(int argc, char **argv)
+/* A plot kind's library function. */
+typedef int (*plot_fn)(elsa_context *, const char *, const char *, const elsa_plot_options *);
+
+typedef struct plot_args {
+    elsa_plot_options o;
+    plot_fn fn;
+    const char *csv, *output, *by, *labels;
+    int quiet, help;
+} plot_args;
+
+static plot_fn plot_kind(const char *kind)
+{
+    return !strcmp(kind, "scatter")   ? elsa_plot_scatter
+           : !strcmp(kind, "lines")   ? elsa_plot_lines
+           : !strcmp(kind, "bars")    ? elsa_plot_bars
+           : !strcmp(kind, "heatmap") ? elsa_plot_heatmap
+                                      : NULL;
+}
+
+/* The option of getopt code c, with its value arg, into a. */
+static int parse_option(plot_args *a, int c, const char *arg)
+{
+    switch (c) {
+    case 'o': a->output = arg; break;
+    case OPT_X: a->o.x = arg; break;
+    case OPT_Y: a->o.y = arg; break;
+    case OPT_COLOR_BY: a->o.color_by = arg; break;
+    case OPT_TITLE: a->o.title = arg; break;
+    case OPT_XLABEL: a->o.xlabel = arg; break;
+    case OPT_YLABEL: a->o.ylabel = arg; break;
+    case OPT_SIZE: {
+        int w, h, used = 0;
+        if (sscanf(arg, "%dx%d%n", &w, &h, &used) != 2 || arg[used] || w < 16 || h < 16 ||
+            w > 16384 || h > 16384)
+            return cli_usage_error("plot", "--size '%s': not WxH (16..16384 each)", arg);
+        a->o.width = w;
+        a->o.height = h;
+        break;
+    }
+    case OPT_LOGY: a->o.logy = 1; break;
+    case OPT_NOPOINTS: a->o.points = 0; break;
+    case OPT_SCRIPT: a->o.script = arg; break;
+    case OPT_BY: a->by = arg; break;
+    case OPT_LABELS: a->labels = arg; break;
+    case 'q': a->quiet = 1; break;
+    default: return cli_unknown_option("plot");
+    }
+    return CLI_OK;
+}
+
+/* The command line into a: CLI_OK (a->help set for --help, where parsing
+ * stops) or the usage error. */
+static int parse(int argc, char **argv, plot_args *a)
 {
     static const struct option longopts[] = {
         {"output", required_argument, NULL, 'o'},  {"x", required_argument, NULL, OPT_X},
-        {"y", required_argument, NULL, OPT_Y},     {"color-by", required_argument, NULL, OPT_COLOR_BY},
+        {"y", required_argument, NULL, OPT_Y},
+        {"color-by", required_argument, NULL, OPT_COLOR_BY},
         {"colour-by", required_argument, NULL, OPT_COLOR_BY},
         {"title", required_argument, NULL, OPT_TITLE},
         {"xlabel", required_argument, NULL, OPT_XLABEL},
@@ -140,94 +193,85 @@ int elsa_cmd_plot(int argc, char **argv)
         {"by", required_argument, NULL, OPT_BY}, {"labels", required_argument, NULL, OPT_LABELS},
         {"quiet", no_argument, NULL, 'q'},         {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
-    elsa_plot_options o = elsa_plot_options_default();
-    const char *output = NULL, *by = NULL, *labels = NULL;
-    int quiet = 0, c;
+    *a = (plot_args){.o = elsa_plot_options_default()};
+    int c, code;
     optind = 1;
     while ((c = cli_getopt(argc, argv, "o:qh", longopts)) != -1) {
-        switch (c) {
-        case 'o': output = optarg; break;
-        case OPT_X: o.x = optarg; break;
-        case OPT_Y: o.y = optarg; break;
-        case OPT_COLOR_BY: o.color_by = optarg; break;
-        case OPT_TITLE: o.title = optarg; break;
-        case OPT_XLABEL: o.xlabel = optarg; break;
-        case OPT_YLABEL: o.ylabel = optarg; break;
-        case OPT_SIZE: {
-            int w, h, used = 0;
-            if (sscanf(optarg, "%dx%d%n", &w, &h, &used) != 2 || optarg[used] || w < 16 ||
-                h < 16 || w > 16384 || h > 16384)
-                return cli_usage_error("plot", "--size '%s': not WxH (16..16384 each)", optarg);
-            o.width = w;
-            o.height = h;
-            break;
+        if (c == 'h') {
+            a->help = 1;
+            return CLI_OK;
         }
-        case OPT_LOGY: o.logy = 1; break;
-        case OPT_NOPOINTS: o.points = 0; break;
-        case OPT_SCRIPT: o.script = optarg; break;
-        case OPT_BY: by = optarg; break;
-        case OPT_LABELS: labels = optarg; break;
-        case 'q': quiet = 1; break;
-        case 'h': fputs(plot_help, stdout); return CLI_OK;
-        default: return cli_unknown_option("plot");
-        }
+        if ((code = parse_option(a, c, optarg)))
+            return code;
     }
     if (argc - optind < 1)
         return cli_usage_error("plot", "no plot kind given (scatter, lines, bars, heatmap)");
-    const char *kind = argv[optind];
-    int (*fn)(elsa_context *, const char *, const char *, const elsa_plot_options *) = NULL;
-    if (!strcmp(kind, "scatter"))
-        fn = elsa_plot_scatter;
-    else if (!strcmp(kind, "lines"))
-        fn = elsa_plot_lines;
-    else if (!strcmp(kind, "bars"))
-        fn = elsa_plot_bars;
-    else if (!strcmp(kind, "heatmap"))
-        fn = elsa_plot_heatmap;
-    else
+    if (!(a->fn = plot_kind(argv[optind])))
         return cli_usage_error("plot", "'%s' is not a plot kind (scatter, lines, bars, heatmap)",
-                               kind);
+                               argv[optind]);
     if (argc - optind != 2)
         return cli_usage_error("plot", argc - optind < 2 ? "no CSV file given"
                                                          : "more than one CSV file given");
-    if (!output)
+    a->csv = argv[optind + 1];
+    if (!a->output)
         return cli_usage_error("plot", "no output file (-o FIG.png)");
-    if (!cli_has_extension(output, ".png"))
-        return cli_usage_error("plot", "output '%s' is not a .png file", output);
-    if ((by || labels) && fn != elsa_plot_heatmap)
+    if (!cli_has_extension(a->output, ".png"))
+        return cli_usage_error("plot", "output '%s' is not a .png file", a->output);
+    if ((a->by || a->labels) && a->fn != elsa_plot_heatmap)
         return cli_usage_error("plot", "--by and --labels group a heatmap");
-    if (!by != !labels)
+    if (!a->by != !a->labels)
         return cli_usage_error("plot", "--by LABEL and --labels FILE go together");
-    { /* the CSV and labels against the figure and its script (default FIG.gp) */
-        char script[4200];
-        size_t n = strlen(output);
-        if (o.script)
-            snprintf(script, sizeof script, "%s", o.script);
-        else
-            snprintf(script, sizeof script, "%.*s.gp", (int)(n - 4), output);
-        const char *in[2] = {argv[optind + 1], labels}, *outs[2] = {output, script};
-        int checked = cli_check_outputs("plot", in, labels ? 2 : 1, outs, 2);
-        if (checked)
-            return checked;
-    }
+    return CLI_OK;
+}
+
+/* The CSV and labels against the figure and its script (default FIG.gp). */
+static int check_files(const plot_args *a)
+{
+    char script[4200];
+    const size_t n = strlen(a->output);
+    if (a->o.script)
+        snprintf(script, sizeof script, "%s", a->o.script);
+    else
+        snprintf(script, sizeof script, "%.*s.gp", (int)(n - 4), a->output);
+    const char *in[2] = {a->csv, a->labels}, *outs[2] = {a->output, script};
+    return cli_check_outputs("plot", in, a->labels ? 2 : 1, outs, 2);
+}
+
+/* Reads the groups (--by, --labels) and draws the figure. */
+static int run(plot_args *a)
+{
     elsa_context *ctx = elsa_context_alloc();
     if (!ctx)
         return cli_error("plot", CLI_IO, "out of memory");
     int code = CLI_OK;
     groups g = {0};
-    if (by && groups_read(ctx, labels, by, &g))
+    if (a->by && groups_read(ctx, a->labels, a->by, &g))
         code = cli_fail("plot", ctx);
-    o.group_names = (const char *const *)g.names;
-    o.group_values = (const char *const *)g.values;
-    o.n_groups = (int32_t)g.n;
-    o.group_title = by;
-    if (!code && fn(ctx, argv[optind + 1], output, &o))
+    a->o.group_names = (const char *const *)g.names;
+    a->o.group_values = (const char *const *)g.values;
+    a->o.n_groups = (int32_t)g.n;
+    a->o.group_title = a->by;
+    if (!code && a->fn(ctx, a->csv, a->output, &a->o))
         code = elsa_context_status(ctx) == ELSA_EUSAGE
                    ? cli_usage_error("plot", "%s", elsa_context_message(ctx))
                    : cli_fail("plot", ctx);
-    else if (!quiet)
-        printf("wrote %s (%s script beside it)\n", output, o.script ? o.script : "gnuplot");
+    else if (!a->quiet)
+        printf("wrote %s (%s script beside it)\n", a->output,
+               a->o.script ? a->o.script : "gnuplot");
     groups_free(&g);
     elsa_context_free(&ctx);
     return code;
+}
+
+int elsa_cmd_plot(int argc, char **argv)
+{
+    plot_args a;
+    int code = parse(argc, argv, &a);
+    if (code || a.help) {
+        if (a.help)
+            fputs(plot_help, stdout);
+        return code;
+    }
+    code = check_files(&a);
+    return code ? code : run(&a);
 }
