@@ -110,101 +110,152 @@ static int describe_difference(const mesh_summary *a, const mesh_summary *b, cha
     return d;
 }
 
-int elsa_cmd_info(int argc, char **argv)
+/* 1 when the files that were read share one connectivity, else 0 with the
+ * first difference from the first of them in diff. */
+static int shared_connectivity(const mesh_summary *s, int n, char *diff, size_t size)
 {
-    static const struct option longopts[] = {
-        {"triangulate", no_argument, NULL, 't'}, {"json", no_argument, NULL, 'j'},
-        {"verify", no_argument, NULL, 'v'},
-        {"quiet", no_argument, NULL, 'q'},       {"help", no_argument, NULL, 'h'},
-        {NULL, 0, NULL, 0}};
-    int json = 0, quiet = 0, check = 0, c;
-    elsa_read_options ro = elsa_read_options_default();
-    optind = 1;
-    while ((c = cli_getopt(argc, argv, "tqh", longopts)) != -1) {
-        switch (c) {
-        case 't': ro.triangulate = 1; break;
-        case 'j': json = 1; break;
-        case 'v': check = 1; break;
-        case 'q': quiet = 1; break;
-        case 'h': fputs(info_help, stdout); return CLI_OK;
-        default: return cli_unknown_option("info");
-        }
-    }
-    int n = argc - optind;
-    if (n < 1)
-        return cli_usage_error("info", "no files given");
-    if (cli_is_store(argv[optind]))
-        return cli_info_store(n, argv + optind, json, check);
-    if (check)
-        return cli_usage_error("info", "--verify is for stores: a mesh file is read whole "
-                               "anyway");
-    { /* info writes nothing: the check only confirms that */
-        int checked = cli_check_outputs("info", (const char *const *)argv + optind, n, NULL, 0);
-        if (checked)
-            return checked;
-    }
-    mesh_summary *s = calloc((size_t)n, sizeof *s);
-    elsa_context *ctx = elsa_context_alloc();
-    if (!s || !ctx) {
-        free(s);
-        elsa_context_free(&ctx);
-        return cli_error("info", CLI_IO, "out of memory");
-    }
-    cli_progress prog;
-    cli_progress_start(&prog, "info", n, quiet || n < 2);
-    int code = CLI_OK, ok = 0;
+    const mesh_summary *first = NULL;
     for (int i = 0; i < n; i++) {
+        if (!s[i].topo)
+            continue;
+        if (!first)
+            first = &s[i];
+        else if (describe_difference(first, &s[i], diff, size))
+            return 0;
+    }
+    return 1;
+}
+
+static void report_json(const mesh_summary *s, int n, int ok, int same, const char *diff)
+{
+    printf("{\n  \"files\": [\n");
+    int k = 0;
+    for (int i = 0; i < n; i++)
+        if (s[i].topo)
+            print_json(&s[i], ++k < ok);
+    printf("  ],\n  \"read\": %d, \"failed\": %d, \"shared_connectivity\": %s", ok, n - ok,
+           ok >= 1 && same ? "true" : "false");
+    if (!same) {
+        printf(",\n  \"difference\": ");
+        cli_json_string(stdout, diff);
+    }
+    printf("\n}\n");
+}
+
+static void report_text(const mesh_summary *s, int n, int ok, int same, const char *diff)
+{
+    for (int i = 0; i < n; i++)
+        if (s[i].topo)
+            print_text(&s[i]);
+    if (ok > 1 && same)
+        printf("connectivity: all %d files share one connectivity\n", ok);
+    else if (!same)
+        printf("connectivity: differs: %s\n", diff);
+}
+
+typedef struct info_opts {
+    elsa_read_options ro;
+    int json, quiet, check, help;
+    int n;        /* the files, */
+    char **paths; /* paths[0..n-1] */
+} info_opts;
+
+/* Summarises every file into s (those that fail are reported and left
+ * empty); *ok counts those read.  Returns the worst exit code. */
+static int read_meshes(elsa_context *ctx, const info_opts *o, mesh_summary *s, int *ok)
+{
+    cli_progress prog;
+    cli_progress_start(&prog, "info", o->n, o->quiet || o->n < 2);
+    int code = CLI_OK;
+    *ok = 0;
+    for (int i = 0; i < o->n; i++) {
         elsa_context_clear(ctx);
-        if (summarise(ctx, argv[optind + i], &ro, &s[i])) {
+        if (summarise(ctx, o->paths[i], &o->ro, &s[i])) {
             int e = cli_fail("info", ctx);
             if (e > code)
                 code = e;
             elsa_mesh_free(&s[i].mesh);
             elsa_topology_free(&s[i].topo);
         } else
-            ok++;
+            ++*ok;
         cli_progress_step(&prog, i + 1);
     }
     cli_progress_end(&prog);
-    /* Shared connectivity among the files that read. */
-    const mesh_summary *first = NULL;
+    return code;
+}
+
+/* Describes the mesh files: each one, then whether they share one
+ * connectivity. */
+static int run(const info_opts *o)
+{
+    mesh_summary *s = calloc((size_t)o->n, sizeof *s);
+    elsa_context *ctx = elsa_context_alloc();
+    if (!s || !ctx) {
+        free(s);
+        elsa_context_free(&ctx);
+        return cli_error("info", CLI_IO, "out of memory");
+    }
+    int ok;
+    const int code = read_meshes(ctx, o, s, &ok);
     char diff[512] = "";
-    int same = 1;
-    for (int i = 0; i < n && same; i++) {
-        if (!s[i].topo)
-            continue;
-        if (!first)
-            first = &s[i];
-        else if (describe_difference(first, &s[i], diff, sizeof diff))
-            same = 0;
-    }
-    if (json) {
-        printf("{\n  \"files\": [\n");
-        int k = 0;
-        for (int i = 0; i < n; i++)
-            if (s[i].topo)
-                print_json(&s[i], ++k < ok);
-        printf("  ],\n  \"read\": %d, \"failed\": %d, \"shared_connectivity\": %s", ok, n - ok,
-               ok >= 1 && same ? "true" : "false");
-        if (!same) {
-            printf(",\n  \"difference\": ");
-            cli_json_string(stdout, diff);
-        }
-        printf("\n}\n");
-    } else {
-        for (int i = 0; i < n; i++)
-            if (s[i].topo)
-                print_text(&s[i]);
-        if (ok > 1 && same)
-            printf("connectivity: all %d files share one connectivity\n", ok);
-        else if (!same)
-            printf("connectivity: differs: %s\n", diff);
-    }
-    for (int i = 0; i < n; i++) {
+    const int same = shared_connectivity(s, o->n, diff, sizeof diff);
+    if (o->json)
+        report_json(s, o->n, ok, same, diff);
+    else
+        report_text(s, o->n, ok, same, diff);
+    for (int i = 0; i < o->n; i++) {
         elsa_mesh_free(&s[i].mesh);
         elsa_topology_free(&s[i].topo);
     }
     free(s);
     elsa_context_free(&ctx);
     return code;
+}
+
+/* The command line into o: CLI_OK (o->help set for --help, where parsing
+ * stops) or the usage error. */
+static int parse(int argc, char **argv, info_opts *o)
+{
+    static const struct option longopts[] = {
+        {"triangulate", no_argument, NULL, 't'}, {"json", no_argument, NULL, 'j'},
+        {"verify", no_argument, NULL, 'v'},
+        {"quiet", no_argument, NULL, 'q'},       {"help", no_argument, NULL, 'h'},
+        {NULL, 0, NULL, 0}};
+    *o = (info_opts){.ro = elsa_read_options_default()};
+    int c;
+    optind = 1;
+    while ((c = cli_getopt(argc, argv, "tqh", longopts)) != -1) {
+        switch (c) {
+        case 't': o->ro.triangulate = 1; break;
+        case 'j': o->json = 1; break;
+        case 'v': o->check = 1; break;
+        case 'q': o->quiet = 1; break;
+        case 'h': o->help = 1; return CLI_OK;
+        default: return cli_unknown_option("info");
+        }
+    }
+    o->n = argc - optind;
+    o->paths = argv + optind;
+    if (o->n < 1)
+        return cli_usage_error("info", "no files given");
+    return CLI_OK;
+}
+
+int elsa_cmd_info(int argc, char **argv)
+{
+    info_opts o;
+    int code = parse(argc, argv, &o);
+    if (code || o.help) {
+        if (o.help)
+            fputs(info_help, stdout);
+        return code;
+    }
+    if (cli_is_store(o.paths[0]))
+        return cli_info_store(o.n, o.paths, o.json, o.check);
+    if (o.check)
+        return cli_usage_error("info", "--verify is for stores: a mesh file is read whole "
+                               "anyway");
+    /* info writes nothing: the check only confirms that */
+    code = cli_check_outputs("info", (const char *const *)o.paths, o.n, NULL, 0);
+    return code ? code : run(&o);
 }
