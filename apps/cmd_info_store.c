@@ -102,92 +102,102 @@ static int verify(elsa_context *ctx, const elsa_store *s, int64_t *rows, int64_t
     return rc;
 }
 
-static int describe(elsa_context *ctx, const char *path, int json, int first, int check)
+/* What describe reports beside the store's contents. */
+typedef struct store_facts {
+    int check;                               /* --verify */
+    int64_t verified_rows, verified_results; /* what verify read */
+    int64_t stale, stale_bytes;              /* temporary files of killed processes */
+    char stale_first[1024];                  /* the first of them */
+} store_facts;
+
+/* The opening of a store's JSON object, up to its labels. */
+static void header_json(const elsa_store *s, const char *path, int first, const store_facts *f)
 {
-    elsa_store *s = NULL;
-    if (elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s))
-        return -1;
-    int64_t verified_rows = 0, verified_results = 0;
-    if (check && verify(ctx, s, &verified_rows, &verified_results)) {
-        elsa_store_close(&s);
-        return -1;
-    }
-    int64_t stale_bytes = 0;
-    char stale_first[1024];
-    int64_t stale = elsa_store_stale_temporaries(path, &stale_bytes, stale_first,
-                                                 sizeof stale_first);
     const elsa_topology *t = elsa_store_topology(s);
-    int64_t N = elsa_store_N(s);
-    int rc = 0;
-    if (json) {
-        printf("%s    {\"store\": ", first ? "" : ",\n");
-        cli_json_string(stdout, path);
-        printf(", \"format_version\": %d, \"N\": %lld, \"V\": %d, \"E\": %d, \"F\": %d, "
-               "\"boundary_edges\": %d, \"boundary_loops\": %d, \"components\": %d, \"genus\": %d,"
-               "\n",
-               elsa_store_format_version(s), (long long)N, t->V, t->E, t->F, t->n_boundary_edges,
-               t->n_boundary_loops, t->n_components, t->genus);
-        const elsa_manifold *r = elsa_store_source(s);
-        if (r)
-            printf("      \"repair\": {\"source_V\": %d, \"source_F\": %d, \"duplicated_faces\": "
-                   "%d, \"dropped_faces\": %d, \"removed_vertices\": %d, \"pinched_vertices\": "
-                   "%d, \"added_vertices\": %d},\n",
-                   r->source_V, r->source_F, r->duplicated, r->dropped, r->removed, r->pinched,
-                   r->added);
-        if (check)
-            printf("      \"verified\": {\"rows\": %lld, \"results\": %lld},\n",
-                   (long long)verified_rows, (long long)verified_results);
-        printf("      \"stale_temporaries\": %lld, \"stale_bytes\": %lld,\n",
-               (long long)stale, (long long)stale_bytes);
-        printf("      \"labels\": {");
-    } else {
-        printf("%s: elsa shape-space store, format version %d\n", path,
-               elsa_store_format_version(s));
-        printf("  N %lld shape%s  V %d  E %d  F %d  boundary edges %d  loops %d  components %d  "
-               "genus %d\n",
-               (long long)N, N == 1 ? "" : "s", t->V, t->E, t->F, t->n_boundary_edges, t->n_boundary_loops,
-               t->n_components, t->genus);
-        if (elsa_store_source(s)) {
-            char what[256];
-            cli_describe_repair(elsa_store_source(s), what, sizeof what);
-            printf("  repaired on import (/topology/source): %s\n", what);
-        }
-        if (check)
-            printf("  verified: every row (%lld x lengths, bending, positions, sources) and "
-                   "%lld result datasets read, checksums and values good\n",
-                   (long long)verified_rows, (long long)verified_results);
-        if (stale) {
-            char e[4200];
-            printf("  note: %lld temporary file%s of killed elsa processes beside it (%s%s, "
-                   "%.3g MB); the next write of the store removes %s\n", (long long)stale,
-                   stale == 1 ? "" : "s", cli_escape(stale_first, e, sizeof e),
-                   stale > 1 ? ", ..." : "", (double)stale_bytes / 1e6,
-                   stale == 1 ? "it" : "them");
-        }
-        if (N > 0) {
-            char a[ELSA_STORE_STRING_MAX], b[ELSA_STORE_STRING_MAX];
-            char ea[4 * ELSA_STORE_STRING_MAX], eb[4 * ELSA_STORE_STRING_MAX];
-            if (elsa_store_row_name(ctx, s, 0, a, sizeof a) ||
-                elsa_store_row_name(ctx, s, N - 1, b, sizeof b)) {
-                elsa_store_close(&s);
-                return -1;
-            }
-            printf("  rows: %s%s%s\n", cli_escape(a, ea, sizeof ea),
-                   N > 2 ? " ... " : N == 2 ? ", " : "", N > 1 ? cli_escape(b, eb, sizeof eb) : "");
-        }
+    printf("%s    {\"store\": ", first ? "" : ",\n");
+    cli_json_string(stdout, path);
+    printf(", \"format_version\": %d, \"N\": %lld, \"V\": %d, \"E\": %d, \"F\": %d, "
+           "\"boundary_edges\": %d, \"boundary_loops\": %d, \"components\": %d, \"genus\": %d,"
+           "\n",
+           elsa_store_format_version(s), (long long)elsa_store_N(s), t->V, t->E, t->F,
+           t->n_boundary_edges, t->n_boundary_loops, t->n_components, t->genus);
+    const elsa_manifold *r = elsa_store_source(s);
+    if (r)
+        printf("      \"repair\": {\"source_V\": %d, \"source_F\": %d, \"duplicated_faces\": "
+               "%d, \"dropped_faces\": %d, \"removed_vertices\": %d, \"pinched_vertices\": "
+               "%d, \"added_vertices\": %d},\n",
+               r->source_V, r->source_F, r->duplicated, r->dropped, r->removed, r->pinched,
+               r->added);
+    if (f->check)
+        printf("      \"verified\": {\"rows\": %lld, \"results\": %lld},\n",
+               (long long)f->verified_rows, (long long)f->verified_results);
+    printf("      \"stale_temporaries\": %lld, \"stale_bytes\": %lld,\n", (long long)f->stale,
+           (long long)f->stale_bytes);
+}
+
+/* The first and last row names ("rows: a ... b"). */
+static int print_row_range(elsa_context *ctx, const elsa_store *s)
+{
+    const int64_t N = elsa_store_N(s);
+    if (N < 1)
+        return 0;
+    char a[ELSA_STORE_STRING_MAX], b[ELSA_STORE_STRING_MAX];
+    char ea[4 * ELSA_STORE_STRING_MAX], eb[4 * ELSA_STORE_STRING_MAX];
+    if (elsa_store_row_name(ctx, s, 0, a, sizeof a) ||
+        elsa_store_row_name(ctx, s, N - 1, b, sizeof b))
+        return -1;
+    printf("  rows: %s%s%s\n", cli_escape(a, ea, sizeof ea),
+           N > 2 ? " ... " : N == 2 ? ", " : "", N > 1 ? cli_escape(b, eb, sizeof eb) : "");
+    return 0;
+}
+
+/* The text lines of a store up to its labels. */
+static int header_text(elsa_context *ctx, const elsa_store *s, const char *path,
+                       const store_facts *f)
+{
+    const elsa_topology *t = elsa_store_topology(s);
+    const int64_t N = elsa_store_N(s);
+    printf("%s: elsa shape-space store, format version %d\n", path, elsa_store_format_version(s));
+    printf("  N %lld shape%s  V %d  E %d  F %d  boundary edges %d  loops %d  components %d  "
+           "genus %d\n",
+           (long long)N, N == 1 ? "" : "s", t->V, t->E, t->F, t->n_boundary_edges,
+           t->n_boundary_loops, t->n_components, t->genus);
+    if (elsa_store_source(s)) {
+        char what[256];
+        cli_describe_repair(elsa_store_source(s), what, sizeof what);
+        printf("  repaired on import (/topology/source): %s\n", what);
     }
+    if (f->check)
+        printf("  verified: every row (%lld x lengths, bending, positions, sources) and "
+               "%lld result datasets read, checksums and values good\n",
+               (long long)f->verified_rows, (long long)f->verified_results);
+    if (f->stale) {
+        char e[4200];
+        printf("  note: %lld temporary file%s of killed elsa processes beside it (%s%s, "
+               "%.3g MB); the next write of the store removes %s\n", (long long)f->stale,
+               f->stale == 1 ? "" : "s", cli_escape(f->stale_first, e, sizeof e),
+               f->stale > 1 ? ", ..." : "", (double)f->stale_bytes / 1e6,
+               f->stale == 1 ? "it" : "them");
+    }
+    return print_row_range(ctx, s);
+}
+
+/* Each label with the count of each of its values. */
+static int describe_labels(elsa_context *ctx, const elsa_store *s, int json)
+{
     int64_t nk = 0;
-    rc = elsa_store_child_count(ctx, s, "/shapes/labels", &nk) ? -1 : 0;
-    if (!json && !rc)
+    if (json)
+        printf("      \"labels\": {");
+    if (elsa_store_child_count(ctx, s, "/shapes/labels", &nk))
+        return -1;
+    if (!json)
         printf("  labels:%s\n", nk ? "" : " none");
-    for (int64_t k = 0; k < nk && !rc; k++) {
+    for (int64_t k = 0; k < nk; k++) {
         char key[ELSA_STORE_STRING_MAX];
         elsa_store_label_values *v = NULL;
         if (elsa_store_child_name(ctx, s, "/shapes/labels", k, key, sizeof key) ||
-            elsa_store_label_values_alloc(ctx, s, key, &v)) {
-            rc = -1;
-            break;
-        }
+            elsa_store_label_values_alloc(ctx, s, key, &v))
+            return -1;
         if (json) {
             printf("%s", k ? ", " : "");
             cli_json_string(stdout, key);
@@ -210,106 +220,147 @@ static int describe(elsa_context *ctx, const char *path, int json, int first, in
         }
         elsa_store_label_values_free(&v);
     }
-    /* results */
+    return 0;
+}
+
+/* Dataset d of result name (group /results/name) with its dimensions (none
+ * shown when they cannot be read). */
+static int describe_dataset(elsa_context *ctx, const elsa_store *s, const char *name,
+                            const char *group, int64_t d, int json)
+{
+    char ds[ELSA_STORE_STRING_MAX];
+    int rank = 0;
+    int64_t dims[ELSA_STORE_MAX_RANK];
+    if (elsa_store_child_name(ctx, s, group, d, ds, sizeof ds))
+        return -1;
+    const int ok = elsa_store_result_dims(ctx, s, name, ds, &rank, dims) == ELSA_OK;
+    elsa_context_clear(ctx);
+    if (json) {
+        printf("%s", d ? ", " : "");
+        cli_json_string(stdout, ds);
+        printf(": [");
+        for (int i = 0; ok && i < rank; i++)
+            printf("%s%lld", i ? ", " : "", (long long)dims[i]);
+        printf("]");
+    } else {
+        printf("%s %s", d ? "," : "", ds);
+        if (ok) {
+            printf(" [");
+            for (int i = 0; i < rank; i++)
+                printf("%s%lld", i ? "," : "", (long long)dims[i]);
+            printf("]");
+        }
+    }
+    return 0;
+}
+
+/* Result r: its datasets, then its attributes (shown even after a dataset
+ * could not be named). */
+static int describe_result(elsa_context *ctx, const elsa_store *s, int64_t r, int json)
+{
+    char name[ELSA_STORE_STRING_MAX], group[ELSA_STORE_STRING_MAX + 16];
+    int64_t nd = 0;
+    if (elsa_store_child_name(ctx, s, "/results", r, name, sizeof name))
+        return -1;
+    snprintf(group, sizeof group, "/results/%s", name);
+    if (elsa_store_child_count(ctx, s, group, &nd))
+        return -1;
+    if (json) {
+        printf("%s", r ? ", " : "");
+        cli_json_string(stdout, name);
+        printf(": {\"datasets\": {");
+    } else
+        printf("    %s:", name);
+    int rc = 0;
+    for (int64_t d = 0; d < nd && !rc; d++)
+        rc = describe_dataset(ctx, s, name, group, d, json);
+    if (json) {
+        printf("}, \"attrs\": ");
+        if (print_attrs(ctx, s, group, 1, ""))
+            rc = -1;
+        printf("}");
+    } else {
+        printf("\n");
+        if (print_attrs(ctx, s, group, 0, "      "))
+            rc = -1;
+    }
+    return rc;
+}
+
+static int describe_results(elsa_context *ctx, const elsa_store *s, int json)
+{
     int64_t nr = 0;
-    if (!rc && elsa_store_child_count(ctx, s, "/results", &nr))
-        rc = -1;
-    if (json && !rc)
+    if (elsa_store_child_count(ctx, s, "/results", &nr))
+        return -1;
+    if (json)
         printf("},\n      \"results\": {");
-    else if (!rc)
+    else
         printf("  results:%s\n", nr ? "" : " none");
-    for (int64_t r = 0; r < nr && !rc; r++) {
-        char name[ELSA_STORE_STRING_MAX], group[ELSA_STORE_STRING_MAX + 16];
-        int64_t nd = 0;
-        if (elsa_store_child_name(ctx, s, "/results", r, name, sizeof name)) {
-            rc = -1;
-            break;
-        }
-        snprintf(group, sizeof group, "/results/%s", name);
-        if (elsa_store_child_count(ctx, s, group, &nd)) {
-            rc = -1;
-            break;
-        }
-        if (json) {
-            printf("%s", r ? ", " : "");
-            cli_json_string(stdout, name);
-            printf(": {\"datasets\": {");
-        } else
-            printf("    %s:", name);
-        for (int64_t d = 0; d < nd && !rc; d++) {
-            char ds[ELSA_STORE_STRING_MAX];
-            int rank = 0;
-            int64_t dims[ELSA_STORE_MAX_RANK];
-            if (elsa_store_child_name(ctx, s, group, d, ds, sizeof ds)) {
-                rc = -1;
-                break;
-            }
-            int ok = elsa_store_result_dims(ctx, s, name, ds, &rank, dims) == ELSA_OK;
-            elsa_context_clear(ctx);
-            if (json) {
-                printf("%s", d ? ", " : "");
-                cli_json_string(stdout, ds);
-                printf(": [");
-                for (int i = 0; ok && i < rank; i++)
-                    printf("%s%lld", i ? ", " : "", (long long)dims[i]);
-                printf("]");
-            } else {
-                printf("%s %s", d ? "," : "", ds);
-                if (ok) {
-                    printf(" [");
-                    for (int i = 0; i < rank; i++)
-                        printf("%s%lld", i ? "," : "", (long long)dims[i]);
-                    printf("]");
-                }
-            }
-        }
-        if (json) {
-            printf("}, \"attrs\": ");
-            if (print_attrs(ctx, s, group, 1, ""))
-                rc = -1;
-            printf("}");
-        } else {
-            printf("\n");
-            if (print_attrs(ctx, s, group, 0, "      "))
-                rc = -1;
-        }
-    }
-    /* provenance: the creating write, then each update */
-    if (json && !rc)
+    int rc = 0;
+    for (int64_t r = 0; r < nr && !rc; r++)
+        rc = describe_result(ctx, s, r, json);
+    return rc;
+}
+
+/* The provenance: the creating write, then each update. */
+static int describe_provenance(elsa_context *ctx, const elsa_store *s, int json)
+{
+    if (json)
         printf("},\n      \"provenance\": [");
-    else if (!rc)
+    else
         printf("  provenance:\n");
-    if (!rc && elsa_store_path_kind(s, "/provenance") == 1) {
+    if (elsa_store_path_kind(s, "/provenance") != 1)
+        return 0;
+    if (json)
+        printf("\n        ");
+    else
+        printf("    created:\n");
+    int rc = print_attrs(ctx, s, "/provenance", json, "      ") ? -1 : 0;
+    int64_t np = 0;
+    if (!rc && elsa_store_child_count(ctx, s, "/provenance", &np))
+        rc = -1;
+    for (int64_t i = 0; i < np && !rc; i++) {
+        char name[ELSA_STORE_STRING_MAX], group[ELSA_STORE_STRING_MAX + 16];
+        if (elsa_store_child_name(ctx, s, "/provenance", i, name, sizeof name))
+            return -1;
+        snprintf(group, sizeof group, "/provenance/%s", name);
+        if (elsa_store_path_kind(s, group) != 1)
+            continue;
         if (json)
-            printf("\n        ");
+            printf(",\n        ");
         else
-            printf("    created:\n");
-        if (print_attrs(ctx, s, "/provenance", json, "      "))
+            printf("    %s:\n", name);
+        if (print_attrs(ctx, s, group, json, "      "))
             rc = -1;
-        int64_t np = 0;
-        if (!rc && elsa_store_child_count(ctx, s, "/provenance", &np))
-            rc = -1;
-        for (int64_t i = 0; i < np && !rc; i++) {
-            char name[ELSA_STORE_STRING_MAX], group[ELSA_STORE_STRING_MAX + 16];
-            if (elsa_store_child_name(ctx, s, "/provenance", i, name, sizeof name)) {
-                rc = -1;
-                break;
-            }
-            snprintf(group, sizeof group, "/provenance/%s", name);
-            if (elsa_store_path_kind(s, group) != 1)
-                continue;
-            if (json)
-                printf(",\n        ");
-            else
-                printf("    %s:\n", name);
-            if (print_attrs(ctx, s, group, json, "      "))
-                rc = -1;
-        }
     }
+    return rc;
+}
+
+static int describe(elsa_context *ctx, const char *path, int json, int first, int check)
+{
+    elsa_store *s = NULL;
+    if (elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s))
+        return -1;
+    store_facts f = {.check = check};
+    int rc = check ? verify(ctx, s, &f.verified_rows, &f.verified_results) : 0;
+    if (!rc) {
+        f.stale = elsa_store_stale_temporaries(path, &f.stale_bytes, f.stale_first,
+                                               sizeof f.stale_first);
+        if (json)
+            header_json(s, path, first, &f);
+        else
+            rc = header_text(ctx, s, path, &f);
+    }
+    if (!rc)
+        rc = describe_labels(ctx, s, json);
+    if (!rc)
+        rc = describe_results(ctx, s, json);
+    if (!rc)
+        rc = describe_provenance(ctx, s, json);
     if (json && !rc)
         printf("]}");
     elsa_store_close(&s);
-    return rc;
+    return rc ? -1 : 0;
 }
 
 int cli_info_store(int n, char **paths, int json, int check)
