@@ -255,7 +255,7 @@ static int run(plot_args *a)
         code = elsa_context_status(ctx) == ELSA_EUSAGE
                    ? cli_usage_error("plot", "%s", elsa_context_message(ctx))
                    : cli_fail("plot", ctx);
-    else if (!a->quiet)
+    else if (!code && !a->quiet)
         printf("wrote %s (%s script beside it)\n", a->output,
                a->o.script ? a->o.script : "gnuplot");
     groups_free(&g);

@@ -180,6 +180,7 @@ expect 2 "plot heatmap: a header and no newline" "$ELSA" plot heatmap "$T/hhead.
 expect 1 "plot --by without --labels" "$ELSA" plot heatmap "$T/hinf.csv" --by group -o "$T/pics/r.png"
 expect 1 "plot bars --by" "$ELSA" plot bars "$T/scores.csv" --y variance --by g --labels "$T/scores.csv" -o "$T/pics/r.png"
 expect 4 "plot --labels missing" "$ELSA" plot heatmap "$T/hinf.csv" --by g --labels "$T/nosuch.csv" -o "$T/pics/r.png"
+grep -q "^wrote" "$T/out" && bad "plot --labels missing still says it wrote the figure" || ok "plot --labels missing: no wrote line"
 expect 4 "plot: missing CSV" "$ELSA" plot lines "$T/nosuch.csv" --x pc1 --y pc2 -o "$T/pics/p.png"
 ELSA_GNUPLOT=/nonexistent/gnuplot expect 4 "plot: gnuplot missing" "$ELSA" plot scatter "$T/scores.csv" --x pc1 --y pc2 -o "$T/pics/p.png"
 grep -q 'gnuplot not found' "$T/err" && ok "says gnuplot not found" || bad "gnuplot message"
