@@ -56,7 +56,30 @@ static int64_t resolve_row(elsa_context *ctx, const elsa_store *s, const char *t
     return -1;
 }
 
-int elsa_cmd_export(int argc, char **argv)
+typedef struct export_args {
+    const char *store;    /* the one STORE argument */
+    const char *row_text; /* --row, or NULL */
+    const char *result;   /* --result NAME/DATASET, or NULL */
+    const char *out;      /* -o, or NULL (stdout) */
+    int lengths, bending, binary, quiet;
+    int mesh_out;         /* neither --lengths, --bending nor --result */
+    char rname[ELSA_STORE_STRING_MAX], dname[ELSA_STORE_STRING_MAX]; /* --result split */
+} export_args;
+
+/* --result NAME/DATASET into a->rname and a->dname. */
+static int parse_result_name(export_args *a)
+{
+    const char *result = a->result, *slash = strchr(result, '/');
+    if (!slash || slash == result || !slash[1] || strchr(slash + 1, '/') ||
+        (size_t)(slash - result) >= sizeof a->rname || strlen(slash + 1) >= sizeof a->dname)
+        return cli_usage_error("export", "--result wants NAME/DATASET, not '%s'", result);
+    snprintf(a->rname, sizeof a->rname, "%.*s", (int)(slash - result), result);
+    snprintf(a->dname, sizeof a->dname, "%s", slash + 1);
+    return CLI_OK;
+}
+
+/* The options and their combinations; -1 after --help. */
+static int parse(int argc, char **argv, export_args *a)
 {
     static const struct option longopts[] = {
         {"row", required_argument, NULL, 'r'},    {"lengths", no_argument, NULL, 'L'},
@@ -64,152 +87,152 @@ int elsa_cmd_export(int argc, char **argv)
         {"output", required_argument, NULL, 'o'}, {"binary", no_argument, NULL, 'b'},
         {"quiet", no_argument, NULL, 'q'},        {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
-    const char *row_text = NULL, *result = NULL, *out = NULL;
-    int lengths = 0, bending = 0, binary = 0, quiet = 0, c;
+    int c;
     optind = 1;
     while ((c = cli_getopt(argc, argv, "r:o:bqh", longopts)) != -1) {
         switch (c) {
-        case 'r': row_text = optarg; break;
-        case 'L': lengths = 1; break;
-        case 'B': bending = 1; break;
-        case 'R': result = optarg; break;
-        case 'o': out = optarg; break;
-        case 'b': binary = 1; break;
-        case 'q': quiet = 1; break;
-        case 'h': fputs(export_help, stdout); return CLI_OK;
+        case 'r': a->row_text = optarg; break;
+        case 'L': a->lengths = 1; break;
+        case 'B': a->bending = 1; break;
+        case 'R': a->result = optarg; break;
+        case 'o': a->out = optarg; break;
+        case 'b': a->binary = 1; break;
+        case 'q': a->quiet = 1; break;
+        case 'h': fputs(export_help, stdout); return -1;
         default: return cli_unknown_option("export");
         }
     }
     if (argc - optind != 1)
         return cli_usage_error("export", "give exactly one store");
-    if (lengths + bending + (result != NULL) > 1)
+    a->store = argv[optind];
+    if (a->lengths + a->bending + (a->result != NULL) > 1)
         return cli_usage_error("export", "choose one of --lengths, --bending, --result");
-    if (!result && !row_text)
+    if (!a->result && !a->row_text)
         return cli_usage_error("export", "no --row given");
-    int mesh_out = !lengths && !bending && !result;
-    if (mesh_out && (!out || !strcmp(out, "-")))
+    const char *out = a->out;
+    a->mesh_out = !a->lengths && !a->bending && !a->result;
+    if (a->mesh_out && (!out || !strcmp(out, "-")))
         return cli_usage_error("export", "a mesh needs an output file (-o MESH.obj)");
-    if (mesh_out && !elsa_mesh_file_supported(out))
+    if (a->mesh_out && !elsa_mesh_file_supported(out))
         return cli_usage_error("export", "'%s': unknown mesh extension (.obj .off .ply .stl)",
                                out);
-    if (binary && !(mesh_out && (cli_has_extension(out, ".ply") || cli_has_extension(out, ".stl"))))
+    if (a->binary &&
+        !(a->mesh_out && (cli_has_extension(out, ".ply") || cli_has_extension(out, ".stl"))))
         return cli_usage_error("export", "--binary: only a .ply or .stl mesh has a binary form");
-    char rname[ELSA_STORE_STRING_MAX], dname[ELSA_STORE_STRING_MAX];
-    if (result) {
-        const char *slash = strchr(result, '/');
-        if (!slash || slash == result || !slash[1] || strchr(slash + 1, '/') ||
-            (size_t)(slash - result) >= sizeof rname || strlen(slash + 1) >= sizeof dname)
-            return cli_usage_error("export", "--result wants NAME/DATASET, not '%s'", result);
-        snprintf(rname, sizeof rname, "%.*s", (int)(slash - result), result);
-        snprintf(dname, sizeof dname, "%s", slash + 1);
+    return a->result ? parse_result_name(a) : CLI_OK;
+}
+
+/* Writes /results/NAME/DATASET (or its row --row) as text through o. */
+static int export_result(elsa_context *ctx, const elsa_store *s, const export_args *a,
+                         cli_out *o)
+{
+    int rank = 0;
+    int64_t dims[ELSA_STORE_MAX_RANK];
+    if (elsa_store_result_dims(ctx, s, a->rname, a->dname, &rank, dims))
+        return cli_fail("export", ctx);
+    int64_t width = 1;
+    for (int i = 1; i < rank; i++)
+        width *= dims[i];
+    int64_t r0 = 0, nrows = dims[0];
+    if (a->row_text) {
+        char *end;
+        long long v = strtoll(a->row_text, &end, 10);
+        if (!*a->row_text || *end || v < 0 || v >= dims[0])
+            return cli_error("export", CLI_INPUT, "%s: /results/%s/%s has rows 0..%lld, not '%s'",
+                             a->store, a->rname, a->dname, (long long)dims[0] - 1, a->row_text);
+        r0 = v;
+        nrows = 1;
     }
-    const char *path = argv[optind];
-    int checked = cli_check_outputs("export", &path, 1, &out, 1);
-    if (checked)
-        return checked;
-    cli_out o;
-    memset(&o, 0, sizeof o);
-    elsa_context *ctx = elsa_context_alloc();
-    elsa_store *s = NULL;
-    elsa_mesh *m = NULL;
-    double *buf = NULL;
-    int code = CLI_OK;
-    if (!ctx)
+    double *buf = malloc(sizeof(double) * (size_t)width);
+    if (!buf)
         return cli_error("export", CLI_IO, "out of memory");
-    if (elsa_store_open(ctx, path, ELSA_STORE_READ, NULL, &s)) {
+    int code = CLI_OK;
+    if (cli_out_open(ctx, a->out ? a->out : "-", o))
         code = cli_fail("export", ctx);
-        goto done;
+    const int one_per_line = rank == 1 || a->row_text;
+    for (int64_t r = r0; r < r0 + nrows && !code; r++) {
+        if (elsa_store_result_read_rows(ctx, s, a->rname, a->dname, r, 1, buf)) {
+            code = cli_fail("export", ctx);
+            break;
+        }
+        for (int64_t j = 0; j < width; j++)
+            fprintf(o->f, one_per_line ? "%.17g\n" : j + 1 < width ? "%.17g," : "%.17g\n",
+                    buf[j]);
     }
-    if (result) {
-        int rank = 0;
-        int64_t dims[ELSA_STORE_MAX_RANK];
-        if (elsa_store_result_dims(ctx, s, rname, dname, &rank, dims)) {
-            code = cli_fail("export", ctx);
-            goto done;
-        }
-        int64_t width = 1;
-        for (int i = 1; i < rank; i++)
-            width *= dims[i];
-        int64_t r0 = 0, nrows = dims[0];
-        if (row_text) {
-            char *end;
-            long long v = strtoll(row_text, &end, 10);
-            if (!*row_text || *end || v < 0 || v >= dims[0]) {
-                code = cli_error("export", CLI_INPUT, "%s: /results/%s/%s has rows 0..%lld, "
-                                                      "not '%s'",
-                                 path, rname, dname, (long long)dims[0] - 1, row_text);
-                goto done;
-            }
-            r0 = v;
-            nrows = 1;
-        }
-        buf = malloc(sizeof(double) * (size_t)width);
-        if (!buf) {
-            code = cli_error("export", CLI_IO, "out of memory");
-            goto done;
-        }
-        if (cli_out_open(ctx, out ? out : "-", &o)) {
-            code = cli_fail("export", ctx);
-            goto done;
-        }
-        int one_per_line = rank == 1 || row_text;
-        for (int64_t r = r0; r < r0 + nrows && !code; r++) {
-            if (elsa_store_result_read_rows(ctx, s, rname, dname, r, 1, buf)) {
-                code = cli_fail("export", ctx);
-                break;
-            }
-            for (int64_t j = 0; j < width; j++)
-                fprintf(o.f, one_per_line ? "%.17g\n" : j + 1 < width ? "%.17g," : "%.17g\n",
-                        buf[j]);
-        }
-        if (!code && cli_out_commit(ctx, &o))
-            code = cli_fail("export", ctx);
-        goto done;
-    }
-    int64_t row = resolve_row(ctx, s, row_text);
-    if (row < 0) {
+    if (!code && cli_out_commit(ctx, o))
         code = cli_fail("export", ctx);
-        goto done;
-    }
-    if (mesh_out) {
-        elsa_write_options wo = elsa_write_options_default();
-        wo.binary = binary;
-        if (elsa_store_row_mesh(ctx, s, row, &m) || elsa_mesh_write(ctx, out, m, &wo)) {
-            code = cli_fail("export", ctx);
-            goto done;
-        }
-    } else {
-        elsa_store_matrix which = lengths ? ELSA_STORE_LENGTHS : ELSA_STORE_BENDING;
-        int64_t w = elsa_store_row_width(s, which);
-        buf = malloc(sizeof(double) * (size_t)w);
-        if (!buf) {
-            code = cli_error("export", CLI_IO, "out of memory");
-            goto done;
-        }
-        if (elsa_store_row(ctx, s, which, row, buf)) {
-            code = cli_fail("export", ctx);
-            goto done;
-        }
-        if (cli_out_open(ctx, out ? out : "-", &o)) {
-            code = cli_fail("export", ctx);
-            goto done;
-        }
-        for (int64_t e = 0; e < w; e++)
-            fprintf(o.f, "%.17g\n", buf[e]);
-        if (cli_out_commit(ctx, &o)) {
-            code = cli_fail("export", ctx);
-            goto done;
-        }
-    }
-    if (!quiet && out && strcmp(out, "-") != 0) {
+    free(buf);
+    return code;
+}
+
+/* Writes row's mesh to a->out. */
+static int export_mesh(elsa_context *ctx, const elsa_store *s, const export_args *a, int64_t row)
+{
+    elsa_write_options wo = elsa_write_options_default();
+    wo.binary = a->binary;
+    elsa_mesh *m = NULL;
+    int code = CLI_OK;
+    if (elsa_store_row_mesh(ctx, s, row, &m) || elsa_mesh_write(ctx, a->out, m, &wo))
+        code = cli_fail("export", ctx);
+    elsa_mesh_free(&m);
+    return code;
+}
+
+/* Writes row's edge lengths or bending angles, one per line, through o. */
+static int export_vector(elsa_context *ctx, const elsa_store *s, const export_args *a,
+                         int64_t row, cli_out *o)
+{
+    const elsa_store_matrix which = a->lengths ? ELSA_STORE_LENGTHS : ELSA_STORE_BENDING;
+    const int64_t w = elsa_store_row_width(s, which);
+    double *buf = malloc(sizeof(double) * (size_t)w);
+    if (!buf)
+        return cli_error("export", CLI_IO, "out of memory");
+    int code = CLI_OK;
+    if (elsa_store_row(ctx, s, which, row, buf) || cli_out_open(ctx, a->out ? a->out : "-", o))
+        code = cli_fail("export", ctx);
+    for (int64_t e = 0; e < w && !code; e++)
+        fprintf(o->f, "%.17g\n", buf[e]);
+    if (!code && cli_out_commit(ctx, o))
+        code = cli_fail("export", ctx);
+    free(buf);
+    return code;
+}
+
+/* A row's mesh, lengths or bending angles, then the note on stderr. */
+static int export_row(elsa_context *ctx, const elsa_store *s, const export_args *a, cli_out *o)
+{
+    const int64_t row = resolve_row(ctx, s, a->row_text);
+    if (row < 0)
+        return cli_fail("export", ctx);
+    int code = a->mesh_out ? export_mesh(ctx, s, a, row) : export_vector(ctx, s, a, row, o);
+    if (!code && !a->quiet && a->out && strcmp(a->out, "-") != 0) {
         char name[ELSA_STORE_STRING_MAX] = "";
         elsa_store_row_name(ctx, s, row, name, sizeof name);
-        fprintf(stderr, "elsa export: row %lld (%s) -> %s\n", (long long)row, name, out);
+        fprintf(stderr, "elsa export: row %lld (%s) -> %s\n", (long long)row, name, a->out);
     }
-done:
+    return code;
+}
+
+int elsa_cmd_export(int argc, char **argv)
+{
+    export_args a;
+    memset(&a, 0, sizeof a);
+    int code = parse(argc, argv, &a);
+    if (code)
+        return code < 0 ? CLI_OK : code;
+    if ((code = cli_check_outputs("export", &a.store, 1, &a.out, 1)))
+        return code;
+    elsa_context *ctx = elsa_context_alloc();
+    if (!ctx)
+        return cli_error("export", CLI_IO, "out of memory");
+    elsa_store *s = NULL;
+    cli_out o;
+    memset(&o, 0, sizeof o);
+    if (elsa_store_open(ctx, a.store, ELSA_STORE_READ, NULL, &s))
+        code = cli_fail("export", ctx);
+    else
+        code = a.result ? export_result(ctx, s, &a, &o) : export_row(ctx, s, &a, &o);
     cli_out_abort(&o);
-    free(buf);
-    elsa_mesh_free(&m);
     elsa_store_close(&s);
     elsa_context_free(&ctx);
     return code;
