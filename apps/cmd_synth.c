@@ -272,65 +272,86 @@ static int pack_model(const char *model, const char *pack, const char *out, int 
     return code;
 }
 
-static int generate(elsa_context *ctx, enum kind k, uint64_t seed, long vertices, int have_vert,
-                    long subjects, unsigned expr, const char *model, long ids, double angle,
-                    long steps, int open, double stretch, elsa_synth_set **set)
+typedef struct synth_args {
+    enum kind k;
+    const char *out, *model, *pack; /* -o, --model, --pack (NULL when not given) */
+    int quiet, force, format, open, have_vert;
+    long seed, vertices, subjects, ids, steps;
+    double angle, stretch;
+    unsigned expr; /* --expressions as a bit mask */
+    unsigned used; /* O_* bits of the kind-specific options given */
+} synth_args;
+
+static int parse_format(const char *text, int *format)
 {
-    if (k == K_FACES) {
-        elsa_synth_faces_options o = elsa_synth_faces_options_default();
-        o.seed = seed;
-        o.subjects = (int32_t)subjects;
-        if (have_vert)
-            o.vertices = (int32_t)vertices;
-        o.expressions = expr;
-        return elsa_synth_faces(ctx, &o, set);
-    }
-    if (k == K_ICT) {
-        elsa_synth_ict_options o = elsa_synth_ict_options_default();
-        o.seed = seed;
-        o.subjects = (int32_t)subjects;
-        o.expressions = expr;
-        o.identities = (int32_t)ids;
-        if (model)
-            o.model = model;
-        return elsa_synth_ict(ctx, &o, set);
-    }
-    if (k == K_ICO)
-        return elsa_synth_icosahedron(ctx, set);
-    elsa_synth_shape_options o = elsa_synth_shape_options_default();
-    o.seed = seed;
-    if (have_vert)
-        o.vertices = (int32_t)vertices;
-    o.angle = angle;
-    o.steps = (int32_t)steps;
-    o.open = open;
-    o.stretch = stretch;
-    switch (k) {
-    case K_BARBELL: return elsa_synth_barbell(ctx, &o, set);
-    case K_ARM: return elsa_synth_arm(ctx, &o, set);
-    case K_BEND: return elsa_synth_bend(ctx, &o, set);
-    default: return elsa_synth_torus_barrel(ctx, &o, set);
+    if (!strcmp(text, "ply"))
+        *format = ELSA_SYNTH_PLY;
+    else if (!strcmp(text, "obj"))
+        *format = ELSA_SYNTH_OBJ;
+    else if (!strcmp(text, "off"))
+        *format = ELSA_SYNTH_OFF;
+    else
+        return cli_usage_error("synth", "--format: '%s' is not ply, obj or off", text);
+    return CLI_OK;
+}
+
+enum { OPT_SEED = 256, OPT_VERT, OPT_SUBJ, OPT_EXPR, OPT_MODEL, OPT_IDS, OPT_ANGLE,
+       OPT_STEPS, OPT_OPEN, OPT_STRETCH, OPT_FORMAT, OPT_FORCE, OPT_PACK };
+
+/* One option c with its argument text into a; -1 after --help. */
+static int parse_option(int c, const char *text, synth_args *a)
+{
+    switch (c) {
+    case 'o': a->out = text; return CLI_OK;
+    case OPT_FORCE: a->force = 1; return CLI_OK;
+    case 'q': a->quiet = 1; return CLI_OK;
+    case 'h': fputs(*kinds[a->k].help, stdout); return -1;
+    case OPT_FORMAT: return parse_format(text, &a->format);
+    case OPT_SEED: a->used |= O_SEED; return parse_long("--seed", text, 0, LONG_MAX, &a->seed);
+    case OPT_VERT:
+        a->used |= O_VERT, a->have_vert = 1;
+        return parse_long("--vertices", text, 12, a->k == K_FACES ? 200000 : 400000,
+                          &a->vertices);
+    case OPT_SUBJ:
+        a->used |= O_SUBJ;
+        return parse_long("--subjects", text, 1, 100000, &a->subjects);
+    case OPT_EXPR: a->used |= O_EXPR; return parse_expressions(text, &a->expr);
+    case OPT_MODEL: a->used |= O_MODEL, a->model = text; return CLI_OK;
+    case OPT_PACK: a->used |= O_PACK, a->pack = text; return CLI_OK;
+    case OPT_IDS: a->used |= O_IDS; return parse_long("--identities", text, 1, 1000, &a->ids);
+    case OPT_ANGLE: a->used |= O_ANGLE; return parse_double("--angle", text, 0, 180, &a->angle);
+    case OPT_STEPS: a->used |= O_STEPS; return parse_long("--steps", text, 2, 1000, &a->steps);
+    case OPT_OPEN: a->used |= O_OPEN, a->open = 1; return CLI_OK;
+    case OPT_STRETCH:
+        a->used |= O_STRETCH;
+        return parse_double("--stretch", text, 1e-6, 1e6, &a->stretch);
+    default: return cli_unknown_option("synth");
     }
 }
 
-int elsa_cmd_synth(int argc, char **argv)
+/* The kind in argv[1]; -1 after --help. */
+static int parse_kind(int argc, char **argv, enum kind *k)
 {
     if (argc < 2)
         return cli_usage_error("synth", "no kind given");
     if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
         fputs(synth_help, stdout);
-        return CLI_OK;
+        return -1;
     }
-    enum kind k = K_COUNT;
+    *k = K_COUNT;
     for (int i = 0; i < K_COUNT; i++)
         if (!strcmp(argv[1], kinds[i].name))
-            k = (enum kind)i;
-    if (k == K_COUNT)
+            *k = (enum kind)i;
+    if (*k == K_COUNT)
         return cli_usage_error("synth", "unknown kind '%s' (faces, ict, barbell, arm, bend, "
                                "torus-barrel, icosahedron)",
                                argv[1]);
-    enum { OPT_SEED = 256, OPT_VERT, OPT_SUBJ, OPT_EXPR, OPT_MODEL, OPT_IDS, OPT_ANGLE,
-           OPT_STEPS, OPT_OPEN, OPT_STRETCH, OPT_FORMAT, OPT_FORCE, OPT_PACK };
+    return CLI_OK;
+}
+
+/* The kind, its options, and which of them the kind takes; -1 after --help. */
+static int parse(int argc, char **argv, synth_args *a)
+{
     static const struct option longopts[] = {
         {"output", required_argument, NULL, 'o'},   {"force", no_argument, NULL, OPT_FORCE},
         {"seed", required_argument, NULL, OPT_SEED}, {"vertices", required_argument, NULL, OPT_VERT},
@@ -344,132 +365,99 @@ int elsa_cmd_synth(int argc, char **argv)
         {"pack", required_argument, NULL, OPT_PACK},
         {"format", required_argument, NULL, OPT_FORMAT}, {"quiet", no_argument, NULL, 'q'},
         {"help", no_argument, NULL, 'h'},            {NULL, 0, NULL, 0}};
-    const char *out = NULL, *model = NULL, *pack = NULL;
-    int quiet = 0, force = 0, format = ELSA_SYNTH_PLY, open = 0, have_vert = 0, c, rc;
-    long seed = 1, vertices = 0, subjects = 10, ids = 0, steps = 2;
-    double angle = 90, stretch = 4;
-    unsigned expr = 7u, used = 0;
+    int c, rc = parse_kind(argc, argv, &a->k);
+    if (rc)
+        return rc;
     optind = 1;
     argc--, argv++; /* argv[0] is now the kind */
-    while ((c = cli_getopt(argc, argv, "o:qh", longopts)) != -1) {
-        rc = CLI_OK;
-        switch (c) {
-        case 'o': out = optarg; break;
-        case OPT_FORCE: force = 1; break;
-        case 'q': quiet = 1; break;
-        case 'h': fputs(*kinds[k].help, stdout); return CLI_OK;
-        case OPT_FORMAT:
-            if (!strcmp(optarg, "ply"))
-                format = ELSA_SYNTH_PLY;
-            else if (!strcmp(optarg, "obj"))
-                format = ELSA_SYNTH_OBJ;
-            else if (!strcmp(optarg, "off"))
-                format = ELSA_SYNTH_OFF;
-            else
-                return cli_usage_error("synth", "--format: '%s' is not ply, obj or off", optarg);
-            break;
-        case OPT_SEED:
-            used |= O_SEED;
-            rc = parse_long("--seed", optarg, 0, LONG_MAX, &seed);
-            break;
-        case OPT_VERT:
-            used |= O_VERT, have_vert = 1;
-            rc = parse_long("--vertices", optarg, 12, k == K_FACES ? 200000 : 400000, &vertices);
-            break;
-        case OPT_SUBJ:
-            used |= O_SUBJ;
-            rc = parse_long("--subjects", optarg, 1, 100000, &subjects);
-            break;
-        case OPT_EXPR:
-            used |= O_EXPR;
-            rc = parse_expressions(optarg, &expr);
-            break;
-        case OPT_MODEL: used |= O_MODEL, model = optarg; break;
-        case OPT_PACK: used |= O_PACK, pack = optarg; break;
-        case OPT_IDS:
-            used |= O_IDS;
-            rc = parse_long("--identities", optarg, 1, 1000, &ids);
-            break;
-        case OPT_ANGLE:
-            used |= O_ANGLE;
-            rc = parse_double("--angle", optarg, 0, 180, &angle);
-            break;
-        case OPT_STEPS:
-            used |= O_STEPS;
-            rc = parse_long("--steps", optarg, 2, 1000, &steps);
-            break;
-        case OPT_OPEN: used |= O_OPEN, open = 1; break;
-        case OPT_STRETCH:
-            used |= O_STRETCH;
-            rc = parse_double("--stretch", optarg, 1e-6, 1e6, &stretch);
-            break;
-        default: return cli_unknown_option("synth");
-        }
-        if (rc)
+    while ((c = cli_getopt(argc, argv, "o:qh", longopts)) != -1)
+        if ((rc = parse_option(c, optarg, a)))
             return rc;
-    }
     if (optind < argc)
         return cli_usage_error("synth", "unexpected argument '%s'", argv[optind]);
     for (unsigned b = 0; b < sizeof option_name / sizeof *option_name; b++)
-        if ((used & (1u << b)) && !(kinds[k].allowed & (1u << b)))
+        if ((a->used & (1u << b)) && !(kinds[a->k].allowed & (1u << b)))
             return cli_usage_error("synth", "%s does not apply to kind '%s'", option_name[b],
-                                   kinds[k].name);
-    if (pack)
-        return pack_model(model, pack, out, quiet);
-    if (!out || !*out)
+                                   kinds[a->k].name);
+    return CLI_OK;
+}
+
+/* The output folder: a->out without trailing slashes into dir (PATH_MAX);
+ * *replace when it exists with entries (--force), checked against the model
+ * read. */
+static int check_output(const synth_args *a, char *dir, int *replace)
+{
+    if (!a->out || !*a->out)
         return cli_usage_error("synth", "no output folder (-o DIR)");
-    /* DIR without trailing slashes */
-    char dir[PATH_MAX];
-    if (strlen(out) >= sizeof dir - 32)
+    if (strlen(a->out) >= PATH_MAX - 32)
         return cli_usage_error("synth", "output path too long");
-    strcpy(dir, out);
+    strcpy(dir, a->out);
     for (size_t n = strlen(dir); n > 1 && dir[n - 1] == '/'; n--)
         dir[n - 1] = '\0';
     struct stat sb;
-    int exists = stat(dir, &sb) == 0;
+    const int exists = stat(dir, &sb) == 0;
     if (exists && !S_ISDIR(sb.st_mode))
         return cli_usage_error("synth", "'%s' exists and is not a folder", dir);
-    int empty = exists ? dir_empty(dir) : 1;
+    const int empty = exists ? dir_empty(dir) : 1;
     if (exists && empty < 0)
         return cli_error("synth", CLI_IO, "%s: cannot read: %s", dir, strerror(errno));
-    if (exists && !empty && !force)
+    if (exists && !empty && !a->force)
         return cli_usage_error("synth", "'%s' exists and is not empty (--force replaces it)",
                                dir);
+    *replace = exists && !empty;
+    /* the model folder (ict) against the folder written */
+    char slashed[PATH_MAX + 2];
+    snprintf(slashed, sizeof slashed, "%s/", dir);
+    const char *in = a->k == K_ICT
+                         ? (a->model ? a->model : elsa_synth_ict_options_default().model)
+                         : NULL;
+    const char *outs[1] = {slashed};
+    return cli_check_outputs("synth", &in, 1, outs, 1);
+}
 
-    { /* the model folder (ict) against the folder written */
-        char slashed[PATH_MAX + 2];
-        snprintf(slashed, sizeof slashed, "%s/", dir);
-        const char *in = k == K_ICT ? (model ? model : elsa_synth_ict_options_default().model)
-                                    : NULL;
-        const char *outs[1] = {slashed};
-        int checked = cli_check_outputs("synth", &in, 1, outs, 1);
-        if (checked)
-            return checked;
+static int generate(elsa_context *ctx, const synth_args *a, elsa_synth_set **set)
+{
+    if (a->k == K_FACES) {
+        elsa_synth_faces_options o = elsa_synth_faces_options_default();
+        o.seed = (uint64_t)a->seed;
+        o.subjects = (int32_t)a->subjects;
+        if (a->have_vert)
+            o.vertices = (int32_t)a->vertices;
+        o.expressions = a->expr;
+        return elsa_synth_faces(ctx, &o, set);
     }
-    elsa_context *ctx = elsa_context_alloc();
-    if (!ctx)
-        return cli_error("synth", CLI_IO, "out of memory");
-    elsa_synth_set *set = NULL;
-    double t0 = cli_now();
-    if (generate(ctx, k, (uint64_t)seed, vertices, have_vert, subjects, expr, model, ids, angle,
-                 steps, open, stretch, &set)) {
-        int code = cli_fail("synth", ctx);
-        elsa_context_free(&ctx);
-        return code;
+    if (a->k == K_ICT) {
+        elsa_synth_ict_options o = elsa_synth_ict_options_default();
+        o.seed = (uint64_t)a->seed;
+        o.subjects = (int32_t)a->subjects;
+        o.expressions = a->expr;
+        o.identities = (int32_t)a->ids;
+        if (a->model)
+            o.model = a->model;
+        return elsa_synth_ict(ctx, &o, set);
     }
-    char tmp[PATH_MAX + 32];
-    snprintf(tmp, sizeof tmp, "%s.tmp-XXXXXX", dir);
-    if (!mkdtemp(tmp)) {
-        int code = cli_error("synth", CLI_IO, "cannot create '%s': %s", tmp, strerror(errno));
-        elsa_synth_set_free(&set);
-        elsa_context_free(&ctx);
-        return code;
+    if (a->k == K_ICO)
+        return elsa_synth_icosahedron(ctx, set);
+    elsa_synth_shape_options o = elsa_synth_shape_options_default();
+    o.seed = (uint64_t)a->seed;
+    if (a->have_vert)
+        o.vertices = (int32_t)a->vertices;
+    o.angle = a->angle;
+    o.steps = (int32_t)a->steps;
+    o.open = a->open;
+    o.stretch = a->stretch;
+    switch (a->k) {
+    case K_BARBELL: return elsa_synth_barbell(ctx, &o, set);
+    case K_ARM: return elsa_synth_arm(ctx, &o, set);
+    case K_BEND: return elsa_synth_bend(ctx, &o, set);
+    default: return elsa_synth_torus_barrel(ctx, &o, set);
     }
-    { /* mkdtemp makes 0700; let the umask decide, as mkdir would */
-        mode_t um = umask(0);
-        umask(um);
-        chmod(tmp, 0777 & ~um);
-    }
+}
+
+/* The meshes and labels.csv of set into the folder tmp. */
+static int write_set(elsa_context *ctx, const elsa_synth_set *set, const char *tmp, int format,
+                     int quiet)
+{
     cli_progress prog;
     cli_progress_start(&prog, "synth", set->n, quiet);
     int code = CLI_OK;
@@ -481,34 +469,89 @@ int elsa_cmd_synth(int argc, char **argv)
     cli_progress_end(&prog);
     if (!code && elsa_synth_write_labels(ctx, set, tmp))
         code = cli_fail("synth", ctx);
-    if (!code) {
-        char old[PATH_MAX + 32] = "";
-        if (exists && !empty) { /* --force: move the old folder aside first */
-            snprintf(old, sizeof old, "%s.old-XXXXXX", dir);
-            if (!mkdtemp(old) || rename(dir, old)) {
-                code = cli_error("synth", CLI_IO, "cannot move '%s' aside: %s", dir,
-                                 strerror(errno));
-                if (old[0])
-                    rmdir(old);
-                old[0] = '\0';
-            }
-        }
-        if (!code && rename(tmp, dir)) {
-            code = cli_error("synth", CLI_IO, "cannot rename '%s' to '%s': %s", tmp, dir,
-                             strerror(errno));
+    return code;
+}
+
+/* Renames the written folder tmp to dir.  With replace, the old dir is moved
+ * aside first, put back when the rename fails, and removed after. */
+static int install_folder(const char *tmp, const char *dir, int replace)
+{
+    int code = CLI_OK;
+    char old[PATH_MAX + 32] = "";
+    if (replace) {
+        snprintf(old, sizeof old, "%s.old-XXXXXX", dir);
+        if (!mkdtemp(old) || rename(dir, old)) {
+            code = cli_error("synth", CLI_IO, "cannot move '%s' aside: %s", dir, strerror(errno));
             if (old[0])
-                rename(old, dir); /* put the old folder back */
+                rmdir(old);
             old[0] = '\0';
         }
-        if (old[0])
-            rm_tree(old);
     }
-    if (code)
-        rm_tree(tmp);
-    else if (!quiet)
-        printf("%s\nwrote %d %s files and labels.csv to %s in %.2f s\n", set->note, set->n,
-               elsa_synth_format_name(format), dir, cli_now() - t0);
+    if (!code && rename(tmp, dir)) {
+        code = cli_error("synth", CLI_IO, "cannot rename '%s' to '%s': %s", tmp, dir,
+                         strerror(errno));
+        if (old[0])
+            rename(old, dir); /* put the old folder back */
+        old[0] = '\0';
+    }
+    if (old[0])
+        rm_tree(old);
+    return code;
+}
+
+/* A new folder beside dir (dir.tmp-XXXXXX, into tmp) with the permissions
+ * mkdir would give. */
+static int make_temporary_folder(const char *dir, char *tmp, size_t size)
+{
+    snprintf(tmp, size, "%s.tmp-XXXXXX", dir);
+    if (!mkdtemp(tmp))
+        return cli_error("synth", CLI_IO, "cannot create '%s': %s", tmp, strerror(errno));
+    mode_t um = umask(0); /* mkdtemp makes 0700; let the umask decide */
+    umask(um);
+    chmod(tmp, 0777 & ~um);
+    return CLI_OK;
+}
+
+/* Generates the set and writes it to dir: into a temporary folder, then
+ * renamed, so dir is never half-written. */
+static int synth_run(const synth_args *a, const char *dir, int replace)
+{
+    elsa_context *ctx = elsa_context_alloc();
+    if (!ctx)
+        return cli_error("synth", CLI_IO, "out of memory");
+    elsa_synth_set *set = NULL;
+    const double t0 = cli_now();
+    char tmp[PATH_MAX + 32];
+    int code = CLI_OK;
+    if (generate(ctx, a, &set))
+        code = cli_fail("synth", ctx);
+    else if (!(code = make_temporary_folder(dir, tmp, sizeof tmp))) {
+        code = write_set(ctx, set, tmp, a->format, a->quiet);
+        if (!code)
+            code = install_folder(tmp, dir, replace);
+        if (code)
+            rm_tree(tmp);
+        else if (!a->quiet)
+            printf("%s\nwrote %d %s files and labels.csv to %s in %.2f s\n", set->note, set->n,
+                   elsa_synth_format_name(a->format), dir, cli_now() - t0);
+    }
     elsa_synth_set_free(&set);
     elsa_context_free(&ctx);
     return code;
+}
+
+int elsa_cmd_synth(int argc, char **argv)
+{
+    synth_args a = {.format = ELSA_SYNTH_PLY, .seed = 1, .subjects = 10, .steps = 2,
+                    .angle = 90, .stretch = 4, .expr = 7u};
+    int code = parse(argc, argv, &a);
+    if (code)
+        return code < 0 ? CLI_OK : code;
+    if (a.pack)
+        return pack_model(a.model, a.pack, a.out, a.quiet);
+    char dir[PATH_MAX];
+    int replace = 0;
+    if ((code = check_output(&a, dir, &replace)))
+        return code;
+    return synth_run(&a, dir, replace);
 }
