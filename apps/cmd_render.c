@@ -130,6 +130,77 @@ static char *csv_field(char *line, int k)
     return p;
 }
 
+/* What read_scalars knows between lines. */
+typedef struct scalar_reader {
+    const char *path, *column; /* the file; --column or NULL */
+    int first;                 /* no value or header line seen yet */
+    int col;                   /* the index of column in the header */
+    long lineno;
+} scalar_reader;
+
+enum { SCALAR_SKIP, SCALAR_VALUE };
+
+/* One line of a scalar file, the n-th value if it is one: SCALAR_VALUE with
+ * the value in *x, SCALAR_SKIP for a blank line, a comment or the header, or
+ * -1 with the exit code in *code after printing the error. */
+static int scalar_line(scalar_reader *r, char *line, size_t n, double *x, int *code)
+{
+    char *p = line;
+    while (*p == ' ' || *p == '\t')
+        p++;
+    if (*p == '\0' || *p == '#')
+        return SCALAR_SKIP;
+    if (r->column && r->first) {
+        r->first = 0;
+        if ((r->col = header_column(p, r->column)) < 0) {
+            *code = cli_error("render", CLI_INPUT, "%s: line %ld: no column '%s' in the header",
+                              r->path, r->lineno, r->column);
+            return -1;
+        }
+        return SCALAR_SKIP;
+    }
+    if (r->column && !(p = csv_field(p, r->col))) {
+        *code = cli_error("render", CLI_INPUT, "%s: line %ld: no field %d ('%s')", r->path,
+                          r->lineno, r->col + 1, r->column);
+        return -1;
+    }
+    char *end;
+    *x = strtod(p, &end);
+    while (*end == ' ' || *end == '\t')
+        end++;
+    if (end == p || *end != '\0') {
+        if (r->first) { /* a header line */
+            r->first = 0;
+            return SCALAR_SKIP;
+        }
+        p[strcspn(p, "\r\n")] = '\0';
+        *code = cli_error("render", CLI_INPUT, "%s: line %ld: '%.200s' is not one number",
+                          r->path, r->lineno, p);
+        return -1;
+    }
+    r->first = 0;
+    if (isinf(*x)) { /* inf, or a number too large for a double */
+        p[strcspn(p, "\r\n")] = '\0';
+        *code = cli_error("render", CLI_INPUT, "%s: line %ld (value %zu): '%.200s' is not "
+                          "finite (nan marks a missing value; inf is refused)", r->path,
+                          r->lineno, n + 1, p);
+        return -1;
+    }
+    return SCALAR_VALUE;
+}
+
+/* v with twice its *cap entries (*cap updated), or NULL with v freed. */
+static double *grow_values(double *v, size_t *cap)
+{
+    double *w = realloc(v, 2 * *cap * sizeof *v);
+    if (!w) {
+        free(v);
+        return NULL;
+    }
+    *cap *= 2;
+    return w;
+}
+
 /* Reads one value per line (or, with column, that column of a CSV whose
  * first line names the columns) into *out (malloc); returns the count, or
  * -1 with the exit code in *code after printing the error. */
@@ -140,87 +211,43 @@ static long read_scalars(const char *path, const char *column, double **out, int
         *code = cli_error("render", CLI_IO, "%s: cannot open: %s", path, strerror(errno));
         return -1;
     }
+    scalar_reader r = {.path = path, .column = column, .first = 1, .col = -1};
     size_t cap = 1024, n = 0, lcap = 0;
     double *v = malloc(cap * sizeof *v);
     char *line = NULL;
-    long lineno = 0;
-    int first = 1, got, col = -1;
+    int got, failed = 0;
     elsa_context *ctx = elsa_context_alloc();
-    while (v && ctx && (got = cli_getline(ctx, f, path, &line, &lcap, &lineno)) != 0) {
+    while (v && ctx && (got = cli_getline(ctx, f, path, &line, &lcap, &r.lineno)) != 0) {
+        double x;
         if (got < 0) {
             *code = cli_fail("render", ctx);
-            goto fail;
+            failed = 1;
+            break;
         }
-        char *p = line;
-        while (*p == ' ' || *p == '\t')
-            p++;
-        if (*p == '\0' || *p == '#')
+        const int kind = scalar_line(&r, line, n, &x, code);
+        if (kind < 0) {
+            failed = 1;
+            break;
+        }
+        if (kind == SCALAR_SKIP)
             continue;
-        if (column && first) {
-            first = 0;
-            if ((col = header_column(p, column)) < 0) {
-                *code = cli_error("render", CLI_INPUT, "%s: line %ld: no column '%s' in the "
-                                  "header", path, lineno, column);
-                goto fail;
-            }
-            continue;
-        }
-        if (column && !(p = csv_field(p, col))) {
-            *code = cli_error("render", CLI_INPUT, "%s: line %ld: no field %d ('%s')", path,
-                              lineno, col + 1, column);
-            goto fail;
-        }
-        char *end;
-        double x = strtod(p, &end);
-        while (*end == ' ' || *end == '\t')
-            end++;
-        if (end == p || *end != '\0') {
-            if (first) { /* a header line */
-                first = 0;
-                continue;
-            }
-            p[strcspn(p, "\r\n")] = '\0';
-            *code = cli_error("render", CLI_INPUT, "%s: line %ld: '%.200s' is not one number",
-                              path, lineno, p);
-            goto fail;
-        }
-        first = 0;
-        if (isinf(x)) { /* inf, or a number too large for a double */
-            p[strcspn(p, "\r\n")] = '\0';
-            *code = cli_error("render", CLI_INPUT, "%s: line %ld (value %zu): '%.200s' is not "
-                              "finite (nan marks a missing value; inf is refused)", path, lineno,
-                              n + 1, p);
-            goto fail;
-        }
-        if (n == cap) {
-            double *w = realloc(v, 2 * cap * sizeof *v);
-            if (!w) {
-                free(v);
-                v = NULL;
-                break;
-            }
-            v = w;
-            cap *= 2;
-        }
+        if (n == cap && !(v = grow_values(v, &cap)))
+            break;
         v[n++] = x;
     }
     fclose(f);
     free(line);
-    if (!v || !ctx) {
-        free(v);
-        elsa_context_free(&ctx);
+    if (!failed && (!v || !ctx)) {
         *code = cli_error("render", CLI_IO, "out of memory");
-        return -1;
+        failed = 1;
     }
     elsa_context_free(&ctx);
+    if (failed) {
+        free(v);
+        return -1;
+    }
     *out = v;
     return (long)n;
-fail:
-    free(v);
-    free(line);
-    elsa_context_free(&ctx);
-    fclose(f);
-    return -1;
 }
 
 /* Splits a comma list in place into at most max pointers; returns the count. */
@@ -255,100 +282,117 @@ typedef struct render_args {
     const char *view;     /* --view or NULL (front) */
     int have_up;          /* --up given */
     double up[3];
+    elsa_render_options render;
+    elsa_read_options read;
 } render_args;
 
-static int render_run(render_args *a, elsa_render_options *o, char **files, int n,
-                      elsa_read_options *ro)
+enum { NOT_THIS_GROUP = -2 };
+
+/* An option of the picture and camera into a, or NOT_THIS_GROUP. */
+static int parse_picture_option(int c, char *text, render_args *a)
 {
-    int code = CLI_OK;
-    elsa_context *ctx = elsa_context_alloc();
-    elsa_mesh **meshes = calloc((size_t)n, sizeof *meshes);
-    elsa_render_item *items = calloc((size_t)n, sizeof *items);
-    double **values = calloc((size_t)(a->nscalars > 0 ? a->nscalars : 1), sizeof *values);
-    long *counts = calloc((size_t)(a->nscalars > 0 ? a->nscalars : 1), sizeof *counts);
-    char *caps[MAX_ARGS];
-    elsa_render_image *img = NULL;
-    if (!ctx || !meshes || !items || !values || !counts) {
-        code = cli_error("render", CLI_IO, "out of memory");
-        goto done;
-    }
-    cli_progress prog;
-    cli_progress_start(&prog, "render", n + 1, a->quiet);
-    for (int i = 0; i < n; i++) {
-        if (elsa_mesh_read(ctx, files[i], ro, &meshes[i], NULL)) {
-            code = cli_fail("render", ctx);
-            goto done;
-        }
-        cli_progress_step(&prog, i + 1);
-    }
-    for (int k = 0; k < a->nscalars; k++)
-        if ((counts[k] = read_scalars(a->scalars[k], a->column, &values[k], &code)) < 0)
-            goto done;
-    /* the camera: the view as seen by a model with its up axis up */
-    if (!a->have_up)
-        elsa_render_up_axis((const elsa_mesh *const *)meshes, n, a->up);
-    elsa_render_view_parse_up(a->view ? a->view : "front", a->up, o->view, o->up);
-    for (int i = 0; i < n; i++) {
-        elsa_render_item *it = &items[i];
-        it->mesh = meshes[i];
-        it->panel = a->grid ? i : 0;
-        if (a->ncolors)
-            parse_color(a->colors[a->ncolors == 1 ? 0 : i], it->color);
+    elsa_render_options *o = &a->render;
+    char *end;
+    switch (c) {
+    case OPT_VIEW:
+        if (elsa_render_view_parse(text, o->view, o->up))
+            return cli_usage_error("render", "--view '%s': not front, back, left, right, "
+                                   "top, bottom, iso or a nonzero x,y,z", text);
+        a->view = text;
+        return CLI_OK;
+    case OPT_UP:
+        if (elsa_render_axis_parse(text, a->up))
+            return cli_usage_error("render", "--up '%s': not x, y, z, -x, -y or -z", text);
+        a->have_up = 1;
+        return CLI_OK;
+    case OPT_SIZE:
+        if (parse_size(text, &o->width, &o->height))
+            return cli_usage_error("render", "--size '%s': not WxH (1..16384 each)", text);
+        return CLI_OK;
+    case OPT_PANEL:
+        if (parse_size(text, &o->panel_width, &o->panel_height))
+            return cli_usage_error("render", "--panel-size '%s': not WxH (1..16384 each)", text);
+        return CLI_OK;
+    case OPT_GRID:
+        if (parse_size(text, &o->cols, &o->rows) || o->cols > 256 || o->rows > 256)
+            return cli_usage_error("render", "--grid '%s': not CxR (1..256 each)", text);
+        a->grid = 1;
+        return CLI_OK;
+    case OPT_CAPTIONS: a->captions = text; return CLI_OK;
+    case OPT_FIT:
+        if (!strcmp(text, "union"))
+            o->fit = ELSA_RENDER_FIT_UNION;
+        else if (!strcmp(text, "panel"))
+            o->fit = ELSA_RENDER_FIT_PANEL;
         else
-            elsa_render_palette(a->grid ? 0 : i, it->color);
-        if (!a->nscalars)
-            continue;
-        int k = a->nscalars == 1 ? 0 : i;
-        long c = counts[k];
-        int32_t V = meshes[i]->V, F = meshes[i]->F;
-        int per = a->per;
-        if (!per)
-            per = c == V ? 1 : c == F ? 2 : 0;
-        if (!per || (per == 1 && c != V) || (per == 2 && c != F)) {
-            code = cli_error("render", CLI_INPUT,
-                             "%s: %ld value%s, but %s has %d vertices and %d faces%s",
-                             a->scalars[k], c, c == 1 ? "" : "s", files[i], V, F,
-                             a->per == 1 ? " (--per vertex)" : a->per == 2 ? " (--per face)" : "");
-            goto done;
-        }
-        it->scalar = values[k];
-        it->scalar_kind = per == 1 ? ELSA_RENDER_SCALAR_VERTEX : ELSA_RENDER_SCALAR_FACE;
+            return cli_usage_error("render", "--fit '%s': not union or panel", text);
+        return CLI_OK;
+    case OPT_WIRE: o->wireframe = 1; return CLI_OK;
+    case OPT_FLAT: o->flat = 1; return CLI_OK;
+    case OPT_FOV:
+        o->fov_degrees = strtod(text, &end);
+        if (end == text || *end || !(o->fov_degrees >= 0 && o->fov_degrees < 170))
+            return cli_usage_error("render", "--fov '%s': not a number in [0, 170)", text);
+        return CLI_OK;
+    case OPT_SSAA:
+        o->supersample = (int32_t)strtol(text, &end, 10);
+        if (end == text || *end || o->supersample < 1 || o->supersample > 4)
+            return cli_usage_error("render", "--ssaa '%s': not 1, 2, 3 or 4", text);
+        return CLI_OK;
+    default: return NOT_THIS_GROUP;
     }
-    if (a->captions) {
-        o->n_captions = split_list(a->captions, caps, MAX_ARGS);
-        o->captions = (const char *const *)caps;
-        if (o->n_captions > o->cols * o->rows) {
-            code = cli_usage_error("render", "%d captions for %d panel%s (grid %dx%d)",
-                                   o->n_captions, o->cols * o->rows, o->cols * o->rows == 1 ? "" : "s", o->cols, o->rows);
-            goto done;
-        }
-    }
-    cli_progress_note(&prog, n, "drawing %d mesh%s", n, n == 1 ? "" : "es");
-    if (elsa_render_sheet(ctx, items, n, o, &img) ||
-        elsa_render_png_write(ctx, a->output, img)) {
-        code = cli_fail("render", ctx);
-        goto done;
-    }
-    cli_progress_step(&prog, n + 1);
-    cli_progress_end(&prog);
-    if (!a->quiet)
-        printf("wrote %s (%dx%d, %d mesh%s)\n", a->output, img->width, img->height, n,
-               n == 1 ? "" : "es");
-done:
-    elsa_render_image_free(&img);
-    for (int i = 0; meshes && i < n; i++)
-        elsa_mesh_free(&meshes[i]);
-    for (int k = 0; values && k < a->nscalars; k++)
-        free(values[k]);
-    free(values);
-    free(counts);
-    free(meshes);
-    free(items);
-    elsa_context_free(&ctx);
-    return code;
 }
 
-int elsa_cmd_render(int argc, char **argv)
+/* An option of the colours (mesh colours, scalars, colour map) into a, or
+ * NOT_THIS_GROUP. */
+static int parse_colour_option(int c, const char *text, render_args *a)
+{
+    elsa_render_options *o = &a->render;
+    float rgb[3];
+    int used = 0;
+    switch (c) {
+    case OPT_COLOR:
+        if (parse_color(text, rgb))
+            return cli_usage_error("render", "--color '%s': not R,G,B in [0, 1] or #rrggbb", text);
+        if (a->ncolors == MAX_ARGS)
+            return cli_usage_error("render", "too many --color options");
+        a->colors[a->ncolors++] = text;
+        return CLI_OK;
+    case OPT_COLUMN:
+        if (!text[0] || strchr(text, ','))
+            return cli_usage_error("render", "--column '%s': a column name", text);
+        a->column = text;
+        return CLI_OK;
+    case OPT_SCALAR:
+        if (a->nscalars == MAX_ARGS)
+            return cli_usage_error("render", "too many --scalar options");
+        a->scalars[a->nscalars++] = text;
+        return CLI_OK;
+    case OPT_PER:
+        if (!strcmp(text, "vertex"))
+            a->per = 1;
+        else if (!strcmp(text, "face"))
+            a->per = 2;
+        else
+            return cli_usage_error("render", "--per '%s': not vertex or face", text);
+        return CLI_OK;
+    case OPT_RANGE:
+        if (sscanf(text, "%lf:%lf%n", &o->range_lo, &o->range_hi, &used) != 2 || text[used] ||
+            !isfinite(o->range_lo) || !isfinite(o->range_hi) || !(o->range_lo < o->range_hi))
+            return cli_usage_error("render", "--range '%s': not LO:HI with LO < HI", text);
+        return CLI_OK;
+    case OPT_CMAP:
+        if (elsa_render_colormap_parse(text, &o->colormap))
+            return cli_usage_error("render", "--colormap '%s': not viridis or coolwarm", text);
+        return CLI_OK;
+    case OPT_BAR: o->colorbar = 1; return CLI_OK;
+    case OPT_LABEL: o->colorbar_label = text; return CLI_OK;
+    default: return NOT_THIS_GROUP;
+    }
+}
+
+/* The options into a; -1 after --help. */
+static int parse(int argc, char **argv, render_args *a)
 {
     static const struct option longopts[] = {
         {"output", required_argument, NULL, 'o'},   {"view", required_argument, NULL, OPT_VIEW},
@@ -367,151 +411,216 @@ int elsa_cmd_render(int argc, char **argv)
         {"up", required_argument, NULL, OPT_UP},
         {"quiet", no_argument, NULL, 'q'},           {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
-    render_args a;
-    memset(&a, 0, sizeof a);
-    elsa_render_options o = elsa_render_options_default();
-    elsa_read_options ro = elsa_read_options_default();
-    int c;
-    char *end;
+    int c, rc;
     optind = 1;
     while ((c = cli_getopt(argc, argv, "o:tqh", longopts)) != -1) {
         switch (c) {
-        case 'o': a.output = optarg; break;
-        case OPT_VIEW:
-            if (elsa_render_view_parse(optarg, o.view, o.up))
-                return cli_usage_error("render", "--view '%s': not front, back, left, right, "
-                                       "top, bottom, iso or a nonzero x,y,z", optarg);
-            a.view = optarg;
-            break;
-        case OPT_UP:
-            if (elsa_render_axis_parse(optarg, a.up))
-                return cli_usage_error("render", "--up '%s': not x, y, z, -x, -y or -z", optarg);
-            a.have_up = 1;
-            break;
-        case OPT_SIZE:
-            if (parse_size(optarg, &o.width, &o.height))
-                return cli_usage_error("render", "--size '%s': not WxH (1..16384 each)", optarg);
-            break;
-        case OPT_PANEL:
-            if (parse_size(optarg, &o.panel_width, &o.panel_height))
-                return cli_usage_error("render", "--panel-size '%s': not WxH (1..16384 each)",
-                                       optarg);
-            break;
-        case OPT_GRID:
-            if (parse_size(optarg, &o.cols, &o.rows) || o.cols > 256 || o.rows > 256)
-                return cli_usage_error("render", "--grid '%s': not CxR (1..256 each)", optarg);
-            a.grid = 1;
-            break;
-        case OPT_CAPTIONS: a.captions = optarg; break;
-        case OPT_FIT:
-            if (!strcmp(optarg, "union"))
-                o.fit = ELSA_RENDER_FIT_UNION;
-            else if (!strcmp(optarg, "panel"))
-                o.fit = ELSA_RENDER_FIT_PANEL;
-            else
-                return cli_usage_error("render", "--fit '%s': not union or panel", optarg);
-            break;
-        case OPT_COLOR: {
-            float rgb[3];
-            if (parse_color(optarg, rgb))
-                return cli_usage_error("render", "--color '%s': not R,G,B in [0, 1] or #rrggbb",
-                                       optarg);
-            if (a.ncolors == MAX_ARGS)
-                return cli_usage_error("render", "too many --color options");
-            a.colors[a.ncolors++] = optarg;
-            break;
-        }
-        case OPT_WIRE: o.wireframe = 1; break;
-        case OPT_FLAT: o.flat = 1; break;
-        case OPT_FOV:
-            o.fov_degrees = strtod(optarg, &end);
-            if (end == optarg || *end || !(o.fov_degrees >= 0 && o.fov_degrees < 170))
-                return cli_usage_error("render", "--fov '%s': not a number in [0, 170)", optarg);
-            break;
-        case OPT_COLUMN:
-            if (!optarg[0] || strchr(optarg, ','))
-                return cli_usage_error("render", "--column '%s': a column name", optarg);
-            a.column = optarg;
-            break;
-        case OPT_SCALAR:
-            if (a.nscalars == MAX_ARGS)
-                return cli_usage_error("render", "too many --scalar options");
-            a.scalars[a.nscalars++] = optarg;
-            break;
-        case OPT_PER:
-            if (!strcmp(optarg, "vertex"))
-                a.per = 1;
-            else if (!strcmp(optarg, "face"))
-                a.per = 2;
-            else
-                return cli_usage_error("render", "--per '%s': not vertex or face", optarg);
-            break;
-        case OPT_RANGE: {
-            int used = 0;
-            if (sscanf(optarg, "%lf:%lf%n", &o.range_lo, &o.range_hi, &used) != 2 ||
-                optarg[used] || !isfinite(o.range_lo) || !isfinite(o.range_hi) ||
-                !(o.range_lo < o.range_hi))
-                return cli_usage_error("render", "--range '%s': not LO:HI with LO < HI", optarg);
-            break;
-        }
-        case OPT_CMAP:
-            if (elsa_render_colormap_parse(optarg, &o.colormap))
-                return cli_usage_error("render", "--colormap '%s': not viridis or coolwarm",
-                                       optarg);
-            break;
-        case OPT_BAR: o.colorbar = 1; break;
-        case OPT_LABEL: o.colorbar_label = optarg; break;
-        case OPT_SSAA:
-            o.supersample = (int32_t)strtol(optarg, &end, 10);
-            if (end == optarg || *end || o.supersample < 1 || o.supersample > 4)
-                return cli_usage_error("render", "--ssaa '%s': not 1, 2, 3 or 4", optarg);
-            break;
-        case 't': ro.triangulate = 1; break;
-        case 'q': a.quiet = 1; break;
-        case 'h': fputs(render_help, stdout); return CLI_OK;
-        default: return cli_unknown_option("render");
+        case 'o': a->output = optarg; break;
+        case 't': a->read.triangulate = 1; break;
+        case 'q': a->quiet = 1; break;
+        case 'h': fputs(render_help, stdout); return -1;
+        case '?':
+        case ':': return cli_unknown_option("render");
+        default:
+            if ((rc = parse_picture_option(c, optarg, a)) == NOT_THIS_GROUP)
+                rc = parse_colour_option(c, optarg, a);
+            if (rc == NOT_THIS_GROUP)
+                return cli_unknown_option("render");
+            if (rc)
+                return rc;
         }
     }
-    int n = argc - optind;
+    return CLI_OK;
+}
+
+/* The n mesh files and the options against each other and against the
+ * picture written, before anything is read. */
+static int check(const render_args *a, char *const *files, int n)
+{
+    const elsa_render_options *o = &a->render;
     if (n < 1)
         return cli_usage_error("render", "no mesh files given");
-    if (!a.output)
+    if (!a->output)
         return cli_usage_error("render", "no output file (-o OUT.png)");
-    if (!cli_has_extension(a.output, ".png"))
-        return cli_usage_error("render", "output '%s' is not a .png file", a.output);
+    if (!cli_has_extension(a->output, ".png"))
+        return cli_usage_error("render", "output '%s' is not a .png file", a->output);
     if (!elsa_render_available())
         return cli_error("render", CLI_IO, "elsa was built without rendering (meson option "
                          "render: install libosmesa6-dev and libpng-dev, then reconfigure)");
-    if (a.grid && n > o.cols * o.rows)
-        return cli_usage_error("render", "grid %dx%d has %d panel%s for %d meshes",
-                               o.cols, o.rows, o.cols * o.rows, o.cols * o.rows == 1 ? "" : "s",
-                               n);
-    if (a.ncolors > 1 && a.ncolors != n)
+    if (a->grid && n > o->cols * o->rows)
+        return cli_usage_error("render", "grid %dx%d has %d panel%s for %d meshes", o->cols,
+                               o->rows, o->cols * o->rows, o->cols * o->rows == 1 ? "" : "s", n);
+    if (a->ncolors > 1 && a->ncolors != n)
         return cli_usage_error("render", "%d --color options for %d meshes (give 1 or %d)",
-                               a.ncolors, n, n);
-    if (a.column && !a.nscalars)
+                               a->ncolors, n, n);
+    if (a->column && !a->nscalars)
         return cli_usage_error("render", "--column needs --scalar");
-    if (a.nscalars > 1 && a.nscalars != n)
+    if (a->nscalars > 1 && a->nscalars != n)
         return cli_usage_error("render", "%d --scalar options for %d meshes (give 1 or %d)",
-                               a.nscalars, n, n);
-    if (o.colorbar && !a.nscalars)
+                               a->nscalars, n, n);
+    if (o->colorbar && !a->nscalars)
         return cli_usage_error("render", "--colorbar needs --scalar");
-    if (a.captions && !a.grid) {
-        o.cols = o.rows = 1;
+    /* the meshes and scalar files against the picture */
+    const char **in = malloc(sizeof *in * ((size_t)n + (size_t)a->nscalars + 1));
+    if (!in)
+        return cli_error("render", CLI_IO, "out of memory");
+    int n_in = 0;
+    for (int i = 0; i < n; i++)
+        in[n_in++] = files[i];
+    for (int i = 0; i < a->nscalars; i++)
+        in[n_in++] = a->scalars[i];
+    const int checked = cli_check_outputs("render", in, n_in, &a->output, 1);
+    free(in);
+    return checked;
+}
+
+/* What render_run reads: the n meshes, the --scalar values and their counts. */
+typedef struct render_inputs {
+    int n;
+    elsa_mesh **meshes;
+    double **values;
+    long *counts;
+} render_inputs;
+
+/* The meshes (a step of prog each) and the scalar files into in. */
+static int read_inputs(elsa_context *ctx, const render_args *a, char *const *files,
+                       cli_progress *prog, render_inputs *in)
+{
+    int code = CLI_OK;
+    for (int i = 0; i < in->n; i++) {
+        if (elsa_mesh_read(ctx, files[i], &a->read, &in->meshes[i], NULL))
+            return cli_fail("render", ctx);
+        cli_progress_step(prog, i + 1);
     }
-    { /* the meshes and scalar files against the picture */
-        const char **in = malloc(sizeof *in * ((size_t)n + (size_t)a.nscalars + 1));
-        if (!in)
-            return cli_error("render", CLI_IO, "out of memory");
-        int n_in = 0;
-        for (int i = 0; i < n; i++)
-            in[n_in++] = argv[optind + i];
-        for (int i = 0; i < a.nscalars; i++)
-            in[n_in++] = a.scalars[i];
-        int checked = cli_check_outputs("render", in, n_in, &a.output, 1);
-        free(in);
-        if (checked)
-            return checked;
+    for (int k = 0; k < a->nscalars; k++)
+        if ((in->counts[k] = read_scalars(a->scalars[k], a->column, &in->values[k], &code)) < 0)
+            return code;
+    return CLI_OK;
+}
+
+/* What mesh i is drawn with: its panel, colour and scalar values (checked
+ * against its vertex and face counts). */
+static int make_item(const render_args *a, const render_inputs *in, char *const *files, int i,
+                     elsa_render_item *it)
+{
+    it->mesh = in->meshes[i];
+    it->panel = a->grid ? i : 0;
+    if (a->ncolors)
+        parse_color(a->colors[a->ncolors == 1 ? 0 : i], it->color);
+    else
+        elsa_render_palette(a->grid ? 0 : i, it->color);
+    if (!a->nscalars)
+        return CLI_OK;
+    const int k = a->nscalars == 1 ? 0 : i;
+    const long c = in->counts[k];
+    const int32_t V = in->meshes[i]->V, F = in->meshes[i]->F;
+    int per = a->per;
+    if (!per)
+        per = c == V ? 1 : c == F ? 2 : 0;
+    if (!per || (per == 1 && c != V) || (per == 2 && c != F))
+        return cli_error("render", CLI_INPUT,
+                         "%s: %ld value%s, but %s has %d vertices and %d faces%s", a->scalars[k],
+                         c, c == 1 ? "" : "s", files[i], V, F,
+                         a->per == 1 ? " (--per vertex)" : a->per == 2 ? " (--per face)" : "");
+    it->scalar = in->values[k];
+    it->scalar_kind = per == 1 ? ELSA_RENDER_SCALAR_VERTEX : ELSA_RENDER_SCALAR_FACE;
+    return CLI_OK;
+}
+
+/* --captions split into caps (MAX_ARGS) and set in o; without --grid the one
+ * scene is one panel. */
+static int set_captions(const render_args *a, char **caps, elsa_render_options *o)
+{
+    if (!a->captions)
+        return CLI_OK;
+    if (!a->grid)
+        o->cols = o->rows = 1;
+    o->n_captions = split_list(a->captions, caps, MAX_ARGS);
+    o->captions = (const char *const *)caps;
+    const int panels = o->cols * o->rows;
+    if (o->n_captions > panels)
+        return cli_usage_error("render", "%d captions for %d panel%s (grid %dx%d)",
+                               o->n_captions, panels, panels == 1 ? "" : "s", o->cols, o->rows);
+    return CLI_OK;
+}
+
+/* The camera (the view as seen by a model with its up axis up), the items,
+ * then the sheet drawn and written. */
+static int draw(elsa_context *ctx, const render_args *a, const render_inputs *in,
+                char *const *files, cli_progress *prog, elsa_render_item *items)
+{
+    const int n = in->n;
+    elsa_render_options o = a->render;
+    double up[3] = {a->up[0], a->up[1], a->up[2]};
+    if (!a->have_up)
+        elsa_render_up_axis((const elsa_mesh *const *)in->meshes, n, up);
+    elsa_render_view_parse_up(a->view ? a->view : "front", up, o.view, o.up);
+    int code = CLI_OK;
+    for (int i = 0; i < n && !code; i++)
+        code = make_item(a, in, files, i, &items[i]);
+    char *caps[MAX_ARGS];
+    if (!code)
+        code = set_captions(a, caps, &o);
+    if (code)
+        return code;
+    cli_progress_note(prog, n, "drawing %d mesh%s", n, n == 1 ? "" : "es");
+    elsa_render_image *img = NULL;
+    if (elsa_render_sheet(ctx, items, n, &o, &img) || elsa_render_png_write(ctx, a->output, img))
+        code = cli_fail("render", ctx);
+    else {
+        cli_progress_step(prog, n + 1);
+        cli_progress_end(prog);
+        if (!a->quiet)
+            printf("wrote %s (%dx%d, %d mesh%s)\n", a->output, img->width, img->height, n,
+                   n == 1 ? "" : "es");
     }
-    return render_run(&a, &o, argv + optind, n, &ro);
+    elsa_render_image_free(&img);
+    return code;
+}
+
+/* Reads the meshes and scalar files, then draws them (a step of progress
+ * each and one for the drawing). */
+static int render_run(const render_args *a, char *const *files, int n)
+{
+    int code = CLI_OK;
+    const size_t ns = (size_t)(a->nscalars > 0 ? a->nscalars : 1);
+    elsa_context *ctx = elsa_context_alloc();
+    render_inputs in = {.n = n,
+                        .meshes = calloc((size_t)n, sizeof(elsa_mesh *)),
+                        .values = calloc(ns, sizeof(double *)),
+                        .counts = calloc(ns, sizeof(long))};
+    elsa_render_item *items = calloc((size_t)n, sizeof *items);
+    if (!ctx || !in.meshes || !items || !in.values || !in.counts) {
+        code = cli_error("render", CLI_IO, "out of memory");
+    } else {
+        cli_progress prog;
+        cli_progress_start(&prog, "render", n + 1, a->quiet);
+        code = read_inputs(ctx, a, files, &prog, &in);
+        if (!code)
+            code = draw(ctx, a, &in, files, &prog, items);
+    }
+    for (int i = 0; in.meshes && i < n; i++)
+        elsa_mesh_free(&in.meshes[i]);
+    for (int k = 0; in.values && k < a->nscalars; k++)
+        free(in.values[k]);
+    free(in.values);
+    free(in.counts);
+    free(in.meshes);
+    free(items);
+    elsa_context_free(&ctx);
+    return code;
+}
+
+int elsa_cmd_render(int argc, char **argv)
+{
+    render_args a;
+    memset(&a, 0, sizeof a);
+    a.render = elsa_render_options_default();
+    a.read = elsa_read_options_default();
+    int code = parse(argc, argv, &a);
+    if (code)
+        return code < 0 ? CLI_OK : code;
+    if ((code = check(&a, argv + optind, argc - optind)))
+        return code;
+    return render_run(&a, argv + optind, argc - optind);
 }
