@@ -8,7 +8,7 @@
 #ifdef ELSA_HAVE_OPENMP
 #include <omp.h>
 #endif
-#include "linalg/blas_threads.h"
+#include "linalg/blas_threads_internal.h"
 #include "core/huge_alloc.h"
 
 #include <pthread.h>

@@ -28,7 +28,7 @@
 #endif
 
 #include "mesh/predicates.h"
-#include "mesh/triangle_pair.h"
+#include "mesh/triangle_pair_internal.h"
 
 /* Faces per leaf: a leaf tests its faces against each other directly, 8 at
  * a time (two SSE registers of 4 floats, one bit per face in a mask). */

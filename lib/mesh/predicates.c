@@ -16,7 +16,7 @@
 
 #include <math.h>
 
-#include "mesh/plane_side.h"
+#include "mesh/plane_side_internal.h"
 
 /* Relative error bounds of the filters: Shewchuk's ccwerrboundA and
  * o3derrboundA with epsilon = 2^-53, the same evaluation order as there

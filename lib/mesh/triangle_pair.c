@@ -3,11 +3,11 @@
  * Notation: O(a, b, c, d) = elsa_orient3d, the side of d against the plane
  * (a, b, c) oriented by (b - a) x (c - a).
  */
-#include "mesh/triangle_pair.h"
+#include "mesh/triangle_pair_internal.h"
 
 #include <math.h>
 
-#include "mesh/plane_side.h"
+#include "mesh/plane_side_internal.h"
 #include "mesh/predicates.h"
 
 typedef const double *point;

@@ -10,7 +10,7 @@
 #include <string.h>
 
 #include "interp/combine.h"
-#include "linalg/blas_threads.h"
+#include "linalg/blas_threads_internal.h"
 #include "stats/stats_internal.h"
 
 elsa_stats_pca_options elsa_stats_pca_options_default(void)

@@ -1,7 +1,7 @@
 /* elsa stats: a pass over the column stripes of the data on two workers. */
 #include "stats/stats_internal.h"
 
-#include "linalg/blas_threads.h"
+#include "linalg/blas_threads_internal.h"
 
 #include <cblas.h>
 #include <pthread.h>

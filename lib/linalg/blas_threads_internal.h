@@ -1,8 +1,8 @@
 /* elsa linalg internals: OpenBLAS's thread count, set around calls that do
  * better on fewer threads.  Not installed.  Without OpenBLAS: always 1, and
  * setting it does nothing. */
-#ifndef ELSA_LINALG_BLAS_THREADS_H
-#define ELSA_LINALG_BLAS_THREADS_H
+#ifndef ELSA_LINALG_BLAS_THREADS_INTERNAL_H
+#define ELSA_LINALG_BLAS_THREADS_INTERNAL_H
 
 #ifdef ELSA_HAVE_OPENBLAS
 void openblas_set_num_threads(int num_threads); /* OpenBLAS's own API (cblas.h) */

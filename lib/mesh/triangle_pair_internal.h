@@ -7,8 +7,8 @@
  * (corners not collinear: elsa_triangle_degenerate is 0) unless stated.
  * Not installed: the public face of these tests is mesh/intersect.h.
  */
-#ifndef ELSA_MESH_TRIANGLE_PAIR_H
-#define ELSA_MESH_TRIANGLE_PAIR_H
+#ifndef ELSA_MESH_TRIANGLE_PAIR_INTERNAL_H
+#define ELSA_MESH_TRIANGLE_PAIR_INTERNAL_H
 
 /* 1 when the corners a, b, c are collinear (coincident corners included),
  * else 0.  Any triangle. */

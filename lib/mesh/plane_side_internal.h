@@ -9,8 +9,8 @@
  * the row q - o, and falls back to elsa_orient3d where the filter cannot
  * decide.  Not installed.
  */
-#ifndef ELSA_MESH_PLANE_SIDE_H
-#define ELSA_MESH_PLANE_SIDE_H
+#ifndef ELSA_MESH_PLANE_SIDE_INTERNAL_H
+#define ELSA_MESH_PLANE_SIDE_INTERNAL_H
 
 #include <math.h>
 
