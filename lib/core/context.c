@@ -1,6 +1,5 @@
 /* elsa core: error context and allocator. */
 #include "core/context.h"
-#include "core/huge_alloc.h"
 
 #include <stdarg.h>
 #include <stdio.h>
@@ -8,6 +7,9 @@
 #include <string.h>
 #include <sys/mman.h>
 #include <time.h>
+
+/* The transparent huge page size of x86-64 and arm64 (4 KiB base pages). */
+#define HUGE_PAGE ((size_t)2 << 20)
 
 #define ELSA_MESSAGE_SIZE 1024
 
@@ -113,9 +115,12 @@ void *elsa_malloc(elsa_context *ctx, size_t n, size_t size)
     return p;
 }
 
-void *elsa_huge_alloc(size_t bytes)
+/* malloc(bytes), except that from HUGE_PAGE on the block is aligned to 2 MiB
+ * and its whole 2 MiB pages are marked for transparent huge pages.  Not
+ * zeroed; free() releases it; NULL when out of memory. */
+static void *huge_alloc(size_t bytes)
 {
-    const size_t huge = ELSA_HUGE_PAGE;
+    const size_t huge = HUGE_PAGE;
     if (bytes < huge)
         return malloc(bytes ? bytes : 1);
     /* whole huge pages: one more at the end when it is nearly full, else the
@@ -140,9 +145,9 @@ void *elsa_malloc_large(elsa_context *ctx, size_t n, size_t size)
         return NULL;
     }
     const size_t bytes = n * size;
-    if (bytes < ELSA_HUGE_PAGE)
+    if (bytes < HUGE_PAGE)
         return elsa_malloc(ctx, n, size);
-    void *p = injected_failure(ctx) ? NULL : elsa_huge_alloc(bytes);
+    void *p = injected_failure(ctx) ? NULL : huge_alloc(bytes);
     if (!p) {
         elsa_error(ctx, ELSA_ENOMEM, "out of memory allocating %zu bytes", bytes);
         return NULL;

@@ -80,9 +80,10 @@ ELSA_API void *elsa_malloc(elsa_context *ctx, size_t n, size_t size);
 /* As elsa_malloc, for buffers of megabytes that are worked through at
  * once: from 2 MiB on they are aligned to 2 MiB and their whole 2 MiB
  * blocks (and a last one nearly full) marked for transparent huge pages
- * (madvise MADV_HUGEPAGE; where the kernel has them), so that a first pass over the buffer takes one
- * page fault per 2 MiB instead of one per 4 KiB (each costs microseconds
- * in a virtual machine).  Release with elsa_free(). */
+ * (madvise MADV_HUGEPAGE, where the kernel has them), so that a first pass
+ * over the buffer takes one page fault per 2 MiB instead of one per 4 KiB.
+ * The one large-buffer allocator of elsa (linalg/spd.c hands CHOLMOD's
+ * blocks to it with ctx NULL).  Release with elsa_free(). */
 ELSA_API void *elsa_malloc_large(elsa_context *ctx, size_t n, size_t size);
 
 /* Resizes p (from elsa_malloc) to n * size bytes; on failure returns NULL,

@@ -9,7 +9,6 @@
 #include <omp.h>
 #endif
 #include "linalg/blas_threads_internal.h"
-#include "core/huge_alloc.h"
 
 #include <pthread.h>
 #include <stdint.h>
@@ -91,29 +90,22 @@ static int block_order(elsa_context *ctx, elsa_spd *s, int32_t b, const int32_t 
     return rc;
 }
 
-/* CHOLMOD's factors and workspaces are the largest memory of an embedding
- * (800 MB at 58k vertices), and every 4 KiB page of them faults on first
- * touch (about 9 us each on this VM: 1.8 s of a 10-s embedding).  SuiteSparse
- * 5 allocates through the process-wide SuiteSparse_config; while that is
- * still the C library's malloc and calloc, elsa puts wrappers in their place
- * that hand blocks of 2 MiB and more to elsa_huge_alloc (free() still
- * releases everything, realloc is untouched).  A program that installed its
- * own allocator keeps it. */
+/* CHOLMOD's factors and workspaces are the largest memory of an embedding,
+ * and every 4 KiB page of them faults on first touch.  SuiteSparse 5
+ * allocates through the process-wide SuiteSparse_config; while that is still
+ * the C library's malloc and calloc, elsa puts elsa_malloc_large in their
+ * place, which hands blocks of 2 MiB and more to transparent huge pages (its
+ * blocks are zeroed, so one wrapper serves both; free() still releases
+ * everything, realloc is untouched).  A program that installed its own
+ * allocator keeps it. */
 static void *spd_malloc(size_t bytes)
 {
-    return elsa_huge_alloc(bytes);
+    return elsa_malloc_large(NULL, bytes, 1);
 }
 
 static void *spd_calloc(size_t n, size_t size)
 {
-    if (size && n > SIZE_MAX / size)
-        return NULL;
-    if (n * size < ELSA_HUGE_PAGE)
-        return calloc(n, size);
-    void *p = elsa_huge_alloc(n * size);
-    if (p)
-        memset(p, 0, n * size);
-    return p;
+    return elsa_malloc_large(NULL, n, size);
 }
 
 static void spd_allocator_install(void)
