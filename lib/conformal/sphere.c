@@ -282,6 +282,278 @@ static void sphere_ws_free(sphere_ws *s)
     elsa_free(s->fixed);
 }
 
+/* Step 1, rescaling the star: u0_j = 2 log(m / l_pj) on the neighbours of the
+ * pole, m the mean star length, so every star edge becomes m. */
+static void star_factors(const elsa_topology *t, const double *L, int32_t pole, double *u0)
+{
+    double m = 0;
+    int32_t deg = elsa_topology_degree(t, pole);
+    for (int32_t k = t->ring_start[pole]; k < t->ring_start[pole + 1]; k++)
+        m += L[t->ring_edge[k]];
+    m /= deg;
+    for (int32_t k = t->ring_start[pole]; k < t->ring_start[pole + 1]; k++)
+        u0[t->ring_vertex[k]] = 2 * log(m / L[t->ring_edge[k]]);
+}
+
+/* Step 2, removing the pole: the disk s->D with the rescaled lengths s->Ld,
+ * and the workspaces of the later steps. */
+static int disk(elsa_context *ctx, const elsa_topology *t, const double *L, int32_t pole,
+                int32_t Fd, sphere_ws *s)
+{
+    const int32_t V = t->V, Vd = V - 1;
+    for (int32_t v = 0, n = 0; v < V; v++) {
+        s->new_of[v] = v == pole ? -1 : n;
+        if (v != pole)
+            s->old_of[n++] = v;
+    }
+    for (int32_t f = 0, n = 0; f < t->F; f++) {
+        const int32_t *fv = t->faces + 3 * f;
+        if (fv[0] == pole || fv[1] == pole || fv[2] == pole)
+            continue;
+        for (int k = 0; k < 3; k++)
+            s->dfaces[3 * n + k] = s->new_of[fv[k]];
+        n++;
+    }
+    int rc = elsa_topology_alloc(ctx, Vd, Fd, s->dfaces, &s->D);
+    if (rc) {
+        elsa_error_prefix(ctx, "conformal sphere: the mesh without pole %d: ", pole);
+        return rc;
+    }
+    const elsa_topology *D = s->D;
+    s->Ld = elsa_malloc(ctx, (size_t)D->E, sizeof *s->Ld);
+    s->Lf = elsa_malloc(ctx, (size_t)D->E, sizeof *s->Lf);
+    s->Theta = elsa_malloc(ctx, (size_t)Vd, sizeof *s->Theta);
+    s->w = elsa_malloc(ctx, (size_t)Vd, sizeof *s->w);
+    s->Y = elsa_malloc(ctx, 2 * (size_t)Vd, sizeof *s->Y);
+    s->fixed = elsa_malloc(ctx, (size_t)Vd, 1);
+    if (!s->Ld || !s->Lf || !s->Theta || !s->w || !s->Y || !s->fixed)
+        return ELSA_ENOMEM;
+    for (int32_t e = 0; e < D->E; e++) {
+        int32_t a = s->old_of[D->edges[2 * e]], b = s->old_of[D->edges[2 * e + 1]];
+        s->Ld[e] = exp(0.5 * (s->u0[a] + s->u0[b])) * L[elsa_topology_edge(t, a, b)];
+    }
+    return ELSA_OK;
+}
+
+/* Step 3, flattening: 2 pi inside, u = 0 on the former neighbours (the
+ * boundary).  A degenerate face at the solution is ELSA_ENUMERIC with its
+ * vertices in bad. */
+static int flattening(elsa_context *ctx, sphere_ws *s, const elsa_conformal_options *o,
+                      int32_t pole, elsa_conformal_sphere *r, int32_t bad[3])
+{
+    const elsa_topology *D = s->D;
+    for (int32_t i = 0; i < D->V; i++) {
+        s->Theta[i] = 2 * M_PI;
+        s->fixed[i] = D->vertex_boundary[i];
+    }
+    double tf = elsa_now();
+    int rc = elsa_conformal_factors(ctx, D, s->Ld, s->Theta, s->fixed, s->w, o, &r->flatten);
+    r->seconds_flatten = elsa_now() - tf;
+    if (rc) {
+        elsa_error_prefix(ctx, "conformal sphere: flattening: ");
+        return rc;
+    }
+    if (r->flatten.degenerate_faces == 0)
+        return ELSA_OK;
+    const int32_t *fv = D->faces + 3 * r->flatten.first_degenerate;
+    for (int k = 0; k < 3; k++)
+        bad[k] = s->old_of[fv[k]];
+    return elsa_error(ctx, ELSA_ENUMERIC, "no flip-free conformal map to the sphere with pole "
+                      "%d: at the solution of the flattening %d face%s violate%s a triangle "
+                      "inequality (first: the face with vertices %d %d %d); the paper's "
+                      "extended energy has its minimum there, but no triangle mesh realises "
+                      "it (try another pole)", pole, r->flatten.degenerate_faces,
+                      r->flatten.degenerate_faces == 1 ? "" : "s",
+                      r->flatten.degenerate_faces == 1 ? "s" : "", bad[0], bad[1], bad[2]);
+}
+
+/* Step 4, the layout in the plane s->Y, centred at the vertex centroid, of
+ * median radius 1. */
+static int plane_layout(elsa_context *ctx, sphere_ws *s)
+{
+    const elsa_topology *D = s->D;
+    const int32_t Vd = D->V;
+    elsa_conformal_lengths(D, s->Ld, s->w, 1, s->Lf);
+    int rc = layout(ctx, D, s->Lf, s->Y);
+    if (rc)
+        return rc;
+    double cx = 0, cy = 0;
+    for (int32_t i = 0; i < Vd; i++) {
+        cx += s->Y[2 * i];
+        cy += s->Y[2 * i + 1];
+    }
+    cx /= Vd;
+    cy /= Vd;
+    double *rad = s->Theta; /* reuse as work */
+    for (int32_t i = 0; i < Vd; i++) {
+        s->Y[2 * i] -= cx;
+        s->Y[2 * i + 1] -= cy;
+        rad[i] = hypot(s->Y[2 * i], s->Y[2 * i + 1]);
+    }
+    qsort(rad, (size_t)Vd, sizeof *rad, cmp_double);
+    double med = rad[Vd / 2] > 0 ? rad[Vd / 2] : 1;
+    for (int32_t i = 0; i < 2 * Vd; i++)
+        s->Y[i] /= med;
+    return ELSA_OK;
+}
+
+/* Step 5, the inverse stereographic projection, pole at (0, 0, -1). */
+static void stereographic_lift(const sphere_ws *s, int32_t pole, elsa_conformal_sphere *r)
+{
+    for (int32_t i = 0; i < s->D->V; i++) {
+        double x = s->Y[2 * i], y = s->Y[2 * i + 1], q = x * x + y * y;
+        int32_t v = s->old_of[i];
+        r->plane[2 * v] = x;
+        r->plane[2 * v + 1] = y;
+        r->X[3 * v] = 2 * x / (1 + q);
+        r->X[3 * v + 1] = 2 * y / (1 + q);
+        r->X[3 * v + 2] = (1 - q) / (1 + q);
+    }
+    r->plane[2 * pole] = r->plane[2 * pole + 1] = NAN;
+    r->X[3 * pole] = r->X[3 * pole + 1] = 0;
+    r->X[3 * pole + 2] = -1;
+}
+
+/* Step 6a, Moebius centring (with o->centre; else only the centroid's norm). */
+static int moebius_centring(elsa_context *ctx, const elsa_conformal_options *o,
+                            elsa_conformal_sphere *r)
+{
+    double tc = elsa_now();
+    if (o->centre) {
+        r->centring_iterations = centre(ctx, r->V, r->X, o->centre_tol, &r->centroid_norm);
+        if (r->centring_iterations < 0)
+            return ELSA_ENOMEM;
+        if (r->centroid_norm > 1e-8)
+            return elsa_error(ctx, ELSA_ENUMERIC, "conformal sphere: Moebius centring stopped "
+                              "at |centroid| %.3g after %d iteration%s", r->centroid_norm,
+                              r->centring_iterations, r->centring_iterations == 1 ? "" : "s");
+    } else {
+        double c[3];
+        centroid(r->V, r->X, c);
+        r->centroid_norm = norm3(c);
+    }
+    r->seconds_centre = elsa_now() - tc;
+    return ELSA_OK;
+}
+
+/* Step 6b, the rotation of the sphere onto Xref, centred and scaled to RMS
+ * radius 1. */
+static int alignment(elsa_context *ctx, const double *Xref, elsa_conformal_sphere *r)
+{
+    const int32_t V = r->V;
+    double *Xn = elsa_malloc(ctx, 3 * (size_t)V, sizeof *Xn), c[3], rr = 0, R[9], tt[3];
+    if (!Xn)
+        return ELSA_ENOMEM;
+    centroid(V, Xref, c);
+    for (int32_t i = 0; i < V; i++)
+        for (int k = 0; k < 3; k++) {
+            Xn[3 * i + k] = Xref[3 * i + k] - c[k];
+            rr += Xn[3 * i + k] * Xn[3 * i + k];
+        }
+    rr = sqrt(rr / V);
+    for (int32_t i = 0; i < 3 * V; i++)
+        Xn[i] /= rr > 0 ? rr : 1;
+    int rc = elsa_rigid_fit(ctx, V, r->X, Xn, NULL, R, tt);
+    elsa_free(Xn);
+    if (rc)
+        return rc;
+    double zero[3] = {0, 0, 0};
+    elsa_rigid_apply(V, r->X, R, zero);
+    return ELSA_OK;
+}
+
+/* Step 7, the factors from the chords s->b, with the per-corner spread; lo
+ * is V doubles of work. */
+static int chord_factors(elsa_context *ctx, const elsa_topology *t, const double *L,
+                         const double *chord, double *lo, elsa_conformal_sphere *r)
+{
+    const int32_t V = t->V;
+    double *hi = elsa_malloc(ctx, (size_t)V, sizeof *hi);
+    int32_t *cnt = elsa_malloc(ctx, (size_t)V, sizeof *cnt);
+    if (!hi || !cnt) {
+        elsa_free(hi);
+        elsa_free(cnt);
+        return ELSA_ENOMEM;
+    }
+    for (int32_t v = 0; v < V; v++) {
+        r->u[v] = 0;
+        lo[v] = INFINITY;
+        hi[v] = -INFINITY;
+    }
+    for (int32_t f = 0; f < t->F; f++) {
+        const int32_t *fv = t->faces + 3 * f, *fe = t->face_edges + 3 * f;
+        double q[3];
+        for (int sd = 0; sd < 3; sd++)
+            q[sd] = log(chord[fe[sd]] / L[fe[sd]]);
+        for (int c = 0; c < 3; c++) {
+            /* corner c: sides c and c + 2 meet there, side c + 1 is opposite */
+            double est = q[c] + q[(c + 2) % 3] - q[(c + 1) % 3];
+            int32_t v = fv[c];
+            r->u[v] += est;
+            cnt[v]++;
+            lo[v] = fmin(lo[v], est);
+            hi[v] = fmax(hi[v], est);
+        }
+    }
+    r->conformal_residual = 0;
+    for (int32_t v = 0; v < V; v++) {
+        r->u[v] /= cnt[v];
+        r->conformal_residual = fmax(r->conformal_residual, hi[v] - lo[v]);
+    }
+    elsa_free(hi);
+    elsa_free(cnt);
+    return ELSA_OK;
+}
+
+/* Step 8, the checks: radius, signed spherical area (Van Oosterom-Strackee). */
+static void sphere_checks(const elsa_topology *t, elsa_conformal_sphere *r)
+{
+    r->radius_error = 0;
+    for (int32_t v = 0; v < t->V; v++)
+        r->radius_error = fmax(r->radius_error, fabs(norm3(r->X + 3 * v) - 1));
+    r->spherical_area = 0;
+    r->inverted_faces = 0;
+    for (int32_t f = 0; f < t->F; f++) {
+        const double *a = r->X + 3 * t->faces[3 * f], *b = r->X + 3 * t->faces[3 * f + 1],
+                     *c = r->X + 3 * t->faces[3 * f + 2];
+        double bc[3] = {b[1] * c[2] - b[2] * c[1], b[2] * c[0] - b[0] * c[2],
+                        b[0] * c[1] - b[1] * c[0]};
+        double num = a[0] * bc[0] + a[1] * bc[1] + a[2] * bc[2];
+        double den = 1 + (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) +
+                     (b[0] * c[0] + b[1] * c[1] + b[2] * c[2]) +
+                     (c[0] * a[0] + c[1] * a[1] + c[2] * a[2]);
+        double A = 2 * atan2(num, den);
+        r->spherical_area += A;
+        r->inverted_faces += A < 0;
+    }
+}
+
+/* Steps 1 to 8 on the workspace s and the result r. */
+static int sphere_steps(elsa_context *ctx, const elsa_topology *t, const double *L,
+                        const double *Xref, const elsa_conformal_options *o, int32_t pole,
+                        int32_t Fd, sphere_ws *s, elsa_conformal_sphere *r, int32_t bad[3])
+{
+    star_factors(t, L, pole, s->u0);
+    int rc = disk(ctx, t, L, pole, Fd, s);
+    if (!rc)
+        rc = flattening(ctx, s, o, pole, r, bad);
+    if (!rc)
+        rc = plane_layout(ctx, s);
+    if (rc)
+        return rc;
+    stereographic_lift(s, pole, r);
+    rc = moebius_centring(ctx, o, r);
+    if (!rc && Xref && o->align)
+        rc = alignment(ctx, Xref, r);
+    if (rc)
+        return rc;
+    elsa_mesh_edge_lengths(t, r->X, s->b);
+    rc = chord_factors(ctx, t, L, s->b, s->u0, r);
+    if (!rc)
+        sphere_checks(t, r);
+    return rc;
+}
+
 /* The map with a given pole; on a degenerate flattening returns
  * ELSA_ENUMERIC with the first degenerate face's vertices in bad. */
 static int sphere_at(elsa_context *ctx, const elsa_topology *t, const double *L,
@@ -305,228 +577,21 @@ static int sphere_at(elsa_context *ctx, const elsa_topology *t, const double *L,
         r->plane = elsa_malloc(ctx, 2 * (size_t)V, sizeof *r->plane);
     }
     if (!r || !r->u || !r->X || !r->plane || !s.old_of || !s.new_of || !s.dfaces || !s.u0 ||
-        !s.b) {
+        !s.b)
         rc = ELSA_ENOMEM;
-        goto fail;
+    else {
+        r->V = V;
+        r->pole = pole;
+        rc = sphere_steps(ctx, t, L, Xref, &o, pole, Fd, &s, r, bad);
+        r->seconds_total = elsa_now() - t0;
     }
-    r->V = V;
-    r->pole = pole;
-    /* 1. Rescale the star: u0_j = 2 log(m / l_pj) on the neighbours, m the
-     * mean star length, so every star edge becomes m. */
-    double m = 0;
-    int32_t deg = elsa_topology_degree(t, pole);
-    for (int32_t k = t->ring_start[pole]; k < t->ring_start[pole + 1]; k++)
-        m += L[t->ring_edge[k]];
-    m /= deg;
-    for (int32_t k = t->ring_start[pole]; k < t->ring_start[pole + 1]; k++)
-        s.u0[t->ring_vertex[k]] = 2 * log(m / L[t->ring_edge[k]]);
-    /* 2. Remove the pole: the disk D. */
-    for (int32_t v = 0, n = 0; v < V; v++) {
-        s.new_of[v] = v == pole ? -1 : n;
-        if (v != pole)
-            s.old_of[n++] = v;
-    }
-    for (int32_t f = 0, n = 0; f < t->F; f++) {
-        const int32_t *fv = t->faces + 3 * f;
-        if (fv[0] == pole || fv[1] == pole || fv[2] == pole)
-            continue;
-        for (int k = 0; k < 3; k++)
-            s.dfaces[3 * n + k] = s.new_of[fv[k]];
-        n++;
-    }
-    rc = elsa_topology_alloc(ctx, Vd, Fd, s.dfaces, &s.D);
-    if (rc) {
-        elsa_error_prefix(ctx, "conformal sphere: the mesh without pole %d: ", pole);
-        goto fail;
-    }
-    const elsa_topology *D = s.D;
-    s.Ld = elsa_malloc(ctx, (size_t)D->E, sizeof *s.Ld);
-    s.Lf = elsa_malloc(ctx, (size_t)D->E, sizeof *s.Lf);
-    s.Theta = elsa_malloc(ctx, (size_t)Vd, sizeof *s.Theta);
-    s.w = elsa_malloc(ctx, (size_t)Vd, sizeof *s.w);
-    s.Y = elsa_malloc(ctx, 2 * (size_t)Vd, sizeof *s.Y);
-    s.fixed = elsa_malloc(ctx, (size_t)Vd, 1);
-    if (!s.Ld || !s.Lf || !s.Theta || !s.w || !s.Y || !s.fixed) {
-        rc = ELSA_ENOMEM;
-        goto fail;
-    }
-    for (int32_t e = 0; e < D->E; e++) {
-        int32_t a = s.old_of[D->edges[2 * e]], b = s.old_of[D->edges[2 * e + 1]];
-        s.Ld[e] = exp(0.5 * (s.u0[a] + s.u0[b])) * L[elsa_topology_edge(t, a, b)];
-    }
-    /* 3. Flatten: 2 pi inside, u = 0 on the former neighbours (the boundary). */
-    for (int32_t i = 0; i < Vd; i++) {
-        s.Theta[i] = 2 * M_PI;
-        s.fixed[i] = D->vertex_boundary[i];
-    }
-    double tf = elsa_now();
-    rc = elsa_conformal_factors(ctx, D, s.Ld, s.Theta, s.fixed, s.w, &o, &r->flatten);
-    r->seconds_flatten = elsa_now() - tf;
-    if (rc) {
-        elsa_error_prefix(ctx, "conformal sphere: flattening: ");
-        goto fail;
-    }
-    if (r->flatten.degenerate_faces > 0) {
-        int32_t f = r->flatten.first_degenerate;
-        const int32_t *fv = D->faces + 3 * f;
-        for (int k = 0; k < 3; k++)
-            bad[k] = s.old_of[fv[k]];
-        rc = elsa_error(ctx, ELSA_ENUMERIC, "no flip-free conformal map to the sphere with pole "
-                        "%d: at the solution of the flattening %d face%s violate%s a triangle "
-                        "inequality (first: the face with vertices %d %d %d); the paper's "
-                        "extended energy has its minimum there, but no triangle mesh realises "
-                        "it (try another pole)", pole, r->flatten.degenerate_faces,
-                        r->flatten.degenerate_faces == 1 ? "" : "s",
-                        r->flatten.degenerate_faces == 1 ? "s" : "", s.old_of[fv[0]],
-                        s.old_of[fv[1]], s.old_of[fv[2]]);
-        goto fail;
-    }
-    /* 4. Lay out, centre at the vertex centroid, median radius 1. */
-    elsa_conformal_lengths(D, s.Ld, s.w, 1, s.Lf);
-    rc = layout(ctx, D, s.Lf, s.Y);
-    if (rc)
-        goto fail;
-    {
-        double cx = 0, cy = 0;
-        for (int32_t i = 0; i < Vd; i++) {
-            cx += s.Y[2 * i];
-            cy += s.Y[2 * i + 1];
-        }
-        cx /= Vd;
-        cy /= Vd;
-        double *rad = s.Theta; /* reuse as work */
-        for (int32_t i = 0; i < Vd; i++) {
-            s.Y[2 * i] -= cx;
-            s.Y[2 * i + 1] -= cy;
-            rad[i] = hypot(s.Y[2 * i], s.Y[2 * i + 1]);
-        }
-        qsort(rad, (size_t)Vd, sizeof *rad, cmp_double);
-        double med = rad[Vd / 2] > 0 ? rad[Vd / 2] : 1;
-        for (int32_t i = 0; i < 2 * Vd; i++)
-            s.Y[i] /= med;
-    }
-    /* 5. Inverse stereographic projection, pole at (0, 0, -1). */
-    for (int32_t i = 0; i < Vd; i++) {
-        double x = s.Y[2 * i], y = s.Y[2 * i + 1], q = x * x + y * y;
-        int32_t v = s.old_of[i];
-        r->plane[2 * v] = x;
-        r->plane[2 * v + 1] = y;
-        r->X[3 * v] = 2 * x / (1 + q);
-        r->X[3 * v + 1] = 2 * y / (1 + q);
-        r->X[3 * v + 2] = (1 - q) / (1 + q);
-    }
-    r->plane[2 * pole] = r->plane[2 * pole + 1] = NAN;
-    r->X[3 * pole] = r->X[3 * pole + 1] = 0;
-    r->X[3 * pole + 2] = -1;
-    /* 6. Moebius centring, then the rotation onto the input. */
-    double tc = elsa_now();
-    if (o.centre) {
-        r->centring_iterations = centre(ctx, V, r->X, o.centre_tol, &r->centroid_norm);
-        if (r->centring_iterations < 0) {
-            rc = ELSA_ENOMEM;
-            goto fail;
-        }
-        if (r->centroid_norm > 1e-8) {
-            rc = elsa_error(ctx, ELSA_ENUMERIC, "conformal sphere: Moebius centring stopped "
-                            "at |centroid| %.3g after %d iteration%s", r->centroid_norm,
-                            r->centring_iterations, r->centring_iterations == 1 ? "" : "s");
-            goto fail;
-        }
-    } else {
-        double c[3];
-        centroid(V, r->X, c);
-        r->centroid_norm = norm3(c);
-    }
-    r->seconds_centre = elsa_now() - tc;
-    if (Xref && o.align) {
-        double *Xn = elsa_malloc(ctx, 3 * (size_t)V, sizeof *Xn), c[3], rr = 0, R[9], tt[3];
-        if (!Xn) {
-            rc = ELSA_ENOMEM;
-            goto fail;
-        }
-        centroid(V, Xref, c);
-        for (int32_t i = 0; i < V; i++)
-            for (int k = 0; k < 3; k++) {
-                Xn[3 * i + k] = Xref[3 * i + k] - c[k];
-                rr += Xn[3 * i + k] * Xn[3 * i + k];
-            }
-        rr = sqrt(rr / V);
-        for (int32_t i = 0; i < 3 * V; i++)
-            Xn[i] /= rr > 0 ? rr : 1;
-        rc = elsa_rigid_fit(ctx, V, r->X, Xn, NULL, R, tt);
-        elsa_free(Xn);
-        if (rc)
-            goto fail;
-        double zero[3] = {0, 0, 0};
-        elsa_rigid_apply(V, r->X, R, zero);
-    }
-    /* 7. Factors from the chords, with the per-corner spread. */
-    elsa_mesh_edge_lengths(t, r->X, s.b);
-    {
-        double *lo = s.u0; /* reuse: min estimate */
-        double *hi = elsa_malloc(ctx, (size_t)V, sizeof *hi);
-        int32_t *cnt = elsa_malloc(ctx, (size_t)V, sizeof *cnt);
-        if (!hi || !cnt) {
-            elsa_free(hi);
-            elsa_free(cnt);
-            rc = ELSA_ENOMEM;
-            goto fail;
-        }
-        for (int32_t v = 0; v < V; v++) {
-            r->u[v] = 0;
-            lo[v] = INFINITY;
-            hi[v] = -INFINITY;
-        }
-        for (int32_t f = 0; f < t->F; f++) {
-            const int32_t *fv = t->faces + 3 * f, *fe = t->face_edges + 3 * f;
-            double q[3];
-            for (int sd = 0; sd < 3; sd++)
-                q[sd] = log(s.b[fe[sd]] / L[fe[sd]]);
-            for (int c = 0; c < 3; c++) {
-                /* corner c: sides c and c + 2 meet there, side c + 1 is opposite */
-                double est = q[c] + q[(c + 2) % 3] - q[(c + 1) % 3];
-                int32_t v = fv[c];
-                r->u[v] += est;
-                cnt[v]++;
-                lo[v] = fmin(lo[v], est);
-                hi[v] = fmax(hi[v], est);
-            }
-        }
-        r->conformal_residual = 0;
-        for (int32_t v = 0; v < V; v++) {
-            r->u[v] /= cnt[v];
-            r->conformal_residual = fmax(r->conformal_residual, hi[v] - lo[v]);
-        }
-        elsa_free(hi);
-        elsa_free(cnt);
-    }
-    /* 8. Checks: radius, signed spherical area (Van Oosterom-Strackee). */
-    r->radius_error = 0;
-    for (int32_t v = 0; v < V; v++)
-        r->radius_error = fmax(r->radius_error, fabs(norm3(r->X + 3 * v) - 1));
-    r->spherical_area = 0;
-    r->inverted_faces = 0;
-    for (int32_t f = 0; f < t->F; f++) {
-        const double *a = r->X + 3 * t->faces[3 * f], *b = r->X + 3 * t->faces[3 * f + 1],
-                     *c = r->X + 3 * t->faces[3 * f + 2];
-        double bc[3] = {b[1] * c[2] - b[2] * c[1], b[2] * c[0] - b[0] * c[2],
-                        b[0] * c[1] - b[1] * c[0]};
-        double num = a[0] * bc[0] + a[1] * bc[1] + a[2] * bc[2];
-        double den = 1 + (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) +
-                     (b[0] * c[0] + b[1] * c[1] + b[2] * c[2]) +
-                     (c[0] * a[0] + c[1] * a[1] + c[2] * a[2]);
-        double A = 2 * atan2(num, den);
-        r->spherical_area += A;
-        r->inverted_faces += A < 0;
-    }
-    r->seconds_total = elsa_now() - t0;
     sphere_ws_free(&s);
+    if (rc) {
+        elsa_conformal_sphere_free(&r);
+        return rc;
+    }
     *out = r;
     return ELSA_OK;
-fail:
-    sphere_ws_free(&s);
-    elsa_conformal_sphere_free(&r);
-    return rc;
 }
 
 int elsa_conformal_sphere_alloc(elsa_context *ctx, const elsa_topology *t, const double *L,

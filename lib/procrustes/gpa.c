@@ -215,75 +215,131 @@ static int result_alloc(elsa_context *ctx, int64_t n, int32_t k, int m, int32_t 
     return ELSA_OK;
 }
 
-/* Mean, rho, tangent PCA and loadings once the iteration has stopped. */
-static int summarise(elsa_context *ctx, gpa_state *st, const elsa_procrustes_gpa_options *o,
-                     elsa_procrustes_gpa *g)
+/* The workspace of the summary (n shapes, k points in m dimensions). */
+typedef struct gpa_summary {
+    double *W;      /* max(modes, 1) m x n m: coefficients of a product with the data */
+    double *meanT;  /* m x k: the mean, transposed */
+    double *K;      /* n m x m: K_i = X_i^T mean */
+    double *Gt;     /* n x n: the tangent vectors' Gram matrix */
+    double *lam, *U; /* n, n x n: its eigenpairs */
+    double *al, *be; /* n: t_i = al_i Y_i + be_i mean */
+    double *y;      /* n: Y_i . mean */
+    lapack_int *isuppz;
+    double mu, mu2; /* |mean|, |mean|^2 */
+} gpa_summary;
+
+static void summary_free(gpa_summary *w)
+{
+    elsa_free(w->W);
+    elsa_free(w->meanT);
+    elsa_free(w->K);
+    elsa_free(w->Gt);
+    elsa_free(w->lam);
+    elsa_free(w->U);
+    elsa_free(w->al);
+    elsa_free(w->be);
+    elsa_free(w->y);
+    elsa_free(w->isuppz);
+}
+
+static int summary_alloc(elsa_context *ctx, const gpa_state *st, int32_t n_modes, gpa_summary *w)
+{
+    const int64_t n = st->n, nm = n * st->m;
+    const int m = st->m;
+    const size_t km = (size_t)st->s->k * (size_t)m;
+    w->W = elsa_malloc(ctx, (size_t)(n_modes > 1 ? n_modes : 1) * (size_t)m,
+                       (size_t)nm * sizeof(double));
+    w->meanT = elsa_malloc(ctx, km, sizeof(double));
+    w->K = elsa_malloc(ctx, (size_t)nm, (size_t)m * sizeof(double));
+    w->Gt = elsa_malloc(ctx, (size_t)n * (size_t)n, sizeof(double));
+    w->lam = elsa_malloc(ctx, (size_t)n, sizeof(double));
+    w->U = elsa_malloc(ctx, (size_t)n * (size_t)n, sizeof(double));
+    w->al = elsa_malloc(ctx, (size_t)n, sizeof(double));
+    w->be = elsa_malloc(ctx, (size_t)n, sizeof(double));
+    w->y = elsa_malloc(ctx, (size_t)n, sizeof(double));
+    w->isuppz = elsa_malloc(ctx, 2 * (size_t)n, sizeof(lapack_int));
+    return w->W && w->meanT && w->K && w->Gt && w->lam && w->U && w->al && w->be && w->y &&
+                   w->isuppz ? ELSA_OK : ELSA_ENOMEM;
+}
+
+/* mean^T (m x k) = (1/n) sum_i b_i Q_i^T D_i, and its norm. */
+static int gpa_mean(elsa_context *ctx, const gpa_state *st, gpa_summary *w)
 {
     const elsa_procrustes_set *s = st->s;
     const int64_t n = st->n, nm = n * st->m;
     const int m = st->m;
     const int32_t k = s->k;
-    const size_t km = (size_t)k * (size_t)m;
-    int rc = ELSA_OK;
-    double *W = elsa_malloc(ctx, (size_t)(o->n_modes > 1 ? o->n_modes : 1) * (size_t)m,
-                            (size_t)nm * sizeof(double));
-    double *meanT = elsa_malloc(ctx, km, sizeof(double));
-    double *K = elsa_malloc(ctx, (size_t)nm, (size_t)m * sizeof(double));
-    double *Gt = elsa_malloc(ctx, (size_t)n * (size_t)n, sizeof(double));
-    double *lam = elsa_malloc(ctx, (size_t)n, sizeof(double));
-    double *U = elsa_malloc(ctx, (size_t)n * (size_t)n, sizeof(double));
-    double *al = elsa_malloc(ctx, (size_t)n, sizeof(double));
-    double *be = elsa_malloc(ctx, (size_t)n, sizeof(double));
-    double *y = elsa_malloc(ctx, (size_t)n, sizeof(double));
-    lapack_int *isuppz = elsa_malloc(ctx, 2 * (size_t)n, sizeof(lapack_int));
-    if (!W || !meanT || !K || !Gt || !lam || !U || !al || !be || !y || !isuppz) {
-        rc = ELSA_ENOMEM;
-        goto done;
-    }
-    /* mean^T (m x k) = (1/n) sum_i b_i Q_i^T D_i. */
     for (int a = 0; a < m; a++)
         for (int64_t i = 0; i < n; i++)
             for (int c = 0; c < m; c++)
-                W[a * nm + i * m + c] = st->b[i] * st->Q[(i * m + c) * m + a] / (double)n;
-    cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, m, k, (int)nm, 1.0, W, (int)nm,
-                s->data, k, 0.0, meanT, k);
-    double mu2 = 0;
-    for (size_t q = 0; q < km; q++)
-        mu2 += meanT[q] * meanT[q];
-    const double mu = sqrt(mu2);
-    if (!(mu > 0)) {
-        rc = elsa_error(ctx, ELSA_ENUMERIC, "GPA: the mean configuration is a point");
-        goto done;
-    }
+                w->W[a * nm + i * m + c] = st->b[i] * st->Q[(i * m + c) * m + a] / (double)n;
+    cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, m, k, (int)nm, 1.0, w->W, (int)nm,
+                s->data, k, 0.0, w->meanT, k);
+    w->mu2 = 0;
+    for (size_t q = 0; q < (size_t)k * (size_t)m; q++)
+        w->mu2 += w->meanT[q] * w->meanT[q];
+    w->mu = sqrt(w->mu2);
+    if (!(w->mu > 0))
+        return elsa_error(ctx, ELSA_ENUMERIC, "GPA: the mean configuration is a point");
+    return ELSA_OK;
+}
+
+/* The Riemannian distance rho of shape i to the mean, from the singular
+ * values of M = K_i / (size_i |mean|). */
+static int shape_rho(elsa_context *ctx, const gpa_state *st, const gpa_summary *w, int64_t i,
+                     const double *M, double *rho)
+{
+    const elsa_procrustes_set *s = st->s;
+    const int m = st->m;
+    const int32_t k = s->k;
+    const size_t km = (size_t)k * (size_t)m;
+    double sigma;
+    int rc = elsa_procrustes_sv_sum(ctx, m, M, 0, &sigma);
+    if (rc)
+        return rc;
+    *rho = acos(fmin(sigma, 1.0));
+    if (!(*rho < 1e-3))
+        return ELSA_OK;
+    /* recompute through the residual (distance.h) */
+    double R[9], ss = 0;
+    if ((rc = elsa_procrustes_rotation_fit(ctx, m, M, 0, R)))
+        return rc;
+    const double *D = s->data + (size_t)i * km;
+    const double si = s->size[i];
+    for (int32_t p = 0; p < k; p++)
+        for (int bb = 0; bb < m; bb++) {
+            double t = 0;
+            for (int a = 0; a < m; a++)
+                t += w->meanT[(size_t)a * k + p] * R[a * m + bb];
+            double d = D[(size_t)bb * k + p] / si - t / w->mu;
+            ss += d * d;
+        }
+    *rho = 2 * asin(fmin(1.0, 0.5 * sqrt(ss)));
+    return ELSA_OK;
+}
+
+/* rho, size and y_i = Y_i . mean of every shape, and the RMS of rho. */
+static int gpa_distances(elsa_context *ctx, gpa_state *st, gpa_summary *w,
+                         elsa_procrustes_gpa *g)
+{
+    const elsa_procrustes_set *s = st->s;
+    const int64_t n = st->n, nm = n * st->m;
+    const int m = st->m;
+    const int32_t k = s->k;
     /* K_i = X_i^T mean (m x m) for every i: (n m x k) (k x m). */
-    cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)nm, m, k, 1.0, s->data, k, meanT,
-                k, 0.0, K, m);
+    cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)nm, m, k, 1.0, s->data, k,
+                w->meanT, k, 0.0, w->K, m);
     traces(st);
     double r2 = 0, sr2 = 0;
     for (int64_t i = 0; i < n; i++) {
-        double M[9], sigma, Ki[9];
+        double M[9], Ki[9], rho;
         const double si = s->size[i];
-        memcpy(Ki, K + i * m * m, (size_t)(m * m) * sizeof *Ki);
+        memcpy(Ki, w->K + i * m * m, (size_t)(m * m) * sizeof *Ki);
         for (int c = 0; c < m * m; c++)
-            M[c] = Ki[c] / (si * mu);
-        if ((rc = elsa_procrustes_sv_sum(ctx, m, M, 0, &sigma)))
-            goto done;
-        double rho = acos(fmin(sigma, 1.0));
-        if (rho < 1e-3) { /* recompute through the residual (distance.h) */
-            double R[9], ss = 0;
-            if ((rc = elsa_procrustes_rotation_fit(ctx, m, M, 0, R)))
-                goto done;
-            const double *D = s->data + (size_t)i * km;
-            for (int32_t p = 0; p < k; p++)
-                for (int bb = 0; bb < m; bb++) {
-                    double t = 0;
-                    for (int a = 0; a < m; a++)
-                        t += meanT[(size_t)a * k + p] * R[a * m + bb];
-                    double d = D[(size_t)bb * k + p] / si - t / mu;
-                    ss += d * d;
-                }
-            rho = 2 * asin(fmin(1.0, 0.5 * sqrt(ss)));
-        }
+            M[c] = Ki[c] / (si * w->mu);
+        int rc = shape_rho(ctx, st, w, i, M, &rho);
+        if (rc)
+            return rc;
         g->rho[i] = rho;
         g->size[i] = si;
         r2 += rho * rho;
@@ -294,57 +350,69 @@ static int summarise(elsa_context *ctx, gpa_state *st, const elsa_procrustes_gpa
         for (int a = 0; a < m; a++)
             for (int c = 0; c < m; c++)
                 t += Qi[a * m + c] * Ki[a * m + c];
-        y[i] = st->b[i] * t;
+        w->y[i] = st->b[i] * t;
     }
     g->rmsrho = sqrt(r2 / (double)n);
     g->rmsd1 = sqrt(sr2 / (double)n);
-    /* Tangent vectors t_i = al_i Y_i + be_i mean. */
-    elsa_procrustes_tangent tan = o->scale ? o->tangent : ELSA_PROCRUSTES_TANGENT_RESIDUAL;
+    return ELSA_OK;
+}
+
+/* Tangent vectors t_i = al_i Y_i + be_i mean and their Gram matrix Gt,
+ * double-centred (prcomp centres the columns of the n x (k m) matrix). */
+static void tangent_gram(const gpa_state *st, elsa_procrustes_tangent tan,
+                         const elsa_procrustes_gpa *g, gpa_summary *w)
+{
+    const int64_t n = st->n;
+    const double mu = w->mu;
     for (int64_t i = 0; i < n; i++) {
         if (tan == ELSA_PROCRUSTES_TANGENT_RESIDUAL) {
-            al[i] = 1;
-            be[i] = -1;
+            w->al[i] = 1;
+            w->be[i] = -1;
         } else {
-            double yn = sqrt(st->T[i * n + i]), gz = y[i] / (yn * mu);
-            al[i] = 1 / yn;
-            be[i] = -gz / mu;
+            double yn = sqrt(st->T[i * n + i]), gz = w->y[i] / (yn * mu);
+            w->al[i] = 1 / yn;
+            w->be[i] = -gz / mu;
             if (tan == ELSA_PROCRUSTES_TANGENT_EXPOMAP) {
                 double tn = sqrt(fmax(0.0, 1 - gz * gz));
                 double f = tn > 0 ? g->rho[i] / tn : 0.0;
-                al[i] *= f;
-                be[i] *= f;
+                w->al[i] *= f;
+                w->be[i] *= f;
             }
         }
     }
+    const double *al = w->al, *be = w->be, *y = w->y;
+    double *Gt = w->Gt;
     for (int64_t i = 0; i < n; i++)
         for (int64_t j = 0; j < n; j++)
             Gt[i * n + j] = al[i] * al[j] * st->T[i * n + j] + al[i] * be[j] * y[i] +
-                            be[i] * al[j] * y[j] + be[i] * be[j] * mu2;
-    /* prcomp: centre the columns of the n x (k m) matrix = double-centre Gt. */
-    {
-        double *rm = lam, all = 0; /* lam as scratch for row means */
-        for (int64_t i = 0; i < n; i++) {
-            double t = 0;
-            for (int64_t j = 0; j < n; j++)
-                t += Gt[i * n + j];
-            rm[i] = t / (double)n;
-            all += t;
-        }
-        all /= (double)n * (double)n;
-        for (int64_t i = 0; i < n; i++)
-            for (int64_t j = 0; j < n; j++)
-                Gt[i * n + j] += all - rm[i] - rm[j];
+                            be[i] * al[j] * y[j] + be[i] * be[j] * w->mu2;
+    double *rm = w->lam, all = 0; /* lam as scratch for row means */
+    for (int64_t i = 0; i < n; i++) {
+        double t = 0;
+        for (int64_t j = 0; j < n; j++)
+            t += Gt[i * n + j];
+        rm[i] = t / (double)n;
+        all += t;
     }
+    all /= (double)n * (double)n;
+    for (int64_t i = 0; i < n; i++)
+        for (int64_t j = 0; j < n; j++)
+            Gt[i * n + j] += all - rm[i] - rm[j];
+}
+
+/* The tangent PCA: eigenpairs of Gt, standard deviations, percentages and
+ * scores of the components. */
+static int tangent_pca(elsa_context *ctx, int64_t n, gpa_summary *w, elsa_procrustes_gpa *g)
+{
     lapack_int found = 0;
-    lapack_int info = LAPACKE_dsyevr(LAPACK_ROW_MAJOR, 'V', 'A', 'U', (lapack_int)n, Gt,
-                                     (lapack_int)n, 0, 0, 0, 0, 0, &found, lam, U,
-                                     (lapack_int)n, isuppz);
-    if (info != 0 || found != n) {
-        rc = elsa_error(ctx, ELSA_ENUMERIC, "GPA: PCA eigensolver failed (LAPACK info %d)",
-                        (int)info);
-        goto done;
-    }
+    lapack_int info = LAPACKE_dsyevr(LAPACK_ROW_MAJOR, 'V', 'A', 'U', (lapack_int)n, w->Gt,
+                                     (lapack_int)n, 0, 0, 0, 0, 0, &found, w->lam, w->U,
+                                     (lapack_int)n, w->isuppz);
+    if (info != 0 || found != n)
+        return elsa_error(ctx, ELSA_ENUMERIC, "GPA: PCA eigensolver failed (LAPACK info %d)",
+                          (int)info);
     /* Eigenvalues ascending: component c is column n - 1 - c. */
+    const double *lam = w->lam;
     double sum = 0;
     for (int32_t c = 0; c < g->n_pc; c++)
         sum += fmax(lam[n - 1 - c], 0.0);
@@ -354,55 +422,78 @@ static int summarise(elsa_context *ctx, gpa_state *st, const elsa_procrustes_gpa
         g->sdev[c] = sqrt(l / (double)(n - 1));
         g->percent[c] = sum > 0 ? 100 * l / sum : 0.0;
         for (int64_t i = 0; i < n; i++)
-            g->scores[i * g->n_pc + c] = U[i * n + (n - 1 - c)] * sqrt(l);
+            g->scores[i * g->n_pc + c] = w->U[i * n + (n - 1 - c)] * sqrt(l);
     }
-    /* Loadings L_c = (1/d_c) sum_i u_ic t_i: one (modes m x n m) (n m x k) product. */
-    if (g->n_modes > 0) {
-        double *L = elsa_malloc(ctx, (size_t)g->n_modes * km, sizeof(double));
-        if (!L) {
-            rc = ELSA_ENOMEM;
-            goto done;
+    return ELSA_OK;
+}
+
+/* Loadings L_c = (1/d_c) sum_i u_ic t_i: one (modes m x n m) (n m x k) product. */
+static int tangent_loadings(elsa_context *ctx, const gpa_state *st, gpa_summary *w,
+                            elsa_procrustes_gpa *g)
+{
+    const elsa_procrustes_set *s = st->s;
+    const int64_t n = st->n, nm = n * st->m;
+    const int m = st->m;
+    const int32_t k = s->k;
+    const size_t km = (size_t)k * (size_t)m;
+    double *L = elsa_malloc(ctx, (size_t)g->n_modes * km, sizeof(double));
+    if (!L)
+        return ELSA_ENOMEM;
+    double *cm = w->y; /* reuse: coefficient of the mean per mode */
+    for (int32_t c = 0; c < g->n_modes; c++) {
+        double d = sqrt(fmax(w->lam[n - 1 - c], 0.0));
+        double inv = d > 0 ? 1 / d : 0.0, t = 0;
+        for (int64_t i = 0; i < n; i++) {
+            double u = w->U[i * n + (n - 1 - c)];
+            t += u * w->be[i];
+            for (int a = 0; a < m; a++)
+                for (int cc = 0; cc < m; cc++)
+                    w->W[(c * m + a) * nm + i * m + cc] =
+                        inv * u * w->al[i] * st->b[i] * st->Q[(i * m + cc) * m + a];
         }
-        double *cm = y; /* reuse: coefficient of the mean per mode */
-        for (int32_t c = 0; c < g->n_modes; c++) {
-            double d = sqrt(fmax(lam[n - 1 - c], 0.0));
-            double inv = d > 0 ? 1 / d : 0.0, t = 0;
-            for (int64_t i = 0; i < n; i++) {
-                double u = U[i * n + (n - 1 - c)];
-                t += u * be[i];
-                for (int a = 0; a < m; a++)
-                    for (int cc = 0; cc < m; cc++)
-                        W[(c * m + a) * nm + i * m + cc] =
-                            inv * u * al[i] * st->b[i] * st->Q[(i * m + cc) * m + a];
-            }
-            cm[c] = inv * t;
-        }
-        cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, g->n_modes * m, k, (int)nm, 1.0,
-                    W, (int)nm, s->data, k, 0.0, L, k);
-        for (int32_t c = 0; c < g->n_modes; c++)
-            for (int32_t p = 0; p < k; p++)
-                for (int a = 0; a < m; a++)
-                    g->loadings[(size_t)c * km + (size_t)p * m + a] =
-                        L[((size_t)c * m + a) * k + p] + cm[c] * meanT[(size_t)a * k + p];
-        elsa_free(L);
+        cm[c] = inv * t;
     }
-    g->unit_size = o->scale && tan != ELSA_PROCRUSTES_TANGENT_RESIDUAL;
-    for (int32_t p = 0; p < k; p++)
-        for (int a = 0; a < m; a++)
-            g->mean[(size_t)p * m + a] = meanT[(size_t)a * k + p] / (g->unit_size ? mu : 1.0);
-    memcpy(g->scale, st->b, (size_t)n * sizeof(double));
-    memcpy(g->rotation, st->Q, (size_t)n * (size_t)(m * m) * sizeof(double));
-done:
-    elsa_free(W);
-    elsa_free(meanT);
-    elsa_free(K);
-    elsa_free(Gt);
-    elsa_free(lam);
-    elsa_free(U);
-    elsa_free(al);
-    elsa_free(be);
-    elsa_free(y);
-    elsa_free(isuppz);
+    cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, g->n_modes * m, k, (int)nm, 1.0,
+                w->W, (int)nm, s->data, k, 0.0, L, k);
+    for (int32_t c = 0; c < g->n_modes; c++)
+        for (int32_t p = 0; p < k; p++)
+            for (int a = 0; a < m; a++)
+                g->loadings[(size_t)c * km + (size_t)p * m + a] =
+                    L[((size_t)c * m + a) * k + p] + cm[c] * w->meanT[(size_t)a * k + p];
+    elsa_free(L);
+    return ELSA_OK;
+}
+
+/* Mean, rho, tangent PCA and loadings once the iteration has stopped. */
+static int summarise(elsa_context *ctx, gpa_state *st, const elsa_procrustes_gpa_options *o,
+                     elsa_procrustes_gpa *g)
+{
+    const int64_t n = st->n;
+    const int m = st->m;
+    const int32_t k = st->s->k;
+    const elsa_procrustes_tangent tan = o->scale ? o->tangent : ELSA_PROCRUSTES_TANGENT_RESIDUAL;
+    gpa_summary w = {0};
+    int rc = summary_alloc(ctx, st, o->n_modes, &w);
+    if (!rc)
+        rc = gpa_mean(ctx, st, &w);
+    if (!rc)
+        rc = gpa_distances(ctx, st, &w, g);
+    if (!rc) {
+        tangent_gram(st, tan, g, &w);
+        rc = tangent_pca(ctx, n, &w, g);
+    }
+    if (!rc && g->n_modes > 0)
+        rc = tangent_loadings(ctx, st, &w, g);
+    if (!rc) {
+        g->unit_size = o->scale && tan != ELSA_PROCRUSTES_TANGENT_RESIDUAL;
+        for (int32_t p = 0; p < k; p++)
+            for (int a = 0; a < m; a++)
+                g->mean[(size_t)p * m + a] =
+                    w.meanT[(size_t)a * k + p] / (g->unit_size ? w.mu : 1.0);
+        memcpy(g->scale, st->b, (size_t)n * sizeof(double));
+        memcpy(g->rotation, st->Q, (size_t)n * (size_t)(m * m) * sizeof(double));
+    }
+    summary_free(&w);
     return rc;
 }
 
