@@ -138,6 +138,22 @@ static int32_t numerical_rank(const double *lambda, int32_t k)
     return r;
 }
 
+/* The numerical rank r of the k eigenvalues lambda of n rows: an error when
+ * it is 0 (identical rows), or below k when k modes were asked for. */
+static int modes_of_variance(elsa_context *ctx, const double *lambda, int32_t k, int64_t n,
+                             int asked, int32_t *r)
+{
+    *r = numerical_rank(lambda, k);
+    if (*r == 0)
+        return elsa_error(ctx, ELSA_EINPUT, "PCA: the %lld selected rows are all identical "
+                          "(zero variance)", (long long)n);
+    if (*r < k && asked)
+        return elsa_error(ctx, ELSA_EINPUT, "PCA: mode %d has zero variance: the %lld rows "
+                          "span only %d dimensions (ask for --modes %d or fewer)", *r + 1,
+                          (long long)n, *r, *r);
+    return ELSA_OK;
+}
+
 /* The modes from the stripes: phi = Y^T (V Lambda^-1/2), columns c0.. at a
  * time, each worker half of them. */
 typedef struct modes_pass {
@@ -256,14 +272,9 @@ static int pca_core(elsa_context *ctx, const elsa_stats_data *d, const elsa_stat
         }
         p->seconds_eigen = elsa_now() - t;
         t = elsa_now();
-        int32_t r = rc ? 0 : numerical_rank(lambda, k);
-        if (!rc && r == 0)
-            rc = elsa_error(ctx, ELSA_EINPUT, "PCA: the %lld selected rows are all identical "
-                            "(zero variance)", (long long)n);
-        else if (!rc && r < k && o->modes)
-            rc = elsa_error(ctx, ELSA_EINPUT, "PCA: mode %d has zero variance: the %lld rows "
-                            "span only %d dimensions (ask for --modes %d or fewer)", r + 1,
-                            (long long)n, r, r);
+        int32_t r = 0;
+        if (!rc)
+            rc = modes_of_variance(ctx, lambda, k, n, o->modes != 0, &r);
         if (!rc && r < k) { /* auto: keep the modes of non-zero variance */
             for (int64_t i = 0; i < n; i++)
                 memmove(V + i * r, V + i * k, sizeof(double) * (size_t)r);
@@ -317,14 +328,9 @@ static int pca_core(elsa_context *ctx, const elsa_stats_data *d, const elsa_stat
             rc = top_eigen(ctx, E, A, k, lambda, V);
         p->seconds_eigen = elsa_now() - t;
         t = elsa_now();
-        int32_t r = rc ? 0 : numerical_rank(lambda, k);
-        if (!rc && r == 0)
-            rc = elsa_error(ctx, ELSA_EINPUT, "PCA: the %lld selected rows are all identical "
-                            "(zero variance)", (long long)n);
-        else if (!rc && r < k && o->modes)
-            rc = elsa_error(ctx, ELSA_EINPUT, "PCA: mode %d has zero variance: the %lld rows "
-                            "span only %d dimensions (ask for --modes %d or fewer)", r + 1,
-                            (long long)n, r, r);
+        int32_t r = 0;
+        if (!rc)
+            rc = modes_of_variance(ctx, lambda, k, n, o->modes != 0, &r);
         if (!rc && r < k)
             p->k = r;
         for (int32_t j = 0; j < p->k && !rc; j++)
