@@ -491,16 +491,8 @@ static hid_t result_open(elsa_context *ctx, const elsa_store *s, const char *nam
         store_h5_error(ctx, s, ELSA_EINPUT, path, "cannot open (corrupted store?)");
         return -1;
     }
-    hid_t t = H5Dget_type(d), sp = H5Dget_space(d);
-    int r = sp < 0 ? -1 : H5Sget_simple_extent_ndims(sp);
-    int ok = t >= 0 && H5Tget_class(t) == H5T_FLOAT && r >= 1 && r <= ELSA_STORE_MAX_RANK;
-    if (ok)
-        H5Sget_simple_extent_dims(sp, dims, NULL);
-    if (t >= 0)
-        H5Tclose(t);
-    if (sp >= 0)
-        H5Sclose(sp);
-    if (!ok) {
+    int r = 0;
+    if (store_dataset_shape(d, H5T_FLOAT, 1, ELSA_STORE_MAX_RANK, &r, dims)) {
         H5Dclose(d);
         store_h5_error(ctx, s, ELSA_EINPUT, path,
                        "not a floating-point dataset of rank 1..%d", ELSA_STORE_MAX_RANK);
@@ -532,7 +524,7 @@ static int result_rows_io(elsa_context *ctx, const elsa_store *s, hid_t d, const
     cnt[0] = (hsize_t)count;
     for (int i = 1; i < rank; i++)
         cnt[i] = dims[i];
-    /* memory shaped as the selection: HDF5's fast path (see store.c read_block) */
+    /* memory shaped as the selection: HDF5's fast path (see rows.c read_block) */
     hid_t fs = H5Dget_space(d), ms = H5Screate_simple(rank, cnt, NULL);
     int rc = ELSA_OK;
     herr_t e = fs < 0 || ms < 0 ? -1

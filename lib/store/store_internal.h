@@ -1,5 +1,4 @@
-/* elsa store internals shared by store.c, import.c, labels.c, results.c.
- * Not installed. */
+/* elsa store internals shared by the module's files.  Not installed. */
 #ifndef ELSA_STORE_INTERNAL_H
 #define ELSA_STORE_INTERNAL_H
 
@@ -71,6 +70,30 @@ static inline void store_quiet_end(store_quiet q)
     H5Eset_auto2(H5E_DEFAULT, q.func, q.data);
 }
 
+/* The handle's life cycle (store.c): a new handle for path with no HDF5
+ * objects open; closing its datasets; closing everything and freeing it,
+ * removing the temporary file when remove_tmp; the file access properties
+ * of every store (close them). */
+elsa_store *store_new(elsa_context *ctx, const char *path);
+void store_close_handles(elsa_store *s);
+void store_destroy(elsa_store *s, int remove_tmp);
+hid_t store_file_access(void);
+
+/* Refuses (ELSA_EUSAGE) options out of range (create.c). */
+int store_check_options(elsa_context *ctx, const elsa_store_options *o);
+
+/* Temporary files and locking (commit.c).  store_temp_create makes an empty
+ * temporary file beside path (mode 0666 & ~umask), its name in *tmp
+ * (malloc'd); store_lock_original locks the committed file at path against
+ * other updaters (OFD lock, which does not interfere with HDF5's flock of
+ * readers) and returns its descriptor in *out_fd; store_copy_to copies the
+ * file open at src to the (empty) file tmp, keeping src's mode;
+ * store_fsync_path flushes a file or directory (0, else -1 with errno). */
+int store_temp_create(elsa_context *ctx, elsa_store *s, const char *path, char **tmp);
+int store_lock_original(elsa_context *ctx, const char *path, int *out_fd);
+int store_copy_to(elsa_context *ctx, const char *path, int src, const char *tmp);
+int store_fsync_path(const char *path, int directory);
+
 /* Raises status with "<file>: <object>: <formatted> (HDF5: <innermost
  * HDF5 message>)", the HDF5 part only when its error stack holds one, and
  * clears the stack.  object may be NULL. */
@@ -134,6 +157,13 @@ int store_write_ints(elsa_context *ctx, const elsa_store *s, const char *name,
  * class or rank. */
 hid_t store_open_checked(elsa_context *ctx, const elsa_store *s, const char *name,
                          H5T_class_t cls, int rank, hsize_t *dims, size_t row_bytes);
+
+/* Checks the open dataset d: class cls (strings fixed-length and at most
+ * ELSA_STORE_SOURCE_MAX wide) and rank in [min_rank, max_rank].  NULL when
+ * it passes, with *rank and dims (max_rank entries of room) filled; else
+ * why not ("wrong rank", "not integer", ...). */
+const char *store_dataset_shape(hid_t d, H5T_class_t cls, int min_rank, int max_rank, int *rank,
+                                hsize_t *dims);
 
 /* Reads /topology/source into s->source when the store has it (open). */
 int store_source_read(elsa_context *ctx, elsa_store *s);
