@@ -1,25 +1,9 @@
 /* elsa store: creating a store. */
-#define _GNU_SOURCE /* copy_file_range, renameat2, F_OFD_SETLK */
 #include "store/store_internal.h"
-#include "core/file.h"
 
-#include <dirent.h>
-#include <errno.h>
-#include <fcntl.h>
-#include <float.h>
-#include <limits.h>
 #include <math.h>
-#include <signal.h>
-#include <stdarg.h>
 #include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
 #include <sys/stat.h>
-#include <time.h>
-#include <unistd.h>
-
-#include "mesh/geometry.h"
-
 
 static hid_t make_group(elsa_context *ctx, const elsa_store *s, const char *name)
 {

@@ -1,25 +1,13 @@
 /* elsa store: opening and validating a store. */
-#define _GNU_SOURCE /* copy_file_range, renameat2, F_OFD_SETLK */
 #include "store/store_internal.h"
-#include "core/file.h"
 
-#include <dirent.h>
 #include <errno.h>
-#include <fcntl.h>
-#include <float.h>
-#include <limits.h>
 #include <math.h>
-#include <signal.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <time.h>
 #include <unistd.h>
-
-#include "mesh/geometry.h"
-
 
 /* Reads a string attribute of obj (fixed or variable length) into buf;
  * returns 1 when present and a string, 0 when absent, -1 when unreadable,
@@ -359,7 +347,9 @@ static int validate_label(elsa_context *ctx, const elsa_store *s, hid_t d, const
     return rc;
 }
 
-static int validate(elsa_context *ctx, elsa_store *s)
+/* The root's format and format_version attributes: an elsa store of a
+ * version this elsa reads (into s->version). */
+static int validate_format(elsa_context *ctx, elsa_store *s)
 {
     char text[256];
     hid_t root = H5Gopen2(s->file, "/", H5P_DEFAULT);
@@ -408,7 +398,13 @@ static int validate(elsa_context *ctx, elsa_store *s)
         return elsa_error(ctx, ELSA_EINPUT, "%s: store format version %lld is not valid",
                           s->path, version);
     s->version = (int)version;
+    return ELSA_OK;
+}
 
+/* The topology and the row datasets, open in s, of the shapes of N, V and
+ * E; every one written whole. */
+static int validate_rows(elsa_context *ctx, elsa_store *s)
+{
     hsize_t dn[1], dl[2], db[2], dp[3], di[1];
     s->d_positions = store_open_checked(ctx, s, "/shapes/positions", H5T_FLOAT, 3, dp, 0);
     if (s->d_positions < 0)
@@ -427,14 +423,14 @@ static int validate(elsa_context *ctx, elsa_store *s)
     s->d_positions = store_open_checked(ctx, s, "/shapes/positions", H5T_FLOAT, 3, dp, 24 * dp[1]);
     s->d_lengths = store_open_checked(ctx, s, "/shapes/lengths", H5T_FLOAT, 2, dl, rowb);
     s->d_bending = s->d_lengths < 0 ? -1
-                                    : store_open_checked(ctx, s, "/shapes/bending", H5T_FLOAT, 2, db,
-                                                   rowb);
+                                    : store_open_checked(ctx, s, "/shapes/bending", H5T_FLOAT, 2,
+                                                         db, rowb);
     s->d_names = s->d_bending < 0 ? -1
                                   : store_open_checked(ctx, s, "/shapes/names", H5T_STRING, 1, dn,
-                                                 ELSA_STORE_STRING_MAX * 64);
+                                                       ELSA_STORE_STRING_MAX * 64);
     s->d_inputs = s->d_names < 0 ? -1
-                                 : store_open_checked(ctx, s, "/provenance/inputs", H5T_STRING, 1, di,
-                                                ELSA_STORE_SOURCE_MAX * 16);
+                                 : store_open_checked(ctx, s, "/provenance/inputs", H5T_STRING, 1,
+                                                      di, ELSA_STORE_SOURCE_MAX * 16);
     if (s->d_positions < 0 || s->d_inputs < 0)
         return elsa_context_status(ctx);
     const char *bad = NULL;
@@ -451,31 +447,22 @@ static int validate(elsa_context *ctx, elsa_store *s)
                           "%s: %s: shape disagrees with N = %lld, V = %d, E = %d of the store "
                           "(corrupted?)",
                           s->path, bad, (long long)s->N, s->V, s->topo->E);
-    {
-        hid_t ds[] = {s->d_names, s->d_inputs, s->d_lengths, s->d_bending, s->d_positions};
-        const char *dn_[] = {"/shapes/names", "/provenance/inputs", "/shapes/lengths",
-                             "/shapes/bending", "/shapes/positions"};
-        for (int i = 0; i < 5; i++) {
-            rc = store_check_written(ctx, s, ds[i], dn_[i]);
-            if (rc)
-                return rc;
-        }
+    hid_t ds[] = {s->d_names, s->d_inputs, s->d_lengths, s->d_bending, s->d_positions};
+    const char *names[] = {"/shapes/names", "/provenance/inputs", "/shapes/lengths",
+                           "/shapes/bending", "/shapes/positions"};
+    for (int i = 0; i < 5; i++) {
+        rc = store_check_written(ctx, s, ds[i], names[i]);
+        if (rc)
+            return rc;
     }
-    {
-        const char *groups[] = {"/shapes/labels", "/results", "/provenance"};
-        for (int i = 0; i < 3; i++) {
-            int kind = elsa_store_path_kind(s, groups[i]);
-            if (kind == 2)
-                return elsa_error(ctx, ELSA_EINPUT, "%s: %s is a dataset, not a group "
-                                  "(corrupted store?)", s->path, groups[i]);
-        }
-    }
-    rc = validate_names(ctx, s);
-    if (rc)
-        return rc;
-    /* every label has N rows */
+    return ELSA_OK;
+}
+
+/* Every label: N rows of valid text under a UTF-8 key, written whole. */
+static int validate_labels(elsa_context *ctx, const elsa_store *s)
+{
     int64_t nk = 0;
-    rc = elsa_store_child_count(ctx, s, "/shapes/labels", &nk);
+    int rc = elsa_store_child_count(ctx, s, "/shapes/labels", &nk);
     for (int64_t k = 0; k < nk && !rc; k++) {
         char key[ELSA_STORE_STRING_MAX], path[ELSA_STORE_STRING_MAX + 32];
         rc = elsa_store_child_name(ctx, s, "/shapes/labels", k, key, sizeof key);
@@ -486,7 +473,7 @@ static int validate(elsa_context *ctx, elsa_store *s)
         hid_t d = store_open_checked(ctx, s, path, H5T_STRING, 1, dk, 0);
         if (d < 0)
             return elsa_context_status(ctx);
-        if (dk[0] != dp[0])
+        if (dk[0] != (hsize_t)s->N)
             rc = elsa_error(ctx, ELSA_EINPUT,
                             "%s: %s: %llu rows, the store has %lld (corrupted?)", s->path, path,
                             (unsigned long long)dk[0], (long long)s->N);
@@ -499,6 +486,24 @@ static int validate(elsa_context *ctx, elsa_store *s)
             rc = validate_label(ctx, s, d, path);
         H5Dclose(d);
     }
+    return rc;
+}
+
+static int validate(elsa_context *ctx, elsa_store *s)
+{
+    int rc = validate_format(ctx, s);
+    if (!rc)
+        rc = validate_rows(ctx, s);
+    if (rc)
+        return rc;
+    const char *groups[] = {"/shapes/labels", "/results", "/provenance"};
+    for (int i = 0; i < 3; i++)
+        if (elsa_store_path_kind(s, groups[i]) == 2)
+            return elsa_error(ctx, ELSA_EINPUT, "%s: %s is a dataset, not a group "
+                              "(corrupted store?)", s->path, groups[i]);
+    rc = validate_names(ctx, s);
+    if (!rc)
+        rc = validate_labels(ctx, s);
     return rc;
 }
 

@@ -1,25 +1,11 @@
 /* elsa store: reading rows and columns. */
-#define _GNU_SOURCE /* copy_file_range, renameat2, F_OFD_SETLK */
 #include "store/store_internal.h"
-#include "core/file.h"
 
-#include <dirent.h>
-#include <errno.h>
-#include <fcntl.h>
 #include <float.h>
-#include <limits.h>
 #include <math.h>
-#include <signal.h>
-#include <stdarg.h>
-#include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <time.h>
-#include <unistd.h>
 
 #include "mesh/geometry.h"
-
 
 hid_t store_matrix_dataset(const elsa_store *s, elsa_store_matrix which, const char **name)
 {

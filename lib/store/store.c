@@ -1,25 +1,13 @@
 /* elsa store: helpers shared by the module, options, the handle's life
  * cycle and sizes.  The atomicity design is described in store.h. */
-#define _GNU_SOURCE /* copy_file_range, renameat2, F_OFD_SETLK */
 #include "store/store_internal.h"
-#include "core/file.h"
 
-#include <dirent.h>
-#include <errno.h>
 #include <fcntl.h>
-#include <float.h>
-#include <limits.h>
-#include <math.h>
-#include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
-#include <time.h>
 #include <unistd.h>
-
-#include "mesh/geometry.h"
 
 /* ---- small helpers shared by the module ---------------------------------- */
 
