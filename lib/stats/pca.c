@@ -198,6 +198,178 @@ static void modes_use(void *arg, int part, int32_t c0, int32_t wc, const double 
                     m->modes + c0 + j0, elsa_stats_data_E(m->d));
 }
 
+/* The Gram matrix G of the model (computed unless given), the rows' squared
+ * norms on its diagonal and the total variance. */
+static int pca_gram(elsa_context *ctx, const elsa_stats_data *d, int given, elsa_stats_pca *p)
+{
+    const int64_t n = elsa_stats_data_n(d);
+    const int32_t E = elsa_stats_data_E(d);
+    const double t = elsa_now();
+    int rc = ELSA_OK;
+    p->gram_flops = (double)n * (double)(n + 1) * (double)E;
+    if (!given)
+        rc = elsa_stats_data_gram(ctx, d, p->gram, NULL);
+    p->seconds_gram = elsa_now() - t + elsa_stats_data_seconds_gram(d);
+    double tr = 0;
+    for (int64_t i = 0; i < n && !rc; i++) {
+        p->row_norms2[i] = p->gram[i * n + i];
+        tr += p->row_norms2[i];
+    }
+    p->total_variance = tr / (double)(n - 1);
+    return rc;
+}
+
+/* The Gram method: eigenpairs of G, then phi_j = Y^T v_j / sqrt(lambda_j)
+ * in a pass over the stripes (buffer S, may be NULL).  *k drops to the
+ * modes of non-zero variance when the modes were not asked for. */
+static int pca_by_gram(elsa_context *ctx, const elsa_stats_data *d,
+                       const elsa_stats_pca_options *o, double *S, double *lambda, int32_t *kp,
+                       elsa_stats_pca *p)
+{
+    const int64_t n = elsa_stats_data_n(d);
+    const int32_t E = elsa_stats_data_E(d);
+    int32_t k = *kp;
+    double *V = elsa_malloc(ctx, (size_t)(n * k), sizeof *V);
+    if (!V)
+        return ELSA_ENOMEM;
+    double t = elsa_now();
+    /* on G itself, which comes back whole */
+    int rc = top_eigen(ctx, n, p->gram, k, lambda, V);
+    restore_lower(n, p->gram, p->row_norms2);
+    p->seconds_eigen = elsa_now() - t;
+    t = elsa_now();
+    int32_t r = 0;
+    if (!rc)
+        rc = modes_of_variance(ctx, lambda, k, n, o->modes != 0, &r);
+    if (!rc && r < k) { /* auto: keep the modes of non-zero variance */
+        for (int64_t i = 0; i < n; i++)
+            memmove(V + i * r, V + i * k, sizeof(double) * (size_t)r);
+        k = p->k = r;
+    }
+    for (int32_t j = 0; j < k && !rc; j++) {
+        double f = 1.0 / sqrt(lambda[j]);
+        for (int64_t i = 0; i < n; i++)
+            V[i * k + j] *= f; /* V Lambda^-1/2 */
+    }
+    modes_pass mp = {d, V, k, p->modes};
+    stats_stripe_job job = {n, E, elsa_stats_data_stripe_width(d), modes_fill, NULL, modes_use,
+                            &mp, S};
+    if (!rc)
+        rc = stats_stripe_pass(ctx, &job);
+    if (!rc)
+        unshift_modes(d, V, k, p->modes);
+    for (int64_t i = 0; i < n && !rc; i++)
+        for (int32_t j = 0; j < k; j++)
+            p->scores[i * k + j] = V[i * k + j] * lambda[j]; /* sqrt(l) v_ij */
+    p->seconds_modes = elsa_now() - t;
+    elsa_free(V);
+    *kp = k;
+    return rc;
+}
+
+/* The covariance method: the E x E scatter over blocks of rows, its
+ * eigenpairs, then the scores in a second pass over the rows.  *k drops to
+ * the modes of non-zero variance when the modes were not asked for. */
+static int pca_by_covariance(elsa_context *ctx, const elsa_stats_data *d,
+                             const elsa_stats_pca_options *o, double *lambda, int32_t *kp,
+                             elsa_stats_pca *p)
+{
+    const int64_t n = elsa_stats_data_n(d);
+    const int32_t E = elsa_stats_data_E(d);
+    int32_t k = *kp;
+    int64_t b = ((int64_t)4 << 20) / (8 * (int64_t)E);
+    b = b < 1 ? 1 : b > n ? n : b;
+    double *A = elsa_malloc(ctx, (size_t)E * (size_t)E, sizeof *A);
+    double *V = elsa_malloc(ctx, (size_t)E * (size_t)k, sizeof *V);
+    double *R = elsa_malloc(ctx, (size_t)(b * E), sizeof *R);
+    int rc = A && V && R ? ELSA_OK : ELSA_ENOMEM;
+    double t = elsa_now();
+    const double *mu = elsa_stats_data_mean(d);
+    for (int64_t i = 0; i < n && !rc; i += b) {
+        int64_t cnt = n - i < b ? n - i : b;
+        rc = elsa_stats_data_read_rows(ctx, d, i, cnt, R);
+        for (int64_t r = 0; r < cnt * E && !rc; r++)
+            R[r] -= mu[r % E];
+        if (!rc)
+            cblas_dsyrk(CblasRowMajor, CblasLower, CblasTrans, E, (int)cnt, 1.0, R, E,
+                        i ? 1.0 : 0.0, A, E);
+    }
+    if (!rc && !p->gram) {
+        double tr = 0;
+        for (int32_t e = 0; e < E; e++)
+            tr += A[(int64_t)e * E + e];
+        p->total_variance = tr / (double)(n - 1);
+    }
+    if (!rc)
+        p->gram_flops = (double)E * (double)(E + 1) * (double)n;
+    p->seconds_gram += elsa_now() - t;
+    t = elsa_now();
+    if (!rc)
+        rc = top_eigen(ctx, E, A, k, lambda, V);
+    p->seconds_eigen = elsa_now() - t;
+    t = elsa_now();
+    int32_t r = 0;
+    if (!rc)
+        rc = modes_of_variance(ctx, lambda, k, n, o->modes != 0, &r);
+    if (!rc && r < k)
+        p->k = r;
+    for (int32_t j = 0; j < p->k && !rc; j++)
+        for (int32_t e = 0; e < E; e++)
+            p->modes[(int64_t)j * E + e] = V[(int64_t)e * k + j];
+    k = p->k;
+    for (int64_t i = 0; i < n && !rc; i += b) {
+        int64_t cnt = n - i < b ? n - i : b;
+        rc = elsa_stats_data_read_rows(ctx, d, i, cnt, R);
+        for (int64_t q = 0; q < cnt * E && !rc; q++)
+            R[q] -= mu[q % E];
+        if (!rc)
+            cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)cnt, k, E, 1.0, R, E,
+                        p->modes, E, 0.0, p->scores + i * k, k);
+        for (int64_t q = 0; q < cnt && !rc && !p->gram; q++) {
+            double s2 = 0;
+            for (int32_t e = 0; e < E; e++)
+                s2 += R[q * E + e] * R[q * E + e];
+            p->row_norms2[i + q] = s2;
+        }
+    }
+    p->seconds_modes = elsa_now() - t;
+    elsa_free(A);
+    elsa_free(V);
+    elsa_free(R);
+    *kp = k;
+    return rc;
+}
+
+/* Variances and explained fractions of the k modes of n rows, and
+ * deterministic signs: the entry of largest magnitude positive.  The
+ * scores' layout was written with the first k columns (the auto rank cut
+ * compacted it before). */
+static void pca_finish(const double *lambda, int32_t k, elsa_stats_pca *p)
+{
+    const int64_t n = p->n;
+    const int32_t E = p->E;
+    for (int32_t j = 0; j < k; j++) {
+        p->variances[j] = lambda[j] / (double)(n - 1);
+        p->explained[j] = p->total_variance > 0 ? p->variances[j] / p->total_variance : 0;
+        p->cumulative[j] = p->explained[j] + (j ? p->cumulative[j - 1] : 0);
+    }
+    for (int32_t j = 0; j < k; j++) {
+        double *phi = p->modes + (int64_t)j * E, big = 0;
+        int32_t at = 0;
+        for (int32_t e = 0; e < E; e++)
+            if (fabs(phi[e]) > big) {
+                big = fabs(phi[e]);
+                at = e;
+            }
+        if (phi[at] < 0) {
+            for (int32_t e = 0; e < E; e++)
+                phi[e] = -phi[e];
+            for (int64_t i = 0; i < n; i++)
+                p->scores[i * k + j] = -p->scores[i * k + j];
+        }
+    }
+}
+
 /* The model of d.  gram (may be NULL): a Gram matrix of d the model may
  * take over instead of a copy (*gram is then set to NULL; what is left is
  * the caller's).  S (may be NULL): the buffer for the modes' pass over the
@@ -245,143 +417,14 @@ static int pca_core(elsa_context *ctx, const elsa_stats_data *d, const elsa_stat
     p->seconds_read = elsa_stats_data_seconds_read(d);
 
     double *lambda = elsa_malloc(ctx, (size_t)k, sizeof *lambda);
-    double *A = NULL, *V = NULL, *R = NULL;
-    const int32_t w = elsa_stats_data_stripe_width(d);
     rc = lambda ? ELSA_OK : ELSA_ENOMEM;
-    double t = elsa_now();
-    if (!rc && p->gram) {
-        p->gram_flops = (double)n * (double)(n + 1) * (double)E;
-        if (!given)
-            rc = elsa_stats_data_gram(ctx, d, p->gram, NULL);
-        p->seconds_gram = elsa_now() - t + elsa_stats_data_seconds_gram(d);
-        double tr = 0;
-        for (int64_t i = 0; i < n && !rc; i++) {
-            p->row_norms2[i] = p->gram[i * n + i];
-            tr += p->row_norms2[i];
-        }
-        p->total_variance = tr / (double)(n - 1);
-    }
-    if (!rc && method == ELSA_STATS_PCA_GRAM) {
-        /* eigenpairs of G, then phi_j = Y^T v_j / sqrt(lambda_j) */
-        V = elsa_malloc(ctx, (size_t)(n * k), sizeof *V);
-        rc = V ? ELSA_OK : ELSA_ENOMEM;
-        t = elsa_now();
-        if (!rc) { /* on G itself, which comes back whole */
-            rc = top_eigen(ctx, n, p->gram, k, lambda, V);
-            restore_lower(n, p->gram, p->row_norms2);
-        }
-        p->seconds_eigen = elsa_now() - t;
-        t = elsa_now();
-        int32_t r = 0;
-        if (!rc)
-            rc = modes_of_variance(ctx, lambda, k, n, o->modes != 0, &r);
-        if (!rc && r < k) { /* auto: keep the modes of non-zero variance */
-            for (int64_t i = 0; i < n; i++)
-                memmove(V + i * r, V + i * k, sizeof(double) * (size_t)r);
-            k = p->k = r;
-        }
-        for (int32_t j = 0; j < k && !rc; j++) {
-            double f = 1.0 / sqrt(lambda[j]);
-            for (int64_t i = 0; i < n; i++)
-                V[i * k + j] *= f; /* V Lambda^-1/2 */
-        }
-        modes_pass mp = {d, V, k, p->modes};
-        stats_stripe_job job = {n, E, w, modes_fill, NULL, modes_use, &mp, S};
-        if (!rc)
-            rc = stats_stripe_pass(ctx, &job);
-        if (!rc)
-            unshift_modes(d, V, k, p->modes);
-        for (int64_t i = 0; i < n && !rc; i++)
-            for (int32_t j = 0; j < k; j++)
-                p->scores[i * k + j] = V[i * k + j] * lambda[j]; /* sqrt(l) v_ij */
-        p->seconds_modes = elsa_now() - t;
-    } else if (!rc) {
-        /* the E x E scatter over blocks of rows */
-        int64_t b = ((int64_t)4 << 20) / (8 * (int64_t)E);
-        b = b < 1 ? 1 : b > n ? n : b;
-        A = elsa_malloc(ctx, (size_t)E * (size_t)E, sizeof *A);
-        V = elsa_malloc(ctx, (size_t)E * (size_t)k, sizeof *V);
-        R = elsa_malloc(ctx, (size_t)(b * E), sizeof *R);
-        rc = A && V && R ? ELSA_OK : ELSA_ENOMEM;
-        t = elsa_now();
-        const double *mu = elsa_stats_data_mean(d);
-        for (int64_t i = 0; i < n && !rc; i += b) {
-            int64_t cnt = n - i < b ? n - i : b;
-            rc = elsa_stats_data_read_rows(ctx, d, i, cnt, R);
-            for (int64_t r = 0; r < cnt * E && !rc; r++)
-                R[r] -= mu[r % E];
-            if (!rc)
-                cblas_dsyrk(CblasRowMajor, CblasLower, CblasTrans, E, (int)cnt, 1.0, R, E,
-                            i ? 1.0 : 0.0, A, E);
-        }
-        if (!rc && !p->gram) {
-            double tr = 0;
-            for (int32_t e = 0; e < E; e++)
-                tr += A[(int64_t)e * E + e];
-            p->total_variance = tr / (double)(n - 1);
-        }
-        if (!rc)
-            p->gram_flops = (double)E * (double)(E + 1) * (double)n;
-        p->seconds_gram += elsa_now() - t;
-        t = elsa_now();
-        if (!rc)
-            rc = top_eigen(ctx, E, A, k, lambda, V);
-        p->seconds_eigen = elsa_now() - t;
-        t = elsa_now();
-        int32_t r = 0;
-        if (!rc)
-            rc = modes_of_variance(ctx, lambda, k, n, o->modes != 0, &r);
-        if (!rc && r < k)
-            p->k = r;
-        for (int32_t j = 0; j < p->k && !rc; j++)
-            for (int32_t e = 0; e < E; e++)
-                p->modes[(int64_t)j * E + e] = V[(int64_t)e * k + j];
-        k = p->k;
-        for (int64_t i = 0; i < n && !rc; i += b) {
-            int64_t cnt = n - i < b ? n - i : b;
-            rc = elsa_stats_data_read_rows(ctx, d, i, cnt, R);
-            for (int64_t q = 0; q < cnt * E && !rc; q++)
-                R[q] -= mu[q % E];
-            if (!rc)
-                cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)cnt, k, E, 1.0, R, E,
-                            p->modes, E, 0.0, p->scores + i * k, k);
-            for (int64_t q = 0; q < cnt && !rc && !p->gram; q++) {
-                double s2 = 0;
-                for (int32_t e = 0; e < E; e++)
-                    s2 += R[q * E + e] * R[q * E + e];
-                p->row_norms2[i + q] = s2;
-            }
-        }
-        p->seconds_modes = elsa_now() - t;
-    }
-    if (!rc) {
-        /* the scores' layout was written with the first k columns; compact
-         * when the auto rank cut k (gram: V was compacted before) */
-        for (int32_t j = 0; j < k; j++) {
-            p->variances[j] = lambda[j] / (double)(n - 1);
-            p->explained[j] = p->total_variance > 0 ? p->variances[j] / p->total_variance : 0;
-            p->cumulative[j] = p->explained[j] + (j ? p->cumulative[j - 1] : 0);
-        }
-        /* deterministic signs: the entry of largest magnitude positive */
-        for (int32_t j = 0; j < k; j++) {
-            double *phi = p->modes + (int64_t)j * E, big = 0;
-            int32_t at = 0;
-            for (int32_t e = 0; e < E; e++)
-                if (fabs(phi[e]) > big) {
-                    big = fabs(phi[e]);
-                    at = e;
-                }
-            if (phi[at] < 0) {
-                for (int32_t e = 0; e < E; e++)
-                    phi[e] = -phi[e];
-                for (int64_t i = 0; i < n; i++)
-                    p->scores[i * k + j] = -p->scores[i * k + j];
-            }
-        }
-    }
-    elsa_free(A);
-    elsa_free(V);
-    elsa_free(R);
+    if (!rc && p->gram)
+        rc = pca_gram(ctx, d, given, p);
+    if (!rc)
+        rc = method == ELSA_STATS_PCA_GRAM ? pca_by_gram(ctx, d, o, S, lambda, &k, p)
+                                           : pca_by_covariance(ctx, d, o, lambda, &k, p);
+    if (!rc)
+        pca_finish(lambda, k, p);
     elsa_free(lambda);
     if (!rc && !keep_gram) {
         elsa_free(p->gram);
@@ -561,52 +604,40 @@ static int get(elsa_context *ctx, const elsa_store *s, const char *name, const c
     return elsa_store_result_read(ctx, s, name, ds, v, size);
 }
 
-int elsa_stats_pca_read(elsa_context *ctx, const elsa_store *s, const char *name,
-                        elsa_stats_pca **out)
+/* The attributes of the PCA result name (at path) that size it: modes k,
+ * rows n, edges E (the store's), scale_normalise sn. */
+static int pca_result_size(elsa_context *ctx, const elsa_store *s, const char *name,
+                           const char *path, double *dk, double *dn, double *dE, double *sn)
 {
-    char path[ELSA_STORE_STRING_MAX + 16], text[ELSA_STATS_WHERE_MAX];
-    snprintf(path, sizeof path, "/results/%s", name);
-    if (elsa_store_path_kind(s, path) != 1)
-        return elsa_error(ctx, ELSA_EINPUT, "%s: no result '%s' (run 'elsa pca' first)",
-                          elsa_store_path(s), name);
-    double dk = 0, dn = 0, dE = 0, sn = 0;
+    char text[ELSA_STATS_WHERE_MAX];
     int rc = elsa_store_attr_get(ctx, s, path, "kind", text, sizeof text);
     if (!rc && strcmp(text, "pca"))
         rc = elsa_error(ctx, ELSA_EINPUT, "%s: /results/%s is a '%s' result, not a PCA",
                         elsa_store_path(s), name, text);
     if (!rc)
-        rc = elsa_store_attr_get_double(ctx, s, path, "modes", &dk);
+        rc = elsa_store_attr_get_double(ctx, s, path, "modes", dk);
     if (!rc)
-        rc = elsa_store_attr_get_double(ctx, s, path, "n", &dn);
+        rc = elsa_store_attr_get_double(ctx, s, path, "n", dn);
     if (!rc)
-        rc = elsa_store_attr_get_double(ctx, s, path, "E", &dE);
+        rc = elsa_store_attr_get_double(ctx, s, path, "E", dE);
     if (!rc)
-        rc = elsa_store_attr_get_double(ctx, s, path, "scale_normalise", &sn);
+        rc = elsa_store_attr_get_double(ctx, s, path, "scale_normalise", sn);
     if (rc)
         return elsa_error_prefix(ctx, "%s: not a PCA result: ", path);
-    if ((int32_t)dE != elsa_store_E(s) || dn < 2 || dk < 1)
+    if ((int32_t)*dE != elsa_store_E(s) || *dn < 2 || *dk < 1)
         return elsa_error(ctx, ELSA_EINPUT, "%s: /results/%s: %g modes of %g rows x %g edges, "
-                          "but the store has %d edges", elsa_store_path(s), name, dk, dn, dE,
+                          "but the store has %d edges", elsa_store_path(s), name, *dk, *dn, *dE,
                           elsa_store_E(s));
-    const int64_t n = (int64_t)dn, E = (int64_t)dE;
-    const int32_t k = (int32_t)dk;
-    int has_gram = 0, has_bending = 0;
-    {
-        char p2[ELSA_STORE_STRING_MAX + 32];
-        snprintf(p2, sizeof p2, "%s/gram", path);
-        has_gram = elsa_store_path_kind(s, p2) == 2;
-        snprintf(p2, sizeof p2, "%s/bending_modes", path);
-        has_bending = elsa_store_path_kind(s, p2) == 2;
-    }
-    elsa_stats_pca *p = NULL;
-    rc = pca_alloc(ctx, n, (int32_t)E, k, has_gram, has_bending, &p);
-    if (rc)
-        return rc;
-    p->scale_normalise = sn != 0;
-    double *rows = elsa_malloc(ctx, (size_t)n, sizeof *rows);
-    rc = rows ? ELSA_OK : ELSA_ENOMEM;
-    if (!rc)
-        rc = get(ctx, s, name, "mean", E, p->mean);
+    return ELSA_OK;
+}
+
+/* The datasets of the PCA result name into p (sized by pca_alloc), its
+ * store rows into rows (n doubles). */
+static int pca_result_arrays(elsa_context *ctx, const elsa_store *s, const char *name,
+                             int has_gram, int has_bending, double *rows, elsa_stats_pca *p)
+{
+    const int64_t n = p->n, E = p->E, k = p->k;
+    int rc = get(ctx, s, name, "mean", E, p->mean);
     if (!rc)
         rc = get(ctx, s, name, "modes", k * E, p->modes);
     if (!rc)
@@ -629,6 +660,40 @@ int elsa_stats_pca_read(elsa_context *ctx, const elsa_store *s, const char *name
         rc = get(ctx, s, name, "bending_mean", E, p->bending_mean);
     if (!rc && has_bending)
         rc = get(ctx, s, name, "bending_modes", E * k, p->bending_modes);
+    return rc;
+}
+
+int elsa_stats_pca_read(elsa_context *ctx, const elsa_store *s, const char *name,
+                        elsa_stats_pca **out)
+{
+    char path[ELSA_STORE_STRING_MAX + 16], text[ELSA_STATS_WHERE_MAX];
+    snprintf(path, sizeof path, "/results/%s", name);
+    if (elsa_store_path_kind(s, path) != 1)
+        return elsa_error(ctx, ELSA_EINPUT, "%s: no result '%s' (run 'elsa pca' first)",
+                          elsa_store_path(s), name);
+    double dk = 0, dn = 0, dE = 0, sn = 0;
+    int rc = pca_result_size(ctx, s, name, path, &dk, &dn, &dE, &sn);
+    if (rc)
+        return rc;
+    const int64_t n = (int64_t)dn, E = (int64_t)dE;
+    const int32_t k = (int32_t)dk;
+    int has_gram = 0, has_bending = 0;
+    {
+        char p2[ELSA_STORE_STRING_MAX + 32];
+        snprintf(p2, sizeof p2, "%s/gram", path);
+        has_gram = elsa_store_path_kind(s, p2) == 2;
+        snprintf(p2, sizeof p2, "%s/bending_modes", path);
+        has_bending = elsa_store_path_kind(s, p2) == 2;
+    }
+    elsa_stats_pca *p = NULL;
+    rc = pca_alloc(ctx, n, (int32_t)E, k, has_gram, has_bending, &p);
+    if (rc)
+        return rc;
+    p->scale_normalise = sn != 0;
+    double *rows = elsa_malloc(ctx, (size_t)n, sizeof *rows);
+    rc = rows ? ELSA_OK : ELSA_ENOMEM;
+    if (!rc)
+        rc = pca_result_arrays(ctx, s, name, has_gram, has_bending, rows, p);
     if (!rc)
         rc = elsa_store_attr_get_double(ctx, s, path, "total_variance", &p->total_variance);
     if (!rc && elsa_store_attr_get(ctx, s, path, "method", text, sizeof text) == ELSA_OK)
