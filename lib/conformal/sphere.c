@@ -31,6 +31,82 @@ static int32_t default_pole(const elsa_topology *t)
     return best;
 }
 
+/* The deepest face of the disk D: the largest 3 min + sum of its vertices'
+ * depths (graph distance from the boundary, filled into depth); queue is
+ * max(V, F) ints of work. */
+static int32_t deepest_face(const elsa_topology *D, int32_t *depth, int32_t *queue)
+{
+    int32_t head = 0, tail = 0;
+    for (int32_t v = 0; v < D->V; v++) {
+        depth[v] = D->vertex_boundary[v] ? 0 : -1;
+        if (!depth[v])
+            queue[tail++] = v;
+    }
+    while (head < tail) {
+        int32_t v = queue[head++];
+        for (int32_t k = D->ring_start[v]; k < D->ring_start[v + 1]; k++) {
+            int32_t w = D->ring_vertex[k];
+            if (depth[w] < 0) {
+                depth[w] = depth[v] + 1;
+                queue[tail++] = w;
+            }
+        }
+    }
+    int32_t f0 = 0, best = -1;
+    for (int32_t f = 0; f < D->F; f++) {
+        const int32_t *v = D->faces + 3 * f;
+        int32_t m = depth[v[0]] < depth[v[1]] ? depth[v[0]] : depth[v[1]];
+        m = m < depth[v[2]] ? m : depth[v[2]];
+        int32_t s = 3 * m + depth[v[0]] + depth[v[1]] + depth[v[2]];
+        if (s > best) {
+            best = s;
+            f0 = f;
+        }
+    }
+    return f0;
+}
+
+/* Face f0 of D at the origin, its first side along +x, counter-clockwise. */
+static void place_first(const elsa_topology *D, const double *l, int32_t f0, double *Y,
+                        uint8_t *placed)
+{
+    const int32_t *v = D->faces + 3 * f0, *fe = D->face_edges + 3 * f0;
+    double l0 = l[fe[0]], l1 = l[fe[1]], l2 = l[fe[2]];
+    double a = elsa_corner_angle(l1, l2, l0);
+    Y[2 * v[0]] = 0;
+    Y[2 * v[0] + 1] = 0;
+    Y[2 * v[1]] = l0;
+    Y[2 * v[1] + 1] = 0;
+    Y[2 * v[2]] = l2 * cos(a);
+    Y[2 * v[2] + 1] = l2 * sin(a);
+    placed[v[0]] = placed[v[1]] = placed[v[2]] = 1;
+}
+
+/* Places the third vertex of face g, reached from face f over its side s,
+ * unless it is placed already. */
+static void place_across(const elsa_topology *D, const double *l, int32_t f, int s, int32_t g,
+                         double *Y, uint8_t *placed)
+{
+    const int32_t *gv = D->faces + 3 * g, *ge = D->face_edges + 3 * g;
+    int32_t q = D->faces[3 * f + (s + 1) % 3], kq = 0;
+    while (gv[kq] != q)
+        kq++;
+    int32_t p = gv[(kq + 1) % 3], rv = gv[(kq + 2) % 3];
+    if (placed[rv])
+        return;
+    /* corner kq of g lies opposite side kq + 1; side kq + 2 is r -> q */
+    double a = elsa_corner_angle(l[ge[(kq + 1) % 3]], l[ge[(kq + 2) % 3]], l[ge[kq]]);
+    double lqr = l[ge[(kq + 2) % 3]];
+    double dx = Y[2 * p] - Y[2 * q], dy = Y[2 * p + 1] - Y[2 * q + 1];
+    double n = hypot(dx, dy);
+    dx /= n;
+    dy /= n;
+    double c = cos(a), sn = sin(a);
+    Y[2 * rv] = Y[2 * q] + lqr * (c * dx - sn * dy);
+    Y[2 * rv + 1] = Y[2 * q + 1] + lqr * (sn * dx + c * dy);
+    placed[rv] = 1;
+}
+
 /* Lays the disk D with lengths l out in the plane (Y, Vd x 2), face by face,
  * breadth first from the face deepest inside (farthest from the boundary in
  * the vertex graph), so that error accumulates over as few faces as
@@ -48,48 +124,11 @@ static int layout(elsa_context *ctx, const elsa_topology *D, const double *l, do
         elsa_free(done);
         return ELSA_ENOMEM;
     }
-    int32_t head = 0, tail = 0;
-    for (int32_t v = 0; v < V; v++) {
-        depth[v] = D->vertex_boundary[v] ? 0 : -1;
-        if (!depth[v])
-            queue[tail++] = v;
-    }
-    while (head < tail) {
-        int32_t v = queue[head++];
-        for (int32_t k = D->ring_start[v]; k < D->ring_start[v + 1]; k++) {
-            int32_t w = D->ring_vertex[k];
-            if (depth[w] < 0) {
-                depth[w] = depth[v] + 1;
-                queue[tail++] = w;
-            }
-        }
-    }
-    int32_t f0 = 0, best = -1;
-    for (int32_t f = 0; f < F; f++) {
-        const int32_t *v = D->faces + 3 * f;
-        int32_t m = depth[v[0]] < depth[v[1]] ? depth[v[0]] : depth[v[1]];
-        m = m < depth[v[2]] ? m : depth[v[2]];
-        int32_t s = 3 * m + depth[v[0]] + depth[v[1]] + depth[v[2]];
-        if (s > best) {
-            best = s;
-            f0 = f;
-        }
-    }
+    const int32_t f0 = deepest_face(D, depth, queue);
     for (int32_t i = 0; i < 2 * V; i++)
         Y[i] = NAN;
-    {
-        const int32_t *v = D->faces + 3 * f0, *fe = D->face_edges + 3 * f0;
-        double l0 = l[fe[0]], l1 = l[fe[1]], l2 = l[fe[2]];
-        double a = elsa_corner_angle(l1, l2, l0);
-        Y[2 * v[0]] = 0;
-        Y[2 * v[0] + 1] = 0;
-        Y[2 * v[1]] = l0;
-        Y[2 * v[1] + 1] = 0;
-        Y[2 * v[2]] = l2 * cos(a);
-        Y[2 * v[2] + 1] = l2 * sin(a);
-        placed[v[0]] = placed[v[1]] = placed[v[2]] = 1;
-    }
-    head = tail = 0;
+    place_first(D, l, f0, Y, placed);
+    int32_t head = 0, tail = 0;
     queue[tail++] = f0;
     done[f0] = 1;
     while (head < tail) {
@@ -99,24 +138,7 @@ static int layout(elsa_context *ctx, const elsa_topology *D, const double *l, do
             int32_t g = D->edge_faces[2 * e] == f ? D->edge_faces[2 * e + 1] : D->edge_faces[2 * e];
             if (g < 0 || done[g])
                 continue;
-            const int32_t *gv = D->faces + 3 * g, *ge = D->face_edges + 3 * g;
-            int32_t q = D->faces[3 * f + (s + 1) % 3], kq = 0;
-            while (gv[kq] != q)
-                kq++;
-            int32_t p = gv[(kq + 1) % 3], rv = gv[(kq + 2) % 3];
-            if (!placed[rv]) {
-                /* corner kq of g lies opposite side kq + 1; side kq + 2 is r -> q */
-                double a = elsa_corner_angle(l[ge[(kq + 1) % 3]], l[ge[(kq + 2) % 3]], l[ge[kq]]);
-                double lqr = l[ge[(kq + 2) % 3]];
-                double dx = Y[2 * p] - Y[2 * q], dy = Y[2 * p + 1] - Y[2 * q + 1];
-                double n = hypot(dx, dy);
-                dx /= n;
-                dy /= n;
-                double c = cos(a), sn = sin(a);
-                Y[2 * rv] = Y[2 * q] + lqr * (c * dx - sn * dy);
-                Y[2 * rv + 1] = Y[2 * q + 1] + lqr * (sn * dx + c * dy);
-                placed[rv] = 1;
-            }
+            place_across(D, l, f, s, g, Y, placed);
             done[g] = 1;
             queue[tail++] = g;
         }
