@@ -130,14 +130,11 @@ typedef struct bench_opts {
     FILE *csv;
 } bench_opts;
 
+/* The sequences from A to B (of one connectivity: read as a set, or made by
+ * the synthesiser from one template). */
 static int bench_set(elsa_context *ctx, const char *name, const elsa_mesh *A, const elsa_mesh *B,
                      const bench_opts *bo, int *all_ok)
 {
-    int32_t ff = -1;
-    if (elsa_mesh_same_connectivity(A, B, &ff)) {
-        fprintf(stderr, "bench_interp: %s: the two poses differ in connectivity\n", name);
-        return 1;
-    }
     elsa_topology *t = NULL;
     if (elsa_topology_alloc(ctx, A->V, A->F, A->faces, &t))
         return die(ctx, name);
@@ -289,14 +286,12 @@ static int bench_files(elsa_context *ctx, const char *name, const char *dir, con
         printf("\n== %s: skipped: %s or %s absent (set ELSA_DATA) ==\n", name, pa, pb);
         return 0;
     }
-    elsa_mesh *A = NULL, *B = NULL;
-    if (elsa_mesh_read(ctx, pa, NULL, &A, NULL) || elsa_mesh_read(ctx, pb, NULL, &B, NULL)) {
-        elsa_mesh_free(&A);
+    const char *paths[2] = {pa, pb};
+    elsa_mesh_set *set = NULL;
+    if (elsa_mesh_set_read(ctx, 2, paths, NULL, NULL, NULL, &set))
         return die(ctx, name);
-    }
-    int rc = bench_set(ctx, name, A, B, bo, all_ok);
-    elsa_mesh_free(&A);
-    elsa_mesh_free(&B);
+    int rc = bench_set(ctx, name, set->mesh[0], set->mesh[1], bo, all_ok);
+    elsa_mesh_set_free(&set);
     return rc;
 }
 

@@ -866,3 +866,20 @@ int cli_faces_write(elsa_context *ctx, const char *path, const elsa_topology *t,
     elsa_free(v);
     return rc;
 }
+
+int cli_read_mesh_set(elsa_context *ctx, int K, char *const *args, const elsa_read_options *ro,
+                      elsa_mesh_set **out)
+{
+    elsa_mesh_set *s = NULL;
+    int rc = elsa_mesh_set_alloc(ctx, K, NULL, NULL, &s);
+    for (int k = 0; !rc && k < K; k++) {
+        elsa_mesh *m = NULL;
+        rc = cli_read_mesh(ctx, args[k], ro, &m);
+        if (!rc)
+            rc = elsa_mesh_set_add(ctx, s, args[k], &m);
+    }
+    if (rc)
+        elsa_mesh_set_free(&s);
+    *out = s;
+    return rc;
+}

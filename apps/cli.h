@@ -228,4 +228,11 @@ int elsa_cmd_dist(int argc, char **argv);
 int elsa_cmd_expr(int argc, char **argv);
 int elsa_cmd_compare(int argc, char **argv);
 
+/* Reads K >= 1 meshes of one connectivity, each a mesh file or a store row
+ * (as cli_read_mesh), into *out (elsa_mesh_set_free): the first is the
+ * reference, a mesh of another connectivity is refused naming it and the
+ * first differing face (io/mesh_set.h).  Returns an elsa status. */
+int cli_read_mesh_set(elsa_context *ctx, int K, char *const *args, const elsa_read_options *ro,
+                      elsa_mesh_set **out);
+
 #endif

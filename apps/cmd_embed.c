@@ -289,32 +289,24 @@ static int targets(elsa_context *ctx, const embed_args *a, char **files, int nm,
                    elsa_mesh **ref, elsa_topology **t, double **L, double **beta,
                    elsa_embed_examples **in)
 {
-    elsa_mesh **m = calloc((size_t)nm, sizeof *m);
+    elsa_mesh_set *set = NULL;
     double **Lk = calloc((size_t)nm, sizeof *Lk), **bk = calloc((size_t)nm, sizeof *bk);
     double *w = NULL;
-    int rc = (m && Lk && bk) ? ELSA_OK : elsa_error(ctx, ELSA_ENOMEM, "out of memory");
+    int rc = (Lk && bk) ? ELSA_OK : elsa_error(ctx, ELSA_ENOMEM, "out of memory");
     int use = a->lengths ? 1 : nm;
+    if (!rc)
+        rc = cli_read_mesh_set(ctx, use, files, &a->ro, &set);
+    elsa_mesh **m = set ? set->mesh : NULL;
+    if (!rc) {
+        rc = elsa_topology_alloc(ctx, m[0]->V, m[0]->F, m[0]->faces, t);
+        if (rc)
+            elsa_error_prefix(ctx, "%s: ", files[0]);
+    }
     for (int k = 0; k < use && !rc; k++) {
-        rc = cli_read_mesh(ctx, files[k], &a->ro, &m[k]);
-        if (!rc && k == 0) {
-            rc = elsa_topology_alloc(ctx, m[0]->V, m[0]->F, m[0]->faces, t);
-            if (rc)
-                elsa_error_prefix(ctx, "%s: ", files[0]);
-        }
-        int32_t f = 0;
-        int d = (!rc && k > 0) ? elsa_mesh_same_connectivity(m[0], m[k], &f) : 0;
-        if (d == 1)
-            rc = elsa_error(ctx, ELSA_EINPUT, "%s: V %d F %d, but %s has V %d F %d", files[k],
-                            m[k]->V, m[k]->F, files[0], m[0]->V, m[0]->F);
-        else if (d == 2)
-            rc = elsa_error(ctx, ELSA_EINPUT, "%s: face %d differs from %s's (connectivity "
-                            "differs)", files[k], f, files[0]);
-        if (!rc) {
-            Lk[k] = malloc(sizeof(double) * (size_t)(*t)->E);
-            bk[k] = malloc(sizeof(double) * (size_t)(*t)->E);
-            if (!Lk[k] || !bk[k])
-                rc = elsa_error(ctx, ELSA_ENOMEM, "out of memory");
-        }
+        Lk[k] = malloc(sizeof(double) * (size_t)(*t)->E);
+        bk[k] = malloc(sizeof(double) * (size_t)(*t)->E);
+        if (!Lk[k] || !bk[k])
+            rc = elsa_error(ctx, ELSA_ENOMEM, "out of memory");
         if (!rc) {
             elsa_mesh_edge_lengths(*t, m[k]->X, Lk[k]);
             elsa_mesh_bending_angles(*t, m[k]->X, bk[k]);
@@ -398,15 +390,13 @@ static int targets(elsa_context *ctx, const embed_args *a, char **files, int nm,
         *ref = m[0];
         m[0] = NULL;
     }
+    elsa_mesh_set_free(&set);
     for (int k = 0; k < nm; k++) {
-        if (m)
-            elsa_mesh_free(&m[k]);
         if (Lk)
             free(Lk[k]);
         if (bk)
             free(bk[k]);
     }
-    free(m);
     free(Lk);
     free(bk);
     free(w);

@@ -435,8 +435,7 @@ int elsa_cmd_interp(int argc, char **argv)
     }
     double t_start = elsa_now();
     elsa_interp_path *P = NULL;
-    elsa_mesh **meshes = calloc((size_t)K, sizeof *meshes);
-    const double **X = calloc((size_t)K, sizeof *X);
+    elsa_mesh_set *set = NULL;
     elsa_topology *topo = NULL;
     elsa_interp *s = NULL;
     double *Xf = NULL, *through = NULL;
@@ -453,10 +452,6 @@ int elsa_cmd_interp(int argc, char **argv)
     sm.intersections = sm.input_intersections = -1;
     char first_out[4200] = "", last_out[4200] = "";
     int made_folder = 0; /* -o DIR created here: removed again when nothing was written */
-    if (!meshes || !X) {
-        code = cli_error(cmd, CLI_IO, "out of memory");
-        goto done;
-    }
     /* the path (usage errors before any file is read) */
     int rc = ELSA_OK;
     switch (path) {
@@ -544,31 +539,11 @@ int elsa_cmd_interp(int argc, char **argv)
     if (code)
         goto done;
     /* the inputs, one connectivity */
-    for (int k = 0; k < K; k++) {
-        if (cli_read_mesh(ctx, inputs[k], &a.ro, &meshes[k])) {
-            code = cli_fail(cmd, ctx);
-            goto done;
-        }
-        X[k] = meshes[k]->X;
-        if (k == 0)
-            continue;
-        int32_t f = -1;
-        int d = elsa_mesh_same_connectivity(meshes[0], meshes[k], &f);
-        if (d == 1) {
-            code = cli_error(cmd, CLI_INPUT, "%s: has V %d F %d, %s has V %d F %d: the inputs "
-                             "must share one connectivity", inputs[k], meshes[k]->V,
-                             meshes[k]->F, inputs[0], meshes[0]->V, meshes[0]->F);
-            goto done;
-        }
-        if (d == 2) {
-            const int32_t *p = meshes[0]->faces + 3 * f, *q = meshes[k]->faces + 3 * f;
-            code = cli_error(cmd, CLI_INPUT, "%s: connectivity differs from %s first at face "
-                             "%d: (%d %d %d) instead of (%d %d %d)", inputs[k], inputs[0], f,
-                             q[0], q[1], q[2], p[0], p[1], p[2]);
-            goto done;
-        }
+    if (cli_read_mesh_set(ctx, K, inputs, &a.ro, &set)) {
+        code = cli_fail(cmd, ctx);
+        goto done;
     }
-    if (elsa_topology_alloc(ctx, meshes[0]->V, meshes[0]->F, meshes[0]->faces, &topo)) {
+    if (elsa_topology_alloc(ctx, set->mesh[0]->V, set->mesh[0]->F, set->mesh[0]->faces, &topo)) {
         elsa_error_prefix(ctx, "%s: ", inputs[0]);
         code = cli_fail(cmd, ctx);
         goto done;
@@ -584,7 +559,7 @@ int elsa_cmd_interp(int argc, char **argv)
     o.plausible = !a.plain;
     o.target.outside_margin = a.outside_margin;
     o.target.outside_max = a.outside_max;
-    if (elsa_interp_alloc(ctx, topo, K, X, &o, &s)) {
+    if (elsa_interp_alloc(ctx, topo, K, set->X, &o, &s)) {
         code = cli_fail(cmd, ctx);
         goto done;
     }
@@ -647,7 +622,7 @@ int elsa_cmd_interp(int argc, char **argv)
                      "volume,bad_faces,clamped_faces,converged,iterations,retried,outside,"
                      "self_intersections,compromise,usable,seconds,file\n");
     }
-    elsa_mesh out = {topo->V, topo->F, Xf, meshes[0]->faces};
+    elsa_mesh out = {topo->V, topo->F, Xf, set->mesh[0]->faces};
     cli_progress prog;
     cli_progress_start(&prog, "interp", n, a.quiet);
     static const char *kinds[] = {"key", "fill", "vertex"};
@@ -798,10 +773,7 @@ done:
         remove(rep_tmp);
     elsa_interp_free(&s);
     elsa_topology_free(&topo);
-    for (int k = 0; meshes && k < K; k++)
-        elsa_mesh_free(&meshes[k]);
-    free(meshes);
-    free(X);
+    elsa_mesh_set_free(&set);
     free(Xf);
     free(through);
     free(pattern);

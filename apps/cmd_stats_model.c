@@ -244,27 +244,17 @@ static int score_rows(const char *cmd, elsa_context *ctx, const elsa_store *s,
         else if (score_table_add(t, p, L, name, labels, in_model[i]))
             code = cli_error(cmd, CLI_IO, "out of memory");
     }
-    for (int f = 0; f < n_meshes && !code; f++) {
-        elsa_mesh *m = NULL;
-        int32_t bad = -1;
-        if (elsa_mesh_read(ctx, meshes[f], ro, &m, NULL)) {
-            code = cli_fail(cmd, ctx);
-            break;
-        }
-        elsa_mesh tm = {topo->V, topo->F, NULL, topo->faces};
-        int same = elsa_mesh_same_connectivity(&tm, m, &bad);
-        if (same)
-            code = cli_error(cmd, CLI_INPUT,
-                             same == 1 ? "%s: V %d F %d, but the store has V %d F %d"
-                                       : "%s: face %d differs from the store's (another "
-                                         "connectivity)",
-                             meshes[f], same == 1 ? m->V : bad, m->F, topo->V, topo->F);
-        else
-            elsa_mesh_edge_lengths(topo, m->X, L);
-        elsa_mesh_free(&m);
-        if (!code && score_table_add(t, p, L, meshes[f], NULL, 0))
+    elsa_mesh_set *set = NULL;
+    if (!code && n_meshes > 0 &&
+        elsa_mesh_set_read(ctx, n_meshes, (const char *const *)meshes, ro, topo, "the store",
+                           &set))
+        code = cli_fail(cmd, ctx);
+    for (int f = 0; set && f < set->K && !code; f++) {
+        elsa_mesh_edge_lengths(topo, set->X[f], L);
+        if (score_table_add(t, p, L, meshes[f], NULL, 0))
             code = cli_error(cmd, CLI_IO, "out of memory");
     }
+    elsa_mesh_set_free(&set);
     for (int64_t j = 0; labels && j < t->n_keys; j++)
         free(labels[j]);
     free(labels);
@@ -357,7 +347,8 @@ static int embed_projections(const char *cmd, elsa_context *ctx, const elsa_stor
     sc_embedding_init(&em);
     em.store = s;
     elsa_stats_examples *ex = NULL;
-    elsa_mesh *m = NULL, *ref = NULL;
+    elsa_mesh_set *set = NULL;
+    elsa_mesh *ref = NULL;
     double *L = malloc(sizeof(double) * t->E), *beta = malloc(sizeof(double) * t->E);
     double *c = malloc(sizeof(double) * (size_t)k);
     int code = L && beta && c ? CLI_OK : cli_error(cmd, CLI_IO, "out of memory"), poor = 0;
@@ -365,16 +356,15 @@ static int embed_projections(const char *cmd, elsa_context *ctx, const elsa_stor
                   elsa_embedder_alloc(ctx, t, NULL, &em.emb)))
         code = cli_fail(cmd, ctx);
     em.examples = ex;
+    if (!code && elsa_mesh_set_read(ctx, n_meshes, (const char *const *)meshes, ro, t,
+                                    "the store", &set))
+        code = cli_fail(cmd, ctx);
     for (int i = 0; !code && i < n_meshes; i++) {
         char name[4200], note[900], what[4300];
         cli_pattern_name(name, sizeof name, pattern, i);
         snprintf(what, sizeof what, "the projection of %s", meshes[i]);
         elsa_embed_result r;
-        if (elsa_mesh_read(ctx, meshes[i], ro, &m, NULL)) {
-            code = cli_fail(cmd, ctx);
-            break;
-        }
-        elsa_mesh_edge_lengths(t, m->X, L);
+        elsa_mesh_edge_lengths(t, set->X[i], L);
         elsa_stats_pca_project(p, L, k, c, NULL);
         elsa_stats_pca_shape(p, k, c, L, p->bending_mean ? beta : NULL);
         /* the reference: the row nearest the projection */
@@ -398,10 +388,9 @@ static int embed_projections(const char *cmd, elsa_context *ctx, const elsa_stor
             fprintf(stderr, "elsa project: %s %s; written anyway\n", name, why);
             poor++;
         }
-        elsa_mesh_free(&m);
         elsa_mesh_free(&ref);
     }
-    elsa_mesh_free(&m);
+    elsa_mesh_set_free(&set);
     elsa_mesh_free(&ref);
     elsa_embedder_free(&em.emb);
     elsa_stats_examples_free(&ex);

@@ -17,6 +17,7 @@
 #include "mesh/predicates.h"
 #include "mesh/intersect.h"
 #include "io/mesh_file.h"
+#include "io/mesh_set.h"
 #include "store/store.h"
 #include "stats/stats.h"
 #include "procrustes/set.h"

@@ -55,7 +55,7 @@ grep -q "s0004_angry.ply" "$T/s2.csv" && ok "new mesh projected" || bad "new mes
 # every input is checked before the first line of output, stdout included
 "$ELSA" synth icosahedron --format obj -q -o "$T/ico" || bad "synth icosahedron"
 expect 2 "project a mesh of another connectivity (stdout)" "$ELSA" project "$S" --modes 2 "$T/faces/s0004_angry.ply" "$T/ico/regular.obj"
-err_has "regular.obj: V 12 F 20, but the store has V" "the mesh and both counts named"
+err_has "regular.obj: has V 12 F 20, the store has V" "the mesh and both counts named"
 [ ! -s "$T/out" ] && ok "nothing on stdout before the refusal" || { bad "stdout written: $(wc -l < "$T/out") lines"; }
 expect 2 "project a mesh of another connectivity (-o)" "$ELSA" project "$S" --modes 2 -o "$T/s3.csv" "$T/ico/regular.obj"
 [ ! -e "$T/s3.csv" ] && ok "no scores file" || bad "scores file written"
