@@ -81,93 +81,84 @@ typedef struct embed_args {
     elsa_target_options target;
 } embed_args;
 
-static int parse(int argc, char **argv, embed_args *a)
+/* One option c (its argument in optarg) into a; returns 0, -1 after --help,
+ * or the exit code of a usage error. */
+static int parse_option(int c, embed_args *a)
 {
-    static const struct option longopts[] = {
-        {"lengths", required_argument, NULL, 'l'}, {"weights", required_argument, NULL, 'w'},
-        {"squared", no_argument, NULL, 'S'},       {"angles", required_argument, NULL, 'a'},
-        {"solver", required_argument, NULL, 's'},  {"max-iterations", required_argument, NULL, 'm'},
-        {"energy-tol", required_argument, NULL, 'e'}, {"polish", required_argument, NULL, 'p'},
-        {"repair", required_argument, NULL, 'R'},
-        {"output", required_argument, NULL, 'o'},  {"angles-out", required_argument, NULL, 'A'},
-        {"json", no_argument, NULL, 'j'},          {"strict", no_argument, NULL, 'x'},
-        {"triangulate", no_argument, NULL, 't'},   {"quiet", no_argument, NULL, 'q'},
-        {"help", no_argument, NULL, 'h'},          {"plain", no_argument, NULL, 'P'},
-        {"report-faces", required_argument, NULL, 'F'},
-        {"outside-margin", required_argument, NULL, 'M'},
-        {"outside-max", required_argument, NULL, 'X'}, {NULL, 0, NULL, 0}};
-    int c;
     char *end;
     double v;
-    optind = 1;
-    while ((c = cli_getopt(argc, argv, "l:w:a:o:tqh", longopts)) != -1) {
-        switch (c) {
-        case 'l': a->lengths = optarg; break;
-        case 'w':
-            free(a->weights);
-            a->n_weights = cli_parse_doubles("embed", optarg, &a->weights);
-            if (a->n_weights < 0)
-                return CLI_USAGE;
-            break;
-        case 'S': a->squared = 1; break;
-        case 'a': a->angles = optarg; break;
-        case 's':
-            if (strcmp(optarg, "gauss-newton") && strcmp(optarg, "lbfgs"))
-                return cli_usage_error("embed", "--solver must be gauss-newton or lbfgs, not '%s'",
-                                       optarg);
-            a->solver = optarg;
-            break;
-        case 'm':
-            a->max_iterations = (int)strtol(optarg, &end, 10);
-            if (*end || a->max_iterations < 1)
-                return cli_usage_error("embed", "--max-iterations needs a positive integer");
-            break;
-        case 'e':
-            a->energy_tol = strtod(optarg, &end);
-            if (*end || !(a->energy_tol >= 0))
-                return cli_usage_error("embed", "--energy-tol needs a number >= 0");
-            break;
-        case 'p':
-            if (!strcmp(optarg, "auto"))
-                a->polish = ELSA_POLISH_AUTO;
-            else if (!strcmp(optarg, "on"))
-                a->polish = ELSA_POLISH_ON;
-            else if (!strcmp(optarg, "off"))
-                a->polish = ELSA_POLISH_OFF;
-            else
-                return cli_usage_error("embed", "--polish must be auto, on or off");
-            break;
-        case 'R':
-            a->repair = (int)strtol(optarg, &end, 10);
-            if (*end || !*optarg || a->repair < 0 || a->repair > 100)
-                return cli_usage_error("embed", "--repair needs an integer from 0 to 100");
-            break;
-        case 'o': a->output = optarg; break;
-        case 'A': a->angles_out = optarg; break;
-        case 'j': a->json = 1; break;
-        case 'x': a->strict = 1; break;
-        case 't': a->ro.triangulate = 1; break;
-        case 'q': a->quiet = 1; break;
-        case 'h': fputs(embed_help, stdout); return -1;
-        case 'P': a->plain = 1; break;
-        case 'F': a->faces = optarg; break;
-        case 'M':
-            v = strtod(optarg, &end);
-            if (end == optarg || *end || !(v >= 0 && v <= 3.15))
-                return cli_usage_error("embed", "--outside-margin '%s': need radians in 0..3.15",
-                                       optarg);
-            a->target.outside_margin = v;
-            break;
-        case 'X':
-            v = strtod(optarg, &end);
-            if (end == optarg || *end || !(v >= 0 && v <= 1))
-                return cli_usage_error("embed", "--outside-max '%s': need a fraction in 0..1",
-                                       optarg);
-            a->target.outside_max = v;
-            break;
-        default: return cli_unknown_option("embed");
-        }
+    switch (c) {
+    case 'l': a->lengths = optarg; break;
+    case 'w':
+        free(a->weights);
+        a->n_weights = cli_parse_doubles("embed", optarg, &a->weights);
+        if (a->n_weights < 0)
+            return CLI_USAGE;
+        break;
+    case 'S': a->squared = 1; break;
+    case 'a': a->angles = optarg; break;
+    case 's':
+        if (strcmp(optarg, "gauss-newton") && strcmp(optarg, "lbfgs"))
+            return cli_usage_error("embed", "--solver must be gauss-newton or lbfgs, not '%s'",
+                                   optarg);
+        a->solver = optarg;
+        break;
+    case 'm':
+        a->max_iterations = (int)strtol(optarg, &end, 10);
+        if (*end || a->max_iterations < 1)
+            return cli_usage_error("embed", "--max-iterations needs a positive integer");
+        break;
+    case 'e':
+        a->energy_tol = strtod(optarg, &end);
+        if (*end || !(a->energy_tol >= 0))
+            return cli_usage_error("embed", "--energy-tol needs a number >= 0");
+        break;
+    case 'p':
+        if (!strcmp(optarg, "auto"))
+            a->polish = ELSA_POLISH_AUTO;
+        else if (!strcmp(optarg, "on"))
+            a->polish = ELSA_POLISH_ON;
+        else if (!strcmp(optarg, "off"))
+            a->polish = ELSA_POLISH_OFF;
+        else
+            return cli_usage_error("embed", "--polish must be auto, on or off");
+        break;
+    case 'R':
+        a->repair = (int)strtol(optarg, &end, 10);
+        if (*end || !*optarg || a->repair < 0 || a->repair > 100)
+            return cli_usage_error("embed", "--repair needs an integer from 0 to 100");
+        break;
+    case 'o': a->output = optarg; break;
+    case 'A': a->angles_out = optarg; break;
+    case 'j': a->json = 1; break;
+    case 'x': a->strict = 1; break;
+    case 't': a->ro.triangulate = 1; break;
+    case 'q': a->quiet = 1; break;
+    case 'h': fputs(embed_help, stdout); return -1;
+    case 'P': a->plain = 1; break;
+    case 'F': a->faces = optarg; break;
+    case 'M':
+        v = strtod(optarg, &end);
+        if (end == optarg || *end || !(v >= 0 && v <= 3.15))
+            return cli_usage_error("embed", "--outside-margin '%s': need radians in 0..3.15",
+                                   optarg);
+        a->target.outside_margin = v;
+        break;
+    case 'X':
+        v = strtod(optarg, &end);
+        if (end == optarg || *end || !(v >= 0 && v <= 1))
+            return cli_usage_error("embed", "--outside-max '%s': need a fraction in 0..1",
+                                   optarg);
+        a->target.outside_max = v;
+        break;
+    default: return cli_unknown_option("embed");
     }
+    return CLI_OK;
+}
+
+/* The arguments against each other, the inputs against the outputs. */
+static int check_args(int argc, char **argv, const embed_args *a)
+{
     int nm = argc - optind;
     if (nm < 1)
         return cli_usage_error("embed", "no mesh given");
@@ -201,42 +192,69 @@ static int parse(int argc, char **argv, embed_args *a)
     return code;
 }
 
-static void print_report(const embed_args *a, const elsa_topology *t, const elsa_embed_result *r)
+static int parse(int argc, char **argv, embed_args *a)
+{
+    static const struct option longopts[] = {
+        {"lengths", required_argument, NULL, 'l'}, {"weights", required_argument, NULL, 'w'},
+        {"squared", no_argument, NULL, 'S'},       {"angles", required_argument, NULL, 'a'},
+        {"solver", required_argument, NULL, 's'},  {"max-iterations", required_argument, NULL, 'm'},
+        {"energy-tol", required_argument, NULL, 'e'}, {"polish", required_argument, NULL, 'p'},
+        {"repair", required_argument, NULL, 'R'},
+        {"output", required_argument, NULL, 'o'},  {"angles-out", required_argument, NULL, 'A'},
+        {"json", no_argument, NULL, 'j'},          {"strict", no_argument, NULL, 'x'},
+        {"triangulate", no_argument, NULL, 't'},   {"quiet", no_argument, NULL, 'q'},
+        {"help", no_argument, NULL, 'h'},          {"plain", no_argument, NULL, 'P'},
+        {"report-faces", required_argument, NULL, 'F'},
+        {"outside-margin", required_argument, NULL, 'M'},
+        {"outside-max", required_argument, NULL, 'X'}, {NULL, 0, NULL, 0}};
+    int c;
+    optind = 1;
+    while ((c = cli_getopt(argc, argv, "l:w:a:o:tqh", longopts)) != -1) {
+        int code = parse_option(c, a);
+        if (code)
+            return code;
+    }
+    return check_args(argc, argv, a);
+}
+
+static void print_json(const embed_args *a, const elsa_topology *t, const elsa_embed_result *r)
 {
     const elsa_dihedral_report *d = &r->dihedral;
-    if (a->json) {
-        printf("{\"output\": ");
-        cli_json_string(stdout, a->output);
-        printf(", \"V\": %d, \"E\": %d, \"F\": %d, \"solver\": \"%s\", \"iterations\": %d, "
-               "\"factorizations\": %d, \"halvings\": %d, \"evaluations\": %d, \"stop\": \"%s\", "
-               "\"converged\": %s, "
-               "\"closure_energy_initial\": %.6g, \"closure_energy\": %.6g, "
-               "\"closure_energy_final\": %.6g, \"loops\": %d, \"holonomy\": %.6g, "
-               "\"rms_rel\": %.6g, \"max_rel\": %.6g, "
-               "\"max_rel_edge\": %d, \"rms_rel_edge\": %.6g, \"flipped\": %d, \"outside\": %.6g, "
-               "\"outside_edges\": %d, \"self_intersections\": %lld, \"input_intersections\": %lld, "
-               "\"plausible\": %s, \"usable\": %s, \"compromise\": %s, \"polished\": %s, "
-               "\"polish_from_reference\": %s, \"polish_iterations\": %d, "
-               "\"repairs\": %d, \"repair_iterations\": %d, \"closure_energy_unrepaired\": %.6g, "
-               "\"seconds\": {\"analysis\": %.6f, \"dihedral\": %.6f, "
-               "\"frames\": %.6f, \"positions\": %.6f, \"polish\": %.6f, \"total\": %.6f}, "
-               "\"time_to_1e-6\": %.6f, \"time_to_1e-12\": %.6f}\n",
-               t->V, t->E, t->F, a->solver, d->iterations, d->factorizations, d->halvings,
-               d->evaluations,
-               elsa_stop_reason_name(d->stop), r->converged ? "true" : "false", d->energy_initial,
-               r->closure_energy, r->closure_energy_final, d->loops, d->holonomy, r->rms_rel,
-               r->max_rel, r->max_rel_edge,
-               r->rms_rel_edge, r->flipped, r->outside, r->outside_edges,
-               (long long)r->self_intersections, (long long)r->example_intersections,
-               r->plausible ? "true" : "false",
-               elsa_embed_result_usable(r, NULL, 0) ? "true" : "false",
-               r->compromise ? "true" : "false", r->polished ? "true" : "false",
-               r->polish_from_reference ? "true" : "false", r->polish.iterations, r->repairs,
-               r->repair_iterations, r->closure_energy_unrepaired, r->seconds_analysis, r->seconds_dihedral, r->seconds_frames, r->seconds_positions,
-               r->seconds_polish, r->seconds_total + r->seconds_analysis, d->time_to_1e6,
-               d->time_to_1e12);
-        return;
-    }
+    printf("{\"output\": ");
+    cli_json_string(stdout, a->output);
+    printf(", \"V\": %d, \"E\": %d, \"F\": %d, \"solver\": \"%s\", \"iterations\": %d, "
+           "\"factorizations\": %d, \"halvings\": %d, \"evaluations\": %d, \"stop\": \"%s\", "
+           "\"converged\": %s, "
+           "\"closure_energy_initial\": %.6g, \"closure_energy\": %.6g, "
+           "\"closure_energy_final\": %.6g, \"loops\": %d, \"holonomy\": %.6g, "
+           "\"rms_rel\": %.6g, \"max_rel\": %.6g, "
+           "\"max_rel_edge\": %d, \"rms_rel_edge\": %.6g, \"flipped\": %d, \"outside\": %.6g, "
+           "\"outside_edges\": %d, \"self_intersections\": %lld, \"input_intersections\": %lld, "
+           "\"plausible\": %s, \"usable\": %s, \"compromise\": %s, \"polished\": %s, "
+           "\"polish_from_reference\": %s, \"polish_iterations\": %d, "
+           "\"repairs\": %d, \"repair_iterations\": %d, \"closure_energy_unrepaired\": %.6g, "
+           "\"seconds\": {\"analysis\": %.6f, \"dihedral\": %.6f, "
+           "\"frames\": %.6f, \"positions\": %.6f, \"polish\": %.6f, \"total\": %.6f}, "
+           "\"time_to_1e-6\": %.6f, \"time_to_1e-12\": %.6f}\n",
+           t->V, t->E, t->F, a->solver, d->iterations, d->factorizations, d->halvings,
+           d->evaluations,
+           elsa_stop_reason_name(d->stop), r->converged ? "true" : "false", d->energy_initial,
+           r->closure_energy, r->closure_energy_final, d->loops, d->holonomy, r->rms_rel,
+           r->max_rel, r->max_rel_edge,
+           r->rms_rel_edge, r->flipped, r->outside, r->outside_edges,
+           (long long)r->self_intersections, (long long)r->example_intersections,
+           r->plausible ? "true" : "false",
+           elsa_embed_result_usable(r, NULL, 0) ? "true" : "false",
+           r->compromise ? "true" : "false", r->polished ? "true" : "false",
+           r->polish_from_reference ? "true" : "false", r->polish.iterations, r->repairs,
+           r->repair_iterations, r->closure_energy_unrepaired, r->seconds_analysis, r->seconds_dihedral, r->seconds_frames, r->seconds_positions,
+           r->seconds_polish, r->seconds_total + r->seconds_analysis, d->time_to_1e6,
+           d->time_to_1e12);
+}
+
+static void print_text(const embed_args *a, const elsa_topology *t, const elsa_embed_result *r)
+{
+    const elsa_dihedral_report *d = &r->dihedral;
     printf("%s: V %d  E %d  F %d\n", a->output, t->V, t->E, t->F);
     const char *verdict = !r->converged ? ", NOT converged"
                           : r->compromise ? ", not closing: the lengths of the combination are "
@@ -282,124 +300,119 @@ static void print_report(const embed_args *a, const elsa_topology *t, const elsa
            r->seconds_total + r->seconds_analysis);
 }
 
-/* Reads the meshes and forms the target lengths, initial angles and the
- * reference positions (the first mesh; with weights, the blend of the
- * aligned meshes). */
-static int targets(elsa_context *ctx, const embed_args *a, char **files, int nm,
-                   elsa_mesh **ref, elsa_topology **t, double **L, double **beta,
-                   elsa_embed_examples **in)
+
+static void print_report(const embed_args *a, const elsa_topology *t, const elsa_embed_result *r)
 {
-    elsa_mesh_set *set = NULL;
-    double **Lk = calloc((size_t)nm, sizeof *Lk), **bk = calloc((size_t)nm, sizeof *bk);
-    double *w = NULL;
-    int rc = (Lk && bk) ? ELSA_OK : elsa_error(ctx, ELSA_ENOMEM, "out of memory");
-    int use = a->lengths ? 1 : nm;
+    if (a->json)
+        print_json(a, t, r);
+    else
+        print_text(a, t, r);
+}
+
+/* What the embedding starts from: the MESHes (one connectivity), their
+ * topology, the target lengths and initial angles (E each), the reference
+ * positions and, for a combination, the MESHes as examples. */
+typedef struct embed_inputs {
+    elsa_mesh_set *set;
+    elsa_topology *t;
+    double *L, *beta;
+    double *Xref;              /* V x 3: the blend of a combination, else NULL */
+    elsa_embed_examples *in;   /* a combination, unless --plain; else NULL */
+} embed_inputs;
+
+static void embed_inputs_free(embed_inputs *e)
+{
+    elsa_mesh_set_free(&e->set);
+    elsa_topology_free(&e->t);
+    elsa_embed_examples_free(&e->in);
+    free(e->L);
+    free(e->beta);
+    free(e->Xref);
+    memset(e, 0, sizeof *e);
+}
+
+/* The reference positions: the first mesh, or the blend of a combination. */
+static const double *embed_reference(const embed_inputs *e)
+{
+    return e->Xref ? e->Xref : e->set->X[0];
+}
+
+/* A vector of E values from file into v, named by what (lengths, angles). */
+static int read_edge_vector(elsa_context *ctx, const char *file, const char *what,
+                            const char *mesh, int32_t E, double *v)
+{
+    double *r = NULL;
+    int64_t n = 0;
+    int rc = cli_read_vector(ctx, file, &r, &n);
+    if (!rc && n != E)
+        rc = elsa_error(ctx, ELSA_EINPUT, "%s: %lld %s%s, but %s has %d edges", file,
+                        (long long)n, what, n == 1 ? "" : "s", mesh, E);
     if (!rc)
-        rc = cli_read_mesh_set(ctx, use, files, &a->ro, &set);
-    elsa_mesh **m = set ? set->mesh : NULL;
+        memcpy(v, r, sizeof(double) * (size_t)E);
+    free(r);
+    return rc;
+}
+
+/* --angles: NaN marks a boundary edge (as `elsa export --bending` writes
+ * it); an interior edge needs an angle, and one beyond 1000 rad has no
+ * precision left to wrap. */
+static int read_angles(elsa_context *ctx, const char *file, const char *mesh,
+                       const elsa_topology *t, double *beta)
+{
+    double *v = malloc(sizeof(double) * (size_t)t->E);
+    int rc = v ? read_edge_vector(ctx, file, "angle", mesh, t->E, v)
+               : elsa_error(ctx, ELSA_ENOMEM, "out of memory");
+    for (int32_t e = 0; !rc && e < t->E; e++)
+        if (elsa_topology_edge_interior(t, e) && !(fabs(v[e]) <= 1000))
+            rc = elsa_error(ctx, ELSA_EINPUT, "%s: value %d (interior edge %d): angle %g %s",
+                            file, e + 1, e, v[e],
+                            isnan(v[e]) ? "missing (NaN marks boundary edges only)"
+                                        : "beyond +-1000 rad");
+    if (!rc)
+        memcpy(beta, v, sizeof(double) * (size_t)t->E);
+    free(v);
+    return rc;
+}
+
+/* The targets of a combination of the MESHes (interp/combine.h): lengths,
+ * angles and the blend of their positions, the better polish start. */
+static int combination_targets(elsa_context *ctx, const embed_args *a, embed_inputs *e)
+{
+    const elsa_mesh_set *set = e->set;
+    e->Xref = malloc(sizeof(double) * 3 * (size_t)e->t->V);
+    if (!e->Xref)
+        return elsa_error(ctx, ELSA_ENOMEM, "out of memory");
+    int rc = elsa_interp_combine_meshes(ctx, e->t, set->K, set->X, a->weights, a->squared, e->L,
+                                        e->beta, e->Xref);
+    if (rc == ELSA_EUSAGE)
+        rc = elsa_error_prefix(ctx, "--weights: ");
+    return rc;
+}
+
+/* Reads the MESHes and forms the targets: --lengths (with the first mesh's
+ * angles) or the combination of the MESHes, then --angles over either. */
+static int embed_inputs_read(elsa_context *ctx, const embed_args *a, char **files, int nm,
+                             embed_inputs *e)
+{
+    int rc = cli_read_mesh_set(ctx, a->lengths ? 1 : nm, files, &a->ro, &e->set);
+    const elsa_mesh *m0 = rc ? NULL : e->set->mesh[0];
+    if (!rc && elsa_topology_alloc(ctx, m0->V, m0->F, m0->faces, &e->t))
+        rc = elsa_error_prefix(ctx, "%s: ", files[0]);
+    if (!rc && !a->lengths && !a->plain) /* the MESHes as examples, before alignment */
+        rc = elsa_embed_examples_alloc(ctx, e->t, nm, e->set->X, 1, &e->in);
     if (!rc) {
-        rc = elsa_topology_alloc(ctx, m[0]->V, m[0]->F, m[0]->faces, t);
-        if (rc)
-            elsa_error_prefix(ctx, "%s: ", files[0]);
-    }
-    for (int k = 0; k < use && !rc; k++) {
-        Lk[k] = malloc(sizeof(double) * (size_t)(*t)->E);
-        bk[k] = malloc(sizeof(double) * (size_t)(*t)->E);
-        if (!Lk[k] || !bk[k])
-            rc = elsa_error(ctx, ELSA_ENOMEM, "out of memory");
-        if (!rc) {
-            elsa_mesh_edge_lengths(*t, m[k]->X, Lk[k]);
-            elsa_mesh_bending_angles(*t, m[k]->X, bk[k]);
-        }
-    }
-    if (!rc && !a->lengths && !a->plain) { /* the MESHes as examples, before alignment */
-        const double **X = malloc(sizeof *X * (size_t)nm);
-        rc = X ? ELSA_OK : elsa_error(ctx, ELSA_ENOMEM, "out of memory");
-        for (int k = 0; !rc && k < nm; k++)
-            X[k] = m[k]->X;
-        if (!rc)
-            rc = elsa_embed_examples_alloc(ctx, *t, nm, X, 1, in);
-        free(X);
-    }
-    if (!rc) {
-        *L = malloc(sizeof(double) * (size_t)(*t)->E);
-        *beta = malloc(sizeof(double) * (size_t)(*t)->E);
-        if (!*L || !*beta)
+        e->L = malloc(sizeof(double) * (size_t)e->t->E);
+        e->beta = malloc(sizeof(double) * (size_t)e->t->E);
+        if (!e->L || !e->beta)
             rc = elsa_error(ctx, ELSA_ENOMEM, "out of memory");
     }
     if (!rc && a->lengths) {
-        memcpy(*beta, bk[0], sizeof(double) * (size_t)(*t)->E);
-        double *v = NULL;
-        int64_t n = 0;
-        rc = cli_read_vector(ctx, a->lengths, &v, &n);
-        if (!rc && n != (*t)->E)
-            rc = elsa_error(ctx, ELSA_EINPUT, "%s: %lld length%s, but %s has %d edges",
-                            a->lengths, (long long)n, n == 1 ? "" : "s", files[0], (*t)->E);
-        if (!rc)
-            memcpy(*L, v, sizeof(double) * (size_t)(*t)->E);
-        free(v);
-    } else if (!rc) {
-        w = malloc(sizeof(double) * (size_t)nm);
-        if (!w)
-            rc = elsa_error(ctx, ELSA_ENOMEM, "out of memory");
-        for (int k = 0; !rc && k < nm; k++)
-            w[k] = a->weights ? a->weights[k] : 1.0 / nm;
-        if (!rc) {
-            rc = elsa_interp_combine(ctx, (*t)->E, nm, (const double *const *)Lk,
-                                     (const double *const *)bk, w, a->squared, *L, *beta, NULL);
-            if (rc == ELSA_EUSAGE)
-                rc = elsa_error_prefix(ctx, "--weights: ");
-        }
-    }
-    if (!rc && a->angles) {
-        double *v = NULL;
-        int64_t n = 0;
-        rc = cli_read_vector(ctx, a->angles, &v, &n);
-        if (!rc && n != (*t)->E)
-            rc = elsa_error(ctx, ELSA_EINPUT, "%s: %lld angle%s, but %s has %d edges",
-                            a->angles, (long long)n, n == 1 ? "" : "s", files[0], (*t)->E);
-        /* NaN marks a boundary edge (as `elsa export --bending` writes it); an
-         * interior edge needs an angle, and one beyond 1000 rad has no
-         * precision left to wrap */
-        for (int32_t e = 0; !rc && e < (*t)->E; e++)
-            if (elsa_topology_edge_interior(*t, e) && !(fabs(v[e]) <= 1000))
-                rc = elsa_error(ctx, ELSA_EINPUT, "%s: value %d (interior edge %d): angle %g %s",
-                                a->angles, e + 1, e, v[e],
-                                isnan(v[e]) ? "missing (NaN marks boundary edges only)"
-                                            : "beyond +-1000 rad");
-        if (!rc)
-            memcpy(*beta, v, sizeof(double) * (size_t)(*t)->E);
-        free(v);
-    }
-    /* the reference: the first mesh, or with several the same combination
-     * made in vertex space (aligned inputs), the better polish start */
-    if (!rc && !a->lengths && nm > 1) {
-        const double **X = malloc(sizeof *X * (size_t)nm);
-        double *blend = malloc(sizeof(double) * 3 * (size_t)m[0]->V);
-        rc = X && blend ? ELSA_OK : elsa_error(ctx, ELSA_ENOMEM, "out of memory");
-        for (int k = 0; !rc && k < nm; k++)
-            X[k] = m[k]->X;
-        if (!rc)
-            rc = elsa_interp_blend_positions(ctx, m[0]->V, nm, X, w, blend);
-        if (!rc)
-            memcpy(m[0]->X, blend, sizeof(double) * 3 * (size_t)m[0]->V);
-        free(X);
-        free(blend);
-    }
-    if (!rc) {
-        *ref = m[0];
-        m[0] = NULL;
-    }
-    elsa_mesh_set_free(&set);
-    for (int k = 0; k < nm; k++) {
-        if (Lk)
-            free(Lk[k]);
-        if (bk)
-            free(bk[k]);
-    }
-    free(Lk);
-    free(bk);
-    free(w);
+        elsa_mesh_bending_angles(e->t, m0->X, e->beta);
+        rc = read_edge_vector(ctx, a->lengths, "length", files[0], e->t->E, e->L);
+    } else if (!rc)
+        rc = combination_targets(ctx, a, e);
+    if (!rc && a->angles)
+        rc = read_angles(ctx, a->angles, files[0], e->t, e->beta);
     return rc;
 }
 
@@ -422,6 +435,73 @@ static int embed_combination(elsa_context *ctx, const embed_args *a, const elsa_
     return rc;
 }
 
+static elsa_embed_options embed_options(const embed_args *a)
+{
+    elsa_embed_options o = elsa_embed_options_default();
+    o.dihedral.method = strcmp(a->solver, "lbfgs") ? ELSA_DIHEDRAL_GAUSS_NEWTON
+                                                   : ELSA_DIHEDRAL_LBFGS;
+    if (a->max_iterations)
+        o.dihedral.max_iterations = a->max_iterations;
+    if (a->energy_tol >= 0)
+        o.dihedral.energy_tol = a->energy_tol;
+    o.polish_mode = a->polish;
+    o.repair_rounds = a->repair;
+    if (a->polish == ELSA_POLISH_ON)
+        o.polish.max_rel_target = 0; /* asked for: polish to the end */
+    return o;
+}
+
+/* Embeds the targets of e into out (a copy of the first mesh, positions
+ * replaced), with the bending angles of the result in e->beta. */
+static int embed_run(elsa_context *ctx, const embed_args *a, embed_inputs *e, elsa_mesh **out,
+                     elsa_embed_result *r)
+{
+    const elsa_embed_options o = embed_options(a);
+    int rc = elsa_mesh_copy(ctx, e->set->mesh[0], out);
+    cli_progress prog;
+    cli_progress_start(&prog, "embed", 1, a->quiet);
+    if (rc)
+        return rc;
+    const double *Xref = embed_reference(e);
+    memcpy((*out)->X, Xref, sizeof(double) * 3 * (size_t)e->t->V);
+    cli_progress_note(&prog, 0, "embedding %d vertices", e->t->V);
+    rc = e->in ? embed_combination(ctx, a, e->t, e->L, e->beta, Xref, &o, e->in, (*out)->X, r)
+               : elsa_embed(ctx, e->t, e->L, e->beta, Xref, &o, (*out)->X, r);
+    if (!rc) {
+        cli_progress_step(&prog, 1);
+        cli_progress_end(&prog);
+    }
+    if (rc == ELSA_EINPUT)
+        elsa_error_prefix(ctx, "%s: ", a->lengths ? a->lengths : "the combined lengths");
+    return rc;
+}
+
+/* Writes the mesh (unless --strict refuses it) and the extra outputs, prints
+ * the report; returns the exit code. */
+static int embed_report(elsa_context *ctx, const embed_args *a, const embed_inputs *e,
+                        const elsa_mesh *out, const elsa_embed_result *r)
+{
+    const int failed = cli_embed_failed(r);
+    int code = failed ? CLI_NUMERIC : CLI_OK;
+    if (!failed || !a->strict) {
+        if (elsa_mesh_write(ctx, a->output, out, NULL) ||
+            (a->angles_out && cli_write_vector(ctx, a->angles_out, e->beta, e->t->E)) ||
+            (a->faces && cli_faces_write(ctx, a->faces, e->t, out->X, e->L,
+                                         e->in ? e->in->range : NULL, a->target.outside_margin)))
+            code = cli_fail("embed", ctx);
+    }
+    if (!a->quiet && code != CLI_IO)
+        print_report(a, e->t, r);
+    fflush(stdout);
+    if (failed) {
+        char why[200];
+        cli_embed_failure(r, why, sizeof why);
+        fprintf(stderr, "elsa embed: the embedding %s%s\n", why,
+                a->strict ? "; nothing written (--strict)" : "; the mesh was written anyway");
+    }
+    return code;
+}
+
 int elsa_cmd_embed(int argc, char **argv)
 {
     embed_args a;
@@ -437,65 +517,16 @@ int elsa_cmd_embed(int argc, char **argv)
         return code < 0 ? CLI_OK : code;
     }
     elsa_context *ctx = elsa_context_alloc();
-    elsa_mesh *ref = NULL, *out = NULL;
-    elsa_topology *t = NULL;
-    double *L = NULL, *beta = NULL;
-    elsa_embed_examples *in = NULL;
-    int rc = targets(ctx, &a, argv + optind, argc - optind, &ref, &t, &L, &beta, &in);
-    elsa_embed_options o = elsa_embed_options_default();
-    o.dihedral.method = strcmp(a.solver, "lbfgs") ? ELSA_DIHEDRAL_GAUSS_NEWTON : ELSA_DIHEDRAL_LBFGS;
-    if (a.max_iterations)
-        o.dihedral.max_iterations = a.max_iterations;
-    if (a.energy_tol >= 0)
-        o.dihedral.energy_tol = a.energy_tol;
-    o.polish_mode = a.polish;
-    o.repair_rounds = a.repair;
-    if (a.polish == ELSA_POLISH_ON)
-        o.polish.max_rel_target = 0; /* asked for: polish to the end */
+    embed_inputs e;
+    memset(&e, 0, sizeof e);
+    elsa_mesh *out = NULL;
     elsa_embed_result r;
+    int rc = embed_inputs_read(ctx, &a, argv + optind, argc - optind, &e);
     if (!rc)
-        rc = elsa_mesh_copy(ctx, ref, &out);
-    cli_progress prog;
-    cli_progress_start(&prog, "embed", 1, a.quiet);
-    if (!rc) {
-        cli_progress_note(&prog, 0, "embedding %d vertices", t->V);
-        rc = in ? embed_combination(ctx, &a, t, L, beta, ref->X, &o, in, out->X, &r)
-                  : elsa_embed(ctx, t, L, beta, ref->X, &o, out->X, &r);
-        if (!rc) {
-            cli_progress_step(&prog, 1);
-            cli_progress_end(&prog);
-        }
-        if (rc == ELSA_EINPUT)
-            elsa_error_prefix(ctx, "%s: ", a.lengths ? a.lengths : "the combined lengths");
-    }
-    if (rc) {
-        code = cli_fail("embed", ctx);
-    } else {
-        const int failed = cli_embed_failed(&r);
-        code = failed ? CLI_NUMERIC : CLI_OK;
-        if (!failed || !a.strict) {
-            if (elsa_mesh_write(ctx, a.output, out, NULL) ||
-                (a.angles_out && cli_write_vector(ctx, a.angles_out, beta, t->E)) ||
-                (a.faces && cli_faces_write(ctx, a.faces, t, out->X, L, in ? in->range : NULL,
-                                            a.target.outside_margin)))
-                code = cli_fail("embed", ctx);
-        }
-        if (!a.quiet && code != CLI_IO)
-            print_report(&a, t, &r);
-        fflush(stdout);
-        if (failed) {
-            char why[200];
-            cli_embed_failure(&r, why, sizeof why);
-            fprintf(stderr, "elsa embed: the embedding %s%s\n", why,
-                    a.strict ? "; nothing written (--strict)" : "; the mesh was written anyway");
-        }
-    }
-    elsa_mesh_free(&ref);
+        rc = embed_run(ctx, &a, &e, &out, &r);
+    code = rc ? cli_fail("embed", ctx) : embed_report(ctx, &a, &e, out, &r);
     elsa_mesh_free(&out);
-    elsa_topology_free(&t);
-    elsa_embed_examples_free(&in);
-    free(L);
-    free(beta);
+    embed_inputs_free(&e);
     free(a.weights);
     elsa_context_free(&ctx);
     return code;

@@ -4,6 +4,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "mesh/geometry.h"
 #include "mesh/rigid.h"
 
 double elsa_interp_unwrap(double a, double ref)
@@ -78,5 +79,38 @@ int elsa_interp_blend_positions(elsa_context *ctx, int32_t V, int K, const doubl
             Xout[c] += w[k] * Y[c];
     }
     elsa_free(Y);
+    return rc;
+}
+
+int elsa_interp_combine_meshes(elsa_context *ctx, const elsa_topology *t, int K,
+                               const double *const *X, const double *w, int squared, double *L,
+                               double *beta, double *Xref)
+{
+    if (K < 1)
+        return elsa_error(ctx, ELSA_EUSAGE, "combine: no inputs");
+    const size_t E = (size_t)t->E, Kz = (size_t)K;
+    double *Lk = elsa_malloc(ctx, Kz * E, sizeof(double));
+    double *bk = elsa_malloc(ctx, Kz * E, sizeof(double));
+    const double **Lp = elsa_malloc(ctx, Kz, sizeof *Lp), **bp = elsa_malloc(ctx, Kz, sizeof *bp);
+    double *equal = w ? NULL : elsa_malloc(ctx, Kz, sizeof(double));
+    int rc = Lk && bk && Lp && bp && (w || equal) ? ELSA_OK : ELSA_ENOMEM;
+    for (int k = 0; !rc && k < K; k++) {
+        elsa_mesh_edge_lengths(t, X[k], Lk + k * E);
+        elsa_mesh_bending_angles(t, X[k], bk + k * E);
+        Lp[k] = Lk + k * E;
+        bp[k] = bk + k * E;
+        if (equal)
+            equal[k] = 1.0 / K;
+    }
+    const double *wk = w ? w : equal;
+    if (!rc)
+        rc = elsa_interp_combine(ctx, t->E, K, Lp, bp, wk, squared, L, beta, NULL);
+    if (!rc && Xref)
+        rc = elsa_interp_blend_positions(ctx, t->V, K, X, wk, Xref);
+    elsa_free(Lk);
+    elsa_free(bk);
+    elsa_free(Lp);
+    elsa_free(bp);
+    elsa_free(equal);
     return rc;
 }

@@ -13,6 +13,7 @@
 #define ELSA_INTERP_COMBINE_H
 
 #include "core/context.h"
+#include "mesh/topology.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -47,6 +48,18 @@ ELSA_API double elsa_interp_unwrap(double a, double ref);
  * from elsa_rigid_align). */
 ELSA_API int elsa_interp_blend_positions(elsa_context *ctx, int32_t V, int K,
                                          const double *const *X, const double *w, double *Xout);
+
+/* The combination of K >= 1 meshes of topology t, positions X[k] (V x 3
+ * each): their edge lengths and bending angles combined as by
+ * elsa_interp_combine into L (E) and beta (E, NaN on the boundary), with
+ * weights w (K, summing to 1; NULL: equal weights 1/K) and squared as
+ * there; and, when Xref is non-NULL, the same combination of the positions
+ * (V x 3, elsa_interp_blend_positions; may not alias an input), the
+ * reference for embedding L.  Errors: ELSA_EUSAGE (the weights, as
+ * elsa_interp_combine), ELSA_ENOMEM, elsa_rigid_align's. */
+ELSA_API int elsa_interp_combine_meshes(elsa_context *ctx, const elsa_topology *t, int K,
+                                        const double *const *X, const double *w, int squared,
+                                        double *L, double *beta, double *Xref);
 
 #ifdef __cplusplus
 }
