@@ -37,9 +37,14 @@ struct elsa_interp {
     elsa_embed_examples *examples;
     elsa_embed_start *starts;       /* K + 1: the warm guess, then the inputs */
     double warm_weight;             /* the last frame's compromise weight (-1: none) */
+    elsa_interp_totals totals;
+    elsa_interp_totals totals_before; /* before the last frame made */
+    int can_withhold;               /* the last call to next made a frame */
     /* work */
     double *L, *bc, *beta, *theta, *scratch, *X_alt;
 };
+
+static void totals_start(elsa_interp_totals *T);
 
 elsa_interp_options elsa_interp_options_default(void)
 {
@@ -57,8 +62,8 @@ elsa_interp_options elsa_interp_options_default(void)
     o.plausible = 1;
     o.target = elsa_target_options_default();
     o.embed = elsa_embed_options_default();
-    /* warm starts are close: little initial damping (measured on the arm, 20
-     * frames: 1e-3 -> 0.67 s/frame, 1e-6 -> 0.36 s/frame, same results) */
+    /* warm starts are close: little initial damping takes fewer damped
+     * steps to the same results */
     o.embed.dihedral.initial_damping = 1e-6;
     return o;
 }
@@ -125,6 +130,8 @@ int elsa_interp_alloc(elsa_context *ctx, const elsa_topology *t, int32_t K,
     s->K = K;
     s->key_b = -1;
     s->closed = t->n_boundary_edges == 0;
+    s->totals.first_clamped = -1;
+    totals_start(&s->totals);
     s->L_in = elsa_malloc(ctx, Kz * E, sizeof(double));
     s->beta_in = elsa_malloc(ctx, Kz * E, sizeof(double));
     s->X_in = elsa_malloc(ctx, Kz * V3, sizeof(double));
@@ -235,12 +242,146 @@ int elsa_interp_targets(elsa_context *ctx, elsa_interp *s, const double *w, doub
     return ELSA_OK;
 }
 
-int elsa_interp_start(elsa_context *ctx, elsa_interp *s, const elsa_interp_path *p)
+static int path_fits(elsa_context *ctx, const elsa_interp *s, const elsa_interp_path *p)
 {
     if (p->K != s->K)
         return elsa_error(ctx, ELSA_EUSAGE, "interp: the path has %d weight%s per frame for %d "
                           "input meshes", p->K, p->K == 1 ? "" : "s", s->K);
-    int rc = elsa_interp_path_check(ctx, p, 1e-9);
+    return ELSA_OK;
+}
+
+int elsa_interp_check_path(elsa_context *ctx, elsa_interp *s, const elsa_interp_path *p)
+{
+    int rc = path_fits(ctx, s, p);
+    if (rc)
+        return rc;
+    elsa_interp_totals *T = &s->totals;
+    T->clamped_frames = T->clamped_faces = 0;
+    T->first_clamped = -1;
+    T->first_warning[0] = '\0';
+    double *L = elsa_malloc(ctx, (size_t)s->t->E, sizeof(double));
+    if (!L)
+        return ELSA_ENOMEM;
+    for (int32_t i = 0; i < p->n; i++) {
+        elsa_interp_frame fr;
+        memset(&fr, 0, sizeof fr);
+        rc = elsa_interp_targets(ctx, s, p->w + (size_t)i * (size_t)p->K, L, NULL, &fr);
+        if (rc) {
+            elsa_error_prefix(ctx, "frame %d: ", i);
+            break;
+        }
+        if (!fr.bad_faces)
+            continue;
+        if (T->first_clamped < 0) {
+            T->first_clamped = i;
+            snprintf(T->first_warning, sizeof T->first_warning, "%s", fr.warning);
+        }
+        T->clamped_frames++;
+        T->clamped_faces += fr.clamped_faces;
+    }
+    elsa_free(L);
+    return rc;
+}
+
+static void totals_start(elsa_interp_totals *T)
+{
+    elsa_interp_totals t;
+    memset(&t, 0, sizeof t);
+    t.clamped_frames = T->clamped_frames;
+    t.clamped_faces = T->clamped_faces;
+    t.first_clamped = T->first_clamped;
+    memcpy(t.first_warning, T->first_warning, sizeof t.first_warning);
+    t.max_rel_frame = -1;
+    t.outside = -1;
+    t.outside_frame = -1;
+    t.self_intersections = t.input_intersections = -1;
+    t.volume_min = INFINITY;
+    t.volume_max = -INFINITY;
+    *T = t;
+}
+
+/* Frame i (made) into the totals. */
+static void totals_add(elsa_interp_totals *T, int32_t i, const elsa_interp_frame *fr)
+{
+    T->frames++;
+    if (fr->kind == ELSA_FRAME_KEY && !fr->converged)
+        T->not_converged++;
+    else if (fr->kind == ELSA_FRAME_KEY && !fr->usable) {
+        if (!T->poor)
+            snprintf(T->first_poor, sizeof T->first_poor, "frame %d %s", i, fr->unusable);
+        T->poor++;
+    }
+    if (fr->outside > T->outside) {
+        T->outside = fr->outside;
+        T->outside_frame = i;
+    }
+    if (fr->self_intersections > T->self_intersections)
+        T->self_intersections = fr->self_intersections;
+    if (fr->input_intersections > T->input_intersections)
+        T->input_intersections = fr->input_intersections;
+    T->compromises += fr->compromise;
+    if (fr->max_rel > T->max_rel) {
+        T->max_rel = fr->max_rel;
+        T->max_rel_frame = i;
+    }
+    T->rms_rel = fmax(T->rms_rel, fr->rms_rel);
+    T->rms_rel_edge = fmax(T->rms_rel_edge, fr->rms_rel_edge);
+    T->closure_energy = fmax(T->closure_energy, fr->closure_energy);
+    if (fr->flipped > 0)
+        T->flips += fr->flipped;
+    if (!isnan(fr->volume)) {
+        T->volume_min = fmin(T->volume_min, fr->volume);
+        T->volume_max = fmax(T->volume_max, fr->volume);
+    }
+    T->seconds += fr->seconds;
+}
+
+/* Why a converged key frame is not usable, as elsa_embed_result_usable
+ * words it for the frame's final measures. */
+static void frame_unusable(elsa_interp_frame *fr)
+{
+    fr->unusable[0] = '\0';
+    if (fr->kind != ELSA_FRAME_KEY || !fr->converged || fr->usable)
+        return;
+    elsa_embed_result r;
+    memset(&r, 0, sizeof r);
+    r.converged = fr->converged;
+    r.dihedral.stop = fr->stop;
+    r.closure_energy = fr->closure_energy;
+    r.max_rel = fr->max_rel;
+    r.max_rel_edge = fr->max_rel_edge;
+    r.outside = fr->outside;
+    r.outside_max = fr->outside_max;
+    r.self_intersections = fr->self_intersections;
+    r.example_intersections = fr->input_intersections;
+    elsa_embed_result_usable(&r, fr->unusable, sizeof fr->unusable);
+}
+
+const elsa_interp_totals *elsa_interp_sequence_totals(const elsa_interp *s)
+{
+    return &s->totals;
+}
+
+int elsa_interp_withhold(elsa_context *ctx, elsa_interp *s)
+{
+    if (!s->can_withhold)
+        return elsa_error(ctx, ELSA_EUSAGE, "interp: no frame made to withhold");
+    const elsa_interp_totals after = s->totals;
+    s->totals = s->totals_before;
+    s->totals.frames = after.frames;
+    s->totals.not_converged = after.not_converged;
+    s->totals.poor = after.poor;
+    memcpy(s->totals.first_poor, after.first_poor, sizeof after.first_poor);
+    s->totals.failed++;
+    s->can_withhold = 0;
+    return ELSA_OK;
+}
+
+int elsa_interp_start(elsa_context *ctx, elsa_interp *s, const elsa_interp_path *p)
+{
+    int rc = path_fits(ctx, s, p);
+    if (!rc)
+        rc = elsa_interp_path_check(ctx, p, 1e-9);
     if (rc)
         return rc;
     elsa_interp_path_free(&s->path);
@@ -254,6 +395,8 @@ int elsa_interp_start(elsa_context *ctx, elsa_interp *s, const elsa_interp_path 
     s->has_key = 0;
     s->key_a = -1;
     s->key_b = -1;
+    totals_start(&s->totals);
+    s->can_withhold = 0;
     return ELSA_OK;
 }
 
@@ -331,7 +474,7 @@ static int vertex_candidate(elsa_context *ctx, elsa_interp *s, int32_t j, const 
     const size_t V3 = 3 * (size_t)t->V;
     blend_inputs(s, frame_weights(s, j), s->X_alt);
     /* twice the embedder's polish steps: the blend starts far from the
-     * frame's lengths (the floor took 100 steps on the horse) */
+     * frame's lengths */
     elsa_polish_options po = s->o.embed.polish;
     po.max_iterations *= 2;
     frame_fit c, best = {res->rms_rel, res->max_rel, res->rms_rel_edge, res->max_rel_edge};
@@ -345,9 +488,8 @@ static int vertex_candidate(elsa_context *ctx, elsa_interp *s, int32_t j, const 
         memcpy(X, s->X_alt, sizeof(double) * V3);
         best = c;
     }
-    /* Still short: the polish was cut off while it was still gaining (on the
-     * horse, 30 more steps from a 30-step result took max_rel 8.3% -> 2.2%),
-     * so polish the better of the two further, in rounds while a round lowers
+    /* Still short: the polish was cut off while it was still gaining, so
+     * polish the better of the two further, in rounds while a round lowers
      * max_rel by a tenth (at most EXTEND_ROUNDS), each on a copy: the polish
      * lowers the sum of squares, and max_rel, the measure kept, can rise. */
     for (int round = 0; round < EXTEND_ROUNDS && !(best.mx <= s->o.embed.retry_threshold);
@@ -512,8 +654,8 @@ static int embed_frame(elsa_context *ctx, elsa_interp *s, int32_t j, const doubl
         }
     }
     /* Far from the inputs a warm-started sequence can slide, frame by
-     * frame, into a worse branch (horse-01 -> 06 reached max_rel 25% while
-     * the floor stayed under 4%): a poor frame also tries the vertex-
+     * frame, into a worse branch while the floor stays low (bench_interp):
+     * a poor frame also tries the vertex-
      * interpolated mesh, polished, and the next frame starts from it. */
     if (unit < 0 && s->o.embed.retry_threshold > 0 && res.max_rel > s->o.embed.retry_threshold) {
         rc = vertex_candidate(ctx, s, j, Xref, X, beta_out, &res, &flipped, r);
@@ -693,11 +835,17 @@ int elsa_interp_next(elsa_context *ctx, elsa_interp *s, double *X, double *L,
         if (!rc)
             rc = fill_frame(ctx, s, i, X, &r);
     }
+    s->can_withhold = 0;
     if (rc) {
+        s->totals.failed += rc == ELSA_ENUMERIC;
         if (rep)
             *rep = r;
         return rc;
     }
+    frame_unusable(&r);
+    s->totals_before = s->totals;
+    s->can_withhold = 1;
+    totals_add(&s->totals, i, &r);
     memcpy(s->X_prev, X, sizeof(double) * V3);
     s->has_prev = 1;
     if (L) /* the targets of this frame (recomputed: cheap, E K operations) */

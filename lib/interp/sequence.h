@@ -149,7 +149,42 @@ typedef struct elsa_interp_frame {
     int usable;             /* elsa_embed_result_usable of a key frame (else 1) */
     double seconds;         /* wall time spent on this frame */
     char warning[320];      /* "" or the first triangle-inequality violation */
+    char unusable[256];     /* a converged key frame that is not usable: why, in
+                               elsa_embed_result_usable's words; else "" */
 } elsa_interp_frame;
+
+/* The totals of a sequence.  The target fields are filled by
+ * elsa_interp_check_path; the frame fields by every elsa_interp_next since
+ * elsa_interp_start (which resets them), over every frame it made (ELSA_OK)
+ * and every solve that broke down (ELSA_ENUMERIC). */
+typedef struct elsa_interp_totals {
+    /* targets */
+    int32_t clamped_frames;   /* frames with targets outside the triangle
+                                 inequalities (clamped) */
+    int32_t clamped_faces;    /* faces clamped, over all frames */
+    int32_t first_clamped;    /* the first such frame, -1 if none */
+    char first_warning[320];  /* its first violation */
+    /* frames */
+    int32_t frames;           /* frames made */
+    int32_t failed;           /* frames whose solve broke down, and frames
+                                 withheld (elsa_interp_withhold) */
+    int32_t not_converged;    /* key frames whose closure solve stopped before a
+                                 stationary point */
+    int32_t poor;             /* converged key frames that are not usable */
+    char first_poor[320];     /* "frame i <why>" of the first poor frame, or "" */
+    /* the measures below are of the frames made and not withheld */
+    double max_rel;           /* the largest max_rel ... */
+    int32_t max_rel_frame;    /* ... and its frame (-1: none) */
+    double rms_rel, rms_rel_edge, closure_energy; /* maxima over the frames */
+    int32_t flips;            /* flipped faces, summed over the frames */
+    double outside;           /* the largest outside (-1: not measured) ... */
+    int32_t outside_frame;    /* ... and its frame (-1: none) */
+    int64_t self_intersections, input_intersections; /* maxima (-1: not measured) */
+    int32_t compromises;      /* frames made as an elastic-shell compromise */
+    double volume_min, volume_max; /* over the frames (closed meshes; +inf and
+                                      -inf when none was measured) */
+    double seconds;           /* wall time of the frames, summed */
+} elsa_interp_totals;
 
 typedef struct elsa_interp elsa_interp;
 
@@ -177,8 +212,16 @@ ELSA_API void elsa_interp_free(elsa_interp **s);
 ELSA_API int elsa_interp_targets(elsa_context *ctx, elsa_interp *s, const double *w, double *L,
                                  double *beta, elsa_interp_frame *rep);
 
-/* Starts a sequence along path p (p->K must equal K; p is copied).  Errors:
- * ELSA_EUSAGE. */
+/* Forms the targets of every frame of path p (p->K must equal K) without
+ * embedding any, so that a refused frame is found before the first is made,
+ * and fills the target fields of the totals (elsa_interp_sequence_totals).
+ * Errors: ELSA_EUSAGE (p->K), those of elsa_interp_targets with the message
+ * prefixed "frame i: ". */
+ELSA_API int elsa_interp_check_path(elsa_context *ctx, elsa_interp *s,
+                                    const elsa_interp_path *p);
+
+/* Starts a sequence along path p (p->K must equal K; p is copied) and resets
+ * the frame fields of the totals.  Errors: ELSA_EUSAGE. */
 ELSA_API int elsa_interp_start(elsa_context *ctx, elsa_interp *s, const elsa_interp_path *p);
 
 /* Produces the next frame: its positions X (V x 3), rep (may be NULL) and,
@@ -188,6 +231,17 @@ ELSA_API int elsa_interp_start(elsa_context *ctx, elsa_interp *s, const elsa_int
  * with the next frame), ELSA_ENUMERIC when a solve broke down. */
 ELSA_API int elsa_interp_next(elsa_context *ctx, elsa_interp *s, double *X, double *L,
                               elsa_interp_frame *rep);
+
+/* The totals of the sequence so far (owned by s: valid until the next call
+ * on s). */
+ELSA_API const elsa_interp_totals *elsa_interp_sequence_totals(const elsa_interp *s);
+
+/* Withholds the frame the last elsa_interp_next made (a caller that does
+ * not use it, e.g. one that stops at the first frame that is not usable):
+ * its measures leave the totals, it stays counted as not converged or
+ * poor, and it counts as failed.  Errors: ELSA_EUSAGE when the last call
+ * made no frame or it was withheld already. */
+ELSA_API int elsa_interp_withhold(elsa_context *ctx, elsa_interp *s);
 
 /* Seconds spent in the one-time analysis at elsa_interp_alloc. */
 ELSA_API double elsa_interp_seconds_analysis(const elsa_interp *s);

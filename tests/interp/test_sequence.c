@@ -652,17 +652,46 @@ static void test_extrapolation(void **st)
     assert_non_null(strstr(elsa_context_message(ctx), "triangle inequality"));
     assert_true(r.bad_faces >= 5);
     assert_non_null(strstr(r.warning, "face "));
+    /* checked in advance: refused before any frame, named */
+    assert_int_equal(elsa_interp_check_path(ctx, s, path), ELSA_EINPUT);
+    assert_non_null(strstr(elsa_context_message(ctx), "frame 2: face "));
     elsa_interp_free(&s);
-    /* clamped */
+    /* clamped: the totals count the clamped frames and sum the measures */
     o.clamp = 1;
     assert_int_equal(elsa_interp_alloc(ctx, t, 2, X, &o, &s), ELSA_OK);
+    assert_int_equal(elsa_interp_check_path(ctx, s, path), ELSA_OK);
     assert_int_equal(elsa_interp_start(ctx, s, path), ELSA_OK);
+    const elsa_interp_totals *T = elsa_interp_sequence_totals(s);
+    assert_int_equal(T->clamped_frames, 1);
+    assert_int_equal(T->first_clamped, 2);
+    assert_true(T->clamped_faces >= 5);
+    assert_non_null(strstr(T->first_warning, "face "));
+    assert_int_equal(T->frames, 0);
+    assert_int_equal(elsa_interp_withhold(ctx, s), ELSA_EUSAGE); /* nothing made yet */
+    double max_rel = 0, seconds = 0;
+    elsa_interp_totals before;
     for (int i = 0; i < 3; i++) {
+        before = *T;
         int rc = elsa_interp_next(ctx, s, Xf, NULL, &r);
         if (rc)
             print_message("%s\n", elsa_context_message(ctx));
         assert_int_equal(rc, ELSA_OK);
+        max_rel = fmax(max_rel, r.max_rel);
+        seconds += r.seconds;
     }
+    assert_int_equal(T->frames, 3);
+    assert_int_equal(T->failed, 0);
+    assert_double_equal(T->max_rel, max_rel, 0);
+    assert_double_equal(T->seconds, seconds, 1e-12);
+    assert_true(T->max_rel_frame >= 0 && T->max_rel_frame < 3);
+    assert_true(T->volume_min <= T->volume_max);
+    /* the last frame withheld: its measures leave, it counts as failed */
+    assert_int_equal(elsa_interp_withhold(ctx, s), ELSA_OK);
+    assert_int_equal(T->failed, 1);
+    assert_int_equal(T->frames, 3);
+    assert_double_equal(T->max_rel, before.max_rel, 0);
+    assert_double_equal(T->seconds, before.seconds, 0);
+    assert_int_equal(elsa_interp_withhold(ctx, s), ELSA_EUSAGE); /* once */
     print_message("clamped: %d bad faces, %d clamped, max_rel %.3g; warning: %s\n", r.bad_faces,
                   r.clamped_faces, r.max_rel, r.warning);
     assert_true(r.clamped_faces >= 5);
