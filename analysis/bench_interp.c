@@ -1,4 +1,5 @@
-/* bench_interp: issue 6's targets (the paper's Fig. 12).
+/* bench_interp: sequences against the interpolation targets (the paper's
+ * Fig. 12).
  *
  * For each set -- two poses of the horse (../shared/data/horse-poses), two
  * hand gestures (hand-gestures), the synthetic arm straight -> arc-bent

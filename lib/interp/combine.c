@@ -9,8 +9,8 @@
 
 double elsa_interp_unwrap(double a, double ref)
 {
-    /* the common case exactly (and without remainder(): 13% of a PCA's
-     * bending pass) */
+    /* the common case exactly, and without remainder(), which is slow in
+     * the hot loops that call this (a PCA's bending pass) */
     if (fabs(a - ref) <= M_PI)
         return a;
     return ref + remainder(a - ref, 2 * M_PI);
