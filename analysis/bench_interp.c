@@ -131,69 +131,78 @@ typedef struct bench_opts {
     FILE *csv;
 } bench_opts;
 
-/* The sequences from A to B (of one connectivity: read as a set, or made by
- * the synthesiser from one template). */
-static int bench_set(elsa_context *ctx, const char *name, const elsa_mesh *A, const elsa_mesh *B,
-                     const bench_opts *bo, int *all_ok)
-{
-    elsa_topology *t = NULL;
-    if (elsa_topology_alloc(ctx, A->V, A->F, A->faces, &t))
-        return die(ctx, name);
-    const int n = bo->frames;
-    const size_t V3 = 3 * (size_t)t->V, E = (size_t)t->E;
+/* One set's runs: per mode the rows of every frame, wall and CPU seconds
+ * and the one-time analysis; the vertex mode's frames and every frame's
+ * targets for the floor. */
+typedef struct bench_run {
+    const elsa_topology *t;
+    int n;
     frame_row *rows[N_MODES];
-    for (int m = 0; m < N_MODES; m++)
-        rows[m] = calloc((size_t)n, sizeof(frame_row));
-    double *Xvert = malloc(sizeof(double) * V3 * (size_t)n);
-    double *Lall = malloc(sizeof(double) * E * (size_t)n);
-    elsa_interp_path *path = NULL;
-    const double *X[2] = {A->X, B->X};
-    double analysis[N_MODES] = {0};
-    int rc = elsa_interp_path_linear(ctx, n, 0, 1, &path);
-    printf("\n== %s: V %d E %d F %d, %s, %d frames ==\n", name, t->V, t->E, t->F,
-           t->n_boundary_edges ? "open" : "closed", n);
-    fflush(stdout);
-    double secs[N_MODES] = {0}, cpu[N_MODES] = {0};
-    for (int m = 0; !rc && m < M_FLOOR; m++) {
-        double t0 = elsa_now();
-        clock_t c0 = clock();
-        rc = run_mode(ctx, t, X, path, m, bo->key, rows[m], m == M_VERTEX ? Xvert : NULL,
-                      m == M_VERTEX ? Lall : NULL, &analysis[m]);
-        secs[m] = elsa_now() - t0;
-        cpu[m] = (double)(clock() - c0) / CLOCKS_PER_SEC;
-    }
-    /* the floor, from the vertex-interpolated mesh */
+    double *Xvert, *Lall;          /* n x 3V, n x E */
+    double secs[N_MODES], cpu[N_MODES], analysis[N_MODES];
+} bench_run;
+
+/* The floor, from the vertex-interpolated mesh of every floor_every-th
+ * frame (and the last): a direct polish to the frame's targets. */
+static int run_floor(elsa_context *ctx, const bench_opts *bo, bench_run *b)
+{
+    const elsa_topology *t = b->t;
+    const int n = b->n;
+    const size_t V3 = 3 * (size_t)t->V, E = (size_t)t->E;
     elsa_polisher *pol = NULL;
-    if (!rc)
-        rc = elsa_polisher_alloc(ctx, t, &pol);
+    int rc = elsa_polisher_alloc(ctx, t, &pol);
     elsa_polish_options po = elsa_polish_options_default();
     po.max_iterations = bo->floor_iterations;
     po.stall_tol = 1e-12;
     double t0 = elsa_now();
     for (int i = 0; !rc && i < n; i++) {
         if (i % bo->floor_every && i != n - 1) {
-            rows[M_FLOOR][i].max_rel = NAN;
+            b->rows[M_FLOOR][i].max_rel = NAN;
             continue;
         }
         double t1 = elsa_now();
-        double *Xi = Xvert + i * V3, *Li = Lall + i * E;
+        double *Xi = b->Xvert + i * V3, *Li = b->Lall + i * E;
         rc = elsa_polish(ctx, pol, Li, Xi, &po, NULL);
-        frame_row *r = &rows[M_FLOOR][i];
+        frame_row *r = &b->rows[M_FLOOR][i];
         elsa_embed_length_errors(t, Xi, Li, &r->rms_rel, &r->max_rel, &r->rms_rel_edge, NULL);
         r->volume = t->n_boundary_edges ? NAN : elsa_mesh_volume(t, Xi);
         r->closure = NAN;
         r->flipped = -1;
         r->seconds = elsa_now() - t1;
     }
-    secs[M_FLOOR] = elsa_now() - t0;
+    b->secs[M_FLOOR] = elsa_now() - t0;
     elsa_polisher_free(&pol);
-    if (rc) {
-        die(ctx, name);
-        goto done;
+    return rc;
+}
+
+/* Every mode along the linear path from A to B, then the floor. */
+static int run_modes(elsa_context *ctx, const bench_opts *bo, const elsa_mesh *A,
+                     const elsa_mesh *B, bench_run *b)
+{
+    elsa_interp_path *path = NULL;
+    const double *X[2] = {A->X, B->X};
+    int rc = elsa_interp_path_linear(ctx, b->n, 0, 1, &path);
+    for (int m = 0; !rc && m < M_FLOOR; m++) {
+        double t0 = elsa_now();
+        clock_t c0 = clock();
+        rc = run_mode(ctx, b->t, X, path, m, bo->key, b->rows[m],
+                      m == M_VERTEX ? b->Xvert : NULL, m == M_VERTEX ? b->Lall : NULL,
+                      &b->analysis[m]);
+        b->secs[m] = elsa_now() - t0;
+        b->cpu[m] = (double)(clock() - c0) / CLOCKS_PER_SEC;
     }
+    if (!rc)
+        rc = run_floor(ctx, bo, b);
+    elsa_interp_path_free(&path);
+    return rc;
+}
+
+static void write_rows(const bench_opts *bo, const char *name, const bench_run *b)
+{
+    const int n = b->n;
     for (int i = 0; i < n; i++)
         for (int m = 0; m < N_MODES; m++) {
-            const frame_row *r = &rows[m][i];
+            const frame_row *r = &b->rows[m][i];
             if (isnan(r->max_rel))
                 continue;
             fprintf(bo->csv, "%s,%d,%.6f,%s,%.9g,%.9g,%.9g,%.9g,%.12g,%d,%.6f\n", name, i,
@@ -203,27 +212,31 @@ static int bench_set(elsa_context *ctx, const char *name, const elsa_mesh *A, co
                     r->seconds);
         }
     fflush(bo->csv);
-    double vA = t->n_boundary_edges ? NAN : elsa_mesh_volume(t, A->X);
-    double vB = t->n_boundary_edges ? NAN : elsa_mesh_volume(t, B->X);
+}
+
+/* The table of the modes, and how far the full embedding is above the floor. */
+static void print_modes(const bench_opts *bo, const bench_run *b, run_summary *sm)
+{
+    const int n = b->n;
     printf("%-7s %9s %9s %10s %10s %8s %9s %9s %6s\n", "mode", "max_rel", "rms_rel",
            "rms_edge", "closure", "worst@", "s/frame", "total s", "flips");
-    run_summary sm[N_MODES];
     for (int m = 0; m < N_MODES; m++) {
-        summarise(rows[m], n, m == M_FLOOR ? bo->floor_every : 1, &sm[m]);
+        summarise(b->rows[m], n, m == M_FLOOR ? bo->floor_every : 1, &sm[m]);
         printf("%-7s %8.4f%% %8.4f%% %9.4f%% %10.3g %8d %9.4f %9.2f %6d\n", mode_name[m],
                100 * sm[m].max_max_rel, 100 * sm[m].max_rms_rel, 100 * sm[m].max_rms_rel_edge,
                m == M_FLOOR ? NAN : sm[m].max_closure, sm[m].worst_frame,
-               sm[m].total_seconds / sm[m].frames, secs[m] + analysis[m] * 0, sm[m].flips);
+               sm[m].total_seconds / sm[m].frames, b->secs[m] + b->analysis[m] * 0,
+               sm[m].flips);
     }
     printf("(total s: wall time of the whole run incl. the one-time analysis: full %.2f s of "
-           "which analysis %.2f s)\n", secs[M_FULL], analysis[M_FULL]);
+           "which analysis %.2f s)\n", b->secs[M_FULL], b->analysis[M_FULL]);
     /* the floor beside elsa, frame by frame where computed */
     double worst_gap = 0;
     int gap_frame = -1;
     for (int i = 0; i < n; i++) {
-        if (isnan(rows[M_FLOOR][i].max_rel))
+        if (isnan(b->rows[M_FLOOR][i].max_rel))
             continue;
-        double gap = rows[M_FULL][i].max_rel - rows[M_FLOOR][i].max_rel;
+        double gap = b->rows[M_FULL][i].max_rel - b->rows[M_FLOOR][i].max_rel;
         if (gap > worst_gap) {
             worst_gap = gap;
             gap_frame = i;
@@ -231,6 +244,15 @@ static int bench_set(elsa_context *ctx, const char *name, const elsa_mesh *A, co
     }
     printf("floor vs full: max_rel of full exceeds the floor by at most %.4f%% (frame %d)\n",
            100 * worst_gap, gap_frame);
+}
+
+/* Every tenth frame (and the last) of every mode, and the volumes. */
+static void print_frames(const bench_run *b, const run_summary *sm, const elsa_mesh *A,
+                         const elsa_mesh *B)
+{
+    const int n = b->n;
+    const elsa_topology *t = b->t;
+    frame_row *const *rows = b->rows;
     printf("frame   t     full max/rms        key max/rms         vertex max/rms      floor "
            "max/rms\n");
     for (int i = 0; i < n; i += n / 10 > 0 ? n / 10 : 1) {
@@ -246,6 +268,8 @@ static int bench_set(elsa_context *ctx, const char *name, const elsa_mesh *A, co
         if (i + n / 10 > n - 1 && i != n - 1)
             i = n - 1 - (n / 10 > 0 ? n / 10 : 1);
     }
+    double vA = t->n_boundary_edges ? NAN : elsa_mesh_volume(t, A->X);
+    double vB = t->n_boundary_edges ? NAN : elsa_mesh_volume(t, B->X);
     if (!isnan(vA)) {
         printf("volume: A %.6g  B %.6g;  along the path  full %.6g..%.6g  key %.6g..%.6g  "
                "vertex %.6g..%.6g  (vertex at t = 0.5: %.6g, full: %.6g)\n",
@@ -253,6 +277,12 @@ static int bench_set(elsa_context *ctx, const char *name, const elsa_mesh *A, co
                sm[M_KEY].vol_max, sm[M_VERTEX].vol_min, sm[M_VERTEX].vol_max,
                rows[M_VERTEX][n / 2].volume, rows[M_FULL][n / 2].volume);
     }
+}
+
+/* The targets met or missed (clears *all_ok when missed where the floor
+ * meets them), and the times. */
+static void print_verdict(const bench_run *b, const run_summary *sm, int *all_ok)
+{
     int ok_a = sm[M_FULL].max_max_rel < 0.05 && sm[M_FULL].max_rms_rel < 0.005;
     int ok_b = sm[M_KEY].max_max_rel < 0.05 && sm[M_KEY].max_rms_rel < 0.005;
     int floor_ok = sm[M_FLOOR].max_max_rel < 0.05 && sm[M_FLOOR].max_rms_rel < 0.005;
@@ -262,15 +292,44 @@ static int bench_set(elsa_context *ctx, const char *name, const elsa_mesh *A, co
     if (!(ok_a && ok_b) && floor_ok)
         *all_ok = 0;
     printf("time: %d frames, full %.2f s wall / %.2f s CPU (%.3f s/frame + analysis %.2f s), "
-           "key %.2f s wall / %.2f s CPU, vertex %.2f s\n", n, secs[M_FULL], cpu[M_FULL],
-           sm[M_FULL].total_seconds / n, analysis[M_FULL], secs[M_KEY], cpu[M_KEY],
-           secs[M_VERTEX]);
-done:
-    elsa_interp_path_free(&path);
+           "key %.2f s wall / %.2f s CPU, vertex %.2f s\n", b->n, b->secs[M_FULL],
+           b->cpu[M_FULL], sm[M_FULL].total_seconds / b->n, b->analysis[M_FULL],
+           b->secs[M_KEY], b->cpu[M_KEY], b->secs[M_VERTEX]);
+}
+
+/* The sequences from A to B (of one connectivity: read as a set, or made by
+ * the synthesiser from one template). */
+static int bench_set(elsa_context *ctx, const char *name, const elsa_mesh *A, const elsa_mesh *B,
+                     const bench_opts *bo, int *all_ok)
+{
+    elsa_topology *t = NULL;
+    if (elsa_topology_alloc(ctx, A->V, A->F, A->faces, &t))
+        return die(ctx, name);
+    bench_run b;
+    memset(&b, 0, sizeof b);
+    b.t = t;
+    b.n = bo->frames;
     for (int m = 0; m < N_MODES; m++)
-        free(rows[m]);
-    free(Xvert);
-    free(Lall);
+        b.rows[m] = calloc((size_t)b.n, sizeof(frame_row));
+    b.Xvert = malloc(sizeof(double) * 3 * (size_t)t->V * (size_t)b.n);
+    b.Lall = malloc(sizeof(double) * (size_t)t->E * (size_t)b.n);
+    printf("\n== %s: V %d E %d F %d, %s, %d frames ==\n", name, t->V, t->E, t->F,
+           t->n_boundary_edges ? "open" : "closed", b.n);
+    fflush(stdout);
+    int rc = run_modes(ctx, bo, A, B, &b);
+    if (rc) {
+        die(ctx, name);
+    } else {
+        run_summary sm[N_MODES];
+        write_rows(bo, name, &b);
+        print_modes(bo, &b, sm);
+        print_frames(&b, sm, A, B);
+        print_verdict(&b, sm, all_ok);
+    }
+    for (int m = 0; m < N_MODES; m++)
+        free(b.rows[m]);
+    free(b.Xvert);
+    free(b.Lall);
     elsa_topology_free(&t);
     return rc ? 1 : 0;
 }
