@@ -771,6 +771,22 @@ static int vertex_frame(elsa_context *ctx, elsa_interp *s, int32_t i, double *X,
     return ELSA_OK;
 }
 
+/* The report of frame i before it is made: nothing measured yet. */
+static elsa_interp_frame frame_start(int32_t i)
+{
+    elsa_interp_frame r;
+    memset(&r, 0, sizeof r);
+    r.index = i;
+    r.flipped = -1;
+    r.align_rms = -1;
+    r.volume = NAN;
+    r.stop = -1;
+    r.outside = -1;
+    r.self_intersections = r.input_intersections = -1;
+    r.usable = 1;
+    return r;
+}
+
 int elsa_interp_next(elsa_context *ctx, elsa_interp *s, double *X, double *L,
                      elsa_interp_frame *rep)
 {
@@ -782,16 +798,7 @@ int elsa_interp_next(elsa_context *ctx, elsa_interp *s, double *X, double *L,
     const elsa_topology *t = s->t;
     const size_t E = (size_t)t->E, V3 = 3 * (size_t)t->V;
     int32_t i = s->next++;
-    elsa_interp_frame r;
-    memset(&r, 0, sizeof r);
-    r.index = i;
-    r.flipped = -1;
-    r.align_rms = -1;
-    r.volume = NAN;
-    r.stop = -1;
-    r.outside = -1;
-    r.self_intersections = r.input_intersections = -1;
-    r.usable = 1;
+    elsa_interp_frame r = frame_start(i);
     const double *Xref = s->has_prev ? s->X_prev : s->X_in;
     int rc = ELSA_OK;
     if (s->o.mode == ELSA_INTERP_VERTEX) {
