@@ -174,6 +174,36 @@ static int cmp_pair(const void *a, const void *b)
     return strcmp(((const label_pair *)a)->value, ((const label_pair *)b)->value);
 }
 
+/* The distinct values of a label seen so far (insertion index in seen's
+ * rows) and how many rows carry each. */
+typedef struct {
+    store_names seen;
+    int64_t *count, cap, n;
+} label_tally;
+
+static int tally_value(elsa_context *ctx, const elsa_store *s, char *v, int64_t row, void *arg)
+{
+    label_tally *t = arg;
+    int64_t k = store_names_find(&t->seen, v);
+    if (k < 0) {
+        if (t->n == t->cap) {
+            int64_t cap = t->cap ? 2 * t->cap : 16;
+            int64_t *c = elsa_realloc(ctx, t->count, (size_t)cap, sizeof *c);
+            if (!c)
+                return ELSA_ENOMEM;
+            t->count = c;
+            t->cap = cap;
+        }
+        int rc = store_names_add(ctx, &t->seen, v, t->n);
+        if (rc)
+            return rc;
+        k = t->n;
+        t->count[t->n++] = 0;
+    }
+    t->count[k]++;
+    return ELSA_OK;
+}
+
 static int label_values(elsa_context *ctx, const elsa_store *s, const char *key,
                         elsa_store_label_values **out)
 {
@@ -181,53 +211,11 @@ static int label_values(elsa_context *ctx, const elsa_store *s, const char *key,
     hid_t d = label_open(ctx, s, key, path, sizeof path);
     if (d < 0)
         return elsa_context_status(ctx);
-    const int64_t block = 1024;
-    store_names seen = {0, 0, 0, NULL, NULL};
-    int64_t *count = NULL, cap = 0, n = 0;
-    char *buf = elsa_malloc(ctx, (size_t)block, ELSA_STORE_STRING_MAX);
-    hid_t t = store_string_type(ELSA_STORE_STRING_MAX);
-    hid_t fs = H5Dget_space(d);
-    int rc = buf ? ELSA_OK : ELSA_ENOMEM;
-    for (int64_t r0 = 0; r0 < s->N && !rc; r0 += block) {
-        hsize_t start = (hsize_t)r0, cnt = (hsize_t)(s->N - r0 < block ? s->N - r0 : block);
-        hid_t ms = H5Screate_simple(1, &cnt, NULL);
-        if (ms < 0 || H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, NULL, &cnt, NULL) < 0 ||
-            H5Dread(d, t, ms, fs, H5P_DEFAULT, buf) < 0)
-            rc = store_h5_error(ctx, s, ELSA_EINPUT, path,
-                                "cannot read rows %lld..%lld (corrupted store?)", (long long)r0,
-                                (long long)(r0 + (int64_t)cnt - 1));
-        if (ms >= 0)
-            H5Sclose(ms);
-        for (hsize_t i = 0; i < cnt && !rc; i++) {
-            char *v = buf + i * ELSA_STORE_STRING_MAX;
-            v[ELSA_STORE_STRING_MAX - 1] = '\0';
-            int64_t k = store_names_find(&seen, v);
-            if (k < 0) {
-                if (n == cap) {
-                    int64_t *c = elsa_realloc(ctx, count, (size_t)(cap ? 2 * cap : 16),
-                                              sizeof *c);
-                    if (!c) {
-                        rc = ELSA_ENOMEM;
-                        break;
-                    }
-                    count = c;
-                    cap = cap ? 2 * cap : 16;
-                }
-                rc = store_names_add(ctx, &seen, v, n);
-                if (rc)
-                    break;
-                k = n;
-                count[n++] = 0;
-            }
-            count[k]++;
-        }
-    }
-    if (fs >= 0)
-        H5Sclose(fs);
-    if (t >= 0)
-        H5Tclose(t);
+    label_tally tally = {{0, 0, 0, NULL, NULL}, NULL, 0, 0};
+    int rc = store_texts_each(ctx, s, d, path, tally_value, &tally);
     H5Dclose(d);
-    elsa_free(buf);
+    store_names seen = tally.seen;
+    int64_t *count = tally.count, n = tally.n;
     elsa_store_label_values *v = NULL;
     if (!rc) {
         v = elsa_malloc(ctx, 1, sizeof *v);

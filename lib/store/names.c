@@ -75,38 +75,53 @@ int store_names_add(elsa_context *ctx, store_names *nm, const char *name, int64_
     return ELSA_OK;
 }
 
-int store_names_load(elsa_context *ctx, const elsa_store *s)
+int store_texts_each(elsa_context *ctx, const elsa_store *s, hid_t d, const char *path,
+                     store_text_visit visit, void *arg)
 {
-    store_names *nm = &s->cache->names;
-    if (nm->loaded)
-        return ELSA_OK;
     const int64_t block = 1024;
     char *buf = elsa_malloc(ctx, (size_t)block, ELSA_STORE_STRING_MAX);
     if (!buf)
         return ELSA_ENOMEM;
     hid_t t = store_string_type(ELSA_STORE_STRING_MAX);
-    hid_t fs = H5Dget_space(s->d_names);
+    hid_t fs = H5Dget_space(d);
     int rc = ELSA_OK;
     for (int64_t r0 = 0; r0 < s->N && !rc; r0 += block) {
         hsize_t start = (hsize_t)r0, count = (hsize_t)(s->N - r0 < block ? s->N - r0 : block);
         hid_t ms = H5Screate_simple(1, &count, NULL);
         if (ms < 0 || H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, NULL, &count, NULL) < 0 ||
-            H5Dread(s->d_names, t, ms, fs, H5P_DEFAULT, buf) < 0)
-            rc = store_h5_error(ctx, s, ELSA_EINPUT, "/shapes/names",
+            H5Dread(d, t, ms, fs, H5P_DEFAULT, buf) < 0)
+            rc = store_h5_error(ctx, s, ELSA_EINPUT, path,
                                 "cannot read rows %lld..%lld (corrupted store?)", (long long)r0,
                                 (long long)(r0 + (int64_t)count - 1));
         if (ms >= 0)
             H5Sclose(ms);
         for (hsize_t i = 0; i < count && !rc; i++) {
-            char *name = buf + i * ELSA_STORE_STRING_MAX;
-            name[ELSA_STORE_STRING_MAX - 1] = '\0';
-            if (store_names_find(nm, name) < 0)
-                rc = store_names_add(ctx, nm, name, r0 + (int64_t)i);
+            char *text = buf + i * ELSA_STORE_STRING_MAX;
+            text[ELSA_STORE_STRING_MAX - 1] = '\0';
+            rc = visit(ctx, s, text, r0 + (int64_t)i, arg);
         }
     }
-    H5Sclose(fs);
-    H5Tclose(t);
+    if (fs >= 0)
+        H5Sclose(fs);
+    if (t >= 0)
+        H5Tclose(t);
     elsa_free(buf);
+    return rc;
+}
+
+/* Indexes a name, the first row of a repeated one kept. */
+static int index_name(elsa_context *ctx, const elsa_store *s, char *name, int64_t row, void *arg)
+{
+    store_names *nm = arg;
+    return store_names_find(nm, name) < 0 ? store_names_add(ctx, nm, name, row) : ELSA_OK;
+}
+
+int store_names_load(elsa_context *ctx, const elsa_store *s)
+{
+    store_names *nm = &s->cache->names;
+    if (nm->loaded)
+        return ELSA_OK;
+    int rc = store_texts_each(ctx, s, s->d_names, "/shapes/names", index_name, nm);
     if (rc)
         store_names_clear(nm);
     else

@@ -262,49 +262,28 @@ int elsa_store_text_valid(const char *text, int name)
 
 /* Reads every row name once: each must be non-empty UTF-8 without control
  * characters, and unique (the name index is kept). */
+static int check_name(elsa_context *ctx, const elsa_store *s, char *name, int64_t row, void *arg)
+{
+    store_names *nm = arg;
+    int64_t prev = store_names_find(nm, name);
+    if (!name[0])
+        return elsa_error(ctx, ELSA_EINPUT, "%s: /shapes/names: row %lld has an empty "
+                          "name (corrupted store?)", s->path, (long long)row);
+    if (!store_text_ok(name, 1))
+        return elsa_error(ctx, ELSA_EINPUT, "%s: /shapes/names: the name of row %lld is "
+                          "not UTF-8 text without control characters (corrupted "
+                          "store?)", s->path, (long long)row);
+    if (prev >= 0)
+        return elsa_error(ctx, ELSA_EINPUT, "%s: /shapes/names: rows %lld and %lld are "
+                          "both named '%s' (corrupted store?)", s->path, (long long)prev,
+                          (long long)row, name);
+    return store_names_add(ctx, nm, name, row);
+}
+
 static int validate_names(elsa_context *ctx, elsa_store *s)
 {
-    const int64_t block = 1024;
-    char *buf = elsa_malloc(ctx, (size_t)block, ELSA_STORE_STRING_MAX);
-    if (!buf)
-        return ELSA_ENOMEM;
     store_names *nm = &s->cache->names;
-    hid_t t = store_string_type(ELSA_STORE_STRING_MAX);
-    hid_t fs = H5Dget_space(s->d_names);
-    int rc = ELSA_OK;
-    for (int64_t r0 = 0; r0 < s->N && !rc; r0 += block) {
-        hsize_t start = (hsize_t)r0, count = (hsize_t)(s->N - r0 < block ? s->N - r0 : block);
-        hid_t ms = H5Screate_simple(1, &count, NULL);
-        if (ms < 0 || H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, NULL, &count, NULL) < 0 ||
-            H5Dread(s->d_names, t, ms, fs, H5P_DEFAULT, buf) < 0)
-            rc = store_h5_error(ctx, s, ELSA_EINPUT, "/shapes/names",
-                                "cannot read rows %lld..%lld (corrupted store?)", (long long)r0,
-                                (long long)(r0 + (int64_t)count - 1));
-        if (ms >= 0)
-            H5Sclose(ms);
-        for (hsize_t i = 0; i < count && !rc; i++) {
-            char *name = buf + i * ELSA_STORE_STRING_MAX;
-            int64_t row = r0 + (int64_t)i;
-            name[ELSA_STORE_STRING_MAX - 1] = '\0';
-            int64_t prev = store_names_find(nm, name);
-            if (!name[0])
-                rc = elsa_error(ctx, ELSA_EINPUT, "%s: /shapes/names: row %lld has an empty "
-                                "name (corrupted store?)", s->path, (long long)row);
-            else if (!store_text_ok(name, 1))
-                rc = elsa_error(ctx, ELSA_EINPUT, "%s: /shapes/names: the name of row %lld is "
-                                "not UTF-8 text without control characters (corrupted "
-                                "store?)", s->path, (long long)row);
-            else if (prev >= 0)
-                rc = elsa_error(ctx, ELSA_EINPUT, "%s: /shapes/names: rows %lld and %lld are "
-                                "both named '%s' (corrupted store?)", s->path, (long long)prev,
-                                (long long)row, name);
-            else
-                rc = store_names_add(ctx, nm, name, row);
-        }
-    }
-    H5Sclose(fs);
-    H5Tclose(t);
-    elsa_free(buf);
+    int rc = store_texts_each(ctx, s, s->d_names, "/shapes/names", check_name, nm);
     if (rc)
         store_names_clear(nm);
     else
@@ -314,37 +293,18 @@ static int validate_names(elsa_context *ctx, elsa_store *s)
 
 /* Reads every value of the label dataset d (path) once: each must be
  * UTF-8. */
+/* A label value: UTF-8 (arg: the dataset's path). */
+static int check_label(elsa_context *ctx, const elsa_store *s, char *v, int64_t row, void *arg)
+{
+    if (store_text_ok(v, 0))
+        return ELSA_OK;
+    return elsa_error(ctx, ELSA_EINPUT, "%s: %s: the label of row %lld is not UTF-8 "
+                      "(corrupted store?)", s->path, (const char *)arg, (long long)row);
+}
+
 static int validate_label(elsa_context *ctx, const elsa_store *s, hid_t d, const char *path)
 {
-    const int64_t block = 1024;
-    char *buf = elsa_malloc(ctx, (size_t)block, ELSA_STORE_STRING_MAX);
-    if (!buf)
-        return ELSA_ENOMEM;
-    hid_t t = store_string_type(ELSA_STORE_STRING_MAX);
-    hid_t fs = H5Dget_space(d);
-    int rc = ELSA_OK;
-    for (int64_t r0 = 0; r0 < s->N && !rc; r0 += block) {
-        hsize_t start = (hsize_t)r0, count = (hsize_t)(s->N - r0 < block ? s->N - r0 : block);
-        hid_t ms = H5Screate_simple(1, &count, NULL);
-        if (ms < 0 || H5Sselect_hyperslab(fs, H5S_SELECT_SET, &start, NULL, &count, NULL) < 0 ||
-            H5Dread(d, t, ms, fs, H5P_DEFAULT, buf) < 0)
-            rc = store_h5_error(ctx, s, ELSA_EINPUT, path,
-                                "cannot read rows %lld..%lld (corrupted store?)", (long long)r0,
-                                (long long)(r0 + (int64_t)count - 1));
-        if (ms >= 0)
-            H5Sclose(ms);
-        for (hsize_t i = 0; i < count && !rc; i++) {
-            char *v = buf + i * ELSA_STORE_STRING_MAX;
-            v[ELSA_STORE_STRING_MAX - 1] = '\0';
-            if (!store_text_ok(v, 0))
-                rc = elsa_error(ctx, ELSA_EINPUT, "%s: %s: the label of row %lld is not UTF-8 "
-                                "(corrupted store?)", s->path, path, (long long)(r0 + (int64_t)i));
-        }
-    }
-    H5Sclose(fs);
-    H5Tclose(t);
-    elsa_free(buf);
-    return rc;
+    return store_texts_each(ctx, s, d, path, check_label, (void *)path);
 }
 
 /* The root's format and format_version attributes: an elsa store of a

@@ -134,6 +134,19 @@ int store_read_string(elsa_context *ctx, const elsa_store *s, hid_t d, const cha
 
 /* Ensures the name index is loaded; adds a name. */
 int store_names_load(elsa_context *ctx, const elsa_store *s);
+
+/* Called for each row's text of a string dataset (NUL-terminated, at most
+ * ELSA_STORE_STRING_MAX - 1 bytes, writable); a nonzero return stops the
+ * walk and is its result. */
+typedef int (*store_text_visit)(elsa_context *ctx, const elsa_store *s, char *text, int64_t row,
+                                void *arg);
+
+/* Reads the N rows of the string dataset d (named path in messages) in
+ * blocks and calls visit for each in row order.  ELSA_OK, ELSA_ENOMEM, an
+ * unreadable block (ELSA_EINPUT naming path and the rows), or visit's
+ * first nonzero return. */
+int store_texts_each(elsa_context *ctx, const elsa_store *s, hid_t d, const char *path,
+                     store_text_visit visit, void *arg);
 int64_t store_names_find(const store_names *nm, const char *name);
 int store_names_add(elsa_context *ctx, store_names *nm, const char *name, int64_t row);
 void store_names_clear(store_names *nm);
