@@ -267,6 +267,17 @@ static int pca_by_gram(elsa_context *ctx, const elsa_stats_data *d,
     return rc;
 }
 
+/* Rows i..i+cnt-1 of d minus the mean mu (E each) into R (cnt x E). */
+static int centred_rows(elsa_context *ctx, const elsa_stats_data *d, int64_t i, int64_t cnt,
+                        const double *mu, double *R)
+{
+    int rc = elsa_stats_data_read_rows(ctx, d, i, cnt, R);
+    const int64_t E = elsa_stats_data_E(d);
+    for (int64_t q = 0; q < cnt * E && !rc; q++)
+        R[q] -= mu[q % E];
+    return rc;
+}
+
 /* The covariance method: the E x E scatter over blocks of rows, its
  * eigenpairs, then the scores in a second pass over the rows.  *k drops to
  * the modes of non-zero variance when the modes were not asked for. */
@@ -287,9 +298,7 @@ static int pca_by_covariance(elsa_context *ctx, const elsa_stats_data *d,
     const double *mu = elsa_stats_data_mean(d);
     for (int64_t i = 0; i < n && !rc; i += b) {
         int64_t cnt = n - i < b ? n - i : b;
-        rc = elsa_stats_data_read_rows(ctx, d, i, cnt, R);
-        for (int64_t r = 0; r < cnt * E && !rc; r++)
-            R[r] -= mu[r % E];
+        rc = centred_rows(ctx, d, i, cnt, mu, R);
         if (!rc)
             cblas_dsyrk(CblasRowMajor, CblasLower, CblasTrans, E, (int)cnt, 1.0, R, E,
                         i ? 1.0 : 0.0, A, E);
@@ -319,9 +328,7 @@ static int pca_by_covariance(elsa_context *ctx, const elsa_stats_data *d,
     k = p->k;
     for (int64_t i = 0; i < n && !rc; i += b) {
         int64_t cnt = n - i < b ? n - i : b;
-        rc = elsa_stats_data_read_rows(ctx, d, i, cnt, R);
-        for (int64_t q = 0; q < cnt * E && !rc; q++)
-            R[q] -= mu[q % E];
+        rc = centred_rows(ctx, d, i, cnt, mu, R);
         if (!rc)
             cblas_dgemm(CblasRowMajor, CblasNoTrans, CblasTrans, (int)cnt, k, E, 1.0, R, E,
                         p->modes, E, 0.0, p->scores + i * k, k);
