@@ -1,4 +1,4 @@
-/* bench_embed: the embedder on the paper's sizes (issue 4).
+/* bench_embed: the embedder on the paper's sizes.
  *
  * For synthetic ellipsoids of about 2.5k, 10k, 16k and 58k vertices (closed
  * and open; datasets-synthetic `bend`), pose A straight, pose B bent by 60

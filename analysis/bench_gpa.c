@@ -1,4 +1,4 @@
-/* bench_gpa: GPA at mesh scale (issue 8).
+/* bench_gpa: GPA at mesh scale.
  *
  *  1. 600 shapes x 11,248 landmarks composed from ../shared/data/ict-face
  *     (neutral + random mixes of the 30 identity modes, each moved by a

@@ -1,4 +1,4 @@
-/* bench_import: the cost of the store on top of parsing (issue 5).
+/* bench_import: the cost of the store on top of parsing.
  *
  * Composes 600 meshes of 11,248 vertices from the ICT face model (neutral +
  * a random mix of the 30 identity shapes; triangulated: 22,288 faces), or

@@ -1,4 +1,4 @@
-/* bench_pca: PCA of 600 rows through the store (issue 7), against the bare
+/* bench_pca: PCA of 600 rows through the store, against the bare
  * BLAS dsyrk + LAPACK dsyevr on the same matrix held in memory, in one run.
  *
  *   bench_pca [ict|faces|both] [rows] [modes] [vertices]
@@ -141,7 +141,7 @@ static int run_case(const char *kind, int rows, int modes, int vertices)
            "GFLOP/s, reading included in the single pass) + eigen %.3fs + modes %.3fs\n", p->k, t_pca, p->seconds_read, p->seconds_gram,
            p->gram_flops / p->seconds_gram * 1e-9, p->seconds_eigen, p->seconds_modes);
     elsa_stats_pca_free(&p);
-    /* two more runs: this VM's timings vary by 10-20% from run to run */
+    /* two more runs: timings vary from run to run */
     double t_runs[BENCH_RUNS] = {t_pca};
     for (int r = 1; r < BENCH_RUNS; r++) {
         ta = elsa_now();

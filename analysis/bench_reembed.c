@@ -1,5 +1,5 @@
 /* bench_reembed: how far from the true bending angles a re-embedding may
- * start (issue 4's re-embedding target, on synthetic and real meshes).
+ * start (the re-embedding target, on synthetic and real meshes).
  *
  * Each mesh's own edge lengths are embedded from its bending angles
  * perturbed by uniform noise of amplitude a (seeded, independent per edge),

@@ -1,4 +1,4 @@
-/* bench_synth: issue 3's target "600 faces of 10k vertices in under 30 s".
+/* bench_synth: the target "600 faces of 10k vertices in under 30 s".
  * Generates `elsa synth faces --subjects 200` (3 expressions = 600 meshes) of
  * about 10k vertices into a temporary folder, in each format, and prints the
  * time to generate the positions, the time to write, meshes/s and the total.

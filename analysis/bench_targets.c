@@ -42,7 +42,7 @@ typedef struct line {
     int n;                 /* shapes or frames timed */
     measured m[2];         /* new, previous (worst over the shapes, seconds summed) */
     double floor_max_rel;  /* worst over the shapes */
-    double target_seconds; /* the bound for the whole line */
+    double target_seconds; /* the stated bound for the whole line */
     int64_t example_intersections;
 } line;
 

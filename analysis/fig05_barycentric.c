@@ -6,7 +6,7 @@
  * up, horse-09 head down), else three hand gestures (0, 6, 2), else the
  * synthetic bent ellipsoid (with a note).  Every frame embedded (lib/interp),
  * from its own combined angles (cold; FIG_WARM=predict for warm starts: the
- * same pictures on the horse, 1.6x slower).
+ * same pictures on the horse, slower).
  *
  * usage: fig05_barycentric OUTDIR
  *

@@ -13,7 +13,7 @@
  * else the synthetic arm straight -> arc bend (with a note).
  *
  * usage: fig12_error_curves OUTDIR     (FIG_SETS=hand: the hand only; the
- *                                     horse's 100 frames take ~15 min here)
+ *                                     horse's 100 frames take longest)
  *
  * Writes into OUTDIR, per set S:
  *   fig12_S.csv            frame,t,max_rel_full,max_rel_key20,max_rel_vertex,

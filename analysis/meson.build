@@ -1,59 +1,59 @@
 # analysis
 
-# bench_synth: 600 faces of 10k vertices (issue 3: under 30 s)
+# bench_synth: 600 faces of 10k vertices (target: under 30 s)
 bench_synth_exe = executable('bench_synth', files('bench_synth.c'),
   dependencies : elsa_synth_dep)
 benchmark('synth_faces_600', bench_synth_exe, timeout : 600)
 
-# bench_import: 600 meshes of 11k vertices into a store (issue 5: the store
-# costs under 25% on top of parsing)
+# bench_import: 600 meshes of 11k vertices into a store (target: the
+# store costs under 25% on top of parsing)
 bench_import_exe = executable('bench_import', files('bench_import.c'),
   dependencies : elsa_dep)
 benchmark('store_import_600', bench_import_exe, timeout : 1800,
   env : {'ELSA_DATA' : data_dir})
 
 # bench_interp: 100-frame sequences, full / key frames / vertex / the floor
-# (issue 6: max_rel < 5 %, rms_rel < 0.5 %, 100 frames of 10k vertices < 60 s)
+# (targets: max_rel < 5 %, rms_rel < 0.5 %, 100 frames of 10k vertices < 60 s)
 bench_interp_exe = executable('bench_interp', files('bench_interp.c'),
   dependencies : [elsa_synth_dep, elsa_cli_dep], c_args : ['-DBENCH_DATA_DIR="' + data_dir + '"'])
 benchmark('interp_sequences', bench_interp_exe, timeout : 1800,
   env : {'ELSA_DATA' : data_dir})
 
 # bench_embed: the embedder at the paper's sizes, Gauss-Newton against the
-# L-BFGS baseline in the same run (issue 4)
+# L-BFGS baseline in the same run
 bench_embed_exe = executable('bench_embed', files('bench_embed.c'),
   dependencies : [elsa_dep, elsa_synth_dep])
 benchmark('embed_paper_sizes', bench_embed_exe, timeout : 3600)
 
 # bench_reembed: re-embedding from bending angles perturbed by 0 to 0.05 rad,
 # synthetic and real meshes: how many starts come back exact, against L-BFGS
-# and the position-space floor (issue 4)
+# and the position-space floor
 bench_reembed_exe = executable('bench_reembed', files('bench_reembed.c'),
   dependencies : [elsa_dep, elsa_synth_dep])
 benchmark('embed_reembed_basins', bench_reembed_exe, timeout : 3600,
   env : {'ELSA_DATA' : data_dir})
 
-# fig11_conformal: spot and a closed-off synthetic face morphing into spheres
-# (issue 10): frames as OBJ, CSV/Markdown per-frame quality, contact sheet.
+# fig11_conformal: spot and a closed-off synthetic face morphing into spheres:
+# frames as OBJ, CSV/Markdown per-frame quality, contact sheet.
 #   build/analysis/fig11_conformal OUTDIR [STEPS]
 fig11_conformal_exe = executable('fig11_conformal', files('fig11_conformal.c'),
   dependencies : elsa_synth_dep)
 
 # bench_gpa: GPA of 600 faces x 11,248 landmarks (time, peak memory) and
-# R procGPA against elsa where R runs (issue 8: >= 10x faster, equal results)
+# R procGPA against elsa where R runs (target: >= 10x faster, equal results)
 bench_gpa_exe = executable('bench_gpa', files('bench_gpa.c'), dependencies : elsa_dep)
 benchmark('procrustes_gpa', bench_gpa_exe, timeout : 3600,
   env : {'ELSA_DATA' : data_dir, 'ELSA_SOURCE' : meson.project_source_root()})
 
 # bench_pca: PCA of 600 x 33,538 (ICT) and 600 x 175,000 (synthetic faces)
-# through the store against the bare dsyrk + dsyevr in memory (issue 7).
+# through the store against the bare dsyrk + dsyevr in memory.
 #   build/analysis/bench_pca [ict|faces|both] [rows] [modes] [vertices]
 bench_pca_exe = executable('bench_pca', files('bench_pca.c'),
   dependencies : elsa_synth_dep)
 benchmark('stats_pca_600', bench_pca_exe, timeout : 3600,
   env : {'ELSA_DATA' : data_dir})
 
-# The paper's experiments (issue 9): one program per figure or table, each
+# The paper's experiments: one program per figure or table, each
 #   build/analysis/<prog> OUTDIR
 # writes its PNG figures, a CSV of the numbers and OUTDIR/<fig>_summary.md;
 # analysis/run_all.sh OUTDIR runs them all and writes OUTDIR/index.md.

@@ -8,7 +8,7 @@
 # this script's folder).  Programs not built there are listed as missing.
 # Real data: $ELSA_DATA, else the folder meson was configured with.
 # FIG_SETS=hand makes fig12_error_curves skip the horse (its 100 frames of
-# 8,431 vertices take the longest of all: ~15-30 min on a busy 2-core box).
+# 8,431 vertices take the longest of all).
 # Exit status: 0 when every program that was found succeeded, else 1.
 set -u
 if [ $# -lt 1 ] || [ $# -gt 2 ]; then

@@ -17,7 +17,7 @@ elsa_embed_options elsa_embed_options_default(void)
     o.dihedral = elsa_dihedral_options_default();
     o.polish = elsa_polish_options_default();
     /* a tenth of polish_threshold: further, the polish of a compromise crawls
-     * (a 52k open midpoint: 5 steps, 3.5 s, to 6.3e-5; 9 s more to 1.8e-5) */
+     * (each further halving of max_rel costs more steps than the last) */
     o.polish.max_rel_target = 1e-4;
     o.polish_mode = ELSA_POLISH_AUTO;
     o.polish_threshold = 1e-3;

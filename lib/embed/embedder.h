@@ -45,9 +45,8 @@ typedef struct elsa_embed_options {
     double polish_threshold;        /* AUTO polishes when max_rel exceeds this
                                        (1e-3: below, the polish of a least-
                                        squares compromise on a near-singular
-                                       mesh crawls -- 8 s to take a 10k bend
-                                       frame from 1e-4 to 3e-5 -- for a gain
-                                       no target needs) */
+                                       mesh crawls, for a gain no target
+                                       needs) */
     double retry_threshold;         /* when the polished result still misses an
                                        edge by more than this (0.01) and a
                                        reference is given, the reference is

@@ -108,8 +108,8 @@ static int build_dual_system(elsa_context *ctx, elsa_reconstructor *r)
     elsa_free(pairs);
     if (!rc)
         /* factored once per topology, solved a few dozen times per embedding:
-         * AMD's analysis costs a fifth of METIS's (0.4 s less at 58k
-         * vertices) and the frames stage measured no slower */
+         * AMD's analysis is several times cheaper than METIS's and the
+         * solves are no slower */
         rc = elsa_spd_alloc_ordered(ctx, t->F, 1, cp, ri, ELSA_SPD_ORDER_AMD, &r->dual);
     elsa_free(cp);
     elsa_free(ri);

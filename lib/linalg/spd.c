@@ -93,8 +93,8 @@ static int block_order(elsa_context *ctx, elsa_spd *s, int32_t b, const int32_t 
 
 /* CHOLMOD's factors and workspaces are the largest memory of an embedding
  * (800 MB at 58k vertices), and every 4 KiB page of them faults on first
- * touch (about 9 us each on this VM: 1.8 s of a 10-s embedding).  SuiteSparse
- * 5 allocates through the process-wide SuiteSparse_config; while that is
+ * touch, a cost that adds up to a noticeable part of an embedding.
+ * SuiteSparse 5 allocates through the process-wide SuiteSparse_config; while that is
  * still the C library's malloc and calloc, elsa puts wrappers in their place
  * that hand blocks of 2 MiB and more to elsa_huge_alloc (free() still
  * releases everything, realloc is untouched).  A program that installed its
@@ -178,9 +178,9 @@ int elsa_spd_alloc_ordered(elsa_context *ctx, int32_t n, int32_t block, const in
      * "succeeds", and callers rely on ELSA_ENUMERIC to raise their shift */
     s->cm.final_ll = 1;
     /* Coarser supernodes than CHOLMOD's {4, 16, 48}: every supernode costs
-     * an OpenMP region (serial_begin) and small BLAS calls; measured on the
-     * dihedral systems: a 58k-vertex solve 13.3 -> 9.0 s, 30 frames of a
-     * 10k sequence 18.2 -> 12.3 s, with the same iterates. */
+     * an OpenMP region (serial_begin) and small BLAS calls, so fewer, larger
+     * supernodes make the dihedral solves markedly faster, with the same
+     * iterates. */
     s->cm.nrelax[0] = 16;
     s->cm.nrelax[1] = 64;
     s->cm.nrelax[2] = 256;
@@ -281,17 +281,15 @@ int64_t elsa_spd_slot(const elsa_spd *s, int32_t row, int32_t col)
 
 /* Debian's CHOLMOD runs its supernodal loops on a compile-time 4 OpenMP
  * threads (CHOLMOD_OMP_NUM_THREADS), whatever OMP_NUM_THREADS says, and
- * OpenBLAS runs its own threads beneath: on this 2-core machine the
- * handshakes (a million futex calls per 10 frames of a 10k sequence) cost
- * more than they bring -- 100 frames took 68 s threaded and 54 s serial.
- * So factorizations and solves run on the calling thread alone: no active
- * OpenMP level (max-active-levels 0 makes every region a team of one, a
- * num_threads clause too, and, unlike capping dynamic teams, costs no
- * getloadavg and sched_getaffinity calls per region: 220k system calls in
- * a 58k-vertex embedding), OpenBLAS at one thread; the caller's settings
- * (the calling thread's own) are restored afterwards.  Each region still
- * wakes its barrier (a futex call, about 1 us here), which only fewer,
- * larger supernodes reduce (nrelax above). */
+ * OpenBLAS runs its own threads beneath: on a machine with few cores the
+ * handshakes (futex calls by the million in a sequence) cost more than
+ * they bring.  So factorizations and solves run on the calling thread
+ * alone: no active OpenMP level (max-active-levels 0 makes every region a
+ * team of one, a num_threads clause too, and, unlike capping dynamic teams,
+ * costs no getloadavg and sched_getaffinity calls per region), OpenBLAS at
+ * one thread; the caller's settings (the calling thread's own) are restored
+ * afterwards.  Each region still wakes its barrier (a futex call), which
+ * only fewer, larger supernodes reduce (nrelax above). */
 typedef struct serial_guard {
     int omp_levels, blas_threads;
 } serial_guard;

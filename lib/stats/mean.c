@@ -18,9 +18,8 @@ static void unwrap_row(int32_t w, const double *ref, double *u)
 /* B = U^T W and the column sums of U over column stripes read straight from
  * the store, verified on the way (one dgemm per stripe with the n rows as
  * inner dimension: accumulating B over blocks of a few rows instead streams
- * the E x k matrix B through memory once per block, 2.3 s of the 600 x 174k
- * pass).  The sums go row after row, as the row pass sums: the same mean
- * bit for bit. */
+ * the E x k matrix B through memory once per block).  The sums go row after
+ * row, as the row pass sums: the same mean bit for bit. */
 typedef struct bending_stripes {
     elsa_store_stripes *st;
     int64_t n;

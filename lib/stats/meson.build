@@ -1,4 +1,4 @@
-# lib/stats: statistics in edge-length space (issue 7).
+# lib/stats: statistics in edge-length space.
 elsa_sources += files('selection.c', 'data.c', 'stripe_pass.c', 'mean.c', 'pca.c', 'quality.c',
   'distance.c', 'expression.c', 'validity.c', 'compare.c', 'examples.c',
   'retrieval.c')

@@ -1,4 +1,4 @@
-/* elsa stats: statistics in edge-length space (issue 7): selections of
+/* elsa stats: statistics in edge-length space: selections of
  * rows, means, PCA with model-quality measures, distances, expression
  * differences, validity of derived length vectors, and comparison of
  * distance matrices.  Prefix elsa_stats_*.  See README.md in this folder. */

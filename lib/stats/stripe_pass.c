@@ -8,14 +8,13 @@
 
 /* Both cores work on every stripe, each on its own part of every stage:
  * the rows of its half are read (copying out of the page cache: system
- * calls and memory traffic, a sixth of the work at 600 x 174k; what is
- * done to each row is done as it arrives), then, where a job needs it,
- * the columns of its half are worked on, then its half of the BLAS work
- * runs, single-threaded.  The other arrangements measured worse: one
- * reader thread ahead of two-threaded BLAS left OpenBLAS's idle workers
- * spinning in sched_yield against the reader (a quarter of the samples),
- * and two-threaded BLAS after a serial read leaves a core idle while
- * reading.  A barrier after each stage separates the stages. */
+ * calls and memory traffic; what is done to each row is done as it
+ * arrives), then, where a job needs it, the columns of its half are worked
+ * on, then its half of the BLAS work runs, single-threaded.  The other
+ * arrangements are slower: one reader thread ahead of two-threaded BLAS
+ * leaves OpenBLAS's idle workers spinning in sched_yield against the
+ * reader, and two-threaded BLAS after a serial read leaves a core idle
+ * while reading.  A barrier after each stage separates the stages. */
 typedef struct pass_state {
     const stats_stripe_job *job;
     double *S;

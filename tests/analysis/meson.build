@@ -1,6 +1,6 @@
 # tests/analysis: the quickest of the paper's experiment programs (analysis/)
 # run into a temporary folder; their PNGs must exist, have the expected
-# dimensions and not be blank (issue 9).
+# dimensions and not be blank.
 analysis_test_env = environment()
 analysis_test_env.set('ELSA_DATA', data_dir)
 analysis_test_env.set('ASAN_OPTIONS', 'detect_leaks=1:abort_on_error=1')

@@ -228,7 +228,7 @@ for cmd in $cmds; do
     err_has "'--no-such-option'" "$cmd: the unknown option named"
 done
 [ "$n_prefix" -gt 150 ] && ok "$n_prefix abbreviated options refused" || bad "only $n_prefix abbreviations tried"
-# the case of the issue: pca --mode 3 does not replace a model as --modes 3
+# the case that matters: pca --mode 3 does not replace a model as --modes 3
 expect 1 "pca --mode 3 (an abbreviation)" "$ELSA" pca "$T/c.h5" --mode 3
 err_has "unknown option '--mode' (long options are not abbreviated: --modes?)" "the full name suggested"
 expect 1 "--modes=3 in full is fine, --mod=3 is not" "$ELSA" pca "$T/c.h5" --mod=3

@@ -57,8 +57,8 @@ expect 4 "unwritable factors" "$ELSA" conformal "$T/ico/pushed.obj" --factors "$
 expect 1 "close-holes without -o" "$ELSA" close-holes "$FACE"
 expect 1 "close-holes --rings -1" "$ELSA" close-holes "$FACE" -o "$T/c.obj" --rings -1
 expect 1 "close-holes --bulge x" "$ELSA" close-holes "$FACE" -o "$T/c.obj" --bulge x
-# --bulge is bounded (|H| <= 10: a rim slope of 87 degrees); 1e50 used to
-# write, with exit 0, coordinates near 1e307 that elsa then refused to read
+# --bulge is bounded (|H| <= 10: a rim slope of 87 degrees); unbounded, 1e50
+# would write, with exit 0, coordinates near 1e307 that elsa refuses to read
 expect 1 "close-holes --bulge 1e50" "$ELSA" close-holes "$FACE" -o "$T/c.obj" --bulge 1e50
 err_has "need a number in -10..10" "--bulge range named"
 expect 1 "close-holes --bulge -10.5" "$ELSA" close-holes "$FACE" -o "$T/c.obj" --bulge -10.5

@@ -1,6 +1,6 @@
 elsa_tests += [['interp_combine', files('test_combine.c'), ['unit', 'interp']]]
 
-# Paths, clamping and sequences (issue 6); they use the synthetic generators.
+# Paths, clamping and sequences; they use the synthetic generators.
 test_interp_sequence_exe = executable('test_interp_sequence', files('test_sequence.c'),
   dependencies : [testutil_dep, elsa_synth_dep])
 test('interp_sequence', test_interp_sequence_exe, suite : ['interp', 'unit'], env : test_env,

@@ -412,7 +412,7 @@ static void test_hands(void **state)
     TU_REQUIRE_DATA("hand-gestures/0.off", dir);
     if (!have_r())
         skip();
-    const int n = 6; /* R's procGPA needs ~2.5 s per hand here: keep the test short */
+    const int n = 6; /* R's procGPA is slow on a hand: keep the test short */
     double *X = NULL;
     int32_t k = 0;
     elsa_context *ctx = elsa_context_alloc();

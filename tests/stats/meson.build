@@ -1,4 +1,4 @@
-# tests/stats: statistics in edge-length space (issue 7).
+# tests/stats: statistics in edge-length space.
 test_stats_exe = executable('test_stats', files('test_stats.c'),
   dependencies : [testutil_dep, elsa_synth_dep])
 test('stats', test_stats_exe, suite : ['stats', 'unit'], env : test_env, timeout : 300,

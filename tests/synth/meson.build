@@ -1,4 +1,4 @@
-# tests/synth: the synthetic generators (issue 3).  They need elsa_synth_dep,
+# tests/synth: the synthetic generators.  They need elsa_synth_dep,
 # so they are built here rather than through the shared elsa_tests loop.
 test_synth_exe = executable('test_synth', files('test_synth.c'),
   dependencies : [testutil_dep, elsa_synth_dep, hdf5_dep])

@@ -1,4 +1,4 @@
-/* The stated truths of every synthetic kind (issue 3). */
+/* The stated truths of every synthetic kind. */
 #include "testutil.h"
 
 #include <math.h>
