@@ -24,10 +24,76 @@ static void clear_bar(void)
     bar_drawn = 0;
 }
 
+/* The library names its own options (the options-struct field or the
+ * parameter); a command's user names its flags.  Each phrase is replaced
+ * where it stands as whole words, not already a flag. */
+static const struct {
+    const char *lib, *flag;
+} flag_names[] = {
+    {"from and to", "--from and --to"},             /* stats/expression.c */
+    {"reorder matches it", "--reorder matches it"}, /* store/import.c */
+    {"choose another script", "choose another --script"},
+    {"choose another png", "choose another -o"},    /* render/plot.c */
+};
+
+static int word_char(char c)
+{
+    return isalnum((unsigned char)c) || c == '_';
+}
+
+/* text with the library's option names replaced by the command's flags,
+ * into buf (size bytes); text itself when it does not fit. */
+static const char *name_flags(const char *text, char *buf, size_t size)
+{
+    size_t n = 0;
+    for (const char *p = text; *p;) {
+        const char *flag = NULL;
+        size_t len = 0;
+        if (p == text || (!word_char(p[-1]) && p[-1] != '-'))
+            for (size_t i = 0; i < sizeof flag_names / sizeof flag_names[0] && !flag; i++) {
+                len = strlen(flag_names[i].lib);
+                if (!strncmp(p, flag_names[i].lib, len) && !word_char(p[len]))
+                    flag = flag_names[i].flag;
+            }
+        size_t add = flag ? strlen(flag) : 1;
+        if (n + add >= size)
+            return text;
+        memcpy(buf + n, flag ? flag : p, add);
+        n += add;
+        p += flag ? len : 1;
+    }
+    buf[n] = '\0';
+    return buf;
+}
+
+/* "elsa CMD: " and the message (its flags named), without the newline. */
+static void print_error(const char *cmd, const char *fmt, va_list ap)
+{
+    char text[2048], named[2560];
+    va_list copy;
+    va_copy(copy, ap);
+    int n = vsnprintf(text, sizeof text, fmt, copy);
+    va_end(copy);
+    clear_bar();
+    fprintf(stderr, "elsa %s: ", cmd);
+    if (n >= 0 && (size_t)n < sizeof text)
+        fputs(name_flags(text, named, sizeof named), stderr);
+    else
+        vfprintf(stderr, fmt, ap);
+}
+
+static void print_error_line(const char *cmd, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    print_error(cmd, fmt, ap);
+    va_end(ap);
+    fputc('\n', stderr);
+}
+
 int cli_fail(const char *cmd, const elsa_context *ctx)
 {
-    clear_bar();
-    fprintf(stderr, "elsa %s: %s\n", cmd, elsa_context_message(ctx));
+    print_error_line(cmd, "%s", elsa_context_message(ctx));
     return elsa_exit_code(elsa_context_status(ctx));
 }
 
@@ -35,9 +101,7 @@ int cli_error(const char *cmd, int code, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    clear_bar();
-    fprintf(stderr, "elsa %s: ", cmd);
-    vfprintf(stderr, fmt, ap);
+    print_error(cmd, fmt, ap);
     fputc('\n', stderr);
     va_end(ap);
     return code;
@@ -47,9 +111,7 @@ int cli_usage_error(const char *cmd, const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
-    clear_bar();
-    fprintf(stderr, "elsa %s: ", cmd);
-    vfprintf(stderr, fmt, ap);
+    print_error(cmd, fmt, ap);
     fprintf(stderr, "\ntry 'elsa %s --help'\n", cmd);
     va_end(ap);
     return CLI_USAGE;

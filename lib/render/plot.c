@@ -821,13 +821,13 @@ static int plot(elsa_context *ctx, plot_kind kind, const char *csv, const char *
     }
     if (elsa_file_same(png, csv))
         return elsa_error(ctx, ELSA_EUSAGE, "%s: the figure would overwrite the data file %s "
-                          "(choose another -o)", png, csv);
+                          "(choose another png)", png, csv);
     if (elsa_file_same(script, csv))
         return elsa_error(ctx, ELSA_EUSAGE, "%s: the gnuplot script would overwrite the data "
-                          "file %s (choose another --script)", script, csv);
+                          "file %s (choose another script)", script, csv);
     if (elsa_file_same(script, png))
         return elsa_error(ctx, ELSA_EUSAGE, "%s: the gnuplot script and the figure are the same "
-                          "file (choose another --script)", script);
+                          "file (choose another script)", script);
     table t;
     int rc = table_read(ctx, csv, &t);
     if (rc)

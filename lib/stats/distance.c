@@ -58,7 +58,7 @@ int elsa_stats_nearest(elsa_context *ctx, int64_t n, const double *D, int32_t k,
                        double *dist)
 {
     if (k < 1 || k > n - 1)
-        return elsa_error(ctx, ELSA_EUSAGE, "--nearest %d: between 1 and n - 1 = %lld", k,
+        return elsa_error(ctx, ELSA_EUSAGE, "nearest %d: between 1 and n - 1 = %lld", k,
                           (long long)(n - 1));
     for (int64_t i = 0; i < n; i++) {
         int64_t *id = idx + i * k;

@@ -116,12 +116,12 @@ int elsa_stats_expression_run(elsa_context *ctx, const elsa_store *s,
                               elsa_stats_expression **out)
 {
     if (!opts || !opts->from || !opts->to || !opts->from[0] || !opts->to[0])
-        return elsa_error(ctx, ELSA_EUSAGE, "expression: give --from and --to");
+        return elsa_error(ctx, ELSA_EUSAGE, "expression: give from and to");
     if (!strcmp(opts->from, opts->to))
-        return elsa_error(ctx, ELSA_EUSAGE, "expression: --from and --to are both '%s'",
+        return elsa_error(ctx, ELSA_EUSAGE, "expression: from and to are both '%s'",
                           opts->from);
     if (strchr(opts->from, ',') || strchr(opts->to, ','))
-        return elsa_error(ctx, ELSA_EUSAGE, "expression: --from and --to take one value each");
+        return elsa_error(ctx, ELSA_EUSAGE, "expression: from and to take one value each");
     const char *pair_by = opts->pair_by ? opts->pair_by : "subject";
     const char *key = opts->key ? opts->key : "expression";
     int rc = check_key(ctx, s, pair_by);

@@ -222,10 +222,10 @@ static int refuse_difference(elsa_context *ctx, const elsa_store *s, const int32
     int rel = face_relation(p, q), any;
     int32_t at = face_find(s, q, NULL, &any);
     const char *why =
-        rel == 1 ? "the same triangle from another corner; --reorder matches it"
-        : rel == 2 ? "the same triangle with the opposite winding; --reorder matches it"
+        rel == 1 ? "the same triangle from another corner; reorder matches it"
+        : rel == 2 ? "the same triangle with the opposite winding; reorder matches it"
         : at >= 0 ? "a template triangle listed at another index (faces in another "
-                    "order); --reorder matches it"
+                    "order); reorder matches it"
                   : "no template face has these vertices: another connectivity";
     if (rel == 3 && at >= 0)
         return elsa_error(ctx, ELSA_EINPUT,
