@@ -15,6 +15,7 @@ add_project_arguments('-DELSA_VERSION="' + meson.project_version() + '"',
   language : ['c', 'cpp'])
 
 m_dep = cc.find_library('m')
+fs = import('fs')
 
 # libFuzzer harnesses (tests/fuzz): the whole build gets coverage
 # instrumentation; the harnesses link libFuzzer's main.
@@ -29,24 +30,44 @@ endif
 
 # --- dependencies, all from Debian packages -------------------------------
 lapacke_dep = dependency('lapacke')
-blas_dep = dependency('openblas', required : false)
+# OpenBLAS (-Dopenblas): elsa keeps its threads to one inside the sparse
+# factorizations (linalg/spd.c); without it, any BLAS.
+blas_dep = dependency('openblas', required : get_option('openblas'))
 if not blas_dep.found()
   blas_dep = dependency('blas')
 endif
 lapack_dep = dependency('lapack')
 hdf5_dep = dependency('hdf5', language : 'c')
 openmesh_dep = dependency('openmesh')
-lbfgs_dep = dependency('liblbfgs', required : false)
+# liblbfgs (-Dlbfgs): the L-BFGS baseline solver of the embedder.
+lbfgs_dep = dependency('liblbfgs', required : get_option('lbfgs'))
+# OpenMP (-Dopenmp): CHOLMOD is built with OpenMP, and elsa needs the
+# runtime's API to keep it serial (linalg/spd.c).
+openmp_dep = dependency('openmp', required : get_option('openmp'))
 
-# Debian 12 ships no pkg-config file for CHOLMOD: find it by hand.
-suitesparse_inc = include_directories('/usr/include/suitesparse')
-cholmod_lib = cc.find_library('cholmod')
-suitesparseconfig_lib = cc.find_library('suitesparseconfig')
-if not cc.has_header('cholmod.h', include_directories : suitesparse_inc)
-  error('cholmod.h not found: install libsuitesparse-dev')
+# CHOLMOD: by its pkg-config or CMake package (SuiteSparse 7 ships both);
+# else (SuiteSparse 5, as Debian 12 has it) by the compiler, with cholmod.h
+# where the compiler looks or in a suitesparse folder of an include folder.
+cholmod_dep = dependency('CHOLMOD', 'cholmod', modules : ['SuiteSparse::CHOLMOD'],
+  required : false)
+if not cholmod_dep.found()
+  cholmod_libs = [cc.find_library('cholmod'), cc.find_library('suitesparseconfig')]
+  suitesparse_inc = []
+  if not cc.has_header('cholmod.h')
+    foreach dir : [get_option('prefix') / get_option('includedir'), '/usr/local/include',
+                   '/usr/include']
+      if suitesparse_inc.length() == 0 and fs.is_dir(dir / 'suitesparse') and cc.has_header(
+          'cholmod.h', include_directories : include_directories(dir / 'suitesparse'))
+        suitesparse_inc = [include_directories(dir / 'suitesparse')]
+      endif
+    endforeach
+    if suitesparse_inc.length() == 0
+      error('cholmod.h not found: install libsuitesparse-dev')
+    endif
+  endif
+  cholmod_dep = declare_dependency(dependencies : cholmod_libs,
+    include_directories : suitesparse_inc)
 endif
-cholmod_dep = declare_dependency(dependencies : [cholmod_lib, suitesparseconfig_lib],
-  include_directories : suitesparse_inc)
 
 cmocka_dep = dependency('cmocka', required : get_option('tests'))
 
@@ -55,26 +76,26 @@ if data_dir == ''
   data_dir = meson.project_source_root() / '..' / 'shared' / 'data'
 endif
 
+# Tests: every folder appends its tests to elsa_tests (tests/meson.build
+# says how and registers them all).
+elsa_tests = []
+
 subdir('lib')
 subdir('datasets-synthetic')
 subdir('apps')
 subdir('analysis')
-if cmocka_dep.found()
-  subdir('tests')
-endif
 subdir('notebooks-c')
-if fuzz_opt.enabled()
-  subdir('tests/fuzz')
-endif
+subdir('tests')
 
 summary({
   'fuzz harnesses' : fuzz_opt.enabled(),
   'LAPACKE' : lapacke_dep.found(),
   'BLAS' : blas_dep.name(),
-  'CHOLMOD' : cholmod_lib.found(),
+  'CHOLMOD' : cholmod_dep.found(),
   'HDF5' : hdf5_dep.version(),
   'OpenMesh' : openmesh_dep.version(),
   'liblbfgs' : lbfgs_dep.found(),
+  'OpenMP' : openmp_dep.found(),
   'cmocka (tests)' : cmocka_dep.found(),
   'shared data' : data_dir,
 }, section : 'Dependencies')

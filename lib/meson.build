@@ -6,9 +6,6 @@ elsa_deps = [m_dep, lapacke_dep, lapack_dep, blas_dep, cholmod_dep, hdf5_dep, op
 if lbfgs_dep.found()
   elsa_deps += lbfgs_dep
 endif
-# CHOLMOD is built with OpenMP: elsa needs the runtime's API to keep it serial
-# (linalg/spd.c).
-openmp_dep = dependency('openmp', required : false)
 if openmp_dep.found()
   elsa_deps += openmp_dep
 endif
@@ -25,7 +22,7 @@ subdir('stats')
 subdir('procrustes')
 subdir('render')
 
-elsa_build_args = ['-DELSA_BUILDING', '-fvisibility=hidden']
+elsa_build_args = ['-DELSA_BUILDING']
 if lbfgs_dep.found()
   elsa_build_args += '-DELSA_HAVE_LBFGS=1'
 endif
@@ -40,7 +37,8 @@ elsa_map = meson.current_source_dir() / 'elsa.map'
 elsa_lib = both_libraries('elsa', elsa_sources,
   include_directories : elsa_inc,
   c_args : elsa_build_args,
-  cpp_args : elsa_build_args + ['-fvisibility-inlines-hidden'],
+  cpp_args : elsa_build_args,
+  gnu_symbol_visibility : 'inlineshidden',
   dependencies : elsa_deps,
   version : meson.project_version(),
   link_args : ['-Wl,--version-script=' + elsa_map],

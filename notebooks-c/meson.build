@@ -19,6 +19,7 @@ tutorials = ['01_import', '02_mean_shape', '03_pca_modes', '04_interpolate',
 
 foreach name : tutorials
   subdir(name)   # defines tutorial_exe
-  test(name, tutorial_exe, args : [meson.current_build_dir() / name / 'test-out'],
-       suite : ['tutorial', 'unit'], env : tutorial_env, timeout : 120)
+  elsa_tests += [{'name' : name, 'program' : tutorial_exe,
+    'args' : [meson.current_build_dir() / name / 'test-out'], 'suites' : ['tutorial', 'unit'],
+    'env' : tutorial_env, 'workdir' : meson.project_build_root()}]
 endforeach

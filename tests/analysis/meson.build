@@ -9,11 +9,10 @@ analysis_test_env.set('LSAN_OPTIONS', 'suppressions='
   + meson.project_source_root() / 'tests' / 'render' / 'lsan.supp' + ':print_suppressions=0')
 test_figures_exe = executable('test_figures', files('test_figures.c'),
   dependencies : elsa_dep)
-test('analysis_figures', test_figures_exe,
-  args : [analysis_figures['fig01_icosahedra'].full_path(),
-          analysis_figures['fig03_arm'].full_path(),
-          analysis_figures['fig09_pca_scatter'].full_path()],
-  depends : [analysis_figures['fig01_icosahedra'], analysis_figures['fig03_arm'],
-             analysis_figures['fig09_pca_scatter']],
-  suite : ['analysis', 'slow'], env : analysis_test_env, timeout : 600,
-  workdir : meson.current_build_dir())
+analysis_tested = [analysis_figures['fig01_icosahedra'], analysis_figures['fig03_arm'],
+                   analysis_figures['fig09_pca_scatter']]
+elsa_tests += [{'name' : 'analysis_figures', 'program' : test_figures_exe,
+  'args' : [analysis_tested[0].full_path(), analysis_tested[1].full_path(),
+            analysis_tested[2].full_path()],
+  'depends' : analysis_tested, 'suites' : ['analysis', 'slow'], 'env' : analysis_test_env,
+  'timeout' : 600, 'workdir' : meson.current_build_dir()}]

@@ -1,5 +1,4 @@
 # The command line: dispatcher, info, embed (shell driver of the built binary).
-test('apps_cli', find_program('sh'),
-  args : [files('test_cli.sh'), elsa_exe.full_path()],
-  depends : elsa_exe, suite : ['apps', 'unit'], env : test_env, timeout : 300,
-  workdir : meson.current_build_dir())
+elsa_tests += [{'name' : 'apps_cli', 'script' : files('test_cli.sh'),
+  'args' : [elsa_exe.full_path()], 'depends' : elsa_exe, 'suites' : ['apps', 'unit'],
+  'timeout' : 300, 'workdir' : meson.current_build_dir()}]

@@ -15,9 +15,10 @@ foreach h : fuzz_harnesses
     c_args : ['-fsanitize=fuzzer', '-Wno-missing-prototypes'],
     link_args : ['-fsanitize=fuzzer'])
   fuzz_exes += exe
-  test('fuzz_replay_' + h, find_program('sh'),
-    args : [files('run.sh'), 'replay', meson.current_build_dir(), meson.current_source_dir(), h],
-    depends : exe, suite : ['fuzz'], timeout : 300)
+  elsa_tests += [{'name' : 'fuzz_replay_' + h, 'script' : files('run.sh'),
+    'args' : ['replay', meson.current_build_dir(), meson.current_source_dir(), h],
+    'depends' : exe, 'suites' : ['fuzz'], 'env' : environment(), 'timeout' : 300,
+    'workdir' : meson.project_build_root()}]
 endforeach
 run_target('fuzz-short', command : [find_program('sh'), files('run.sh'), 'groups',
   meson.current_build_dir(), meson.current_source_dir(), '60'], depends : fuzz_exes)

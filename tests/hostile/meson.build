@@ -3,7 +3,7 @@
 # script), each refused cleanly, none crashing, no input changed.
 hostile_store_exe = executable('hostile_store', files('hostile_store.c'),
   dependencies : hdf5_dep)
-test('hostile', find_program('sh'),
-  args : [files('test_hostile.sh'), elsa_exe.full_path(), hostile_store_exe.full_path()],
-  depends : [elsa_exe, hostile_store_exe], suite : ['apps', 'integration'], env : test_env,
-  timeout : 300, workdir : meson.current_build_dir())
+elsa_tests += [{'name' : 'hostile', 'script' : files('test_hostile.sh'),
+  'args' : [elsa_exe.full_path(), hostile_store_exe.full_path()],
+  'depends' : [elsa_exe, hostile_store_exe], 'suites' : ['apps', 'integration'],
+  'timeout' : 300, 'workdir' : meson.current_build_dir()}]

@@ -1,3 +1,4 @@
 # io tests: strict mesh files over OpenMesh (real data under $ELSA_DATA is
 # used when present, skipped otherwise).
-elsa_tests += [['io_mesh_file', files('test_mesh_file.c'), ['unit']]]
+elsa_tests += [{'name' : 'io_mesh_file', 'sources' : files('test_mesh_file.c'),
+                'suites' : ['unit']}]

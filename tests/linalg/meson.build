@@ -1,1 +1,1 @@
-elsa_tests += [['linalg_spd', files('test_spd.c'), ['unit']]]
+elsa_tests += [{'name' : 'linalg_spd', 'sources' : files('test_spd.c'), 'suites' : ['unit']}]

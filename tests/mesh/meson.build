@@ -5,7 +5,8 @@ gmp_test_dep = []
 if gmp_lib.found() and cc.has_header('gmp.h')
   gmp_test_dep = [declare_dependency(dependencies : gmp_lib, compile_args : ['-DELSA_TEST_GMP=1'])]
 endif
-elsa_tests += [['mesh_topology', files('test_topology.c'), ['unit']],
-  ['mesh_geometry', files('test_geometry.c'), ['unit']],
-  ['mesh_manifold', files('test_manifold.c'), ['unit']],
-  ['mesh_intersect', files('test_intersect.c'), ['unit'], 120, gmp_test_dep]]
+elsa_tests += [{'name' : 'mesh_topology', 'sources' : files('test_topology.c'), 'suites' : ['unit']},
+  {'name' : 'mesh_geometry', 'sources' : files('test_geometry.c'), 'suites' : ['unit']},
+  {'name' : 'mesh_manifold', 'sources' : files('test_manifold.c'), 'suites' : ['unit']},
+  {'name' : 'mesh_intersect', 'sources' : files('test_intersect.c'), 'suites' : ['unit'],
+   'deps' : gmp_test_dep}]

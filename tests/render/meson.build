@@ -1,7 +1,7 @@
 # tests/render: pictures, PNG, font, colour maps and plots (lib/render), and
-# the `elsa render` / `elsa plot` command lines.  Registered here rather than
-# through elsa_tests so that they can carry the LSan suppressions for Mesa
-# (lsan.supp: leaks inside OSMesa/LLVM only, never elsa's own).
+# the `elsa render` / `elsa plot` command lines.  They carry the LSan
+# suppressions for Mesa (lsan.supp: leaks inside OSMesa/LLVM only, never
+# elsa's own) in their own environment.
 render_env = environment()
 render_env.set('ELSA_DATA', data_dir)
 render_env.set('CMOCKA_MESSAGE_OUTPUT', 'stdout')
@@ -10,12 +10,9 @@ render_env.set('UBSAN_OPTIONS', 'print_stacktrace=1:halt_on_error=1')
 render_env.set('LSAN_OPTIONS', 'suppressions=' + meson.current_source_dir() / 'lsan.supp'
   + ':print_suppressions=0')
 
-test_render_exe = executable('test_render', files('test_render.c'),
-  dependencies : testutil_dep)
-test('render', test_render_exe, suite : ['render', 'unit'], env : render_env, timeout : 180,
-  workdir : meson.current_build_dir())
-
-test('render_cli', find_program('sh'),
-  args : [files('test_cli.sh'), elsa_exe.full_path()],
-  depends : elsa_exe, suite : ['render', 'unit'], env : render_env, timeout : 180,
-  workdir : meson.current_build_dir())
+elsa_tests += [{'name' : 'render', 'sources' : files('test_render.c'),
+                'suites' : ['render', 'unit'], 'env' : render_env, 'timeout' : 180,
+                'workdir' : meson.current_build_dir()},
+  {'name' : 'render_cli', 'script' : files('test_cli.sh'), 'args' : [elsa_exe.full_path()],
+   'depends' : elsa_exe, 'suites' : ['render', 'unit'], 'env' : render_env, 'timeout' : 180,
+   'workdir' : meson.current_build_dir()}]
