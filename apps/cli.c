@@ -34,6 +34,8 @@ static const struct {
     {"reorder matches it", "--reorder matches it"}, /* store/import.c */
     {"choose another script", "choose another --script"},
     {"choose another png", "choose another -o"},    /* render/plot.c */
+    {"modes =", "--modes"},                         /* stats/pca.c */
+    {"the read option triangulate splits it", "--triangulate splits it"}, /* io */
 };
 
 static int word_char(char c)

@@ -100,7 +100,7 @@ int polygon_checks(const Ctx &c, const Scan &s, bool triangulate, bool keep_defe
                                 at.s);
         if (n > 3 && !triangulate)
             return fail(c.ctx, c.path, ELSA_EINPUT,
-                        "face %d: polygon with %d vertices (--triangulate, or the read option triangulate, splits it)%s", f, n,
+                        "face %d: polygon with %d vertices (the read option triangulate splits it)%s", f, n,
                         at.s);
         for (int32_t i = 0; i < n; i++) {
             int32_t a = p[i], b = p[(i + 1) % n];

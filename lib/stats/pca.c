@@ -149,7 +149,7 @@ static int modes_of_variance(elsa_context *ctx, const double *lambda, int32_t k,
                           "(zero variance)", (long long)n);
     if (*r < k && asked)
         return elsa_error(ctx, ELSA_EINPUT, "PCA: mode %d has zero variance: the %lld rows "
-                          "span only %d dimensions (ask for --modes %d or fewer)", *r + 1,
+                          "span only %d dimensions (ask for modes = %d or fewer)", *r + 1,
                           (long long)n, *r, *r);
     return ELSA_OK;
 }
@@ -393,7 +393,7 @@ static int pca_core(elsa_context *ctx, const elsa_stats_data *d, const elsa_stat
     const int64_t kmax64 = n - 1 < E ? n - 1 : E;
     const int32_t kmax = (int32_t)kmax64;
     if (o->modes < 0 || o->modes > kmax)
-        return elsa_error(ctx, ELSA_EUSAGE, "--modes %d: %lld row%s of %d edges %s at most "
+        return elsa_error(ctx, ELSA_EUSAGE, "modes = %d: %lld row%s of %d edges %s at most "
                           "%d mode%s (min(n - 1, E))", o->modes, (long long)n, n == 1 ? "" : "s",
                           E, n == 1 ? "has" : "have", kmax, kmax == 1 ? "" : "s");
     int method = o->method;
@@ -465,7 +465,7 @@ int elsa_stats_pca_run(elsa_context *ctx, const elsa_store *s, const elsa_stats_
                           (long long)sel->n);
     int64_t kmax = sel->n - 1 < elsa_store_E(s) ? sel->n - 1 : elsa_store_E(s);
     if (opts->modes < 0 || opts->modes > kmax)
-        return elsa_error(ctx, ELSA_EUSAGE, "--modes %d: %lld row%s of %d edges %s at most "
+        return elsa_error(ctx, ELSA_EUSAGE, "modes = %d: %lld row%s of %d edges %s at most "
                           "%lld mode%s (min(n - 1, E))", opts->modes, (long long)sel->n,
                           sel->n == 1 ? "" : "s", elsa_store_E(s), sel->n == 1 ? "has" : "have",
                           (long long)kmax, kmax == 1 ? "" : "s");

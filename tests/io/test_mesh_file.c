@@ -1046,7 +1046,7 @@ static void test_real_ict_face(void **state)
     real("ict-face/neutral.obj", 1, 11248, 22288, 11144);
     char path[4096];
     TU_REQUIRE_DATA("ict-face/neutral.obj", path);
-    expect_read_error(path, NULL, ELSA_EINPUT, "face 0: polygon with 4 vertices (--triangulate");
+    expect_read_error(path, NULL, ELSA_EINPUT, "face 0: polygon with 4 vertices (the read option triangulate");
 }
 
 int main(void)
