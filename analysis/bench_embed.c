@@ -122,18 +122,18 @@ static void run_case(const elsa_topology *t, const double *XA, const double *XB,
     r->rms_floor = r->mx_floor = -1;
     if (task == 0 && solver == ELSA_DIHEDRAL_GAUSS_NEWTON) {
         /* the floor: positions fitted to the same lengths from pose A */
-        elsa_polisher *p = NULL;
-        if (elsa_polisher_alloc(ctx, t, &p))
+        elsa_embed_polisher *p = NULL;
+        if (elsa_embed_polisher_alloc(ctx, t, &p))
             die(ctx, "polisher");
         memcpy(Xf, XA, sizeof(double) * 3 * V);
-        elsa_polish_options po = elsa_polish_options_default();
+        elsa_embed_polish_options po = elsa_embed_polish_options_default();
         po.max_iterations = 60;
         po.stall_tol = 1e-2;
         po.stall_window = 5;
-        if (elsa_polish(ctx, p, L, Xf, &po, NULL))
+        if (elsa_embed_polish(ctx, p, L, Xf, &po, NULL))
             die(ctx, "floor");
         elsa_embed_length_errors(t, Xf, L, &r->rms_floor, &r->mx_floor, NULL, NULL);
-        elsa_polisher_free(&p);
+        elsa_embed_polisher_free(&p);
     } else if (task == 1) {
         double rms = 0;
         elsa_rigid_align(ctx, V, X, XB, &rms);

@@ -70,7 +70,7 @@ static double *face_bases(int *n_base, int32_t *k, int *real)
     const char *root = getenv("ELSA_DATA");
     char path[2048];
     elsa_context *ctx = elsa_context_alloc();
-    elsa_read_options ro = elsa_read_options_default();
+    elsa_mesh_file_read_options ro = elsa_mesh_file_read_options_default();
     ro.triangulate = 1;
     double *B = NULL;
     *real = 0;
@@ -80,7 +80,7 @@ static double *face_bases(int *n_base, int32_t *k, int *real)
         else
             snprintf(path, sizeof path, "%s/ict-face/identity%03d.obj", root, i - 1);
         elsa_mesh *m = NULL;
-        elsa_read_info ri = {0};
+        elsa_mesh_file_read_info ri = {0};
         if (elsa_mesh_read(ctx, path, &ro, &m, &ri)) {
             if (i > 0)
                 fprintf(stderr, "bench_gpa: %s\n", elsa_context_message(ctx));
@@ -309,11 +309,11 @@ int main(int argc, char **argv)
     int nh = 0;
     int32_t kh = 0;
     elsa_context *ctx = elsa_context_alloc();
-    elsa_read_options ro = elsa_read_options_default();
+    elsa_mesh_file_read_options ro = elsa_mesh_file_read_options_default();
     for (int i = 0; root && i < 31; i++) {
         snprintf(path, sizeof path, "%s/hand-gestures/%d.off", root, i);
         elsa_mesh *m = NULL;
-        elsa_read_info ri = {0};
+        elsa_mesh_file_read_info ri = {0};
         if (elsa_mesh_read(ctx, path, &ro, &m, &ri))
             break;
         if (!H) {

@@ -56,7 +56,7 @@ static elsa_mesh **load_basis(elsa_context *ctx, int *n_basis)
     const char *root = getenv("ELSA_DATA");
     char path[4096];
     elsa_mesh **b = calloc(31, sizeof *b);
-    elsa_read_options ro = elsa_read_options_default();
+    elsa_mesh_file_read_options ro = elsa_mesh_file_read_options_default();
     ro.triangulate = 1;
     snprintf(path, sizeof path, "%s/ict-face/neutral.obj", root ? root : "../shared/data");
     if (access(path, R_OK) == 0) {
@@ -128,7 +128,7 @@ int main(int argc, char **argv)
         return 1;
     }
     char **paths = calloc((size_t)count, sizeof *paths);
-    elsa_write_options wo = elsa_write_options_default();
+    elsa_mesh_file_write_options wo = elsa_mesh_file_write_options_default();
     wo.binary = !strcmp(fmt, "ply");
     uint64_t seed = 2385;
     double bytes = 0, t0 = wall();

@@ -11,7 +11,7 @@
  *   (c) vertex: linear interpolation of the aligned positions,
  * and, every --floor-every frames, the floor (DESIGN.md section 4): a direct
  * least-squares fit of positions to the frame's target lengths started from
- * the vertex-interpolated mesh (elsa_polish, many iterations).
+ * the vertex-interpolated mesh (elsa_embed_polish, many iterations).
  * Quality against the frame's interpolated target lengths: max_rel, rms_rel
  * (and rms_rel_edge), closure energy, volume (closed meshes), flips, time.
  * Per-frame rows go to a CSV (--csv, default bench_interp.csv); a summary
@@ -149,9 +149,9 @@ static int run_floor(elsa_context *ctx, const bench_opts *bo, bench_run *b)
     const elsa_topology *t = b->t;
     const int n = b->n;
     const size_t V3 = 3 * (size_t)t->V, E = (size_t)t->E;
-    elsa_polisher *pol = NULL;
-    int rc = elsa_polisher_alloc(ctx, t, &pol);
-    elsa_polish_options po = elsa_polish_options_default();
+    elsa_embed_polisher *pol = NULL;
+    int rc = elsa_embed_polisher_alloc(ctx, t, &pol);
+    elsa_embed_polish_options po = elsa_embed_polish_options_default();
     po.max_iterations = bo->floor_iterations;
     po.stall_tol = 1e-12;
     double t0 = elsa_now();
@@ -162,7 +162,7 @@ static int run_floor(elsa_context *ctx, const bench_opts *bo, bench_run *b)
         }
         double t1 = elsa_now();
         double *Xi = b->Xvert + i * V3, *Li = b->Lall + i * E;
-        rc = elsa_polish(ctx, pol, Li, Xi, &po, NULL);
+        rc = elsa_embed_polish(ctx, pol, Li, Xi, &po, NULL);
         frame_row *r = &b->rows[M_FLOOR][i];
         elsa_embed_length_errors(t, Xi, Li, &r->rms_rel, &r->max_rel, &r->rms_rel_edge, NULL);
         r->volume = t->n_boundary_edges ? NAN : elsa_mesh_volume(t, Xi);
@@ -171,7 +171,7 @@ static int run_floor(elsa_context *ctx, const bench_opts *bo, bench_run *b)
         r->seconds = elsa_now() - t1;
     }
     b->secs[M_FLOOR] = elsa_now() - t0;
-    elsa_polisher_free(&pol);
+    elsa_embed_polisher_free(&pol);
     return rc;
 }
 

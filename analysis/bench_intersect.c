@@ -267,7 +267,7 @@ static void bench_real_set(elsa_context *ctx, const char *root, const char *sub,
         printf("%-16s absent\n", sub);
         return;
     }
-    elsa_read_options ro = elsa_read_options_default();
+    elsa_mesh_file_read_options ro = elsa_mesh_file_read_options_default();
     ro.triangulate = triangulate;
     int64_t total = 0, worst = 0;
     int hit = 0, read = 0;

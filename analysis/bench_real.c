@@ -12,12 +12,12 @@
  *             others: the pose itself, bent as it is, is the plausibility
  *             baseline).
  * Each target is embedded
- *   new       by the default, elsa_embedder_embed_target (embed/target.h);
+ *   new       by the default, elsa_embed_plan_embed_target (embed/target.h);
  *   previous  by the plain embedder from the statistic's angles with the
- *             nearest example as reference (elsa_embedder_embed: the default
+ *             nearest example as reference (elsa_embed_plan_embed: the default
  *             before the targets);
  *   floor     by the position-space fit of the lengths alone from that
- *             reference (elsa_polish, 100 steps: DESIGN.md section 4),
+ *             reference (elsa_embed_polish, 100 steps: DESIGN.md section 4),
  * and measured: max_rel, per-edge rms, outside (fraction of interior edges
  * bent beyond the examples' range + 0.3 rad), self-intersecting face pairs
  * against the most any example has, usable, CPU seconds (one core).
@@ -133,7 +133,7 @@ static int import_set(fig *f, const set_spec *sp, const char *path)
     double *X = NULL;
     elsa_store_options so = elsa_store_options_default();
     so.overwrite = 1;
-    elsa_read_options ro = elsa_read_options_default();
+    elsa_mesh_file_read_options ro = elsa_mesh_file_read_options_default();
     ro.keep_defects = sp->repair; /* the defects the repair fixes */
     for (int64_t i = 0; !rc && i < n; i++) {
         rc = elsa_mesh_read(f->ctx, files[i], &ro, &m, NULL);
@@ -175,7 +175,7 @@ static void measure(fig *f, const elsa_topology *t, const elsa_stats_examples *x
     double rms;
     elsa_embed_length_errors(t, X, L, &rms, &r->max_rel, &r->rms_edge, NULL);
     elsa_mesh_bending_angles(t, X, scratch);
-    r->outside = elsa_bending_range_outside(x->range, scratch, ELSA_OUTSIDE_MARGIN, NULL, NULL);
+    r->outside = elsa_embed_bending_range_outside(x->range, scratch, ELSA_OUTSIDE_MARGIN, NULL, NULL);
     elsa_intersect_report ir = {0};
     if (elsa_mesh_self_intersections(f->ctx, t, X, NULL, &ir)) {
         elsa_context_clear(f->ctx);
@@ -186,7 +186,7 @@ static void measure(fig *f, const elsa_topology *t, const elsa_stats_examples *x
 }
 
 /* The three embeddings of one target into out[method] (V x 3 each). */
-static int embed_three(fig *f, const elsa_store *s, elsa_embedder *emb, elsa_polisher *pol,
+static int embed_three(fig *f, const elsa_store *s, elsa_embed_plan *emb, elsa_embed_polisher *pol,
                        elsa_stats_examples *x, const double *L, const double *beta,
                        const double *Xref, double **out, result *res)
 {
@@ -199,23 +199,23 @@ static int embed_three(fig *f, const elsa_store *s, elsa_embedder *emb, elsa_pol
     double c0 = cpu_now();
     int rc = elsa_stats_examples_target(f->ctx, x, s, L, beta, Xref, &T);
     if (!rc)
-        rc = elsa_embedder_embed_target(f->ctx, emb, &T, NULL, out[METHOD_NEW], &er);
+        rc = elsa_embed_plan_embed_target(f->ctx, emb, &T, NULL, out[METHOD_NEW], &er);
     res[METHOD_NEW].seconds = cpu_now() - c0;
     res[METHOD_NEW].usable = !rc && elsa_embed_result_usable(&er, NULL, 0);
     if (!rc) {
         memcpy(b, beta, sizeof(double) * (size_t)t->E);
         c0 = cpu_now();
-        rc = elsa_embedder_embed(f->ctx, emb, L, b, Xref, out[METHOD_PREVIOUS], &er);
+        rc = elsa_embed_plan_embed(f->ctx, emb, L, b, Xref, out[METHOD_PREVIOUS], &er);
         res[METHOD_PREVIOUS].seconds = cpu_now() - c0;
         res[METHOD_PREVIOUS].usable = !rc && er.converged && er.max_rel <= ELSA_EMBED_MAX_REL_USABLE;
     }
     if (!rc) {
-        elsa_polish_options po = elsa_polish_options_default();
+        elsa_embed_polish_options po = elsa_embed_polish_options_default();
         po.max_iterations = 100;
         po.stall_window = 0;
         memcpy(out[METHOD_FLOOR], Xref, sizeof(double) * 3 * (size_t)t->V);
         c0 = cpu_now();
-        rc = elsa_polish(f->ctx, pol, L, out[METHOD_FLOOR], &po, NULL);
+        rc = elsa_embed_polish(f->ctx, pol, L, out[METHOD_FLOOR], &po, NULL);
         res[METHOD_FLOOR].seconds = cpu_now() - c0;
         res[METHOD_FLOOR].usable = 1;
     }
@@ -281,7 +281,7 @@ static int64_t nearest_row(const elsa_stats_examples *x)
 }
 
 static int run_mean(bench *B, const elsa_store *s, const elsa_stats_selection *all,
-                    elsa_embedder *emb, elsa_polisher *pol, elsa_stats_examples *x, double **out)
+                    elsa_embed_plan *emb, elsa_embed_polisher *pol, elsa_stats_examples *x, double **out)
 {
     fig *f = B->f;
     elsa_stats_mean *m = NULL;
@@ -302,7 +302,7 @@ static int run_mean(bench *B, const elsa_store *s, const elsa_stats_selection *a
 }
 
 static int run_walks(bench *B, const elsa_store *s, const elsa_stats_selection *all,
-                     elsa_embedder *emb, elsa_polisher *pol, elsa_stats_examples *x, double **out)
+                     elsa_embed_plan *emb, elsa_embed_polisher *pol, elsa_stats_examples *x, double **out)
 {
     fig *f = B->f;
     const elsa_topology *t = elsa_store_topology(s);
@@ -351,7 +351,7 @@ static int run_walks(bench *B, const elsa_store *s, const elsa_stats_selection *
     return rc;
 }
 
-static int run_loo(bench *B, const elsa_store *s, elsa_embedder *emb, elsa_polisher *pol,
+static int run_loo(bench *B, const elsa_store *s, elsa_embed_plan *emb, elsa_embed_polisher *pol,
                    double **out, int64_t limit)
 {
     fig *f = B->f;
@@ -398,7 +398,7 @@ static int run_loo(bench *B, const elsa_store *s, elsa_embedder *emb, elsa_polis
         if (!rc) {
             /* the pose itself against the others: the baseline */
             elsa_store_row(f->ctx, s, ELSA_STORE_BENDING, left, beta);
-            double own = elsa_bending_range_outside(x->range, beta, ELSA_OUTSIDE_MARGIN, NULL,
+            double own = elsa_embed_bending_range_outside(x->range, beta, ELSA_OUTSIDE_MARGIN, NULL,
                                                     NULL);
             char param[300], name[256] = "";
             elsa_store_row_name(f->ctx, s, left, name, sizeof name);
@@ -460,8 +460,8 @@ static int run_set(fig *f, const set_spec *sp, FILE *csv, FILE *md, int64_t loo)
     elsa_store *s = NULL;
     elsa_stats_selection *all = NULL;
     elsa_stats_examples *x = NULL;
-    elsa_embedder *emb = NULL;
-    elsa_polisher *pol = NULL;
+    elsa_embed_plan *emb = NULL;
+    elsa_embed_polisher *pol = NULL;
     double *out[METHODS] = {NULL};
     rc = elsa_store_open(f->ctx, path, ELSA_STORE_READ, NULL, &s);
     const elsa_topology *t = rc ? NULL : elsa_store_topology(s);
@@ -470,9 +470,9 @@ static int run_set(fig *f, const set_spec *sp, FILE *csv, FILE *md, int64_t loo)
     if (!rc)
         rc = elsa_stats_examples_alloc(f->ctx, s, all, 0, 1, &x);
     if (!rc)
-        rc = elsa_embedder_alloc(f->ctx, t, NULL, &emb);
+        rc = elsa_embed_plan_alloc(f->ctx, t, NULL, &emb);
     if (!rc)
-        rc = elsa_polisher_alloc(f->ctx, t, &pol);
+        rc = elsa_embed_polisher_alloc(f->ctx, t, &pol);
     for (int k = 0; !rc && k < METHODS; k++)
         if (!(out[k] = malloc(sizeof(double) * 3 * (size_t)t->V)))
             rc = ELSA_ENOMEM;
@@ -500,8 +500,8 @@ static int run_set(fig *f, const set_spec *sp, FILE *csv, FILE *md, int64_t loo)
             elsa_mesh_free(&B.sheet[k][c]);
     for (int k = 0; k < METHODS; k++)
         free(out[k]);
-    elsa_polisher_free(&pol);
-    elsa_embedder_free(&emb);
+    elsa_embed_polisher_free(&pol);
+    elsa_embed_plan_free(&emb);
     elsa_stats_examples_free(&x);
     elsa_stats_selection_free(&all);
     elsa_store_close(&s);

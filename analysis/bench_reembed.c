@@ -137,7 +137,7 @@ static int subject_file(subject *s, const char *dir, const char *file, const cha
     elsa_context *ctx = elsa_context_alloc();
     elsa_mesh *m = NULL;
     elsa_topology *t = NULL;
-    elsa_read_options ro = elsa_read_options_default();
+    elsa_mesh_file_read_options ro = elsa_mesh_file_read_options_default();
     ro.triangulate = 1; /* the ICT face is quads */
     if (elsa_mesh_read(ctx, path, &ro, &m, NULL) ||
         elsa_topology_alloc(ctx, m->V, m->F, m->faces, &t))
@@ -160,31 +160,31 @@ static void perturbed(const subject *s, double amplitude, int seed, double *beta
 }
 
 /* One start: the embed (or the floor) from beta, judged against s. */
-static void run_start(const subject *s, elsa_embedder *emb, elsa_polisher *floor_fit,
-                      elsa_reconstructor *rec, int solver, double *beta, double *X, outcome *o)
+static void run_start(const subject *s, elsa_embed_plan *emb, elsa_embed_polisher *floor_fit,
+                      elsa_embed_reconstructor *rec, int solver, double *beta, double *X, outcome *o)
 {
     elsa_context *ctx = elsa_context_alloc();
     const elsa_topology *t = s->t;
     double t0 = elsa_now();
     if (solver == SOLVER_FLOOR) {
-        if (elsa_reconstruct(ctx, rec, s->L, beta, X, NULL))
+        if (elsa_embed_reconstruct(ctx, rec, s->L, beta, X, NULL))
             die(ctx, "reconstruct");
-        elsa_polish_options po = elsa_polish_options_default();
+        elsa_embed_polish_options po = elsa_embed_polish_options_default();
         po.max_iterations = 100;
         po.stall_tol = 1e-3;
         po.stall_window = 10;
-        if (elsa_polish(ctx, floor_fit, s->L, X, &po, NULL))
+        if (elsa_embed_polish(ctx, floor_fit, s->L, X, &po, NULL))
             die(ctx, "floor");
         double *b = xmalloc(sizeof(double) * t->E), *theta = xmalloc(sizeof(double) * 3 * t->F);
         elsa_mesh_bending_angles(t, X, b);
         elsa_mesh_corner_angles(t, s->L, theta);
-        o->energy = elsa_closure_energy(t, theta, b, NULL);
+        o->energy = elsa_embed_closure_energy(t, theta, b, NULL);
         free(b);
         free(theta);
         elsa_embed_length_errors(t, X, s->L, NULL, &o->max_rel, NULL, NULL);
     } else {
         elsa_embed_result r;
-        if (elsa_embedder_embed(ctx, emb, s->L, beta, NULL, X, &r))
+        if (elsa_embed_plan_embed(ctx, emb, s->L, beta, NULL, X, &r))
             die(ctx, "embed");
         o->energy = r.closure_energy;
         o->max_rel = r.max_rel;
@@ -245,11 +245,11 @@ static void bench_subject(const subject *s, int seeds, double lbfgs_s)
     elsa_embed_options lo = elsa_embed_options_default();
     lo.dihedral.method = ELSA_DIHEDRAL_LBFGS;
     lo.dihedral.max_seconds = lbfgs_s;
-    elsa_embedder *gn = NULL, *lb = NULL;
-    elsa_polisher *floor_fit = NULL;
-    elsa_reconstructor *rec = NULL;
-    if (elsa_embedder_alloc(ctx, s->t, &go, &gn) || elsa_embedder_alloc(ctx, s->t, &lo, &lb) ||
-        elsa_polisher_alloc(ctx, s->t, &floor_fit) || elsa_reconstructor_alloc(ctx, s->t, &rec))
+    elsa_embed_plan *gn = NULL, *lb = NULL;
+    elsa_embed_polisher *floor_fit = NULL;
+    elsa_embed_reconstructor *rec = NULL;
+    if (elsa_embed_plan_alloc(ctx, s->t, &go, &gn) || elsa_embed_plan_alloc(ctx, s->t, &lo, &lb) ||
+        elsa_embed_polisher_alloc(ctx, s->t, &floor_fit) || elsa_embed_reconstructor_alloc(ctx, s->t, &rec))
         die(ctx, s->name);
     double *beta = xmalloc(sizeof(double) * s->t->E), *X = xmalloc(sizeof(double) * 3 * s->t->V);
     outcome o[MAX_SEEDS];
@@ -269,10 +269,10 @@ static void bench_subject(const subject *s, int seeds, double lbfgs_s)
     }
     free(beta);
     free(X);
-    elsa_reconstructor_free(&rec);
-    elsa_polisher_free(&floor_fit);
-    elsa_embedder_free(&gn);
-    elsa_embedder_free(&lb);
+    elsa_embed_reconstructor_free(&rec);
+    elsa_embed_polisher_free(&floor_fit);
+    elsa_embed_plan_free(&gn);
+    elsa_embed_plan_free(&lb);
     elsa_context_free(&ctx);
 }
 

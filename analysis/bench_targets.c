@@ -1,6 +1,6 @@
 /* bench_targets: what statistical targets of real size cost, on one core,
- * the default (elsa_embedder_embed_target) against the plain embedder
- * (elsa_embedder_embed, the previous default) in the same run, with the
+ * the default (elsa_embed_plan_embed_target) against the plain embedder
+ * (elsa_embed_plan_embed, the previous default) in the same run, with the
  * position-space floor of the lengths (DESIGN.md section 4) beside:
  *   midpoint   of two camel poses (21,890 vertices; a centaur has 15,768);
  *   mean       of 100 meshes of the horse (8,431 vertices): random convex
@@ -57,13 +57,13 @@ static line line_of(const char *what, int32_t V, double target_seconds)
     return ln;
 }
 
-static void measure(fig *f, const elsa_topology *t, const elsa_bending_range *range,
+static void measure(fig *f, const elsa_topology *t, const elsa_embed_bending_range *range,
                     const double *L, const double *X, double *scratch, measured *m)
 {
     double rms, mx, edge;
     elsa_embed_length_errors(t, X, L, &rms, &mx, &edge, NULL);
     elsa_mesh_bending_angles(t, X, scratch);
-    double out = elsa_bending_range_outside(range, scratch, ELSA_OUTSIDE_MARGIN, NULL, NULL);
+    double out = elsa_embed_bending_range_outside(range, scratch, ELSA_OUTSIDE_MARGIN, NULL, NULL);
     elsa_intersect_report ir = {0};
     if (elsa_mesh_self_intersections(f->ctx, t, X, NULL, &ir))
         elsa_context_clear(f->ctx);
@@ -80,7 +80,7 @@ static int camel_pair(fig *f, elsa_topology **t, double **A, double **B)
     if (!fig_data(pa, sizeof pa, "camel-poses/camel-01.obj") ||
         !fig_data(pb, sizeof pb, "camel-poses/camel-06.obj"))
         return 1;
-    elsa_read_options ro = elsa_read_options_default();
+    elsa_mesh_file_read_options ro = elsa_mesh_file_read_options_default();
     ro.keep_defects = 1;
     elsa_mesh *ma = NULL, *mb = NULL;
     elsa_manifold *man = NULL;
@@ -109,7 +109,7 @@ static int camel_pair(fig *f, elsa_topology **t, double **A, double **B)
 
 /* Embeds L (bending targets beta, reference Xref) of the examples x both
  * ways and the floor; accumulates into ln. */
-static int both_ways(fig *f, const elsa_topology *t, elsa_embedder *emb, elsa_polisher *pol,
+static int both_ways(fig *f, const elsa_topology *t, elsa_embed_plan *emb, elsa_embed_polisher *pol,
                      const elsa_embed_examples *x, const double *L, const double *beta,
                      const double *Xref, line *ln)
 {
@@ -123,25 +123,25 @@ static int both_ways(fig *f, const elsa_topology *t, elsa_embedder *emb, elsa_po
     elsa_embed_examples_target(x, L, beta, Xref, &T);
     elsa_embed_result r;
     double c0 = cpu_now();
-    int rc = elsa_embedder_embed_target(f->ctx, emb, &T, NULL, X, &r);
+    int rc = elsa_embed_plan_embed_target(f->ctx, emb, &T, NULL, X, &r);
     ln->m[0].seconds += cpu_now() - c0;
     if (!rc) {
         ln->m[0].usable += elsa_embed_result_usable(&r, NULL, 0);
         measure(f, t, x->range, L, X, b, &ln->m[0]);
         memcpy(b, beta, sizeof(double) * (size_t)t->E);
         c0 = cpu_now();
-        rc = elsa_embedder_embed(f->ctx, emb, L, b, Xref, X, &r);
+        rc = elsa_embed_plan_embed(f->ctx, emb, L, b, Xref, X, &r);
         ln->m[1].seconds += cpu_now() - c0;
     }
     if (!rc) {
         measure(f, t, x->range, L, X, b, &ln->m[1]);
         ln->m[1].usable += r.converged && r.max_rel <= ELSA_EMBED_MAX_REL_USABLE &&
                            ln->m[1].outside <= 0.02;
-        elsa_polish_options po = elsa_polish_options_default();
+        elsa_embed_polish_options po = elsa_embed_polish_options_default();
         po.max_iterations = 100;
         po.stall_window = 0;
         memcpy(X, Xref, sizeof(double) * 3 * (size_t)t->V);
-        rc = elsa_polish(f->ctx, pol, L, X, &po, NULL);
+        rc = elsa_embed_polish(f->ctx, pol, L, X, &po, NULL);
         double rms, mx, edge;
         elsa_embed_length_errors(t, X, L, &rms, &mx, &edge, NULL);
         ln->floor_max_rel = fmax(ln->floor_max_rel, mx);
@@ -160,8 +160,8 @@ static int midpoint(fig *f, const elsa_topology *t, const double *A, const doubl
     const double *X[2] = {A, B};
     const double w[2] = {0.5, 0.5};
     elsa_embed_examples *x = NULL;
-    elsa_embedder *emb = NULL;
-    elsa_polisher *pol = NULL;
+    elsa_embed_plan *emb = NULL;
+    elsa_embed_polisher *pol = NULL;
     elsa_interp *s = NULL;
     elsa_interp_options io = elsa_interp_options_default();
     io.mode = ELSA_INTERP_VERTEX;
@@ -178,16 +178,16 @@ static int midpoint(fig *f, const elsa_topology *t, const double *A, const doubl
         rc = elsa_embed_examples_alloc(f->ctx, t, 2, X, 1, &x);
     double c0 = cpu_now();
     if (!rc)
-        rc = elsa_embedder_alloc(f->ctx, t, NULL, &emb);
+        rc = elsa_embed_plan_alloc(f->ctx, t, NULL, &emb);
     double analysis = cpu_now() - c0;
     if (!rc)
-        rc = elsa_polisher_alloc(f->ctx, t, &pol);
+        rc = elsa_embed_polisher_alloc(f->ctx, t, &pol);
     if (!rc)
         rc = both_ways(f, t, emb, pol, x, L, beta, ref, ln);
     ln->m[0].seconds += analysis; /* a one-shot midpoint pays the analysis */
     ln->m[1].seconds += analysis;
-    elsa_polisher_free(&pol);
-    elsa_embedder_free(&emb);
+    elsa_embed_polisher_free(&pol);
+    elsa_embed_plan_free(&emb);
     elsa_embed_examples_free(&x);
     elsa_interp_free(&s);
     free(L);
@@ -296,8 +296,8 @@ static int blends_lines(fig *f, FILE *csv, FILE *md)
     elsa_stats_examples *x = NULL;
     elsa_stats_mean *m = NULL;
     elsa_stats_pca *p = NULL;
-    elsa_embedder *emb = NULL;
-    elsa_polisher *pol = NULL;
+    elsa_embed_plan *emb = NULL;
+    elsa_embed_polisher *pol = NULL;
     elsa_embed_examples *ex = NULL;
     double *Xo = malloc(sizeof(double) * 3 * (size_t)t->V), *b = malloc(sizeof(double) * t->E);
     line mean = line_of("mean", t->V, 3), walk = line_of("walk", t->V, 10);
@@ -313,7 +313,7 @@ static int blends_lines(fig *f, FILE *csv, FILE *md)
     if (!rc)
         rc = elsa_stats_examples_alloc(f->ctx, s, all, 0, 1, &x);
     if (!rc)
-        rc = elsa_embedder_alloc(f->ctx, t, NULL, &emb);
+        rc = elsa_embed_plan_alloc(f->ctx, t, NULL, &emb);
     elsa_embed_target T;
     elsa_mesh *ref = NULL;
     if (!rc)
@@ -322,7 +322,7 @@ static int blends_lines(fig *f, FILE *csv, FILE *md)
         rc = elsa_stats_examples_target(f->ctx, x, s, m->lengths, m->bending, ref->X, &T);
     elsa_embed_result r;
     if (!rc)
-        rc = elsa_embedder_embed_target(f->ctx, emb, &T, NULL, Xo, &r);
+        rc = elsa_embed_plan_embed_target(f->ctx, emb, &T, NULL, Xo, &r);
     mean.m[0].seconds = cpu_now() - c0;
     if (!rc) {
         mean.n = 1;
@@ -331,20 +331,20 @@ static int blends_lines(fig *f, FILE *csv, FILE *md)
         mean.example_intersections = x->intersections;
         memcpy(b, m->bending, sizeof(double) * t->E);
         c0 = cpu_now();
-        rc = elsa_embedder_embed(f->ctx, emb, m->lengths, b, ref->X, Xo, &r);
+        rc = elsa_embed_plan_embed(f->ctx, emb, m->lengths, b, ref->X, Xo, &r);
         mean.m[1].seconds = cpu_now() - c0;
     }
     if (!rc) {
         measure(f, t, x->range, m->lengths, Xo, b, &mean.m[1]);
         mean.m[1].usable = r.converged && mean.m[1].outside <= 0.02;
-        rc = elsa_polisher_alloc(f->ctx, t, &pol);
+        rc = elsa_embed_polisher_alloc(f->ctx, t, &pol);
     }
     if (!rc) {
-        elsa_polish_options po = elsa_polish_options_default();
+        elsa_embed_polish_options po = elsa_embed_polish_options_default();
         po.max_iterations = 100;
         po.stall_window = 0;
         memcpy(Xo, ref->X, sizeof(double) * 3 * (size_t)t->V);
-        rc = elsa_polish(f->ctx, pol, m->lengths, Xo, &po, NULL);
+        rc = elsa_embed_polish(f->ctx, pol, m->lengths, Xo, &po, NULL);
         double rms, mx, edge;
         elsa_embed_length_errors(t, Xo, m->lengths, &rms, &mx, &edge, NULL);
         mean.floor_max_rel = mx;
@@ -372,7 +372,7 @@ static int blends_lines(fig *f, FILE *csv, FILE *md)
             rc = elsa_stats_examples_target(f->ctx, x, s, L, beta, ref->X, &T);
         if (!rc) {
             c0 = cpu_now();
-            rc = elsa_embedder_embed_target(f->ctx, emb, &T, NULL, Xo, &r);
+            rc = elsa_embed_plan_embed_target(f->ctx, emb, &T, NULL, Xo, &r);
             walk.m[0].seconds += cpu_now() - c0;
         }
         if (!rc) {
@@ -381,7 +381,7 @@ static int blends_lines(fig *f, FILE *csv, FILE *md)
             measure(f, t, x->range, L, Xo, b, &walk.m[0]);
             memcpy(b, beta, sizeof(double) * t->E);
             c0 = cpu_now();
-            rc = elsa_embedder_embed(f->ctx, emb, L, b, ref->X, Xo, &r);
+            rc = elsa_embed_plan_embed(f->ctx, emb, L, b, ref->X, Xo, &r);
             walk.m[1].seconds += cpu_now() - c0;
         }
         if (!rc) {
@@ -393,11 +393,11 @@ static int blends_lines(fig *f, FILE *csv, FILE *md)
             walk.m[1].outside = fmax(walk.m[1].outside, one.outside);
             if (one.intersections > walk.m[1].intersections)
                 walk.m[1].intersections = one.intersections;
-            elsa_polish_options po = elsa_polish_options_default();
+            elsa_embed_polish_options po = elsa_embed_polish_options_default();
             po.max_iterations = 100;
             po.stall_window = 0;
             memcpy(Xo, ref->X, sizeof(double) * 3 * (size_t)t->V);
-            rc = elsa_polish(f->ctx, pol, L, Xo, &po, NULL);
+            rc = elsa_embed_polish(f->ctx, pol, L, Xo, &po, NULL);
             double rms, mx, edge;
             elsa_embed_length_errors(t, Xo, L, &rms, &mx, &edge, NULL);
             walk.floor_max_rel = fmax(walk.floor_max_rel, mx);
@@ -414,8 +414,8 @@ static int blends_lines(fig *f, FILE *csv, FILE *md)
     free(b);
     elsa_mesh_free(&ref);
     elsa_embed_examples_free(&ex);
-    elsa_polisher_free(&pol);
-    elsa_embedder_free(&emb);
+    elsa_embed_polisher_free(&pol);
+    elsa_embed_plan_free(&emb);
     elsa_stats_pca_free(&p);
     elsa_stats_mean_free(&m);
     elsa_stats_examples_free(&x);

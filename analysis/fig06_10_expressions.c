@@ -132,8 +132,8 @@ static int run_faces(fig *fp, elsa_synth_set *set, const char *tag, const char *
     }
     memcpy(Xo[S_SUBJ_NEUTRAL], Xsub, sizeof(double) * V3);
     memcpy(Xo[S_TRUE_HAPPY], Xtrue, sizeof(double) * V3);
-    elsa_embedder *emb = NULL;
-    if (elsa_embedder_alloc(fp->ctx, t, NULL, &emb))
+    elsa_embed_plan *emb = NULL;
+    if (elsa_embed_plan_alloc(fp->ctx, t, NULL, &emb))
         return (fig_fail(fp, "embedder"));
     elsa_embed_result res[N_SHAPES];
     memset(res, 0, sizeof res);
@@ -154,7 +154,7 @@ static int run_faces(fig *fp, elsa_synth_set *set, const char *tag, const char *
         const elsa_stats_expression *xk = k == S_ANGRY ? xa : xh;
         if (elsa_stats_expression_reference(fp->ctx, st, xk, k == S_SUBJ_HAPPY ? srow : -1,
                                             k == S_NEUTRAL ? 0.0 : 1.0, X) ||
-            elsa_embedder_embed(fp->ctx, emb, L[k], B[k], X, Xo[k], &res[k]))
+            elsa_embed_plan_embed(fp->ctx, emb, L[k], B[k], X, Xo[k], &res[k]))
             return (fig_fail(fp, shape_name[k]));
         printf("%-16s closure %.3g max_rel %.3g rms_rel %.3g flips %d %.2f s%s\n",
                shape_name[k], res[k].closure_energy, res[k].max_rel, res[k].rms_rel,
@@ -299,7 +299,7 @@ static int run_faces(fig *fp, elsa_synth_set *set, const char *tag, const char *
     free(X);
     free(Xmean);
     free(Xtrue);
-    elsa_embedder_free(&emb);
+    elsa_embed_plan_free(&emb);
     elsa_stats_expression_free(&xh);
     elsa_stats_expression_free(&xa);
     elsa_topology_free(&t);

@@ -6,7 +6,7 @@
  *   key20   key frames every 20, linear reconstruction in between,
  *   vertex  linear interpolation of the aligned positions,
  *   floor   the best direct fit of positions to the frame's targets
- *           (elsa_polish from the vertex-interpolated mesh, many iterations),
+ *           (elsa_embed_polish from the vertex-interpolated mesh, many iterations),
  * the same four runs as analysis/bench_interp.c (which prints them as a
  * benchmark); this program adds the figures.  Sets: the hand (hand-gestures
  * 0 -> 5) and the horse (horse-01 -> horse-06) when ../shared/data has them,
@@ -97,10 +97,10 @@ static int run_set(fig *f, const char *name, const char *what, const elsa_mesh *
         fflush(stdout);
     }
     /* the floor, from the vertex-interpolated mesh (as bench_interp does) */
-    elsa_polisher *pol = NULL;
+    elsa_embed_polisher *pol = NULL;
     if (!rc)
-        rc = elsa_polisher_alloc(f->ctx, t, &pol);
-    elsa_polish_options po = elsa_polish_options_default();
+        rc = elsa_embed_polisher_alloc(f->ctx, t, &pol);
+    elsa_embed_polish_options po = elsa_embed_polish_options_default();
     po.max_iterations = floor_iterations;
     po.stall_tol = 1e-12;
     double t0 = elsa_now();
@@ -108,12 +108,12 @@ static int run_set(fig *f, const char *name, const char *what, const elsa_mesh *
         r->max_rel[M_FLOOR][i] = r->rms_rel[M_FLOOR][i] = NAN;
         if (i % floor_every && i != FRAMES - 1)
             continue;
-        rc = elsa_polish(f->ctx, pol, Lv + i * E, Xv + i * V3, &po, NULL);
+        rc = elsa_embed_polish(f->ctx, pol, Lv + i * E, Xv + i * V3, &po, NULL);
         elsa_embed_length_errors(t, Xv + i * V3, Lv + i * E, &r->rms_rel[M_FLOOR][i],
                                  &r->max_rel[M_FLOOR][i], NULL, NULL);
     }
     r->secs[M_FLOOR] = elsa_now() - t0;
-    elsa_polisher_free(&pol);
+    elsa_embed_polisher_free(&pol);
     if (rc)
         goto done;
     for (int m = 0; m < N_MODES; m++)
@@ -275,7 +275,7 @@ int main(int argc, char **argv)
                 "embedded (full), key frames every %d with linear reconstruction between "
                 "(key20), linear vertex interpolation of the aligned poses (vertex), and the "
                 "floor: the best direct fit of vertex positions to the targets from the "
-                "vertex-interpolated mesh (elsa_polish; every 5th frame on the hand, every "
+                "vertex-interpolated mesh (elsa_embed_polish; every 5th frame on the hand, every "
                 "10th on the horse). The same runs as `analysis/bench_interp`.\n\n", FRAMES,
             KEY);
     for (int s = 0; s < n; s++) {

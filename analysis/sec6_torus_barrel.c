@@ -102,10 +102,10 @@ int main(int argc, char **argv)
     }
     double tf = elsa_now();
     /* the floor for the plain-length targets, from the vertex in-between */
-    elsa_polisher *pol = NULL;
-    if (elsa_polisher_alloc(f.ctx, t, &pol))
+    elsa_embed_polisher *pol = NULL;
+    if (elsa_embed_polisher_alloc(f.ctx, t, &pol))
         return fig_done(&f, fig_fail(&f, "polisher"));
-    elsa_polish_options po = elsa_polish_options_default();
+    elsa_embed_polish_options po = elsa_embed_polish_options_default();
     po.max_iterations = 100;
     po.stall_tol = 1e-12;
     {
@@ -116,14 +116,14 @@ int main(int argc, char **argv)
             return fig_done(&f, fig_fail(&f, "vertex"));
         for (int i = 0; i < FRAMES; i++) {
             if (elsa_interp_next(f.ctx, s, Xf, NULL, NULL) ||
-                elsa_polish(f.ctx, pol, Lplain + (size_t)i * E, Xf, &po, NULL))
+                elsa_embed_polish(f.ctx, pol, Lplain + (size_t)i * E, Xf, &po, NULL))
                 return fig_done(&f, fig_fail(&f, "floor"));
             elsa_embed_length_errors(t, Xf, Lplain + (size_t)i * E, &rmsr[2][i], &maxr[2][i],
                                      NULL, NULL);
         }
         elsa_interp_free(&s);
     }
-    elsa_polisher_free(&pol);
+    elsa_embed_polisher_free(&pol);
     printf("floor: %.1f s\n", elsa_now() - tf);
     FILE *csv = fig_open(&f, "sec6_frames.csv");
     if (!csv)

@@ -6,7 +6,7 @@
  * ../shared/data has them, the real hand gestures and the horse, the target
  * is the midpoint of two poses in edge-length space (w = 0.5, 0.5; initial
  * angles the circular mean of the two poses' angles, as elsa interp makes
- * them) and one embedding is timed (elsa_embedder_embed: dihedral solve,
+ * them) and one embedding is timed (elsa_embed_plan_embed: dihedral solve,
  * frames, positions, polish).
  *
  * usage: table1_sizes OUTDIR
@@ -55,21 +55,21 @@ static int embed_mid(fig *f, const elsa_mesh *A, const elsa_mesh *B, row *r)
     double *L = malloc(sizeof(double) * t->E), *beta = malloc(sizeof(double) * t->E);
     double *Xo = malloc(sizeof(double) * 3 * (size_t)t->V);
     const double w[2] = {0.5, 0.5};
-    elsa_embedder *emb = NULL;
+    elsa_embed_plan *emb = NULL;
     elsa_embed_result res;
     rc = elsa_interp_alloc(f->ctx, t, 2, X, &io, &s);
     if (!rc)
         rc = elsa_interp_targets(f->ctx, s, w, L, beta, NULL);
     double t0 = elsa_now();
     if (!rc)
-        rc = elsa_embedder_alloc(f->ctx, t, NULL, &emb);
+        rc = elsa_embed_plan_alloc(f->ctx, t, NULL, &emb);
     r->analysis = elsa_now() - t0;
     /* the reference: the same midpoint in vertex space (as `elsa embed`) */
     double *ref = malloc(sizeof(double) * 3 * (size_t)t->V);
     if (!rc)
         rc = elsa_interp_blend_positions(f->ctx, t->V, 2, X, w, ref);
     if (!rc)
-        rc = elsa_embedder_embed(f->ctx, emb, L, beta, ref, Xo, &res);
+        rc = elsa_embed_plan_embed(f->ctx, emb, L, beta, ref, Xo, &res);
     free(ref);
     if (!rc) {
         r->seconds = res.seconds_total;
@@ -84,7 +84,7 @@ static int embed_mid(fig *f, const elsa_mesh *A, const elsa_mesh *B, row *r)
                "closure %.4g, max_rel %.3g, rms_rel %.3g\n", r->mesh, r->V, r->analysis,
                r->seconds, r->dihedral, r->iterations, r->closure, r->max_rel, r->rms_rel);
     }
-    elsa_embedder_free(&emb);
+    elsa_embed_plan_free(&emb);
     elsa_interp_free(&s);
     free(L);
     free(beta);
@@ -236,7 +236,7 @@ int main(int argc, char **argv)
     fprintf(md, "# Table 1: sizes, embedding times and closure energies\n\n"
                 "Target of every row: the midpoint of two poses in edge-length space "
                 "(lengths averaged, initial bending angles the circular mean), embedded once "
-                "by `elsa_embedder_embed` (Levenberg-Marquardt closure solve on CHOLMOD, "
+                "by `elsa_embed_plan_embed` (Levenberg-Marquardt closure solve on CHOLMOD, "
                 "frames, positions, polish), cold (no previous frame). Time = the embedding; "
                 "the one-time analysis of the topology (symbolic factorisations) is listed "
                 "apart. The paper's meshes are not available here: synthetic meshes of the "

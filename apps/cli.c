@@ -875,7 +875,7 @@ int cli_is_store(const char *path)
            cli_has_extension(path, ".hdf5");
 }
 
-int cli_read_mesh(elsa_context *ctx, const char *arg, const elsa_read_options *ro,
+int cli_read_mesh(elsa_context *ctx, const char *arg, const elsa_mesh_file_read_options *ro,
                   elsa_mesh **out)
 {
     const char *colon = strrchr(arg, ':');
@@ -912,7 +912,7 @@ int cli_read_mesh(elsa_context *ctx, const char *arg, const elsa_read_options *r
 }
 
 int cli_faces_write(elsa_context *ctx, const char *path, const elsa_topology *t, const double *X,
-                    const double *L, const elsa_bending_range *range, double margin)
+                    const double *L, const elsa_embed_bending_range *range, double margin)
 {
     double *v = elsa_malloc(ctx, 3 * (size_t)t->F, sizeof *v);
     if (!v)
@@ -931,7 +931,7 @@ int cli_faces_write(elsa_context *ctx, const char *path, const elsa_topology *t,
     return rc;
 }
 
-int cli_read_mesh_set(elsa_context *ctx, int K, char *const *args, const elsa_read_options *ro,
+int cli_read_mesh_set(elsa_context *ctx, int K, char *const *args, const elsa_mesh_file_read_options *ro,
                       elsa_mesh_set **out)
 {
     elsa_mesh_set *s = NULL;

@@ -149,7 +149,7 @@ void cli_out_abort(cli_out *o);
  * the store's faces, the row's positions).  Errors in ctx: ELSA_EIO (cannot
  * open), ELSA_EINPUT (no such row, a bad mesh or store), those of
  * elsa_mesh_read and elsa_store_open. */
-int cli_read_mesh(elsa_context *ctx, const char *arg, const elsa_read_options *ro,
+int cli_read_mesh(elsa_context *ctx, const char *arg, const elsa_mesh_file_read_options *ro,
                   elsa_mesh **out);
 
 /* The repair a store records (elsa_store_source) as a phrase: "dropped 28
@@ -180,7 +180,7 @@ void cli_embed_failure(const elsa_embed_result *r, char *buf, size_t size);
  * intersecting pair) -- for 'elsa render --scalar FILE --column NAME'.
  * Written through cli_out.  Returns an elsa status. */
 int cli_faces_write(elsa_context *ctx, const char *path, const elsa_topology *t, const double *X,
-                    const double *L, const elsa_bending_range *range, double margin);
+                    const double *L, const elsa_embed_bending_range *range, double margin);
 
 /* The one check of what a command reads against what it writes, made
  * before any work: in are every file the command reads (meshes, stores --
@@ -232,7 +232,7 @@ int elsa_cmd_compare(int argc, char **argv);
  * (as cli_read_mesh), into *out (elsa_mesh_set_free): the first is the
  * reference, a mesh of another connectivity is refused naming it and the
  * first differing face (io/mesh_set.h).  Returns an elsa status. */
-int cli_read_mesh_set(elsa_context *ctx, int K, char *const *args, const elsa_read_options *ro,
+int cli_read_mesh_set(elsa_context *ctx, int K, char *const *args, const elsa_mesh_file_read_options *ro,
                       elsa_mesh_set **out);
 
 #endif

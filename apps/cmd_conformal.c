@@ -118,7 +118,7 @@ typedef struct conformal_args {
     long steps, pole;
     int json, quiet, violation, blend;
     double tol;
-    elsa_read_options ro;
+    elsa_mesh_file_read_options ro;
 } conformal_args;
 
 /* Parses argv into a: CLI_OK, -1 after --help, or the exit code of a usage
@@ -406,7 +406,7 @@ int elsa_cmd_conformal(int argc, char **argv)
     a.violation = ELSA_CONFORMAL_REFUSE;
     a.blend = 1;
     a.tol = 1e-10;
-    a.ro = elsa_read_options_default();
+    a.ro = elsa_mesh_file_read_options_default();
     int code = conformal_parse(argc, argv, &a);
     if (!code)
         code = conformal_check(&a);
@@ -447,7 +447,7 @@ typedef struct close_holes_args {
     const char *path, *out;
     int json, quiet;
     elsa_close_holes_options o;
-    elsa_read_options ro;
+    elsa_mesh_file_read_options ro;
 } close_holes_args;
 
 /* Parses argv into a and checks the files: CLI_OK, -1 after --help, or the
@@ -525,7 +525,7 @@ int elsa_cmd_close_holes(int argc, char **argv)
     close_holes_args a;
     memset(&a, 0, sizeof a);
     a.o = elsa_close_holes_options_default();
-    a.ro = elsa_read_options_default();
+    a.ro = elsa_mesh_file_read_options_default();
     int code = close_holes_parse(argc, argv, &a);
     if (code)
         return code < 0 ? CLI_OK : code;

@@ -77,8 +77,8 @@ typedef struct embed_args {
     double *weights;
     int n_weights, squared, json, strict, quiet, max_iterations, polish, repair, plain;
     double energy_tol;
-    elsa_read_options ro;
-    elsa_target_options target;
+    elsa_mesh_file_read_options ro;
+    elsa_embed_target_options target;
 } embed_args;
 
 /* One option c (its argument in optarg) into a; returns 0, -1 after --help,
@@ -219,7 +219,7 @@ static int parse(int argc, char **argv, embed_args *a)
 
 static void print_json(const embed_args *a, const elsa_topology *t, const elsa_embed_result *r)
 {
-    const elsa_dihedral_report *d = &r->dihedral;
+    const elsa_embed_dihedral_report *d = &r->dihedral;
     printf("{\"output\": ");
     cli_json_string(stdout, a->output);
     printf(", \"V\": %d, \"E\": %d, \"F\": %d, \"solver\": \"%s\", \"iterations\": %d, "
@@ -238,7 +238,7 @@ static void print_json(const embed_args *a, const elsa_topology *t, const elsa_e
            "\"time_to_1e-6\": %.6f, \"time_to_1e-12\": %.6f}\n",
            t->V, t->E, t->F, a->solver, d->iterations, d->factorizations, d->halvings,
            d->evaluations,
-           elsa_stop_reason_name(d->stop), r->converged ? "true" : "false", d->energy_initial,
+           elsa_embed_stop_reason_name(d->stop), r->converged ? "true" : "false", d->energy_initial,
            r->closure_energy, r->closure_energy_final, d->loops, d->holonomy, r->rms_rel,
            r->max_rel, r->max_rel_edge,
            r->rms_rel_edge, r->flipped, r->outside, r->outside_edges,
@@ -254,7 +254,7 @@ static void print_json(const embed_args *a, const elsa_topology *t, const elsa_e
 
 static void print_text(const embed_args *a, const elsa_topology *t, const elsa_embed_result *r)
 {
-    const elsa_dihedral_report *d = &r->dihedral;
+    const elsa_embed_dihedral_report *d = &r->dihedral;
     printf("%s: V %d  E %d  F %d\n", a->output, t->V, t->E, t->F);
     const char *verdict = !r->converged ? ", NOT converged"
                           : r->compromise ? ", not closing: the lengths of the combination are "
@@ -267,7 +267,7 @@ static void print_text(const embed_args *a, const elsa_topology *t, const elsa_e
     printf("  dihedral (%s): %d iteration%s (%d halved), %d factorization%s, closure energy %.3g "
            "-> %.3g (stop: %s%s)\n", a->solver, d->iterations, d->iterations == 1 ? "" : "s",
            d->halvings, d->factorizations, d->factorizations == 1 ? "" : "s", d->energy_initial,
-           r->closure_energy, elsa_stop_reason_name(d->stop), verdict);
+           r->closure_energy, elsa_embed_stop_reason_name(d->stop), verdict);
     if (a->repair > 0 && (r->repairs > 0 || r->repair_iterations > 0))
         printf("  repairs: %d kept (%d more iterations), closure energy %.3g before them\n",
                r->repairs, r->repair_iterations, r->closure_energy_unrepaired);
@@ -423,15 +423,15 @@ static int embed_combination(elsa_context *ctx, const embed_args *a, const elsa_
                              const elsa_embed_options *o, const elsa_embed_examples *in,
                              double *X, elsa_embed_result *r)
 {
-    elsa_embedder *emb = NULL;
+    elsa_embed_plan *emb = NULL;
     elsa_embed_target T;
     elsa_embed_examples_target(in, L, beta, Xref, &T);
-    int rc = elsa_embedder_alloc(ctx, t, o, &emb);
+    int rc = elsa_embed_plan_alloc(ctx, t, o, &emb);
     if (!rc)
-        rc = elsa_embedder_embed_target(ctx, emb, &T, &a->target, X, r);
+        rc = elsa_embed_plan_embed_target(ctx, emb, &T, &a->target, X, r);
     if (!rc)
         elsa_mesh_bending_angles(t, X, beta);
-    elsa_embedder_free(&emb);
+    elsa_embed_plan_free(&emb);
     return rc;
 }
 
@@ -506,11 +506,11 @@ int elsa_cmd_embed(int argc, char **argv)
 {
     embed_args a;
     memset(&a, 0, sizeof a);
-    a.target = elsa_target_options_default();
+    a.target = elsa_embed_target_options_default();
     a.solver = "gauss-newton";
     a.energy_tol = -1;
     a.polish = ELSA_POLISH_AUTO;
-    a.ro = elsa_read_options_default();
+    a.ro = elsa_mesh_file_read_options_default();
     int code = parse(argc, argv, &a);
     if (code) {
         free(a.weights);

@@ -168,7 +168,7 @@ static int export_result(elsa_context *ctx, const elsa_store *s, const export_ar
 /* Writes row's mesh to a->out. */
 static int export_mesh(elsa_context *ctx, const elsa_store *s, const export_args *a, int64_t row)
 {
-    elsa_write_options wo = elsa_write_options_default();
+    elsa_mesh_file_write_options wo = elsa_mesh_file_write_options_default();
     wo.binary = a->binary;
     elsa_mesh *m = NULL;
     int code = CLI_OK;

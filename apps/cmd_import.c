@@ -249,7 +249,7 @@ typedef struct import_opts {
     const char *lists[IMPORT_MAX_LISTS]; /* --list files */
     int nlists, first_path;              /* argv[first_path..]: files and folders */
     int append, force, reorder, json, quiet;
-    elsa_read_options ro;
+    elsa_mesh_file_read_options ro;
     elsa_manifold_options mo;
     elsa_store_options so;
 } import_opts;
@@ -402,7 +402,7 @@ static int label_rows(const import_opts *o, const input_list *in, import_run *u)
  * a failure ends the progress display before its message, as it comes. */
 static int append_one(const import_opts *o, const input *in, import_run *u, cli_progress *prog)
 {
-    elsa_read_info ri = {0, 0};
+    elsa_mesh_file_read_info ri = {0, 0};
     if (elsa_store_reader_next(u->ctx, u->reader, &u->m, &ri) || !u->m) {
         cli_progress_end(prog);
         return cli_fail("import", u->ctx);
@@ -694,7 +694,7 @@ int elsa_cmd_import(int argc, char **argv)
 {
     import_opts o;
     memset(&o, 0, sizeof o);
-    o.ro = elsa_read_options_default();
+    o.ro = elsa_mesh_file_read_options_default();
     o.ro.keep_defects = 1; /* the template's topology is checked (and repaired) here */
     o.so = elsa_store_options_default();
     o.mo = elsa_manifold_options_default();

@@ -40,12 +40,12 @@ typedef struct mesh_summary {
     int32_t triangulated;
 } mesh_summary;
 
-static int summarise(elsa_context *ctx, const char *path, const elsa_read_options *ro,
+static int summarise(elsa_context *ctx, const char *path, const elsa_mesh_file_read_options *ro,
                      mesh_summary *s)
 {
     memset(s, 0, sizeof *s);
     s->path = path;
-    elsa_read_info ri = {0};
+    elsa_mesh_file_read_info ri = {0};
     int rc = elsa_mesh_read(ctx, path, ro, &s->mesh, &ri);
     if (rc)
         return rc;
@@ -154,7 +154,7 @@ static void report_text(const mesh_summary *s, int n, int ok, int same, const ch
 }
 
 typedef struct info_opts {
-    elsa_read_options ro;
+    elsa_mesh_file_read_options ro;
     int json, quiet, check, help;
     int n;        /* the files, */
     char **paths; /* paths[0..n-1] */
@@ -221,7 +221,7 @@ static int parse(int argc, char **argv, info_opts *o)
         {"verify", no_argument, NULL, 'v'},
         {"quiet", no_argument, NULL, 'q'},       {"help", no_argument, NULL, 'h'},
         {NULL, 0, NULL, 0}};
-    *o = (info_opts){.ro = elsa_read_options_default()};
+    *o = (info_opts){.ro = elsa_mesh_file_read_options_default()};
     int c;
     optind = 1;
     while ((c = cli_getopt(argc, argv, "tqh", longopts)) != -1) {

@@ -97,7 +97,7 @@ typedef struct interp_args {
     const char *output, *format, *report, *weights_csv, *through;
     double *weights;
     int n_weights;
-    elsa_read_options ro;
+    elsa_mesh_file_read_options ro;
 } interp_args;
 
 static int parse_int(const char *text, int lo, int *out)
@@ -672,7 +672,7 @@ static int frame_verdict(interp_run *r, int i, int rc, const elsa_interp_frame *
         return FRAME_WRITE;
     if (!fr->converged)
         fprintf(stderr, "elsa interp: frame %d: the closure solve stopped (%s) at energy "
-                "%.3g; not written (--strict)\n", i, elsa_stop_reason_name(fr->stop),
+                "%.3g; not written (--strict)\n", i, elsa_embed_stop_reason_name(fr->stop),
                 fr->closure_energy);
     else /* converged, but no realisation: far off its lengths, crumpled or
           * self-intersecting (flips count against the previous frame: a real
@@ -762,13 +762,13 @@ static void args_default(interp_args *a)
     a->align = 1;
     a->margin = 1e-3;
     a->outside_margin = ELSA_OUTSIDE_MARGIN;
-    a->outside_max = elsa_target_options_default().outside_max;
+    a->outside_max = elsa_embed_target_options_default().outside_max;
     a->t0 = 0;
     a->t1 = 1;
     a->cu = a->cv = 0.5;
     a->radius = 0.5;
     a->format = "obj";
-    a->ro = elsa_read_options_default();
+    a->ro = elsa_mesh_file_read_options_default();
 }
 
 int elsa_cmd_interp(int argc, char **argv)

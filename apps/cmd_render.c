@@ -283,7 +283,7 @@ typedef struct render_args {
     int have_up;          /* --up given */
     double up[3];
     elsa_render_options render;
-    elsa_read_options read;
+    elsa_mesh_file_read_options read;
 } render_args;
 
 enum { NOT_THIS_GROUP = -2 };
@@ -616,7 +616,7 @@ int elsa_cmd_render(int argc, char **argv)
     render_args a;
     memset(&a, 0, sizeof a);
     a.render = elsa_render_options_default();
-    a.read = elsa_read_options_default();
+    a.read = elsa_mesh_file_read_options_default();
     int code = parse(argc, argv, &a);
     if (code)
         return code < 0 ? CLI_OK : code;

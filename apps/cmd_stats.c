@@ -76,7 +76,7 @@ int sc_fix_lengths(elsa_context *ctx, const elsa_topology *t, const double *base
 void sc_embedding_init(sc_embedding *em)
 {
     memset(em, 0, sizeof *em);
-    em->target = elsa_target_options_default();
+    em->target = elsa_embed_target_options_default();
 }
 
 int sc_embedding_option(const char *cmd, int c, const char *arg, sc_embedding *em)
@@ -114,7 +114,7 @@ int sc_embedding_open(elsa_context *ctx, sc_embedding *em, const elsa_store *s,
 
 void sc_embedding_close(sc_embedding *em)
 {
-    elsa_embedder_free(&em->emb);
+    elsa_embed_plan_free(&em->emb);
     elsa_stats_examples_free(&em->examples);
 }
 
@@ -122,7 +122,7 @@ int sc_embed_write(elsa_context *ctx, sc_embedding *em, const elsa_topology *t, 
                    const double *beta, const double *Xref, const char *path,
                    elsa_embed_result *res)
 {
-    if (!em->emb && elsa_embedder_alloc(ctx, t, NULL, &em->emb))
+    if (!em->emb && elsa_embed_plan_alloc(ctx, t, NULL, &em->emb))
         return elsa_context_status(ctx);
     elsa_mesh *m = NULL;
     elsa_embed_target T;
@@ -131,7 +131,7 @@ int sc_embed_write(elsa_context *ctx, sc_embedding *em, const elsa_topology *t, 
         rc = elsa_stats_examples_target(ctx, em->examples, em->store, L, beta, Xref, &T);
     if (!rc) {
         memcpy(m->faces, t->faces, sizeof(int32_t) * 3 * (size_t)t->F);
-        rc = elsa_embedder_embed_target(ctx, em->emb, &T, &em->target, m->X, res);
+        rc = elsa_embed_plan_embed_target(ctx, em->emb, &T, &em->target, m->X, res);
     }
     const int write = !rc && (!cli_embed_failed(res) || !em->strict);
     if (write)
@@ -164,7 +164,7 @@ void sc_print_quality(FILE *f, const char *label, const elsa_embed_result *r)
             "%.3g%s%s%s%s%s%s\n", label, r->closure_energy_final, r->rms_rel, r->max_rel,
             r->max_rel_edge, r->rms_rel_edge, plaus,
             r->converged ? "" : ", NOT converged (stop: ",
-            r->converged ? "" : elsa_stop_reason_name(r->dihedral.stop),
+            r->converged ? "" : elsa_embed_stop_reason_name(r->dihedral.stop),
             r->converged ? "" : ")",
             r->compromise ? ", elastic-shell compromise" : "",
             r->compromise ? "" : r->polish_from_reference ? ", polished from the reference mesh"
@@ -182,7 +182,7 @@ void sc_json_quality(FILE *f, const elsa_embed_result *r)
             "\"polish_from_reference\": %s, \"seconds\": %.4f}",
             r->converged ? "true" : "false",
             elsa_embed_result_usable(r, NULL, 0) ? "true" : "false",
-            elsa_stop_reason_name(r->dihedral.stop), r->closure_energy, r->closure_energy_final,
+            elsa_embed_stop_reason_name(r->dihedral.stop), r->closure_energy, r->closure_energy_final,
             r->rms_rel, r->max_rel, r->max_rel_edge, r->rms_rel_edge, r->outside,
             r->outside_edges, (long long)r->self_intersections,
             (long long)r->example_intersections, r->plausible ? "true" : "false", r->start,

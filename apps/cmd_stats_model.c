@@ -202,7 +202,7 @@ static void score_table_write(FILE *f, const score_table *t)
  * exit code (CLI_OK). */
 static int score_rows(const char *cmd, elsa_context *ctx, const elsa_store *s,
                       const elsa_stats_pca *p, int32_t k, char **meshes, int n_meshes,
-                      const elsa_read_options *ro, score_table *t)
+                      const elsa_mesh_file_read_options *ro, score_table *t)
 {
     const int64_t N = elsa_store_N(s);
     const elsa_topology *topo = elsa_store_topology(s);
@@ -335,7 +335,7 @@ static void quality_print(FILE *f, int json, const char *used, const elsa_stats_
  * code (CLI_NUMERIC when one is not usable). */
 static int embed_projections(const char *cmd, elsa_context *ctx, const elsa_store *s,
                              const elsa_stats_pca *p, int32_t k, char **meshes, int n_meshes,
-                             const elsa_read_options *ro, const char *pattern, FILE *f)
+                             const elsa_mesh_file_read_options *ro, const char *pattern, FILE *f)
 {
     const elsa_topology *t = elsa_store_topology(s);
     elsa_stats_selection rows = {.n = p->n, .rows = p->rows};
@@ -349,7 +349,7 @@ static int embed_projections(const char *cmd, elsa_context *ctx, const elsa_stor
     double *c = malloc(sizeof(double) * (size_t)k);
     int code = L && beta && c ? CLI_OK : cli_error(cmd, CLI_IO, "out of memory"), poor = 0;
     if (!code && (elsa_stats_examples_alloc(ctx, s, &rows, 0, 1, &ex) ||
-                  elsa_embedder_alloc(ctx, t, NULL, &em.emb)))
+                  elsa_embed_plan_alloc(ctx, t, NULL, &em.emb)))
         code = cli_fail(cmd, ctx);
     em.examples = ex;
     if (!code && elsa_mesh_set_read(ctx, n_meshes, (const char *const *)meshes, ro, t,
@@ -388,7 +388,7 @@ static int embed_projections(const char *cmd, elsa_context *ctx, const elsa_stor
     }
     elsa_mesh_set_free(&set);
     elsa_mesh_free(&ref);
-    elsa_embedder_free(&em.emb);
+    elsa_embed_plan_free(&em.emb);
     elsa_stats_examples_free(&ex);
     free(L);
     free(beta);
@@ -401,7 +401,7 @@ typedef struct project_args {
     const char *output, *pca_name, *qout, *embed; /* -o, --pca, --quality-output, --embed */
     int sn, quality, json, quiet, modes_given;
     long modes, samples, seed;
-    elsa_read_options ro;
+    elsa_mesh_file_read_options ro;
     const char *path; /* the store */
     char **meshes;    /* the MESH operands */
     int n_meshes;
@@ -610,7 +610,7 @@ int elsa_cmd_project(int argc, char **argv)
 {
     const char *cmd = "project";
     project_args pa = {.modes = 3, .samples = 1000, .seed = 1};
-    pa.ro = elsa_read_options_default();
+    pa.ro = elsa_mesh_file_read_options_default();
     int code = project_parse(argc, argv, &pa);
     if (code)
         return code == SC_HELP ? CLI_OK : code;

@@ -233,7 +233,7 @@ typedef struct expr_run {
 
 static void expr_free(expr_run *u, sc_embedding *em)
 {
-    elsa_embedder_free(&em->emb);
+    elsa_embed_plan_free(&em->emb);
     elsa_stats_examples_free(&u->ex);
     elsa_stats_selection_free(&u->used);
     elsa_mesh_free(&u->ref);
@@ -321,7 +321,7 @@ static int expr_realise(expr_args *a, expr_run *u)
     if (elsa_store_row_mesh(u->ctx, u->s, ref_row, &u->ref) ||
         elsa_stats_expression_reference(u->ctx, u->s, u->x, a->subject ? ref_row : -1,
                                         a->factor, u->ref->X) ||
-        elsa_embedder_alloc(u->ctx, t, NULL, &a->em.emb) ||
+        elsa_embed_plan_alloc(u->ctx, t, NULL, &a->em.emb) ||
         sc_embed_write(u->ctx, &a->em, t, u->L, u->beta, u->ref->X, a->output, &u->r))
         return cli_fail("expr", u->ctx);
     return CLI_OK;

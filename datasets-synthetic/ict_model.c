@@ -44,7 +44,7 @@ static int read_obj(elsa_context *ctx, const char *dir, const char *name, const 
         return elsa_error(ctx, ELSA_EUSAGE, "ICT model path too long");
     if (!is_file(path))
         return elsa_error(ctx, ELSA_EIO, "ICT model file '%s' not found", path);
-    elsa_read_options ro = elsa_read_options_default();
+    elsa_mesh_file_read_options ro = elsa_mesh_file_read_options_default();
     ro.triangulate = 1;
     elsa_mesh *m = NULL;
     int rc = elsa_mesh_read(ctx, path, &ro, &m, NULL);

@@ -184,7 +184,7 @@ int elsa_synth_write_mesh(elsa_context *ctx, const elsa_synth_set *s, int32_t i,
         rc = elsa_synth_set_positions(ctx, s, i, X);
         if (!rc) {
             elsa_mesh m = {s->V, s->F, X, s->faces};
-            elsa_write_options wo = elsa_write_options_default();
+            elsa_mesh_file_write_options wo = elsa_mesh_file_write_options_default();
             wo.binary = format == ELSA_SYNTH_PLY;
             wo.precision = 17;
             rc = elsa_mesh_write(ctx, path, &m, &wo);

@@ -194,7 +194,7 @@ typedef struct elsa_conformal_morph elsa_conformal_morph;
  * every frame; t, X0 and u are kept by reference.  *out is freed with
  * elsa_conformal_morph_free.  Errors: ELSA_EUSAGE (t, X0, u or out NULL),
  * ELSA_EINPUT (a non-finite u), ELSA_ENOMEM, and those of
- * elsa_embedder_alloc. */
+ * elsa_embed_plan_alloc. */
 ELSA_API int elsa_conformal_morph_alloc(elsa_context *ctx, const elsa_topology *t,
                                         const double *X0, const double *u, const double *X1,
                                         const elsa_embed_options *opts,
@@ -213,7 +213,7 @@ ELSA_API void elsa_conformal_morph_free(elsa_conformal_morph **m);
  * sum of the other two (repeated until every face holds) and the frame
  * embedded, the change reported in frame.  ELSA_EUSAGE for m or X NULL,
  * a non-finite k or an unknown violation mode.  Other errors as
- * elsa_embedder_embed; on error the morph state is unchanged. */
+ * elsa_embed_plan_embed; on error the morph state is unchanged. */
 ELSA_API int elsa_conformal_morph_frame(elsa_context *ctx, elsa_conformal_morph *m, double k,
                                         int violation, double *X, elsa_conformal_frame *frame);
 

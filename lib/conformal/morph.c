@@ -19,7 +19,7 @@ struct elsa_conformal_morph {
     uint8_t *clamped;
     double *dbeta;  /* E: beta_end - beta_0 (on the circle), or NULL */
     double *beta0;  /* E: bending angles of X0 (with dbeta) */
-    elsa_embedder *emb;
+    elsa_embed_plan *emb;
 };
 
 void elsa_conformal_morph_free(elsa_conformal_morph **m)
@@ -34,7 +34,7 @@ void elsa_conformal_morph_free(elsa_conformal_morph **m)
     elsa_free((*m)->clamped);
     elsa_free((*m)->dbeta);
     elsa_free((*m)->beta0);
-    elsa_embedder_free(&(*m)->emb);
+    elsa_embed_plan_free(&(*m)->emb);
     elsa_free(*m);
     *m = NULL;
 }
@@ -80,7 +80,7 @@ int elsa_conformal_morph_alloc(elsa_context *ctx, const elsa_topology *t, const 
         for (size_t e = 0; e < E; e++) /* on the circle: the nearest representative */
             m->dbeta[e] = isfinite(m->dbeta[e]) ? remainder(m->dbeta[e] - m->beta[e], 2 * M_PI) : 0;
     }
-    int rc = elsa_embedder_alloc(ctx, t, opts, &m->emb);
+    int rc = elsa_embed_plan_alloc(ctx, t, opts, &m->emb);
     if (rc) {
         elsa_conformal_morph_free(&m);
         return rc;
@@ -158,7 +158,7 @@ int elsa_conformal_morph_frame(elsa_context *ctx, elsa_conformal_morph *m, doubl
             m->btry[e] = m->beta0[e] + k * m->dbeta[e];
     else
         memcpy(m->btry, m->beta, sizeof(double) * (size_t)t->E);
-    rc = elsa_embedder_embed(ctx, m->emb, m->L, m->btry, m->Xprev, X, &fr.embed);
+    rc = elsa_embed_plan_embed(ctx, m->emb, m->L, m->btry, m->Xprev, X, &fr.embed);
     if (frame)
         *frame = fr;
     if (rc)

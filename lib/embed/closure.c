@@ -59,13 +59,13 @@ static void product_with_axes(const elsa_topology *t, const double *theta, const
     lmul_rz(P, ring_theta(t, theta, v, s));
 }
 
-void elsa_closure_product(const elsa_topology *t, const double *theta, const double *beta,
+void elsa_embed_closure_product(const elsa_topology *t, const double *theta, const double *beta,
                           int32_t v, double P[9])
 {
     product_with_axes(t, theta, beta, v, P, NULL);
 }
 
-void elsa_rotation_quaternion(const double P[9], double q[4])
+void elsa_embed_rotation_quaternion(const double P[9], double q[4])
 {
     double tr = P[0] + P[4] + P[8];
     if (tr > 0) {
@@ -98,7 +98,7 @@ void elsa_rotation_quaternion(const double P[9], double q[4])
             q[i] = -q[i];
 }
 
-double elsa_closure_energy(const elsa_topology *t, const double *theta, const double *beta,
+double elsa_embed_closure_energy(const elsa_topology *t, const double *theta, const double *beta,
                            double *per_vertex)
 {
     double E = 0;
@@ -110,7 +110,7 @@ double elsa_closure_energy(const elsa_topology *t, const double *theta, const do
             /* ||P - I||_F^2 = 2 (3 - trace P) for a rotation; accurate form
              * 8 |q_vec|^2 avoids cancellation near the identity. */
             double q[4];
-            elsa_rotation_quaternion(P, q);
+            elsa_embed_rotation_quaternion(P, q);
             ev = 8 * (q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
         }
         if (per_vertex)
@@ -120,7 +120,7 @@ double elsa_closure_energy(const elsa_topology *t, const double *theta, const do
     return E;
 }
 
-double elsa_closure_residual(const elsa_topology *t, const double *theta, const double *beta,
+double elsa_embed_closure_residual(const elsa_topology *t, const double *theta, const double *beta,
                              int32_t v, double r[3], double *J)
 {
     const int32_t k = t->ring_start[v + 1] - t->ring_start[v];
@@ -134,7 +134,7 @@ double elsa_closure_residual(const elsa_topology *t, const double *theta, const 
             memset(J, 0, sizeof(double) * 3 * (size_t)k);
         return 0;
     }
-    elsa_rotation_quaternion(P, q);
+    elsa_embed_rotation_quaternion(P, q);
     const double c = sqrt(8.0);
     for (int d = 0; d < 3; d++)
         r[d] = c * q[d + 1];

@@ -13,15 +13,15 @@
 #include <lbfgs.h>
 #endif
 
-struct elsa_dihedral_solver {
+struct elsa_embed_dihedral_solver {
     const elsa_topology *t;
-    elsa_dihedral_options opts;
+    elsa_embed_dihedral_options opts;
     int32_t n;          /* unknowns: interior edges */
     /* Residual blocks: one per interior vertex (3 residuals over its ring
      * edges), then one per loop (6 residuals over the loop's edges). */
     int32_t nvert;      /* interior vertices */
     int32_t nblk;       /* nvert + loops->n */
-    elsa_loops *loops;  /* non-contractible loops (embed/holonomy.h) */
+    elsa_embed_loops *loops;  /* non-contractible loops (embed/holonomy.h) */
     int32_t *var;       /* E: variable of edge, -1 on the boundary */
     int32_t *edge_of;   /* n: edge of variable */
     int32_t *verts;     /* nvert interior vertices */
@@ -37,49 +37,49 @@ struct elsa_dihedral_solver {
     elsa_spd *spd;
 };
 
-static int32_t blk_size(const elsa_dihedral_solver *s, int32_t q)
+static int32_t blk_size(const elsa_embed_dihedral_solver *s, int32_t q)
 {
     return (int32_t)(s->vstart[q + 1] - s->vstart[q]);
 }
 
-static int blk_nres(const elsa_dihedral_solver *s, int32_t q)
+static int blk_nres(const elsa_embed_dihedral_solver *s, int32_t q)
 {
     return q < s->nvert ? 3 : 6;
 }
 
 /* Offset of block q's residuals (and, times the block sizes, of J). */
-static int64_t blk_roff(const elsa_dihedral_solver *s, int32_t q)
+static int64_t blk_roff(const elsa_embed_dihedral_solver *s, int32_t q)
 {
     return q < s->nvert ? 3 * (int64_t)q : 3 * (int64_t)s->nvert + 6 * (int64_t)(q - s->nvert);
 }
 
-static int64_t blk_joff(const elsa_dihedral_solver *s, int32_t q)
+static int64_t blk_joff(const elsa_embed_dihedral_solver *s, int32_t q)
 {
     return q < s->nvert ? 3 * s->vstart[q]
                         : 3 * s->vstart[s->nvert] + 6 * (s->vstart[q] - s->vstart[s->nvert]);
 }
 
 /* Residual of block q at angles x; J (k x nres) when non-NULL. */
-static double blk_residual(const elsa_dihedral_solver *s, const double *theta, const double *x,
+static double blk_residual(const elsa_embed_dihedral_solver *s, const double *theta, const double *x,
                            int32_t q, double *r, double *J)
 {
     if (q < s->nvert)
-        return elsa_closure_residual(s->t, theta, x, s->verts[q], r, J);
-    return elsa_holonomy_residual(s->t, s->loops, q - s->nvert, s->L, x, s->h, r, J);
+        return elsa_embed_closure_residual(s->t, theta, x, s->verts[q], r, J);
+    return elsa_embed_holonomy_residual(s->t, s->loops, q - s->nvert, s->L, x, s->h, r, J);
 }
 
 #define STALL_WINDOW_MAX 64
 
 static const char *const stop_names[] = {"energy", "step", "stall", "iterations", "time", "failed"};
 
-const char *elsa_stop_reason_name(int stop)
+const char *elsa_embed_stop_reason_name(int stop)
 {
     return stop >= 0 && stop <= ELSA_STOP_FAILED ? stop_names[stop] : "unknown";
 }
 
-elsa_dihedral_options elsa_dihedral_options_default(void)
+elsa_embed_dihedral_options elsa_embed_dihedral_options_default(void)
 {
-    elsa_dihedral_options o = {0};
+    elsa_embed_dihedral_options o = {0};
     o.method = ELSA_DIHEDRAL_GAUSS_NEWTON;
     o.max_iterations = 100;
     o.energy_tol = 1e-24;
@@ -95,17 +95,17 @@ elsa_dihedral_options elsa_dihedral_options_default(void)
     return o;
 }
 
-void elsa_dihedral_solver_free(elsa_dihedral_solver **s)
+void elsa_embed_dihedral_solver_free(elsa_embed_dihedral_solver **s)
 {
     if (!s || !*s)
         return;
-    elsa_dihedral_solver *p = *s;
+    elsa_embed_dihedral_solver *p = *s;
     elsa_free(p->var);
     elsa_free(p->edge_of);
     elsa_free(p->verts);
     elsa_free(p->vstart);
     elsa_free(p->bvar);
-    elsa_loops_free(&p->loops);
+    elsa_embed_loops_free(&p->loops);
     elsa_free(p->sstart);
     elsa_free(p->slot);
     elsa_free(p->diag);
@@ -120,41 +120,41 @@ void elsa_dihedral_solver_free(elsa_dihedral_solver **s)
     *s = NULL;
 }
 
-void elsa_dihedral_solver_set_options(elsa_dihedral_solver *s, const elsa_dihedral_options *opts)
+void elsa_embed_dihedral_solver_set_options(elsa_embed_dihedral_solver *s, const elsa_embed_dihedral_options *opts)
 {
-    s->opts = opts ? *opts : elsa_dihedral_options_default();
+    s->opts = opts ? *opts : elsa_embed_dihedral_options_default();
 }
 
-int32_t elsa_dihedral_solver_unknowns(const elsa_dihedral_solver *s)
+int32_t elsa_embed_dihedral_solver_unknowns(const elsa_embed_dihedral_solver *s)
 {
     return s->n;
 }
 
-int32_t elsa_dihedral_solver_residuals(const elsa_dihedral_solver *s)
+int32_t elsa_embed_dihedral_solver_residuals(const elsa_embed_dihedral_solver *s)
 {
     return (int32_t)blk_roff(s, s->nblk);
 }
 
-int32_t elsa_dihedral_solver_loops(const elsa_dihedral_solver *s)
+int32_t elsa_embed_dihedral_solver_loops(const elsa_embed_dihedral_solver *s)
 {
     return s->loops->n;
 }
 
-int64_t elsa_dihedral_solver_factor_nnz(const elsa_dihedral_solver *s)
+int64_t elsa_embed_dihedral_solver_factor_nnz(const elsa_embed_dihedral_solver *s)
 {
     return s->spd ? elsa_spd_factor_nnz(s->spd) : 0;
 }
 
-double elsa_dihedral_solver_factor_flops(const elsa_dihedral_solver *s)
+double elsa_embed_dihedral_solver_factor_flops(const elsa_embed_dihedral_solver *s)
 {
     return s->spd ? elsa_spd_factor_flops(s->spd) : 0;
 }
 
 /* Variables, interior vertices, loops and the blocks' variable lists. */
-static int build_maps(elsa_context *ctx, elsa_dihedral_solver *s)
+static int build_maps(elsa_context *ctx, elsa_embed_dihedral_solver *s)
 {
     const elsa_topology *t = s->t;
-    int rc = elsa_loops_alloc(ctx, t, &s->loops);
+    int rc = elsa_embed_loops_alloc(ctx, t, &s->loops);
     if (rc)
         return rc;
     s->var = elsa_malloc(ctx, (size_t)t->E, sizeof(int32_t));
@@ -206,7 +206,7 @@ static int build_maps(elsa_context *ctx, elsa_dihedral_solver *s)
 /* The pattern of J^T J (variables sharing a block: edges sharing an
  * interior vertex, and the edges of each loop), its analysis and the slot
  * table mapping each block entry to a value index. */
-static int build_system(elsa_context *ctx, elsa_dihedral_solver *s)
+static int build_system(elsa_context *ctx, elsa_embed_dihedral_solver *s)
 {
     int64_t npairs = 0;
     for (int32_t q = 0; q < s->nblk; q++) {
@@ -251,14 +251,14 @@ static int build_system(elsa_context *ctx, elsa_dihedral_solver *s)
     return ELSA_OK;
 }
 
-int elsa_dihedral_solver_alloc(elsa_context *ctx, const elsa_topology *t,
-                               const elsa_dihedral_options *opts, elsa_dihedral_solver **out)
+int elsa_embed_dihedral_solver_alloc(elsa_context *ctx, const elsa_topology *t,
+                               const elsa_embed_dihedral_options *opts, elsa_embed_dihedral_solver **out)
 {
-    elsa_dihedral_solver *s = elsa_malloc(ctx, 1, sizeof *s);
+    elsa_embed_dihedral_solver *s = elsa_malloc(ctx, 1, sizeof *s);
     if (!s)
         return ELSA_ENOMEM;
     s->t = t;
-    elsa_dihedral_solver_set_options(s, opts);
+    elsa_embed_dihedral_solver_set_options(s, opts);
     int rc = build_maps(ctx, s);
     if (!rc)
         rc = build_system(ctx, s);
@@ -273,7 +273,7 @@ int elsa_dihedral_solver_alloc(elsa_context *ctx, const elsa_topology *t,
             rc = ELSA_ENOMEM;
     }
     if (rc) {
-        elsa_dihedral_solver_free(&s);
+        elsa_embed_dihedral_solver_free(&s);
         return rc;
     }
     *out = s;
@@ -281,7 +281,7 @@ int elsa_dihedral_solver_alloc(elsa_context *ctx, const elsa_topology *t,
 }
 
 /* Energy only, at full-length angle vector x: blocks [q0, q1). */
-static double energy_range(const elsa_dihedral_solver *s, const double *theta, const double *x,
+static double energy_range(const elsa_embed_dihedral_solver *s, const double *theta, const double *x,
                            int32_t q0, int32_t q1)
 {
     double E = 0, r[6];
@@ -290,13 +290,13 @@ static double energy_range(const elsa_dihedral_solver *s, const double *theta, c
     return E;
 }
 
-static double energy_at(const elsa_dihedral_solver *s, const double *theta, const double *x)
+static double energy_at(const elsa_embed_dihedral_solver *s, const double *theta, const double *x)
 {
     return energy_range(s, theta, x, 0, s->nblk);
 }
 
 /* Residuals, Jacobian blocks and the gradient g = J^T r at s->x. */
-static double linearise(elsa_dihedral_solver *s, const double *theta)
+static double linearise(elsa_embed_dihedral_solver *s, const double *theta)
 {
     double E = 0;
     memset(s->g, 0, sizeof(double) * (size_t)s->n);
@@ -316,7 +316,7 @@ static double linearise(elsa_dihedral_solver *s, const double *theta)
 }
 
 /* Values of J^T J from the blocks. */
-static void assemble(elsa_dihedral_solver *s)
+static void assemble(elsa_embed_dihedral_solver *s)
 {
     double *A = elsa_spd_values(s->spd);
     memset(A, 0, sizeof(double) * (size_t)elsa_spd_nnz(s->spd));
@@ -336,7 +336,7 @@ static void assemble(elsa_dihedral_solver *s)
 }
 
 /* |J d|^2 for a step d in variables. */
-static double model_curvature(const elsa_dihedral_solver *s, const double *d)
+static double model_curvature(const elsa_embed_dihedral_solver *s, const double *d)
 {
     double c = 0;
     for (int32_t q = 0; q < s->nblk; q++) {
@@ -353,7 +353,7 @@ static double model_curvature(const elsa_dihedral_solver *s, const double *d)
     return c;
 }
 
-static void note_thresholds(elsa_dihedral_report *rep, double E, double elapsed)
+static void note_thresholds(elsa_embed_dihedral_report *rep, double E, double elapsed)
 {
     for (int k = 0; k < ELSA_DECADES; k++)
         if (rep->time_to[k] < 0 && E <= pow(10.0, -k))
@@ -364,10 +364,10 @@ static void note_thresholds(elsa_dihedral_report *rep, double E, double elapsed)
         rep->time_to_1e12 = elapsed;
 }
 
-static int solve_gauss_newton(elsa_context *ctx, elsa_dihedral_solver *s, const double *theta,
-                              elsa_dihedral_report *rep, double t0)
+static int solve_gauss_newton(elsa_context *ctx, elsa_embed_dihedral_solver *s, const double *theta,
+                              elsa_embed_dihedral_report *rep, double t0)
 {
-    const elsa_dihedral_options *o = &s->opts;
+    const elsa_embed_dihedral_options *o = &s->opts;
     double E = linearise(s, theta);
     rep->energy_initial = E;
     rep->evaluations = 1;
@@ -519,9 +519,9 @@ static int solve_gauss_newton(elsa_context *ctx, elsa_dihedral_solver *s, const 
 
 #ifdef ELSA_HAVE_LBFGS
 typedef struct lbfgs_state {
-    elsa_dihedral_solver *s;
+    elsa_embed_dihedral_solver *s;
     const double *theta;
-    elsa_dihedral_report *rep;
+    elsa_embed_dihedral_report *rep;
     double t0;
     double best;
 } lbfgs_state;
@@ -531,7 +531,7 @@ static lbfgsfloatval_t lbfgs_evaluate(void *inst, const lbfgsfloatval_t *x, lbfg
 {
     (void)step;
     lbfgs_state *st = inst;
-    elsa_dihedral_solver *s = st->s;
+    elsa_embed_dihedral_solver *s = st->s;
     for (int32_t i = 0; i < s->n; i++)
         s->x[s->edge_of[i]] = x[i];
     double E = linearise(s, st->theta);
@@ -566,8 +566,8 @@ static int lbfgs_progress(void *inst, const lbfgsfloatval_t *x, const lbfgsfloat
     return 0;
 }
 
-static int solve_lbfgs(elsa_context *ctx, elsa_dihedral_solver *s, const double *theta,
-                       elsa_dihedral_report *rep, double t0)
+static int solve_lbfgs(elsa_context *ctx, elsa_embed_dihedral_solver *s, const double *theta,
+                       elsa_embed_dihedral_report *rep, double t0)
 {
     int npad = (s->n + 15) / 16 * 16; /* liblbfgs' SSE code wants multiples of 16 */
     lbfgsfloatval_t *x = lbfgs_malloc(npad);
@@ -607,16 +607,16 @@ static int solve_lbfgs(elsa_context *ctx, elsa_dihedral_solver *s, const double 
 }
 #endif
 
-int elsa_dihedral_solve(elsa_context *ctx, elsa_dihedral_solver *s, const double *L,
-                        const double *theta, double *beta, elsa_dihedral_report *report)
+int elsa_embed_dihedral_solve(elsa_context *ctx, elsa_embed_dihedral_solver *s, const double *L,
+                        const double *theta, double *beta, elsa_embed_dihedral_report *report)
 {
     const elsa_topology *t = s->t;
     if (s->loops->n > 0 && !L)
         return elsa_error(ctx, ELSA_EUSAGE, "dihedral solve: the mesh has %d holonomy loops, "
                           "which need the target lengths", s->loops->n);
     s->L = L;
-    s->h = L ? elsa_holonomy_scale(t, L) : 1.0;
-    elsa_dihedral_report rep = {0};
+    s->h = L ? elsa_embed_holonomy_scale(t, L) : 1.0;
+    elsa_embed_dihedral_report rep = {0};
     rep.time_to_1e6 = rep.time_to_1e12 = -1;
     for (int k = 0; k < ELSA_DECADES; k++)
         rep.time_to[k] = -1;

@@ -30,13 +30,13 @@
 extern "C" {
 #endif
 
-enum elsa_dihedral_method {
+enum elsa_embed_dihedral_method {
     ELSA_DIHEDRAL_GAUSS_NEWTON = 0,
     ELSA_DIHEDRAL_LBFGS = 1
 };
 
 /* Why an iteration stopped. */
-enum elsa_stop_reason {
+enum elsa_embed_stop_reason {
     ELSA_STOP_ENERGY = 0,     /* energy <= energy_tol: converged */
     ELSA_STOP_STEP = 1,       /* step below step_tol: a stationary point */
     ELSA_STOP_STALL = 2,      /* relative energy decrease below stall_tol */
@@ -45,7 +45,7 @@ enum elsa_stop_reason {
     ELSA_STOP_FAILED = 5      /* no acceptable step (damping exhausted) */
 };
 
-typedef struct elsa_dihedral_options {
+typedef struct elsa_embed_dihedral_options {
     int method;          /* ELSA_DIHEDRAL_GAUSS_NEWTON (default) or _LBFGS */
     int max_iterations;  /* default 100 (Gauss-Newton); L-BFGS uses 50 x this */
     double energy_tol;   /* stop when the closure energy <= this (1e-24) */
@@ -67,14 +67,14 @@ typedef struct elsa_dihedral_options {
                             (2; 0 = off), each try one energy evaluation, and
                             kept on sufficient decrease; the damping then
                             grows as after a rejection */
-} elsa_dihedral_options;
+} elsa_embed_dihedral_options;
 
 /* The documented defaults. */
-ELSA_API elsa_dihedral_options elsa_dihedral_options_default(void);
+ELSA_API elsa_embed_dihedral_options elsa_embed_dihedral_options_default(void);
 
 #define ELSA_DECADES 31
 
-typedef struct elsa_dihedral_report {
+typedef struct elsa_embed_dihedral_report {
     double energy_initial;  /* energy at the initial guess */
     double energy;          /* energy at the result: vertex closure plus
                                holonomy */
@@ -84,7 +84,7 @@ typedef struct elsa_dihedral_report {
     int evaluations;        /* energy evaluations */
     int factorizations;     /* numeric Cholesky factorizations */
     int halvings;           /* accepted steps that were halved first */
-    int stop;               /* enum elsa_stop_reason */
+    int stop;               /* enum elsa_embed_stop_reason */
     int converged;          /* a stationary point or the energy tolerance was
                                reached (stop ENERGY, STEP or STALL).  With
                                energy > 1e-12 the result is a least-squares
@@ -98,25 +98,25 @@ typedef struct elsa_dihedral_report {
     double time_to[ELSA_DECADES]; /* time_to[k]: seconds until energy <= 10^-k,
                                      k = 0 .. ELSA_DECADES - 1 (-1: never) */
     double mu;              /* final damping (Gauss-Newton) */
-} elsa_dihedral_report;
+} elsa_embed_dihedral_report;
 
-typedef struct elsa_dihedral_solver elsa_dihedral_solver;
+typedef struct elsa_embed_dihedral_solver elsa_embed_dihedral_solver;
 
 /* Analyses topology t (kept by reference: t must outlive the solver): the
  * variable map, the pattern of J^T J, and CHOLMOD's symbolic factorization.
- * *out is freed by the caller with elsa_dihedral_solver_free.
+ * *out is freed by the caller with elsa_embed_dihedral_solver_free.
  * opts may be NULL (defaults).  Errors: ELSA_EINPUT when t has no interior
  * edge, ELSA_ENOMEM, ELSA_ENUMERIC (CHOLMOD). */
-ELSA_API int elsa_dihedral_solver_alloc(elsa_context *ctx, const elsa_topology *t,
-                                        const elsa_dihedral_options *opts,
-                                        elsa_dihedral_solver **out);
+ELSA_API int elsa_embed_dihedral_solver_alloc(elsa_context *ctx, const elsa_topology *t,
+                                        const elsa_embed_dihedral_options *opts,
+                                        elsa_embed_dihedral_solver **out);
 
 /* Frees *s, sets *s = NULL; NULL-safe. */
-ELSA_API void elsa_dihedral_solver_free(elsa_dihedral_solver **s);
+ELSA_API void elsa_embed_dihedral_solver_free(elsa_embed_dihedral_solver **s);
 
 /* Replaces the solver's options (e.g. to switch method between runs). */
-ELSA_API void elsa_dihedral_solver_set_options(elsa_dihedral_solver *s,
-                                               const elsa_dihedral_options *opts);
+ELSA_API void elsa_embed_dihedral_solver_set_options(elsa_embed_dihedral_solver *s,
+                                               const elsa_embed_dihedral_options *opts);
 
 /* Solves for the bending angles given corner angles theta of target lengths
  * L (E; needed for the loops' translations, may be NULL only on a topology
@@ -127,22 +127,22 @@ ELSA_API void elsa_dihedral_solver_set_options(elsa_dihedral_solver *s,
  * when the solve broke down (then beta holds the best iterate).  Other
  * errors: ELSA_EUSAGE when L is NULL on a topology with loops, or L-BFGS is
  * asked of a build without liblbfgs; ELSA_ENOMEM (CHOLMOD, L-BFGS). */
-ELSA_API int elsa_dihedral_solve(elsa_context *ctx, elsa_dihedral_solver *s, const double *L,
-                                 const double *theta, double *beta, elsa_dihedral_report *report);
+ELSA_API int elsa_embed_dihedral_solve(elsa_context *ctx, elsa_embed_dihedral_solver *s, const double *L,
+                                 const double *theta, double *beta, elsa_embed_dihedral_report *report);
 
 /* Number of unknowns (interior edges), of residuals (3 per interior vertex,
  * 6 per loop) and of holonomy loops. */
-ELSA_API int32_t elsa_dihedral_solver_unknowns(const elsa_dihedral_solver *s);
-ELSA_API int32_t elsa_dihedral_solver_residuals(const elsa_dihedral_solver *s);
-ELSA_API int32_t elsa_dihedral_solver_loops(const elsa_dihedral_solver *s);
+ELSA_API int32_t elsa_embed_dihedral_solver_unknowns(const elsa_embed_dihedral_solver *s);
+ELSA_API int32_t elsa_embed_dihedral_solver_residuals(const elsa_embed_dihedral_solver *s);
+ELSA_API int32_t elsa_embed_dihedral_solver_loops(const elsa_embed_dihedral_solver *s);
 
 /* Nonzeros of the Cholesky factor of J^T J and the flops of one numeric
  * factorization, from the analysis. */
-ELSA_API int64_t elsa_dihedral_solver_factor_nnz(const elsa_dihedral_solver *s);
-ELSA_API double elsa_dihedral_solver_factor_flops(const elsa_dihedral_solver *s);
+ELSA_API int64_t elsa_embed_dihedral_solver_factor_nnz(const elsa_embed_dihedral_solver *s);
+ELSA_API double elsa_embed_dihedral_solver_factor_flops(const elsa_embed_dihedral_solver *s);
 
 /* Short name of a stop reason ("energy", "step", ...). */
-ELSA_API const char *elsa_stop_reason_name(int stop);
+ELSA_API const char *elsa_embed_stop_reason_name(int stop);
 
 #ifdef __cplusplus
 }

@@ -14,28 +14,28 @@ elsa_embed_options elsa_embed_options_default(void)
 {
     elsa_embed_options o;
     memset(&o, 0, sizeof o);
-    o.dihedral = elsa_dihedral_options_default();
-    o.polish = elsa_polish_options_default();
+    o.dihedral = elsa_embed_dihedral_options_default();
+    o.polish = elsa_embed_polish_options_default();
     /* a tenth of polish_threshold: further, the polish of a compromise crawls
      * (each further halving of max_rel costs more steps than the last) */
     o.polish.max_rel_target = 1e-4;
     o.polish_mode = ELSA_POLISH_AUTO;
     o.polish_threshold = 1e-3;
     o.retry_threshold = 0.01;
-    o.repair = elsa_repair_options_default();
+    o.repair = elsa_embed_repair_options_default();
     o.align = 1;
     o.check_lengths = 1;
     return o;
 }
 
-void elsa_embedder_free(elsa_embedder **emb)
+void elsa_embed_plan_free(elsa_embed_plan **emb)
 {
     if (!emb || !*emb)
         return;
-    elsa_embedder *e = *emb;
-    elsa_dihedral_solver_free(&e->dihedral);
-    elsa_reconstructor_free(&e->recon);
-    elsa_polisher_free(&e->polisher);
+    elsa_embed_plan *e = *emb;
+    elsa_embed_dihedral_solver_free(&e->dihedral);
+    elsa_embed_reconstructor_free(&e->recon);
+    elsa_embed_polisher_free(&e->polisher);
     elsa_free(e->theta);
     elsa_free(e->beta);
     elsa_free(e->guess);
@@ -50,24 +50,24 @@ void elsa_embedder_free(elsa_embedder **emb)
     *emb = NULL;
 }
 
-void elsa_embedder_set_options(elsa_embedder *emb, const elsa_embed_options *opts)
+void elsa_embed_plan_set_options(elsa_embed_plan *emb, const elsa_embed_options *opts)
 {
     emb->opts = opts ? *opts : elsa_embed_options_default();
-    elsa_dihedral_solver_set_options(emb->dihedral, &emb->opts.dihedral);
+    elsa_embed_dihedral_solver_set_options(emb->dihedral, &emb->opts.dihedral);
 }
 
-int elsa_embedder_alloc(elsa_context *ctx, const elsa_topology *t, const elsa_embed_options *opts,
-                        elsa_embedder **out)
+int elsa_embed_plan_alloc(elsa_context *ctx, const elsa_topology *t, const elsa_embed_options *opts,
+                        elsa_embed_plan **out)
 {
     double t0 = elsa_now();
-    elsa_embedder *e = elsa_malloc(ctx, 1, sizeof *e);
+    elsa_embed_plan *e = elsa_malloc(ctx, 1, sizeof *e);
     if (!e)
         return ELSA_ENOMEM;
     e->t = t;
     e->opts = opts ? *opts : elsa_embed_options_default();
-    int rc = elsa_dihedral_solver_alloc(ctx, t, &e->opts.dihedral, &e->dihedral);
+    int rc = elsa_embed_dihedral_solver_alloc(ctx, t, &e->opts.dihedral, &e->dihedral);
     if (!rc)
-        rc = elsa_reconstructor_alloc(ctx, t, &e->recon);
+        rc = elsa_embed_reconstructor_alloc(ctx, t, &e->recon);
     if (!rc) {
         e->theta = elsa_malloc(ctx, (size_t)t->F * 3, sizeof(double));
         e->beta = elsa_malloc(ctx, (size_t)t->E, sizeof(double));
@@ -77,7 +77,7 @@ int elsa_embedder_alloc(elsa_context *ctx, const elsa_topology *t, const elsa_em
             rc = ELSA_ENOMEM;
     }
     if (rc) {
-        elsa_embedder_free(&e);
+        elsa_embed_plan_free(&e);
         return rc;
     }
     e->seconds_analysis = elsa_now() - t0;
@@ -119,7 +119,7 @@ int elsa_embed_result_usable(const elsa_embed_result *r, char *why, size_t size)
     int ok = 0;
     if (!r->converged)
         snprintf(buf, sizeof buf, "did not converge (stop: %s, closure energy %.3g)",
-                 elsa_stop_reason_name(r->dihedral.stop), r->closure_energy);
+                 elsa_embed_stop_reason_name(r->dihedral.stop), r->closure_energy);
     else if (!(r->max_rel <= ELSA_EMBED_MAX_REL_USABLE))
         snprintf(buf, sizeof buf, "misses edge %d by %.3g%% (max_rel %.3g > %g): no realisation "
                  "of its targets", r->max_rel_edge, 100 * r->max_rel, r->max_rel,
@@ -179,13 +179,13 @@ int32_t elsa_embed_folded_faces(const elsa_topology *t, const double *guess, con
 
 /* Polishes the reference too and keeps it in X when it fits L better (per-
  * edge rms): the second start of retry_threshold. */
-static int polish_reference(elsa_context *ctx, elsa_embedder *emb, const double *L,
+static int polish_reference(elsa_context *ctx, elsa_embed_plan *emb, const double *L,
                             const double *Xref, double *X, elsa_embed_result *r)
 {
     const elsa_topology *t = emb->t;
-    elsa_polish_report pr;
+    elsa_embed_polish_report pr;
     memcpy(emb->X, Xref, sizeof(double) * 3 * (size_t)t->V);
-    int rc = elsa_polish(ctx, emb->polisher, L, emb->X, &emb->opts.polish, &pr);
+    int rc = elsa_embed_polish(ctx, emb->polisher, L, emb->X, &emb->opts.polish, &pr);
     if (rc)
         return rc;
     r->polish_retried = 1;
@@ -209,7 +209,7 @@ static int polish_reference(elsa_context *ctx, elsa_embedder *emb, const double 
  * angles, solved again, kept when the energy falls tenfold; one not kept is
  * followed by one round on a wider patch, and the repairs end at the second
  * in a row not kept. */
-static int repair_rounds(elsa_context *ctx, elsa_embedder *emb, const double *L, double t_solve,
+static int repair_rounds(elsa_context *ctx, elsa_embed_plan *emb, const double *L, double t_solve,
                          elsa_embed_result *r)
 {
     const elsa_topology *t = emb->t;
@@ -225,19 +225,19 @@ static int repair_rounds(elsa_context *ctx, elsa_embedder *emb, const double *L,
          * around the vertices above a hundredth of the fraction): the 16k
          * re-embed of bench_embed stopped at 9e-17 on the default patch and
          * went on to 1e-25 on a wider one */
-        elsa_repair_options ro = emb->opts.repair;
+        elsa_embed_repair_options ro = emb->opts.repair;
         if (widened) {
             ro.rings = 2 * ro.rings + 1;
             ro.hot_fraction *= 0.01;
         }
         int32_t patch = 0;
-        rc = elsa_reconstruct(ctx, emb->recon, L, emb->beta, emb->X, NULL);
+        rc = elsa_embed_reconstruct(ctx, emb->recon, L, emb->beta, emb->X, NULL);
         if (!rc)
-            rc = elsa_repair_guess(ctx, t, emb->theta, emb->beta, emb->X, &ro, emb->trial, &patch);
-        elsa_dihedral_report d = {0};
+            rc = elsa_embed_repair_guess(ctx, t, emb->theta, emb->beta, emb->X, &ro, emb->trial, &patch);
+        elsa_embed_dihedral_report d = {0};
         const double t_round = elsa_now() - t_solve;
         if (!rc && patch > 0)
-            rc = elsa_dihedral_solve(ctx, emb->dihedral, L, emb->theta, emb->trial, &d);
+            rc = elsa_embed_dihedral_solve(ctx, emb->dihedral, L, emb->theta, emb->trial, &d);
         r->repair_iterations += d.iterations;
         r->repair_factorizations += d.factorizations;
         if (rc == ELSA_ENUMERIC) { /* a repair that breaks down is one not kept */
@@ -256,7 +256,7 @@ static int repair_rounds(elsa_context *ctx, elsa_embedder *emb, const double *L,
         widened = 0;
         memcpy(emb->beta, emb->trial, sizeof(double) * (size_t)t->E);
         /* thresholds first reached by a kept repair, timed from the first solve */
-        elsa_dihedral_report *f = &r->dihedral;
+        elsa_embed_dihedral_report *f = &r->dihedral;
         for (int j = 0; j < ELSA_DECADES; j++)
             if (f->time_to[j] < 0 && d.time_to[j] >= 0)
                 f->time_to[j] = t_round + d.time_to[j];
@@ -272,7 +272,7 @@ static int repair_rounds(elsa_context *ctx, elsa_embedder *emb, const double *L,
     return rc;
 }
 
-int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L, double *beta,
+int elsa_embed_plan_embed(elsa_context *ctx, elsa_embed_plan *emb, const double *L, double *beta,
                         const double *Xref, double *X, elsa_embed_result *res)
 {
     const elsa_topology *t = emb->t;
@@ -303,7 +303,7 @@ int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L, 
     memcpy(emb->guess, emb->beta, sizeof(double) * (size_t)t->E);
     elsa_mesh_corner_angles(t, L, emb->theta);
     const double t_solve = elsa_now();
-    rc = elsa_dihedral_solve(ctx, emb->dihedral, L, emb->theta, emb->beta, &r.dihedral);
+    rc = elsa_embed_dihedral_solve(ctx, emb->dihedral, L, emb->theta, emb->beta, &r.dihedral);
     r.closure_energy = r.closure_energy_unrepaired = r.dihedral.energy;
     r.converged = r.dihedral.converged;
     if (!rc && emb->opts.repair_rounds > 0)
@@ -311,7 +311,7 @@ int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L, 
     double t1 = elsa_now();
     r.seconds_dihedral = t1 - t0;
     if (!rc)
-        rc = elsa_reconstruct(ctx, emb->recon, L, emb->beta, X, &r.reconstruct);
+        rc = elsa_embed_reconstruct(ctx, emb->recon, L, emb->beta, X, &r.reconstruct);
     r.seconds_frames = r.reconstruct.seconds_frames;
     r.seconds_positions = r.reconstruct.seconds_positions;
     if (!rc && Xref && emb->opts.align)
@@ -343,9 +343,9 @@ int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L, 
     if (polish) {
         /* analysed at the first polish: exact targets never pay for it */
         if (!emb->polisher)
-            rc = elsa_polisher_alloc(ctx, t, &emb->polisher);
+            rc = elsa_embed_polisher_alloc(ctx, t, &emb->polisher);
         if (!rc)
-            rc = elsa_polish(ctx, emb->polisher, L, X, &emb->opts.polish, &r.polish);
+            rc = elsa_embed_polish(ctx, emb->polisher, L, X, &emb->opts.polish, &r.polish);
         if (rc)
             return rc;
         r.polished = 1;
@@ -366,7 +366,7 @@ int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L, 
                               "(vertex %d)", i / 3);
     /* The output's own angles: after a polish they differ from the solve's. */
     elsa_mesh_bending_angles(t, X, emb->beta);
-    r.closure_energy_final = elsa_closure_energy(t, emb->theta, emb->beta, NULL);
+    r.closure_energy_final = elsa_embed_closure_energy(t, emb->theta, emb->beta, NULL);
     r.flipped = elsa_embed_folded_faces(t, emb->guess, emb->beta);
     if (beta)
         memcpy(beta, emb->beta, sizeof(double) * (size_t)t->E);
@@ -380,12 +380,12 @@ int elsa_embed(elsa_context *ctx, const elsa_topology *t, const double *L, doubl
                const double *Xref, const elsa_embed_options *opts, double *X,
                elsa_embed_result *res)
 {
-    elsa_embedder *emb = NULL;
-    int rc = elsa_embedder_alloc(ctx, t, opts, &emb);
+    elsa_embed_plan *emb = NULL;
+    int rc = elsa_embed_plan_alloc(ctx, t, opts, &emb);
     if (!rc)
-        rc = elsa_embedder_embed(ctx, emb, L, beta, Xref, X, res);
+        rc = elsa_embed_plan_embed(ctx, emb, L, beta, Xref, X, res);
     if (!rc && res)
         res->seconds_analysis = emb->seconds_analysis;
-    elsa_embedder_free(&emb);
+    elsa_embed_plan_free(&emb);
     return rc;
 }

@@ -7,7 +7,7 @@
  *   4. polish (by default when the lengths are not met to 1e-3): a few
  *      Levenberg-Marquardt steps on the positions (embed/polish.h).
  *
- * An elsa_embedder analyses a topology once (CHOLMOD symbolic analyses, the
+ * An elsa_embed_plan analyses a topology once (CHOLMOD symbolic analyses, the
  * position Laplacian's factorization) and embeds any number of length
  * vectors.  Not thread-safe: use one embedder per thread.
  *
@@ -30,18 +30,18 @@
 extern "C" {
 #endif
 
-enum elsa_polish_mode {
+enum elsa_embed_polish_mode {
     ELSA_POLISH_AUTO = 0, /* polish when max_rel > polish_threshold (default) */
     ELSA_POLISH_ON = 1,
     ELSA_POLISH_OFF = 2
 };
 
 typedef struct elsa_embed_options {
-    elsa_dihedral_options dihedral; /* see embed/dihedral.h */
-    elsa_polish_options polish;     /* see embed/polish.h; here max_rel_target
+    elsa_embed_dihedral_options dihedral; /* see embed/dihedral.h */
+    elsa_embed_polish_options polish;     /* see embed/polish.h; here max_rel_target
                                        defaults to 1e-4 (a tenth of
                                        polish_threshold) */
-    int polish_mode;                /* enum elsa_polish_mode, default AUTO */
+    int polish_mode;                /* enum elsa_embed_polish_mode, default AUTO */
     double polish_threshold;        /* AUTO polishes when max_rel exceeds this
                                        (1e-3: below, the polish of a least-
                                        squares compromise on a near-singular
@@ -68,7 +68,7 @@ typedef struct elsa_embed_options {
                                        mesh's own lengths from a noisy guess; a
                                        least-squares compromise only pays for
                                        the extra solve) */
-    elsa_repair_options repair;     /* see embed/repair.h */
+    elsa_embed_repair_options repair;     /* see embed/repair.h */
     int align;                      /* align rigidly to the reference (default 1) */
     int check_lengths;              /* refuse lengths violating triangle
                                        inequalities (default 1) */
@@ -78,12 +78,12 @@ typedef struct elsa_embed_options {
 ELSA_API elsa_embed_options elsa_embed_options_default(void);
 
 typedef struct elsa_embed_result {
-    elsa_dihedral_report dihedral; /* the first dihedral solve's report; its
+    elsa_embed_dihedral_report dihedral; /* the first dihedral solve's report; its
                                       time_to thresholds include those first
                                       reached by a kept repair (timed from the
                                       first solve's start) */
-    elsa_reconstruct_report reconstruct;
-    elsa_polish_report polish;
+    elsa_embed_reconstruct_report reconstruct;
+    elsa_embed_polish_report polish;
     double closure_energy;       /* closure energy after the dihedral solve */
     double closure_energy_final; /* closure energy of the output mesh's bending
                                     angles with the target corner angles */
@@ -106,7 +106,7 @@ typedef struct elsa_embed_result {
     int repairs;                 /* repairs kept (repair_rounds) */
     int repair_iterations, repair_factorizations; /* of their solves, kept or not */
     double closure_energy_unrepaired; /* after the first dihedral solve */
-    double seconds_analysis;     /* one-time analysis at elsa_embedder_alloc */
+    double seconds_analysis;     /* one-time analysis at elsa_embed_plan_alloc */
     double seconds_dihedral, seconds_frames, seconds_positions, seconds_polish, seconds_total;
     double seconds_repair;       /* of the repairs (inside seconds_dihedral) */
     /* Plausibility (embed/target.h; elsewhere not measured: outside and
@@ -132,20 +132,20 @@ typedef struct elsa_embed_result {
  * targets: a result that misses an edge by more is not usable. */
 #define ELSA_EMBED_MAX_REL_USABLE 0.5
 
-typedef struct elsa_embedder elsa_embedder;
+typedef struct elsa_embed_plan elsa_embed_plan;
 
 /* Analyses topology t (kept by reference: it must outlive the embedder)
- * into *out, freed by the caller with elsa_embedder_free.  opts may be
+ * into *out, freed by the caller with elsa_embed_plan_free.  opts may be
  * NULL.  Errors: ELSA_EINPUT (no interior edges), ELSA_ENOMEM,
  * ELSA_ENUMERIC. */
-ELSA_API int elsa_embedder_alloc(elsa_context *ctx, const elsa_topology *t,
-                                 const elsa_embed_options *opts, elsa_embedder **out);
+ELSA_API int elsa_embed_plan_alloc(elsa_context *ctx, const elsa_topology *t,
+                                 const elsa_embed_options *opts, elsa_embed_plan **out);
 
 /* Frees *emb, sets *emb = NULL; NULL-safe. */
-ELSA_API void elsa_embedder_free(elsa_embedder **emb);
+ELSA_API void elsa_embed_plan_free(elsa_embed_plan **emb);
 
 /* Replaces the options used by later embeddings. */
-ELSA_API void elsa_embedder_set_options(elsa_embedder *emb, const elsa_embed_options *opts);
+ELSA_API void elsa_embed_plan_set_options(elsa_embed_plan *emb, const elsa_embed_options *opts);
 
 /* Embeds target lengths L (E).
  *   beta  (E, in/out, may be NULL): the initial bending angles (NaN entries
@@ -162,12 +162,12 @@ ELSA_API void elsa_embedder_set_options(elsa_embedder *emb, const elsa_embed_opt
  * check_lengths), ELSA_ENUMERIC when a solve broke down, ELSA_ENOMEM (the
  * polisher is analysed at the first polish; repairs), ELSA_EUSAGE when
  * L-BFGS is asked of a build without liblbfgs. */
-ELSA_API int elsa_embedder_embed(elsa_context *ctx, elsa_embedder *emb, const double *L,
+ELSA_API int elsa_embed_plan_embed(elsa_context *ctx, elsa_embed_plan *emb, const double *L,
                                  double *beta, const double *Xref, double *X,
                                  elsa_embed_result *res);
 
 /* One-shot: analyse t, embed once, free.  Errors: those of
- * elsa_embedder_alloc and elsa_embedder_embed. */
+ * elsa_embed_plan_alloc and elsa_embed_plan_embed. */
 ELSA_API int elsa_embed(elsa_context *ctx, const elsa_topology *t, const double *L,
                         double *beta, const double *Xref, const elsa_embed_options *opts,
                         double *X, elsa_embed_result *res);

@@ -5,12 +5,12 @@
 #include "embed/embedder.h"
 #include "mesh/intersect.h"
 
-struct elsa_embedder {
+struct elsa_embed_plan {
     const elsa_topology *t;
     elsa_embed_options opts;
-    elsa_dihedral_solver *dihedral;
-    elsa_reconstructor *recon;
-    elsa_polisher *polisher;
+    elsa_embed_dihedral_solver *dihedral;
+    elsa_embed_reconstructor *recon;
+    elsa_embed_polisher *polisher;
     double seconds_analysis;
     double *theta, *beta, *guess, *X; /* F x 3, E, E, V x 3 work */
     double *trial;                    /* E: a repair's guess (allocated at the first) */

@@ -7,7 +7,7 @@
 #include "embed/closure.h"
 #include "mesh/geometry.h"
 
-void elsa_loops_free(elsa_loops **lp)
+void elsa_embed_loops_free(elsa_embed_loops **lp)
 {
     if (!lp || !*lp)
         return;
@@ -103,7 +103,7 @@ static int32_t expected_loops(elsa_context *ctx, const elsa_topology *t, int *rc
 /* Appends the loop closed by edge e: up the cotree from its first face to
  * the common ancestor, down to its second face, back across e. */
 static void append_loop(const elsa_topology *t, const int32_t *parent, const int32_t *depth,
-                        int32_t e, elsa_loops *lp, int32_t *pos, int32_t *down)
+                        int32_t e, elsa_embed_loops *lp, int32_t *pos, int32_t *down)
 {
     int32_t f1 = t->edge_faces[2 * e], f2 = t->edge_faces[2 * e + 1];
     int32_t a = f1, b = f2, nb = 0;
@@ -134,13 +134,13 @@ static void append_loop(const elsa_topology *t, const int32_t *parent, const int
     lp->edge[(*pos)++] = e;
 }
 
-int elsa_loops_alloc(elsa_context *ctx, const elsa_topology *t, elsa_loops **out)
+int elsa_embed_loops_alloc(elsa_context *ctx, const elsa_topology *t, elsa_embed_loops **out)
 {
     int rc = ELSA_OK;
     int32_t expect = expected_loops(ctx, t, &rc);
     if (rc)
         return rc;
-    elsa_loops *lp = elsa_malloc(ctx, 1, sizeof *lp);
+    elsa_embed_loops *lp = elsa_malloc(ctx, 1, sizeof *lp);
     uint8_t *in_tree = elsa_malloc(ctx, (size_t)t->E, 1);
     uint8_t *seen = elsa_malloc(ctx, (size_t)t->V, 1);
     int32_t *queue = elsa_malloc(ctx, (size_t)(t->V > t->F ? t->V : t->F), sizeof(int32_t));
@@ -203,7 +203,7 @@ done:
     elsa_free(parent);
     elsa_free(depth);
     if (rc)
-        elsa_loops_free(&lp);
+        elsa_embed_loops_free(&lp);
     else
         *out = lp;
     return rc;
@@ -262,7 +262,7 @@ static void crossing(const double *P, const double *u, const double *Q, const do
         d[i] = P[i] - MQ[i];
 }
 
-double elsa_holonomy_residual(const elsa_topology *t, const elsa_loops *lp, int32_t k,
+double elsa_embed_holonomy_residual(const elsa_topology *t, const elsa_embed_loops *lp, int32_t k,
                               const double *L, const double *beta, double h, double r[6],
                               double *J)
 {
@@ -302,7 +302,7 @@ double elsa_holonomy_residual(const elsa_topology *t, const elsa_loops *lp, int3
         memcpy(R, RM, sizeof R);
     }
     double q[4];
-    elsa_rotation_quaternion(R, q);
+    elsa_embed_rotation_quaternion(R, q);
     const double c = sqrt(8.0);
     for (int i = 0; i < 3; i++) {
         r[i] = c * q[i + 1];
@@ -324,7 +324,7 @@ double elsa_holonomy_residual(const elsa_topology *t, const elsa_loops *lp, int3
     return E;
 }
 
-double elsa_holonomy_scale(const elsa_topology *t, const double *L)
+double elsa_embed_holonomy_scale(const elsa_topology *t, const double *L)
 {
     double s = 0;
     for (int32_t e = 0; e < t->E; e++)
@@ -332,11 +332,11 @@ double elsa_holonomy_scale(const elsa_topology *t, const double *L)
     return t->E > 0 ? s / t->E : 1.0;
 }
 
-double elsa_holonomy_energy(const elsa_topology *t, const elsa_loops *lp, const double *L,
+double elsa_embed_holonomy_energy(const elsa_topology *t, const elsa_embed_loops *lp, const double *L,
                             const double *beta)
 {
-    double h = elsa_holonomy_scale(t, L), E = 0, r[6];
+    double h = elsa_embed_holonomy_scale(t, L), E = 0, r[6];
     for (int32_t k = 0; k < lp->n; k++)
-        E += elsa_holonomy_residual(t, lp, k, L, beta, h, r, NULL);
+        E += elsa_embed_holonomy_residual(t, lp, k, L, beta, h, r, NULL);
     return E;
 }

@@ -38,36 +38,36 @@
 extern "C" {
 #endif
 
-typedef struct elsa_loops {
+typedef struct elsa_embed_loops {
     int32_t n;        /* number of loops */
     int32_t *start;   /* n + 1 offsets into face and edge */
     int32_t *face;    /* faces f_0 .. f_{m-1} of each loop, in order */
     int32_t *edge;    /* edge crossed from f_i to f_{i+1 mod m} (interior) */
-} elsa_loops;
+} elsa_embed_loops;
 
 /* Builds the loop basis of t (2 genus + boundary loops - components with
  * boundary, summed over components).  *out is set (n may be 0); free with
- * elsa_loops_free.  Errors: ELSA_ENOMEM; ELSA_ENUMERIC if the count does not
+ * elsa_embed_loops_free.  Errors: ELSA_ENOMEM; ELSA_ENUMERIC if the count does not
  * match Euler's formula (a topology this module does not understand). */
-ELSA_API int elsa_loops_alloc(elsa_context *ctx, const elsa_topology *t, elsa_loops **out);
+ELSA_API int elsa_embed_loops_alloc(elsa_context *ctx, const elsa_topology *t, elsa_embed_loops **out);
 
 /* Frees *lp, sets *lp = NULL; NULL-safe. */
-ELSA_API void elsa_loops_free(elsa_loops **lp);
+ELSA_API void elsa_embed_loops_free(elsa_embed_loops **lp);
 
 /* Residual r (6) of loop k for lengths L (E, positive) and bending angles
  * beta (E), with translations divided by h > 0.  When J is non-NULL it
  * receives the exact Jacobian stored transposed, m x 6 (m the loop's
  * length): row i holds dr/dbeta of the loop's edge i.  Returns |r|^2. */
-ELSA_API double elsa_holonomy_residual(const elsa_topology *t, const elsa_loops *lp, int32_t k,
+ELSA_API double elsa_embed_holonomy_residual(const elsa_topology *t, const elsa_embed_loops *lp, int32_t k,
                                        const double *L, const double *beta, double h, double r[6],
                                        double *J);
 
 /* Holonomy energy: sum over loops of |r_k|^2 with h = mean of L. */
-ELSA_API double elsa_holonomy_energy(const elsa_topology *t, const elsa_loops *lp,
+ELSA_API double elsa_embed_holonomy_energy(const elsa_topology *t, const elsa_embed_loops *lp,
                                      const double *L, const double *beta);
 
 /* Mean of the E lengths L (the default scale h). */
-ELSA_API double elsa_holonomy_scale(const elsa_topology *t, const double *L);
+ELSA_API double elsa_embed_holonomy_scale(const elsa_topology *t, const double *L);
 
 #ifdef __cplusplus
 }

@@ -3,11 +3,11 @@
 
 #include <math.h>
 
-int elsa_bending_range_alloc(elsa_context *ctx, int32_t E, elsa_bending_range **out)
+int elsa_embed_bending_range_alloc(elsa_context *ctx, int32_t E, elsa_embed_bending_range **out)
 {
     if (E < 1)
         return elsa_error(ctx, ELSA_EUSAGE, "bending range: %d edges (at least 1)", E);
-    elsa_bending_range *r = elsa_malloc(ctx, 1, sizeof *r);
+    elsa_embed_bending_range *r = elsa_malloc(ctx, 1, sizeof *r);
     if (!r)
         return ELSA_ENOMEM;
     r->E = E;
@@ -15,14 +15,14 @@ int elsa_bending_range_alloc(elsa_context *ctx, int32_t E, elsa_bending_range **
     r->lo = elsa_malloc(ctx, (size_t)E, sizeof(double));
     r->hi = elsa_malloc(ctx, (size_t)E, sizeof(double));
     if (!r->ref || !r->lo || !r->hi) {
-        elsa_bending_range_free(&r);
+        elsa_embed_bending_range_free(&r);
         return ELSA_ENOMEM;
     }
     *out = r;
     return ELSA_OK;
 }
 
-void elsa_bending_range_free(elsa_bending_range **r)
+void elsa_embed_bending_range_free(elsa_embed_bending_range **r)
 {
     if (!r || !*r)
         return;
@@ -33,7 +33,7 @@ void elsa_bending_range_free(elsa_bending_range **r)
     *r = NULL;
 }
 
-void elsa_bending_range_add(elsa_bending_range *r, const double *beta)
+void elsa_embed_bending_range_add(elsa_embed_bending_range *r, const double *beta)
 {
     if (r->n == 0)
         for (int32_t e = 0; e < r->E; e++) {
@@ -53,7 +53,7 @@ void elsa_bending_range_add(elsa_bending_range *r, const double *beta)
     r->n++;
 }
 
-double elsa_bending_range_outside(const elsa_bending_range *r, const double *beta, double margin,
+double elsa_embed_bending_range_outside(const elsa_embed_bending_range *r, const double *beta, double margin,
                                   int32_t *outside_edges, uint8_t *flags)
 {
     int32_t interior = 0, out = 0;

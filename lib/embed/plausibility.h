@@ -29,31 +29,31 @@ extern "C" {
 /* The default widening of the range, radians. */
 #define ELSA_OUTSIDE_MARGIN 0.3
 
-typedef struct elsa_bending_range {
+typedef struct elsa_embed_bending_range {
     int32_t E;
     int64_t n;    /* inputs added */
     double *ref;  /* E: the first input's angles (NaN on boundary edges) */
     double *lo;   /* E: min over inputs of wrap(beta - ref), in [-pi, 0] */
     double *hi;   /* E: max over inputs of wrap(beta - ref), in [0, pi] */
-} elsa_bending_range;
+} elsa_embed_bending_range;
 
 /* An empty range over E edges into *out, freed with
- * elsa_bending_range_free.  Errors: ELSA_EUSAGE E < 1, ELSA_ENOMEM. */
-ELSA_API int elsa_bending_range_alloc(elsa_context *ctx, int32_t E, elsa_bending_range **out);
+ * elsa_embed_bending_range_free.  Errors: ELSA_EUSAGE E < 1, ELSA_ENOMEM. */
+ELSA_API int elsa_embed_bending_range_alloc(elsa_context *ctx, int32_t E, elsa_embed_bending_range **out);
 
 /* Frees *r and sets *r = NULL; NULL-safe. */
-ELSA_API void elsa_bending_range_free(elsa_bending_range **r);
+ELSA_API void elsa_embed_bending_range_free(elsa_embed_bending_range **r);
 
 /* Widens r by one input's bending angles beta (E, NaN on boundary edges).
  * The first input added becomes the reference. */
-ELSA_API void elsa_bending_range_add(elsa_bending_range *r, const double *beta);
+ELSA_API void elsa_embed_bending_range_add(elsa_embed_bending_range *r, const double *beta);
 
 /* The fraction of r's interior edges (finite reference) whose angle in
  * beta (E) lies outside [lo - margin, hi + margin] around the reference;
  * 0 when r has no input or no interior edge.  outside_edges (may be NULL)
  * receives how many, flags (E, may be NULL) 1 for those edges and 0
  * elsewhere.  A NaN angle on an interior edge counts as outside. */
-ELSA_API double elsa_bending_range_outside(const elsa_bending_range *r, const double *beta,
+ELSA_API double elsa_embed_bending_range_outside(const elsa_embed_bending_range *r, const double *beta,
                                            double margin, int32_t *outside_edges,
                                            uint8_t *flags);
 

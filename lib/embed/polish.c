@@ -16,7 +16,7 @@ typedef struct polish_system {
     int64_t *vslot; /* V x 9: (3v+i, 3v+j) */
 } polish_system;
 
-struct elsa_polisher {
+struct elsa_embed_polisher {
     const elsa_topology *t;
     polish_system plain; /* the pattern of the vertex adjacency */
     double *x0, *g, *step, *trial;
@@ -24,9 +24,9 @@ struct elsa_polisher {
     const double *beta_target; /* E: the current solve's bending targets, or NULL */
 };
 
-elsa_polish_options elsa_polish_options_default(void)
+elsa_embed_polish_options elsa_embed_polish_options_default(void)
 {
-    elsa_polish_options o;
+    elsa_embed_polish_options o;
     memset(&o, 0, sizeof o);
     o.max_iterations = 30;
     o.stall_tol = 0.1;
@@ -54,11 +54,11 @@ static void system_free(polish_system *s)
     memset(s, 0, sizeof *s);
 }
 
-void elsa_polisher_free(elsa_polisher **p)
+void elsa_embed_polisher_free(elsa_embed_polisher **p)
 {
     if (!p || !*p)
         return;
-    elsa_polisher *q = *p;
+    elsa_embed_polisher *q = *p;
     system_free(&q->plain);
     elsa_free(q->wb);
     elsa_free(q->x0);
@@ -132,9 +132,9 @@ static int system_alloc(elsa_context *ctx, const elsa_topology *t, polish_system
     return rc;
 }
 
-int elsa_polisher_alloc(elsa_context *ctx, const elsa_topology *t, elsa_polisher **out)
+int elsa_embed_polisher_alloc(elsa_context *ctx, const elsa_topology *t, elsa_embed_polisher **out)
 {
-    elsa_polisher *p = elsa_malloc(ctx, 1, sizeof *p);
+    elsa_embed_polisher *p = elsa_malloc(ctx, 1, sizeof *p);
     if (!p)
         return ELSA_ENOMEM;
     p->t = t;
@@ -150,7 +150,7 @@ int elsa_polisher_alloc(elsa_context *ctx, const elsa_topology *t, elsa_polisher
             rc = ELSA_ENOMEM;
     }
     if (rc) {
-        elsa_polisher_free(&p);
+        elsa_embed_polisher_free(&p);
         return rc;
     }
     *out = p;
@@ -205,7 +205,7 @@ static int bend(const double *X, const int32_t q[4], double *beta, double g[4][3
     return 1;
 }
 
-static int bending_on(const elsa_polisher *p, int32_t e)
+static int bending_on(const elsa_embed_polisher *p, int32_t e)
 {
     return p->beta_target && p->wb[e] > 0 && isfinite(p->beta_target[e]);
 }
@@ -213,7 +213,7 @@ static int bending_on(const elsa_polisher *p, int32_t e)
 /* The bending residual of edge e, sqrt(wb_e) times the angle's distance to
  * its target on the circle, with its gradient g (may be NULL) over quad q;
  * *ok is 0 where a face is degenerate (no gradient). */
-static double bend_residual(const elsa_polisher *p, const double *X, int32_t e, double g[4][3],
+static double bend_residual(const elsa_embed_polisher *p, const double *X, int32_t e, double g[4][3],
                             int32_t q[4], int *ok)
 {
     edge_quad(p->t, e, q);
@@ -224,7 +224,7 @@ static double bend_residual(const elsa_polisher *p, const double *X, int32_t e, 
 
 /* f(x) with the proximal and bending terms; *maxr receives max_e |r_e|
  * (max_rel). */
-static double objective(const elsa_polisher *p, const double *L, const double *X, double prox,
+static double objective(const elsa_embed_polisher *p, const double *L, const double *X, double prox,
                         double *maxr)
 {
     const elsa_topology *t = p->t;
@@ -255,7 +255,7 @@ static double objective(const elsa_polisher *p, const double *L, const double *X
  * blocks doubled, which bounds g g^T from above (x^T M x = (g.x)^2 +
  * (g_c.x_c - g_d.x_d)^2), so the step is a damped Gauss-Newton step at the
  * factorization cost of the lengths alone. */
-static void add_bending(elsa_polisher *p, const polish_system *s, double *A, const int32_t q[4],
+static void add_bending(elsa_embed_polisher *p, const polish_system *s, double *A, const int32_t q[4],
                         double rb, double scale, double g[4][3])
 {
     for (int u = 0; u < 4; u++)
@@ -285,7 +285,7 @@ static void add_bending(elsa_polisher *p, const polish_system *s, double *A, con
 
 /* Adds edge e's length term at X to the gradient and, when A is given, to
  * the Gauss-Newton matrix of system s.  Returns the squared residual. */
-static double add_length(elsa_polisher *p, const polish_system *s, double *A, const double *L,
+static double add_length(elsa_embed_polisher *p, const polish_system *s, double *A, const double *L,
                          const double *X, int32_t e)
 {
     const elsa_topology *t = p->t;
@@ -316,7 +316,7 @@ static double add_length(elsa_polisher *p, const polish_system *s, double *A, co
 
 /* Gradient and, with matrix, the Gauss-Newton matrix of system s at X.
  * Returns f. */
-static double linearise(elsa_polisher *p, const polish_system *s, const double *L,
+static double linearise(elsa_embed_polisher *p, const polish_system *s, const double *L,
                         const double *X, double prox, int matrix)
 {
     const elsa_topology *t = p->t;
@@ -350,7 +350,7 @@ static double linearise(elsa_polisher *p, const polish_system *s, const double *
 
 /* Bending weights w L_e^2 / (A1 + A2) of the target lengths (the discrete
  * shells' stiffness |e|^2 / A_e, dimensionless); 0 on boundary edges. */
-static void bending_weights(elsa_polisher *p, const double *L, double w)
+static void bending_weights(elsa_embed_polisher *p, const double *L, double w)
 {
     const elsa_topology *t = p->t;
     for (int32_t e = 0; e < t->E; e++) {
@@ -381,7 +381,7 @@ typedef struct lm_state {
 } lm_state;
 
 /* Whether to stop after an accepted step that lowered f by decrease. */
-static int lm_done(const elsa_polish_options *o, const lm_state *st, int iterations,
+static int lm_done(const elsa_embed_polish_options *o, const lm_state *st, int iterations,
                    double decrease)
 {
     int w = o->stall_window > 15 ? 15 : o->stall_window;
@@ -391,7 +391,7 @@ static int lm_done(const elsa_polish_options *o, const lm_state *st, int iterati
 
 /* Tries X - alpha step; keeps it when f decreases.  Returns the decrease
  * (<= 0 when rejected) and the gain ratio in *rho. */
-static double lm_try(elsa_polisher *p, const double *L, double *X, lm_state *st, double alpha,
+static double lm_try(elsa_embed_polisher *p, const double *L, double *X, lm_state *st, double alpha,
                      double *rho)
 {
     const int32_t n = 3 * p->t->V;
@@ -411,17 +411,17 @@ static double lm_try(elsa_polisher *p, const double *L, double *X, lm_state *st,
     return decrease;
 }
 
-static int polish(elsa_context *ctx, elsa_polisher *p, const double *L, const double *beta,
-                  double *X, const elsa_polish_options *opts, elsa_polish_report *report)
+static int polish(elsa_context *ctx, elsa_embed_polisher *p, const double *L, const double *beta,
+                  double *X, const elsa_embed_polish_options *opts, elsa_embed_polish_report *report)
 {
-    const elsa_polish_options o = opts ? *opts : elsa_polish_options_default();
+    const elsa_embed_polish_options o = opts ? *opts : elsa_embed_polish_options_default();
     const elsa_topology *t = p->t;
     p->beta_target = beta && o.bending > 0 ? beta : NULL;
     int rc = ELSA_OK;
     const polish_system *s = &p->plain;
     if (p->beta_target)
         bending_weights(p, L, o.bending);
-    elsa_polish_report rep = {0};
+    elsa_embed_polish_report rep = {0};
     double t0 = elsa_now(), Lbar = 0;
     for (int32_t e = 0; e < t->E; e++)
         Lbar += L[e];
@@ -480,20 +480,20 @@ static int polish(elsa_context *ctx, elsa_polisher *p, const double *L, const do
     return rc;
 }
 
-int elsa_polish(elsa_context *ctx, elsa_polisher *p, const double *L, double *X,
-                const elsa_polish_options *opts, elsa_polish_report *report)
+int elsa_embed_polish(elsa_context *ctx, elsa_embed_polisher *p, const double *L, double *X,
+                const elsa_embed_polish_options *opts, elsa_embed_polish_report *report)
 {
     return polish(ctx, p, L, NULL, X, opts, report);
 }
 
-int elsa_polish_shell(elsa_context *ctx, elsa_polisher *p, const double *L, const double *beta,
-                      double *X, const elsa_polish_options *opts, elsa_polish_report *report)
+int elsa_embed_polish_shell(elsa_context *ctx, elsa_embed_polisher *p, const double *L, const double *beta,
+                      double *X, const elsa_embed_polish_options *opts, elsa_embed_polish_report *report)
 {
     return polish(ctx, p, L, beta, X, opts, report);
 }
 
-double elsa_polish_objective(elsa_polisher *p, const double *L, const double *beta,
-                             const double *X, const elsa_polish_options *opts)
+double elsa_embed_polish_objective(elsa_embed_polisher *p, const double *L, const double *beta,
+                             const double *X, const elsa_embed_polish_options *opts)
 {
     const double w = opts ? opts->bending : 0;
     p->beta_target = beta && w > 0 ? beta : NULL;

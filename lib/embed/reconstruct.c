@@ -8,7 +8,7 @@
 #include "mesh/geometry.h"
 #include "mesh/rigid.h"
 
-struct elsa_reconstructor {
+struct elsa_embed_reconstructor {
     const elsa_topology *t;
     elsa_spd *dual;        /* F x F dual-graph Laplacian (preconditioner), factored */
     elsa_spd *positions;   /* V x V graph Laplacian, factored */
@@ -26,11 +26,11 @@ struct elsa_reconstructor {
     double *rhs, *sol;     /* V x 3 position work */
 };
 
-void elsa_reconstructor_free(elsa_reconstructor **r)
+void elsa_embed_reconstructor_free(elsa_embed_reconstructor **r)
 {
     if (!r || !*r)
         return;
-    elsa_reconstructor *p = *r;
+    elsa_embed_reconstructor *p = *r;
     elsa_spd_free(&p->dual);
     elsa_spd_free(&p->positions);
     elsa_spd_free(&p->frames);
@@ -58,7 +58,7 @@ static int side_of(const elsa_topology *t, int32_t f, int32_t e)
 
 /* One face and one vertex fixed per connected component, and the faces in
  * breadth-first order over interior edges from the fixed ones. */
-static void choose_anchors(elsa_reconstructor *r)
+static void choose_anchors(elsa_embed_reconstructor *r)
 {
     const elsa_topology *t = r->t;
     int32_t head = 0, tail = 0;
@@ -90,7 +90,7 @@ static void choose_anchors(elsa_reconstructor *r)
 /* The dual-graph Laplacian (faces joined by interior edges), Dirichlet at
  * the fixed faces: topology only, so factored once here.  It preconditions
  * the frame system, which it equals when the frames are consistent. */
-static int build_dual_system(elsa_context *ctx, elsa_reconstructor *r)
+static int build_dual_system(elsa_context *ctx, elsa_embed_reconstructor *r)
 {
     const elsa_topology *t = r->t;
     int32_t *pairs = elsa_malloc(ctx, (size_t)t->E * 2 + 2, sizeof *pairs);
@@ -137,7 +137,7 @@ static int build_dual_system(elsa_context *ctx, elsa_reconstructor *r)
 }
 
 /* The position Laplacian: topology only, so it is factored once here. */
-static int build_position_system(elsa_context *ctx, elsa_reconstructor *r)
+static int build_position_system(elsa_context *ctx, elsa_embed_reconstructor *r)
 {
     const elsa_topology *t = r->t;
     int32_t *cp = NULL, *ri = NULL;
@@ -167,9 +167,9 @@ static int build_position_system(elsa_context *ctx, elsa_reconstructor *r)
     return elsa_spd_factor(ctx, r->positions, 0.0);
 }
 
-int elsa_reconstructor_alloc(elsa_context *ctx, const elsa_topology *t, elsa_reconstructor **out)
+int elsa_embed_reconstructor_alloc(elsa_context *ctx, const elsa_topology *t, elsa_embed_reconstructor **out)
 {
-    elsa_reconstructor *r = elsa_malloc(ctx, 1, sizeof *r);
+    elsa_embed_reconstructor *r = elsa_malloc(ctx, 1, sizeof *r);
     if (!r)
         return ELSA_ENOMEM;
     r->t = t;
@@ -195,7 +195,7 @@ int elsa_reconstructor_alloc(elsa_context *ctx, const elsa_topology *t, elsa_rec
     if (!rc)
         rc = build_position_system(ctx, r);
     if (rc) {
-        elsa_reconstructor_free(&r);
+        elsa_embed_reconstructor_free(&r);
         return rc;
     }
     *out = r;
@@ -203,7 +203,7 @@ int elsa_reconstructor_alloc(elsa_context *ctx, const elsa_topology *t, elsa_rec
 }
 
 /* Side directions of every face's planar layout. */
-static void layouts(elsa_reconstructor *r, const double *L)
+static void layouts(elsa_embed_reconstructor *r, const double *L)
 {
     const elsa_topology *t = r->t;
     for (int32_t f = 0; f < t->F; f++) {
@@ -243,7 +243,7 @@ static void mul3(const double *A, const double *B, int bt, double *C)
 
 /* y = A x for the gauge-transformed frame system: x holds 3 rows r of 3F
  * entries (face f, component c at r * 3F + 3f + c); fixed faces are held. */
-static void frame_apply(const elsa_reconstructor *r, const double *x, double *y)
+static void frame_apply(const elsa_embed_reconstructor *r, const double *x, double *y)
 {
     const elsa_topology *t = r->t;
     const int64_t n = 3 * (int64_t)t->F;
@@ -271,7 +271,7 @@ static void frame_apply(const elsa_reconstructor *r, const double *x, double *y)
 }
 
 /* z = P^-1 y with P = dual Laplacian on every (row, component) slice. */
-static int frame_precondition(elsa_context *ctx, elsa_reconstructor *r, const double *y, double *z)
+static int frame_precondition(elsa_context *ctx, elsa_embed_reconstructor *r, const double *y, double *z)
 {
     const int32_t F = r->t->F;
     const int64_t n = 3 * (int64_t)F;
@@ -304,7 +304,7 @@ static double dot(const double *a, const double *b, int64_t n)
 
 /* The frame system's pattern: 3 x 3 blocks of faces joined by an interior
  * edge (one row of the frames at a time: the rows share the matrix). */
-static int frame_system_alloc(elsa_context *ctx, elsa_reconstructor *r)
+static int frame_system_alloc(elsa_context *ctx, elsa_embed_reconstructor *r)
 {
     const elsa_topology *t = r->t;
     int32_t *pairs = elsa_malloc(ctx, (size_t)t->E * 18 + 2, sizeof *pairs);
@@ -332,7 +332,7 @@ static int frame_system_alloc(elsa_context *ctx, elsa_reconstructor *r)
 /* The frame system A d = -A y0 of solve_frames by a Cholesky factorization,
  * into x (3 rows of 3F): for angles far from closing, where conjugate
  * gradients crawl. */
-static int frames_direct(elsa_context *ctx, elsa_reconstructor *r, const double *b, double *x)
+static int frames_direct(elsa_context *ctx, elsa_embed_reconstructor *r, const double *b, double *x)
 {
     const elsa_topology *t = r->t;
     int rc = r->frames ? ELSA_OK : frame_system_alloc(ctx, r);
@@ -370,8 +370,8 @@ static int frames_direct(elsa_context *ctx, elsa_reconstructor *r, const double 
 
 /* Frames by least squares: tree-propagated frames T fix the gauge, then
  * preconditioned conjugate gradients on H (G = H T) from H = I. */
-static int solve_frames(elsa_context *ctx, elsa_reconstructor *r, const double *beta,
-                        elsa_reconstruct_report *rep)
+static int solve_frames(elsa_context *ctx, elsa_embed_reconstructor *r, const double *beta,
+                        elsa_embed_reconstruct_report *rep)
 {
     const elsa_topology *t = r->t;
     const int64_t n = 3 * (int64_t)t->F, N = 3 * n;
@@ -491,7 +491,7 @@ static int solve_frames(elsa_context *ctx, elsa_reconstructor *r, const double *
     return ELSA_OK;
 }
 
-static void side_vector(const elsa_reconstructor *r, const double *L, int32_t f, int k, double *c)
+static void side_vector(const elsa_embed_reconstructor *r, const double *L, int32_t f, int k, double *c)
 {
     double l = L[r->t->face_edges[3 * f + k]], p = r->psi[3 * f + k];
     double d0 = l * cos(p), d1 = l * sin(p);
@@ -500,8 +500,8 @@ static void side_vector(const elsa_reconstructor *r, const double *L, int32_t f,
         c[i] = R[3 * i] * d0 + R[3 * i + 1] * d1;
 }
 
-static int solve_positions(elsa_context *ctx, elsa_reconstructor *r, const double *L, double *X,
-                           elsa_reconstruct_report *rep)
+static int solve_positions(elsa_context *ctx, elsa_embed_reconstructor *r, const double *L, double *X,
+                           elsa_embed_reconstruct_report *rep)
 {
     const elsa_topology *t = r->t;
     const int32_t V = t->V;
@@ -540,10 +540,10 @@ static int solve_positions(elsa_context *ctx, elsa_reconstructor *r, const doubl
     return ELSA_OK;
 }
 
-int elsa_reconstruct(elsa_context *ctx, elsa_reconstructor *r, const double *L, const double *beta,
-                     double *X, elsa_reconstruct_report *report)
+int elsa_embed_reconstruct(elsa_context *ctx, elsa_embed_reconstructor *r, const double *L, const double *beta,
+                     double *X, elsa_embed_reconstruct_report *report)
 {
-    elsa_reconstruct_report rep = {0};
+    elsa_embed_reconstruct_report rep = {0};
     double t0 = elsa_now();
     layouts(r, L);
     int rc = solve_frames(ctx, r, beta, &rep);

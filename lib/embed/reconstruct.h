@@ -32,9 +32,9 @@
 extern "C" {
 #endif
 
-typedef struct elsa_reconstructor elsa_reconstructor;
+typedef struct elsa_embed_reconstructor elsa_embed_reconstructor;
 
-typedef struct elsa_reconstruct_report {
+typedef struct elsa_embed_reconstruct_report {
     double frame_residual;    /* RMS over interior edges of ||G_f2 - G_f1 M||_F */
     int frame_iterations;     /* conjugate-gradient iterations of the frame solve */
     int frame_direct;         /* 1 when they did not suffice and the frame
@@ -43,23 +43,23 @@ typedef struct elsa_reconstruct_report {
     double position_residual; /* RMS over face sides of the position equations */
     double seconds_frames;
     double seconds_positions;
-} elsa_reconstruct_report;
+} elsa_embed_reconstruct_report;
 
 /* Analyses topology t (kept by reference, must outlive r): patterns of both
  * systems; the position Laplacian is factored here once.  *out is freed by
- * the caller with elsa_reconstructor_free.  Errors: ELSA_ENOMEM,
+ * the caller with elsa_embed_reconstructor_free.  Errors: ELSA_ENOMEM,
  * ELSA_ENUMERIC (CHOLMOD). */
-ELSA_API int elsa_reconstructor_alloc(elsa_context *ctx, const elsa_topology *t,
-                                      elsa_reconstructor **out);
+ELSA_API int elsa_embed_reconstructor_alloc(elsa_context *ctx, const elsa_topology *t,
+                                      elsa_embed_reconstructor **out);
 
 /* Frees *r, sets *r = NULL; NULL-safe. */
-ELSA_API void elsa_reconstructor_free(elsa_reconstructor **r);
+ELSA_API void elsa_embed_reconstructor_free(elsa_embed_reconstructor **r);
 
 /* Positions X (V x 3) from lengths L (E, positive) and bending angles beta
  * (E; boundary entries ignored).  report may be NULL.  Errors: ELSA_ENUMERIC
  * if a system cannot be solved or a frame degenerates. */
-ELSA_API int elsa_reconstruct(elsa_context *ctx, elsa_reconstructor *r, const double *L,
-                              const double *beta, double *X, elsa_reconstruct_report *report);
+ELSA_API int elsa_embed_reconstruct(elsa_context *ctx, elsa_embed_reconstructor *r, const double *L,
+                              const double *beta, double *X, elsa_embed_reconstruct_report *report);
 
 #ifdef __cplusplus
 }

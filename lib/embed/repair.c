@@ -7,9 +7,9 @@
 #include "embed/closure.h"
 #include "mesh/geometry.h"
 
-elsa_repair_options elsa_repair_options_default(void)
+elsa_embed_repair_options elsa_embed_repair_options_default(void)
 {
-    elsa_repair_options o = {1e-4, 3, 20};
+    elsa_embed_repair_options o = {1e-4, 3, 20};
     return o;
 }
 
@@ -45,11 +45,11 @@ static void smooth(const elsa_topology *t, const uint8_t *mark, double *Y, doubl
     }
 }
 
-int elsa_repair_guess(elsa_context *ctx, const elsa_topology *t, const double *theta,
-                      const double *beta, const double *X, const elsa_repair_options *opts,
+int elsa_embed_repair_guess(elsa_context *ctx, const elsa_topology *t, const double *theta,
+                      const double *beta, const double *X, const elsa_embed_repair_options *opts,
                       double *guess, int32_t *patch)
 {
-    elsa_repair_options o = opts ? *opts : elsa_repair_options_default();
+    elsa_embed_repair_options o = opts ? *opts : elsa_embed_repair_options_default();
     const int32_t V = t->V, E = t->E;
     double *pv = elsa_malloc(ctx, (size_t)V, sizeof *pv);
     double *Y = elsa_malloc(ctx, 3 * (size_t)V, sizeof *Y);
@@ -58,7 +58,7 @@ int elsa_repair_guess(elsa_context *ctx, const elsa_topology *t, const double *t
     int rc = pv && Y && acc && mark && grown ? ELSA_OK : ELSA_ENOMEM;
     if (!rc) {
         /* closed to the default energy tolerance: nothing to repair */
-        const double total = elsa_closure_energy(t, theta, beta, pv);
+        const double total = elsa_embed_closure_energy(t, theta, beta, pv);
         double top = 0;
         for (int32_t v = 0; v < V && total > 1e-24; v++)
             top = fmax(top, pv[v]);

@@ -21,7 +21,7 @@
 extern "C" {
 #endif
 
-typedef struct elsa_repair_options {
+typedef struct elsa_embed_repair_options {
     double hot_fraction; /* hot vertices: closure energy above this fraction of
                             the largest (default 1e-4; 1e-2 left a 10k re-embed
                             at 2e-11, 1e-4 reaches 9e-28) */
@@ -29,10 +29,10 @@ typedef struct elsa_repair_options {
     int smoothing;       /* Laplacian smoothing sweeps of the patch, each
                             moving a vertex half-way to its neighbours' mean
                             (20); the rest of the mesh stays put */
-} elsa_repair_options;
+} elsa_embed_repair_options;
 
 /* The documented defaults. */
-ELSA_API elsa_repair_options elsa_repair_options_default(void);
+ELSA_API elsa_embed_repair_options elsa_embed_repair_options_default(void);
 
 /* The repaired guess (E) from the stalled angles beta (E) with corner
  * angles theta (F x 3) and their reconstruction X (V x 3): guess equals
@@ -41,9 +41,9 @@ ELSA_API elsa_repair_options elsa_repair_options_default(void);
  * patch's vertex count (0 when the vertex closure energy is at most 1e-24,
  * the dihedral solve's default tolerance: guess = beta).
  * opts may be NULL.  Errors: ELSA_ENOMEM. */
-ELSA_API int elsa_repair_guess(elsa_context *ctx, const elsa_topology *t, const double *theta,
+ELSA_API int elsa_embed_repair_guess(elsa_context *ctx, const elsa_topology *t, const double *theta,
                                const double *beta, const double *X,
-                               const elsa_repair_options *opts, double *guess,
+                               const elsa_embed_repair_options *opts, double *guess,
                                int32_t *patch);
 
 #ifdef __cplusplus

@@ -9,9 +9,9 @@
 #include "mesh/geometry.h"
 #include "mesh/rigid.h"
 
-elsa_target_options elsa_target_options_default(void)
+elsa_embed_target_options elsa_embed_target_options_default(void)
 {
-    elsa_target_options o;
+    elsa_embed_target_options o;
     memset(&o, 0, sizeof o);
     o.outside_margin = ELSA_OUTSIDE_MARGIN;
     o.outside_max = 0.02;
@@ -34,7 +34,7 @@ typedef struct candidate {
     int valid;
 } candidate;
 
-static int work_buffers(elsa_context *ctx, elsa_embedder *emb)
+static int work_buffers(elsa_context *ctx, elsa_embed_plan *emb)
 {
     const elsa_topology *t = emb->t;
     if (!emb->X2)
@@ -48,14 +48,14 @@ static int work_buffers(elsa_context *ctx, elsa_embedder *emb)
     if (!emb->X2 || !emb->X3 || !emb->X4 || !emb->beta2)
         return ELSA_ENOMEM;
     if (!emb->polisher)
-        return elsa_polisher_alloc(ctx, t, &emb->polisher);
+        return elsa_embed_polisher_alloc(ctx, t, &emb->polisher);
     return ELSA_OK;
 }
 
 /* Measures c (its positions in c->X) against T: lengths, outside,
  * self-intersections, plausibility. */
-static int measure(elsa_context *ctx, elsa_embedder *emb, const elsa_embed_target *T,
-                   const elsa_target_options *o, candidate *c)
+static int measure(elsa_context *ctx, elsa_embed_plan *emb, const elsa_embed_target *T,
+                   const elsa_embed_target_options *o, candidate *c)
 {
     const elsa_topology *t = emb->t;
     double rms;
@@ -64,7 +64,7 @@ static int measure(elsa_context *ctx, elsa_embedder *emb, const elsa_embed_targe
     c->outside_edges = 0;
     if (T->range) {
         elsa_mesh_bending_angles(t, c->X, emb->beta2);
-        c->outside = elsa_bending_range_outside(T->range, emb->beta2, o->outside_margin,
+        c->outside = elsa_embed_bending_range_outside(T->range, emb->beta2, o->outside_margin,
                                                 &c->outside_edges, NULL);
     }
     c->intersections = -1;
@@ -112,14 +112,14 @@ static int better(const candidate *a, const candidate *b, const elsa_embed_targe
 
 /* The start whose angles come nearest to closing at the target corners:
  * its index (-1: the target's own angles) and angles copied to beta. */
-static int choose_start(elsa_embedder *emb, const elsa_embed_target *T, double *beta,
+static int choose_start(elsa_embed_plan *emb, const elsa_embed_target *T, double *beta,
                         double *energy)
 {
     const elsa_topology *t = emb->t;
     int best = -2;
     double Ebest = INFINITY;
     if (T->beta) {
-        Ebest = elsa_closure_energy(t, emb->theta, T->beta, NULL);
+        Ebest = elsa_embed_closure_energy(t, emb->theta, T->beta, NULL);
         best = -1;
     }
     for (int32_t k = 0; k < T->n_starts; k++) {
@@ -129,7 +129,7 @@ static int choose_start(elsa_embedder *emb, const elsa_embed_target *T, double *
             elsa_mesh_bending_angles(t, s->X, emb->beta2);
             b = emb->beta2;
         }
-        double Ek = elsa_closure_energy(t, emb->theta, b, NULL);
+        double Ek = elsa_embed_closure_energy(t, emb->theta, b, NULL);
         if (Ek < Ebest || best == -2) {
             Ebest = Ek;
             best = k;
@@ -152,25 +152,25 @@ static int choose_start(elsa_embedder *emb, const elsa_embed_target *T, double *
 /* The dihedral solve from beta: probe_iterations steps; then, when the
  * energy is below PROBE_CLOSING_ENERGY or still falls tenfold per step, on
  * to the embedder's own budget and stopping rules. */
-static int probe_solve(elsa_context *ctx, elsa_embedder *emb, const elsa_embed_target *T,
-                       const elsa_target_options *o, double *beta, elsa_dihedral_report *rep)
+static int probe_solve(elsa_context *ctx, elsa_embed_plan *emb, const elsa_embed_target *T,
+                       const elsa_embed_target_options *o, double *beta, elsa_embed_dihedral_report *rep)
 {
-    elsa_dihedral_options d = emb->opts.dihedral;
+    elsa_embed_dihedral_options d = emb->opts.dihedral;
     const int budget = d.max_iterations;
     if (d.method != ELSA_DIHEDRAL_GAUSS_NEWTON) /* L-BFGS: its own budget, no probe */
-        return elsa_dihedral_solve(ctx, emb->dihedral, T->L, emb->theta, beta, rep);
+        return elsa_embed_dihedral_solve(ctx, emb->dihedral, T->L, emb->theta, beta, rep);
     d.max_iterations = o->probe_iterations < budget ? o->probe_iterations : budget;
-    elsa_dihedral_solver_set_options(emb->dihedral, &d);
-    int rc = elsa_dihedral_solve(ctx, emb->dihedral, T->L, emb->theta, beta, rep);
+    elsa_embed_dihedral_solver_set_options(emb->dihedral, &d);
+    int rc = elsa_embed_dihedral_solve(ctx, emb->dihedral, T->L, emb->theta, beta, rep);
     int used = rep->iterations;
-    elsa_dihedral_report next;
+    elsa_embed_dihedral_report next;
     if (!rc && rep->stop == ELSA_STOP_ITERATIONS && used < budget &&
         !(rep->energy <= PROBE_CLOSING_ENERGY)) {
         /* one more step tells whether it converges fast */
         d.max_iterations = 1;
-        elsa_dihedral_solver_set_options(emb->dihedral, &d);
+        elsa_embed_dihedral_solver_set_options(emb->dihedral, &d);
         memcpy(emb->beta2, beta, sizeof(double) * (size_t)emb->t->E);
-        rc = elsa_dihedral_solve(ctx, emb->dihedral, T->L, emb->theta, emb->beta2, &next);
+        rc = elsa_embed_dihedral_solve(ctx, emb->dihedral, T->L, emb->theta, emb->beta2, &next);
         if (!rc && next.energy < 0.1 * rep->energy) {
             memcpy(beta, emb->beta2, sizeof(double) * (size_t)emb->t->E);
             next.energy_initial = rep->energy_initial;
@@ -184,23 +184,23 @@ static int probe_solve(elsa_context *ctx, elsa_embedder *emb, const elsa_embed_t
     if (!rc && rep->stop == ELSA_STOP_ITERATIONS && used < budget &&
         (rep->energy <= PROBE_CLOSING_ENERGY || used > o->probe_iterations)) {
         d.max_iterations = budget - used;
-        elsa_dihedral_solver_set_options(emb->dihedral, &d);
-        rc = elsa_dihedral_solve(ctx, emb->dihedral, T->L, emb->theta, beta, &next);
+        elsa_embed_dihedral_solver_set_options(emb->dihedral, &d);
+        rc = elsa_embed_dihedral_solve(ctx, emb->dihedral, T->L, emb->theta, beta, &next);
         next.energy_initial = rep->energy_initial;
         next.iterations += used;
         next.factorizations += rep->factorizations;
         next.evaluations += rep->evaluations;
         *rep = next;
     }
-    elsa_dihedral_solver_set_options(emb->dihedral, &emb->opts.dihedral);
+    elsa_embed_dihedral_solver_set_options(emb->dihedral, &emb->opts.dihedral);
     return rc;
 }
 
 /* Reconstructs positions from angles beta into X, aligned to the reference. */
-static int reconstruct_aligned(elsa_context *ctx, elsa_embedder *emb, const elsa_embed_target *T,
-                               const double *beta, double *X, elsa_reconstruct_report *rep)
+static int reconstruct_aligned(elsa_context *ctx, elsa_embed_plan *emb, const elsa_embed_target *T,
+                               const double *beta, double *X, elsa_embed_reconstruct_report *rep)
 {
-    int rc = elsa_reconstruct(ctx, emb->recon, T->L, beta, X, rep);
+    int rc = elsa_embed_reconstruct(ctx, emb->recon, T->L, beta, X, rep);
     if (!rc && T->Xref && emb->opts.align)
         rc = elsa_rigid_align(ctx, emb->t->V, X, T->Xref, NULL);
     return rc;
@@ -208,17 +208,17 @@ static int reconstruct_aligned(elsa_context *ctx, elsa_embedder *emb, const elsa
 
 /* One level of the compromise: the shell polish at weight w (0: lengths
  * alone) of c->X, then c measured. */
-static int shell_level(elsa_context *ctx, elsa_embedder *emb, const elsa_embed_target *T,
-                       const elsa_target_options *o, const double *bend, double w, candidate *c,
+static int shell_level(elsa_context *ctx, elsa_embed_plan *emb, const elsa_embed_target *T,
+                       const elsa_embed_target_options *o, const double *bend, double w, candidate *c,
                        elsa_embed_result *r)
 {
-    elsa_polish_options po = emb->opts.polish;
+    elsa_embed_polish_options po = emb->opts.polish;
     po.max_rel_target = 0;
     po.max_iterations = o->shell_iterations;
     po.bending = w;
-    elsa_polish_report pr;
-    int rc = w > 0 ? elsa_polish_shell(ctx, emb->polisher, T->L, bend, c->X, &po, &pr)
-                   : elsa_polish(ctx, emb->polisher, T->L, c->X, &po, &pr);
+    elsa_embed_polish_report pr;
+    int rc = w > 0 ? elsa_embed_polish_shell(ctx, emb->polisher, T->L, bend, c->X, &po, &pr)
+                   : elsa_embed_polish(ctx, emb->polisher, T->L, c->X, &po, &pr);
     if (rc)
         return rc;
     r->shell_iterations += pr.iterations;
@@ -238,18 +238,18 @@ static void keep_candidate(const candidate *c, candidate *keep, size_t n3)
  * first weight, of the reconstruction of the bending targets, the solve's
  * reconstruction (solved->X) and the positions of the starts marked shell
  * (aligned to the reference); scratch (V x 3) is work. */
-static int shell_start(elsa_context *ctx, elsa_embedder *emb, const elsa_embed_target *T,
-                       const elsa_target_options *o, const double *bend, const candidate *solved,
+static int shell_start(elsa_context *ctx, elsa_embed_plan *emb, const elsa_embed_target *T,
+                       const elsa_embed_target_options *o, const double *bend, const candidate *solved,
                        double *scratch)
 {
     const size_t n3 = 3 * (size_t)emb->t->V;
     int rc = reconstruct_aligned(ctx, emb, T, bend, emb->X, NULL);
     if (rc)
         return rc;
-    elsa_polish_options po = emb->opts.polish;
+    elsa_embed_polish_options po = emb->opts.polish;
     po.bending = o->shell_weight;
-    double best = elsa_polish_objective(emb->polisher, T->L, bend, emb->X, &po);
-    double f = elsa_polish_objective(emb->polisher, T->L, bend, solved->X, &po);
+    double best = elsa_embed_polish_objective(emb->polisher, T->L, bend, emb->X, &po);
+    double f = elsa_embed_polish_objective(emb->polisher, T->L, bend, solved->X, &po);
     if (f < best) {
         best = f;
         memcpy(emb->X, solved->X, sizeof(double) * n3);
@@ -260,7 +260,7 @@ static int shell_start(elsa_context *ctx, elsa_embedder *emb, const elsa_embed_t
         memcpy(scratch, T->starts[k].X, sizeof(double) * n3);
         if (T->Xref && emb->opts.align)
             elsa_rigid_align(NULL, emb->t->V, scratch, T->Xref, NULL);
-        f = elsa_polish_objective(emb->polisher, T->L, bend, scratch, &po);
+        f = elsa_embed_polish_objective(emb->polisher, T->L, bend, scratch, &po);
         if (f < best) {
             best = f;
             memcpy(emb->X, scratch, sizeof(double) * n3);
@@ -274,8 +274,8 @@ static int shell_start(elsa_context *ctx, elsa_embedder *emb, const elsa_embed_t
  * plausible, then lowered tenfold per level to shell_weight_min and 0; the
  * last plausible level is kept (the first level when none is), its weight
  * in *weight.  keep (V x 3 in keep->X) is work. */
-static int compromise_from(elsa_context *ctx, elsa_embedder *emb, const elsa_embed_target *T,
-                           const elsa_target_options *o, const double *bend, candidate *out,
+static int compromise_from(elsa_context *ctx, elsa_embed_plan *emb, const elsa_embed_target *T,
+                           const elsa_embed_target_options *o, const double *bend, candidate *out,
                            candidate *keep, double *weight, elsa_embed_result *r)
 {
     const size_t n3 = 3 * (size_t)emb->t->V;
@@ -312,8 +312,8 @@ static int compromise_from(elsa_context *ctx, elsa_embedder *emb, const elsa_emb
  * when that is not plausible from up to SHELL_FALLBACKS starts' own
  * positions (real meshes: a surface that bends as the examples do), the
  * best by the score kept. */
-static int compromise(elsa_context *ctx, elsa_embedder *emb, const elsa_embed_target *T,
-                      const elsa_target_options *o, const double *bend, const candidate *solved,
+static int compromise(elsa_context *ctx, elsa_embed_plan *emb, const elsa_embed_target *T,
+                      const elsa_embed_target_options *o, const double *bend, const candidate *solved,
                       candidate *out, elsa_embed_result *r)
 {
     const size_t n3 = 3 * (size_t)emb->t->V;
@@ -347,7 +347,7 @@ static int compromise(elsa_context *ctx, elsa_embedder *emb, const elsa_embed_ta
     return ELSA_OK;
 }
 
-static int check_target(elsa_context *ctx, const elsa_embedder *emb, const elsa_embed_target *T)
+static int check_target(elsa_context *ctx, const elsa_embed_plan *emb, const elsa_embed_target *T)
 {
     if (!T || !T->L)
         return elsa_error(ctx, ELSA_EUSAGE, "embed target: no target lengths");
@@ -370,7 +370,7 @@ static int check_target(elsa_context *ctx, const elsa_embedder *emb, const elsa_
 }
 
 /* The final report of the kept candidate c. */
-static void finish(elsa_embedder *emb, const elsa_embed_target *T, const elsa_target_options *o,
+static void finish(elsa_embed_plan *emb, const elsa_embed_target *T, const elsa_embed_target_options *o,
                    const candidate *c, double *X, elsa_embed_result *r)
 {
     const elsa_topology *t = emb->t;
@@ -381,7 +381,7 @@ static void finish(elsa_embedder *emb, const elsa_embed_target *T, const elsa_ta
     elsa_embed_length_errors(t, X, T->L, &r->rms_rel, &r->max_rel, &r->rms_rel_edge,
                              &r->max_rel_edge);
     elsa_mesh_bending_angles(t, X, emb->beta);
-    r->closure_energy_final = elsa_closure_energy(t, emb->theta, emb->beta, NULL);
+    r->closure_energy_final = elsa_embed_closure_energy(t, emb->theta, emb->beta, NULL);
     r->flipped = elsa_embed_folded_faces(t, emb->guess, emb->beta);
     r->outside = T->range ? c->outside : -1;
     r->outside_edges = c->outside_edges;
@@ -391,10 +391,10 @@ static void finish(elsa_embedder *emb, const elsa_embed_target *T, const elsa_ta
     r->plausible = c->plausible;
 }
 
-int elsa_embedder_embed_target(elsa_context *ctx, elsa_embedder *emb, const elsa_embed_target *T,
-                               const elsa_target_options *opts, double *X, elsa_embed_result *res)
+int elsa_embed_plan_embed_target(elsa_context *ctx, elsa_embed_plan *emb, const elsa_embed_target *T,
+                               const elsa_embed_target_options *opts, double *X, elsa_embed_result *res)
 {
-    const elsa_target_options o = opts ? *opts : elsa_target_options_default();
+    const elsa_embed_target_options o = opts ? *opts : elsa_embed_target_options_default();
     const elsa_topology *t = emb->t;
     int rc = check_target(ctx, emb, T);
     if (!rc)
@@ -463,7 +463,7 @@ int elsa_embedder_embed_target(elsa_context *ctx, elsa_embedder *emb, const elsa
 }
 
 int elsa_embed_face_values(elsa_context *ctx, const elsa_topology *t, const double *X,
-                           const double *L, const elsa_bending_range *range, double margin,
+                           const double *L, const elsa_embed_bending_range *range, double margin,
                            double *values)
 {
     uint8_t *flags = elsa_malloc(ctx, (size_t)(t->E > t->F ? t->E : t->F), 1);
@@ -475,7 +475,7 @@ int elsa_embed_face_values(elsa_context *ctx, const elsa_topology *t, const doub
     }
     if (range) {
         elsa_mesh_bending_angles(t, X, beta);
-        elsa_bending_range_outside(range, beta, margin, NULL, flags);
+        elsa_embed_bending_range_outside(range, beta, margin, NULL, flags);
     }
     for (int32_t f = 0; f < t->F; f++) {
         double worst = 0;
@@ -505,7 +505,7 @@ void elsa_embed_examples_free(elsa_embed_examples **x)
     elsa_free((*x)->beta);
     elsa_free((*x)->X);
     elsa_free((*x)->starts);
-    elsa_bending_range_free(&(*x)->range);
+    elsa_embed_bending_range_free(&(*x)->range);
     elsa_free(*x);
     *x = NULL;
 }
@@ -526,7 +526,7 @@ int elsa_embed_examples_alloc(elsa_context *ctx, const elsa_topology *t, int32_t
     x->beta = elsa_malloc(ctx, (size_t)n * (size_t)t->E, sizeof(double));
     x->X = elsa_malloc(ctx, (size_t)n * n3, sizeof(double));
     x->starts = elsa_malloc(ctx, (size_t)n, sizeof *x->starts);
-    int rc = x->beta && x->X && x->starts ? elsa_bending_range_alloc(ctx, t->E, &x->range)
+    int rc = x->beta && x->X && x->starts ? elsa_embed_bending_range_alloc(ctx, t->E, &x->range)
                                            : ELSA_ENOMEM;
     elsa_intersector *it = NULL;
     if (!rc && intersections)
@@ -535,7 +535,7 @@ int elsa_embed_examples_alloc(elsa_context *ctx, const elsa_topology *t, int32_t
     for (int32_t k = 0; !rc && k < n; k++) {
         double *b = x->beta + (size_t)k * (size_t)t->E;
         elsa_mesh_bending_angles(t, X[k], b);
-        elsa_bending_range_add(x->range, b);
+        elsa_embed_bending_range_add(x->range, b);
         memcpy(x->X + (size_t)k * n3, X[k], sizeof(double) * n3);
         x->starts[k].beta = b;
         x->starts[k].X = x->X + (size_t)k * n3;

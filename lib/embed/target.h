@@ -17,7 +17,7 @@
  *     realisable branch and is polished and kept when it is plausible;
  *  3. compromise (otherwise, unless the embedder's polish_mode is OFF): an
  *     elastic-shell energy in positions
- *     (embed/polish.h, elsa_polish_shell), the lengths plus bending toward
+ *     (embed/polish.h, elsa_embed_polish_shell), the lengths plus bending toward
  *     the target angles, from the best start by that energy among the
  *     reconstruction of the target angles (Lipman et al.'s least squares,
  *     angles that need not close), the solve's reconstruction and the
@@ -70,14 +70,14 @@ typedef struct elsa_embed_target {
                               (may be NULL) */
     int32_t n_starts;      /* candidate starts (may be 0) */
     const elsa_embed_start *starts;
-    const elsa_bending_range *range; /* the examples' bending range, for
+    const elsa_embed_bending_range *range; /* the examples' bending range, for
                                         `outside` (NULL: not measured, 0) */
     int64_t example_intersections;   /* the most self-intersecting face pairs
                                         any example has (-1: not measured:
                                         intersections are then not judged) */
 } elsa_embed_target;
 
-typedef struct elsa_target_options {
+typedef struct elsa_embed_target_options {
     double outside_margin;   /* radians the range is widened by (0.3) */
     double outside_max;      /* a result bending more than this fraction of
                                 its interior edges outside the range is
@@ -92,10 +92,10 @@ typedef struct elsa_target_options {
                                 to this (0.1) before it is lowered */
     int shell_iterations;    /* Gauss-Newton steps per level (8) */
     int intersections;       /* count self-intersections (default 1) */
-} elsa_target_options;
+} elsa_embed_target_options;
 
 /* The documented defaults. */
-ELSA_API elsa_target_options elsa_target_options_default(void);
+ELSA_API elsa_embed_target_options elsa_embed_target_options_default(void);
 
 /* Embeds target T with embedder emb (its options: the dihedral solve, the
  * polish threshold and alignment) into X (V x 3); res (may be NULL) gets
@@ -104,11 +104,11 @@ ELSA_API elsa_target_options elsa_target_options_default(void);
  * Returns ELSA_OK when a mesh was produced (judge it with
  * elsa_embed_result_usable), ELSA_EUSAGE (T or its lengths missing, a start
  * with neither angles nor positions), ELSA_EINPUT (lengths as
- * elsa_embedder_embed refuses them), ELSA_ENUMERIC (a solve broke down),
+ * elsa_embed_plan_embed refuses them), ELSA_ENUMERIC (a solve broke down),
  * ELSA_ENOMEM. */
-ELSA_API int elsa_embedder_embed_target(elsa_context *ctx, elsa_embedder *emb,
+ELSA_API int elsa_embed_plan_embed_target(elsa_context *ctx, elsa_embed_plan *emb,
                                         const elsa_embed_target *T,
-                                        const elsa_target_options *opts, double *X,
+                                        const elsa_embed_target_options *opts, double *X,
                                         elsa_embed_result *res);
 
 /* Example meshes held for targets made of them (an in-between, a blend):
@@ -119,7 +119,7 @@ typedef struct elsa_embed_examples {
     double *beta;                /* n x E: the examples' bending angles */
     double *X;                   /* n x 3V: their positions (copied) */
     elsa_embed_start *starts;    /* n: angles and positions */
-    elsa_bending_range *range;
+    elsa_embed_bending_range *range;
     int64_t intersections;       /* the most self-intersecting face pairs of an
                                     example (-1: not counted) */
 } elsa_embed_examples;
@@ -149,7 +149,7 @@ ELSA_API void elsa_embed_examples_target(const elsa_embed_examples *x, const dou
  * 3.  Errors: ELSA_EINPUT (a coordinate out of the intersection test's
  * range), ELSA_ENOMEM. */
 ELSA_API int elsa_embed_face_values(elsa_context *ctx, const elsa_topology *t, const double *X,
-                                    const double *L, const elsa_bending_range *range,
+                                    const double *L, const elsa_embed_bending_range *range,
                                     double margin, double *values);
 
 #ifdef __cplusplus

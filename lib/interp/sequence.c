@@ -17,9 +17,9 @@ struct elsa_interp {
     int32_t K;
     double *L_in, *beta_in, *X_in;  /* K x E, K x E, K x 3V (aligned to input 0) */
     const double **Lp, **bp;        /* K pointers into L_in, beta_in */
-    elsa_embedder *emb;
-    elsa_reconstructor *recon;      /* key-frame mode only */
-    elsa_polisher *polisher;        /* key-frame mode: fill frames (made at first use) */
+    elsa_embed_plan *emb;
+    elsa_embed_reconstructor *recon;      /* key-frame mode only */
+    elsa_embed_polisher *polisher;        /* key-frame mode: fill frames (made at first use) */
     double seconds_analysis;
     int closed;
     /* the sequence */
@@ -60,7 +60,7 @@ elsa_interp_options elsa_interp_options_default(void)
     o.retry_cold = 1;
     o.polish_fill = 1;
     o.plausible = 1;
-    o.target = elsa_target_options_default();
+    o.target = elsa_embed_target_options_default();
     o.embed = elsa_embed_options_default();
     /* warm starts are close: little initial damping takes fewer damped
      * steps to the same results */
@@ -73,9 +73,9 @@ void elsa_interp_free(elsa_interp **sp)
     if (!sp || !*sp)
         return;
     elsa_interp *s = *sp;
-    elsa_embedder_free(&s->emb);
-    elsa_reconstructor_free(&s->recon);
-    elsa_polisher_free(&s->polisher);
+    elsa_embed_plan_free(&s->emb);
+    elsa_embed_reconstructor_free(&s->recon);
+    elsa_embed_polisher_free(&s->polisher);
     elsa_interp_path_free(&s->path);
     elsa_embed_examples_free(&s->examples);
     elsa_free(s->starts);
@@ -169,11 +169,11 @@ int elsa_interp_alloc(elsa_context *ctx, const elsa_topology *t, int32_t K,
             rc = elsa_rigid_align(ctx, t->V, Xk, s->X_in, NULL);
     }
     if (!rc && o.mode == ELSA_INTERP_EMBED)
-        rc = elsa_embedder_alloc(ctx, t, &s->o.embed, &s->emb);
+        rc = elsa_embed_plan_alloc(ctx, t, &s->o.embed, &s->emb);
     if (!rc && o.mode == ELSA_INTERP_EMBED && o.plausible)
         rc = plausibility_alloc(ctx, s, X);
     if (!rc && o.mode == ELSA_INTERP_EMBED && o.keyframe_every > 1)
-        rc = elsa_reconstructor_alloc(ctx, t, &s->recon);
+        rc = elsa_embed_reconstructor_alloc(ctx, t, &s->recon);
     if (rc) {
         elsa_interp_free(&s);
         return rc;
@@ -446,12 +446,12 @@ typedef struct frame_fit {
 /* Polishes s->X_alt towards frame j's lengths with po, aligns it to Xref and
  * measures it; what names the attempt in errors. */
 static int polish_alt(elsa_context *ctx, elsa_interp *s, int32_t j, const double *Xref,
-                      const elsa_polish_options *po, const char *what, frame_fit *f)
+                      const elsa_embed_polish_options *po, const char *what, frame_fit *f)
 {
     const elsa_topology *t = s->t;
-    int rc = s->polisher ? ELSA_OK : elsa_polisher_alloc(ctx, t, &s->polisher);
+    int rc = s->polisher ? ELSA_OK : elsa_embed_polisher_alloc(ctx, t, &s->polisher);
     if (!rc)
-        rc = elsa_polish(ctx, s->polisher, s->L, s->X_alt, po, NULL);
+        rc = elsa_embed_polish(ctx, s->polisher, s->L, s->X_alt, po, NULL);
     if (!rc && s->o.align)
         rc = elsa_rigid_align(ctx, t->V, s->X_alt, Xref, NULL);
     if (rc)
@@ -475,7 +475,7 @@ static int vertex_candidate(elsa_context *ctx, elsa_interp *s, int32_t j, const 
     blend_inputs(s, frame_weights(s, j), s->X_alt);
     /* twice the embedder's polish steps: the blend starts far from the
      * frame's lengths */
-    elsa_polish_options po = s->o.embed.polish;
+    elsa_embed_polish_options po = s->o.embed.polish;
     po.max_iterations *= 2;
     frame_fit c, best = {res->rms_rel, res->max_rel, res->rms_rel_edge, res->max_rel_edge};
     int rc = polish_alt(ctx, s, j, Xref, &po, "vertex candidate", &c);
@@ -516,7 +516,7 @@ static int vertex_candidate(elsa_context *ctx, elsa_interp *s, int32_t j, const 
     *flipped = elsa_embed_flipped_faces(t, X, Xref);
     elsa_mesh_bending_angles(t, X, beta_out);
     elsa_mesh_corner_angles(t, s->L, s->theta);
-    res->closure_energy = elsa_closure_energy(t, s->theta, beta_out, NULL);
+    res->closure_energy = elsa_embed_closure_energy(t, s->theta, beta_out, NULL);
     res->rms_rel = best.rms;
     res->max_rel = best.mx;
     res->rms_rel_edge = best.edge;
@@ -543,10 +543,10 @@ static int target_frame(elsa_context *ctx, elsa_interp *s, const double *Xref, d
     T.starts = s->starts;
     /* the compromise of a frame near the last starts at the last one's
      * weight: the levels above it were passed already */
-    elsa_target_options to = s->o.target;
+    elsa_embed_target_options to = s->o.target;
     if (s->has_prev && s->warm_weight >= 0)
         to.shell_weight = fmax(s->warm_weight, to.shell_weight_min);
-    int rc = elsa_embedder_embed_target(ctx, s->emb, &T, &to, X, res);
+    int rc = elsa_embed_plan_embed_target(ctx, s->emb, &T, &to, X, res);
     if (!rc) {
         elsa_mesh_bending_angles(s->t, X, beta_out);
         s->warm_weight = res->compromise ? res->bending_weight : -1;
@@ -627,7 +627,7 @@ static int embed_frame(elsa_context *ctx, elsa_interp *s, int32_t j, const doubl
         r->seconds = elsa_now() - t0;
         return ELSA_OK;
     }
-    rc = elsa_embedder_embed(ctx, s->emb, s->L, beta_out, Xref, X, &res);
+    rc = elsa_embed_plan_embed(ctx, s->emb, s->L, beta_out, Xref, X, &res);
     if (rc)
         return elsa_error_prefix(ctx, "frame %d: ", j);
     int32_t flipped = elsa_embed_flipped_faces(t, X, Xref);
@@ -640,7 +640,7 @@ static int embed_frame(elsa_context *ctx, elsa_interp *s, int32_t j, const doubl
          * and keep whichever flips fewer faces (then the smaller max_rel). */
         elsa_embed_result res2;
         memcpy(s->beta, cold_primary ? s->scratch : s->bc, sizeof(double) * (size_t)t->E);
-        rc = elsa_embedder_embed(ctx, s->emb, s->L, s->beta, Xref, s->X_alt, &res2);
+        rc = elsa_embed_plan_embed(ctx, s->emb, s->L, s->beta, Xref, s->X_alt, &res2);
         if (rc)
             return elsa_error_prefix(ctx, "frame %d (cold retry): ", j);
         int32_t flipped2 = elsa_embed_flipped_faces(t, s->X_alt, Xref);
@@ -698,7 +698,7 @@ static int fill_frame(elsa_context *ctx, elsa_interp *s, int32_t i, double *X,
     const double *Lk[2] = {s->L, s->L}, *bk[2] = {s->beta_a, s->beta_b};
     rc = elsa_interp_combine(ctx, t->E, 2, Lk, bk, w, 0, s->scratch, s->beta, NULL);
     if (!rc)
-        rc = elsa_reconstruct(ctx, s->recon, s->L, s->beta, X, NULL);
+        rc = elsa_embed_reconstruct(ctx, s->recon, s->L, s->beta, X, NULL);
     /* the reconstruction of interpolated angles misses the frame's own
      * lengths where the key frames bend differently: polish it as the
      * embedder would (positions only, no closure solve) */
@@ -707,9 +707,9 @@ static int fill_frame(elsa_context *ctx, elsa_interp *s, int32_t i, double *X,
         elsa_embed_length_errors(t, X, s->L, NULL, &mx, NULL, NULL);
         if (mx > s->o.embed.polish_threshold) {
             if (!s->polisher)
-                rc = elsa_polisher_alloc(ctx, t, &s->polisher);
+                rc = elsa_embed_polisher_alloc(ctx, t, &s->polisher);
             if (!rc)
-                rc = elsa_polish(ctx, s->polisher, s->L, X, &s->o.embed.polish, NULL);
+                rc = elsa_embed_polish(ctx, s->polisher, s->L, X, &s->o.embed.polish, NULL);
             r->polished = !rc;
         }
     }
@@ -736,7 +736,7 @@ static int fill_frame(elsa_context *ctx, elsa_interp *s, int32_t i, double *X,
     r->index = i;
     r->kind = ELSA_FRAME_FILL;
     elsa_mesh_corner_angles(t, s->L, s->theta);
-    r->closure_energy = elsa_closure_energy(t, s->theta, s->beta, NULL);
+    r->closure_energy = elsa_embed_closure_energy(t, s->theta, s->beta, NULL);
     frame_quality(s, X, s->L, r);
     r->flipped = elsa_embed_flipped_faces(t, X, s->X_prev);
     if (!s->o.align)
@@ -761,7 +761,7 @@ static int vertex_frame(elsa_context *ctx, elsa_interp *s, int32_t i, double *X,
     r->kind = ELSA_FRAME_VERTEX;
     elsa_mesh_corner_angles(t, s->L, s->theta);
     elsa_mesh_bending_angles(t, X, s->beta);
-    r->closure_energy = elsa_closure_energy(t, s->theta, s->beta, NULL);
+    r->closure_energy = elsa_embed_closure_energy(t, s->theta, s->beta, NULL);
     frame_quality(s, X, s->L, r);
     r->flipped = elsa_embed_flipped_faces(t, X, s->has_prev ? s->X_prev : s->X_in);
     r->align_rms = -1;

@@ -12,7 +12,7 @@
  *
  * Modes:
  *  - embed (default): every frame's targets are embedded with ONE
- *    elsa_embedder (analysis and factorisations reused across frames).  The
+ *    elsa_embed_plan (analysis and factorisations reused across frames).  The
  *    dihedral solve of frame i starts from frame i-1's output bending angles
  *    (warm start; opts.warm) and the result is rigidly aligned to frame i-1's
  *    mesh, so the sequence neither drifts nor spins.  Frame 0 is aligned to
@@ -93,7 +93,7 @@ typedef struct elsa_interp_options {
                                inputs' bending range and self-intersections
                                (default 1; 0: the plain embedder with the
                                retries below) */
-    elsa_target_options target; /* its options (embed/target.h) */
+    elsa_embed_target_options target; /* its options (embed/target.h) */
     elsa_embed_options embed; /* the embedder's options (embed/embedder.h);
                                  the default differs from the embedder's in
                                  dihedral.initial_damping = 1e-6 (warm starts
@@ -126,7 +126,7 @@ typedef struct elsa_interp_frame {
     int32_t clamped_faces;  /* of them, faces clamped (opts.clamp) */
     int converged;          /* key: the embedding converged (embed/embedder.h,
                                embed/target.h); else 1 */
-    int stop;               /* key: enum elsa_stop_reason; else -1 */
+    int stop;               /* key: enum elsa_embed_stop_reason; else -1 */
     int iterations;         /* key: dihedral steps; else 0 */
     int polished;           /* key or fill: the polish ran */
     int retried;            /* key (fill: only the +4/+8): 0 no retry, 1 retried with the other guess

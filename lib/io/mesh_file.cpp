@@ -126,8 +126,8 @@ int build_mesh(elsa_context *ctx, int32_t V, const double *X, const std::vector<
     return ELSA_OK;
 }
 
-static int read_polygonal(const Ctx &c, Format fmt, const std::string &buf, const elsa_read_options &o,
-                   elsa_mesh **out, elsa_read_info *info)
+static int read_polygonal(const Ctx &c, Format fmt, const std::string &buf, const elsa_mesh_file_read_options &o,
+                   elsa_mesh **out, elsa_mesh_file_read_info *info)
 {
     Scan s;
     const char *b = buf.data(), *e = buf.data() + buf.size();
@@ -176,7 +176,7 @@ static int slurp(const Ctx &c, std::string &buf)
     return ELSA_OK;
 }
 
-static int read_impl(const Ctx &c, const elsa_read_options &o, elsa_mesh **out, elsa_read_info *info)
+static int read_impl(const Ctx &c, const elsa_mesh_file_read_options &o, elsa_mesh **out, elsa_mesh_file_read_info *info)
 {
     const Format fmt = format_of(c.path);
     if (fmt == Format::none)
@@ -214,17 +214,17 @@ using namespace elsa_io;
 
 extern "C" {
 
-elsa_read_options elsa_read_options_default(void)
+elsa_mesh_file_read_options elsa_mesh_file_read_options_default(void)
 {
-    elsa_read_options o;
+    elsa_mesh_file_read_options o;
     o.triangulate = 0;
     o.keep_defects = 0;
     return o;
 }
 
-elsa_write_options elsa_write_options_default(void)
+elsa_mesh_file_write_options elsa_mesh_file_write_options_default(void)
 {
-    elsa_write_options o;
+    elsa_mesh_file_write_options o;
     o.binary = 0;
     o.precision = 17;
     return o;
@@ -235,13 +235,13 @@ int elsa_mesh_file_supported(const char *path)
     return format_of(path) != Format::none;
 }
 
-int elsa_mesh_read(elsa_context *ctx, const char *path, const elsa_read_options *opts,
-                   elsa_mesh **out, elsa_read_info *info)
+int elsa_mesh_read(elsa_context *ctx, const char *path, const elsa_mesh_file_read_options *opts,
+                   elsa_mesh **out, elsa_mesh_file_read_info *info)
 {
     if (!path || !out)
         return elsa_error(ctx, ELSA_EUSAGE, "elsa_mesh_read: path and out must not be NULL");
     try {
-        const elsa_read_options o = opts ? *opts : elsa_read_options_default();
+        const elsa_mesh_file_read_options o = opts ? *opts : elsa_mesh_file_read_options_default();
         return read_impl(Ctx{ctx, path}, o, out, info);
     } catch (...) {
         return exception_status(ctx, path);
@@ -249,12 +249,12 @@ int elsa_mesh_read(elsa_context *ctx, const char *path, const elsa_read_options 
 }
 
 int elsa_mesh_write(elsa_context *ctx, const char *path, const elsa_mesh *m,
-                    const elsa_write_options *opts)
+                    const elsa_mesh_file_write_options *opts)
 {
     if (!path || !m)
         return elsa_error(ctx, ELSA_EUSAGE, "elsa_mesh_write: path and mesh must not be NULL");
     try {
-        const elsa_write_options o = opts ? *opts : elsa_write_options_default();
+        const elsa_mesh_file_write_options o = opts ? *opts : elsa_mesh_file_write_options_default();
         return write_impl(Ctx{ctx, path}, m, o);
     } catch (...) {
         return exception_status(ctx, path);

@@ -43,7 +43,7 @@
 extern "C" {
 #endif
 
-typedef struct elsa_read_options {
+typedef struct elsa_mesh_file_read_options {
     int triangulate;     /* split polygons into fans (default 0: refuse them) */
     int keep_defects;    /* return the file's triangles even where they do not
                           * form an oriented manifold -- duplicated faces,
@@ -51,15 +51,15 @@ typedef struct elsa_read_options {
                           * against their neighbours -- for the caller to
                           * match or repair (elsa_manifold_alloc); every
                           * other check stays (default 0: refuse them) */
-} elsa_read_options;
+} elsa_mesh_file_read_options;
 
 /* Defaults: triangulate = 0, keep_defects = 0. */
-ELSA_API elsa_read_options elsa_read_options_default(void);
+ELSA_API elsa_mesh_file_read_options elsa_mesh_file_read_options_default(void);
 
-typedef struct elsa_read_info {
+typedef struct elsa_mesh_file_read_info {
     int32_t polygons;    /* faces in the file (before triangulation) */
     int32_t triangulated;/* polygons with more than 3 vertices that were split */
-} elsa_read_info;
+} elsa_mesh_file_read_info;
 
 /* Reads the mesh at path into a new elsa_mesh (*out, free with
  * elsa_mesh_free).  opts may be NULL (defaults), info may be NULL.
@@ -93,10 +93,10 @@ typedef struct elsa_read_info {
  * relative; forward references allowed); a missing material file is not an
  * error.  ASCII PLY "property float" values are taken as written (parsed as
  * double).  On error *out is untouched and nothing is allocated. */
-ELSA_API int elsa_mesh_read(elsa_context *ctx, const char *path, const elsa_read_options *opts,
-                            elsa_mesh **out, elsa_read_info *info);
+ELSA_API int elsa_mesh_read(elsa_context *ctx, const char *path, const elsa_mesh_file_read_options *opts,
+                            elsa_mesh **out, elsa_mesh_file_read_info *info);
 
-typedef struct elsa_write_options {
+typedef struct elsa_mesh_file_write_options {
     int binary;          /* PLY/STL: binary (default 0: ASCII; OBJ/OFF ignore it).
                           * Binary PLY holds little-endian doubles (bit-exact);
                           * binary STL holds float32. */
@@ -104,10 +104,10 @@ typedef struct elsa_write_options {
                           * shortest decimal that reads back as the same
                           * double; values >= 17 all mean that).  ASCII STL is
                           * written by OpenMesh and is float precision. */
-} elsa_write_options;
+} elsa_mesh_file_write_options;
 
 /* Defaults: binary = 0, precision = 17. */
-ELSA_API elsa_write_options elsa_write_options_default(void);
+ELSA_API elsa_mesh_file_write_options elsa_mesh_file_write_options_default(void);
 
 /* Writes m to path, format by extension.  The file is written under a
  * temporary name ".<stem>.XXXXXX.<ext>" in the same folder, synced and
@@ -120,7 +120,7 @@ ELSA_API elsa_write_options elsa_write_options_default(void);
  * is created), ELSA_EIO (cannot create, write or rename; e.g. the folder
  * does not exist), ELSA_ENOMEM. */
 ELSA_API int elsa_mesh_write(elsa_context *ctx, const char *path, const elsa_mesh *m,
-                             const elsa_write_options *opts);
+                             const elsa_mesh_file_write_options *opts);
 
 /* Whether path has an extension elsa reads/writes as a mesh (1) or not (0). */
 ELSA_API int elsa_mesh_file_supported(const char *path);

@@ -230,10 +230,10 @@ int build_mesh(elsa_context *ctx, int32_t V, const double *X, const std::vector<
  * OpenMesh copied for faces it could not link are merged back by position
  * like every other corner. */
 int read_stl(const Ctx &c, const std::string &buf, bool keep_defects, elsa_mesh **out,
-             elsa_read_info *info);
+             elsa_mesh_file_read_info *info);
 
 /* Writes m to c.path (writers.cpp). */
-int write_impl(const Ctx &c, const elsa_mesh *m, const elsa_write_options &o);
+int write_impl(const Ctx &c, const elsa_mesh *m, const elsa_mesh_file_write_options &o);
 
 } // namespace elsa_io
 

@@ -104,7 +104,7 @@ int elsa_mesh_set_add(elsa_context *ctx, elsa_mesh_set *s, const char *name, els
 }
 
 int elsa_mesh_set_read(elsa_context *ctx, int32_t K, const char *const *paths,
-                       const elsa_read_options *ro, const elsa_topology *ref,
+                       const elsa_mesh_file_read_options *ro, const elsa_topology *ref,
                        const char *ref_name, elsa_mesh_set **out)
 {
     if (!paths)

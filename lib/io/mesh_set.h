@@ -59,7 +59,7 @@ ELSA_API int elsa_mesh_set_add(elsa_context *ctx, elsa_mesh_set *set, const char
  * for another connectivity, ELSA_EUSAGE (K < 1, NULL paths) -- with nothing
  * returned; ELSA_ENOMEM. */
 ELSA_API int elsa_mesh_set_read(elsa_context *ctx, int32_t K, const char *const *paths,
-                                const elsa_read_options *ro, const elsa_topology *ref,
+                                const elsa_mesh_file_read_options *ro, const elsa_topology *ref,
                                 const char *ref_name, elsa_mesh_set **out);
 
 /* Frees *s with its meshes and names, sets *s = NULL; NULL-safe. */

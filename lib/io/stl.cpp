@@ -203,7 +203,7 @@ static std::vector<int32_t> split_vertices(const std::vector<int32_t> &canon, in
  * OpenMesh copied for faces it could not link are merged back by position
  * like every other corner. */
 int read_stl(const Ctx &c, const std::string &buf, bool keep_defects, elsa_mesh **out,
-             elsa_read_info *info)
+             elsa_mesh_file_read_info *info)
 {
     StlScan s;
     int rc = scan_stl(c, buf.data(), buf.data() + buf.size(), s);

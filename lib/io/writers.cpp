@@ -152,7 +152,7 @@ static void put_le(std::string &out, const void *p, size_t n)
             out.push_back((char)b[i]);
 }
 
-static std::string text_of(Format fmt, const elsa_mesh *m, const elsa_write_options &o)
+static std::string text_of(Format fmt, const elsa_mesh *m, const elsa_mesh_file_write_options &o)
 {
     const NumberWriter nw{o.precision};
     std::string s;
@@ -210,7 +210,7 @@ static std::string text_of(Format fmt, const elsa_mesh *m, const elsa_write_opti
     return s;
 }
 
-static int write_stl(const Ctx &c, TempFile &tmp, const elsa_mesh *m, const elsa_write_options &o)
+static int write_stl(const Ctx &c, TempFile &tmp, const elsa_mesh *m, const elsa_mesh_file_write_options &o)
 {
     OMesh om;
     std::vector<OMesh::VertexHandle> vh((size_t)m->V);
@@ -242,7 +242,7 @@ static int write_stl(const Ctx &c, TempFile &tmp, const elsa_mesh *m, const elsa
     return ELSA_OK;
 }
 
-int write_impl(const Ctx &c, const elsa_mesh *m, const elsa_write_options &o)
+int write_impl(const Ctx &c, const elsa_mesh *m, const elsa_mesh_file_write_options &o)
 {
     const Format fmt = format_of(c.path);
     if (fmt == Format::none)

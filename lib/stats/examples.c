@@ -12,7 +12,7 @@ void elsa_stats_examples_free(elsa_stats_examples **x)
         return;
     elsa_stats_examples *p = *x;
     elsa_free(p->rows);
-    elsa_bending_range_free(&p->range);
+    elsa_embed_bending_range_free(&p->range);
     elsa_free(p->length_min);
     elsa_free(p->length_max);
     elsa_free(p->near);
@@ -40,7 +40,7 @@ static int examples_buffers(elsa_context *ctx, elsa_stats_examples *x)
     if (!x->rows || !x->length_min || !x->length_max || !x->near || !x->near_distance ||
         !x->near_beta || !x->near_X || !x->near_name || !x->starts)
         return ELSA_ENOMEM;
-    return elsa_bending_range_alloc(ctx, x->E, &x->range);
+    return elsa_embed_bending_range_alloc(ctx, x->E, &x->range);
 }
 
 /* One pass: the bending range, the length range and (when asked) the most
@@ -63,7 +63,7 @@ static int examples_pass(elsa_context *ctx, const elsa_store *s, elsa_stats_exam
         rc = elsa_store_row(ctx, s, ELSA_STORE_BENDING, x->rows[i], row);
         if (rc)
             break;
-        elsa_bending_range_add(x->range, row);
+        elsa_embed_bending_range_add(x->range, row);
         rc = elsa_store_row(ctx, s, ELSA_STORE_LENGTHS, x->rows[i], row);
         for (int32_t e = 0; !rc && e < x->E; e++) {
             x->length_min[e] = fmin(x->length_min[e], row[e]);

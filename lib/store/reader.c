@@ -8,7 +8,7 @@
 
 typedef struct reader_slot {
     elsa_mesh *mesh;
-    elsa_read_info info;
+    elsa_mesh_file_read_info info;
     int status;
     char message[1024];
 } reader_slot;
@@ -16,7 +16,7 @@ typedef struct reader_slot {
 struct elsa_store_reader {
     char **paths;
     int64_t n;
-    elsa_read_options opts;
+    elsa_mesh_file_read_options opts;
     int depth;
     reader_slot *ring;    /* depth slots */
     int64_t head, tail;   /* next to hand out, next to fill (ring indices mod depth) */
@@ -93,7 +93,7 @@ void elsa_store_reader_free(elsa_store_reader **pr)
 }
 
 int elsa_store_reader_alloc(elsa_context *ctx, const char *const *paths, int64_t n,
-                            const elsa_read_options *opts, int depth, elsa_store_reader **out)
+                            const elsa_mesh_file_read_options *opts, int depth, elsa_store_reader **out)
 {
     if (n < 0 || (n > 0 && !paths))
         return elsa_error(ctx, ELSA_EUSAGE, "elsa_store_reader_alloc: no paths");
@@ -106,7 +106,7 @@ int elsa_store_reader_alloc(elsa_context *ctx, const char *const *paths, int64_t
     pthread_cond_init(&r->changed, NULL);
     r->n = n;
     r->depth = depth;
-    r->opts = opts ? *opts : elsa_read_options_default();
+    r->opts = opts ? *opts : elsa_mesh_file_read_options_default();
     r->paths = elsa_malloc(ctx, (size_t)n, sizeof *r->paths);
     r->ring = elsa_malloc(ctx, (size_t)depth, sizeof *r->ring);
     int rc = r->paths && r->ring ? ELSA_OK : ELSA_ENOMEM;
@@ -131,7 +131,7 @@ int elsa_store_reader_alloc(elsa_context *ctx, const char *const *paths, int64_t
 }
 
 int elsa_store_reader_next(elsa_context *ctx, elsa_store_reader *r, elsa_mesh **mesh,
-                           elsa_read_info *info)
+                           elsa_mesh_file_read_info *info)
 {
     *mesh = NULL;
     pthread_mutex_lock(&r->lock);

@@ -243,7 +243,7 @@ ELSA_API const elsa_manifold *elsa_store_source(const elsa_store *s);
  * long as they are exactly the template's triangles (as vertex sets, each
  * as often as the template lists it); the row is stored with the template's
  * faces and orientation, and match (may be NULL) counts what was reordered.
- * m's faces need not form a manifold (elsa_read_options.keep_defects): only
+ * m's faces need not form a manifold (elsa_mesh_file_read_options.keep_defects): only
  * the match counts.  The caller prefixes the file name. */
 ELSA_API int elsa_store_append_mesh(elsa_context *ctx, elsa_store *s, const char *name,
                                     const elsa_mesh *m, const char *source, int reorder,
@@ -264,15 +264,15 @@ typedef struct elsa_store_reader elsa_store_reader;
  * with elsa_store_reader_free.  Errors: ELSA_EUSAGE (n < 0, or paths NULL
  * with n > 0), ELSA_ENOMEM (also when the thread cannot be started). */
 ELSA_API int elsa_store_reader_alloc(elsa_context *ctx, const char *const *paths, int64_t n,
-                                     const elsa_read_options *opts, int depth,
+                                     const elsa_mesh_file_read_options *opts, int depth,
                                      elsa_store_reader **out);
 /* The next mesh in *mesh (the caller's, freed with elsa_mesh_free; NULL
- * after the last one, with ELSA_OK) and its elsa_read_info in *info (may be
+ * after the last one, with ELSA_OK) and its elsa_mesh_file_read_info in *info (may be
  * NULL).  Errors: those of elsa_mesh_read (ELSA_EUSAGE, ELSA_EIO,
  * ELSA_EINPUT, ELSA_ENOMEM) for the first file that failed, with its
  * message; the reader stops there (later calls give NULL). */
 ELSA_API int elsa_store_reader_next(elsa_context *ctx, elsa_store_reader *r, elsa_mesh **mesh,
-                                    elsa_read_info *info);
+                                    elsa_mesh_file_read_info *info);
 /* Stops the thread, frees the meshes not handed out and *r, sets *r = NULL;
  * NULL-safe. */
 ELSA_API void elsa_store_reader_free(elsa_store_reader **r);

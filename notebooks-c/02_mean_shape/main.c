@@ -44,7 +44,7 @@ int main(int argc, char **argv)
      * self-intersections).  The nearest face is the reference the result is
      * aligned to. */
     elsa_stats_examples *examples = NULL;
-    elsa_embedder *emb = NULL;
+    elsa_embed_plan *emb = NULL;
     elsa_embed_target target;
     elsa_mesh *m = NULL;
     TRY(ctx, elsa_stats_examples_alloc(ctx, s, sel, 0, 1, &examples));
@@ -53,14 +53,14 @@ int main(int argc, char **argv)
     memcpy(Xref, m->X, sizeof(double) * 3 * (size_t)t->V);
     TRY(ctx, elsa_stats_examples_target(ctx, examples, s, mean->lengths, mean->bending, Xref,
                                         &target));
-    TRY(ctx, elsa_embedder_alloc(ctx, t, NULL, &emb));
+    TRY(ctx, elsa_embed_plan_alloc(ctx, t, NULL, &emb));
     elsa_embed_result r;
-    TRY(ctx, elsa_embedder_embed_target(ctx, emb, &target, NULL, m->X, &r));
+    TRY(ctx, elsa_embed_plan_embed_target(ctx, emb, &target, NULL, m->X, &r));
     char why[256];
     elsa_embed_result_usable(&r, why, sizeof why);
     printf("embedded mean: closure energy %.2e (stop: %s), rms_rel %.2e, max_rel %.2e, "
            "outside %.2g%%, %lld self-intersecting face pairs (the rows at most %lld): %s\n",
-           r.closure_energy, elsa_stop_reason_name(r.dihedral.stop), r.rms_rel, r.max_rel,
+           r.closure_energy, elsa_embed_stop_reason_name(r.dihedral.stop), r.rms_rel, r.max_rel,
            100 * r.outside, (long long)r.self_intersections, (long long)r.example_intersections,
            why);
     tutorial_path(path, sizeof path, out, "02_mean.obj");
@@ -99,7 +99,7 @@ int main(int argc, char **argv)
     for (int i = 0; i < 4; i++)
         elsa_mesh_free(&faces[i]);
     elsa_mesh_free(&m);
-    elsa_embedder_free(&emb);
+    elsa_embed_plan_free(&emb);
     elsa_stats_examples_free(&examples);
     free(Xavg);
     free(Xref);

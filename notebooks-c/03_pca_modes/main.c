@@ -65,8 +65,8 @@ int main(int argc, char **argv)
     /* Walk mode 1 at -2, 0, +2 standard deviations: the shape point
      * m + c sqrt(lambda_1) phi_1 with the regressed bending angles as the
      * guess.  The embedder analyses the topology once for all three. */
-    elsa_embedder *emb = NULL;
-    TRY(ctx, elsa_embedder_alloc(ctx, t, NULL, &emb));
+    elsa_embed_plan *emb = NULL;
+    TRY(ctx, elsa_embed_plan_alloc(ctx, t, NULL, &emb));
     double *L = malloc(sizeof(double) * (size_t)t->E), *beta = malloc(sizeof(double) * (size_t)t->E);
     double *Xref = malloc(sizeof(double) * 3 * (size_t)t->V);
     TRY(ctx, elsa_store_row(ctx, s, ELSA_STORE_POSITIONS, 0, Xref));
@@ -78,7 +78,7 @@ int main(int argc, char **argv)
         elsa_stats_pca_shape(p, 1, &c, L, beta);
         TRY(ctx, elsa_store_row_mesh(ctx, s, 0, &walk[i])); /* faces; X overwritten */
         elsa_embed_result r;
-        TRY(ctx, elsa_embedder_embed(ctx, emb, L, beta, Xref, walk[i]->X, &r));
+        TRY(ctx, elsa_embed_plan_embed(ctx, emb, L, beta, Xref, walk[i]->X, &r));
         if (i == 0)
             printf("embedder analysis (once): %.3f s\n", r.seconds_analysis);
         printf("  %-14s closure %.1e  rms_rel %.1e  max_rel %.1e  %.3f s\n", captions[i],
@@ -96,7 +96,7 @@ int main(int argc, char **argv)
     for (int i = 0; i < 3; i++)
         elsa_mesh_free(&walk[i]);
     free(L), free(beta), free(Xref), free(score), free(truth);
-    elsa_embedder_free(&emb);
+    elsa_embed_plan_free(&emb);
     elsa_stats_pca_free(&p);
     elsa_stats_selection_free(&sel);
     elsa_store_close(&s);

@@ -11,13 +11,13 @@
 
 /* Embeds lengths L from the guess beta into a copy of ref (its faces, and
  * its positions as the reference the result is aligned to). */
-static elsa_mesh *embed(elsa_context *ctx, elsa_embedder *emb, const elsa_mesh *ref,
+static elsa_mesh *embed(elsa_context *ctx, elsa_embed_plan *emb, const elsa_mesh *ref,
                         const double *L, double *beta, const char *what)
 {
     elsa_mesh *m = NULL;
     elsa_embed_result r;
     TRY(ctx, elsa_mesh_copy(ctx, ref, &m));
-    TRY(ctx, elsa_embedder_embed(ctx, emb, L, beta, ref->X, m->X, &r));
+    TRY(ctx, elsa_embed_plan_embed(ctx, emb, L, beta, ref->X, m->X, &r));
     printf("  %-22s closure %.1e  rms_rel %.1e  max_rel %.1e\n", what, r.closure_energy,
            r.rms_rel, r.max_rel);
     return m;
@@ -67,9 +67,9 @@ int main(int argc, char **argv)
     /* Shape points: the mean neutral, and the mean neutral + delta; the
      * angle guesses follow the same way. */
     double *L = malloc(sizeof(double) * (size_t)E), *beta = malloc(sizeof(double) * (size_t)E);
-    elsa_embedder *emb = NULL;
+    elsa_embed_plan *emb = NULL;
     elsa_mesh *ref = NULL, *shown[5];
-    TRY(ctx, elsa_embedder_alloc(ctx, t, NULL, &emb));
+    TRY(ctx, elsa_embed_plan_alloc(ctx, t, NULL, &emb));
     TRY(ctx, elsa_store_row_mesh(ctx, s, x->from_row[0], &ref));
     printf("embedded:\n");
     memcpy(L, x->from_mean, sizeof(double) * (size_t)E);
@@ -126,7 +126,7 @@ int main(int argc, char **argv)
         elsa_mesh_free(&shown[i]), free(scalar[i]);
     elsa_mesh_free(&ref);
     free(L), free(beta), free(Lh), free(Ln);
-    elsa_embedder_free(&emb);
+    elsa_embed_plan_free(&emb);
     elsa_stats_expression_free(&x);
     elsa_store_close(&s);
     elsa_context_free(&ctx);

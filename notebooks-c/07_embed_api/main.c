@@ -16,7 +16,7 @@ static void print_result(const char *what, const elsa_embed_result *r)
            "  folded faces %d, RMS distance to the reference %.4f\n"
            "  seconds:  dihedral %.3f, frames %.3f, positions %.3f, polish %.3f, total %.3f\n",
            what, r->converged ? "converged" : "NOT converged", r->dihedral.iterations,
-           elsa_stop_reason_name(r->dihedral.stop), r->dihedral.energy_initial,
+           elsa_embed_stop_reason_name(r->dihedral.stop), r->dihedral.energy_initial,
            r->closure_energy, r->rms_rel, r->max_rel, r->max_rel_edge, r->rms_rel_edge,
            r->polished ? " (polished)" : "", r->flipped, r->align_rms, r->seconds_dihedral,
            r->seconds_frames, r->seconds_positions, r->seconds_polish, r->seconds_total);
@@ -67,9 +67,9 @@ int main(int argc, char **argv)
     o.polish_mode = ELSA_POLISH_OFF; /* to see what the closure solve alone gives */
 
     /* 2. One embedder per topology: the analysis is paid once. */
-    elsa_embedder *emb = NULL;
+    elsa_embed_plan *emb = NULL;
     elsa_embed_result r;
-    TRY(ctx, elsa_embedder_alloc(ctx, t, &o, &emb));
+    TRY(ctx, elsa_embed_plan_alloc(ctx, t, &o, &emb));
     for (int i = 0; i < 3; i++)
         TRY(ctx, elsa_mesh_copy(ctx, ref, &m[i]));
 
@@ -78,7 +78,7 @@ int main(int argc, char **argv)
      * Check the result: "converged" includes a stall (the energy falling
      * by less than stall_tol over stall_window steps), so look at
      * closure_energy and max_rel too. */
-    TRY(ctx, elsa_embedder_embed(ctx, emb, L, NULL, ref->X, m[0]->X, &r));
+    TRY(ctx, elsa_embed_plan_embed(ctx, emb, L, NULL, ref->X, m[0]->X, &r));
     print_result("happy lengths from the neutral face", &r);
     printf("  analysis (once, at alloc): %.3f s\n", r.seconds_analysis);
     double rms;
@@ -89,8 +89,8 @@ int main(int argc, char **argv)
      * the relative length error, after the closure solve.  The same
      * embedder, new options (AUTO, the default: when max_rel > polish_threshold). */
     o.polish_mode = ELSA_POLISH_AUTO;
-    elsa_embedder_set_options(emb, &o);
-    TRY(ctx, elsa_embedder_embed(ctx, emb, L, NULL, ref->X, m[1]->X, &r));
+    elsa_embed_plan_set_options(emb, &o);
+    TRY(ctx, elsa_embed_plan_embed(ctx, emb, L, NULL, ref->X, m[1]->X, &r));
     print_result("the same, polished", &r);
     TRY(ctx, elsa_rigid_align(ctx, t->V, m[1]->X, happy->X, &rms));
     printf("  RMS distance to the true happy face: %.2e\n", rms);
@@ -101,18 +101,18 @@ int main(int argc, char **argv)
     elsa_rng_seed(&rng, 7);
     for (size_t e = 0; e < E; e++)
         Ln[e] = L[e] * (1 + 0.003 * elsa_rng_normal(&rng));
-    TRY(ctx, elsa_embedder_embed(ctx, emb, Ln, NULL, ref->X, m[2]->X, &r));
+    TRY(ctx, elsa_embed_plan_embed(ctx, emb, Ln, NULL, ref->X, m[2]->X, &r));
     print_result("noisy lengths (0.3%), polished", &r);
 
     /* 6. Errors: a status code, and the reason in the context. */
     memcpy(Ls, L, sizeof(double) * E);
     Ls[t->face_edges[0]] = 10 * L[t->face_edges[0]]; /* one side longer than the others */
-    int rc = elsa_embedder_embed(ctx, emb, Ls, NULL, ref->X, Xs, &r);
+    int rc = elsa_embed_plan_embed(ctx, emb, Ls, NULL, ref->X, Xs, &r);
     printf("impossible triangle: status %d (%s): %s\n", rc, elsa_status_name(rc),
            elsa_context_message(ctx));
     elsa_context_clear(ctx);
     Ls[t->face_edges[0]] = NAN;
-    rc = elsa_embedder_embed(ctx, emb, Ls, NULL, ref->X, Xs, &r);
+    rc = elsa_embed_plan_embed(ctx, emb, Ls, NULL, ref->X, Xs, &r);
     printf("NaN length:          status %d (%s): %s\n", rc, elsa_status_name(rc),
            elsa_context_message(ctx));
     elsa_context_clear(ctx);
@@ -135,7 +135,7 @@ int main(int argc, char **argv)
     for (int i = 0; i < 3; i++)
         elsa_mesh_free(&m[i]), free(err[i]);
     free(L), free(Ln), free(Ls), free(Xs);
-    elsa_embedder_free(&emb);
+    elsa_embed_plan_free(&emb);
     elsa_mesh_free(&ref);
     elsa_mesh_free(&happy);
     elsa_topology_free(&t);

@@ -38,11 +38,11 @@ static void expect_closure(const elsa_mesh *m, double tol)
     double worst = 0;
     for (int32_t v = 0; v < a.t->V; v++) {
         double P[9];
-        elsa_closure_product(a.t, a.theta, a.beta, v, P);
+        elsa_embed_closure_product(a.t, a.theta, a.beta, v, P);
         for (int i = 0; i < 9; i++)
             worst = fmax(worst, fabs(P[i] - (i % 4 == 0)));
     }
-    double E = elsa_closure_energy(a.t, a.theta, a.beta, NULL);
+    double E = elsa_embed_closure_energy(a.t, a.theta, a.beta, NULL);
     if (worst > tol)
         print_message("closure worst entry %.3g energy %.3g\n", worst, E);
     assert_true(worst <= tol);
@@ -80,10 +80,10 @@ static void test_closure_mirror_and_perturbation(void **s)
     angles a = angles_of(m);
     for (int32_t e = 0; e < a.t->E; e++)
         a.beta[e] = -a.beta[e];
-    assert_true(elsa_closure_energy(a.t, a.theta, a.beta, NULL) < 1e-24);
+    assert_true(elsa_embed_closure_energy(a.t, a.theta, a.beta, NULL) < 1e-24);
     a.beta[17] = -a.beta[17] + 0.05;
     double per[642];
-    double E = elsa_closure_energy(a.t, a.theta, a.beta, per);
+    double E = elsa_embed_closure_energy(a.t, a.theta, a.beta, per);
     assert_true(E > 1e-4);
     /* only the two endpoints of edge 17 see it */
     int32_t ea = a.t->edges[34], eb = a.t->edges[35];
@@ -105,17 +105,17 @@ static void test_jacobian_finite_differences(void **s)
     for (int32_t v = 0; v < a.t->V; v += 7) {
         int32_t k = elsa_topology_degree(a.t, v), s0 = a.t->ring_start[v];
         double r[3], J[3 * 16];
-        double E = elsa_closure_residual(a.t, a.theta, a.beta, v, r, J);
+        double E = elsa_embed_closure_residual(a.t, a.theta, a.beta, v, r, J);
         double per[642];
-        elsa_closure_energy(a.t, a.theta, a.beta, per);
+        elsa_embed_closure_energy(a.t, a.theta, a.beta, per);
         assert_double_equal(E, per[v], 1e-14);
         for (int32_t i = 0; i < k; i++) {
             int32_t e = a.t->ring_edge[s0 + i];
             double h = 1e-6, b0 = a.beta[e], rp[3], rm[3];
             a.beta[e] = b0 + h;
-            elsa_closure_residual(a.t, a.theta, a.beta, v, rp, NULL);
+            elsa_embed_closure_residual(a.t, a.theta, a.beta, v, rp, NULL);
             a.beta[e] = b0 - h;
-            elsa_closure_residual(a.t, a.theta, a.beta, v, rm, NULL);
+            elsa_embed_closure_residual(a.t, a.theta, a.beta, v, rm, NULL);
             a.beta[e] = b0;
             for (int d = 0; d < 3; d++)
                 assert_double_equal(J[3 * i + d], (rp[d] - rm[d]) / (2 * h), 1e-8);

@@ -85,7 +85,7 @@ static void expect_reembedding(fixture *f, double *b, double angle_tol, const ch
           dbeta < angle_tol))
         print_message("%s: energy %.3g (stop %s after %d) max_rel %.3g align %.3g (size %.3g) "
                       "max angle error %.3g\n", what, r.closure_energy,
-                      elsa_stop_reason_name(r.dihedral.stop), r.dihedral.iterations, r.max_rel,
+                      elsa_embed_stop_reason_name(r.dihedral.stop), r.dihedral.iterations, r.max_rel,
                       r.align_rms, size, dbeta);
     assert_true(r.converged);
     assert_int_equal(r.polish_from_reference, 0); /* solved, not copied from the reference */
@@ -177,13 +177,13 @@ static void test_reusable_embedder(void **s)
     double *L2 = malloc(sizeof(double) * f.t->E), *X2 = malloc(sizeof(double) * 3 * f.t->V);
     elsa_mesh_edge_lengths(f.t, g->X, L2);
     elsa_context *ctx = elsa_context_alloc();
-    elsa_embedder *emb = NULL;
-    assert_int_equal(elsa_embedder_alloc(ctx, f.t, NULL, &emb), ELSA_OK);
+    elsa_embed_plan *emb = NULL;
+    assert_int_equal(elsa_embed_plan_alloc(ctx, f.t, NULL, &emb), ELSA_OK);
     const double *targets[3] = {f.L, L2, f.L};
     for (int k = 0; k < 3; k++) {
         double *b1 = perturbed(&f, 0.01, 6), *b2 = perturbed(&f, 0.01, 6);
         elsa_embed_result r1, r2;
-        assert_int_equal(elsa_embedder_embed(ctx, emb, targets[k], b1, f.m->X, f.X, &r1), ELSA_OK);
+        assert_int_equal(elsa_embed_plan_embed(ctx, emb, targets[k], b1, f.m->X, f.X, &r1), ELSA_OK);
         assert_int_equal(elsa_embed(ctx, f.t, targets[k], b2, f.m->X, NULL, X2, &r2), ELSA_OK);
         assert_memory_equal(f.X, X2, sizeof(double) * 3 * f.t->V);
         assert_memory_equal(b1, b2, sizeof(double) * f.t->E);
@@ -192,9 +192,9 @@ static void test_reusable_embedder(void **s)
         free(b1);
         free(b2);
     }
-    elsa_embedder_free(&emb);
+    elsa_embed_plan_free(&emb);
     assert_null(emb);
-    elsa_embedder_free(&emb);
+    elsa_embed_plan_free(&emb);
     elsa_context_free(&ctx);
     free(L2);
     free(X2);
@@ -254,21 +254,21 @@ static void test_stall_window_clamped(void **s)
     ellipsoid_midpoint(&f, &Lm, &bm);
     double *theta = malloc(sizeof(double) * 3 * f.t->F), *b = malloc(sizeof(double) * f.t->E);
     elsa_mesh_corner_angles(f.t, Lm, theta);
-    elsa_dihedral_report rep[3];
+    elsa_embed_dihedral_report rep[3];
     const int windows[3] = {63, 64, 1000};
     for (int k = 0; k < 3; k++) {
-        elsa_dihedral_options o = elsa_dihedral_options_default();
+        elsa_embed_dihedral_options o = elsa_embed_dihedral_options_default();
         o.stall_window = windows[k];
         o.stall_tol = 1e-3;
         o.max_iterations = 400;
-        elsa_dihedral_solver *ds = NULL;
-        assert_int_equal(elsa_dihedral_solver_alloc(NULL, f.t, &o, &ds), ELSA_OK);
+        elsa_embed_dihedral_solver *ds = NULL;
+        assert_int_equal(elsa_embed_dihedral_solver_alloc(NULL, f.t, &o, &ds), ELSA_OK);
         memcpy(b, bm, sizeof(double) * f.t->E);
-        assert_int_equal(elsa_dihedral_solve(NULL, ds, Lm, theta, b, &rep[k]), ELSA_OK);
-        elsa_dihedral_solver_free(&ds);
+        assert_int_equal(elsa_embed_dihedral_solve(NULL, ds, Lm, theta, b, &rep[k]), ELSA_OK);
+        elsa_embed_dihedral_solver_free(&ds);
     }
     print_message("stall window 63: %d steps, energy %.3g, stop %s\n", rep[0].iterations,
-                  rep[0].energy, elsa_stop_reason_name(rep[0].stop));
+                  rep[0].energy, elsa_embed_stop_reason_name(rep[0].stop));
     assert_int_equal(rep[0].stop, ELSA_STOP_STALL); /* a compromise: the window decides */
     assert_true(rep[0].iterations > 63);
     for (int k = 1; k < 3; k++) {
@@ -296,17 +296,17 @@ static void test_polish_target(void **s)
     double *X1 = malloc(sizeof(double) * V3), *X2 = malloc(sizeof(double) * V3);
     memcpy(X1, f.m->X, sizeof(double) * V3);
     memcpy(X2, f.m->X, sizeof(double) * V3);
-    elsa_polisher *p = NULL;
-    assert_int_equal(elsa_polisher_alloc(NULL, f.t, &p), ELSA_OK);
-    elsa_polish_options po = elsa_polish_options_default();
+    elsa_embed_polisher *p = NULL;
+    assert_int_equal(elsa_embed_polisher_alloc(NULL, f.t, &p), ELSA_OK);
+    elsa_embed_polish_options po = elsa_embed_polish_options_default();
     assert_true(po.max_rel_target == 0);
-    elsa_polish_report r1, r2;
+    elsa_embed_polish_report r1, r2;
     double m0, m1, m2;
     elsa_embed_length_errors(f.t, X1, Lg, NULL, &m0, NULL, NULL);
-    assert_int_equal(elsa_polish(NULL, p, Lg, X1, &po, &r1), ELSA_OK);
+    assert_int_equal(elsa_embed_polish(NULL, p, Lg, X1, &po, &r1), ELSA_OK);
     elsa_embed_length_errors(f.t, X1, Lg, NULL, &m1, NULL, NULL);
     po.max_rel_target = sqrt(m0 * m1);
-    assert_int_equal(elsa_polish(NULL, p, Lg, X2, &po, &r2), ELSA_OK);
+    assert_int_equal(elsa_embed_polish(NULL, p, Lg, X2, &po, &r2), ELSA_OK);
     elsa_embed_length_errors(f.t, X2, Lg, NULL, &m2, NULL, NULL);
     print_message("max_rel %.3g -> %.3g in %d steps; target %.3g: %.3g in %d steps\n", m0, m1,
                   r1.iterations, po.max_rel_target, m2, r2.iterations);
@@ -314,7 +314,7 @@ static void test_polish_target(void **s)
     assert_true(m2 <= po.max_rel_target);
     assert_true(m2 > m1);
     assert_true(r2.iterations >= 1 && r2.iterations < r1.iterations);
-    elsa_polisher_free(&p);
+    elsa_embed_polisher_free(&p);
     free(X1);
     free(X2);
     free(Lg);
@@ -383,8 +383,8 @@ static void test_refusals(void **s)
     const int32_t tri[3] = {0, 1, 2};
     elsa_topology *t = NULL;
     assert_int_equal(elsa_topology_alloc(NULL, 3, 1, tri, &t), ELSA_OK);
-    elsa_embedder *emb = NULL;
-    assert_int_equal(elsa_embedder_alloc(ctx, t, NULL, &emb), ELSA_EINPUT);
+    elsa_embed_plan *emb = NULL;
+    assert_int_equal(elsa_embed_plan_alloc(ctx, t, NULL, &emb), ELSA_EINPUT);
     assert_null(emb);
     assert_non_null(strstr(elsa_context_message(ctx), "no interior"));
     elsa_topology_free(&t);
@@ -399,14 +399,14 @@ static void test_allocation_failures(void **s)
     (void)s;
     fixture f = fixture_of(ellipsoid(1, 0.0));
     elsa_context *ctx = elsa_context_alloc();
-    elsa_embedder *emb = NULL;
+    elsa_embed_plan *emb = NULL;
     elsa_context_fail_allocation(ctx, 0, 0);
-    assert_int_equal(elsa_embedder_alloc(ctx, f.t, NULL, &emb), ELSA_OK);
-    elsa_embedder_free(&emb);
+    assert_int_equal(elsa_embed_plan_alloc(ctx, f.t, NULL, &emb), ELSA_OK);
+    elsa_embed_plan_free(&emb);
     long n = elsa_context_fail_allocation(ctx, 0, 0);
     for (long i = 1; i <= n; i++) {
         elsa_context_fail_allocation(ctx, i, 0);
-        int rc = elsa_embedder_alloc(ctx, f.t, NULL, &emb);
+        int rc = elsa_embed_plan_alloc(ctx, f.t, NULL, &emb);
         assert_int_equal(rc, ELSA_ENOMEM);
         assert_null(emb);
     }
@@ -462,7 +462,7 @@ static void test_open_real_mesh(void **s)
         assert_int_equal(elsa_embed(NULL, f.t, f.L, b, f.m->X, NULL, f.X, &r), ELSA_OK);
         print_message("horse, 1e-3 rad guess: closure %.3g after %d steps (stop %s), max_rel "
                       "%.3g, aligned RMS %.3g of the size\n", r.closure_energy,
-                      r.dihedral.iterations, elsa_stop_reason_name(r.dihedral.stop), r.max_rel,
+                      r.dihedral.iterations, elsa_embed_stop_reason_name(r.dihedral.stop), r.max_rel,
                       r.align_rms / diameter(f.m));
         assert_true(r.converged);
         assert_true(r.closure_energy < 1e-20);

@@ -18,8 +18,8 @@ static elsa_topology *topology_of(const elsa_mesh *m)
 static void expect_loops(elsa_mesh *m, int32_t n)
 {
     elsa_topology *t = topology_of(m);
-    elsa_loops *lp = NULL;
-    assert_int_equal(elsa_loops_alloc(NULL, t, &lp), ELSA_OK);
+    elsa_embed_loops *lp = NULL;
+    assert_int_equal(elsa_embed_loops_alloc(NULL, t, &lp), ELSA_OK);
     assert_int_equal(lp->n, n);
     for (int32_t k = 0; k < lp->n; k++) { /* each a closed walk across interior edges */
         for (int32_t i = lp->start[k]; i < lp->start[k + 1]; i++) {
@@ -30,9 +30,9 @@ static void expect_loops(elsa_mesh *m, int32_t n)
                         (t->edge_faces[2 * e] == g && t->edge_faces[2 * e + 1] == f));
         }
     }
-    elsa_loops_free(&lp);
+    elsa_embed_loops_free(&lp);
     assert_null(lp);
-    elsa_loops_free(&lp);
+    elsa_embed_loops_free(&lp);
     elsa_topology_free(&t);
     elsa_mesh_free(&m);
 }
@@ -55,14 +55,14 @@ static void expect_trivial(elsa_mesh *m)
     double *L = malloc(sizeof(double) * t->E), *b = malloc(sizeof(double) * t->E);
     elsa_mesh_edge_lengths(t, m->X, L);
     elsa_mesh_bending_angles(t, m->X, b);
-    elsa_loops *lp = NULL;
-    assert_int_equal(elsa_loops_alloc(NULL, t, &lp), ELSA_OK);
+    elsa_embed_loops *lp = NULL;
+    assert_int_equal(elsa_embed_loops_alloc(NULL, t, &lp), ELSA_OK);
     assert_true(lp->n > 0);
-    assert_true(elsa_holonomy_energy(t, lp, L, b) < 1e-26);
+    assert_true(elsa_embed_holonomy_energy(t, lp, L, b) < 1e-26);
     /* and bending one edge on a loop opens it */
     b[lp->edge[lp->start[0]]] += 0.1;
-    assert_true(elsa_holonomy_energy(t, lp, L, b) > 1e-4);
-    elsa_loops_free(&lp);
+    assert_true(elsa_embed_holonomy_energy(t, lp, L, b) > 1e-4);
+    elsa_embed_loops_free(&lp);
     free(L);
     free(b);
     elsa_topology_free(&t);
@@ -93,21 +93,21 @@ static void test_jacobian(void **s)
     uint64_t seed = 11;
     for (int32_t e = 0; e < t->E; e++) /* away from closure: the general case */
         b[e] += 0.2 * (2 * elsa_splitmix64_uniform(&seed) - 1);
-    elsa_loops *lp = NULL;
-    assert_int_equal(elsa_loops_alloc(NULL, t, &lp), ELSA_OK);
+    elsa_embed_loops *lp = NULL;
+    assert_int_equal(elsa_embed_loops_alloc(NULL, t, &lp), ELSA_OK);
     const double h = 0.37, d = 1e-6;
     for (int32_t k = 0; k < lp->n; k++) {
         int32_t m0 = lp->start[k], len = lp->start[k + 1] - m0;
         double r[6], *J = malloc(sizeof(double) * 6 * len);
-        elsa_holonomy_residual(t, lp, k, L, b, h, r, J);
+        elsa_embed_holonomy_residual(t, lp, k, L, b, h, r, J);
         double worst = 0, scale = 0;
         for (int32_t i = 0; i < len; i++) {
             int32_t e = lp->edge[m0 + i];
             double rp[6], rm[6], b0 = b[e];
             b[e] = b0 + d;
-            elsa_holonomy_residual(t, lp, k, L, b, h, rp, NULL);
+            elsa_embed_holonomy_residual(t, lp, k, L, b, h, rp, NULL);
             b[e] = b0 - d;
-            elsa_holonomy_residual(t, lp, k, L, b, h, rm, NULL);
+            elsa_embed_holonomy_residual(t, lp, k, L, b, h, rm, NULL);
             b[e] = b0;
             for (int c = 0; c < 6; c++) {
                 worst = fmax(worst, fabs((rp[c] - rm[c]) / (2 * d) - J[6 * i + c]));
@@ -118,7 +118,7 @@ static void test_jacobian(void **s)
         assert_true(worst < 1e-7 * scale);
         free(J);
     }
-    elsa_loops_free(&lp);
+    elsa_embed_loops_free(&lp);
     free(L);
     free(b);
     elsa_topology_free(&t);
@@ -144,7 +144,7 @@ static void expect_embeds(elsa_mesh *m, double amp)
     if (!(r.closure_energy < 1e-20 && r.max_rel < 1e-9))
         print_message("loops %d: energy %.3g holonomy %.3g (stop %s after %d) max_rel %.3g\n",
                       r.dihedral.loops, r.closure_energy, r.dihedral.holonomy,
-                      elsa_stop_reason_name(r.dihedral.stop), r.dihedral.iterations, r.max_rel);
+                      elsa_embed_stop_reason_name(r.dihedral.stop), r.dihedral.iterations, r.max_rel);
     assert_true(r.dihedral.loops > 0);
     assert_true(r.closure_energy < 1e-20);
     assert_true(r.dihedral.holonomy < 1e-20);
@@ -174,15 +174,15 @@ static void test_real_face(void **s)
     (void)s;
     char path[4096];
     TU_REQUIRE_DATA("ict-face/identity000.obj", path);
-    elsa_read_options ro = elsa_read_options_default();
+    elsa_mesh_file_read_options ro = elsa_mesh_file_read_options_default();
     ro.triangulate = 1;
     elsa_mesh *m = NULL;
     assert_int_equal(elsa_mesh_read(NULL, path, &ro, &m, NULL), ELSA_OK);
     elsa_topology *t = topology_of(m);
-    elsa_loops *lp = NULL;
-    assert_int_equal(elsa_loops_alloc(NULL, t, &lp), ELSA_OK);
+    elsa_embed_loops *lp = NULL;
+    assert_int_equal(elsa_embed_loops_alloc(NULL, t, &lp), ELSA_OK);
     assert_int_equal(lp->n, t->n_boundary_loops - 1 + 2 * t->genus);
-    elsa_loops_free(&lp);
+    elsa_embed_loops_free(&lp);
     elsa_topology_free(&t);
     expect_embeds(m, 1e-3);
 }
@@ -195,29 +195,29 @@ static void test_allocation_failures(void **s)
     elsa_mesh *m = tu_torus(8, 6, 2.0, 0.7);
     elsa_topology *t = topology_of(m);
     elsa_context *ctx = elsa_context_alloc();
-    elsa_dihedral_solver *ds = NULL;
+    elsa_embed_dihedral_solver *ds = NULL;
     elsa_context_fail_allocation(ctx, 0, 0);
-    assert_int_equal(elsa_dihedral_solver_alloc(ctx, t, NULL, &ds), ELSA_OK);
-    assert_int_equal(elsa_dihedral_solver_loops(ds), 2);
-    elsa_dihedral_solver_free(&ds);
+    assert_int_equal(elsa_embed_dihedral_solver_alloc(ctx, t, NULL, &ds), ELSA_OK);
+    assert_int_equal(elsa_embed_dihedral_solver_loops(ds), 2);
+    elsa_embed_dihedral_solver_free(&ds);
     long n = elsa_context_fail_allocation(ctx, 0, 0);
     assert_true(n > 10);
     for (long i = 1; i <= n; i++) {
         elsa_context_fail_allocation(ctx, i, 0);
-        assert_int_equal(elsa_dihedral_solver_alloc(ctx, t, NULL, &ds), ELSA_ENOMEM);
+        assert_int_equal(elsa_embed_dihedral_solver_alloc(ctx, t, NULL, &ds), ELSA_ENOMEM);
         assert_null(ds);
     }
     elsa_context_fail_allocation(ctx, 0, 0);
     /* the solve needs the lengths when there are loops */
-    assert_int_equal(elsa_dihedral_solver_alloc(ctx, t, NULL, &ds), ELSA_OK);
+    assert_int_equal(elsa_embed_dihedral_solver_alloc(ctx, t, NULL, &ds), ELSA_OK);
     double *theta = malloc(sizeof(double) * 3 * t->F), *b = malloc(sizeof(double) * t->E);
     elsa_mesh_edge_lengths(t, m->X, b);
     elsa_mesh_corner_angles(t, b, theta);
-    assert_int_equal(elsa_dihedral_solve(ctx, ds, NULL, theta, b, NULL), ELSA_EUSAGE);
+    assert_int_equal(elsa_embed_dihedral_solve(ctx, ds, NULL, theta, b, NULL), ELSA_EUSAGE);
     assert_non_null(strstr(elsa_context_message(ctx), "loops"));
     free(theta);
     free(b);
-    elsa_dihedral_solver_free(&ds);
+    elsa_embed_dihedral_solver_free(&ds);
     elsa_context_free(&ctx);
     elsa_topology_free(&t);
     elsa_mesh_free(&m);

@@ -102,7 +102,7 @@ static void test_repairs_reach_closure(void **state)
     bend_free(&b);
 }
 
-/* Step halving (elsa_dihedral_options.backtracks) on the same hard starts:
+/* Step halving (elsa_embed_dihedral_options.backtracks) on the same hard starts:
  * a rejected Levenberg-Marquardt step is halved before the damping grows.
  * With it the solves take fewer factorizations in all, halved steps are
  * counted (and none without it), each start converges to no more than a
@@ -115,20 +115,20 @@ static void test_step_halving(void **state)
     const int32_t E = b.t->E;
     double *theta = malloc(sizeof(double) * 3 * b.t->F), *g = malloc(sizeof(double) * E);
     elsa_mesh_corner_angles(b.t, b.L, theta);
-    elsa_dihedral_options off = elsa_dihedral_options_default(), on = off;
+    elsa_embed_dihedral_options off = elsa_embed_dihedral_options_default(), on = off;
     assert_int_equal(on.backtracks, 2);
     off.backtracks = 0;
-    elsa_dihedral_solver *s_on = NULL, *s_off = NULL;
-    assert_int_equal(elsa_dihedral_solver_alloc(NULL, b.t, &on, &s_on), ELSA_OK);
-    assert_int_equal(elsa_dihedral_solver_alloc(NULL, b.t, &off, &s_off), ELSA_OK);
+    elsa_embed_dihedral_solver *s_on = NULL, *s_off = NULL;
+    assert_int_equal(elsa_embed_dihedral_solver_alloc(NULL, b.t, &on, &s_on), ELSA_OK);
+    assert_int_equal(elsa_embed_dihedral_solver_alloc(NULL, b.t, &off, &s_off), ELSA_OK);
     int f_on = 0, f_off = 0, halved = 0;
     for (uint64_t seed = 1; seed <= 4; seed++) {
         double *g0 = noisy(&b, 100 + seed);
-        elsa_dihedral_report r_on, r_off;
+        elsa_embed_dihedral_report r_on, r_off;
         memcpy(g, g0, sizeof(double) * E);
-        assert_int_equal(elsa_dihedral_solve(NULL, s_off, b.L, theta, g, &r_off), ELSA_OK);
+        assert_int_equal(elsa_embed_dihedral_solve(NULL, s_off, b.L, theta, g, &r_off), ELSA_OK);
         memcpy(g, g0, sizeof(double) * E);
-        assert_int_equal(elsa_dihedral_solve(NULL, s_on, b.L, theta, g, &r_on), ELSA_OK);
+        assert_int_equal(elsa_embed_dihedral_solve(NULL, s_on, b.L, theta, g, &r_on), ELSA_OK);
         print_message("seed %d: factorizations %d -> %d (%d steps halved), energy %.3g -> "
                       "%.3g\n", (int)seed, r_off.factorizations, r_on.factorizations,
                       r_on.halvings, r_off.energy, r_on.energy);
@@ -138,19 +138,19 @@ static void test_step_halving(void **state)
         assert_int_equal(r_off.halvings, 0);
         assert_true(r_on.converged);
         assert_true(r_on.energy <= 10 * r_off.energy);
-        assert_true(fabs(elsa_closure_energy(b.t, theta, g, NULL) - r_on.energy) <=
+        assert_true(fabs(elsa_embed_closure_energy(b.t, theta, g, NULL) - r_on.energy) <=
                     1e-6 * r_on.energy + 1e-30);
         free(g0);
     }
     assert_true(halved > 0);
     assert_true(f_on < f_off);
     memcpy(g, b.beta, sizeof(double) * E);
-    elsa_dihedral_report r;
-    assert_int_equal(elsa_dihedral_solve(NULL, s_on, b.L, theta, g, &r), ELSA_OK);
+    elsa_embed_dihedral_report r;
+    assert_int_equal(elsa_embed_dihedral_solve(NULL, s_on, b.L, theta, g, &r), ELSA_OK);
     assert_true(r.energy < 1e-24);
     assert_int_equal(r.iterations, 0);
-    elsa_dihedral_solver_free(&s_on);
-    elsa_dihedral_solver_free(&s_off);
+    elsa_embed_dihedral_solver_free(&s_on);
+    elsa_embed_dihedral_solver_free(&s_off);
     free(theta);
     free(g);
     bend_free(&b);
@@ -240,21 +240,21 @@ static void test_guess_inside_patch(void **state)
     double *g = noisy(&b, 102), *theta = malloc(sizeof(double) * 3 * b.t->F);
     double *X = malloc(sizeof(double) * 3 * V), *guess = malloc(sizeof(double) * E);
     elsa_mesh_corner_angles(b.t, b.L, theta);
-    elsa_dihedral_solver *ds = NULL;
-    elsa_reconstructor *rec = NULL;
-    assert_int_equal(elsa_dihedral_solver_alloc(NULL, b.t, NULL, &ds), ELSA_OK);
-    assert_int_equal(elsa_reconstructor_alloc(NULL, b.t, &rec), ELSA_OK);
-    elsa_dihedral_report dr;
-    assert_int_equal(elsa_dihedral_solve(NULL, ds, b.L, theta, g, &dr), ELSA_OK);
+    elsa_embed_dihedral_solver *ds = NULL;
+    elsa_embed_reconstructor *rec = NULL;
+    assert_int_equal(elsa_embed_dihedral_solver_alloc(NULL, b.t, NULL, &ds), ELSA_OK);
+    assert_int_equal(elsa_embed_reconstructor_alloc(NULL, b.t, &rec), ELSA_OK);
+    elsa_embed_dihedral_report dr;
+    assert_int_equal(elsa_embed_dihedral_solve(NULL, ds, b.L, theta, g, &dr), ELSA_OK);
     assert_true(dr.energy > 1e-20); /* stalled: the case of a repair */
-    assert_int_equal(elsa_reconstruct(NULL, rec, b.L, g, X, NULL), ELSA_OK);
+    assert_int_equal(elsa_embed_reconstruct(NULL, rec, b.L, g, X, NULL), ELSA_OK);
     int32_t patch = -1;
-    elsa_repair_options ro = elsa_repair_options_default();
+    elsa_embed_repair_options ro = elsa_embed_repair_options_default();
     ro.rings = 1;
     ro.hot_fraction = 1e-2;
-    assert_int_equal(elsa_repair_guess(NULL, b.t, theta, g, X, &ro, guess, &patch), ELSA_OK);
+    assert_int_equal(elsa_embed_repair_guess(NULL, b.t, theta, g, X, &ro, guess, &patch), ELSA_OK);
     double *pv = malloc(sizeof(double) * V), top = 0;
-    elsa_closure_energy(b.t, theta, g, pv);
+    elsa_embed_closure_energy(b.t, theta, g, pv);
     for (int32_t v = 0; v < V; v++)
         top = fmax(top, pv[v]);
     /* the patch: the hot vertices and their neighbours */
@@ -285,24 +285,24 @@ static void test_guess_inside_patch(void **state)
     /* out of memory at each of its allocations: refused, nothing leaked */
     elsa_context *ctx = elsa_context_alloc();
     elsa_context_fail_allocation(ctx, 0, 0);
-    assert_int_equal(elsa_repair_guess(ctx, b.t, theta, g, X, &ro, guess, &patch), ELSA_OK);
+    assert_int_equal(elsa_embed_repair_guess(ctx, b.t, theta, g, X, &ro, guess, &patch), ELSA_OK);
     long n = elsa_context_fail_allocation(ctx, 0, 0);
     assert_true(n >= 1);
     for (long k = 1; k <= n; k++) {
         elsa_context_fail_allocation(ctx, k, 0);
-        assert_int_equal(elsa_repair_guess(ctx, b.t, theta, g, X, &ro, guess, &patch),
+        assert_int_equal(elsa_embed_repair_guess(ctx, b.t, theta, g, X, &ro, guess, &patch),
                          ELSA_ENOMEM);
         elsa_context_clear(ctx);
     }
     elsa_context_free(&ctx);
     /* no residual to speak of: no patch, the guess is the angles */
     memcpy(g, b.beta, sizeof(double) * E);
-    assert_int_equal(elsa_repair_guess(NULL, b.t, theta, g, b.X, NULL, guess, &patch), ELSA_OK);
+    assert_int_equal(elsa_embed_repair_guess(NULL, b.t, theta, g, b.X, NULL, guess, &patch), ELSA_OK);
     assert_int_equal(patch, 0);
     for (int32_t e = 0; e < E; e++)
         assert_true(isnan(g[e]) ? isnan(guess[e]) : guess[e] == g[e]);
-    elsa_dihedral_solver_free(&ds);
-    elsa_reconstructor_free(&rec);
+    elsa_embed_dihedral_solver_free(&ds);
+    elsa_embed_reconstructor_free(&rec);
     free(in);
     free(pv);
     free(g);

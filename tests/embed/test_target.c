@@ -50,34 +50,34 @@ static fixture bent(double amount)
 static void test_range(void **st)
 {
     (void)st;
-    elsa_bending_range *r = NULL;
-    assert_int_equal(elsa_bending_range_alloc(NULL, 0, &r), ELSA_EUSAGE);
-    assert_int_equal(elsa_bending_range_alloc(NULL, 4, &r), ELSA_OK);
+    elsa_embed_bending_range *r = NULL;
+    assert_int_equal(elsa_embed_bending_range_alloc(NULL, 0, &r), ELSA_EUSAGE);
+    assert_int_equal(elsa_embed_bending_range_alloc(NULL, 4, &r), ELSA_OK);
     double a[4] = {3.1, 0.2, -0.5, NAN}, b[4] = {-3.1, 0.4, -0.5, NAN};
-    double empty = elsa_bending_range_outside(r, a, 0.3, NULL, NULL);
+    double empty = elsa_embed_bending_range_outside(r, a, 0.3, NULL, NULL);
     assert_double_equal(empty, 0, 0);
-    elsa_bending_range_add(r, a);
-    elsa_bending_range_add(r, b);
+    elsa_embed_bending_range_add(r, a);
+    elsa_embed_bending_range_add(r, b);
     assert_double_equal(r->hi[0] - r->lo[0], 2 * M_PI - 6.2, 1e-12); /* 0.083, not 6.2 */
     int32_t n = -1;
     uint8_t flags[4];
-    assert_double_equal(elsa_bending_range_outside(r, a, 0, &n, flags), 0, 0);
+    assert_double_equal(elsa_embed_bending_range_outside(r, a, 0, &n, flags), 0, 0);
     assert_int_equal(n, 0);
-    assert_double_equal(elsa_bending_range_outside(r, b, 0, &n, flags), 0, 0);
+    assert_double_equal(elsa_embed_bending_range_outside(r, b, 0, &n, flags), 0, 0);
     /* 0.0 on the crease edge is pi away: outside; 0.75 on edge 1 is 0.35
      * beyond 0.4, outside without margin, inside with 0.4 */
     double c[4] = {0.0, 0.75, -0.5, NAN};
-    assert_double_equal(elsa_bending_range_outside(r, c, 0, &n, flags), 2.0 / 3, 1e-15);
+    assert_double_equal(elsa_embed_bending_range_outside(r, c, 0, &n, flags), 2.0 / 3, 1e-15);
     assert_int_equal(n, 2);
     assert_int_equal(flags[0], 1);
     assert_int_equal(flags[1], 1);
     assert_int_equal(flags[2], 0);
     assert_int_equal(flags[3], 0); /* a boundary edge: never counted */
-    assert_double_equal(elsa_bending_range_outside(r, c, 0.4, &n, NULL), 1.0 / 3, 1e-15);
+    assert_double_equal(elsa_embed_bending_range_outside(r, c, 0.4, &n, NULL), 1.0 / 3, 1e-15);
     double d[4] = {3.1, NAN, -0.5, 1.0}; /* NaN on an interior edge: outside */
-    assert_double_equal(elsa_bending_range_outside(r, d, 0.3, &n, NULL), 1.0 / 3, 1e-15);
-    elsa_bending_range_free(&r);
-    elsa_bending_range_free(&r);
+    assert_double_equal(elsa_embed_bending_range_outside(r, d, 0.3, &n, NULL), 1.0 / 3, 1e-15);
+    elsa_embed_bending_range_free(&r);
+    elsa_embed_bending_range_free(&r);
     assert_null(r);
 }
 
@@ -87,8 +87,8 @@ static void test_shell_objective(void **st)
 {
     (void)st;
     fixture f = bent(0.3);
-    elsa_polisher *p = NULL;
-    assert_int_equal(elsa_polisher_alloc(NULL, f.t, &p), ELSA_OK);
+    elsa_embed_polisher *p = NULL;
+    assert_int_equal(elsa_embed_polisher_alloc(NULL, f.t, &p), ELSA_OK);
     const int32_t E = f.t->E;
     double *L = malloc(sizeof(double) * E), *target = malloc(sizeof(double) * E);
     uint64_t seed = 7;
@@ -113,26 +113,26 @@ static void test_shell_objective(void **st)
         double db = remainder(f.beta[e] - target[e], 2 * M_PI);
         expect += w * L[e] * L[e] / area * db * db;
     }
-    elsa_polish_options po = elsa_polish_options_default();
+    elsa_embed_polish_options po = elsa_embed_polish_options_default();
     po.bending = w;
-    assert_double_equal(elsa_polish_objective(p, L, target, f.m->X, &po), expect, 1e-12 * expect);
+    assert_double_equal(elsa_embed_polish_objective(p, L, target, f.m->X, &po), expect, 1e-12 * expect);
     po.bending = 0; /* lengths alone */
-    double lengths_only = elsa_polish_objective(p, L, target, f.m->X, &po);
+    double lengths_only = elsa_embed_polish_objective(p, L, target, f.m->X, &po);
     assert_true(lengths_only < expect);
     /* a polish lowers it and moves the angles toward the targets */
     po.bending = w;
     po.max_iterations = 20;
-    elsa_polish_report rep;
+    elsa_embed_polish_report rep;
     double *X = malloc(sizeof(double) * 3 * f.t->V);
     memcpy(X, f.m->X, sizeof(double) * 3 * f.t->V);
-    assert_int_equal(elsa_polish_shell(NULL, p, L, target, X, &po, &rep), ELSA_OK);
+    assert_int_equal(elsa_embed_polish_shell(NULL, p, L, target, X, &po, &rep), ELSA_OK);
     assert_true(rep.objective < 0.5 * rep.objective_initial);
-    assert_double_equal(elsa_polish_objective(p, L, target, X, &po), rep.objective,
+    assert_double_equal(elsa_embed_polish_objective(p, L, target, X, &po), rep.objective,
                         1e-9 * rep.objective);
     free(X);
     free(L);
     free(target);
-    elsa_polisher_free(&p);
+    elsa_embed_polisher_free(&p);
     fixture_free(&f);
 }
 
@@ -146,13 +146,13 @@ static void test_target_realisable(void **st)
     elsa_embed_examples *x = NULL;
     assert_int_equal(elsa_embed_examples_alloc(NULL, a.t, 2, X, 1, &x), ELSA_OK);
     assert_int_equal(x->intersections, 0);
-    elsa_embedder *emb = NULL;
-    assert_int_equal(elsa_embedder_alloc(NULL, a.t, NULL, &emb), ELSA_OK);
+    elsa_embed_plan *emb = NULL;
+    assert_int_equal(elsa_embed_plan_alloc(NULL, a.t, NULL, &emb), ELSA_OK);
     elsa_embed_target T;
     elsa_embed_examples_target(x, b.L, NULL, a.m->X, &T);
     double *Y = malloc(sizeof(double) * 3 * a.t->V);
     elsa_embed_result r;
-    assert_int_equal(elsa_embedder_embed_target(NULL, emb, &T, NULL, Y, &r), ELSA_OK);
+    assert_int_equal(elsa_embed_plan_embed_target(NULL, emb, &T, NULL, Y, &r), ELSA_OK);
     assert_int_equal(r.start, 1); /* b's own angles close at once */
     assert_true(r.start_energy < 1e-20);
     assert_int_equal(r.compromise, 0);
@@ -164,7 +164,7 @@ static void test_target_realisable(void **st)
     assert_true(elsa_embed_result_usable(&r, why, sizeof why));
     assert_string_equal(why, "usable");
     free(Y);
-    elsa_embedder_free(&emb);
+    elsa_embed_plan_free(&emb);
     elsa_embed_examples_free(&x);
     fixture_free(&a);
     fixture_free(&b);
@@ -186,14 +186,14 @@ static void test_target_compromise(void **st)
     const double *X[1] = {a.m->X};
     elsa_embed_examples *x = NULL;
     assert_int_equal(elsa_embed_examples_alloc(NULL, a.t, 1, X, 1, &x), ELSA_OK);
-    elsa_embedder *emb = NULL;
-    assert_int_equal(elsa_embedder_alloc(NULL, a.t, NULL, &emb), ELSA_OK);
+    elsa_embed_plan *emb = NULL;
+    assert_int_equal(elsa_embed_plan_alloc(NULL, a.t, NULL, &emb), ELSA_OK);
     elsa_embed_target T;
     elsa_embed_examples_target(x, L, a.beta, a.m->X, &T);
     double *Y = malloc(sizeof(double) * 3 * a.t->V), *Z = malloc(sizeof(double) * 3 * a.t->V);
     double *b = malloc(sizeof(double) * E);
     elsa_embed_result r, plain;
-    assert_int_equal(elsa_embedder_embed_target(NULL, emb, &T, NULL, Y, &r), ELSA_OK);
+    assert_int_equal(elsa_embed_plan_embed_target(NULL, emb, &T, NULL, Y, &r), ELSA_OK);
     assert_int_equal(r.compromise, 1);
     assert_true(r.converged);
     assert_true(r.plausible);
@@ -205,13 +205,13 @@ static void test_target_compromise(void **st)
     elsa_embed_length_errors(a.t, Y, L, &rms, &mx, &edge, NULL);
     assert_double_equal(mx, r.max_rel, 1e-15);
     elsa_mesh_bending_angles(a.t, Y, b);
-    assert_double_equal(elsa_bending_range_outside(x->range, b, ELSA_OUTSIDE_MARGIN, NULL, NULL),
+    assert_double_equal(elsa_embed_bending_range_outside(x->range, b, ELSA_OUTSIDE_MARGIN, NULL, NULL),
                         r.outside, 1e-15);
     /* the plain embedder from the same angles bends more edges outside */
     memcpy(b, a.beta, sizeof(double) * E);
-    assert_int_equal(elsa_embedder_embed(NULL, emb, L, b, a.m->X, Z, &plain), ELSA_OK);
+    assert_int_equal(elsa_embed_plan_embed(NULL, emb, L, b, a.m->X, Z, &plain), ELSA_OK);
     elsa_mesh_bending_angles(a.t, Z, b);
-    double plain_outside = elsa_bending_range_outside(x->range, b, ELSA_OUTSIDE_MARGIN, NULL,
+    double plain_outside = elsa_embed_bending_range_outside(x->range, b, ELSA_OUTSIDE_MARGIN, NULL,
                                                       NULL);
     print_message("compromise: outside %.4f max_rel %.4f (w %g); plain: outside %.4f max_rel "
                   "%.4f\n", r.outside, r.max_rel, r.bending_weight, plain_outside,
@@ -221,7 +221,7 @@ static void test_target_compromise(void **st)
     free(Z);
     free(b);
     free(L);
-    elsa_embedder_free(&emb);
+    elsa_embed_plan_free(&emb);
     elsa_embed_examples_free(&x);
     fixture_free(&a);
 }
@@ -267,9 +267,9 @@ static void test_face_values(void **st)
     const int32_t F = a.t->F;
     double *X = malloc(sizeof(double) * 3 * a.t->V), *v = malloc(sizeof(double) * 3 * F);
     memcpy(X, a.m->X, sizeof(double) * 3 * a.t->V);
-    elsa_bending_range *r = NULL;
-    assert_int_equal(elsa_bending_range_alloc(NULL, a.t->E, &r), ELSA_OK);
-    elsa_bending_range_add(r, a.beta);
+    elsa_embed_bending_range *r = NULL;
+    assert_int_equal(elsa_embed_bending_range_alloc(NULL, a.t->E, &r), ELSA_OK);
+    elsa_embed_bending_range_add(r, a.beta);
     assert_int_equal(elsa_embed_face_values(NULL, a.t, X, a.L, r, 0.3, v), ELSA_OK);
     for (int32_t f = 0; f < F; f++) {
         assert_true(v[3 * f] < 1e-12);
@@ -294,7 +294,7 @@ static void test_face_values(void **st)
     assert_true(crossing > 0);
     assert_true(bad_length > 0);
     assert_true(outside > 0);
-    elsa_bending_range_free(&r);
+    elsa_embed_bending_range_free(&r);
     free(X);
     free(v);
     fixture_free(&a);
@@ -307,31 +307,31 @@ static void test_target_errors(void **st)
     (void)st;
     fixture a = bent(0.3);
     elsa_context *ctx = elsa_context_alloc();
-    elsa_embedder *emb = NULL;
-    assert_int_equal(elsa_embedder_alloc(ctx, a.t, NULL, &emb), ELSA_OK);
+    elsa_embed_plan *emb = NULL;
+    assert_int_equal(elsa_embed_plan_alloc(ctx, a.t, NULL, &emb), ELSA_OK);
     double *Y = malloc(sizeof(double) * 3 * a.t->V);
     elsa_embed_target T;
     memset(&T, 0, sizeof T);
-    assert_int_equal(elsa_embedder_embed_target(ctx, emb, NULL, NULL, Y, NULL), ELSA_EUSAGE);
-    assert_int_equal(elsa_embedder_embed_target(ctx, emb, &T, NULL, Y, NULL), ELSA_EUSAGE);
+    assert_int_equal(elsa_embed_plan_embed_target(ctx, emb, NULL, NULL, Y, NULL), ELSA_EUSAGE);
+    assert_int_equal(elsa_embed_plan_embed_target(ctx, emb, &T, NULL, Y, NULL), ELSA_EUSAGE);
     elsa_embed_start bad = {NULL, NULL, "nothing", 0};
     T.L = a.L;
     T.n_starts = 1;
     T.starts = &bad;
-    assert_int_equal(elsa_embedder_embed_target(ctx, emb, &T, NULL, Y, NULL), ELSA_EUSAGE);
+    assert_int_equal(elsa_embed_plan_embed_target(ctx, emb, &T, NULL, Y, NULL), ELSA_EUSAGE);
     assert_non_null(strstr(elsa_context_message(ctx), "start 0 has neither angles nor positions"));
-    elsa_bending_range *r = NULL;
-    assert_int_equal(elsa_bending_range_alloc(ctx, a.t->E + 1, &r), ELSA_OK);
+    elsa_embed_bending_range *r = NULL;
+    assert_int_equal(elsa_embed_bending_range_alloc(ctx, a.t->E + 1, &r), ELSA_OK);
     T.n_starts = 0;
     T.range = r;
-    assert_int_equal(elsa_embedder_embed_target(ctx, emb, &T, NULL, Y, NULL), ELSA_EUSAGE);
-    elsa_bending_range_free(&r);
+    assert_int_equal(elsa_embed_plan_embed_target(ctx, emb, &T, NULL, Y, NULL), ELSA_EUSAGE);
+    elsa_embed_bending_range_free(&r);
     T.range = NULL;
     double *L = malloc(sizeof(double) * a.t->E);
     memcpy(L, a.L, sizeof(double) * a.t->E);
     L[3] = -1;
     T.L = L;
-    assert_int_equal(elsa_embedder_embed_target(ctx, emb, &T, NULL, Y, NULL), ELSA_EINPUT);
+    assert_int_equal(elsa_embed_plan_embed_target(ctx, emb, &T, NULL, Y, NULL), ELSA_EINPUT);
     elsa_embed_examples *x = NULL;
     assert_int_equal(elsa_embed_examples_alloc(ctx, a.t, 0, NULL, 1, &x), ELSA_EUSAGE);
     /* allocation failures, every one in turn, on a compromise target */
@@ -341,14 +341,14 @@ static void test_target_errors(void **st)
     const double *X[1] = {a.m->X};
     long calls = 0;
     for (long n = 1;; n++) {
-        elsa_embedder_free(&emb);
+        elsa_embed_plan_free(&emb);
         elsa_context_fail_allocation(ctx, 0, 0);
-        assert_int_equal(elsa_embedder_alloc(ctx, a.t, NULL, &emb), ELSA_OK);
+        assert_int_equal(elsa_embed_plan_alloc(ctx, a.t, NULL, &emb), ELSA_OK);
         elsa_context_fail_allocation(ctx, n, 0);
         int rc = elsa_embed_examples_alloc(ctx, a.t, 1, X, 1, &x);
         if (!rc) {
             elsa_embed_examples_target(x, L, a.beta, a.m->X, &T);
-            rc = elsa_embedder_embed_target(ctx, emb, &T, NULL, Y, NULL);
+            rc = elsa_embed_plan_embed_target(ctx, emb, &T, NULL, Y, NULL);
         }
         calls = elsa_context_fail_allocation(ctx, 0, 0);
         elsa_embed_examples_free(&x);
@@ -360,7 +360,7 @@ static void test_target_errors(void **st)
     assert_true(calls > 0);
     free(L);
     free(Y);
-    elsa_embedder_free(&emb);
+    elsa_embed_plan_free(&emb);
     elsa_context_free(&ctx);
     fixture_free(&a);
 }

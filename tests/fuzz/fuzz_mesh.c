@@ -14,10 +14,10 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (fuzz_file(data + 1, size - 1, ext[data[0] & 3], path, sizeof path))
         return 0;
     elsa_context *ctx = elsa_context_alloc();
-    elsa_read_options ro = elsa_read_options_default();
+    elsa_mesh_file_read_options ro = elsa_mesh_file_read_options_default();
     ro.triangulate = (data[0] >> 2) & 1;
     elsa_mesh *m = NULL;
-    elsa_read_info info;
+    elsa_mesh_file_read_info info;
     if (elsa_mesh_read(ctx, path, &ro, &m, &info) == ELSA_OK) {
         elsa_topology *t = NULL; /* what import does next */
         if (elsa_topology_alloc(ctx, m->V, m->F, m->faces, &t) == ELSA_OK)

@@ -61,13 +61,13 @@ static int count_entries(const char *dir)
 
 /* Reads path expecting failure with status and a message containing want
  * (and the path, on one line); *out must stay untouched. */
-static void expect_read_error(const char *path, const elsa_read_options *o, int status,
+static void expect_read_error(const char *path, const elsa_mesh_file_read_options *o, int status,
                               const char *want)
 {
     elsa_context *ctx = elsa_context_alloc();
     assert_non_null(ctx);
     elsa_mesh sentinel, *m = &sentinel;
-    elsa_read_info info = {-7, -7};
+    elsa_mesh_file_read_info info = {-7, -7};
     int rc = elsa_mesh_read(ctx, path, o, &m, &info);
     const char *msg = elsa_context_message(ctx);
     print_message("    %s -> %s: %s\n", strrchr(path, '/') ? strrchr(path, '/') + 1 : path,
@@ -84,7 +84,7 @@ static void expect_read_error(const char *path, const elsa_read_options *o, int 
 
 /* Writes text to dir/name and expects the read to fail as above. */
 static void bad_file(const char *dir, const char *name, const char *text,
-                     const elsa_read_options *o, int status, const char *want)
+                     const elsa_mesh_file_read_options *o, int status, const char *want)
 {
     char path[4096];
     join(path, sizeof path, dir, name);
@@ -92,7 +92,7 @@ static void bad_file(const char *dir, const char *name, const char *text,
     expect_read_error(path, o, status, want);
 }
 
-static elsa_mesh *read_ok(const char *path, const elsa_read_options *o, elsa_read_info *info)
+static elsa_mesh *read_ok(const char *path, const elsa_mesh_file_read_options *o, elsa_mesh_file_read_info *info)
 {
     elsa_context *ctx = elsa_context_alloc();
     assert_non_null(ctx);
@@ -106,7 +106,7 @@ static elsa_mesh *read_ok(const char *path, const elsa_read_options *o, elsa_rea
 }
 
 static elsa_mesh *good_file(const char *dir, const char *name, const char *text,
-                            const elsa_read_options *o, elsa_read_info *info)
+                            const elsa_mesh_file_read_options *o, elsa_mesh_file_read_info *info)
 {
     char path[4096];
     join(path, sizeof path, dir, name);
@@ -117,7 +117,7 @@ static elsa_mesh *good_file(const char *dir, const char *name, const char *text,
 static void write_ok(const char *path, const elsa_mesh *m, int binary, int precision)
 {
     elsa_context *ctx = elsa_context_alloc();
-    elsa_write_options wo = elsa_write_options_default();
+    elsa_mesh_file_write_options wo = elsa_mesh_file_write_options_default();
     wo.binary = binary;
     if (precision)
         wo.precision = precision;
@@ -208,7 +208,7 @@ static void test_round_trips(void **state)
                      formats[k].ext);
             join(path, sizeof path, dir, name);
             write_ok(path, meshes[i], formats[k].binary, 0);
-            elsa_read_info info = {0, 0};
+            elsa_mesh_file_read_info info = {0, 0};
             elsa_mesh *b = read_ok(path, NULL, &info);
             assert_int_equal(info.polygons, meshes[i]->F);
             assert_int_equal(info.triangulated, 0);
@@ -253,7 +253,7 @@ static void test_precision_option(void **state)
     assert_true(worst <= 5e-6);
     elsa_mesh_free(&b);
     elsa_context *ctx = elsa_context_alloc();
-    elsa_write_options wo = elsa_write_options_default();
+    elsa_mesh_file_write_options wo = elsa_mesh_file_write_options_default();
     wo.precision = 0;
     assert_int_equal(elsa_mesh_write(ctx, path, a, &wo), ELSA_EUSAGE);
     elsa_context_free(&ctx);
@@ -537,9 +537,9 @@ static void test_polygons(void **state)
     tu_tmpdir(dir, sizeof dir);
     const char *quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
     bad_file(dir, "q.obj", quad, NULL, ELSA_EINPUT, "face 0: polygon with 4 vertices");
-    elsa_read_options o = elsa_read_options_default();
+    elsa_mesh_file_read_options o = elsa_mesh_file_read_options_default();
     o.triangulate = 1;
-    elsa_read_info info = {0, 0};
+    elsa_mesh_file_read_info info = {0, 0};
     elsa_mesh *m = good_file(dir, "q.obj", quad, &o, &info);
     static const int32_t q2[] = {0, 1, 2, 0, 2, 3};
     assert_faces(m, q2, 2);
@@ -578,7 +578,7 @@ static void test_degenerate_faces(void **state)
              tet_vertices);
     bad_file(dir, "dup.off", text, NULL, ELSA_EINPUT, "face 4: same vertices as face 0");
     /* duplicated quads, rotated: only the polygon check can see it */
-    elsa_read_options o = elsa_read_options_default();
+    elsa_mesh_file_read_options o = elsa_mesh_file_read_options_default();
     o.triangulate = 1;
     bad_file(dir, "dupq.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\nf 2 3 4 1\n", &o,
              ELSA_EINPUT, "face 1: same vertices as face 0");
@@ -632,7 +632,7 @@ static void test_keep_defects(void **state)
     (void)state;
     char dir[4096], text[1024], path[4096];
     tu_tmpdir(dir, sizeof dir);
-    elsa_read_options o = elsa_read_options_default();
+    elsa_mesh_file_read_options o = elsa_mesh_file_read_options_default();
     o.keep_defects = 1;
     /* a pinched vertex: OpenMesh adds a face on copies of its vertices */
     const char *pinch = "OFF\n7 8 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n-1 0 0\n0 -1 0\n0 0 -1\n"
@@ -656,7 +656,7 @@ static void test_keep_defects(void **state)
     assert_int_equal(m->faces[3], 1);
     elsa_mesh *w = NULL;
     join(path, sizeof path, dir, "flip.ply");
-    elsa_write_options wo = elsa_write_options_default();
+    elsa_mesh_file_write_options wo = elsa_mesh_file_write_options_default();
     wo.binary = 1;
     assert_int_equal(elsa_mesh_write(NULL, path, m, &wo), ELSA_OK);
     w = read_ok(path, &o, NULL);
@@ -852,7 +852,7 @@ static void test_write_failures(void **state)
         char other[4096], name[32];
         snprintf(name, sizeof name, "fresh.%s", formats[i].ext);
         join(other, sizeof other, dir, name);
-        elsa_write_options wo = elsa_write_options_default();
+        elsa_mesh_file_write_options wo = elsa_mesh_file_write_options_default();
         wo.binary = formats[i].binary;
         assert_int_equal(elsa_mesh_write(ctx, other, t, &wo), ELSA_EINPUT);
     }
@@ -984,9 +984,9 @@ static void real(const char *sub, int triangulate, int32_t V, int32_t F, int32_t
 {
     char path[4096];
     TU_REQUIRE_DATA(sub, path);
-    elsa_read_options o = elsa_read_options_default();
+    elsa_mesh_file_read_options o = elsa_mesh_file_read_options_default();
     o.triangulate = triangulate;
-    elsa_read_info info = {0, 0};
+    elsa_mesh_file_read_info info = {0, 0};
     elsa_mesh *m = read_ok(path, &o, &info);
     print_message("    %s: V %d F %d (%d polygons, %d split)\n", sub, m->V, m->F, info.polygons,
                   info.triangulated);

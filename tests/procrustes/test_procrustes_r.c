@@ -421,8 +421,8 @@ static void test_hands(void **state)
         snprintf(sub, sizeof sub, "hand-gestures/%d.off", i);
         assert_non_null(tu_data_path(sub, path, sizeof path));
         elsa_mesh *mesh = NULL;
-        elsa_read_options ro = elsa_read_options_default();
-        elsa_read_info ri = {0};
+        elsa_mesh_file_read_options ro = elsa_mesh_file_read_options_default();
+        elsa_mesh_file_read_info ri = {0};
         assert_int_equal(elsa_mesh_read(ctx, path, &ro, &mesh, &ri), 0);
         if (!X) {
             k = mesh->V;

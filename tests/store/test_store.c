@@ -1156,7 +1156,7 @@ static void import_set(const char *sub, int triangulate, int64_t N, int32_t V, i
     assert_non_null(p);
     char line[512];
     elsa_context *ctx = elsa_context_alloc();
-    elsa_read_options ro = elsa_read_options_default();
+    elsa_mesh_file_read_options ro = elsa_mesh_file_read_options_default();
     ro.triangulate = triangulate;
     elsa_store *s = NULL;
     int64_t n = 0;

@@ -745,7 +745,7 @@ static void test_ict(void **state)
     /* w = 0 gives neutral.obj exactly */
     char path[1200];
     snprintf(path, sizeof path, "%s/neutral.obj", dir);
-    elsa_read_options ro = elsa_read_options_default();
+    elsa_mesh_file_read_options ro = elsa_mesh_file_read_options_default();
     ro.triangulate = 1;
     elsa_mesh *neutral = NULL;
     CHECK_OK(ctx, elsa_mesh_read(ctx, path, &ro, &neutral, NULL));
