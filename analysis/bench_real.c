@@ -175,7 +175,8 @@ static void measure(fig *f, const elsa_topology *t, const elsa_stats_examples *x
     double rms;
     elsa_embed_length_errors(t, X, L, &rms, &r->max_rel, &r->rms_edge, NULL);
     elsa_mesh_bending_angles(t, X, scratch);
-    r->outside = elsa_embed_bending_range_outside(x->range, scratch, ELSA_OUTSIDE_MARGIN, NULL, NULL);
+    r->outside =
+        elsa_embed_bending_range_outside(x->range, scratch, ELSA_OUTSIDE_MARGIN, NULL, NULL);
     elsa_intersect_report ir = {0};
     if (elsa_mesh_self_intersections(f->ctx, t, X, NULL, &ir)) {
         elsa_context_clear(f->ctx);
@@ -281,7 +282,8 @@ static int64_t nearest_row(const elsa_stats_examples *x)
 }
 
 static int run_mean(bench *B, const elsa_store *s, const elsa_stats_selection *all,
-                    elsa_embed_plan *emb, elsa_embed_polisher *pol, elsa_stats_examples *x, double **out)
+                    elsa_embed_plan *emb, elsa_embed_polisher *pol, elsa_stats_examples *x,
+                    double **out)
 {
     fig *f = B->f;
     elsa_stats_mean *m = NULL;
@@ -302,7 +304,8 @@ static int run_mean(bench *B, const elsa_store *s, const elsa_stats_selection *a
 }
 
 static int run_walks(bench *B, const elsa_store *s, const elsa_stats_selection *all,
-                     elsa_embed_plan *emb, elsa_embed_polisher *pol, elsa_stats_examples *x, double **out)
+                     elsa_embed_plan *emb, elsa_embed_polisher *pol, elsa_stats_examples *x,
+                     double **out)
 {
     fig *f = B->f;
     const elsa_topology *t = elsa_store_topology(s);
@@ -398,8 +401,8 @@ static int run_loo(bench *B, const elsa_store *s, elsa_embed_plan *emb, elsa_emb
         if (!rc) {
             /* the pose itself against the others: the baseline */
             elsa_store_row(f->ctx, s, ELSA_STORE_BENDING, left, beta);
-            double own = elsa_embed_bending_range_outside(x->range, beta, ELSA_OUTSIDE_MARGIN, NULL,
-                                                    NULL);
+            double own =
+                elsa_embed_bending_range_outside(x->range, beta, ELSA_OUTSIDE_MARGIN, NULL, NULL);
             char param[300], name[256] = "";
             elsa_store_row_name(f->ctx, s, left, name, sizeof name);
             snprintf(param, sizeof param, "%s (own %.4f)", name, own);

@@ -161,7 +161,8 @@ static void perturbed(const subject *s, double amplitude, int seed, double *beta
 
 /* One start: the embed (or the floor) from beta, judged against s. */
 static void run_start(const subject *s, elsa_embed_plan *emb, elsa_embed_polisher *floor_fit,
-                      elsa_embed_reconstructor *rec, int solver, double *beta, double *X, outcome *o)
+                      elsa_embed_reconstructor *rec, int solver, double *beta, double *X,
+                      outcome *o)
 {
     elsa_context *ctx = elsa_context_alloc();
     const elsa_topology *t = s->t;
@@ -249,7 +250,8 @@ static void bench_subject(const subject *s, int seeds, double lbfgs_s)
     elsa_embed_polisher *floor_fit = NULL;
     elsa_embed_reconstructor *rec = NULL;
     if (elsa_embed_plan_alloc(ctx, s->t, &go, &gn) || elsa_embed_plan_alloc(ctx, s->t, &lo, &lb) ||
-        elsa_embed_polisher_alloc(ctx, s->t, &floor_fit) || elsa_embed_reconstructor_alloc(ctx, s->t, &rec))
+        elsa_embed_polisher_alloc(ctx, s->t, &floor_fit) ||
+        elsa_embed_reconstructor_alloc(ctx, s->t, &rec))
         die(ctx, s->name);
     double *beta = xmalloc(sizeof(double) * s->t->E), *X = xmalloc(sizeof(double) * 3 * s->t->V);
     outcome o[MAX_SEEDS];

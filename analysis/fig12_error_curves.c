@@ -269,15 +269,16 @@ int main(int argc, char **argv)
     FILE *md = fig_open(&f, "fig12_summary.md");
     if (!md)
         return fig_done(&f, 4);
-    fprintf(md, "# Fig. 12: error curves along %d-frame sequences\n\n"
-                "Per frame, against the frame's interpolated target lengths L: max_rel = "
-                "max |l - L| / L and rms_rel = sqrt(sum (l - L)^2) / sum L for every frame "
-                "embedded (full), key frames every %d with linear reconstruction between "
-                "(key20), linear vertex interpolation of the aligned poses (vertex), and the "
-                "floor: the best direct fit of vertex positions to the targets from the "
-                "vertex-interpolated mesh (elsa_embed_polish; every 5th frame on the hand, every "
-                "10th on the horse). The same runs as `analysis/bench_interp`.\n\n", FRAMES,
-            KEY);
+    fprintf(md,
+            "# Fig. 12: error curves along %d-frame sequences\n\n"
+            "Per frame, against the frame's interpolated target lengths L: max_rel = "
+            "max |l - L| / L and rms_rel = sqrt(sum (l - L)^2) / sum L for every frame "
+            "embedded (full), key frames every %d with linear reconstruction between "
+            "(key20), linear vertex interpolation of the aligned poses (vertex), and the "
+            "floor: the best direct fit of vertex positions to the targets from the "
+            "vertex-interpolated mesh (elsa_embed_polish; every 5th frame on the hand, every "
+            "10th on the horse). The same runs as `analysis/bench_interp`.\n\n",
+            FRAMES, KEY);
     for (int s = 0; s < n; s++) {
         const set_result *r = &res[s];
         fprintf(md, "## %s: %s (V %d, E %d)\n\n", r->name, r->what, r->V, r->E);

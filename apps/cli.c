@@ -931,8 +931,8 @@ int cli_faces_write(elsa_context *ctx, const char *path, const elsa_topology *t,
     return rc;
 }
 
-int cli_read_mesh_set(elsa_context *ctx, int K, char *const *args, const elsa_mesh_file_read_options *ro,
-                      elsa_mesh_set **out)
+int cli_read_mesh_set(elsa_context *ctx, int K, char *const *args,
+                      const elsa_mesh_file_read_options *ro, elsa_mesh_set **out)
 {
     elsa_mesh_set *s = NULL;
     int rc = elsa_mesh_set_alloc(ctx, K, NULL, NULL, &s);

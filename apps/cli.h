@@ -232,7 +232,7 @@ int elsa_cmd_compare(int argc, char **argv);
  * (as cli_read_mesh), into *out (elsa_mesh_set_free): the first is the
  * reference, a mesh of another connectivity is refused naming it and the
  * first differing face (io/mesh_set.h).  Returns an elsa status. */
-int cli_read_mesh_set(elsa_context *ctx, int K, char *const *args, const elsa_mesh_file_read_options *ro,
-                      elsa_mesh_set **out);
+int cli_read_mesh_set(elsa_context *ctx, int K, char *const *args,
+                      const elsa_mesh_file_read_options *ro, elsa_mesh_set **out);
 
 #endif

@@ -237,19 +237,16 @@ static void print_json(const embed_args *a, const elsa_topology *t, const elsa_e
            "\"frames\": %.6f, \"positions\": %.6f, \"polish\": %.6f, \"total\": %.6f}, "
            "\"time_to_1e-6\": %.6f, \"time_to_1e-12\": %.6f}\n",
            t->V, t->E, t->F, a->solver, d->iterations, d->factorizations, d->halvings,
-           d->evaluations,
-           elsa_embed_stop_reason_name(d->stop), r->converged ? "true" : "false", d->energy_initial,
-           r->closure_energy, r->closure_energy_final, d->loops, d->holonomy, r->rms_rel,
-           r->max_rel, r->max_rel_edge,
-           r->rms_rel_edge, r->flipped, r->outside, r->outside_edges,
-           (long long)r->self_intersections, (long long)r->example_intersections,
-           r->plausible ? "true" : "false",
-           elsa_embed_result_usable(r, NULL, 0) ? "true" : "false",
+           d->evaluations, elsa_embed_stop_reason_name(d->stop), r->converged ? "true" : "false",
+           d->energy_initial, r->closure_energy, r->closure_energy_final, d->loops, d->holonomy,
+           r->rms_rel, r->max_rel, r->max_rel_edge, r->rms_rel_edge, r->flipped, r->outside,
+           r->outside_edges, (long long)r->self_intersections, (long long)r->example_intersections,
+           r->plausible ? "true" : "false", elsa_embed_result_usable(r, NULL, 0) ? "true" : "false",
            r->compromise ? "true" : "false", r->polished ? "true" : "false",
            r->polish_from_reference ? "true" : "false", r->polish.iterations, r->repairs,
-           r->repair_iterations, r->closure_energy_unrepaired, r->seconds_analysis, r->seconds_dihedral, r->seconds_frames, r->seconds_positions,
-           r->seconds_polish, r->seconds_total + r->seconds_analysis, d->time_to_1e6,
-           d->time_to_1e12);
+           r->repair_iterations, r->closure_energy_unrepaired, r->seconds_analysis,
+           r->seconds_dihedral, r->seconds_frames, r->seconds_positions, r->seconds_polish,
+           r->seconds_total + r->seconds_analysis, d->time_to_1e6, d->time_to_1e12);
 }
 
 static void print_text(const embed_args *a, const elsa_topology *t, const elsa_embed_result *r)
@@ -265,9 +262,10 @@ static void print_text(const embed_args *a, const elsa_topology *t, const elsa_e
                                 "local minimum (try --repair N)"
                               : ", converged";
     printf("  dihedral (%s): %d iteration%s (%d halved), %d factorization%s, closure energy %.3g "
-           "-> %.3g (stop: %s%s)\n", a->solver, d->iterations, d->iterations == 1 ? "" : "s",
-           d->halvings, d->factorizations, d->factorizations == 1 ? "" : "s", d->energy_initial,
-           r->closure_energy, elsa_embed_stop_reason_name(d->stop), verdict);
+           "-> %.3g (stop: %s%s)\n",
+           a->solver, d->iterations, d->iterations == 1 ? "" : "s", d->halvings, d->factorizations,
+           d->factorizations == 1 ? "" : "s", d->energy_initial, r->closure_energy,
+           elsa_embed_stop_reason_name(d->stop), verdict);
     if (a->repair > 0 && (r->repairs > 0 || r->repair_iterations > 0))
         printf("  repairs: %d kept (%d more iterations), closure energy %.3g before them\n",
                r->repairs, r->repair_iterations, r->closure_energy_unrepaired);

@@ -671,9 +671,10 @@ static int frame_verdict(interp_run *r, int i, int rc, const elsa_interp_frame *
     if (!strict || fr->kind != ELSA_FRAME_KEY || (fr->converged && fr->usable))
         return FRAME_WRITE;
     if (!fr->converged)
-        fprintf(stderr, "elsa interp: frame %d: the closure solve stopped (%s) at energy "
-                "%.3g; not written (--strict)\n", i, elsa_embed_stop_reason_name(fr->stop),
-                fr->closure_energy);
+        fprintf(stderr,
+                "elsa interp: frame %d: the closure solve stopped (%s) at energy "
+                "%.3g; not written (--strict)\n",
+                i, elsa_embed_stop_reason_name(fr->stop), fr->closure_energy);
     else /* converged, but no realisation: far off its lengths, crumpled or
           * self-intersecting (flips count against the previous frame: a real
           * motion may make them, so they are no verdict) */

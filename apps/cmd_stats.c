@@ -160,20 +160,23 @@ void sc_print_quality(FILE *f, const char *label, const elsa_embed_result *r)
 {
     char plaus[200];
     plausibility_text(r, plaus, sizeof plaus);
-    fprintf(f, "  %s: closure energy %.3g, rms_rel %.3g, max_rel %.3g (edge %d), per-edge rms "
-            "%.3g%s%s%s%s%s%s\n", label, r->closure_energy_final, r->rms_rel, r->max_rel,
-            r->max_rel_edge, r->rms_rel_edge, plaus,
-            r->converged ? "" : ", NOT converged (stop: ",
+    fprintf(f,
+            "  %s: closure energy %.3g, rms_rel %.3g, max_rel %.3g (edge %d), per-edge rms "
+            "%.3g%s%s%s%s%s%s\n",
+            label, r->closure_energy_final, r->rms_rel, r->max_rel, r->max_rel_edge,
+            r->rms_rel_edge, plaus, r->converged ? "" : ", NOT converged (stop: ",
             r->converged ? "" : elsa_embed_stop_reason_name(r->dihedral.stop),
-            r->converged ? "" : ")",
-            r->compromise ? ", elastic-shell compromise" : "",
-            r->compromise ? "" : r->polish_from_reference ? ", polished from the reference mesh"
-            : r->polished ? ", polished" : "");
+            r->converged ? "" : ")", r->compromise ? ", elastic-shell compromise" : "",
+            r->compromise              ? ""
+            : r->polish_from_reference ? ", polished from the reference mesh"
+            : r->polished              ? ", polished"
+                                       : "");
 }
 
 void sc_json_quality(FILE *f, const elsa_embed_result *r)
 {
-    fprintf(f, "{\"converged\": %s, \"usable\": %s, \"stop\": \"%s\", \"closure_energy\": %.6g, "
+    fprintf(f,
+            "{\"converged\": %s, \"usable\": %s, \"stop\": \"%s\", \"closure_energy\": %.6g, "
             "\"closure_energy_final\": %.6g, \"rms_rel\": %.6g, \"max_rel\": %.6g, "
             "\"max_rel_edge\": %d, \"rms_rel_edge\": %.6g, \"outside\": %.6g, "
             "\"outside_edges\": %d, \"self_intersections\": %lld, "
@@ -182,9 +185,9 @@ void sc_json_quality(FILE *f, const elsa_embed_result *r)
             "\"polish_from_reference\": %s, \"seconds\": %.4f}",
             r->converged ? "true" : "false",
             elsa_embed_result_usable(r, NULL, 0) ? "true" : "false",
-            elsa_embed_stop_reason_name(r->dihedral.stop), r->closure_energy, r->closure_energy_final,
-            r->rms_rel, r->max_rel, r->max_rel_edge, r->rms_rel_edge, r->outside,
-            r->outside_edges, (long long)r->self_intersections,
+            elsa_embed_stop_reason_name(r->dihedral.stop), r->closure_energy,
+            r->closure_energy_final, r->rms_rel, r->max_rel, r->max_rel_edge, r->rms_rel_edge,
+            r->outside, r->outside_edges, (long long)r->self_intersections,
             (long long)r->example_intersections, r->plausible ? "true" : "false", r->start,
             r->compromise ? "true" : "false", r->bending_weight, r->polished ? "true" : "false",
             r->polish_from_reference ? "true" : "false", r->seconds_total);

@@ -68,10 +68,10 @@ enum { SC_OPT_FACES = 1000, SC_OPT_MARGIN, SC_OPT_OUTSIDE_MAX };
 
 /* What an embedding of a statistical shape needs besides its lengths. */
 typedef struct sc_embedding {
-    elsa_embed_plan *emb;            /* made at the first sc_embed_write when NULL */
+    elsa_embed_plan *emb;          /* made at the first sc_embed_write when NULL */
     elsa_stats_examples *examples; /* the rows the shape comes from */
     const elsa_store *store;
-    elsa_embed_target_options target;    /* embed/target.h */
+    elsa_embed_target_options target; /* embed/target.h */
     const char *faces;             /* --report-faces file or NULL */
     int strict;
 } sc_embedding;

@@ -319,8 +319,8 @@ static int expr_realise(expr_args *a, expr_run *u)
     a->em.store = u->s;
     a->em.examples = u->ex;
     if (elsa_store_row_mesh(u->ctx, u->s, ref_row, &u->ref) ||
-        elsa_stats_expression_reference(u->ctx, u->s, u->x, a->subject ? ref_row : -1,
-                                        a->factor, u->ref->X) ||
+        elsa_stats_expression_reference(u->ctx, u->s, u->x, a->subject ? ref_row : -1, a->factor,
+                                        u->ref->X) ||
         elsa_embed_plan_alloc(u->ctx, t, NULL, &a->em.emb) ||
         sc_embed_write(u->ctx, &a->em, t, u->L, u->beta, u->ref->X, a->output, &u->r))
         return cli_fail("expr", u->ctx);

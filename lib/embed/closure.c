@@ -60,7 +60,7 @@ static void product_with_axes(const elsa_topology *t, const double *theta, const
 }
 
 void elsa_embed_closure_product(const elsa_topology *t, const double *theta, const double *beta,
-                          int32_t v, double P[9])
+                                int32_t v, double P[9])
 {
     product_with_axes(t, theta, beta, v, P, NULL);
 }
@@ -99,7 +99,7 @@ void elsa_embed_rotation_quaternion(const double P[9], double q[4])
 }
 
 double elsa_embed_closure_energy(const elsa_topology *t, const double *theta, const double *beta,
-                           double *per_vertex)
+                                 double *per_vertex)
 {
     double E = 0;
     for (int32_t v = 0; v < t->V; v++) {
@@ -121,7 +121,7 @@ double elsa_embed_closure_energy(const elsa_topology *t, const double *theta, co
 }
 
 double elsa_embed_closure_residual(const elsa_topology *t, const double *theta, const double *beta,
-                             int32_t v, double r[3], double *J)
+                                   int32_t v, double r[3], double *J)
 {
     const int32_t k = t->ring_start[v + 1] - t->ring_start[v];
     double P[9], q[4];

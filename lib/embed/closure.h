@@ -31,19 +31,19 @@ ELSA_API void elsa_embed_rotation_quaternion(const double P[9], double q[4]);
 
 /* P (3 x 3, row-major) of interior vertex v.  Boundary vertices: identity. */
 ELSA_API void elsa_embed_closure_product(const elsa_topology *t, const double *theta,
-                                   const double *beta, int32_t v, double P[9]);
+                                         const double *beta, int32_t v, double P[9]);
 
 /* Closure energy sum_v ||P_v - I||_F^2 over interior vertices.  When
  * per_vertex is non-NULL it receives each vertex's term (0 on the boundary). */
 ELSA_API double elsa_embed_closure_energy(const elsa_topology *t, const double *theta,
-                                    const double *beta, double *per_vertex);
+                                          const double *beta, double *per_vertex);
 
 /* Residual r (3) of interior vertex v and, when J is non-NULL, the exact
  * Jacobian stored transposed: J is k x 3 (k = degree of v), row i holding
  * dr/dbeta of ring edge i (edge t->ring_edge[ring_start[v] + i]).  Boundary
  * vertices give r = 0 and J = 0.  Returns |r|^2 (the vertex's energy). */
 ELSA_API double elsa_embed_closure_residual(const elsa_topology *t, const double *theta,
-                                      const double *beta, int32_t v, double r[3], double *J);
+                                            const double *beta, int32_t v, double r[3], double *J);
 
 #ifdef __cplusplus
 }

@@ -21,7 +21,7 @@ struct elsa_embed_dihedral_solver {
      * edges), then one per loop (6 residuals over the loop's edges). */
     int32_t nvert;      /* interior vertices */
     int32_t nblk;       /* nvert + loops->n */
-    elsa_embed_loops *loops;  /* non-contractible loops (embed/holonomy.h) */
+    elsa_embed_loops *loops; /* non-contractible loops (embed/holonomy.h) */
     int32_t *var;       /* E: variable of edge, -1 on the boundary */
     int32_t *edge_of;   /* n: edge of variable */
     int32_t *verts;     /* nvert interior vertices */
@@ -60,8 +60,8 @@ static int64_t blk_joff(const elsa_embed_dihedral_solver *s, int32_t q)
 }
 
 /* Residual of block q at angles x; J (k x nres) when non-NULL. */
-static double blk_residual(const elsa_embed_dihedral_solver *s, const double *theta, const double *x,
-                           int32_t q, double *r, double *J)
+static double blk_residual(const elsa_embed_dihedral_solver *s, const double *theta,
+                           const double *x, int32_t q, double *r, double *J)
 {
     if (q < s->nvert)
         return elsa_embed_closure_residual(s->t, theta, x, s->verts[q], r, J);
@@ -120,7 +120,8 @@ void elsa_embed_dihedral_solver_free(elsa_embed_dihedral_solver **s)
     *s = NULL;
 }
 
-void elsa_embed_dihedral_solver_set_options(elsa_embed_dihedral_solver *s, const elsa_embed_dihedral_options *opts)
+void elsa_embed_dihedral_solver_set_options(elsa_embed_dihedral_solver *s,
+                                            const elsa_embed_dihedral_options *opts)
 {
     s->opts = opts ? *opts : elsa_embed_dihedral_options_default();
 }
@@ -252,7 +253,8 @@ static int build_system(elsa_context *ctx, elsa_embed_dihedral_solver *s)
 }
 
 int elsa_embed_dihedral_solver_alloc(elsa_context *ctx, const elsa_topology *t,
-                               const elsa_embed_dihedral_options *opts, elsa_embed_dihedral_solver **out)
+                                     const elsa_embed_dihedral_options *opts,
+                                     elsa_embed_dihedral_solver **out)
 {
     elsa_embed_dihedral_solver *s = elsa_malloc(ctx, 1, sizeof *s);
     if (!s)
@@ -281,8 +283,8 @@ int elsa_embed_dihedral_solver_alloc(elsa_context *ctx, const elsa_topology *t,
 }
 
 /* Energy only, at full-length angle vector x: blocks [q0, q1). */
-static double energy_range(const elsa_embed_dihedral_solver *s, const double *theta, const double *x,
-                           int32_t q0, int32_t q1)
+static double energy_range(const elsa_embed_dihedral_solver *s, const double *theta,
+                           const double *x, int32_t q0, int32_t q1)
 {
     double E = 0, r[6];
     for (int32_t q = q0; q < q1; q++)
@@ -608,7 +610,7 @@ static int solve_lbfgs(elsa_context *ctx, elsa_embed_dihedral_solver *s, const d
 #endif
 
 int elsa_embed_dihedral_solve(elsa_context *ctx, elsa_embed_dihedral_solver *s, const double *L,
-                        const double *theta, double *beta, elsa_embed_dihedral_report *report)
+                              const double *theta, double *beta, elsa_embed_dihedral_report *report)
 {
     const elsa_topology *t = s->t;
     if (s->loops->n > 0 && !L)

@@ -30,10 +30,7 @@
 extern "C" {
 #endif
 
-enum elsa_embed_dihedral_method {
-    ELSA_DIHEDRAL_GAUSS_NEWTON = 0,
-    ELSA_DIHEDRAL_LBFGS = 1
-};
+enum elsa_embed_dihedral_method { ELSA_DIHEDRAL_GAUSS_NEWTON = 0, ELSA_DIHEDRAL_LBFGS = 1 };
 
 /* Why an iteration stopped. */
 enum elsa_embed_stop_reason {
@@ -108,15 +105,15 @@ typedef struct elsa_embed_dihedral_solver elsa_embed_dihedral_solver;
  * opts may be NULL (defaults).  Errors: ELSA_EINPUT when t has no interior
  * edge, ELSA_ENOMEM, ELSA_ENUMERIC (CHOLMOD). */
 ELSA_API int elsa_embed_dihedral_solver_alloc(elsa_context *ctx, const elsa_topology *t,
-                                        const elsa_embed_dihedral_options *opts,
-                                        elsa_embed_dihedral_solver **out);
+                                              const elsa_embed_dihedral_options *opts,
+                                              elsa_embed_dihedral_solver **out);
 
 /* Frees *s, sets *s = NULL; NULL-safe. */
 ELSA_API void elsa_embed_dihedral_solver_free(elsa_embed_dihedral_solver **s);
 
 /* Replaces the solver's options (e.g. to switch method between runs). */
 ELSA_API void elsa_embed_dihedral_solver_set_options(elsa_embed_dihedral_solver *s,
-                                               const elsa_embed_dihedral_options *opts);
+                                                     const elsa_embed_dihedral_options *opts);
 
 /* Solves for the bending angles given corner angles theta of target lengths
  * L (E; needed for the loops' translations, may be NULL only on a topology
@@ -127,8 +124,9 @@ ELSA_API void elsa_embed_dihedral_solver_set_options(elsa_embed_dihedral_solver 
  * when the solve broke down (then beta holds the best iterate).  Other
  * errors: ELSA_EUSAGE when L is NULL on a topology with loops, or L-BFGS is
  * asked of a build without liblbfgs; ELSA_ENOMEM (CHOLMOD, L-BFGS). */
-ELSA_API int elsa_embed_dihedral_solve(elsa_context *ctx, elsa_embed_dihedral_solver *s, const double *L,
-                                 const double *theta, double *beta, elsa_embed_dihedral_report *report);
+ELSA_API int elsa_embed_dihedral_solve(elsa_context *ctx, elsa_embed_dihedral_solver *s,
+                                       const double *L, const double *theta, double *beta,
+                                       elsa_embed_dihedral_report *report);
 
 /* Number of unknowns (interior edges), of residuals (3 per interior vertex,
  * 6 per loop) and of holonomy loops. */

@@ -57,7 +57,7 @@ void elsa_embed_plan_set_options(elsa_embed_plan *emb, const elsa_embed_options 
 }
 
 int elsa_embed_plan_alloc(elsa_context *ctx, const elsa_topology *t, const elsa_embed_options *opts,
-                        elsa_embed_plan **out)
+                          elsa_embed_plan **out)
 {
     double t0 = elsa_now();
     elsa_embed_plan *e = elsa_malloc(ctx, 1, sizeof *e);
@@ -233,7 +233,8 @@ static int repair_rounds(elsa_context *ctx, elsa_embed_plan *emb, const double *
         int32_t patch = 0;
         rc = elsa_embed_reconstruct(ctx, emb->recon, L, emb->beta, emb->X, NULL);
         if (!rc)
-            rc = elsa_embed_repair_guess(ctx, t, emb->theta, emb->beta, emb->X, &ro, emb->trial, &patch);
+            rc = elsa_embed_repair_guess(ctx, t, emb->theta, emb->beta, emb->X, &ro, emb->trial,
+                                         &patch);
         elsa_embed_dihedral_report d = {0};
         const double t_round = elsa_now() - t_solve;
         if (!rc && patch > 0)
@@ -273,7 +274,7 @@ static int repair_rounds(elsa_context *ctx, elsa_embed_plan *emb, const double *
 }
 
 int elsa_embed_plan_embed(elsa_context *ctx, elsa_embed_plan *emb, const double *L, double *beta,
-                        const double *Xref, double *X, elsa_embed_result *res)
+                          const double *Xref, double *X, elsa_embed_result *res)
 {
     const elsa_topology *t = emb->t;
     elsa_embed_result r;

@@ -41,7 +41,7 @@ typedef struct elsa_embed_options {
     elsa_embed_polish_options polish;     /* see embed/polish.h; here max_rel_target
                                        defaults to 1e-4 (a tenth of
                                        polish_threshold) */
-    int polish_mode;                /* enum elsa_embed_polish_mode, default AUTO */
+    int polish_mode;                      /* enum elsa_embed_polish_mode, default AUTO */
     double polish_threshold;        /* AUTO polishes when max_rel exceeds this
                                        (1e-3: below, the polish of a least-
                                        squares compromise on a near-singular
@@ -68,7 +68,7 @@ typedef struct elsa_embed_options {
                                        mesh's own lengths from a noisy guess; a
                                        least-squares compromise only pays for
                                        the extra solve) */
-    elsa_embed_repair_options repair;     /* see embed/repair.h */
+    elsa_embed_repair_options repair; /* see embed/repair.h */
     int align;                      /* align rigidly to the reference (default 1) */
     int check_lengths;              /* refuse lengths violating triangle
                                        inequalities (default 1) */
@@ -106,7 +106,7 @@ typedef struct elsa_embed_result {
     int repairs;                 /* repairs kept (repair_rounds) */
     int repair_iterations, repair_factorizations; /* of their solves, kept or not */
     double closure_energy_unrepaired; /* after the first dihedral solve */
-    double seconds_analysis;     /* one-time analysis at elsa_embed_plan_alloc */
+    double seconds_analysis;          /* one-time analysis at elsa_embed_plan_alloc */
     double seconds_dihedral, seconds_frames, seconds_positions, seconds_polish, seconds_total;
     double seconds_repair;       /* of the repairs (inside seconds_dihedral) */
     /* Plausibility (embed/target.h; elsewhere not measured: outside and
@@ -139,7 +139,7 @@ typedef struct elsa_embed_plan elsa_embed_plan;
  * NULL.  Errors: ELSA_EINPUT (no interior edges), ELSA_ENOMEM,
  * ELSA_ENUMERIC. */
 ELSA_API int elsa_embed_plan_alloc(elsa_context *ctx, const elsa_topology *t,
-                                 const elsa_embed_options *opts, elsa_embed_plan **out);
+                                   const elsa_embed_options *opts, elsa_embed_plan **out);
 
 /* Frees *emb, sets *emb = NULL; NULL-safe. */
 ELSA_API void elsa_embed_plan_free(elsa_embed_plan **emb);
@@ -163,8 +163,8 @@ ELSA_API void elsa_embed_plan_set_options(elsa_embed_plan *emb, const elsa_embed
  * polisher is analysed at the first polish; repairs), ELSA_EUSAGE when
  * L-BFGS is asked of a build without liblbfgs. */
 ELSA_API int elsa_embed_plan_embed(elsa_context *ctx, elsa_embed_plan *emb, const double *L,
-                                 double *beta, const double *Xref, double *X,
-                                 elsa_embed_result *res);
+                                   double *beta, const double *Xref, double *X,
+                                   elsa_embed_result *res);
 
 /* One-shot: analyse t, embed once, free.  Errors: those of
  * elsa_embed_plan_alloc and elsa_embed_plan_embed. */

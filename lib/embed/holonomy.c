@@ -263,8 +263,8 @@ static void crossing(const double *P, const double *u, const double *Q, const do
 }
 
 double elsa_embed_holonomy_residual(const elsa_topology *t, const elsa_embed_loops *lp, int32_t k,
-                              const double *L, const double *beta, double h, double r[6],
-                              double *J)
+                                    const double *L, const double *beta, double h, double r[6],
+                                    double *J)
 {
     const int32_t s0 = lp->start[k], m = lp->start[k + 1] - s0;
     double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, tr[3] = {0, 0, 0};
@@ -332,8 +332,8 @@ double elsa_embed_holonomy_scale(const elsa_topology *t, const double *L)
     return t->E > 0 ? s / t->E : 1.0;
 }
 
-double elsa_embed_holonomy_energy(const elsa_topology *t, const elsa_embed_loops *lp, const double *L,
-                            const double *beta)
+double elsa_embed_holonomy_energy(const elsa_topology *t, const elsa_embed_loops *lp,
+                                  const double *L, const double *beta)
 {
     double h = elsa_embed_holonomy_scale(t, L), E = 0, r[6];
     for (int32_t k = 0; k < lp->n; k++)

@@ -49,7 +49,8 @@ typedef struct elsa_embed_loops {
  * boundary, summed over components).  *out is set (n may be 0); free with
  * elsa_embed_loops_free.  Errors: ELSA_ENOMEM; ELSA_ENUMERIC if the count does not
  * match Euler's formula (a topology this module does not understand). */
-ELSA_API int elsa_embed_loops_alloc(elsa_context *ctx, const elsa_topology *t, elsa_embed_loops **out);
+ELSA_API int elsa_embed_loops_alloc(elsa_context *ctx, const elsa_topology *t,
+                                    elsa_embed_loops **out);
 
 /* Frees *lp, sets *lp = NULL; NULL-safe. */
 ELSA_API void elsa_embed_loops_free(elsa_embed_loops **lp);
@@ -58,13 +59,13 @@ ELSA_API void elsa_embed_loops_free(elsa_embed_loops **lp);
  * beta (E), with translations divided by h > 0.  When J is non-NULL it
  * receives the exact Jacobian stored transposed, m x 6 (m the loop's
  * length): row i holds dr/dbeta of the loop's edge i.  Returns |r|^2. */
-ELSA_API double elsa_embed_holonomy_residual(const elsa_topology *t, const elsa_embed_loops *lp, int32_t k,
-                                       const double *L, const double *beta, double h, double r[6],
-                                       double *J);
+ELSA_API double elsa_embed_holonomy_residual(const elsa_topology *t, const elsa_embed_loops *lp,
+                                             int32_t k, const double *L, const double *beta,
+                                             double h, double r[6], double *J);
 
 /* Holonomy energy: sum over loops of |r_k|^2 with h = mean of L. */
 ELSA_API double elsa_embed_holonomy_energy(const elsa_topology *t, const elsa_embed_loops *lp,
-                                     const double *L, const double *beta);
+                                           const double *L, const double *beta);
 
 /* Mean of the E lengths L (the default scale h). */
 ELSA_API double elsa_embed_holonomy_scale(const elsa_topology *t, const double *L);

@@ -53,8 +53,8 @@ void elsa_embed_bending_range_add(elsa_embed_bending_range *r, const double *bet
     r->n++;
 }
 
-double elsa_embed_bending_range_outside(const elsa_embed_bending_range *r, const double *beta, double margin,
-                                  int32_t *outside_edges, uint8_t *flags)
+double elsa_embed_bending_range_outside(const elsa_embed_bending_range *r, const double *beta,
+                                        double margin, int32_t *outside_edges, uint8_t *flags)
 {
     int32_t interior = 0, out = 0;
     for (int32_t e = 0; e < r->E; e++) {

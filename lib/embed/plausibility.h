@@ -39,7 +39,8 @@ typedef struct elsa_embed_bending_range {
 
 /* An empty range over E edges into *out, freed with
  * elsa_embed_bending_range_free.  Errors: ELSA_EUSAGE E < 1, ELSA_ENOMEM. */
-ELSA_API int elsa_embed_bending_range_alloc(elsa_context *ctx, int32_t E, elsa_embed_bending_range **out);
+ELSA_API int elsa_embed_bending_range_alloc(elsa_context *ctx, int32_t E,
+                                            elsa_embed_bending_range **out);
 
 /* Frees *r and sets *r = NULL; NULL-safe. */
 ELSA_API void elsa_embed_bending_range_free(elsa_embed_bending_range **r);
@@ -53,9 +54,9 @@ ELSA_API void elsa_embed_bending_range_add(elsa_embed_bending_range *r, const do
  * 0 when r has no input or no interior edge.  outside_edges (may be NULL)
  * receives how many, flags (E, may be NULL) 1 for those edges and 0
  * elsewhere.  A NaN angle on an interior edge counts as outside. */
-ELSA_API double elsa_embed_bending_range_outside(const elsa_embed_bending_range *r, const double *beta,
-                                           double margin, int32_t *outside_edges,
-                                           uint8_t *flags);
+ELSA_API double elsa_embed_bending_range_outside(const elsa_embed_bending_range *r,
+                                                 const double *beta, double margin,
+                                                 int32_t *outside_edges, uint8_t *flags);
 
 #ifdef __cplusplus
 }

@@ -213,8 +213,8 @@ static int bending_on(const elsa_embed_polisher *p, int32_t e)
 /* The bending residual of edge e, sqrt(wb_e) times the angle's distance to
  * its target on the circle, with its gradient g (may be NULL) over quad q;
  * *ok is 0 where a face is degenerate (no gradient). */
-static double bend_residual(const elsa_embed_polisher *p, const double *X, int32_t e, double g[4][3],
-                            int32_t q[4], int *ok)
+static double bend_residual(const elsa_embed_polisher *p, const double *X, int32_t e,
+                            double g[4][3], int32_t q[4], int *ok)
 {
     edge_quad(p->t, e, q);
     double beta;
@@ -255,8 +255,8 @@ static double objective(const elsa_embed_polisher *p, const double *L, const dou
  * blocks doubled, which bounds g g^T from above (x^T M x = (g.x)^2 +
  * (g_c.x_c - g_d.x_d)^2), so the step is a damped Gauss-Newton step at the
  * factorization cost of the lengths alone. */
-static void add_bending(elsa_embed_polisher *p, const polish_system *s, double *A, const int32_t q[4],
-                        double rb, double scale, double g[4][3])
+static void add_bending(elsa_embed_polisher *p, const polish_system *s, double *A,
+                        const int32_t q[4], double rb, double scale, double g[4][3])
 {
     for (int u = 0; u < 4; u++)
         for (int i = 0; i < 3; i++) {
@@ -412,7 +412,8 @@ static double lm_try(elsa_embed_polisher *p, const double *L, double *X, lm_stat
 }
 
 static int polish(elsa_context *ctx, elsa_embed_polisher *p, const double *L, const double *beta,
-                  double *X, const elsa_embed_polish_options *opts, elsa_embed_polish_report *report)
+                  double *X, const elsa_embed_polish_options *opts,
+                  elsa_embed_polish_report *report)
 {
     const elsa_embed_polish_options o = opts ? *opts : elsa_embed_polish_options_default();
     const elsa_topology *t = p->t;
@@ -481,19 +482,20 @@ static int polish(elsa_context *ctx, elsa_embed_polisher *p, const double *L, co
 }
 
 int elsa_embed_polish(elsa_context *ctx, elsa_embed_polisher *p, const double *L, double *X,
-                const elsa_embed_polish_options *opts, elsa_embed_polish_report *report)
+                      const elsa_embed_polish_options *opts, elsa_embed_polish_report *report)
 {
     return polish(ctx, p, L, NULL, X, opts, report);
 }
 
-int elsa_embed_polish_shell(elsa_context *ctx, elsa_embed_polisher *p, const double *L, const double *beta,
-                      double *X, const elsa_embed_polish_options *opts, elsa_embed_polish_report *report)
+int elsa_embed_polish_shell(elsa_context *ctx, elsa_embed_polisher *p, const double *L,
+                            const double *beta, double *X, const elsa_embed_polish_options *opts,
+                            elsa_embed_polish_report *report)
 {
     return polish(ctx, p, L, beta, X, opts, report);
 }
 
 double elsa_embed_polish_objective(elsa_embed_polisher *p, const double *L, const double *beta,
-                             const double *X, const elsa_embed_polish_options *opts)
+                                   const double *X, const elsa_embed_polish_options *opts)
 {
     const double w = opts ? opts->bending : 0;
     p->beta_target = beta && w > 0 ? beta : NULL;

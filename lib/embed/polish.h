@@ -29,7 +29,7 @@ typedef struct elsa_embed_polish_options {
     double lambda;       /* proximal weight (default 0) */
     double max_rel_target; /* stop once max_e |l_e - L_e| / L_e is at most this
                               (default 0: never) */
-    double bending;      /* w of the bending term of elsa_embed_polish_shell (0) */
+    double bending;        /* w of the bending term of elsa_embed_polish_shell (0) */
 } elsa_embed_polish_options;
 
 /* The documented defaults. */
@@ -46,7 +46,8 @@ typedef struct elsa_embed_polisher elsa_embed_polisher;
 /* Analyses topology t (kept by reference, must outlive p) into *out, freed
  * by the caller with elsa_embed_polisher_free.  Errors: ELSA_ENOMEM,
  * ELSA_ENUMERIC (CHOLMOD's analysis). */
-ELSA_API int elsa_embed_polisher_alloc(elsa_context *ctx, const elsa_topology *t, elsa_embed_polisher **out);
+ELSA_API int elsa_embed_polisher_alloc(elsa_context *ctx, const elsa_topology *t,
+                                       elsa_embed_polisher **out);
 
 /* Frees *p, sets *p = NULL; NULL-safe. */
 ELSA_API void elsa_embed_polisher_free(elsa_embed_polisher **p);
@@ -54,8 +55,9 @@ ELSA_API void elsa_embed_polisher_free(elsa_embed_polisher **p);
 /* Polishes X (V x 3, in/out) towards lengths L (E, positive).  opts and
  * report may be NULL.  Returns ELSA_OK (X improved or unchanged) or an
  * error from CHOLMOD / memory. */
-ELSA_API int elsa_embed_polish(elsa_context *ctx, elsa_embed_polisher *p, const double *L, double *X,
-                         const elsa_embed_polish_options *opts, elsa_embed_polish_report *report);
+ELSA_API int elsa_embed_polish(elsa_context *ctx, elsa_embed_polisher *p, const double *L,
+                               double *X, const elsa_embed_polish_options *opts,
+                               elsa_embed_polish_report *report);
 
 /* As elsa_embed_polish with a bending term toward target angles beta (E, NaN on
  * boundary edges and where no target is wanted), the discrete shells'
@@ -66,14 +68,16 @@ ELSA_API int elsa_embed_polish(elsa_context *ctx, elsa_embed_polisher *p, const 
  * met, it keeps the surface bent as the targets say instead of letting it
  * crumple into whatever fits the lengths best.  Errors as elsa_embed_polish. */
 ELSA_API int elsa_embed_polish_shell(elsa_context *ctx, elsa_embed_polisher *p, const double *L,
-                               const double *beta, double *X, const elsa_embed_polish_options *opts,
-                               elsa_embed_polish_report *report);
+                                     const double *beta, double *X,
+                                     const elsa_embed_polish_options *opts,
+                                     elsa_embed_polish_report *report);
 
 /* The objective f of elsa_embed_polish_shell (beta and opts->bending; without
  * them, of elsa_embed_polish) at X, without the proximal term and without
  * changing X.  A cheap score for choosing among starts. */
-ELSA_API double elsa_embed_polish_objective(elsa_embed_polisher *p, const double *L, const double *beta,
-                                      const double *X, const elsa_embed_polish_options *opts);
+ELSA_API double elsa_embed_polish_objective(elsa_embed_polisher *p, const double *L,
+                                            const double *beta, const double *X,
+                                            const elsa_embed_polish_options *opts);
 
 #ifdef __cplusplus
 }

@@ -167,7 +167,8 @@ static int build_position_system(elsa_context *ctx, elsa_embed_reconstructor *r)
     return elsa_spd_factor(ctx, r->positions, 0.0);
 }
 
-int elsa_embed_reconstructor_alloc(elsa_context *ctx, const elsa_topology *t, elsa_embed_reconstructor **out)
+int elsa_embed_reconstructor_alloc(elsa_context *ctx, const elsa_topology *t,
+                                   elsa_embed_reconstructor **out)
 {
     elsa_embed_reconstructor *r = elsa_malloc(ctx, 1, sizeof *r);
     if (!r)
@@ -271,7 +272,8 @@ static void frame_apply(const elsa_embed_reconstructor *r, const double *x, doub
 }
 
 /* z = P^-1 y with P = dual Laplacian on every (row, component) slice. */
-static int frame_precondition(elsa_context *ctx, elsa_embed_reconstructor *r, const double *y, double *z)
+static int frame_precondition(elsa_context *ctx, elsa_embed_reconstructor *r, const double *y,
+                              double *z)
 {
     const int32_t F = r->t->F;
     const int64_t n = 3 * (int64_t)F;
@@ -491,7 +493,8 @@ static int solve_frames(elsa_context *ctx, elsa_embed_reconstructor *r, const do
     return ELSA_OK;
 }
 
-static void side_vector(const elsa_embed_reconstructor *r, const double *L, int32_t f, int k, double *c)
+static void side_vector(const elsa_embed_reconstructor *r, const double *L, int32_t f, int k,
+                        double *c)
 {
     double l = L[r->t->face_edges[3 * f + k]], p = r->psi[3 * f + k];
     double d0 = l * cos(p), d1 = l * sin(p);
@@ -500,8 +503,8 @@ static void side_vector(const elsa_embed_reconstructor *r, const double *L, int3
         c[i] = R[3 * i] * d0 + R[3 * i + 1] * d1;
 }
 
-static int solve_positions(elsa_context *ctx, elsa_embed_reconstructor *r, const double *L, double *X,
-                           elsa_embed_reconstruct_report *rep)
+static int solve_positions(elsa_context *ctx, elsa_embed_reconstructor *r, const double *L,
+                           double *X, elsa_embed_reconstruct_report *rep)
 {
     const elsa_topology *t = r->t;
     const int32_t V = t->V;
@@ -540,8 +543,8 @@ static int solve_positions(elsa_context *ctx, elsa_embed_reconstructor *r, const
     return ELSA_OK;
 }
 
-int elsa_embed_reconstruct(elsa_context *ctx, elsa_embed_reconstructor *r, const double *L, const double *beta,
-                     double *X, elsa_embed_reconstruct_report *report)
+int elsa_embed_reconstruct(elsa_context *ctx, elsa_embed_reconstructor *r, const double *L,
+                           const double *beta, double *X, elsa_embed_reconstruct_report *report)
 {
     elsa_embed_reconstruct_report rep = {0};
     double t0 = elsa_now();

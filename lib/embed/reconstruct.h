@@ -50,7 +50,7 @@ typedef struct elsa_embed_reconstruct_report {
  * the caller with elsa_embed_reconstructor_free.  Errors: ELSA_ENOMEM,
  * ELSA_ENUMERIC (CHOLMOD). */
 ELSA_API int elsa_embed_reconstructor_alloc(elsa_context *ctx, const elsa_topology *t,
-                                      elsa_embed_reconstructor **out);
+                                            elsa_embed_reconstructor **out);
 
 /* Frees *r, sets *r = NULL; NULL-safe. */
 ELSA_API void elsa_embed_reconstructor_free(elsa_embed_reconstructor **r);
@@ -59,7 +59,8 @@ ELSA_API void elsa_embed_reconstructor_free(elsa_embed_reconstructor **r);
  * (E; boundary entries ignored).  report may be NULL.  Errors: ELSA_ENUMERIC
  * if a system cannot be solved or a frame degenerates. */
 ELSA_API int elsa_embed_reconstruct(elsa_context *ctx, elsa_embed_reconstructor *r, const double *L,
-                              const double *beta, double *X, elsa_embed_reconstruct_report *report);
+                                    const double *beta, double *X,
+                                    elsa_embed_reconstruct_report *report);
 
 #ifdef __cplusplus
 }

@@ -46,8 +46,8 @@ static void smooth(const elsa_topology *t, const uint8_t *mark, double *Y, doubl
 }
 
 int elsa_embed_repair_guess(elsa_context *ctx, const elsa_topology *t, const double *theta,
-                      const double *beta, const double *X, const elsa_embed_repair_options *opts,
-                      double *guess, int32_t *patch)
+                            const double *beta, const double *X,
+                            const elsa_embed_repair_options *opts, double *guess, int32_t *patch)
 {
     elsa_embed_repair_options o = opts ? *opts : elsa_embed_repair_options_default();
     const int32_t V = t->V, E = t->E;

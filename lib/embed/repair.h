@@ -42,9 +42,9 @@ ELSA_API elsa_embed_repair_options elsa_embed_repair_options_default(void);
  * the dihedral solve's default tolerance: guess = beta).
  * opts may be NULL.  Errors: ELSA_ENOMEM. */
 ELSA_API int elsa_embed_repair_guess(elsa_context *ctx, const elsa_topology *t, const double *theta,
-                               const double *beta, const double *X,
-                               const elsa_embed_repair_options *opts, double *guess,
-                               int32_t *patch);
+                                     const double *beta, const double *X,
+                                     const elsa_embed_repair_options *opts, double *guess,
+                                     int32_t *patch);
 
 #ifdef __cplusplus
 }

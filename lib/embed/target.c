@@ -65,7 +65,7 @@ static int measure(elsa_context *ctx, elsa_embed_plan *emb, const elsa_embed_tar
     if (T->range) {
         elsa_mesh_bending_angles(t, c->X, emb->beta2);
         c->outside = elsa_embed_bending_range_outside(T->range, emb->beta2, o->outside_margin,
-                                                &c->outside_edges, NULL);
+                                                      &c->outside_edges, NULL);
     }
     c->intersections = -1;
     if (o->intersections) {
@@ -153,7 +153,8 @@ static int choose_start(elsa_embed_plan *emb, const elsa_embed_target *T, double
  * energy is below PROBE_CLOSING_ENERGY or still falls tenfold per step, on
  * to the embedder's own budget and stopping rules. */
 static int probe_solve(elsa_context *ctx, elsa_embed_plan *emb, const elsa_embed_target *T,
-                       const elsa_embed_target_options *o, double *beta, elsa_embed_dihedral_report *rep)
+                       const elsa_embed_target_options *o, double *beta,
+                       elsa_embed_dihedral_report *rep)
 {
     elsa_embed_dihedral_options d = emb->opts.dihedral;
     const int budget = d.max_iterations;
@@ -209,8 +210,8 @@ static int reconstruct_aligned(elsa_context *ctx, elsa_embed_plan *emb, const el
 /* One level of the compromise: the shell polish at weight w (0: lengths
  * alone) of c->X, then c measured. */
 static int shell_level(elsa_context *ctx, elsa_embed_plan *emb, const elsa_embed_target *T,
-                       const elsa_embed_target_options *o, const double *bend, double w, candidate *c,
-                       elsa_embed_result *r)
+                       const elsa_embed_target_options *o, const double *bend, double w,
+                       candidate *c, elsa_embed_result *r)
 {
     elsa_embed_polish_options po = emb->opts.polish;
     po.max_rel_target = 0;
@@ -239,8 +240,8 @@ static void keep_candidate(const candidate *c, candidate *keep, size_t n3)
  * reconstruction (solved->X) and the positions of the starts marked shell
  * (aligned to the reference); scratch (V x 3) is work. */
 static int shell_start(elsa_context *ctx, elsa_embed_plan *emb, const elsa_embed_target *T,
-                       const elsa_embed_target_options *o, const double *bend, const candidate *solved,
-                       double *scratch)
+                       const elsa_embed_target_options *o, const double *bend,
+                       const candidate *solved, double *scratch)
 {
     const size_t n3 = 3 * (size_t)emb->t->V;
     int rc = reconstruct_aligned(ctx, emb, T, bend, emb->X, NULL);
@@ -313,8 +314,8 @@ static int compromise_from(elsa_context *ctx, elsa_embed_plan *emb, const elsa_e
  * positions (real meshes: a surface that bends as the examples do), the
  * best by the score kept. */
 static int compromise(elsa_context *ctx, elsa_embed_plan *emb, const elsa_embed_target *T,
-                      const elsa_embed_target_options *o, const double *bend, const candidate *solved,
-                      candidate *out, elsa_embed_result *r)
+                      const elsa_embed_target_options *o, const double *bend,
+                      const candidate *solved, candidate *out, elsa_embed_result *r)
 {
     const size_t n3 = 3 * (size_t)emb->t->V;
     const double t0 = elsa_now();
@@ -370,8 +371,9 @@ static int check_target(elsa_context *ctx, const elsa_embed_plan *emb, const els
 }
 
 /* The final report of the kept candidate c. */
-static void finish(elsa_embed_plan *emb, const elsa_embed_target *T, const elsa_embed_target_options *o,
-                   const candidate *c, double *X, elsa_embed_result *r)
+static void finish(elsa_embed_plan *emb, const elsa_embed_target *T,
+                   const elsa_embed_target_options *o, const candidate *c, double *X,
+                   elsa_embed_result *r)
 {
     const elsa_topology *t = emb->t;
     if (c->X != X)
@@ -391,8 +393,9 @@ static void finish(elsa_embed_plan *emb, const elsa_embed_target *T, const elsa_
     r->plausible = c->plausible;
 }
 
-int elsa_embed_plan_embed_target(elsa_context *ctx, elsa_embed_plan *emb, const elsa_embed_target *T,
-                               const elsa_embed_target_options *opts, double *X, elsa_embed_result *res)
+int elsa_embed_plan_embed_target(elsa_context *ctx, elsa_embed_plan *emb,
+                                 const elsa_embed_target *T, const elsa_embed_target_options *opts,
+                                 double *X, elsa_embed_result *res)
 {
     const elsa_embed_target_options o = opts ? *opts : elsa_embed_target_options_default();
     const elsa_topology *t = emb->t;
@@ -527,7 +530,7 @@ int elsa_embed_examples_alloc(elsa_context *ctx, const elsa_topology *t, int32_t
     x->X = elsa_malloc(ctx, (size_t)n * n3, sizeof(double));
     x->starts = elsa_malloc(ctx, (size_t)n, sizeof *x->starts);
     int rc = x->beta && x->X && x->starts ? elsa_embed_bending_range_alloc(ctx, t->E, &x->range)
-                                           : ELSA_ENOMEM;
+                                          : ELSA_ENOMEM;
     elsa_intersector *it = NULL;
     if (!rc && intersections)
         rc = elsa_intersector_alloc(ctx, t, &it);

@@ -107,9 +107,9 @@ ELSA_API elsa_embed_target_options elsa_embed_target_options_default(void);
  * elsa_embed_plan_embed refuses them), ELSA_ENUMERIC (a solve broke down),
  * ELSA_ENOMEM. */
 ELSA_API int elsa_embed_plan_embed_target(elsa_context *ctx, elsa_embed_plan *emb,
-                                        const elsa_embed_target *T,
-                                        const elsa_embed_target_options *opts, double *X,
-                                        elsa_embed_result *res);
+                                          const elsa_embed_target *T,
+                                          const elsa_embed_target_options *opts, double *X,
+                                          elsa_embed_result *res);
 
 /* Example meshes held for targets made of them (an in-between, a blend):
  * their angles and positions as starts, their bending range, their

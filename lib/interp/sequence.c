@@ -18,8 +18,8 @@ struct elsa_interp {
     double *L_in, *beta_in, *X_in;  /* K x E, K x E, K x 3V (aligned to input 0) */
     const double **Lp, **bp;        /* K pointers into L_in, beta_in */
     elsa_embed_plan *emb;
-    elsa_embed_reconstructor *recon;      /* key-frame mode only */
-    elsa_embed_polisher *polisher;        /* key-frame mode: fill frames (made at first use) */
+    elsa_embed_reconstructor *recon; /* key-frame mode only */
+    elsa_embed_polisher *polisher;   /* key-frame mode: fill frames (made at first use) */
     double seconds_analysis;
     int closed;
     /* the sequence */

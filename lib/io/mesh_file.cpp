@@ -126,8 +126,9 @@ int build_mesh(elsa_context *ctx, int32_t V, const double *X, const std::vector<
     return ELSA_OK;
 }
 
-static int read_polygonal(const Ctx &c, Format fmt, const std::string &buf, const elsa_mesh_file_read_options &o,
-                   elsa_mesh **out, elsa_mesh_file_read_info *info)
+static int read_polygonal(const Ctx &c, Format fmt, const std::string &buf,
+                          const elsa_mesh_file_read_options &o, elsa_mesh **out,
+                          elsa_mesh_file_read_info *info)
 {
     Scan s;
     const char *b = buf.data(), *e = buf.data() + buf.size();
@@ -176,7 +177,8 @@ static int slurp(const Ctx &c, std::string &buf)
     return ELSA_OK;
 }
 
-static int read_impl(const Ctx &c, const elsa_mesh_file_read_options &o, elsa_mesh **out, elsa_mesh_file_read_info *info)
+static int read_impl(const Ctx &c, const elsa_mesh_file_read_options &o, elsa_mesh **out,
+                     elsa_mesh_file_read_info *info)
 {
     const Format fmt = format_of(c.path);
     if (fmt == Format::none)
@@ -254,7 +256,8 @@ int elsa_mesh_write(elsa_context *ctx, const char *path, const elsa_mesh *m,
     if (!path || !m)
         return elsa_error(ctx, ELSA_EUSAGE, "elsa_mesh_write: path and mesh must not be NULL");
     try {
-        const elsa_mesh_file_write_options o = opts ? *opts : elsa_mesh_file_write_options_default();
+        const elsa_mesh_file_write_options o =
+            opts ? *opts : elsa_mesh_file_write_options_default();
         return write_impl(Ctx{ctx, path}, m, o);
     } catch (...) {
         return exception_status(ctx, path);

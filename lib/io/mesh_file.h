@@ -93,8 +93,9 @@ typedef struct elsa_mesh_file_read_info {
  * relative; forward references allowed); a missing material file is not an
  * error.  ASCII PLY "property float" values are taken as written (parsed as
  * double).  On error *out is untouched and nothing is allocated. */
-ELSA_API int elsa_mesh_read(elsa_context *ctx, const char *path, const elsa_mesh_file_read_options *opts,
-                            elsa_mesh **out, elsa_mesh_file_read_info *info);
+ELSA_API int elsa_mesh_read(elsa_context *ctx, const char *path,
+                            const elsa_mesh_file_read_options *opts, elsa_mesh **out,
+                            elsa_mesh_file_read_info *info);
 
 typedef struct elsa_mesh_file_write_options {
     int binary;          /* PLY/STL: binary (default 0: ASCII; OBJ/OFF ignore it).

@@ -210,7 +210,8 @@ static std::string text_of(Format fmt, const elsa_mesh *m, const elsa_mesh_file_
     return s;
 }
 
-static int write_stl(const Ctx &c, TempFile &tmp, const elsa_mesh *m, const elsa_mesh_file_write_options &o)
+static int write_stl(const Ctx &c, TempFile &tmp, const elsa_mesh *m,
+                     const elsa_mesh_file_write_options &o)
 {
     OMesh om;
     std::vector<OMesh::VertexHandle> vh((size_t)m->V);

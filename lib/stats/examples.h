@@ -30,7 +30,7 @@ typedef struct elsa_stats_examples {
     int32_t E, V;
     int64_t n;                   /* rows */
     int64_t *rows;               /* n store rows */
-    elsa_embed_bending_range *range;   /* of the rows' bending angles */
+    elsa_embed_bending_range *range; /* of the rows' bending angles */
     double *length_min, *length_max; /* E */
     int64_t intersections;       /* the most self-intersecting face pairs of a
                                     row (-1: not counted) */

@@ -93,7 +93,8 @@ void elsa_store_reader_free(elsa_store_reader **pr)
 }
 
 int elsa_store_reader_alloc(elsa_context *ctx, const char *const *paths, int64_t n,
-                            const elsa_mesh_file_read_options *opts, int depth, elsa_store_reader **out)
+                            const elsa_mesh_file_read_options *opts, int depth,
+                            elsa_store_reader **out)
 {
     if (n < 0 || (n > 0 && !paths))
         return elsa_error(ctx, ELSA_EUSAGE, "elsa_store_reader_alloc: no paths");

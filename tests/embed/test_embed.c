@@ -84,9 +84,9 @@ static void expect_reembedding(fixture *f, double *b, double angle_tol, const ch
     if (!(r.closure_energy < 1e-20 && r.max_rel < 1e-9 && r.align_rms < 1e-9 * size &&
           dbeta < angle_tol))
         print_message("%s: energy %.3g (stop %s after %d) max_rel %.3g align %.3g (size %.3g) "
-                      "max angle error %.3g\n", what, r.closure_energy,
-                      elsa_embed_stop_reason_name(r.dihedral.stop), r.dihedral.iterations, r.max_rel,
-                      r.align_rms, size, dbeta);
+                      "max angle error %.3g\n",
+                      what, r.closure_energy, elsa_embed_stop_reason_name(r.dihedral.stop),
+                      r.dihedral.iterations, r.max_rel, r.align_rms, size, dbeta);
     assert_true(r.converged);
     assert_int_equal(r.polish_from_reference, 0); /* solved, not copied from the reference */
     assert_int_equal(r.polished, 0);              /* exact targets need no polish */
@@ -183,7 +183,8 @@ static void test_reusable_embedder(void **s)
     for (int k = 0; k < 3; k++) {
         double *b1 = perturbed(&f, 0.01, 6), *b2 = perturbed(&f, 0.01, 6);
         elsa_embed_result r1, r2;
-        assert_int_equal(elsa_embed_plan_embed(ctx, emb, targets[k], b1, f.m->X, f.X, &r1), ELSA_OK);
+        assert_int_equal(elsa_embed_plan_embed(ctx, emb, targets[k], b1, f.m->X, f.X, &r1),
+                         ELSA_OK);
         assert_int_equal(elsa_embed(ctx, f.t, targets[k], b2, f.m->X, NULL, X2, &r2), ELSA_OK);
         assert_memory_equal(f.X, X2, sizeof(double) * 3 * f.t->V);
         assert_memory_equal(b1, b2, sizeof(double) * f.t->E);
@@ -461,8 +462,9 @@ static void test_open_real_mesh(void **s)
         elsa_embed_result r;
         assert_int_equal(elsa_embed(NULL, f.t, f.L, b, f.m->X, NULL, f.X, &r), ELSA_OK);
         print_message("horse, 1e-3 rad guess: closure %.3g after %d steps (stop %s), max_rel "
-                      "%.3g, aligned RMS %.3g of the size\n", r.closure_energy,
-                      r.dihedral.iterations, elsa_embed_stop_reason_name(r.dihedral.stop), r.max_rel,
+                      "%.3g, aligned RMS %.3g of the size\n",
+                      r.closure_energy, r.dihedral.iterations,
+                      elsa_embed_stop_reason_name(r.dihedral.stop), r.max_rel,
                       r.align_rms / diameter(f.m));
         assert_true(r.converged);
         assert_true(r.closure_energy < 1e-20);

@@ -144,7 +144,8 @@ static void expect_embeds(elsa_mesh *m, double amp)
     if (!(r.closure_energy < 1e-20 && r.max_rel < 1e-9))
         print_message("loops %d: energy %.3g holonomy %.3g (stop %s after %d) max_rel %.3g\n",
                       r.dihedral.loops, r.closure_energy, r.dihedral.holonomy,
-                      elsa_embed_stop_reason_name(r.dihedral.stop), r.dihedral.iterations, r.max_rel);
+                      elsa_embed_stop_reason_name(r.dihedral.stop), r.dihedral.iterations,
+                      r.max_rel);
     assert_true(r.dihedral.loops > 0);
     assert_true(r.closure_energy < 1e-20);
     assert_true(r.dihedral.holonomy < 1e-20);

@@ -297,7 +297,8 @@ static void test_guess_inside_patch(void **state)
     elsa_context_free(&ctx);
     /* no residual to speak of: no patch, the guess is the angles */
     memcpy(g, b.beta, sizeof(double) * E);
-    assert_int_equal(elsa_embed_repair_guess(NULL, b.t, theta, g, b.X, NULL, guess, &patch), ELSA_OK);
+    assert_int_equal(elsa_embed_repair_guess(NULL, b.t, theta, g, b.X, NULL, guess, &patch),
+                     ELSA_OK);
     assert_int_equal(patch, 0);
     for (int32_t e = 0; e < E; e++)
         assert_true(isnan(g[e]) ? isnan(guess[e]) : guess[e] == g[e]);

@@ -115,7 +115,8 @@ static void test_shell_objective(void **st)
     }
     elsa_embed_polish_options po = elsa_embed_polish_options_default();
     po.bending = w;
-    assert_double_equal(elsa_embed_polish_objective(p, L, target, f.m->X, &po), expect, 1e-12 * expect);
+    assert_double_equal(elsa_embed_polish_objective(p, L, target, f.m->X, &po), expect,
+                        1e-12 * expect);
     po.bending = 0; /* lengths alone */
     double lengths_only = elsa_embed_polish_objective(p, L, target, f.m->X, &po);
     assert_true(lengths_only < expect);
@@ -205,14 +206,15 @@ static void test_target_compromise(void **st)
     elsa_embed_length_errors(a.t, Y, L, &rms, &mx, &edge, NULL);
     assert_double_equal(mx, r.max_rel, 1e-15);
     elsa_mesh_bending_angles(a.t, Y, b);
-    assert_double_equal(elsa_embed_bending_range_outside(x->range, b, ELSA_OUTSIDE_MARGIN, NULL, NULL),
-                        r.outside, 1e-15);
+    assert_double_equal(
+        elsa_embed_bending_range_outside(x->range, b, ELSA_OUTSIDE_MARGIN, NULL, NULL), r.outside,
+        1e-15);
     /* the plain embedder from the same angles bends more edges outside */
     memcpy(b, a.beta, sizeof(double) * E);
     assert_int_equal(elsa_embed_plan_embed(NULL, emb, L, b, a.m->X, Z, &plain), ELSA_OK);
     elsa_mesh_bending_angles(a.t, Z, b);
-    double plain_outside = elsa_embed_bending_range_outside(x->range, b, ELSA_OUTSIDE_MARGIN, NULL,
-                                                      NULL);
+    double plain_outside =
+        elsa_embed_bending_range_outside(x->range, b, ELSA_OUTSIDE_MARGIN, NULL, NULL);
     print_message("compromise: outside %.4f max_rel %.4f (w %g); plain: outside %.4f max_rel "
                   "%.4f\n", r.outside, r.max_rel, r.bending_weight, plain_outside,
                   plain.max_rel);

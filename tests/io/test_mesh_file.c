@@ -92,7 +92,8 @@ static void bad_file(const char *dir, const char *name, const char *text,
     expect_read_error(path, o, status, want);
 }
 
-static elsa_mesh *read_ok(const char *path, const elsa_mesh_file_read_options *o, elsa_mesh_file_read_info *info)
+static elsa_mesh *read_ok(const char *path, const elsa_mesh_file_read_options *o,
+                          elsa_mesh_file_read_info *info)
 {
     elsa_context *ctx = elsa_context_alloc();
     assert_non_null(ctx);
