@@ -112,6 +112,19 @@ int64_t elsa_store_stale_removed(const elsa_store *s)
     return s->stale_removed;
 }
 
+/* A write lock on the whole of fd's file, held by this open file
+ * description (an OFD lock: not taken by another process or another
+ * descriptor, and independent of HDF5's own flock).  0, or -1 with errno
+ * (EAGAIN or EACCES when another holds it). */
+static int write_lock(int fd)
+{
+    struct flock fl;
+    memset(&fl, 0, sizeof fl);
+    fl.l_type = F_WRLCK;
+    fl.l_whence = SEEK_SET;
+    return fcntl(fd, F_OFD_SETLK, &fl);
+}
+
 /* Creates an empty temporary file beside path (mode 0666 & ~umask); its
  * name in *tmp (malloc'd). */
 int store_temp_create(elsa_context *ctx, elsa_store *s, const char *path, char **tmp)
@@ -136,11 +149,7 @@ int store_temp_create(elsa_context *ctx, elsa_store *s, const char *path, char *
         if (fd >= 0) {
             /* held until the handle is destroyed: a live writer's file is
              * never taken for a stale one, even when its pid is reused */
-            struct flock fl;
-            memset(&fl, 0, sizeof fl);
-            fl.l_type = F_WRLCK;
-            fl.l_whence = SEEK_SET;
-            if (fcntl(fd, F_OFD_SETLK, &fl) != 0) {
+            if (write_lock(fd) != 0) {
                 int err = errno;
                 close(fd);
                 unlink(name);
@@ -188,11 +197,7 @@ int store_lock_original(elsa_context *ctx, const char *path, int *out_fd)
             return elsa_error(ctx, ELSA_EIO, "%s: cannot open: %s", path, strerror(errno));
         int flags = fcntl(fd, F_GETFL);
         if ((flags & O_ACCMODE) == O_RDWR) {
-            struct flock fl;
-            memset(&fl, 0, sizeof fl);
-            fl.l_type = F_WRLCK;
-            fl.l_whence = SEEK_SET;
-            if (fcntl(fd, F_OFD_SETLK, &fl) != 0) {
+            if (write_lock(fd) != 0) {
                 int err = errno;
                 close(fd);
                 if (err == EAGAIN || err == EACCES)
